@@ -1,0 +1,5 @@
+//! rewardlab: runs the study of "Training People to Reward Robots" — participants reward a
+//! robot arm's state–action pairs, the robot learns with LSPI, machine teaching guides them.
+
+pub mod eval;
+pub mod teach;

@@ -1,0 +1,251 @@
+//! The robot's learner: least-squares policy iteration (LSTDQ with an SVD pseudo-inverse) over 8
+//! quadratic features, and the greedy per-axis policy it improves to (spec/math.md §Learner).
+
+use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
+
+use super::{ACTION_LIMIT, Action, Skill, State};
+
+/// The learner's parameter vector `ω`.
+pub type Omega = SVector<f64, 8>;
+type Features = SVector<f64, 8>;
+
+/// Singular values below this fraction of the largest are treated as zero.
+pub const RANK_TOLERANCE: f64 = 1e-10;
+/// Policy iteration stops when `‖ω_new − ω‖ ≤ CONVERGENCE · max(1, ‖ω_new‖)`.
+pub const CONVERGENCE: f64 = 1e-9;
+/// Policy iteration gives up after this many evaluations.
+pub const MAX_ITERATIONS: usize = 100;
+
+/// One rated state–action pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pair {
+    /// The state shown.
+    pub state: State,
+    /// The action shown.
+    pub action: Action,
+    /// The reward given for it.
+    pub reward: f64,
+}
+
+/// How the policy picks one axis of the action.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AxisRule {
+    /// `u_i = gain · r`: the learnt Q has a maximum along this axis.
+    Linear(Vector2<f64>),
+    /// `u_i = 50 · sign(slope · r)`: the learnt Q has no maximum (bigger actions looked better),
+    /// so the best action is the edge of the admissible box.
+    Saturated(Vector2<f64>),
+}
+
+/// A greedy policy in the shifted coordinates `r = x − c` of a skill.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Policy {
+    centre: Vector2<f64>,
+    axes: [AxisRule; 2],
+}
+
+impl Policy {
+    /// The first LSPI policy, `π₀(x) = 0`.
+    pub fn zero(centre: Vector2<f64>) -> Self {
+        let still = AxisRule::Linear(Vector2::zeros());
+        Policy {
+            centre,
+            axes: [still, still],
+        }
+    }
+
+    /// The linear policy `u = K (x − c)`, e.g. the ideal one.
+    pub fn linear(centre: Vector2<f64>, gain: Matrix2<f64>) -> Self {
+        let row = |i: usize| AxisRule::Linear(gain.row(i).transpose());
+        Policy {
+            centre,
+            axes: [row(0), row(1)],
+        }
+    }
+
+    /// The greedy policy of `Q(x, u) = ωᵀψ(x, u)`, solved per axis (`∂Q/∂u_i = 0`).
+    pub fn greedy(centre: Vector2<f64>, omega: &Omega) -> Self {
+        let axis = |a: f64, c: Vector2<f64>| {
+            if a < 0.0 {
+                AxisRule::Linear(-c / (2.0 * a))
+            } else {
+                AxisRule::Saturated(c)
+            }
+        };
+        Policy {
+            centre,
+            axes: [
+                axis(omega[2], Vector2::new(omega[4], omega[6])),
+                axis(omega[3], Vector2::new(omega[5], omega[7])),
+            ],
+        }
+    }
+
+    /// The action the policy wants in state `x`, not yet clamped to the admissible box.
+    pub fn act(&self, x: State) -> Action {
+        let r = x - self.centre;
+        let pick = |rule: &AxisRule| match *rule {
+            AxisRule::Linear(k) => k.dot(&r),
+            AxisRule::Saturated(c) => ACTION_LIMIT * sign(c.dot(&r)),
+        };
+        Vector2::new(pick(&self.axes[0]), pick(&self.axes[1]))
+    }
+
+    /// Whether the learnt Q-function has a maximum in the action on both axes.
+    pub fn concave(&self) -> bool {
+        self.axes.iter().all(|a| matches!(a, AxisRule::Linear(_)))
+    }
+
+    /// The gain `K̃` when the policy is linear on both axes.
+    pub fn gain(&self) -> Option<Matrix2<f64>> {
+        match self.axes {
+            [AxisRule::Linear(a), AxisRule::Linear(b)] => {
+                Some(Matrix2::from_rows(&[a.transpose(), b.transpose()]))
+            }
+            _ => None,
+        }
+    }
+
+    /// The rule of each axis.
+    pub fn axes(&self) -> [AxisRule; 2] {
+        self.axes
+    }
+}
+
+/// `sign` with `sign(0) = 0`, as the greedy saturated policy needs.
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// What LSPI learnt from a set of pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LspiResult {
+    /// The Q-function parameters.
+    pub omega: Omega,
+    /// The number of policy evaluations performed.
+    pub iterations: usize,
+    /// Whether the parameters settled before the iteration cap.
+    pub converged: bool,
+    /// The numerical rank of the last LSTDQ matrix (8 when the pairs determine the learner).
+    pub rank: usize,
+    /// The greedy policy of `omega`.
+    pub policy: Policy,
+}
+
+/// `ψ(r, u) = (r1², r2², u1², u2², r1u1, r1u2, r2u1, r2u2)`.
+fn features(r: Vector2<f64>, u: Action) -> Features {
+    Features::from([
+        r.x * r.x,
+        r.y * r.y,
+        u.x * u.x,
+        u.y * u.y,
+        r.x * u.x,
+        r.x * u.y,
+        r.y * u.x,
+        r.y * u.y,
+    ])
+}
+
+/// Runs LSPI on the pairs of a skill (spec/math.md §Learner, steps 1–4).
+pub fn learn(skill: &Skill, pairs: &[Pair]) -> LspiResult {
+    let centre = skill.centre();
+    let gamma = skill.gamma();
+    let psi: Vec<Features> = pairs
+        .iter()
+        .map(|p| features(p.state - centre, p.action))
+        .collect();
+    let b: Features = psi
+        .iter()
+        .zip(pairs)
+        .map(|(f, p)| f * p.reward)
+        .fold(Features::zeros(), |acc, v| acc + v);
+
+    let mut policy = Policy::zero(centre);
+    let mut omega = Omega::zeros();
+    let mut rank = 0;
+    let mut converged = false;
+    let mut iterations = 0;
+    while iterations < MAX_ITERATIONS {
+        iterations += 1;
+        let mut a = SMatrix::<f64, 8, 8>::zeros();
+        for (f, p) in psi.iter().zip(pairs) {
+            let next = p.state + p.action;
+            let f_next = features(next - centre, policy.act(next));
+            a += f * (f - f_next * gamma).transpose();
+        }
+        let (new_omega, new_rank) = pseudo_solve(a, &b);
+        let change = (new_omega - omega).norm();
+        converged = change <= CONVERGENCE * new_omega.norm().max(1.0);
+        omega = new_omega;
+        rank = new_rank;
+        policy = Policy::greedy(centre, &omega);
+        if converged {
+            break;
+        }
+    }
+    LspiResult {
+        omega,
+        iterations,
+        converged,
+        rank,
+        policy,
+    }
+}
+
+/// `A⁺ b` by SVD, singular values below `RANK_TOLERANCE · σ_max` treated as zero, and the rank.
+fn pseudo_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
+    let svd = a.svd(true, true);
+    let sigma_max = svd.singular_values.max();
+    // All-zero (or NaN) A: nothing was learnt.
+    if sigma_max.is_nan() || sigma_max <= 0.0 {
+        return (Omega::zeros(), 0);
+    }
+    let eps = RANK_TOLERANCE * sigma_max;
+    let rank = svd.singular_values.iter().filter(|&&s| s > eps).count();
+    let omega = svd
+        .solve(b, eps)
+        .expect("both singular vector sets were computed");
+    (omega, rank)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn greedy_policy_of_a_concave_q_is_the_stationary_point() {
+        // Q = −u1² − u2² + 2 r1 u1 + 4 r2 u2 → u1 = r1, u2 = 2 r2.
+        let omega = Omega::from([0.0, 0.0, -1.0, -1.0, 2.0, 0.0, 0.0, 4.0]);
+        let p = Policy::greedy(Vector2::zeros(), &omega);
+        assert_eq!(p.act(Vector2::new(3.0, -1.0)), Vector2::new(3.0, -2.0));
+        assert!(p.concave());
+    }
+
+    #[test]
+    fn non_concave_axis_saturates_at_the_box_edge_with_sign_zero_at_zero() {
+        let omega = Omega::from([0.0, 0.0, 0.5, -1.0, 2.0, 0.0, 0.0, 0.0]);
+        let p = Policy::greedy(Vector2::zeros(), &omega);
+        assert!(!p.concave());
+        assert_eq!(p.gain(), None);
+        assert_eq!(p.act(Vector2::new(3.0, 7.0)).x, 50.0);
+        assert_eq!(p.act(Vector2::new(-3.0, 7.0)).x, -50.0);
+        assert_eq!(p.act(Vector2::new(0.0, 7.0)).x, 0.0);
+    }
+
+    #[test]
+    fn pseudo_solve_reports_rank_of_a_deficient_matrix() {
+        let mut a = SMatrix::<f64, 8, 8>::zeros();
+        a[(0, 0)] = 2.0;
+        a[(1, 1)] = 1e-12; // below 1e−10 · σ_max: treated as zero
+        let b = Features::from([4.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let (omega, rank) = pseudo_solve(a, &b);
+        assert_eq!(rank, 1);
+        assert!((omega[0] - 2.0).abs() < 1e-12 && omega[1] == 0.0);
+    }
+}

@@ -1,0 +1,46 @@
+//! The mathematics of the study (spec/math.md): skills, the ideal policy, the LSPI learner,
+//! rollouts and the metrics. Pure functions over numbers: no I/O, no screen, no files.
+
+pub mod lqr;
+pub mod lspi;
+pub mod metrics;
+pub mod rollout;
+pub mod skill;
+
+use nalgebra::Vector2;
+
+pub use lqr::ideal_gain;
+pub use lspi::{LspiResult, Pair, Policy, learn};
+pub use metrics::{Evaluation, evaluate};
+pub use rollout::Rollout;
+pub use skill::{Skill, SkillError, SkillParams};
+
+/// An end-effector position relative to the workspace centre, mm.
+pub type State = Vector2<f64>;
+/// A desired change of position in one time-step, mm.
+pub type Action = Vector2<f64>;
+
+/// Half the side of the square workspace: `-70 <= r_i <= 70` mm.
+pub const WORKSPACE_HALF: f64 = 70.0;
+/// The admissible actions are the box `|u_i| <= 50` mm.
+pub const ACTION_LIMIT: f64 = 50.0;
+
+/// Whether a state lies in the workspace.
+pub fn in_workspace(x: State) -> bool {
+    x.iter().all(|v| v.abs() <= WORKSPACE_HALF)
+}
+
+/// Whether an action is admissible.
+pub fn admissible(u: Action) -> bool {
+    u.iter().all(|v| v.abs() <= ACTION_LIMIT)
+}
+
+/// The action clamped to the admissible box, per axis.
+pub fn clamp_action(u: Action) -> Action {
+    u.map(|v| v.clamp(-ACTION_LIMIT, ACTION_LIMIT))
+}
+
+/// One simulated step: `x + u`, the position clamped to the workspace (the arm cannot leave it).
+pub fn step(x: State, u: Action) -> State {
+    (x + u).map(|v| v.clamp(-WORKSPACE_HALF, WORKSPACE_HALF))
+}
