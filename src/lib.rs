@@ -1,5 +1,6 @@
 //! rewardlab: runs the study of "Training People to Reward Robots" — participants reward a
 //! robot arm's state–action pairs, the robot learns with LSPI, machine teaching guides them.
 
+pub mod bench;
 pub mod eval;
 pub mod teach;

@@ -23,12 +23,15 @@ enum Command {
         #[arg(default_value = "-")]
         input: PathBuf,
     },
+    /// Measure the speed figures quoted in the README (medians; build with --release).
+    Bench,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Eval { input }) => eval(&input),
+        Some(Command::Bench) => bench(),
         None => eval_demo(),
     };
     match result {
@@ -67,6 +70,24 @@ fn eval(input: &PathBuf) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(2)
     })
+}
+
+fn bench() -> anyhow::Result<ExitCode> {
+    if cfg!(debug_assertions) {
+        eprintln!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
+    }
+    for f in rewardlab::bench::core_figures() {
+        let verdict = if f.median <= f.goal {
+            "ok"
+        } else {
+            "SLOWER THAN GOAL"
+        };
+        println!(
+            "{:<75} median {:>12.3?} over {:>5} runs (goal ≤ {:?}: {verdict})",
+            f.name, f.median, f.samples, f.goal
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn eval_demo() -> anyhow::Result<ExitCode> {

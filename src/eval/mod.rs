@@ -102,27 +102,50 @@ pub fn datasets(text: &str) -> Vec<(usize, &str)> {
 }
 
 /// Evaluates every dataset of `text`, writing one JSON line per good one to `out` and
-/// returning the errors of the bad ones, in order.
+/// returning the errors of the bad ones, in order. The datasets are shared among the
+/// processor's cores; the output keeps the input's order.
 pub fn run(text: &str, out: &mut impl Write) -> io::Result<Vec<LineError>> {
+    let sets = datasets(text);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = sets.len().div_ceil(workers).max(1);
+    let results: Vec<Vec<Result<Vec<u8>, LineError>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = sets
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(|&(l, t)| one(l, t)).collect()))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("an evaluation thread panicked"))
+            .collect()
+    });
     let mut errors = Vec::new();
-    for (line, chunk) in datasets(text) {
-        match parse(chunk) {
-            Ok(data) => {
-                serde_json::to_writer(&mut *out, &evaluate(&data))?;
-                out.write_all(b"\n")?;
-            }
-            Err(error) => {
-                let (line, column) = match error.position {
-                    Some((within, column)) => (line + within - 1, Some(column)),
-                    None => (line, None),
-                };
-                errors.push(LineError {
-                    line,
-                    column,
-                    error,
-                })
-            }
+    for result in results.into_iter().flatten() {
+        match result {
+            Ok(json) => out.write_all(&json)?,
+            Err(e) => errors.push(e),
         }
     }
     Ok(errors)
+}
+
+/// One dataset: its JSON line, or the error located in the input.
+fn one(line: usize, chunk: &str) -> Result<Vec<u8>, LineError> {
+    match parse(chunk) {
+        Ok(data) => {
+            let mut json = serde_json::to_vec(&evaluate(&data)).expect("results serialise");
+            json.push(b'\n');
+            Ok(json)
+        }
+        Err(error) => {
+            let (line, column) = match error.position {
+                Some((within, column)) => (line + within - 1, Some(column)),
+                None => (line, None),
+            };
+            Err(LineError {
+                line,
+                column,
+                error,
+            })
+        }
+    }
 }

@@ -110,10 +110,15 @@ impl Policy {
     pub fn axes(&self) -> [AxisRule; 2] {
         self.axes
     }
+
+    /// The point the policy's shifted coordinates are measured from.
+    pub fn centre(&self) -> Vector2<f64> {
+        self.centre
+    }
 }
 
 /// `sign` with `sign(0) = 0`, as the greedy saturated policy needs.
-fn sign(v: f64) -> f64 {
+pub(crate) fn sign(v: f64) -> f64 {
     if v > 0.0 {
         1.0
     } else if v < 0.0 {
@@ -154,6 +159,24 @@ fn features(r: Vector2<f64>, u: Action) -> Features {
 
 /// Runs LSPI on the pairs of a skill (spec/math.md §Learner, steps 1–4).
 pub fn learn(skill: &Skill, pairs: &[Pair]) -> LspiResult {
+    learn_with(skill, pairs, true)
+}
+
+/// One evaluated iterate: what it learnt and the rank it learnt it with.
+#[derive(Clone, Copy)]
+struct Iterate {
+    omega: Omega,
+    rank: usize,
+}
+
+/// LSPI, optionally skipping ahead once the iteration is provably periodic.
+///
+/// Policy evaluation depends on the policy only through its actions at the pairs' next states.
+/// When those actions repeat an earlier iteration's bit for bit (saturated axes only take the
+/// values ±50 and 0, so rewards that oscillate between saturated policies do this), every later
+/// iterate repeats too, with the same period, and the one at the iteration cap is known without
+/// computing it. The result is identical to iterating all the way (a test checks it).
+fn learn_with(skill: &Skill, pairs: &[Pair], skip_cycles: bool) -> LspiResult {
     let centre = skill.centre();
     let gamma = skill.gamma();
     let psi: Vec<Features> = pairs
@@ -166,40 +189,88 @@ pub fn learn(skill: &Skill, pairs: &[Pair]) -> LspiResult {
         .map(|(f, p)| f * p.reward)
         .fold(Features::zeros(), |acc, v| acc + v);
 
+    // A = Σ ψ ψᵀ − γ Σ ψ ψ'ᵀ: the first sum does not change between iterations.
+    let a_fixed: SMatrix<f64, 8, 8> = psi.iter().map(|f| f * f.transpose()).sum();
     let mut policy = Policy::zero(centre);
-    let mut omega = Omega::zeros();
-    let mut rank = 0;
-    let mut converged = false;
-    let mut iterations = 0;
-    while iterations < MAX_ITERATIONS {
-        iterations += 1;
-        let mut a = SMatrix::<f64, 8, 8>::zeros();
-        for (f, p) in psi.iter().zip(pairs) {
-            let next = p.state + p.action;
-            let f_next = features(next - centre, policy.act(next));
-            a += f * (f - f_next * gamma).transpose();
+    let mut last = Iterate {
+        omega: Omega::zeros(),
+        rank: 0,
+    };
+    // Next-state actions of every iteration so far, `pairs.len()` per iteration, and its iterate.
+    let mut seen_actions: Vec<Action> = Vec::new();
+    let mut seen: Vec<Iterate> = Vec::new();
+    for iterations in 1..=MAX_ITERATIONS {
+        let actions: Vec<Action> = pairs
+            .iter()
+            .map(|p| policy.act(p.state + p.action))
+            .collect();
+        let repeat = skip_cycles
+            .then(|| {
+                seen_actions
+                    .chunks(pairs.len())
+                    .position(|c| c == actions.as_slice())
+            })
+            .flatten();
+        let now = match repeat {
+            Some(i) => seen[i],
+            None => {
+                let mut a = a_fixed;
+                for ((f, p), u) in psi.iter().zip(pairs).zip(&actions) {
+                    let f_next = features(p.state + p.action - centre, *u);
+                    a -= f * (f_next * gamma).transpose();
+                }
+                let (omega, rank) = pseudo_solve(a, &b);
+                Iterate { omega, rank }
+            }
+        };
+        let change = (now.omega - last.omega).norm();
+        let converged = change <= CONVERGENCE * now.omega.norm().max(1.0);
+        if let (Some(i), false) = (repeat, converged) {
+            // Iterate `iterations` equals iterate `i + 1` (1-based), so the period is
+            // `iterations − i − 1` and the cap lands on a known member of the cycle.
+            let period = iterations - (i + 1);
+            let at_cap = seen[i + (MAX_ITERATIONS - iterations) % period];
+            return finish(centre, at_cap, MAX_ITERATIONS, false);
         }
-        let (new_omega, new_rank) = pseudo_solve(a, &b);
-        let change = (new_omega - omega).norm();
-        converged = change <= CONVERGENCE * new_omega.norm().max(1.0);
-        omega = new_omega;
-        rank = new_rank;
-        policy = Policy::greedy(centre, &omega);
-        if converged {
-            break;
+        if converged || iterations == MAX_ITERATIONS {
+            return finish(centre, now, iterations, converged);
         }
+        seen_actions.extend_from_slice(&actions);
+        seen.push(now);
+        last = now;
+        policy = Policy::greedy(centre, &now.omega);
     }
+    unreachable!("the loop returns by its last iteration")
+}
+
+fn finish(centre: Vector2<f64>, it: Iterate, iterations: usize, converged: bool) -> LspiResult {
     LspiResult {
-        omega,
+        omega: it.omega,
         iterations,
         converged,
-        rank,
-        policy,
+        rank: it.rank,
+        policy: Policy::greedy(centre, &it.omega),
     }
 }
 
 /// `A⁺ b` by SVD, singular values below `RANK_TOLERANCE · σ_max` treated as zero, and the rank.
+///
+/// A well-conditioned `A` takes a shortcut that gives the same answer: `σ_max ≤ ‖A‖_F` and
+/// `1/σ_min ≤ ‖A⁻¹‖_F`, so when `‖A‖_F ‖A⁻¹‖_F` is far below `1/RANK_TOLERANCE` no singular
+/// value can fall under the tolerance, the rank is 8 and `A⁺ = A⁻¹` (an LU inverse, several
+/// times cheaper than the SVD). The margin of 100 covers the rounding of the inverse itself.
 fn pseudo_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
+    if let Some(inv) = a.try_inverse() {
+        let bound = a.norm() * inv.norm();
+        if bound.is_finite() && bound * RANK_TOLERANCE < 1e-2 {
+            return (inv * b, 8);
+        }
+    }
+    svd_solve(a, b)
+}
+
+/// The SVD route of [`pseudo_solve`], for every `A` (rank-deficient ones included).
+fn svd_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
     let svd = a.svd(true, true);
     let sigma_max = svd.singular_values.max();
     // All-zero (or NaN) A: nothing was learnt.
@@ -236,6 +307,48 @@ mod tests {
         assert_eq!(p.act(Vector2::new(3.0, 7.0)).x, 50.0);
         assert_eq!(p.act(Vector2::new(-3.0, 7.0)).x, -50.0);
         assert_eq!(p.act(Vector2::new(0.0, 7.0)).x, 0.0);
+    }
+
+    #[test]
+    fn the_well_conditioned_shortcut_agrees_with_the_svd() {
+        let a = SMatrix::<f64, 8, 8>::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 11) as f64 + if i == j { 5.0 } else { 0.0 }
+        });
+        let b = Features::from_fn(|i, _| i as f64 - 3.5);
+        let (fast, rank) = pseudo_solve(a, &b);
+        let (slow, svd_rank) = svd_solve(a, &b);
+        assert_eq!((rank, svd_rank), (8, 8));
+        assert!((fast - slow).norm() <= 1e-12 * slow.norm());
+    }
+
+    #[test]
+    fn skipping_a_cycle_gives_exactly_what_iterating_to_the_cap_gives() {
+        use rand::{Rng, SeedableRng};
+        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut skipped = 0;
+        for _ in 0..300 {
+            let pairs: Vec<Pair> = (0..8)
+                .map(|_| {
+                    let mut c = || rng.random_range(-35.0..35.0);
+                    let (state, action) = (Vector2::new(c(), c()), Vector2::new(c(), c()));
+                    let reward = skill.reward(state, action) + rng.random_range(-8.0..8.0);
+                    Pair {
+                        state,
+                        action,
+                        reward,
+                    }
+                })
+                .collect();
+            let fast = learn_with(&skill, &pairs, true);
+            let full = learn_with(&skill, &pairs, false);
+            assert_eq!(fast, full);
+            skipped += usize::from(!fast.converged);
+        }
+        assert!(
+            skipped > 10,
+            "the noisy sets must exercise the cycle path ({skipped})"
+        );
     }
 
     #[test]

@@ -236,12 +236,17 @@ impl Skill {
     }
     /// The state cost `(x−c)ᵀQ(x−c)`.
     pub fn state_cost(&self, x: State) -> f64 {
+        // Σ weight (axis · r)²: the same as rᵀQr, written so it compiles to a handful of
+        // multiplications (nalgebra's generic product is several times slower on a hot path).
         let r = x - self.centre;
-        r.dot(&(self.q * r))
+        self.axes
+            .iter()
+            .map(|a| a.weight * (a.axis.x * r.x + a.axis.y * r.y).powi(2))
+            .sum()
     }
     /// The action cost `β uᵀu`.
     pub fn action_cost(&self, u: Action) -> f64 {
-        self.beta * u.norm_squared()
+        self.beta * (u.x * u.x + u.y * u.y)
     }
     /// The ideal (machine-teaching) reward `j*(x, u)`.
     pub fn reward(&self, x: State, u: Action) -> f64 {

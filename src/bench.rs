@@ -1,0 +1,105 @@
+//! `rewardlab bench`: the speed figures quoted in the README, measured as medians of repeated
+//! runs (the machine is shared and noisy, so a median, never a single timing or a timed test).
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::eval;
+
+/// One measured figure.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// What was measured.
+    pub name: &'static str,
+    /// Median over the samples.
+    pub median: Duration,
+    /// How many samples.
+    pub samples: usize,
+    /// The goal it should meet.
+    pub goal: Duration,
+}
+
+/// The median time of `samples` runs of `f`.
+pub fn median_of(samples: usize, mut f: impl FnMut()) -> Duration {
+    let mut times: Vec<Duration> = (0..samples)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed()
+        })
+        .collect();
+    times.sort();
+    times[times.len() / 2]
+}
+
+/// A P1-style dataset with noisy rewards, as one `eval` JSON line.
+fn dataset_line(rng: &mut ChaCha8Rng) -> String {
+    let skill = if rng.random_bool(0.5) { "S1" } else { "S2" };
+    let pairs: Vec<String> = (0..8)
+        .map(|_| {
+            let mut c = || rng.random_range(-35.0..35.0f64);
+            let (s, a) = ([c(), c()], [c(), c()]);
+            let ideal = -0.01 * (s[0] * s[0] + s[1] * s[1] + a[0] * a[0] + a[1] * a[1]);
+            let reward = ideal + rng.random_range(-5.0..5.0);
+            format!(
+                r#"{{"state":[{:.2},{:.2}],"action":[{:.2},{:.2}],"reward":{reward:.3}}}"#,
+                s[0], s[1], a[0], a[1]
+            )
+        })
+        .collect();
+    let seed = rng.random_range(0..1000u32);
+    format!(
+        r#"{{"skill":"{skill}","pairs":[{}],"seed":{seed}}}"#,
+        pairs.join(",")
+    )
+}
+
+/// Runs the benchmarks of the teaching core.
+pub fn core_figures() -> Vec<Figure> {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let lines: Vec<String> = (0..10_000).map(|_| dataset_line(&mut rng)).collect();
+    let noisy: Vec<eval::Dataset> = lines[..64]
+        .iter()
+        .map(|l| eval::parse(l).unwrap())
+        .collect();
+    let mut ideal = noisy.clone();
+    for d in &mut ideal {
+        for p in &mut d.pairs {
+            p.reward = d.skill.reward(p.state, p.action);
+        }
+    }
+    let phase = |data: &[eval::Dataset]| {
+        let mut k = 0;
+        median_of(4001, || {
+            k = (k + 1) % data.len();
+            black_box(eval::evaluate(black_box(&data[k])));
+        })
+    };
+    let text = lines.join("\n");
+    let jsonl = median_of(7, || {
+        black_box(eval::run(&text, &mut std::io::sink()).unwrap());
+    });
+    vec![
+        Figure {
+            name: "one phase, ideal rewards (LSPI + 2×100 rollouts of 100 steps + metrics)",
+            median: phase(&ideal),
+            samples: 4001,
+            goal: Duration::from_micros(50),
+        },
+        Figure {
+            name: "one phase, rewards with uniform ±5 noise (half never converge)",
+            median: phase(&noisy),
+            samples: 4001,
+            goal: Duration::from_micros(50),
+        },
+        Figure {
+            name: "10,000 JSON Lines datasets through eval (parse, learn, measure, print)",
+            median: jsonl,
+            samples: 7,
+            goal: Duration::from_secs(1),
+        },
+    ]
+}
