@@ -3,4 +3,7 @@
 
 pub mod bench;
 pub mod eval;
+pub mod robot;
+pub mod study;
 pub mod teach;
+pub mod tui;

@@ -1,13 +1,23 @@
 //! The `rewardlab` command: parses the command line and hands off to a subcommand.
 
 use std::io::{self, Read, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
-use anyhow::Context;
-use clap::{Parser, Subcommand};
+use anyhow::{Context as _, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::{event, execute};
+use rewardlab::robot::sim::SimRobot;
+use rewardlab::study::{Group, Protocol, Store};
+use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
+use rewardlab::tui::update::{Model, Screen};
 
-/// Runs the "Training People to Reward Robots" study and its analysis.
+/// Runs the "Training People to Reward Robots" study and its analysis. Without a subcommand it
+/// runs a participant's session on the defaults (`rewardlab run`).
 #[derive(Debug, Parser)]
 #[command(name = "rewardlab", version, about)]
 struct Cli {
@@ -17,6 +27,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a participant's session (the default).
+    Run(RunArgs),
     /// Learn from rated pairs and measure the result: JSON or JSON Lines in, JSON Lines out.
     Eval {
         /// The input file, or `-` for standard input.
@@ -27,23 +39,169 @@ enum Command {
     Bench,
 }
 
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum GroupArg {
+    Target,
+    Control,
+}
+
+#[derive(Debug, Args, Default)]
+struct RunArgs {
+    /// The participant's ID (letters, digits, '-', '_'; at most 32). Asked on screen if absent.
+    #[arg(long)]
+    participant: Option<String>,
+    /// The group; balanced automatically (block randomisation) if absent.
+    #[arg(long, value_enum)]
+    group: Option<GroupArg>,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long)]
+    protocol: Option<String>,
+    /// Where session records are kept.
+    #[arg(long, default_value = "sessions")]
+    sessions: PathBuf,
+    /// The robot: `sim` (simulated).
+    #[arg(long, default_value = "sim")]
+    robot: String,
+    /// Play keys from this file instead of the keyboard (see README, "Scripted input").
+    #[arg(long)]
+    keys: Option<PathBuf>,
+    /// Draw nothing: render into memory, finish animations at once, exit when the script ends.
+    #[arg(long, requires = "keys")]
+    headless: bool,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Eval { input }) => eval(&input),
         Some(Command::Bench) => bench(),
-        None => eval_demo(),
+        Some(Command::Run(args)) => run(args),
+        None => run(RunArgs {
+            sessions: PathBuf::from("sessions"),
+            robot: "sim".into(),
+            ..RunArgs::default()
+        }),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("rewardlab: {e:#}");
-            ExitCode::from(1)
+            ExitCode::from(2)
         }
     }
 }
 
-fn eval(input: &PathBuf) -> anyhow::Result<ExitCode> {
+fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let protocol = match &args.protocol {
+        Some(p) => Protocol::load(p).map_err(anyhow::Error::msg)?,
+        None => Protocol::default_protocol(),
+    };
+    if args.robot != "sim" {
+        bail!(
+            "unknown robot `{}`: this version drives only the simulated robot (`--robot sim`)",
+            args.robot
+        );
+    }
+    let store = Store::open(&args.sessions)?;
+    let events: Box<dyn Events> = match &args.keys {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the keys file {}", path.display()))?;
+            let events = rewardlab::tui::script::parse(&text)
+                .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
+            Box::new(ScriptEvents::new(events))
+        }
+        None => Box::new(TerminalEvents),
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGHUP,
+        signal_hook::consts::SIGINT,
+    ] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .context("cannot watch for signals")?;
+    }
+    let mut ctx = Context {
+        store,
+        protocol,
+        protocol_given: args.protocol.is_some(),
+        group: args.group.map(|g| match g {
+            GroupArg::Target => Group::Target,
+            GroupArg::Control => Group::Control,
+        }),
+        robot: Box::new(SimRobot::default()),
+        exit_when_done: args.headless,
+        stop,
+        lock: None,
+        save_error: None,
+    };
+    let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        color,
+        args.headless,
+    );
+    if let Some(id) = &args.participant {
+        app::open_given(&mut ctx, id, &mut model).map_err(anyhow::Error::msg)?;
+    }
+    let mut events = events;
+    let exit = if args.headless {
+        let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
+        app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?
+    } else {
+        interactive(events.as_mut(), &mut ctx, &mut model)?
+    };
+    report(&ctx, &model, &exit);
+    Ok(if ctx.save_error.is_some() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Runs on the real terminal, which is restored on every way out: return, error, or panic
+/// (ratatui's panic hook).
+fn interactive(
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+) -> anyhow::Result<Exit> {
+    let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
+    // Mouse reporting is optional: a terminal without it still works with the keys.
+    let _ = execute!(io::stdout(), event::EnableMouseCapture);
+    let result = app::run(&mut terminal, events, ctx, model);
+    let _ = execute!(io::stdout(), event::DisableMouseCapture);
+    ratatui::restore();
+    Ok(result?)
+}
+
+fn report(ctx: &Context, model: &Model, exit: &Exit) {
+    if let Some(e) = &ctx.save_error {
+        eprintln!("rewardlab: the last save failed: {e}");
+    }
+    if let Some(s) = model.session() {
+        let r = s.record();
+        let done = r.phases.iter().filter(|p| p.result.is_some()).count();
+        let path = ctx.store.path(&r.participant);
+        let why = match exit {
+            Exit::Signal => " (stopped by a signal)",
+            _ => "",
+        };
+        eprintln!(
+            "rewardlab: participant {} ({} group): {done} of {} parts done, saved in {}{why}",
+            r.participant,
+            r.group.name(),
+            r.phases.len(),
+            path.display()
+        );
+    }
+}
+
+fn eval(input: &Path) -> anyhow::Result<ExitCode> {
     let text = if input.as_os_str() == "-" {
         let mut s = String::new();
         io::stdin()
@@ -87,16 +245,5 @@ fn bench() -> anyhow::Result<ExitCode> {
             f.name, f.median, f.samples, f.goal
         );
     }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn eval_demo() -> anyhow::Result<ExitCode> {
-    let demo = r#"{"skill": "S1", "pairs": [
-        {"state": [50, 50], "action": [-20, -20]}, {"state": [-40, 30], "action": [10, -15]},
-        {"state": [20, -60], "action": [-5, 30]}, {"state": [-10, -10], "action": [8, 2]},
-        {"state": [35, 0], "action": [-30, 10]}, {"state": [0, 45], "action": [12, -40]},
-        {"state": [-55, -25], "action": [25, 25]}, {"state": [60, -35], "action": [-45, 5]}]}"#;
-    let mut out = io::stdout().lock();
-    rewardlab::eval::run(demo, &mut out)?;
     Ok(ExitCode::SUCCESS)
 }

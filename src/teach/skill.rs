@@ -234,6 +234,18 @@ impl Skill {
     pub fn centre(&self) -> Vector2<f64> {
         self.centre
     }
+    /// The point of the target set nearest to `x`: the target itself, or the foot of the
+    /// perpendicular on the target line. Curricula aim their actions at it.
+    pub fn nearest_target(&self, x: State) -> State {
+        match self.params {
+            SkillParams::Point { target, .. } => State::from(target),
+            SkillParams::Line { .. } => {
+                let n = self.axes[0].axis;
+                x - n * n.dot(&(x - self.centre))
+            }
+        }
+    }
+
     /// The state cost `(x−c)ᵀQ(x−c)`.
     pub fn state_cost(&self, x: State) -> f64 {
         // Σ weight (axis · r)²: the same as rᵀQr, written so it compiles to a handful of
@@ -272,6 +284,18 @@ mod tests {
         let zero = Vector2::zeros();
         assert!((s2.reward(Vector2::new(10.0, 0.0), zero) + 1.0).abs() < 1e-12);
         assert!(s2.reward(Vector2::new(0.0, 60.0), zero).abs() < 1e-12);
+    }
+
+    #[test]
+    fn nearest_target_is_the_point_or_the_foot_on_the_line() {
+        let s1 = SkillParams::S1.validate().unwrap();
+        assert_eq!(
+            s1.nearest_target(Vector2::new(30.0, -4.0)),
+            Vector2::zeros()
+        );
+        let s2 = SkillParams::S2.validate().unwrap();
+        let foot = s2.nearest_target(Vector2::new(30.0, -4.0));
+        assert!((foot - Vector2::new(0.0, -4.0)).norm() < 1e-12);
     }
 
     #[test]

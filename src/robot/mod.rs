@@ -1,0 +1,46 @@
+//! The robot behind a trait: the study asks it to follow a trajectory of the learnt policy and
+//! hears back how far it got. The simulation is the default; the uArm driver plugs in here.
+
+pub mod sim;
+
+use crate::teach::State;
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every waypoint reached.
+    Completed,
+    /// Stopped on request (Space or Esc, or the experimenter).
+    Stopped,
+    /// The robot failed; what happened and what to do.
+    Fault(String),
+}
+
+impl Outcome {
+    /// As recorded: `completed`, `stopped` or `fault: …`.
+    pub fn label(&self) -> String {
+        match self {
+            Outcome::Completed => "completed".into(),
+            Outcome::Stopped => "stopped".into(),
+            Outcome::Fault(why) => format!("fault: {why}"),
+        }
+    }
+}
+
+/// What a robot reports after a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Waypoints reached.
+    pub reached: usize,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+/// A robot that can follow a trajectory in the workspace.
+pub trait Robot {
+    /// How the record names it (`sim`, `uarm:/dev/ttyACM0`).
+    fn name(&self) -> String;
+    /// Follows the waypoints (workspace mm) in order. `progress` hears the number reached so
+    /// far and answers whether to go on (false: stop at once).
+    fn follow(&mut self, waypoints: &[State], progress: &mut dyn FnMut(usize) -> bool) -> Report;
+}

@@ -1,0 +1,48 @@
+//! The simulated robot: it moves exactly as the metrics' simulated step says, at once.
+
+use super::{Outcome, Report, Robot};
+use crate::teach::{State, in_workspace};
+
+/// A robot that is where it is told, inside the workspace.
+#[derive(Debug, Clone, Default)]
+pub struct SimRobot {
+    position: Option<State>,
+}
+
+impl SimRobot {
+    /// Where it last arrived.
+    pub fn position(&self) -> Option<State> {
+        self.position
+    }
+}
+
+impl Robot for SimRobot {
+    fn name(&self) -> String {
+        "sim".into()
+    }
+
+    fn follow(&mut self, waypoints: &[State], progress: &mut dyn FnMut(usize) -> bool) -> Report {
+        for (k, &w) in waypoints.iter().enumerate() {
+            if !in_workspace(w) {
+                return Report {
+                    reached: k,
+                    outcome: Outcome::Fault(format!(
+                        "waypoint {k} ({:.1}, {:.1}) is outside the workspace",
+                        w.x, w.y
+                    )),
+                };
+            }
+            self.position = Some(w);
+            if !progress(k + 1) {
+                return Report {
+                    reached: k + 1,
+                    outcome: Outcome::Stopped,
+                };
+            }
+        }
+        Report {
+            reached: waypoints.len(),
+            outcome: Outcome::Completed,
+        }
+    }
+}

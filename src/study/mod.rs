@@ -1,0 +1,13 @@
+//! The study: protocols as data, the participant's session as a state machine, its record, and
+//! where records are stored. Knows nothing of screens or hardware.
+
+pub mod engine;
+pub mod outcome;
+pub mod protocol;
+pub mod record;
+pub mod store;
+
+pub use engine::{Effect, Input, Session, Slide, Stage};
+pub use protocol::{Group, Protocol};
+pub use record::Record;
+pub use store::Store;

@@ -1,0 +1,187 @@
+//! The session record: everything needed to recompute every figure of a participant later
+//! without the program — who, which group and why, the protocol itself, every pair with its
+//! ideal and given reward, times and slider movements, and what the robot learnt and did.
+
+use serde::{Deserialize, Serialize};
+
+use super::protocol::{Group, ProtocolFile};
+
+/// Version of this format; bumped when a field changes meaning.
+pub const FORMAT: u32 = 1;
+
+/// How the participant's group was chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "lowercase")]
+pub enum Assignment {
+    /// Given on the command line.
+    Given,
+    /// Block randomisation over the sessions already recorded.
+    Balanced {
+        /// Sessions of this protocol already in the folder (this participant's position).
+        position: usize,
+        /// Size of each block.
+        block_size: usize,
+        /// Seed of the block permutations.
+        seed: u64,
+    },
+}
+
+/// Whether the participant has finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Some pair is still unanswered.
+    InProgress,
+    /// Every phase done.
+    Complete,
+}
+
+/// One slider position, as the participant moved it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SliderMove {
+    /// When, ms since the Unix epoch.
+    pub t_ms: u64,
+    /// The value it moved to.
+    pub value: f64,
+}
+
+/// A reward confirmed earlier and then changed with Backspace.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Revision {
+    /// The reward it had.
+    pub reward: f64,
+    /// When that reward was confirmed.
+    pub confirmed_ms: u64,
+}
+
+/// One pair shown to the participant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairRecord {
+    /// The state, mm.
+    pub state: [f64; 2],
+    /// The action, mm.
+    pub action: [f64; 2],
+    /// The skill's reward for it.
+    pub ideal_reward: f64,
+    /// Where the slider started.
+    pub slider_start: f64,
+    /// The confirmed reward (absent until confirmed).
+    pub reward: Option<f64>,
+    /// When it was first shown.
+    pub shown_ms: Option<u64>,
+    /// When the current reward was confirmed.
+    pub confirmed_ms: Option<u64>,
+    /// Every slider position, in order.
+    pub slider: Vec<SliderMove>,
+    /// Earlier confirmed rewards, replaced after Backspace.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub revisions: Vec<Revision>,
+}
+
+/// What the robot did with what it learnt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotRun {
+    /// Which robot (`sim`, or the arm's port).
+    pub robot: String,
+    /// The trajectory of the learnt policy it was asked to follow (workspace mm).
+    pub planned: Vec<[f64; 2]>,
+    /// The ideal policy's trajectory from the same start.
+    pub ideal: Vec<[f64; 2]>,
+    /// How many waypoints it reached.
+    pub reached: usize,
+    /// `completed`, `stopped` (by the participant or experimenter) or `fault: …`.
+    pub outcome: String,
+}
+
+/// What the learner learnt at the end of a phase, and how well.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhaseResult {
+    /// The phases whose pairs it learnt from.
+    pub learnt_from: Vec<String>,
+    /// The Q-function parameters.
+    pub omega: [f64; 8],
+    /// Policy evaluations.
+    pub iterations: usize,
+    /// Whether LSPI converged.
+    pub converged: bool,
+    /// Rank of the last LSTDQ matrix.
+    pub rank: usize,
+    /// Whether the pairs determine the learner (rank 8).
+    pub determined: bool,
+    /// Whether the learnt Q has a maximum in the action on both axes.
+    pub concave: bool,
+    /// The learnt gain (rows), when concave.
+    pub gain: Option<[[f64; 2]; 2]>,
+    /// ADE over this phase's own pairs.
+    pub ade: f64,
+    /// ARMSE over the protocol's evaluation starts.
+    pub armse: f64,
+    /// ATR of the learnt policy.
+    pub atr: f64,
+    /// ATR of the ideal policy.
+    pub atr_ideal: f64,
+    /// `atr_ideal − atr`.
+    pub regret: f64,
+    /// Where the robot started.
+    pub robot_start: [f64; 2],
+    /// The robot's run (absent until it has run).
+    pub robot: Option<RobotRun>,
+}
+
+/// One phase of the session.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhaseRecord {
+    /// The phase's id.
+    pub id: String,
+    /// Its skill's name.
+    pub skill: String,
+    /// Whether this participant saw the ideal reward.
+    pub guided: bool,
+    /// Its pairs, in the order shown.
+    pub pairs: Vec<PairRecord>,
+    /// The learner's result, once every pair is confirmed.
+    pub result: Option<PhaseResult>,
+}
+
+/// One sitting: the first, or a resumption after a quit, crash or dropped connection.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sitting {
+    /// When it started, ms since the Unix epoch.
+    pub started_ms: u64,
+    /// The program that ran it.
+    pub program: String,
+    /// `sim`, or the arm's port.
+    pub robot: String,
+}
+
+/// A participant's whole session.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// [`FORMAT`].
+    pub format: u32,
+    /// The participant's ID.
+    pub participant: String,
+    /// Their group.
+    pub group: Group,
+    /// How the group was chosen.
+    pub assignment: Assignment,
+    /// In progress or complete.
+    pub status: Status,
+    /// When the record was created and last saved, ms since the Unix epoch.
+    pub created_ms: u64,
+    /// Last save.
+    pub updated_ms: u64,
+    /// Every sitting of the session.
+    pub sittings: Vec<Sitting>,
+    /// The protocol, whole.
+    pub protocol: ProtocolFile,
+    /// The start states all metrics were measured from (drawn from the protocol's seed).
+    pub evaluation_starts: Vec<[f64; 2]>,
+    /// The phases.
+    pub phases: Vec<PhaseRecord>,
+}
+
+/// The program's name and version, as recorded.
+pub fn program() -> String {
+    format!("rewardlab {}", env!("CARGO_PKG_VERSION"))
+}

@@ -1,0 +1,38 @@
+//! What a key, a mouse click or the clock asks the application to do.
+
+/// One user-level action, whatever produced it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Move the slider by fine steps (negative: toward the minimum).
+    SlideFine(i32),
+    /// Move the slider by coarse steps.
+    SlideCoarse(i32),
+    /// Slider to the bottom of the scale.
+    SlideMin,
+    /// Slider to the top of the scale.
+    SlideMax,
+    /// A click or drag at a terminal cell (column, row).
+    Pointer(u16, u16),
+    /// Enter: confirm, or go on.
+    Confirm,
+    /// Backspace: previous pair of the phase (or, typing an ID, delete a character).
+    Back,
+    /// Ask to quit.
+    Quit,
+    /// Quit now (Ctrl-C): every confirmed reward is already saved.
+    Interrupt,
+    /// Show or hide the key help.
+    Help,
+    /// Switch the workspace grid between Cartesian and polar.
+    TogglePolar,
+    /// Yes, in a question.
+    Yes,
+    /// No, in a question (or Esc to close an overlay).
+    No,
+    /// A character typed into a text field.
+    Type(char),
+    /// The terminal changed size: redraw.
+    Redraw,
+    /// Time passed: advance an animation.
+    Tick,
+}

@@ -1,0 +1,274 @@
+//! The loop: draw → event → update → effects. Generic over the ratatui backend and the event
+//! source, so the same loop runs a participant's terminal, a headless key script and the tests.
+
+use std::io;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+use ratatui::Terminal;
+use ratatui::backend::Backend;
+use ratatui::crossterm::event::{self, Event, MouseButton, MouseEventKind};
+
+use super::action::Action;
+use super::keymap;
+use super::ui;
+use super::update::{AppEffect, Model, Screen, update};
+use crate::robot::Robot;
+use crate::study::record::Assignment;
+use crate::study::store::{Lock, validate_id};
+use crate::study::{Group, Input, Protocol, Session, Stage, Store};
+
+/// Where events come from.
+pub trait Events {
+    /// The next event, waiting at most `timeout`; `None` when none came.
+    fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>>;
+    /// A script that has run out of events (the loop then ends).
+    fn exhausted(&self) -> bool {
+        false
+    }
+}
+
+/// The keyboard and mouse of the real terminal.
+#[derive(Debug, Default)]
+pub struct TerminalEvents;
+
+impl Events for TerminalEvents {
+    fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>> {
+        if event::poll(timeout)? {
+            event::read().map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+}
+
+/// Events from a key script, then nothing.
+#[derive(Debug)]
+pub struct ScriptEvents {
+    events: std::vec::IntoIter<Event>,
+    done: bool,
+}
+
+impl ScriptEvents {
+    /// Plays `events` in order.
+    pub fn new(events: Vec<Event>) -> Self {
+        ScriptEvents {
+            events: events.into_iter(),
+            done: false,
+        }
+    }
+}
+
+impl Events for ScriptEvents {
+    fn next(&mut self, _timeout: Duration) -> io::Result<Option<Event>> {
+        let e = self.events.next();
+        self.done = e.is_none();
+        Ok(e)
+    }
+    fn exhausted(&self) -> bool {
+        self.done
+    }
+}
+
+/// What the loop needs besides the model.
+pub struct Context {
+    /// The sessions folder.
+    pub store: Store,
+    /// The protocol for new sessions.
+    pub protocol: Protocol,
+    /// Whether `--protocol` was given (a resumed session must then match it).
+    pub protocol_given: bool,
+    /// The group given on the command line, if any.
+    pub group: Option<Group>,
+    /// The robot.
+    pub robot: Box<dyn Robot>,
+    /// Exit when the session is complete instead of waiting on its last screen (headless).
+    pub exit_when_done: bool,
+    /// Set by a signal handler (SIGTERM, SIGHUP, SIGINT): leave cleanly.
+    pub stop: Arc<AtomicBool>,
+    /// The lock on the open participant's record.
+    pub lock: Option<Lock>,
+    /// The last save error, kept to report at exit.
+    pub save_error: Option<String>,
+}
+
+/// How the loop ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Exit {
+    /// The participant quit, or the session finished.
+    Quit,
+    /// A signal asked the program to stop.
+    Signal,
+    /// The key script ran out.
+    ScriptEnded,
+}
+
+/// The wall clock, ms since the Unix epoch.
+pub fn now_ms() -> u64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64)
+}
+
+/// Runs until the participant quits, the script ends, or a signal arrives.
+pub fn run<B: Backend>(
+    terminal: &mut Terminal<B>,
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+) -> io::Result<Exit>
+where
+    B::Error: Send + Sync + 'static,
+{
+    let mut dirty = true;
+    loop {
+        if ctx.stop.load(Ordering::Relaxed) {
+            return Ok(Exit::Signal);
+        }
+        if dirty {
+            let size = terminal.size().map_err(io::Error::other)?;
+            model.size = (size.width, size.height);
+            terminal
+                .draw(|f| ui::render(model, f))
+                .map_err(io::Error::other)?;
+            dirty = false;
+        }
+        let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
+        if done && ctx.exit_when_done {
+            return Ok(Exit::Quit);
+        }
+        // Idle: wake rarely (only to notice a signal) and draw nothing.
+        let timeout = if model.animating() {
+            Duration::from_millis(40)
+        } else {
+            Duration::from_millis(500)
+        };
+        let action = match events.next(timeout)? {
+            Some(ev) => translate(model, ev),
+            None if events.exhausted() => return Ok(Exit::ScriptEnded),
+            None if model.animating() => Some(Action::Tick),
+            None => None,
+        };
+        let Some(action) = action else { continue };
+        dirty = true;
+        let effects = update(model, action, now_ms());
+        if perform(ctx, model, effects) {
+            terminal
+                .draw(|f| ui::render(model, f))
+                .map_err(io::Error::other)?;
+            return Ok(Exit::Quit);
+        }
+    }
+}
+
+/// The action of a terminal event in the model's current mode.
+fn translate(model: &Model, ev: Event) -> Option<Action> {
+    match ev {
+        Event::Key(k) => keymap::action_for(model.mode(), k),
+        Event::Mouse(m) => match m.kind {
+            MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
+                Some(Action::Pointer(m.column, m.row))
+            }
+            _ => None,
+        },
+        Event::Resize(..) => Some(Action::Redraw),
+        _ => None,
+    }
+}
+
+/// Carries out effects (and those they lead to). Returns whether to quit.
+fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> bool {
+    let mut queue = std::collections::VecDeque::from(effects);
+    while let Some(effect) = queue.pop_front() {
+        match effect {
+            AppEffect::Quit => return true,
+            AppEffect::Save => save(ctx, model),
+            AppEffect::RunRobot(waypoints) => {
+                let report = ctx
+                    .robot
+                    .follow(&waypoints, &mut |_| !ctx.stop.load(Ordering::Relaxed));
+                let done = Input::RobotDone {
+                    reached: report.reached,
+                    outcome: report.outcome.label(),
+                };
+                queue.extend(model.input(done, now_ms()));
+            }
+            AppEffect::Open(id) => match open(ctx, &id) {
+                Ok((session, effects)) => {
+                    model.screen = Screen::Session(Box::new(session));
+                    save(ctx, model);
+                    queue.extend(model.engine_effects(effects));
+                }
+                Err(message) => {
+                    model.screen = Screen::IdEntry {
+                        text: String::new(),
+                        error: Some(message),
+                    };
+                }
+            },
+        }
+    }
+    false
+}
+
+fn save(ctx: &mut Context, model: &mut Model) {
+    let Some(session) = model.session() else {
+        return;
+    };
+    if let Err(e) = ctx.store.save(session.record()) {
+        let message = e.to_string();
+        model.notice = Some(format!(
+            "Could not save your answers ({message}). Please tell the experimenter."
+        ));
+        ctx.save_error = Some(message);
+    }
+}
+
+/// Creates or resumes a participant's session: ID checked, record locked, a finished one never
+/// reopened, an unfinished one resumed where it stopped.
+pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::Effect>), String> {
+    validate_id(id).map_err(|e| e.to_string())?;
+    let lock = ctx.store.lock(id).map_err(|e| e.to_string())?;
+    let robot = ctx.robot.name();
+    let now = now_ms();
+    let opened = match ctx.store.load(id).map_err(|e| e.to_string())? {
+        Some(record) => {
+            if ctx.protocol_given && record.protocol != ctx.protocol.file {
+                return Err(format!(
+                    "participant {id} started with protocol `{}`, not the one given; resume without --protocol, or use another ID",
+                    record.protocol.name
+                ));
+            }
+            if let Some(g) = ctx.group.filter(|&g| g != record.group) {
+                return Err(format!(
+                    "participant {id} is in the {} group, not {}; resume without --group",
+                    record.group.name(),
+                    g.name()
+                ));
+            }
+            Session::resume(record, &robot, now).map_err(|e| format!("participant {id}: {e}"))?
+        }
+        None => {
+            let (group, assignment) = match ctx.group {
+                Some(g) => (g, Assignment::Given),
+                None => ctx.store.balanced_group(&ctx.protocol),
+            };
+            let s = Session::new(ctx.protocol.clone(), id, group, assignment, &robot, now);
+            (s, vec![])
+        }
+    };
+    ctx.lock = Some(lock);
+    Ok(opened)
+}
+
+/// Opens the session of a participant given on the command line, before any drawing, so that
+/// a refused ID or a locked record is reported as an error of the command.
+pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), String> {
+    let (session, effects) = open(ctx, id)?;
+    model.screen = Screen::Session(Box::new(session));
+    save(ctx, model);
+    let effects = model.engine_effects(effects);
+    perform(ctx, model, effects);
+    Ok(())
+}

@@ -1,0 +1,261 @@
+//! Key bindings as data, one table per mode; the help overlay is drawn from the same tables.
+//! Keys not in the table of the current mode are ignored.
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+
+use super::action::Action;
+
+/// Which table applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Typing the participant ID.
+    IdEntry,
+    /// The session (every stage of it).
+    Session,
+    /// The quit question is open.
+    QuitQuestion,
+    /// The help overlay is open.
+    Help,
+}
+
+/// A key with its modifiers, as bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key {
+    /// The key.
+    pub code: KeyCode,
+    /// Shift, Ctrl, …
+    pub modifiers: KeyModifiers,
+}
+
+const fn plain(code: KeyCode) -> Key {
+    Key {
+        code,
+        modifiers: KeyModifiers::NONE,
+    }
+}
+const fn shift(code: KeyCode) -> Key {
+    Key {
+        code,
+        modifiers: KeyModifiers::SHIFT,
+    }
+}
+const fn ctrl(c: char) -> Key {
+    Key {
+        code: KeyCode::Char(c),
+        modifiers: KeyModifiers::CONTROL,
+    }
+}
+
+/// One binding: the key, what it does, and how the help overlay names it.
+pub type Binding = (Key, Action, &'static str, &'static str);
+
+/// The session's keys (fixed, so that scripts and instructions can rely on them).
+pub const SESSION: &[Binding] = &[
+    (
+        plain(KeyCode::Left),
+        Action::SlideFine(-1),
+        "Left",
+        "slider −1",
+    ),
+    (
+        plain(KeyCode::Right),
+        Action::SlideFine(1),
+        "Right",
+        "slider +1",
+    ),
+    (
+        shift(KeyCode::Left),
+        Action::SlideCoarse(-1),
+        "Shift+Left",
+        "slider −10",
+    ),
+    (
+        shift(KeyCode::Right),
+        Action::SlideCoarse(1),
+        "Shift+Right",
+        "slider +10",
+    ),
+    (
+        plain(KeyCode::PageDown),
+        Action::SlideCoarse(-1),
+        "PageDown",
+        "slider −10",
+    ),
+    (
+        plain(KeyCode::PageUp),
+        Action::SlideCoarse(1),
+        "PageUp",
+        "slider +10",
+    ),
+    (
+        plain(KeyCode::Home),
+        Action::SlideMin,
+        "Home",
+        "slider to the lowest reward",
+    ),
+    (
+        plain(KeyCode::End),
+        Action::SlideMax,
+        "End",
+        "slider to the highest reward",
+    ),
+    (
+        plain(KeyCode::Enter),
+        Action::Confirm,
+        "Enter",
+        "confirm / continue",
+    ),
+    (
+        plain(KeyCode::Backspace),
+        Action::Back,
+        "Backspace",
+        "back to the previous pair",
+    ),
+    (
+        plain(KeyCode::Char('p')),
+        Action::TogglePolar,
+        "p",
+        "polar / Cartesian grid",
+    ),
+    (plain(KeyCode::Char('?')), Action::Help, "?", "this help"),
+    (shift(KeyCode::Char('?')), Action::Help, "?", "this help"),
+    (
+        plain(KeyCode::Char('q')),
+        Action::Quit,
+        "q",
+        "quit (asks first)",
+    ),
+    (
+        ctrl('c'),
+        Action::Interrupt,
+        "Ctrl+C",
+        "quit at once (answers are saved)",
+    ),
+];
+
+const QUIT_QUESTION: &[Binding] = &[
+    (plain(KeyCode::Char('y')), Action::Yes, "y", "quit"),
+    (plain(KeyCode::Char('n')), Action::No, "n", "stay"),
+    (plain(KeyCode::Esc), Action::No, "Esc", "stay"),
+    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+];
+
+const HELP: &[Binding] = &[
+    (plain(KeyCode::Esc), Action::No, "Esc", "close"),
+    (plain(KeyCode::Char('?')), Action::Help, "?", "close"),
+    (shift(KeyCode::Char('?')), Action::Help, "?", "close"),
+    (plain(KeyCode::Enter), Action::No, "Enter", "close"),
+    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+];
+
+const ID_ENTRY: &[Binding] = &[
+    (plain(KeyCode::Enter), Action::Confirm, "Enter", "start"),
+    (
+        plain(KeyCode::Backspace),
+        Action::Back,
+        "Backspace",
+        "delete",
+    ),
+    (plain(KeyCode::Esc), Action::Quit, "Esc", "leave"),
+    (ctrl('c'), Action::Interrupt, "Ctrl+C", "leave at once"),
+];
+
+/// The table of a mode.
+pub fn bindings(mode: Mode) -> &'static [Binding] {
+    match mode {
+        Mode::IdEntry => ID_ENTRY,
+        Mode::Session => SESSION,
+        Mode::QuitQuestion => QUIT_QUESTION,
+        Mode::Help => HELP,
+    }
+}
+
+/// The action of a key event in a mode; `None` for keys that mean nothing there and for key
+/// releases and repeats of non-slider keys.
+pub fn action_for(mode: Mode, key: KeyEvent) -> Option<Action> {
+    if key.kind == KeyEventKind::Release {
+        return None;
+    }
+    // Terminals differ in whether Shift comes with '?'; bindings list both.
+    let modifiers =
+        key.modifiers & (KeyModifiers::SHIFT | KeyModifiers::CONTROL | KeyModifiers::ALT);
+    let found = bindings(mode)
+        .iter()
+        .find(|(k, ..)| k.code == key.code && k.modifiers == modifiers)
+        .map(|&(_, a, ..)| a);
+    if found.is_some() || mode != Mode::IdEntry {
+        return found;
+    }
+    match key.code {
+        KeyCode::Char(c) if modifiers - KeyModifiers::SHIFT == KeyModifiers::NONE => {
+            Some(Action::Type(c))
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
+        KeyEvent::new(code, modifiers)
+    }
+
+    #[test]
+    fn the_documented_keys_do_what_the_issue_says() {
+        let s = |c, m| action_for(Mode::Session, key(c, m));
+        assert_eq!(
+            s(KeyCode::Left, KeyModifiers::NONE),
+            Some(Action::SlideFine(-1))
+        );
+        assert_eq!(
+            s(KeyCode::Right, KeyModifiers::SHIFT),
+            Some(Action::SlideCoarse(1))
+        );
+        assert_eq!(
+            s(KeyCode::PageDown, KeyModifiers::NONE),
+            Some(Action::SlideCoarse(-1))
+        );
+        assert_eq!(s(KeyCode::Home, KeyModifiers::NONE), Some(Action::SlideMin));
+        assert_eq!(s(KeyCode::Enter, KeyModifiers::NONE), Some(Action::Confirm));
+        assert_eq!(
+            s(KeyCode::Backspace, KeyModifiers::NONE),
+            Some(Action::Back)
+        );
+        assert_eq!(
+            s(KeyCode::Char('q'), KeyModifiers::NONE),
+            Some(Action::Quit)
+        );
+        assert_eq!(
+            s(KeyCode::Char('c'), KeyModifiers::CONTROL),
+            Some(Action::Interrupt)
+        );
+    }
+
+    #[test]
+    fn other_keys_and_releases_are_ignored() {
+        assert_eq!(
+            action_for(Mode::Session, key(KeyCode::Char('x'), KeyModifiers::NONE)),
+            None
+        );
+        assert_eq!(
+            action_for(Mode::Session, key(KeyCode::F(5), KeyModifiers::NONE)),
+            None
+        );
+        let mut release = key(KeyCode::Enter, KeyModifiers::NONE);
+        release.kind = KeyEventKind::Release;
+        assert_eq!(action_for(Mode::Session, release), None);
+    }
+
+    #[test]
+    fn typing_an_id_takes_characters() {
+        let a = action_for(Mode::IdEntry, key(KeyCode::Char('A'), KeyModifiers::SHIFT));
+        assert_eq!(a, Some(Action::Type('A')));
+        let a = action_for(
+            Mode::IdEntry,
+            key(KeyCode::Char('c'), KeyModifiers::CONTROL),
+        );
+        assert_eq!(a, Some(Action::Interrupt));
+    }
+}

@@ -1,0 +1,123 @@
+//! Key scripts: a file of keys, one token per key, for headless runs and tests.
+//!
+//! Tokens are separated by white space; `#` starts a comment to the end of the line. A token is
+//! a printable character (`q`, `?`, `7`), or one of the named keys below, optionally prefixed by
+//! `S-` (Shift) and/or `C-` (Ctrl): `S-Left`, `C-c`. `Click@COL,ROW` is a mouse click at that
+//! terminal cell (0-based), for the slider.
+
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
+
+/// The named keys a script may use.
+pub const NAMED: [(&str, KeyCode); 14] = [
+    ("Enter", KeyCode::Enter),
+    ("Esc", KeyCode::Esc),
+    ("Left", KeyCode::Left),
+    ("Right", KeyCode::Right),
+    ("Up", KeyCode::Up),
+    ("Down", KeyCode::Down),
+    ("Home", KeyCode::Home),
+    ("End", KeyCode::End),
+    ("PageUp", KeyCode::PageUp),
+    ("PageDown", KeyCode::PageDown),
+    ("Backspace", KeyCode::Backspace),
+    ("Tab", KeyCode::Tab),
+    ("Space", KeyCode::Char(' ')),
+    ("Delete", KeyCode::Delete),
+];
+
+/// A token that is not a key.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("line {line}: unknown key `{token}` (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", NAMED.map(|(n, _)| n).join(" "))]
+pub struct ScriptError {
+    /// 1-based line.
+    pub line: usize,
+    /// The token.
+    pub token: String,
+}
+
+/// Parses a key script into terminal events.
+pub fn parse(text: &str) -> Result<Vec<Event>, ScriptError> {
+    let mut events = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for token in line.split_whitespace() {
+            let err = || ScriptError {
+                line: n + 1,
+                token: token.to_string(),
+            };
+            events.push(event(token).ok_or_else(err)?);
+        }
+    }
+    Ok(events)
+}
+
+fn event(token: &str) -> Option<Event> {
+    if let Some(at) = token.strip_prefix("Click@") {
+        let (c, r) = at.split_once(',')?;
+        return Some(Event::Mouse(MouseEvent {
+            kind: MouseEventKind::Down(MouseButton::Left),
+            column: c.parse().ok()?,
+            row: r.parse().ok()?,
+            modifiers: KeyModifiers::NONE,
+        }));
+    }
+    let mut modifiers = KeyModifiers::NONE;
+    let mut rest = token;
+    loop {
+        if let Some(r) = rest.strip_prefix("S-").filter(|r| !r.is_empty()) {
+            modifiers |= KeyModifiers::SHIFT;
+            rest = r;
+        } else if let Some(r) = rest.strip_prefix("C-").filter(|r| !r.is_empty()) {
+            modifiers |= KeyModifiers::CONTROL;
+            rest = r;
+        } else {
+            break;
+        }
+    }
+    let code = match NAMED.iter().find(|(n, _)| *n == rest) {
+        Some(&(_, code)) => code,
+        None => {
+            let mut chars = rest.chars();
+            match (chars.next(), chars.next()) {
+                (Some(c), None) if !c.is_control() => KeyCode::Char(c),
+                _ => return None,
+            }
+        }
+    };
+    Some(Event::Key(KeyEvent::new(code, modifiers)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_become_keys() {
+        let events = parse("Enter S-Left C-c q # a comment\n  PageDown Click@3,20 ?").unwrap();
+        let key = |code, m| Event::Key(KeyEvent::new(code, m));
+        assert_eq!(events[0], key(KeyCode::Enter, KeyModifiers::NONE));
+        assert_eq!(events[1], key(KeyCode::Left, KeyModifiers::SHIFT));
+        assert_eq!(events[2], key(KeyCode::Char('c'), KeyModifiers::CONTROL));
+        assert_eq!(events[3], key(KeyCode::Char('q'), KeyModifiers::NONE));
+        assert_eq!(events[4], key(KeyCode::PageDown, KeyModifiers::NONE));
+        assert!(matches!(
+            events[5],
+            Event::Mouse(MouseEvent {
+                column: 3,
+                row: 20,
+                ..
+            })
+        ));
+        assert_eq!(events.len(), 7);
+    }
+
+    #[test]
+    fn unknown_tokens_are_refused_with_their_line() {
+        let e = parse("Enter\nEnter Entr").unwrap_err();
+        assert_eq!((e.line, e.token.as_str()), (2, "Entr"));
+        assert!(e.to_string().contains("PageDown"));
+        assert!(parse("Click@x,1").is_err());
+    }
+}

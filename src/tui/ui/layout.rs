@@ -1,0 +1,86 @@
+//! Where each part of the screen goes, as pure functions of the terminal's size, shared by the
+//! drawing and by the mapping of mouse clicks onto the slider.
+
+use ratatui::layout::Rect;
+
+use crate::study::protocol::SliderSpec;
+
+/// The smallest terminal the session is drawn in.
+pub const MIN_WIDTH: u16 = 80;
+/// The smallest terminal the session is drawn in.
+pub const MIN_HEIGHT: u16 = 24;
+/// Columns left of the slider track (its label).
+const LABEL: u16 = 8;
+/// Columns right of the slider track (its value).
+const VALUE: u16 = 9;
+
+/// The parts of the session screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Areas {
+    /// Phase and progress.
+    pub header: Rect,
+    /// The workspace drawing.
+    pub canvas: Rect,
+    /// Instructions, legend, feedback.
+    pub panel: Rect,
+    /// The reward slider (three rows).
+    pub slider: Rect,
+    /// A notice line.
+    pub status: Rect,
+    /// The key reminder line.
+    pub keys: Rect,
+}
+
+/// Whether the terminal is big enough.
+pub fn fits(area: Rect) -> bool {
+    area.width >= MIN_WIDTH && area.height >= MIN_HEIGHT
+}
+
+/// The session screen's parts in `area` (at least 80×24).
+pub fn areas(area: Rect) -> Areas {
+    let row = |y: u16, h: u16| Rect::new(area.x, y, area.width, h);
+    let bottom = area.y + area.height;
+    let body_h = area.height.saturating_sub(6);
+    let body = row(area.y + 1, body_h);
+    // Terminal cells are about twice as tall as wide: two columns per row keeps it square.
+    let canvas_w = (body_h * 2 + 2).min(body.width * 3 / 5);
+    Areas {
+        header: row(area.y, 1),
+        canvas: Rect::new(body.x, body.y, canvas_w, body_h),
+        panel: Rect::new(body.x + canvas_w, body.y, body.width - canvas_w, body_h),
+        slider: row(bottom - 5, 3),
+        status: row(bottom - 2, 1),
+        keys: row(bottom - 1, 1),
+    }
+}
+
+/// The slider's track (the cells between its label and its value) on row `row` of the slider.
+pub fn track(slider: Rect, row: u16) -> Rect {
+    Rect::new(
+        slider.x + LABEL,
+        slider.y + row,
+        slider.width.saturating_sub(LABEL + VALUE),
+        1,
+    )
+}
+
+/// The track cell of a value.
+pub fn cell_of(track: Rect, scale: &SliderSpec, value: f64) -> u16 {
+    let frac = ((value - scale.min) / (scale.max - scale.min)).clamp(0.0, 1.0);
+    (frac * f64::from(track.width.saturating_sub(1))).round() as u16
+}
+
+/// The value a click at (col, row) sets, when it falls on the participant's slider track:
+/// the track's cells span the scale, rounded to the fine step.
+pub fn slider_value_at(area: Rect, scale: &SliderSpec, col: u16, row: u16) -> Option<f64> {
+    if !fits(area) {
+        return None;
+    }
+    let t = track(areas(area).slider, 0);
+    if row != t.y || col < t.x || col >= t.x + t.width || t.width < 2 {
+        return None;
+    }
+    let frac = f64::from(col - t.x) / f64::from(t.width - 1);
+    let v = scale.min + frac * (scale.max - scale.min);
+    Some(((v - scale.min) / scale.fine).round() * scale.fine + scale.min)
+}

@@ -1,0 +1,95 @@
+//! The reward slider: the participant's bar, and in guided phases the ideal reward's bar beside
+//! it, on one linear scale with its ends labelled and the values always written out.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::widgets::Widget;
+
+use super::layout::{cell_of, track};
+use super::theme::{EMPTY, IDEAL_FILL, Theme, YOU_FILL};
+use crate::study::protocol::SliderSpec;
+
+/// What the slider shows.
+#[derive(Debug, Clone, Copy)]
+pub struct Slider {
+    /// The scale.
+    pub scale: SliderSpec,
+    /// The participant's value.
+    pub value: f64,
+    /// The ideal reward, in guided phases.
+    pub ideal: Option<f64>,
+    /// Whether the participant can move it now.
+    pub active: bool,
+    /// Colours.
+    pub theme: Theme,
+}
+
+/// `-42`, or `-42.5` off the integers: short, so the value is always readable.
+pub fn format_value(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{}", v.round() as i64)
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+impl Widget for Slider {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let t = self.theme;
+        let you = track(area, 0);
+        bar(buf, you, &self.scale, self.value, YOU_FILL, t.you());
+        let label_style = if self.active { t.strong() } else { t.dim() };
+        buf.set_string(area.x, area.y, "reward ", label_style);
+        buf.set_string(
+            you.right() + 1,
+            you.y,
+            format!("{:>7}", format_value(self.value)),
+            t.strong(),
+        );
+        if let Some(ideal) = self.ideal {
+            let row = track(area, 1);
+            bar(buf, row, &self.scale, ideal, IDEAL_FILL, t.ideal());
+            buf.set_string(area.x, row.y, "ideal  ", t.ideal());
+            buf.set_string(
+                row.right() + 1,
+                row.y,
+                format!("{:>7}", format_value(ideal)),
+                t.ideal(),
+            );
+        }
+        let scale = track(area, 2);
+        let (lo, hi) = (format_value(self.scale.min), format_value(self.scale.max));
+        buf.set_string(scale.x, scale.y, &lo, t.dim());
+        let mid = format_value((self.scale.min + self.scale.max) / 2.0);
+        let mid_x = scale.x + cell_of(scale, &self.scale, (self.scale.min + self.scale.max) / 2.0);
+        buf.set_string(
+            mid_x.saturating_sub(mid.len() as u16 / 2),
+            scale.y,
+            &mid,
+            t.dim(),
+        );
+        buf.set_string(
+            scale.right().saturating_sub(hi.len() as u16),
+            scale.y,
+            &hi,
+            t.dim(),
+        );
+        let (worst, best) = ("worst", "best");
+        buf.set_string(area.x, scale.y, worst, t.dim());
+        buf.set_string(scale.right() + 1, scale.y, format!("{best:>7}"), t.dim());
+    }
+}
+
+/// Cells from the scale's bottom up to the value filled, the rest dotted.
+fn bar(buf: &mut Buffer, track: Rect, scale: &SliderSpec, value: f64, fill: &str, style: Style) {
+    let upto = cell_of(track, scale, value);
+    for i in 0..track.width {
+        let (glyph, st) = if i <= upto {
+            (fill, style)
+        } else {
+            (EMPTY, Style::new())
+        };
+        buf.set_string(track.x + i, track.y, glyph, st);
+    }
+}

@@ -1,0 +1,57 @@
+//! Colours and glyphs. Shapes and labels carry the meaning; colour only helps, and is left out
+//! entirely under `NO_COLOR`, so the screen reads the same on dark, light and monochrome
+//! terminals.
+
+use ratatui::style::{Color, Modifier, Style};
+
+/// The participant's slider fill.
+pub const YOU_FILL: &str = "█";
+/// The ideal reward's fill.
+pub const IDEAL_FILL: &str = "▒";
+/// An empty slider cell.
+pub const EMPTY: &str = "·";
+
+/// Styles for one terminal.
+#[derive(Debug, Clone, Copy)]
+pub struct Theme {
+    /// Whether colour is allowed.
+    pub color: bool,
+}
+
+impl Theme {
+    fn fg(self, c: Color) -> Style {
+        if self.color {
+            Style::new().fg(c)
+        } else {
+            Style::new()
+        }
+    }
+    /// The participant's reward and the action arrow (red, as in the paper).
+    pub fn you(self) -> Style {
+        self.fg(Color::Red)
+    }
+    /// The ideal reward and path (blue, as in the paper).
+    pub fn ideal(self) -> Style {
+        self.fg(Color::Blue)
+    }
+    /// Grid and secondary text.
+    pub fn dim(self) -> Style {
+        if self.color {
+            Style::new().fg(Color::DarkGray)
+        } else {
+            Style::new().add_modifier(Modifier::DIM)
+        }
+    }
+    /// Headings.
+    pub fn strong(self) -> Style {
+        Style::new().add_modifier(Modifier::BOLD)
+    }
+    /// The target.
+    pub fn target(self) -> Style {
+        self.fg(Color::Green)
+    }
+    /// Colour for canvas shapes (the canvas takes colours, not styles).
+    pub fn canvas(self, c: Color) -> Color {
+        if self.color { c } else { Color::Reset }
+    }
+}

@@ -1,0 +1,257 @@
+//! The screen's state around the study engine (which screen, overlays, grid style, animation)
+//! and `update`, which turns an action into engine inputs and effects for the loop. No I/O.
+
+use super::action::Action;
+use super::keymap::Mode;
+use super::ui::layout;
+use crate::study::{Effect, Input, Session, Slide, Stage};
+use crate::teach::State;
+
+/// States of a trajectory drawn per animation tick.
+pub const STEPS_PER_TICK: usize = 4;
+
+/// What fills the screen.
+#[derive(Debug)]
+pub enum Screen {
+    /// Asking for the participant ID.
+    IdEntry {
+        /// What has been typed.
+        text: String,
+        /// Why the last ID was refused.
+        error: Option<String>,
+    },
+    /// The participant's session.
+    Session(Box<Session>),
+}
+
+/// A window over the screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Overlay {
+    /// The key help.
+    Help,
+    /// "Quit now?"
+    QuitQuestion,
+}
+
+/// The robot's trajectory being drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// The waypoints.
+    pub waypoints: Vec<State>,
+    /// How many are drawn so far.
+    pub shown: usize,
+}
+
+/// Everything the screen shows.
+#[derive(Debug)]
+pub struct Model {
+    /// The current screen.
+    pub screen: Screen,
+    /// An overlay, if open.
+    pub overlay: Option<Overlay>,
+    /// Polar grid instead of Cartesian.
+    pub polar: bool,
+    /// The robot's run, while it is drawn.
+    pub animation: Option<Animation>,
+    /// Complete animations at once (headless runs).
+    pub instant: bool,
+    /// Colour allowed (not under `NO_COLOR`).
+    pub color: bool,
+    /// A one-line notice for the participant.
+    pub notice: Option<String>,
+    /// The terminal's size at the last draw (for mapping mouse clicks).
+    pub size: (u16, u16),
+}
+
+/// What the loop must do after an update.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AppEffect {
+    /// Save the session's record.
+    Save,
+    /// Have the robot follow the waypoints, then report with `Input::RobotDone`.
+    RunRobot(Vec<State>),
+    /// Open (create or resume) this participant's session.
+    Open(String),
+    /// Leave the program.
+    Quit,
+}
+
+impl Model {
+    /// A model showing `screen`.
+    pub fn new(screen: Screen, color: bool, instant: bool) -> Model {
+        Model {
+            screen,
+            overlay: None,
+            polar: false,
+            animation: None,
+            instant,
+            color,
+            notice: None,
+            size: (80, 24),
+        }
+    }
+
+    /// The session, when one is open.
+    pub fn session(&self) -> Option<&Session> {
+        match &self.screen {
+            Screen::Session(s) => Some(s),
+            Screen::IdEntry { .. } => None,
+        }
+    }
+
+    /// Which key table applies now.
+    pub fn mode(&self) -> Mode {
+        match (self.overlay, &self.screen) {
+            (Some(Overlay::Help), _) => Mode::Help,
+            (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
+            (None, Screen::IdEntry { .. }) => Mode::IdEntry,
+            (None, Screen::Session(_)) => Mode::Session,
+        }
+    }
+
+    /// Whether an animation is still running (the loop then ticks).
+    pub fn animating(&self) -> bool {
+        self.animation
+            .as_ref()
+            .is_some_and(|a| a.shown < a.waypoints.len())
+    }
+
+    /// Feeds an engine input and translates its effects.
+    pub fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
+        let Screen::Session(session) = &mut self.screen else {
+            return vec![];
+        };
+        let effects = session.apply(input, now_ms);
+        self.engine_effects(effects)
+    }
+
+    /// Translates engine effects, starting the animation of a robot run.
+    pub fn engine_effects(&mut self, effects: Vec<Effect>) -> Vec<AppEffect> {
+        effects
+            .into_iter()
+            .filter_map(|e| match e {
+                Effect::Save => Some(AppEffect::Save),
+                Effect::RunRobot { waypoints } => {
+                    let shown = if self.instant { waypoints.len() } else { 1 };
+                    self.animation = Some(Animation {
+                        waypoints: waypoints.clone(),
+                        shown,
+                    });
+                    Some(AppEffect::RunRobot(waypoints))
+                }
+                Effect::Finished => None,
+            })
+            .collect()
+    }
+}
+
+/// Applies one action at time `now_ms`.
+pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
+    if action == Action::Interrupt {
+        return vec![AppEffect::Quit];
+    }
+    if action == Action::Tick {
+        if let Some(a) = m.animation.as_mut() {
+            a.shown = (a.shown + STEPS_PER_TICK).min(a.waypoints.len());
+        }
+        return vec![];
+    }
+    match m.overlay {
+        Some(Overlay::Help) => {
+            if matches!(action, Action::No | Action::Help) {
+                m.overlay = None;
+            }
+            return vec![];
+        }
+        Some(Overlay::QuitQuestion) => {
+            return match action {
+                Action::Yes => vec![AppEffect::Quit],
+                Action::No => {
+                    m.overlay = None;
+                    vec![]
+                }
+                _ => vec![],
+            };
+        }
+        None => {}
+    }
+    if let Screen::IdEntry { text, error } = &mut m.screen {
+        return match action {
+            Action::Type(c) if text.chars().count() < 64 => {
+                text.push(c);
+                vec![]
+            }
+            Action::Back => {
+                text.pop();
+                vec![]
+            }
+            Action::Confirm => {
+                *error = None;
+                vec![AppEffect::Open(text.clone())]
+            }
+            Action::Quit => vec![AppEffect::Quit],
+            _ => vec![],
+        };
+    }
+    session_action(m, action, now_ms)
+}
+
+fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
+    let Some(stage) = m.session().map(Session::stage) else {
+        return vec![];
+    };
+    m.notice = None;
+    let slide = |m: &mut Model, s: Slide| m.input(Input::Slide(s), now_ms);
+    match action {
+        Action::Help => {
+            m.overlay = Some(Overlay::Help);
+            vec![]
+        }
+        Action::TogglePolar => {
+            m.polar = !m.polar;
+            vec![]
+        }
+        Action::Quit if stage == Stage::Done => vec![AppEffect::Quit],
+        Action::Quit => {
+            m.overlay = Some(Overlay::QuitQuestion);
+            vec![]
+        }
+        Action::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
+        Action::Confirm if m.animating() => {
+            // The first Enter during the robot's run shows all of it; the next one goes on.
+            if let Some(a) = m.animation.as_mut() {
+                a.shown = a.waypoints.len();
+            }
+            vec![]
+        }
+        Action::Confirm => {
+            let effects = m.input(Input::Confirm, now_ms);
+            if !matches!(m.session().map(Session::stage), Some(Stage::Learnt { .. })) {
+                m.animation = None;
+            }
+            effects
+        }
+        Action::Back => {
+            if matches!(stage, Stage::Rating { demo: 0, .. }) {
+                m.notice =
+                    Some("This is the first pair of this part; there is none before it.".into());
+            }
+            m.input(Input::Back, now_ms)
+        }
+        Action::SlideFine(n) => slide(m, Slide::Fine(n)),
+        Action::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
+        Action::SlideMin => slide(m, Slide::Min),
+        Action::SlideMax => slide(m, Slide::Max),
+        Action::Pointer(col, row) => {
+            let Some(session) = m.session() else {
+                return vec![];
+            };
+            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
+            match layout::slider_value_at(area, &session.scale(), col, row) {
+                Some(v) => slide(m, Slide::To(v)),
+                None => vec![],
+            }
+        }
+        _ => vec![],
+    }
+}

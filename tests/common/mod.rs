@@ -1,0 +1,69 @@
+//! Helpers for driving the real app loop from key scripts into ratatui's TestBackend.
+
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use rewardlab::robot::sim::SimRobot;
+use rewardlab::study::{Group, Protocol, Record, Store};
+use rewardlab::tui::app::{self, Context, Exit, ScriptEvents};
+use rewardlab::tui::script;
+use rewardlab::tui::update::{Model, Screen};
+
+/// What a scripted run left behind.
+pub struct Run {
+    pub screen: String,
+    pub exit: Exit,
+    pub record: Option<Record>,
+    pub model: Model,
+}
+
+pub fn context(dir: &Path, group: Option<Group>) -> Context {
+    Context {
+        store: Store::open(dir).unwrap(),
+        protocol: Protocol::default_protocol(),
+        protocol_given: false,
+        group,
+        robot: Box::new(SimRobot::default()),
+        exit_when_done: true,
+        stop: Arc::new(AtomicBool::new(false)),
+        lock: None,
+        save_error: None,
+    }
+}
+
+/// Plays `keys` through the app loop at `size`, as `--headless` does.
+pub fn play(ctx: &mut Context, participant: Option<&str>, keys: &str, size: (u16, u16)) -> Result<Run, String> {
+    let mut model = Model::new(Screen::IdEntry { text: String::new(), error: None }, false, true);
+    if let Some(id) = participant {
+        app::open_given(ctx, id, &mut model)?;
+    }
+    let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).unwrap();
+    let mut events = ScriptEvents::new(script::parse(keys).map_err(|e| e.to_string())?);
+    let exit = app::run(&mut terminal, &mut events, ctx, &mut model).map_err(|e| e.to_string())?;
+    let screen = text(terminal.backend().buffer());
+    let record = model.session().map(|s| s.record().clone());
+    Ok(Run { screen, exit, record, model })
+}
+
+pub fn text(buf: &ratatui::buffer::Buffer) -> String {
+    let mut out = String::new();
+    for y in 0..buf.area.height {
+        for x in 0..buf.area.width {
+            out.push_str(buf[(x, y)].symbol());
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Keys that answer one phase: instructions, then for each of the 8 pairs a slider move and
+/// Enter (twice in guided phases: confirm, then past the feedback), then the robot's screen.
+pub fn phase_keys(guided: bool, moves: &str) -> String {
+    let per_pair = if guided { format!("{moves} Enter Enter ") } else { format!("{moves} Enter ") };
+    format!("Enter {} Enter\n", per_pair.repeat(8))
+}
