@@ -229,6 +229,8 @@ fn save(ctx: &mut Context, model: &mut Model) {
 /// reopened, an unfinished one resumed where it stopped.
 pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::Effect>), String> {
     validate_id(id).map_err(|e| e.to_string())?;
+    // One participant at a time per process: let go of any earlier one first.
+    ctx.lock = None;
     let lock = ctx.store.lock(id).map_err(|e| e.to_string())?;
     let robot = ctx.robot.name();
     let now = now_ms();

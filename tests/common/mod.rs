@@ -37,8 +37,20 @@ pub fn context(dir: &Path, group: Option<Group>) -> Context {
 }
 
 /// Plays `keys` through the app loop at `size`, as `--headless` does.
-pub fn play(ctx: &mut Context, participant: Option<&str>, keys: &str, size: (u16, u16)) -> Result<Run, String> {
-    let mut model = Model::new(Screen::IdEntry { text: String::new(), error: None }, false, true);
+pub fn play(
+    ctx: &mut Context,
+    participant: Option<&str>,
+    keys: &str,
+    size: (u16, u16),
+) -> Result<Run, String> {
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        false,
+        true,
+    );
     if let Some(id) = participant {
         app::open_given(ctx, id, &mut model)?;
     }
@@ -47,7 +59,12 @@ pub fn play(ctx: &mut Context, participant: Option<&str>, keys: &str, size: (u16
     let exit = app::run(&mut terminal, &mut events, ctx, &mut model).map_err(|e| e.to_string())?;
     let screen = text(terminal.backend().buffer());
     let record = model.session().map(|s| s.record().clone());
-    Ok(Run { screen, exit, record, model })
+    Ok(Run {
+        screen,
+        exit,
+        record,
+        model,
+    })
 }
 
 pub fn text(buf: &ratatui::buffer::Buffer) -> String {
@@ -64,6 +81,10 @@ pub fn text(buf: &ratatui::buffer::Buffer) -> String {
 /// Keys that answer one phase: instructions, then for each of the 8 pairs a slider move and
 /// Enter (twice in guided phases: confirm, then past the feedback), then the robot's screen.
 pub fn phase_keys(guided: bool, moves: &str) -> String {
-    let per_pair = if guided { format!("{moves} Enter Enter ") } else { format!("{moves} Enter ") };
+    let per_pair = if guided {
+        format!("{moves} Enter Enter ")
+    } else {
+        format!("{moves} Enter ")
+    };
     format!("Enter {} Enter\n", per_pair.repeat(8))
 }

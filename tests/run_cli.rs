@@ -1,0 +1,300 @@
+//! `rewardlab run` as a process: headless key scripts, refused IDs, a locked record, a folder
+//! that cannot be written, a bad key script, and kills at random instants that must leave a
+//! whole record that resumes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rewardlab-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn rewardlab(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rewardlab"));
+    c.args(args).stdin(Stdio::null());
+    c
+}
+
+fn keys_file(dir: &Path, keys: &str) -> PathBuf {
+    let path = dir.join("keys.txt");
+    std::fs::write(&path, keys).unwrap();
+    path
+}
+
+fn run_headless(dir: &Path, id: &str, group: &str, keys: &str) -> Output {
+    let keys = keys_file(dir, keys);
+    let sessions = dir.join("sessions");
+    rewardlab(&[
+        "run",
+        "--participant",
+        id,
+        "--group",
+        group,
+        "--sessions",
+        sessions.to_str().unwrap(),
+        "--keys",
+        keys.to_str().unwrap(),
+        "--headless",
+    ])
+    .output()
+    .unwrap()
+}
+
+fn full_keys(guided: bool) -> String {
+    let mut keys = String::from("# welcome\nEnter\n");
+    for phase in 0..9 {
+        let per = if guided && (2..=6).contains(&phase) {
+            "Left Enter Enter "
+        } else {
+            "Left Enter "
+        };
+        keys += &format!("Enter {} Enter\n", per.repeat(8));
+    }
+    keys
+}
+
+fn record(dir: &Path, id: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("sessions").join(format!("{id}.json"))).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn a_headless_script_runs_the_whole_study_for_each_group() {
+    for (group, guided) in [("target", true), ("control", false)] {
+        let dir = temp(&format!("full-{group}"));
+        let out = run_headless(&dir, "P01", group, &full_keys(guided));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let r = record(&dir, "P01");
+        assert_eq!(r["status"], "complete");
+        assert_eq!(r["group"], group);
+        let phases = r["phases"].as_array().unwrap();
+        assert_eq!(phases.len(), 9);
+        for p in phases {
+            assert!(
+                p["pairs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .all(|q| q["reward"] == -51.0)
+            );
+            assert_eq!(p["result"]["robot"]["outcome"], "completed");
+        }
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("9 of 9 parts done"), "{stderr}");
+    }
+}
+
+#[test]
+fn ids_that_could_escape_the_folder_are_refused() {
+    let dir = temp("bad-id");
+    for bad in ["../escape", "a/b", "", "x".repeat(33).as_str(), "dot.json"] {
+        let out = run_headless(&dir, bad, "target", "Enter");
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("not allowed"), "{bad:?}: {stderr}");
+    }
+    assert!(!dir.join("escape.json").exists());
+    let files: Vec<_> = std::fs::read_dir(dir.join("sessions")).unwrap().collect();
+    assert!(files.iter().all(|f| {
+        !f.as_ref()
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".json")
+    }));
+}
+
+#[test]
+fn a_second_process_on_the_same_participant_is_refused() {
+    let dir = temp("lock");
+    let store = rewardlab::study::Store::open(dir.join("sessions")).unwrap();
+    let _held = store.lock("L1").unwrap();
+    let out = run_headless(&dir, "L1", "target", "Enter Enter Enter");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("open in another rewardlab"));
+    assert!(!dir.join("sessions/L1.json").exists(), "nothing written");
+}
+
+#[test]
+fn a_sessions_folder_that_cannot_be_written_is_found_before_starting() {
+    let dir = temp("unwritable");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "not a folder").unwrap();
+    let keys = keys_file(&dir, "Enter");
+    let sessions = file.join("sessions");
+    let out = rewardlab(&[
+        "run",
+        "--participant",
+        "U1",
+        "--sessions",
+        sessions.to_str().unwrap(),
+        "--keys",
+        keys.to_str().unwrap(),
+        "--headless",
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("cannot be written") && stderr.contains("--sessions"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_bad_key_script_is_refused_with_its_line() {
+    let dir = temp("bad-keys");
+    let out = run_headless(&dir, "K1", "target", "Enter\nEnter Entr\n");
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("line 2") && stderr.contains("Entr"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn an_unknown_protocol_or_robot_is_refused() {
+    let dir = temp("bad-args");
+    let out = rewardlab(&[
+        "run",
+        "--protocol",
+        "nosuch",
+        "--sessions",
+        dir.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("built-in protocols: rewards"));
+    let out = rewardlab(&[
+        "run",
+        "--robot",
+        "teapot",
+        "--sessions",
+        dir.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("teapot"));
+}
+
+/// Confirm the first pair, then re-rate it again and again: every Enter is a save, so a kill
+/// lands in the middle of saving as often as not.
+fn saving_forever() -> String {
+    let mut keys = String::from("Enter Enter Enter\n");
+    keys += &"Backspace Left Enter\n".repeat(200_000);
+    keys
+}
+
+#[test]
+fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
+    let dir = temp("kill");
+    let keys = keys_file(&dir, &saving_forever());
+    let sessions = dir.join("sessions");
+    for (round, delay_ms) in [150u64, 420, 777, 1234].into_iter().enumerate() {
+        let mut child = rewardlab(&[
+            "run",
+            "--participant",
+            "K9",
+            "--group",
+            "control",
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--keys",
+            keys.to_str().unwrap(),
+            "--headless",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        let path = sessions.join("K9.json");
+        if !path.exists() {
+            assert_eq!(round, 0, "once written, the record never disappears");
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let r: rewardlab::study::Record = serde_json::from_str(&text)
+            .unwrap_or_else(|e| panic!("round {round}: a torn record ({e})"));
+        assert_eq!(r.participant, "K9");
+    }
+    // Resume: the first pair keeps its latest confirmed reward, and the session goes on.
+    let keys2 = dir.join("more.txt");
+    std::fs::write(&keys2, "Enter").unwrap();
+    let out = rewardlab(&[
+        "run",
+        "--participant",
+        "K9",
+        "--sessions",
+        sessions.to_str().unwrap(),
+        "--keys",
+        keys2.to_str().unwrap(),
+        "--headless",
+    ])
+    .output()
+    .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = record(&dir, "K9");
+    let pairs = r["phases"][0]["pairs"].as_array().unwrap();
+    assert!(pairs[0]["reward"].is_number());
+    assert!(
+        pairs[1]["reward"].is_number(),
+        "the resumed session rated the next pair"
+    );
+    assert!(r["sittings"].as_array().unwrap().len() >= 2);
+}
+
+#[test]
+fn sigterm_and_sighup_stop_cleanly_and_keep_the_answers() {
+    for signal in ["TERM", "HUP"] {
+        let dir = temp(&format!("sig-{signal}"));
+        let keys = keys_file(&dir, &saving_forever());
+        let sessions = dir.join("sessions");
+        let child = rewardlab(&[
+            "run",
+            "--participant",
+            "T1",
+            "--group",
+            "control",
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--keys",
+            keys.to_str().unwrap(),
+            "--headless",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+        std::thread::sleep(Duration::from_millis(600));
+        let status = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "a clean exit on SIG{signal}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("stopped by a signal"), "{stderr}");
+        let r = record(&dir, "T1");
+        assert!(r["phases"][0]["pairs"][0]["reward"].is_number());
+    }
+}

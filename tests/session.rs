@@ -1,0 +1,360 @@
+//! The participant's session driven through the real app loop by key scripts, drawn into
+//! ratatui's TestBackend: full runs for both groups, resume, Backspace, quitting, the help,
+//! mouse clicks, refused IDs and a terminal that is too small.
+
+mod common;
+
+use common::{context, phase_keys, play};
+use rewardlab::study::record::Status;
+use rewardlab::study::{Group, Stage};
+use rewardlab::tui::app::Exit;
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rewardlab-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// The ideal reward by hand: S1 penalises 0.01·|x|², S2 only 0.01·x1² (and 1e-17·x2²);
+/// both 0.01·|u|².
+fn ideal(skill: &str, x: [f64; 2], u: [f64; 2]) -> f64 {
+    let state = match skill {
+        "S1" => x[0] * x[0] + x[1] * x[1],
+        _ => x[0] * x[0] + 1e-15 * x[1] * x[1],
+    };
+    -0.01 * (state + u[0] * u[0] + u[1] * u[1])
+}
+
+fn full_run_keys(guided_training: bool) -> String {
+    let mut keys = String::from("Enter\n");
+    for phase in 0..9 {
+        let training = (2..=6).contains(&phase);
+        keys += &phase_keys(guided_training && training, "PageDown Left");
+    }
+    keys
+}
+
+#[test]
+fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
+    for group in Group::ALL {
+        let dir = temp(&format!("full-{}", group.name()));
+        let mut ctx = context(&dir, Some(group));
+        let keys = full_run_keys(group == Group::Target);
+        let run = play(&mut ctx, Some("P01"), &keys, (80, 24)).unwrap();
+        assert_eq!(run.exit, Exit::Quit, "exits when complete");
+        assert!(run.screen.contains("Thank you"), "{}", run.screen);
+        let record = run.record.unwrap();
+        assert_eq!(record.status, Status::Complete);
+        assert_eq!(record.group, group);
+        assert_eq!(record.phases.len(), 9);
+        for (i, phase) in record.phases.iter().enumerate() {
+            let training = (2..=6).contains(&i);
+            assert_eq!(
+                phase.guided,
+                group == Group::Target && training,
+                "{}",
+                phase.id
+            );
+            assert_eq!(phase.pairs.len(), 8);
+            for p in &phase.pairs {
+                // Slider starts at −50; PageDown and Left make it −61.
+                assert_eq!(p.slider_start, -50.0);
+                assert_eq!(p.reward, Some(-61.0));
+                let values: Vec<f64> = p.slider.iter().map(|m| m.value).collect();
+                assert_eq!(values, [-60.0, -61.0], "every slider move is recorded");
+                assert!((p.ideal_reward - ideal(&phase.skill, p.state, p.action)).abs() < 1e-9);
+                assert!(p.shown_ms.unwrap() <= p.confirmed_ms.unwrap());
+            }
+            let result = phase.result.as_ref().expect("the learner ran");
+            let ade: f64 = phase
+                .pairs
+                .iter()
+                .map(|p| (-61.0 - ideal(&phase.skill, p.state, p.action)).abs())
+                .sum();
+            assert!((result.ade - ade).abs() < 1e-9, "{}", phase.id);
+            let robot = result.robot.as_ref().expect("the robot ran");
+            assert_eq!(robot.outcome, "completed");
+            assert_eq!(robot.planned.len(), 100);
+            assert_eq!(robot.planned[0], result.robot_start);
+        }
+        // Training phases learn from every training pair so far (study.md's choice).
+        let learnt_from = &record.phases[4].result.as_ref().unwrap().learnt_from;
+        assert_eq!(learnt_from, &["P3", "P4", "P5"]);
+        assert_eq!(
+            record.phases[8].result.as_ref().unwrap().learnt_from,
+            ["P9"]
+        );
+        // The record on disk is the one in memory.
+        let saved: rewardlab::study::Record =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("P01.json")).unwrap()).unwrap();
+        assert_eq!(saved, record);
+    }
+}
+
+#[test]
+fn a_session_resumes_at_the_next_unanswered_pair() {
+    let dir = temp("resume");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // Welcome, P1 instructions, three pairs rated, then the script (the connection) ends.
+    let first = play(
+        &mut ctx,
+        Some("R1"),
+        "Enter Enter Left Enter Left Enter Left Enter Right",
+        (80, 24),
+    )
+    .unwrap();
+    assert_eq!(first.exit, Exit::ScriptEnded);
+    drop(ctx);
+    let mut ctx = context(&dir, None);
+    let again = play(&mut ctx, Some("R1"), "", (80, 24)).unwrap();
+    assert!(again.screen.contains("move 4 of 8"), "{}", again.screen);
+    let record = again.record.unwrap();
+    let rewards: Vec<Option<f64>> = record.phases[0].pairs.iter().map(|p| p.reward).collect();
+    assert_eq!(
+        &rewards[..4],
+        &[Some(-51.0), Some(-51.0), Some(-51.0), None]
+    );
+    assert_eq!(record.sittings.len(), 2, "the resumption is recorded");
+    assert_eq!(record.group, Group::Control);
+}
+
+#[test]
+fn a_phase_whose_pairs_were_all_rated_resumes_with_the_learner() {
+    let dir = temp("resume-learner");
+    let mut ctx = context(&dir, Some(Group::Target));
+    let keys = format!("Enter Enter {}", "Enter ".repeat(8));
+    play(&mut ctx, Some("R2"), &keys, (80, 24)).unwrap();
+    // Remove the result, as a crash between the last save and the learner would leave it.
+    let path = dir.join("R2.json");
+    let mut record: rewardlab::study::Record =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    record.phases[0].result = None;
+    std::fs::write(&path, serde_json::to_string(&record).unwrap()).unwrap();
+    drop(ctx);
+    let mut ctx = context(&dir, None);
+    let run = play(&mut ctx, Some("R2"), "", (80, 24)).unwrap();
+    assert!(run.screen.contains("The robot learnt"), "{}", run.screen);
+    assert!(
+        run.record.unwrap().phases[0]
+            .result
+            .as_ref()
+            .unwrap()
+            .robot
+            .is_some()
+    );
+}
+
+#[test]
+fn backspace_re_rates_the_previous_pair_and_keeps_the_old_reward() {
+    let dir = temp("back");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(
+        &mut ctx,
+        Some("B1"),
+        "Enter Enter Left Enter Left Enter Backspace End Enter",
+        (80, 24),
+    )
+    .unwrap();
+    let pairs = &run.record.unwrap().phases[0].pairs;
+    assert_eq!(pairs[0].reward, Some(-51.0));
+    assert_eq!(pairs[1].reward, Some(0.0), "re-rated with End");
+    assert_eq!(pairs[1].revisions.len(), 1);
+    assert_eq!(pairs[1].revisions[0].reward, -51.0);
+    assert_eq!(pairs[2].reward, None);
+    assert!(
+        run.screen.contains("move 3 of 8"),
+        "back to the first unanswered: {}",
+        run.screen
+    );
+}
+
+#[test]
+fn backspace_on_the_first_pair_says_so_and_changes_nothing() {
+    let dir = temp("back-first");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(&mut ctx, Some("B2"), "Enter Enter Backspace", (80, 24)).unwrap();
+    assert!(run.screen.contains("first pair"), "{}", run.screen);
+    assert!(run.screen.contains("move 1 of 8"));
+}
+
+#[test]
+fn guided_phases_show_the_ideal_bar_and_then_the_difference() {
+    let dir = temp("guided");
+    let mut ctx = context(&dir, Some(Group::Target));
+    let skip_tests = format!("Enter {}{}", phase_keys(false, ""), phase_keys(false, ""));
+    let keys = format!("{skip_tests} Enter");
+    let rating = play(&mut ctx, Some("G1"), &keys, (80, 24)).unwrap();
+    assert!(rating.screen.contains("ideal "), "{}", rating.screen);
+    // P3's pairs all have the ideal reward −31.25 (radius 50, moves of 25).
+    assert!(rating.screen.contains("-31.2"), "{}", rating.screen);
+    // Resumed with nothing answered in P3, the session shows P3's instructions again first.
+    let feedback = play(&mut ctx, Some("G1"), "Enter Enter", (80, 24)).unwrap();
+    assert!(feedback.screen.contains("too low"), "{}", feedback.screen);
+    assert!(matches!(
+        feedback.model.session().unwrap().stage(),
+        Stage::Feedback { phase: 2, demo: 0 }
+    ));
+}
+
+#[test]
+fn the_control_group_never_sees_the_ideal_reward() {
+    let dir = temp("control");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let keys = format!(
+        "Enter {}{} Enter",
+        phase_keys(false, ""),
+        phase_keys(false, "")
+    );
+    let run = play(&mut ctx, Some("C1"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("P3"), "{}", run.screen);
+    assert!(!run.screen.contains("ideal"), "{}", run.screen);
+}
+
+#[test]
+fn quitting_asks_first_and_keeps_the_answers() {
+    let dir = temp("quit");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let stay = play(&mut ctx, Some("Q1"), "Enter Enter Enter q", (80, 24)).unwrap();
+    assert!(stay.screen.contains("Quit now?"), "{}", stay.screen);
+    let run = play(&mut ctx, Some("Q1"), "q n q y", (80, 24)).unwrap();
+    assert_eq!(run.exit, Exit::Quit);
+    let saved = std::fs::read_to_string(dir.join("Q1.json")).unwrap();
+    assert!(
+        saved.contains("\"reward\": -50.0"),
+        "the confirmed reward is on disk"
+    );
+}
+
+#[test]
+fn help_lists_the_keys_from_the_bindings_table() {
+    let dir = temp("help");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(&mut ctx, Some("H1"), "Enter Enter ?", (80, 24)).unwrap();
+    for key in ["PageDown", "Shift+Left", "Backspace", "Home", "Enter"] {
+        assert!(run.screen.contains(key), "{key}: {}", run.screen);
+    }
+    let closed = play(&mut ctx, Some("H1"), "Esc", (80, 24)).unwrap();
+    assert!(!closed.screen.contains("Shift+Left"));
+}
+
+#[test]
+fn a_click_on_the_slider_track_sets_the_reward() {
+    let dir = temp("mouse");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // At 80×24 the track is row 19, columns 8..=70 (63 cells spanning −100 … 0).
+    let run = play(
+        &mut ctx,
+        Some("M1"),
+        "Enter Enter Click@8,19 Enter Click@70,19 Enter Click@39,19 Enter Click@8,3",
+        (80, 24),
+    )
+    .unwrap();
+    let rewards: Vec<Option<f64>> = run.record.unwrap().phases[0]
+        .pairs
+        .iter()
+        .map(|p| p.reward)
+        .collect();
+    assert_eq!(&rewards[..3], &[Some(-100.0), Some(0.0), Some(-50.0)]);
+    // A click off the track changes nothing.
+    assert_eq!(run.model.session().unwrap().slider(), -50.0);
+}
+
+#[test]
+fn keys_that_mean_nothing_are_ignored() {
+    let dir = temp("ignored");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(
+        &mut ctx,
+        Some("I1"),
+        "Enter Enter x Tab Up Down 7 C-x Esc",
+        (80, 24),
+    )
+    .unwrap();
+    let pair = &run.record.unwrap().phases[0].pairs[0];
+    assert!(pair.slider.is_empty() && pair.reward.is_none());
+}
+
+#[test]
+fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
+    let dir = temp("ids");
+    let mut ctx = context(&dir, Some(Group::Control));
+    for bad in ["../etc", "a/b", "with space", "x.json"] {
+        let keys: Vec<String> = bad
+            .chars()
+            .map(|c| {
+                if c == ' ' {
+                    "Space".to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        let run = play(
+            &mut ctx,
+            None,
+            &format!("{} Enter", keys.join(" ")),
+            (80, 24),
+        )
+        .unwrap();
+        assert!(run.screen.contains("not allowed"), "{bad}: {}", run.screen);
+        assert!(run.model.session().is_none());
+    }
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| {
+        let name = e.unwrap().file_name();
+        !name.to_string_lossy().ends_with(".json")
+    }));
+    let run = play(&mut ctx, None, "P - 7 _ a Enter", (80, 24)).unwrap();
+    assert_eq!(run.record.unwrap().participant, "P-7_a");
+}
+
+#[test]
+fn a_finished_session_is_never_reopened() {
+    let dir = temp("finished");
+    let mut ctx = context(&dir, Some(Group::Control));
+    play(&mut ctx, Some("F1"), &full_run_keys(false), (80, 24)).unwrap();
+    let before = std::fs::read(dir.join("F1.json")).unwrap();
+    drop(ctx);
+    let mut ctx = context(&dir, None);
+    let err = play(&mut ctx, Some("F1"), "Enter", (80, 24)).err().unwrap();
+    assert!(err.contains("already finished"), "{err}");
+    assert_eq!(std::fs::read(dir.join("F1.json")).unwrap(), before);
+}
+
+#[test]
+fn a_terminal_that_is_too_small_says_so() {
+    let dir = temp("small");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(&mut ctx, Some("S1"), "Enter", (60, 20)).unwrap();
+    assert!(run.screen.contains("too small"), "{}", run.screen);
+    assert!(run.screen.contains("80×24"));
+}
+
+#[test]
+fn a_bigger_terminal_uses_the_room() {
+    let dir = temp("big");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let run = play(&mut ctx, Some("W1"), "Enter Enter", (120, 40)).unwrap();
+    assert!(run.screen.contains("move 1 of 8"));
+    let lines: Vec<&str> = run.screen.lines().collect();
+    assert_eq!(lines.len(), 40);
+    assert!(
+        lines[35].contains("reward"),
+        "slider near the bottom: {}",
+        run.screen
+    );
+}
+
+#[test]
+fn groups_are_balanced_in_blocks_when_not_given() {
+    let dir = temp("balance");
+    let mut groups = Vec::new();
+    for i in 0..8 {
+        let mut ctx = context(&dir, None);
+        let run = play(&mut ctx, Some(&format!("A{i}")), "", (80, 24)).unwrap();
+        groups.push(run.record.unwrap().group);
+    }
+    for block in groups.chunks(4) {
+        let targets = block.iter().filter(|&&g| g == Group::Target).count();
+        assert_eq!(targets, 2, "each block of 4 holds 2 and 2: {groups:?}");
+    }
+}
