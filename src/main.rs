@@ -234,15 +234,19 @@ fn bench() -> anyhow::Result<ExitCode> {
     if cfg!(debug_assertions) {
         eprintln!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
     }
-    for f in rewardlab::bench::core_figures() {
-        let verdict = if f.median <= f.goal {
-            "ok"
-        } else {
-            "SLOWER THAN GOAL"
-        };
+    // Memory first: the figure is this process's peak so far.
+    let figures = rewardlab::bench::tui::memory_figure()
+        .into_iter()
+        .chain(rewardlab::bench::core::core_figures())
+        .chain(rewardlab::bench::tui::tui_figures());
+    for f in figures {
+        let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         println!(
-            "{:<75} median {:>12.3?} over {:>5} runs (goal ≤ {:?}: {verdict})",
-            f.name, f.median, f.samples, f.goal
+            "{:<88} {:>11} (n={:>4}, goal ≤ {}: {verdict})",
+            f.name,
+            f.value.to_string(),
+            f.samples,
+            f.goal
         );
     }
     Ok(ExitCode::SUCCESS)

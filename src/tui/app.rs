@@ -127,11 +127,7 @@ where
             return Ok(Exit::Signal);
         }
         if dirty {
-            let size = terminal.size().map_err(io::Error::other)?;
-            model.size = (size.width, size.height);
-            terminal
-                .draw(|f| ui::render(model, f))
-                .map_err(io::Error::other)?;
+            draw(terminal, model)?;
             dirty = false;
         }
         let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
@@ -154,12 +150,25 @@ where
         dirty = true;
         let effects = update(model, action, now_ms());
         if perform(ctx, model, effects) {
-            terminal
-                .draw(|f| ui::render(model, f))
-                .map_err(io::Error::other)?;
+            draw(terminal, model)?;
             return Ok(Exit::Quit);
         }
     }
+}
+
+/// Draws one frame; ratatui sends only the cells that changed since the last one.
+pub fn draw<B: Backend>(terminal: &mut Terminal<B>, model: &mut Model) -> io::Result<()>
+where
+    B::Error: Send + Sync + 'static,
+{
+    terminal
+        .draw(|f| {
+            // Kept for mapping mouse clicks onto what was drawn.
+            model.size = (f.area().width, f.area().height);
+            ui::render(model, f);
+        })
+        .map(|_| ())
+        .map_err(io::Error::other)
 }
 
 /// The action of a terminal event in the model's current mode.

@@ -1,39 +1,13 @@
-//! `rewardlab bench`: the speed figures quoted in the README, measured as medians of repeated
-//! runs (the machine is shared and noisy, so a median, never a single timing or a timed test).
+//! Benchmarks of the teaching core: one phase evaluated, and `eval` over JSON Lines.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::{Figure, Measure, median_of};
 use crate::eval;
-
-/// One measured figure.
-#[derive(Debug, Clone)]
-pub struct Figure {
-    /// What was measured.
-    pub name: &'static str,
-    /// Median over the samples.
-    pub median: Duration,
-    /// How many samples.
-    pub samples: usize,
-    /// The goal it should meet.
-    pub goal: Duration,
-}
-
-/// The median time of `samples` runs of `f`.
-pub fn median_of(samples: usize, mut f: impl FnMut()) -> Duration {
-    let mut times: Vec<Duration> = (0..samples)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed()
-        })
-        .collect();
-    times.sort();
-    times[times.len() / 2]
-}
 
 /// A P1-style dataset with noisy rewards, as one `eval` JSON line.
 fn dataset_line(rng: &mut ChaCha8Rng) -> String {
@@ -85,21 +59,21 @@ pub fn core_figures() -> Vec<Figure> {
     vec![
         Figure {
             name: "one phase, ideal rewards (LSPI + 2×100 rollouts of 100 steps + metrics)",
-            median: phase(&ideal),
+            value: Measure::Time(phase(&ideal)),
             samples: 4001,
-            goal: Duration::from_micros(50),
+            goal: Measure::Time(Duration::from_micros(50)),
         },
         Figure {
             name: "one phase, rewards with uniform ±5 noise (half never converge)",
-            median: phase(&noisy),
+            value: Measure::Time(phase(&noisy)),
             samples: 4001,
-            goal: Duration::from_micros(50),
+            goal: Measure::Time(Duration::from_micros(50)),
         },
         Figure {
             name: "10,000 JSON Lines datasets through eval (parse, learn, measure, print)",
-            median: jsonl,
+            value: Measure::Time(jsonl),
             samples: 7,
-            goal: Duration::from_secs(1),
+            goal: Measure::Time(Duration::from_secs(1)),
         },
     ]
 }

@@ -1,0 +1,273 @@
+//! Benchmarks of the participant's screen: redraw after a slider step and the bytes it sends,
+//! the first frame, peak memory over a whole session, and what an idle screen costs.
+
+use std::io::{self, Write};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use ratatui::backend::{CrosstermBackend, TestBackend};
+use ratatui::crossterm::event::Event;
+use ratatui::layout::Rect;
+use ratatui::{Terminal, TerminalOptions, Viewport};
+
+use super::{Figure, Measure, median_of};
+use crate::robot::sim::SimRobot;
+use crate::study::record::Assignment;
+use crate::study::{Group, Protocol, Session, Store};
+use crate::tui::action::Action;
+use crate::tui::app::{self, Context, Events, ScriptEvents};
+use crate::tui::update::{Model, Screen, update};
+
+/// Counts the bytes a backend sends to the terminal.
+#[derive(Debug, Clone, Default)]
+struct Counting(Arc<AtomicU64>);
+
+impl Write for Counting {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0.fetch_add(buf.len() as u64, Ordering::Relaxed);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+fn terminal(counter: &Counting) -> Terminal<CrosstermBackend<Counting>> {
+    let options = TerminalOptions {
+        viewport: Viewport::Fixed(Rect::new(0, 0, 80, 24)),
+    };
+    Terminal::with_options(CrosstermBackend::new(counter.clone()), options).expect("no tty needed")
+}
+
+/// A model showing the first pair of P1.
+fn rating_model() -> Model {
+    let session = Session::new(
+        Protocol::default_protocol(),
+        "BENCH",
+        Group::Target,
+        Assignment::Given,
+        "sim",
+        0,
+    );
+    let mut m = Model::new(Screen::Session(Box::new(session)), true, true);
+    update(&mut m, Action::Confirm, 0);
+    update(&mut m, Action::Confirm, 0);
+    m
+}
+
+fn temp_sessions(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("rewardlab-bench-{name}-{}", std::process::id()))
+}
+
+/// Peak resident memory of this process so far, from /proc (Linux).
+fn peak_rss() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// CPU time of this process so far, from /proc (Linux; 10 ms resolution).
+fn cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks: u64 = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(Duration::from_millis(ticks * 10))
+}
+
+fn context(dir: &std::path::Path) -> Context {
+    Context {
+        store: Store::open(dir).expect("a temporary folder"),
+        protocol: Protocol::default_protocol(),
+        protocol_given: false,
+        group: Some(Group::Target),
+        robot: Box::new(SimRobot::default()),
+        exit_when_done: true,
+        stop: Arc::new(AtomicBool::new(false)),
+        lock: None,
+        save_error: None,
+    }
+}
+
+/// Peak memory after a whole headless session. Run it first: the peak is the process's.
+pub fn memory_figure() -> Option<Figure> {
+    let dir = temp_sessions("rss");
+    let mut ctx = context(&dir);
+    let mut keys = String::from("Enter ");
+    for phase in 0..9 {
+        let per = if (2..=6).contains(&phase) {
+            "Left Enter Enter "
+        } else {
+            "Left Enter "
+        };
+        keys += &format!("Enter {} Enter ", per.repeat(8));
+    }
+    let events = crate::tui::script::parse(&keys).expect("valid keys");
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        true,
+        true,
+    );
+    app::open_given(&mut ctx, "RSS", &mut model).ok()?;
+    let mut terminal = Terminal::new(TestBackend::new(80, 24)).ok()?;
+    app::run(
+        &mut terminal,
+        &mut ScriptEvents::new(events),
+        &mut ctx,
+        &mut model,
+    )
+    .ok()?;
+    let _ = std::fs::remove_dir_all(&dir);
+    Some(Figure {
+        name: "peak resident memory, whole headless session P1–P9",
+        value: Measure::Bytes(peak_rss()?),
+        samples: 1,
+        goal: Measure::Bytes(15 << 20),
+    })
+}
+
+/// Redraw time and bytes sent for one slider step, the first frame, and an idle screen.
+pub fn tui_figures() -> Vec<Figure> {
+    let mut figures = Vec::new();
+    let counter = Counting::default();
+    let mut term = terminal(&counter);
+    let mut m = rating_model();
+    app::draw(&mut term, &mut m).expect("draw");
+    let mut bytes = Vec::new();
+    let mut step = 0;
+    let redraw = median_of(2001, || {
+        // Sweep the whole scale and back, so that bar cells change as well as the value.
+        let dir = if (step / 100) % 2 == 0 { -1 } else { 1 };
+        step += 1;
+        let before = counter.0.load(Ordering::Relaxed);
+        update(&mut m, Action::SlideFine(dir), 0);
+        app::draw(&mut term, &mut m).expect("draw");
+        bytes.push(counter.0.load(Ordering::Relaxed) - before);
+    });
+    bytes.sort();
+    figures.push(Figure {
+        name: "redraw after one slider step, 80×24 (update + diff + write)",
+        value: Measure::Time(redraw),
+        samples: 2001,
+        goal: Measure::Time(Duration::from_millis(1)),
+    });
+    figures.push(Figure {
+        name: "bytes sent to the terminal for one slider step, worst of 2001",
+        value: Measure::Bytes(*bytes.last().unwrap_or(&0)),
+        samples: 2001,
+        goal: Measure::Bytes(300),
+    });
+    figures.push(Figure {
+        name: "bytes sent to the terminal for one slider step, median",
+        value: Measure::Bytes(bytes[bytes.len() / 2]),
+        samples: 2001,
+        goal: Measure::Bytes(300),
+    });
+    let first = median_of(51, || {
+        let counter = Counting::default();
+        let mut term = terminal(&counter);
+        let mut m = rating_model();
+        app::draw(&mut term, &mut m).expect("draw");
+    });
+    figures.push(Figure {
+        name: "first frame: protocol built, session made, full 80×24 frame drawn",
+        value: Measure::Time(first),
+        samples: 51,
+        goal: Measure::Time(Duration::from_millis(50)),
+    });
+    if let Some(f) = process_start() {
+        figures.push(f);
+    }
+    figures.extend(idle());
+    figures
+}
+
+/// The program started as a process: to its first frame and out again (headless, empty script).
+fn process_start() -> Option<Figure> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = temp_sessions("start");
+    std::fs::create_dir_all(&dir).ok()?;
+    let keys = dir.join("empty.keys");
+    std::fs::write(&keys, "").ok()?;
+    let mut n = 0;
+    let time = median_of(21, || {
+        n += 1;
+        let status = std::process::Command::new(&exe)
+            .args(["run", "--headless", "--group", "target", "--participant"])
+            .arg(format!("S{n}"))
+            .arg("--keys")
+            .arg(&keys)
+            .arg("--sessions")
+            .arg(&dir)
+            .stderr(std::process::Stdio::null())
+            .status();
+        assert!(status.is_ok_and(|s| s.success()), "the headless run works");
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+    Some(Figure {
+        name: "process start → first frame → exit (headless; includes the record's first fsync)",
+        value: Measure::Time(time),
+        samples: 21,
+        goal: Measure::Time(Duration::from_millis(50)),
+    })
+}
+
+/// Events that never come: the loop waits as it would for an idle participant.
+struct Idle {
+    until: Instant,
+    counter: Counting,
+    /// Bytes sent when the loop first asked for an event (after its entry frame).
+    at_first_wait: Option<u64>,
+}
+
+impl Events for Idle {
+    fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>> {
+        self.at_first_wait
+            .get_or_insert(self.counter.0.load(Ordering::Relaxed));
+        std::thread::sleep(timeout.min(self.until.saturating_duration_since(Instant::now())));
+        Ok(None)
+    }
+    fn exhausted(&self) -> bool {
+        Instant::now() >= self.until
+    }
+}
+
+/// Two seconds of a participant looking at the screen: bytes sent and CPU used after the first
+/// frame.
+fn idle() -> Vec<Figure> {
+    let dir = temp_sessions("idle");
+    let mut ctx = context(&dir);
+    let counter = Counting::default();
+    let mut term = terminal(&counter);
+    let mut m = rating_model();
+    let cpu0 = cpu_time();
+    let mut events = Idle {
+        until: Instant::now() + Duration::from_secs(2),
+        counter: counter.clone(),
+        at_first_wait: None,
+    };
+    let _ = app::run(&mut term, &mut events, &mut ctx, &mut m);
+    let _ = std::fs::remove_dir_all(&dir);
+    // The loop draws once on entry; what counts is what it sends while waiting after that.
+    let waiting = counter.0.load(Ordering::Relaxed) - events.at_first_wait.unwrap_or(0);
+    let mut out = vec![Figure {
+        name: "bytes sent while idle for 2 s (no redraws while nothing changes)",
+        value: Measure::Bytes(waiting),
+        samples: 1,
+        goal: Measure::Bytes(0),
+    }];
+    if let (Some(a), Some(b)) = (cpu0, cpu_time()) {
+        out.push(Figure {
+            name: "CPU time used while idle for 2 s (10 ms resolution)",
+            value: Measure::Time(b - a),
+            samples: 1,
+            goal: Measure::Time(Duration::from_millis(20)),
+        });
+    }
+    out
+}
