@@ -170,6 +170,7 @@ fn interactive(
     ctx: &mut Context,
     model: &mut Model,
 ) -> anyhow::Result<Exit> {
+    watchdog(Arc::clone(&ctx.stop));
     let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
     // Mouse reporting is optional: a terminal without it still works with the keys.
     let _ = execute!(io::stdout(), event::EnableMouseCapture);
@@ -177,6 +178,24 @@ fn interactive(
     let _ = execute!(io::stdout(), event::DisableMouseCapture);
     ratatui::restore();
     Ok(result?)
+}
+
+/// Makes sure a signal ends the program. The loop notices the signal within half a second and
+/// leaves cleanly; but when the terminal has gone away (a dropped SSH connection), crossterm's
+/// read can spin on end-of-file and never return to the loop, so after a grace period this
+/// thread restores what it can and exits. Every confirmed reward is already on disk, and a save
+/// cut short leaves the previous whole record (the store's rename protocol).
+fn watchdog(stop: Arc<AtomicBool>) {
+    std::thread::spawn(move || {
+        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let _ = execute!(io::stdout(), event::DisableMouseCapture);
+        ratatui::restore();
+        eprintln!("rewardlab: stopped by a signal; every confirmed reward is saved");
+        std::process::exit(0);
+    });
 }
 
 fn report(ctx: &Context, model: &Model, exit: &Exit) {
