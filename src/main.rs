@@ -11,7 +11,10 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::{event, execute};
+use rewardlab::robot::Robot;
+use rewardlab::robot::calibration::Calibration;
 use rewardlab::robot::sim::SimRobot;
+use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
 use rewardlab::tui::update::{Model, Screen};
@@ -37,6 +40,72 @@ enum Command {
     },
     /// Measure the speed figures quoted in the README (medians; build with --release).
     Bench,
+    /// The uArm Swift Pro: list serial ports, or check an arm before a session.
+    #[command(subcommand)]
+    Robot(RobotCommand),
+}
+
+#[derive(Debug, Subcommand)]
+enum RobotCommand {
+    /// List serial ports, marking the Swift Pro's (USB 2341:0042).
+    List,
+    /// Connect, report device, firmware and power, check reach, trace the workspace's border.
+    Check {
+        /// The arm's serial port, e.g. /dev/ttyACM0.
+        #[arg(long)]
+        port: String,
+        #[command(flatten)]
+        calibration: CalibrationArgs,
+    },
+}
+
+/// Where the workspace sits in the arm's frame.
+#[derive(Debug, Args, Default, Clone)]
+struct CalibrationArgs {
+    /// A JSON calibration file: {"centre": [200, 0], "z": 100, "up": [1, 0], "right": [0, -1], "speed": 200}.
+    #[arg(long, value_name = "FILE")]
+    uarm_calibration: Option<PathBuf>,
+    /// Robot X,Y of the workspace centre, mm (default 200,0).
+    #[arg(long, value_name = "X,Y")]
+    uarm_centre: Option<String>,
+    /// Working height Z, mm (default 100).
+    #[arg(long, value_name = "MM")]
+    uarm_z: Option<f64>,
+    /// Feed rate F of the moves (default 200).
+    #[arg(long, value_name = "F")]
+    uarm_speed: Option<f64>,
+}
+
+impl CalibrationArgs {
+    fn build(&self) -> anyhow::Result<Calibration> {
+        let mut c = match &self.uarm_calibration {
+            Some(path) => {
+                let text = std::fs::read_to_string(path).with_context(|| {
+                    format!("cannot read the calibration file {}", path.display())
+                })?;
+                serde_json::from_str(&text)
+                    .with_context(|| format!("calibration file {}", path.display()))?
+            }
+            None => Calibration::default(),
+        };
+        if let Some(centre) = &self.uarm_centre {
+            let parts: Vec<f64> = centre
+                .split(',')
+                .map(|v| v.trim().parse())
+                .collect::<Result<_, _>>()
+                .ok()
+                .filter(|v: &Vec<f64>| v.len() == 2)
+                .with_context(|| {
+                    format!("--uarm-centre {centre:?}: give two numbers, X,Y in mm (e.g. 200,0)")
+                })?;
+            c.centre = [parts[0], parts[1]];
+        }
+        c.z = self.uarm_z.unwrap_or(c.z);
+        c.speed = self.uarm_speed.unwrap_or(c.speed);
+        c.validate()
+            .map_err(|e| anyhow::anyhow!("calibration: {e}"))?;
+        Ok(c)
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -59,9 +128,11 @@ struct RunArgs {
     /// Where session records are kept.
     #[arg(long, default_value = "sessions")]
     sessions: PathBuf,
-    /// The robot: `sim` (simulated).
+    /// The robot: `sim` (simulated) or `uarm:PORT` (a uArm Swift Pro, e.g. uarm:/dev/ttyACM0).
     #[arg(long, default_value = "sim")]
     robot: String,
+    #[command(flatten)]
+    calibration: CalibrationArgs,
     /// Play keys from this file instead of the keyboard (see README, "Scripted input").
     #[arg(long)]
     keys: Option<PathBuf>,
@@ -76,6 +147,14 @@ fn main() -> ExitCode {
         Some(Command::Eval { input }) => eval(&input),
         Some(Command::Bench) => bench(),
         Some(Command::Run(args)) => run(args),
+        Some(Command::Robot(RobotCommand::List)) => {
+            rewardlab::robot::check::list(&mut io::stdout().lock())
+                .map(|_| ExitCode::SUCCESS)
+                .map_err(anyhow::Error::from)
+        }
+        Some(Command::Robot(RobotCommand::Check { port, calibration })) => {
+            robot_check(&port, &calibration)
+        }
         None => run(RunArgs {
             sessions: PathBuf::from("sessions"),
             robot: "sim".into(),
@@ -96,13 +175,8 @@ fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         Some(p) => Protocol::load(p).map_err(anyhow::Error::msg)?,
         None => Protocol::default_protocol(),
     };
-    if args.robot != "sim" {
-        bail!(
-            "unknown robot `{}`: this version drives only the simulated robot (`--robot sim`)",
-            args.robot
-        );
-    }
     let store = Store::open(&args.sessions)?;
+    let robot = make_robot(&args.robot, &args.calibration)?;
     let events: Box<dyn Events> = match &args.keys {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -122,20 +196,20 @@ fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         signal_hook::flag::register(signal, Arc::clone(&stop))
             .context("cannot watch for signals")?;
     }
-    let mut ctx = Context {
+    let group = args.group.map(|g| match g {
+        GroupArg::Target => Group::Target,
+        GroupArg::Control => Group::Control,
+    });
+    let protocol_given = args.protocol.is_some();
+    let mut ctx = Context::new(
         store,
         protocol,
-        protocol_given: args.protocol.is_some(),
-        group: args.group.map(|g| match g {
-            GroupArg::Target => Group::Target,
-            GroupArg::Control => Group::Control,
-        }),
-        robot: Box::new(SimRobot::default()),
-        exit_when_done: args.headless,
+        protocol_given,
+        group,
+        robot,
+        args.headless,
         stop,
-        lock: None,
-        save_error: None,
-    };
+    );
     let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
     let mut model = Model::new(
         Screen::IdEntry {
@@ -218,6 +292,29 @@ fn report(ctx: &Context, model: &Model, exit: &Exit) {
             path.display()
         );
     }
+}
+
+/// `sim`, or `uarm:PORT`: connected, powered and checked for reach before anyone starts.
+fn make_robot(spec: &str, calibration: &CalibrationArgs) -> anyhow::Result<Box<dyn Robot>> {
+    if spec == "sim" {
+        return Ok(Box::new(SimRobot::default()));
+    }
+    let Some(port) = spec.strip_prefix("uarm:").filter(|p| !p.is_empty()) else {
+        bail!(
+            "unknown robot `{spec}`: use `sim` or `uarm:PORT` (e.g. uarm:/dev/ttyACM0; `rewardlab robot list` shows the ports)"
+        );
+    };
+    let calibration = calibration.build()?;
+    let link = open_port(port)?;
+    let mut arm = Uarm::connect(link, port, calibration, Timeouts::default())?;
+    arm.check_reach()?;
+    Ok(Box::new(arm))
+}
+
+fn robot_check(port: &str, calibration: &CalibrationArgs) -> anyhow::Result<ExitCode> {
+    let calibration = calibration.build()?;
+    rewardlab::robot::check::check(port, calibration, &mut io::stdout().lock())?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn eval(input: &Path) -> anyhow::Result<ExitCode> {

@@ -78,17 +78,15 @@ fn cpu_time() -> Option<Duration> {
 }
 
 fn context(dir: &std::path::Path) -> Context {
-    Context {
-        store: Store::open(dir).expect("a temporary folder"),
-        protocol: Protocol::default_protocol(),
-        protocol_given: false,
-        group: Some(Group::Target),
-        robot: Box::new(SimRobot::default()),
-        exit_when_done: true,
-        stop: Arc::new(AtomicBool::new(false)),
-        lock: None,
-        save_error: None,
-    }
+    Context::new(
+        Store::open(dir).expect("a temporary folder"),
+        Protocol::default_protocol(),
+        false,
+        Some(Group::Target),
+        Box::new(SimRobot::default()),
+        true,
+        Arc::new(AtomicBool::new(false)),
+    )
 }
 
 /// Peak memory after a whole headless session. Run it first: the peak is the process's.

@@ -1,7 +1,11 @@
 //! The robot behind a trait: the study asks it to follow a trajectory of the learnt policy and
 //! hears back how far it got. The simulation is the default; the uArm driver plugs in here.
 
+pub mod calibration;
+pub mod check;
+pub mod gcode;
 pub mod sim;
+pub mod uarm;
 
 use crate::teach::State;
 
@@ -37,10 +41,18 @@ pub struct Report {
 }
 
 /// A robot that can follow a trajectory in the workspace.
-pub trait Robot {
+pub trait Robot: Send {
     /// How the record names it (`sim`, `uarm:/dev/ttyACM0`).
     fn name(&self) -> String;
     /// Follows the waypoints (workspace mm) in order. `progress` hears the number reached so
     /// far and answers whether to go on (false: stop at once).
     fn follow(&mut self, waypoints: &[State], progress: &mut dyn FnMut(usize) -> bool) -> Report;
+    /// Whether it moves in real time (the screen then follows its progress, not a timer).
+    fn live(&self) -> bool {
+        false
+    }
+    /// What the record should keep of it: firmware, calibration.
+    fn settings(&self) -> Option<serde_json::Value> {
+        None
+    }
 }

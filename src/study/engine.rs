@@ -5,8 +5,8 @@
 use super::outcome;
 use super::protocol::{Group, Protocol, SliderSpec};
 use super::record::{
-    Assignment, FORMAT, PairRecord, PhaseRecord, Record, Revision, RobotRun, Sitting, SliderMove,
-    Status, program,
+    Assignment, FORMAT, PairRecord, PhaseRecord, Record, Revision, RobotChange, RobotRun, Sitting,
+    SliderMove, Status, program,
 };
 use crate::teach::State;
 
@@ -385,12 +385,26 @@ impl Session {
         vec![Effect::Save]
     }
 
-    /// Switches the robot recorded for later runs (after a fault, to the simulation).
-    pub fn set_robot(&mut self, robot: &str) {
-        self.robot = robot.to_string();
+    /// Records what the robot of this sitting said of itself (firmware, calibration).
+    pub fn describe_robot(&mut self, settings: Option<serde_json::Value>) {
         if let Some(s) = self.record.sittings.last_mut() {
-            s.robot = robot.to_string();
+            s.robot_settings = settings;
         }
+    }
+
+    /// Switches to another robot for the runs to come (after a fault, to the simulation), and
+    /// records the switch and why. Returns the effect of saving it.
+    pub fn switch_robot(&mut self, to: &str, reason: &str, now_ms: u64) -> Vec<Effect> {
+        let from = std::mem::replace(&mut self.robot, to.to_string());
+        if let Some(s) = self.record.sittings.last_mut() {
+            s.robot_changes.push(RobotChange {
+                at_ms: now_ms,
+                from,
+                to: to.to_string(),
+                reason: reason.to_string(),
+            });
+        }
+        vec![Effect::Save]
     }
 }
 
@@ -399,6 +413,8 @@ fn sitting(robot: &str, now_ms: u64) -> Sitting {
         started_ms: now_ms,
         program: program(),
         robot: robot.to_string(),
+        robot_settings: None,
+        robot_changes: Vec::new(),
     }
 }
 

@@ -152,6 +152,25 @@ pub struct Sitting {
     pub program: String,
     /// `sim`, or the arm's port.
     pub robot: String,
+    /// What the robot said of itself (firmware, calibration), when it is real.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot_settings: Option<serde_json::Value>,
+    /// Switches of robot during the sitting (after a fault, to the simulation).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robot_changes: Vec<RobotChange>,
+}
+
+/// The experimenter's choice after a robot fault.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotChange {
+    /// When, ms since the Unix epoch.
+    pub at_ms: u64,
+    /// The robot before.
+    pub from: String,
+    /// The robot after.
+    pub to: String,
+    /// Why (the fault).
+    pub reason: String,
 }
 
 /// A participant's whole session.

@@ -31,6 +31,10 @@ pub enum Action {
     No,
     /// A character typed into a text field.
     Type(char),
+    /// Stop the robot at once (Space or Esc while it moves).
+    StopRobot,
+    /// After a robot fault: go on with the simulated robot.
+    UseSimulation,
     /// The terminal changed size: redraw.
     Redraw,
     /// Time passed: advance an animation.

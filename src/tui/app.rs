@@ -3,7 +3,7 @@
 
 use std::io;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use ratatui::Terminal;
@@ -13,11 +13,13 @@ use ratatui::crossterm::event::{self, Event, MouseButton, MouseEventKind};
 use super::action::Action;
 use super::keymap;
 use super::ui;
-use super::update::{AppEffect, Model, Screen, update};
-use crate::robot::Robot;
+use super::update::{AppEffect, Model, Overlay, Screen, update};
+use crate::robot::sim::SimRobot;
+use crate::robot::{Outcome, Report, Robot};
 use crate::study::record::Assignment;
 use crate::study::store::{Lock, validate_id};
 use crate::study::{Group, Input, Protocol, Session, Stage, Store};
+use crate::teach::State;
 
 /// Where events come from.
 pub trait Events {
@@ -81,8 +83,12 @@ pub struct Context {
     pub protocol_given: bool,
     /// The group given on the command line, if any.
     pub group: Option<Group>,
-    /// The robot.
-    pub robot: Box<dyn Robot>,
+    /// The robot (away in its thread while it runs in the background).
+    pub robot: Option<Box<dyn Robot>>,
+    /// Run the robot in a thread so the screen stays live (interactive); headless runs wait.
+    pub background_robot: bool,
+    /// The robot's run under way in the background.
+    pub job: Option<RobotJob>,
     /// Exit when the session is complete instead of waiting on its last screen (headless).
     pub exit_when_done: bool,
     /// Set by a signal handler (SIGTERM, SIGHUP, SIGINT): leave cleanly.
@@ -91,6 +97,47 @@ pub struct Context {
     pub lock: Option<Lock>,
     /// The last save error, kept to report at exit.
     pub save_error: Option<String>,
+}
+
+/// A robot run in its own thread.
+pub struct RobotJob {
+    handle: std::thread::JoinHandle<(Box<dyn Robot>, Report)>,
+    reached: Arc<AtomicUsize>,
+    abort: Arc<AtomicBool>,
+}
+
+impl Context {
+    /// A context with the robot given, idle.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        store: Store,
+        protocol: Protocol,
+        protocol_given: bool,
+        group: Option<Group>,
+        robot: Box<dyn Robot>,
+        headless: bool,
+        stop: Arc<AtomicBool>,
+    ) -> Context {
+        Context {
+            store,
+            protocol,
+            protocol_given,
+            group,
+            robot: Some(robot),
+            background_robot: !headless,
+            job: None,
+            exit_when_done: headless,
+            stop,
+            lock: None,
+            save_error: None,
+        }
+    }
+
+    fn robot_name(&self) -> String {
+        self.robot
+            .as_ref()
+            .map_or_else(|| "sim".into(), |r| r.name())
+    }
 }
 
 /// How the loop ended.
@@ -134,14 +181,26 @@ where
         if done && ctx.exit_when_done {
             return Ok(Exit::Quit);
         }
+        if let Some(effects) = poll_robot(ctx, model) {
+            dirty = true;
+            if perform(ctx, model, effects) {
+                draw(terminal, model)?;
+                return Ok(Exit::Quit);
+            }
+        }
         // Idle: wake rarely (only to notice a signal) and draw nothing.
-        let timeout = if model.animating() {
+        let timeout = if model.animating() || ctx.job.is_some() {
             Duration::from_millis(40)
         } else {
             Duration::from_millis(500)
         };
         let action = match events.next(timeout)? {
             Some(ev) => translate(model, ev),
+            // A script that has ended still waits for the robot's run under way.
+            None if events.exhausted() && ctx.job.is_some() => {
+                std::thread::sleep(Duration::from_millis(5));
+                None
+            }
             None if events.exhausted() => return Ok(Exit::ScriptEnded),
             None if model.animating() => Some(Action::Tick),
             None => None,
@@ -194,18 +253,27 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
             AppEffect::Quit => return true,
             AppEffect::Save => save(ctx, model),
             AppEffect::RunRobot(waypoints) => {
-                let report = ctx
-                    .robot
-                    .follow(&waypoints, &mut |_| !ctx.stop.load(Ordering::Relaxed));
-                let done = Input::RobotDone {
-                    reached: report.reached,
-                    outcome: report.outcome.label(),
-                };
-                queue.extend(model.input(done, now_ms()));
+                if let Some(effects) = start_robot(ctx, model, waypoints) {
+                    queue.extend(effects);
+                }
+            }
+            AppEffect::StopRobot => {
+                if let Some(job) = &ctx.job {
+                    job.abort.store(true, Ordering::Relaxed);
+                }
+            }
+            AppEffect::UseSimulation(why) => {
+                ctx.robot = Some(Box::new(SimRobot::default()));
+                model.live_robot = false;
+                if let Screen::Session(s) = &mut model.screen {
+                    let effects = s.switch_robot("sim", &why, now_ms());
+                    queue.extend(model.engine_effects(effects));
+                }
             }
             AppEffect::Open(id) => match open(ctx, &id) {
                 Ok((session, effects)) => {
                     model.screen = Screen::Session(Box::new(session));
+                    describe_robot(ctx, model);
                     save(ctx, model);
                     queue.extend(model.engine_effects(effects));
                 }
@@ -219,6 +287,77 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
         }
     }
     false
+}
+
+/// Starts the robot on the waypoints: in a thread (the effects come later, from `poll_robot`),
+/// or at once, returning the effects of its report.
+fn start_robot(
+    ctx: &mut Context,
+    model: &mut Model,
+    waypoints: Vec<State>,
+) -> Option<Vec<AppEffect>> {
+    let mut robot = ctx.robot.take()?;
+    let abort = Arc::new(AtomicBool::new(false));
+    let reached = Arc::new(AtomicUsize::new(0));
+    if !ctx.background_robot {
+        let stop = Arc::clone(&ctx.stop);
+        let report = robot.follow(&waypoints, &mut |_| !stop.load(Ordering::Relaxed));
+        ctx.robot = Some(robot);
+        return Some(robot_done(model, report));
+    }
+    let (a, r, stop) = (
+        Arc::clone(&abort),
+        Arc::clone(&reached),
+        Arc::clone(&ctx.stop),
+    );
+    let handle = std::thread::spawn(move || {
+        let report = robot.follow(&waypoints, &mut |k| {
+            r.store(k, Ordering::Relaxed);
+            !a.load(Ordering::Relaxed) && !stop.load(Ordering::Relaxed)
+        });
+        (robot, report)
+    });
+    ctx.job = Some(RobotJob {
+        handle,
+        reached,
+        abort,
+    });
+    None
+}
+
+/// Follows a background run: the drawn path keeps up with a live robot, and a finished run's
+/// report goes to the engine. `None` when nothing changed.
+fn poll_robot(ctx: &mut Context, model: &mut Model) -> Option<Vec<AppEffect>> {
+    let job = ctx.job.as_ref()?;
+    let reached = job.reached.load(Ordering::Relaxed);
+    let mut changed = false;
+    if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
+        let shown = reached.max(1).min(a.waypoints.len());
+        changed = shown != a.shown;
+        a.shown = shown;
+    }
+    if !job.handle.is_finished() {
+        return changed.then(Vec::new);
+    }
+    let job = ctx.job.take()?;
+    let (robot, report) = job.handle.join().ok()?;
+    ctx.robot = Some(robot);
+    Some(robot_done(model, report))
+}
+
+/// Hands a robot's report to the engine; a fault opens the experimenter's choice.
+fn robot_done(model: &mut Model, report: Report) -> Vec<AppEffect> {
+    if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
+        a.shown = report.reached.max(1).min(a.waypoints.len());
+    }
+    if let Outcome::Fault(why) = &report.outcome {
+        model.overlay = Some(Overlay::RobotFault(why.clone()));
+    }
+    let done = Input::RobotDone {
+        reached: report.reached,
+        outcome: report.outcome.label(),
+    };
+    model.input(done, now_ms())
 }
 
 fn save(ctx: &mut Context, model: &mut Model) {
@@ -241,7 +380,7 @@ pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::E
     // One participant at a time per process: let go of any earlier one first.
     ctx.lock = None;
     let lock = ctx.store.lock(id).map_err(|e| e.to_string())?;
-    let robot = ctx.robot.name();
+    let robot = ctx.robot_name();
     let now = now_ms();
     let opened = match ctx.store.load(id).map_err(|e| e.to_string())? {
         Some(record) => {
@@ -273,11 +412,23 @@ pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::E
     Ok(opened)
 }
 
+/// Tells the session and the screen what the robot is.
+fn describe_robot(ctx: &Context, model: &mut Model) {
+    let Some(robot) = ctx.robot.as_ref() else {
+        return;
+    };
+    model.live_robot = robot.live();
+    if let Screen::Session(s) = &mut model.screen {
+        s.describe_robot(robot.settings());
+    }
+}
+
 /// Opens the session of a participant given on the command line, before any drawing, so that
 /// a refused ID or a locked record is reported as an error of the command.
 pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), String> {
     let (session, effects) = open(ctx, id)?;
     model.screen = Screen::Session(Box::new(session));
+    describe_robot(ctx, model);
     save(ctx, model);
     let effects = model.engine_effects(effects);
     perform(ctx, model, effects);

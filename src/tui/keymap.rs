@@ -16,6 +16,8 @@ pub enum Mode {
     QuitQuestion,
     /// The help overlay is open.
     Help,
+    /// The robot failed: the experimenter chooses how to go on.
+    RobotFault,
 }
 
 /// A key with its modifiers, as bound.
@@ -112,6 +114,18 @@ pub const SESSION: &[Binding] = &[
         "back to the previous pair",
     ),
     (
+        plain(KeyCode::Char(' ')),
+        Action::StopRobot,
+        "Space",
+        "stop the robot at once",
+    ),
+    (
+        plain(KeyCode::Esc),
+        Action::StopRobot,
+        "Esc",
+        "stop the robot at once",
+    ),
+    (
         plain(KeyCode::Char('p')),
         Action::TogglePolar,
         "p",
@@ -148,6 +162,22 @@ const HELP: &[Binding] = &[
     (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
+const ROBOT_FAULT: &[Binding] = &[
+    (
+        plain(KeyCode::Char('s')),
+        Action::UseSimulation,
+        "s",
+        "go on with the simulated robot",
+    ),
+    (
+        plain(KeyCode::Char('q')),
+        Action::Yes,
+        "q",
+        "stop the session (everything is saved)",
+    ),
+    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+];
+
 const ID_ENTRY: &[Binding] = &[
     (plain(KeyCode::Enter), Action::Confirm, "Enter", "start"),
     (
@@ -167,6 +197,7 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
         Mode::Session => SESSION,
         Mode::QuitQuestion => QUIT_QUESTION,
         Mode::Help => HELP,
+        Mode::RobotFault => ROBOT_FAULT,
     }
 }
 

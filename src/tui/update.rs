@@ -25,12 +25,14 @@ pub enum Screen {
 }
 
 /// A window over the screen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Overlay {
     /// The key help.
     Help,
     /// "Quit now?"
     QuitQuestion,
+    /// The robot failed with this message: simulate, or stop?
+    RobotFault(String),
 }
 
 /// The robot's trajectory being drawn.
@@ -53,6 +55,8 @@ pub struct Model {
     pub polar: bool,
     /// The robot's run, while it is drawn.
     pub animation: Option<Animation>,
+    /// The robot moves in real time: the animation follows its progress, not the clock.
+    pub live_robot: bool,
     /// Complete animations at once (headless runs).
     pub instant: bool,
     /// Colour allowed (not under `NO_COLOR`).
@@ -70,6 +74,10 @@ pub enum AppEffect {
     Save,
     /// Have the robot follow the waypoints, then report with `Input::RobotDone`.
     RunRobot(Vec<State>),
+    /// Stop the robot's run at once.
+    StopRobot,
+    /// Replace the faulty robot with the simulation, for this reason.
+    UseSimulation(String),
     /// Open (create or resume) this participant's session.
     Open(String),
     /// Leave the program.
@@ -84,6 +92,7 @@ impl Model {
             overlay: None,
             polar: false,
             animation: None,
+            live_robot: false,
             instant,
             color,
             notice: None,
@@ -101,9 +110,10 @@ impl Model {
 
     /// Which key table applies now.
     pub fn mode(&self) -> Mode {
-        match (self.overlay, &self.screen) {
+        match (&self.overlay, &self.screen) {
             (Some(Overlay::Help), _) => Mode::Help,
             (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
+            (Some(Overlay::RobotFault(_)), _) => Mode::RobotFault,
             (None, Screen::IdEntry { .. }) => Mode::IdEntry,
             (None, Screen::Session(_)) => Mode::Session,
         }
@@ -132,7 +142,11 @@ impl Model {
             .filter_map(|e| match e {
                 Effect::Save => Some(AppEffect::Save),
                 Effect::RunRobot { waypoints } => {
-                    let shown = if self.instant { waypoints.len() } else { 1 };
+                    let shown = if self.instant && !self.live_robot {
+                        waypoints.len()
+                    } else {
+                        1
+                    };
                     self.animation = Some(Animation {
                         waypoints: waypoints.clone(),
                         shown,
@@ -151,12 +165,23 @@ pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
         return vec![AppEffect::Quit];
     }
     if action == Action::Tick {
-        if let Some(a) = m.animation.as_mut() {
+        if let Some(a) = m.animation.as_mut().filter(|_| !m.live_robot) {
             a.shown = (a.shown + STEPS_PER_TICK).min(a.waypoints.len());
         }
         return vec![];
     }
-    match m.overlay {
+    match &m.overlay {
+        Some(Overlay::RobotFault(why)) => {
+            return match action {
+                Action::UseSimulation => {
+                    let why = why.clone();
+                    m.overlay = None;
+                    vec![AppEffect::UseSimulation(why)]
+                }
+                Action::Yes => vec![AppEffect::Quit],
+                _ => vec![],
+            };
+        }
         Some(Overlay::Help) => {
             if matches!(action, Action::No | Action::Help) {
                 m.overlay = None;
@@ -211,12 +236,14 @@ fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> 
             m.polar = !m.polar;
             vec![]
         }
+        Action::StopRobot if m.animating() => vec![AppEffect::StopRobot],
         Action::Quit if stage == Stage::Done => vec![AppEffect::Quit],
         Action::Quit => {
             m.overlay = Some(Overlay::QuitQuestion);
             vec![]
         }
         Action::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
+        Action::Confirm if m.animating() && m.live_robot => vec![],
         Action::Confirm if m.animating() => {
             // The first Enter during the robot's run shows all of it; the next one goes on.
             if let Some(a) = m.animation.as_mut() {

@@ -23,17 +23,15 @@ pub struct Run {
 }
 
 pub fn context(dir: &Path, group: Option<Group>) -> Context {
-    Context {
-        store: Store::open(dir).unwrap(),
-        protocol: Protocol::default_protocol(),
-        protocol_given: false,
+    Context::new(
+        Store::open(dir).unwrap(),
+        Protocol::default_protocol(),
+        false,
         group,
-        robot: Box::new(SimRobot::default()),
-        exit_when_done: true,
-        stop: Arc::new(AtomicBool::new(false)),
-        lock: None,
-        save_error: None,
-    }
+        Box::new(SimRobot::default()),
+        true,
+        Arc::new(AtomicBool::new(false)),
+    )
 }
 
 /// Plays `keys` through the app loop at `size`, as `--headless` does.

@@ -37,9 +37,10 @@ pub fn render(m: &Model, frame: &mut Frame) {
         Screen::IdEntry { text, error } => id_entry(frame, theme, text, error.as_deref()),
         Screen::Session(s) => session(frame, m, theme, s),
     }
-    match m.overlay {
+    match &m.overlay {
         Some(Overlay::Help) => help(frame, theme, m.mode()),
         Some(Overlay::QuitQuestion) => quit_question(frame, theme),
+        Some(Overlay::RobotFault(why)) => robot_fault(frame, theme, why),
         None => {}
     }
 }
@@ -229,6 +230,25 @@ fn quit_question(frame: &mut Frame, t: Theme) {
         Line::from("y = quit    n = stay"),
     ];
     let area = centered(frame.area(), 50, 8);
+    frame.render_widget(Clear, area);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered()),
+        area,
+    );
+}
+
+fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
+    let lines = vec![
+        Line::styled("The robot stopped with a fault", t.strong()),
+        Line::from(""),
+        Line::from(why.to_string()),
+        Line::from(""),
+        Line::from("For the experimenter: every answer is saved."),
+        Line::from("s = go on with the simulated robot    q = stop the session"),
+    ];
+    let area = centered(frame.area(), 64, 12);
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)

@@ -1,0 +1,134 @@
+//! How the study's workspace sits in the arm's frame: where its centre is, at what height the
+//! arm works, which way the screen's axes point, and how fast it moves. Recorded in the session.
+
+use serde::{Deserialize, Serialize};
+
+use super::gcode::Point;
+use crate::teach::{State, WORKSPACE_HALF};
+
+/// The workspace mapped onto the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Calibration {
+    /// Robot (X, Y) of the workspace centre, mm.
+    pub centre: [f64; 2],
+    /// Working height Z, mm.
+    pub z: f64,
+    /// The robot (X, Y) direction of screen-up (the workspace's +r2), a unit vector.
+    pub up: [f64; 2],
+    /// The robot (X, Y) direction of screen-right (the workspace's +r1), a unit vector.
+    pub right: [f64; 2],
+    /// Feed rate of the moves (`F`).
+    pub speed: f64,
+}
+
+impl Default for Calibration {
+    fn default() -> Self {
+        Calibration {
+            centre: [200.0, 0.0],
+            z: 100.0,
+            up: [1.0, 0.0],
+            right: [0.0, -1.0],
+            speed: 200.0,
+        }
+    }
+}
+
+impl Calibration {
+    /// Checks the values: finite, unit and perpendicular axes, a positive speed.
+    pub fn validate(&self) -> Result<(), String> {
+        let all = [
+            self.centre[0],
+            self.centre[1],
+            self.z,
+            self.up[0],
+            self.up[1],
+            self.right[0],
+            self.right[1],
+            self.speed,
+        ];
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err("every calibration value must be a finite number".into());
+        }
+        let norm = |a: [f64; 2]| (a[0] * a[0] + a[1] * a[1]).sqrt();
+        let dot = self.up[0] * self.right[0] + self.up[1] * self.right[1];
+        if (norm(self.up) - 1.0).abs() > 1e-6
+            || (norm(self.right) - 1.0).abs() > 1e-6
+            || dot.abs() > 1e-6
+        {
+            return Err(
+                "`up` and `right` must be perpendicular unit vectors, e.g. [1, 0] and [0, -1]"
+                    .into(),
+            );
+        }
+        if !(self.speed > 0.0 && self.speed <= 250.0) {
+            return Err(format!("`speed` must be in (0, 250] (got {})", self.speed));
+        }
+        Ok(())
+    }
+
+    /// A workspace state in the arm's frame.
+    pub fn to_robot(&self, x: State) -> Point {
+        Point {
+            x: self.centre[0] + self.right[0] * x.x + self.up[0] * x.y,
+            y: self.centre[1] + self.right[1] * x.x + self.up[1] * x.y,
+            z: self.z,
+        }
+    }
+
+    /// The four corners of the workspace, in the arm's frame.
+    pub fn corners(&self) -> [Point; 4] {
+        let h = WORKSPACE_HALF;
+        [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(a, b)| self.to_robot(State::new(a, b)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn screen_up_is_robot_forward_and_screen_right_is_robot_minus_y() {
+        let c = Calibration::default();
+        assert_eq!(
+            c.to_robot(State::new(0.0, 0.0)),
+            Point {
+                x: 200.0,
+                y: 0.0,
+                z: 100.0
+            }
+        );
+        assert_eq!(
+            c.to_robot(State::new(0.0, 70.0)),
+            Point {
+                x: 270.0,
+                y: 0.0,
+                z: 100.0
+            }
+        );
+        assert_eq!(
+            c.to_robot(State::new(70.0, 0.0)),
+            Point {
+                x: 200.0,
+                y: -70.0,
+                z: 100.0
+            }
+        );
+        assert!(c.validate().is_ok());
+    }
+
+    #[test]
+    fn bad_axes_and_speeds_are_refused() {
+        let c = Calibration {
+            up: [1.0, 0.0],
+            right: [1.0, 0.0],
+            ..Calibration::default()
+        };
+        assert!(c.validate().is_err());
+        let c = Calibration {
+            speed: 0.0,
+            ..Calibration::default()
+        };
+        assert!(c.validate().is_err());
+    }
+}

@@ -1,0 +1,170 @@
+//! A participant's session driving the emulated uArm: the run recorded with the arm's settings,
+//! the stop key, and the experimenter's choice after a fault.
+
+mod common;
+mod emulator;
+
+use std::time::Duration;
+
+use common::play;
+use emulator::{Options, start};
+use rewardlab::robot::calibration::Calibration;
+use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::study::Group;
+use rewardlab::tui::app::Exit;
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rewardlab-uarm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn context_with_arm(
+    dir: &std::path::Path,
+    emu: &emulator::Emulator,
+    background: bool,
+) -> rewardlab::tui::app::Context {
+    let timeouts = Timeouts {
+        command: Duration::from_millis(500),
+        motion: Duration::from_millis(800),
+        ready: Duration::from_secs(2),
+    };
+    let arm = Uarm::connect(
+        open_port(&emu.path).unwrap(),
+        &emu.path,
+        Calibration::default(),
+        timeouts,
+    )
+    .unwrap();
+    let mut ctx = common::context(dir, Some(Group::Control));
+    ctx.robot = Some(Box::new(arm));
+    ctx.background_robot = background;
+    ctx
+}
+
+/// Welcome, P1's instructions and its 8 pairs.
+const ONE_PHASE: &str = "Enter Enter Enter Enter Enter Enter Enter Enter Enter Enter";
+
+#[test]
+fn the_arm_runs_the_learnt_policy_and_the_record_keeps_its_settings() {
+    let emu = start(Options::default());
+    let dir = temp("run");
+    let mut ctx = context_with_arm(&dir, &emu, false);
+    let run = play(&mut ctx, Some("U1"), ONE_PHASE, (80, 24)).unwrap();
+    let record = run.record.unwrap();
+    let robot = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .as_ref()
+        .unwrap();
+    assert_eq!(robot.outcome, "completed");
+    assert_eq!(robot.reached, 100);
+    assert!(robot.robot.starts_with("uarm:"));
+    assert_eq!(emu.moves().len(), 100);
+    let settings = record.sittings[0].robot_settings.as_ref().unwrap();
+    assert_eq!(settings["firmware"], "V4.10.0");
+    assert_eq!(settings["calibration"]["centre"][0], 200.0);
+}
+
+#[test]
+fn space_stops_the_arm_at_once() {
+    let emu = start(Options {
+        move_time: Duration::from_millis(20),
+        ..Options::default()
+    });
+    let dir = temp("stop");
+    let mut ctx = context_with_arm(&dir, &emu, true);
+    let run = play(
+        &mut ctx,
+        Some("U2"),
+        &format!("{ONE_PHASE} Space"),
+        (80, 24),
+    )
+    .unwrap();
+    let robot = run.record.unwrap().phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert_eq!(robot.outcome, "stopped");
+    assert!(robot.reached < 100, "reached {}", robot.reached);
+    assert!(emu.commands().iter().any(|c| c == "RESET"));
+}
+
+#[test]
+fn after_a_fault_the_experimenter_goes_on_with_the_simulation() {
+    let emu = start(Options {
+        hang_up_after_moves: Some(20),
+        ..Options::default()
+    });
+    let dir = temp("fault-sim");
+    let mut ctx = context_with_arm(&dir, &emu, false);
+    let run = play(&mut ctx, Some("U3"), ONE_PHASE, (80, 24)).unwrap();
+    assert!(run.screen.contains("fault"), "{}", run.screen);
+    assert!(run.screen.contains("simulated robot"), "{}", run.screen);
+    // s: the simulation from now on; the session goes on to P2.
+    let emu = start(Options {
+        hang_up_after_moves: Some(20),
+        ..Options::default()
+    });
+    let dir = temp("fault-sim-2");
+    let mut ctx = context_with_arm(&dir, &emu, false);
+    let run = play(
+        &mut ctx,
+        Some("U3"),
+        &format!("{ONE_PHASE} s Enter Enter Enter"),
+        (80, 24),
+    );
+    let run = run.unwrap();
+    let record = run.record.unwrap();
+    let p1 = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert!(
+        p1.outcome
+            .starts_with("fault: the connection to the arm was lost"),
+        "{}",
+        p1.outcome
+    );
+    let changes = &record.sittings.last().unwrap().robot_changes;
+    assert!(
+        changes
+            .iter()
+            .any(|c| c.to == "sim" && c.from.starts_with("uarm:")),
+        "{changes:?}"
+    );
+    assert!(
+        run.screen.contains("move 1 of 8") || run.screen.contains("move 2 of 8"),
+        "{}",
+        run.screen
+    );
+}
+
+#[test]
+fn after_a_fault_the_experimenter_may_stop_the_session() {
+    let emu = start(Options {
+        fail: Some(("G0".into(), 27)),
+        ..Options::default()
+    });
+    let dir = temp("fault-stop");
+    let mut ctx = context_with_arm(&dir, &emu, false);
+    let run = play(&mut ctx, Some("U4"), &format!("{ONE_PHASE} q"), (80, 24)).unwrap();
+    assert_eq!(run.exit, Exit::Quit);
+    let record = run.record.unwrap();
+    let robot = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert!(robot.outcome.contains("detached"), "{}", robot.outcome);
+}
