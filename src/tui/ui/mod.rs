@@ -130,7 +130,7 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     }
     frame.render_widget(&view, a.canvas);
 
-    let panel = panel::text(s, t, m.animating());
+    let panel = panel::text(s, t, m.animating(), m.live_robot);
     frame.render_widget(
         Paragraph::new(panel)
             .wrap(Wrap { trim: true })

@@ -8,7 +8,7 @@ use crate::study::record::PhaseResult;
 use crate::study::{Session, Stage};
 
 /// The panel's text for the session's current stage.
-pub fn text(s: &Session, theme: Theme, robot_running: bool) -> Text<'static> {
+pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<'static> {
     let t = theme;
     let phases = &s.protocol().phases;
     let mut lines: Vec<Line> = Vec::new();
@@ -95,6 +95,7 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool) -> Text<'static> {
                 result,
                 s.record().phases[phase].guided,
                 robot_running,
+                live,
             );
         }
         Stage::Done => {
@@ -136,6 +137,7 @@ fn learnt(
     result: Option<&PhaseResult>,
     guided: bool,
     running: bool,
+    live: bool,
 ) {
     lines.push(Line::styled(
         "The robot learnt from your rewards",
@@ -159,10 +161,10 @@ fn learnt(
         ));
         lines.push(Line::from(""));
     }
-    let next = if running {
-        "The robot is moving… (Enter shows the whole path)"
-    } else {
-        "Press Enter to continue."
+    let next = match (running, live) {
+        (true, true) => "The robot arm is moving… (Space or Esc stops it)",
+        (true, false) => "The robot is moving… (Enter shows the whole path)",
+        _ => "Press Enter to continue.",
     };
     lines.push(Line::styled(next, t.strong()));
 }
