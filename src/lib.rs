@@ -1,6 +1,7 @@
 //! rewardlab: runs the study of "Training People to Reward Robots" — participants reward a
 //! robot arm's state–action pairs, the robot learns with LSPI, machine teaching guides them.
 
+pub mod analysis;
 pub mod bench;
 pub mod eval;
 pub mod robot;

@@ -1,0 +1,55 @@
+//! The rank tests against scipy's answers (tests/data: the shared cases and edge cases).
+
+use rewardlab::analysis::stats::{mann_whitney_u, wilcoxon};
+use serde_json::Value;
+
+fn check(file: &str) {
+    let data: Value = serde_json::from_str(file).unwrap();
+    let mut n = 0;
+    for case in data["cases"].as_array().unwrap() {
+        let x: Vec<f64> = serde_json::from_value(case["x"].clone()).unwrap();
+        let y: Vec<f64> = serde_json::from_value(case["y"].clone()).unwrap();
+        let note = case["note"].as_str().unwrap();
+        let got = match case["test"].as_str().unwrap() {
+            "wilcoxon" => wilcoxon(&x, &y),
+            _ => mann_whitney_u(&x, &y),
+        }
+        .unwrap();
+        match case["statistic"].as_f64() {
+            Some(s) => assert!(
+                (got.statistic - s).abs() < 1e-9,
+                "{note}: statistic {} vs {s}",
+                got.statistic
+            ),
+            None => assert!(got.statistic.is_nan(), "{note}"),
+        }
+        match case["p"].as_f64() {
+            Some(p) => assert!(
+                (got.p - p).abs() <= 1e-9 * p.max(1e-300) + 1e-15,
+                "{note}: p {} vs {p} ({:?})",
+                got.p,
+                got.method
+            ),
+            None => assert!(got.p.is_nan(), "{note}: p {}", got.p),
+        }
+        n += 1;
+    }
+    assert!(n > 5);
+}
+
+#[test]
+fn the_shared_cases_match_scipy() {
+    check(include_str!("data/rank_tests.json"));
+}
+
+#[test]
+fn edge_cases_match_scipy() {
+    check(include_str!("data/rank_edge_cases.json"));
+}
+
+#[test]
+fn unequal_or_empty_samples_are_refused() {
+    assert!(wilcoxon(&[1.0, 2.0], &[1.0]).is_none());
+    assert!(wilcoxon(&[], &[]).is_none());
+    assert!(mann_whitney_u(&[], &[1.0]).is_none());
+}
