@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod bench;
 pub mod eval;
 pub mod robot;
+pub mod simulate;
 pub mod study;
 pub mod teach;
 pub mod tui;

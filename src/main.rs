@@ -38,11 +38,35 @@ enum Command {
         #[arg(default_value = "-")]
         input: PathBuf,
     },
+    /// The paper's results table, statistics and figures from the session records.
+    Analyze(AnalyzeArgs),
     /// Measure the speed figures quoted in the README (medians; build with --release).
     Bench,
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
     #[command(subcommand)]
     Robot(RobotCommand),
+}
+
+#[derive(Debug, Args)]
+struct AnalyzeArgs {
+    /// The folder of session records.
+    #[arg(default_value = "sessions")]
+    dir: PathBuf,
+    /// The protocol the records must have run (built-in name or file).
+    #[arg(long, default_value = "rewards")]
+    protocol: String,
+    /// Print the table as plain text only (for scripts).
+    #[arg(long)]
+    plain: bool,
+    /// Write every number of the table, with the values behind it, as JSON Lines.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Write tidy CSV tables (participants.csv, demos.csv) into this folder.
+    #[arg(long, value_name = "DIR")]
+    csv: Option<PathBuf>,
+    /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
+    #[arg(long, value_name = "DIR")]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -146,6 +170,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Eval { input }) => eval(&input),
         Some(Command::Bench) => bench(),
+        Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::check::list(&mut io::stdout().lock())
@@ -317,6 +342,49 @@ fn robot_check(port: &str, calibration: &CalibrationArgs) -> anyhow::Result<Exit
     Ok(ExitCode::SUCCESS)
 }
 
+fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
+    use rewardlab::analysis::{cohort, export, plots, screen, table};
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let cohort = cohort::load(&args.dir, &protocol).map_err(anyhow::Error::msg)?;
+    for (path, why) in &cohort.excluded {
+        eprintln!("rewardlab analyze: left out {}: {why}", path.display());
+    }
+    let lines = table::table(&cohort);
+    if args.plain {
+        print!("{}", table::plain(&lines));
+    } else {
+        let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
+        print!("{}", screen::render(&cohort, &lines, width));
+    }
+    if let Some(path) = &args.json {
+        let mut file = io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        );
+        export::json_lines(&lines, &mut file)?;
+        file.flush()?;
+    }
+    if let Some(dir) = &args.csv {
+        export::csv(&cohort, dir).map_err(anyhow::Error::msg)?;
+    }
+    if let Some(dir) = &args.svg {
+        let files = plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
+        eprintln!(
+            "rewardlab analyze: {} figures in {}",
+            files.len(),
+            dir.display()
+        );
+    }
+    if cohort.participants.is_empty() {
+        eprintln!(
+            "rewardlab analyze: no complete records of protocol `{}` in {}",
+            protocol.file.name,
+            args.dir.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn eval(input: &Path) -> anyhow::Result<ExitCode> {
     let text = if input.as_os_str() == "-" {
         let mut s = String::new();
@@ -354,7 +422,8 @@ fn bench() -> anyhow::Result<ExitCode> {
     let figures = rewardlab::bench::tui::memory_figure()
         .into_iter()
         .chain(rewardlab::bench::core::core_figures())
-        .chain(rewardlab::bench::tui::tui_figures());
+        .chain(rewardlab::bench::tui::tui_figures())
+        .chain(rewardlab::bench::analysis::analysis_figures());
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         println!(

@@ -1,4 +1,9 @@
 //! The experimenter's analysis: the paper's results table from the records, its statistics,
 //! and its figures.
 
+pub mod cohort;
+pub mod export;
+pub mod plots;
+pub mod screen;
 pub mod stats;
+pub mod table;

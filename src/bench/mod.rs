@@ -1,6 +1,7 @@
 //! `rewardlab bench`: the speed and footprint figures quoted in the README, measured as medians
 //! of repeated runs (the machine is shared and noisy: a median, never one timing or a timed test).
 
+pub mod analysis;
 pub mod core;
 pub mod tui;
 

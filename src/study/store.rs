@@ -103,6 +103,11 @@ impl Store {
         Ok(Store { dir })
     }
 
+    /// A folder to read records from, without the writability check (analysis only reads).
+    pub fn reader(dir: impl Into<PathBuf>) -> Store {
+        Store { dir: dir.into() }
+    }
+
     /// The folder.
     pub fn dir(&self) -> &Path {
         &self.dir

@@ -86,3 +86,24 @@ pub fn phase_keys(guided: bool, moves: &str) -> String {
     };
     format!("Enter {} Enter\n", per_pair.repeat(8))
 }
+
+/// Completes a session through the engine, as a participant would, rewarding each pair with
+/// `reward(phase index, ideal reward)`; the robot's runs complete at once.
+pub fn complete_session(
+    protocol: &Protocol,
+    id: &str,
+    group: Group,
+    reward: &dyn Fn(usize, f64) -> f64,
+) -> Record {
+    let mut teacher = |s: &rewardlab::study::Session, phase: usize, demo: usize| {
+        reward(phase, s.record().phases[phase].pairs[demo].ideal_reward)
+    };
+    rewardlab::simulate::run_session(
+        protocol,
+        id,
+        group,
+        rewardlab::study::record::Assignment::Given,
+        &mut teacher,
+        1_000,
+    )
+}

@@ -1,0 +1,245 @@
+//! The records of a sessions folder, checked and recomputed: which participants count, what
+//! each one's test phases measure (recomputed from the recorded pairs and rewards with the core,
+//! so that a record is its own evidence), and which phases the study compares.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use crate::study::outcome::{self, rated_pairs};
+use crate::study::protocol::{PhaseKind, Protocol, ProtocolFile};
+use crate::study::record::Status;
+use crate::study::{Group, Record, Store};
+use crate::teach::State;
+
+/// A before/after comparison of the study: a skill's first and last test phases.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Comparison {
+    /// `h1` for the trained skill, `h2`, `h3`… for the transfer skills.
+    pub name: String,
+    /// The skill's name.
+    pub skill: String,
+    /// The phase before training.
+    pub before: String,
+    /// The phase after training.
+    pub after: String,
+}
+
+impl Comparison {
+    /// `h1: P1 → P9 (S1)`.
+    pub fn label(&self) -> String {
+        format!(
+            "{}: {} → {} ({})",
+            self.name, self.before, self.after, self.skill
+        )
+    }
+}
+
+/// The comparisons a protocol makes: for each skill with two or more test phases, the first
+/// against the last. The skill that is trained is h1.
+pub fn comparisons(protocol: &ProtocolFile) -> Vec<Comparison> {
+    let trained: Vec<&str> = protocol
+        .phases
+        .iter()
+        .filter(|p| p.kind == PhaseKind::Training)
+        .map(|p| p.skill.as_str())
+        .collect();
+    let mut skills: Vec<&str> = Vec::new();
+    for p in protocol.phases.iter().filter(|p| p.kind == PhaseKind::Test) {
+        if !skills.contains(&p.skill.as_str()) {
+            skills.push(&p.skill);
+        }
+    }
+    skills.sort_by_key(|s| !trained.contains(s));
+    let mut out = Vec::new();
+    for skill in skills {
+        let tests: Vec<&str> = protocol
+            .phases
+            .iter()
+            .filter(|p| p.kind == PhaseKind::Test && p.skill == skill)
+            .map(|p| p.id.as_str())
+            .collect();
+        if let [first, .., last] = tests[..] {
+            out.push(Comparison {
+                name: format!("h{}", out.len() + 1),
+                skill: skill.to_string(),
+                before: first.to_string(),
+                after: last.to_string(),
+            });
+        }
+    }
+    out
+}
+
+/// What one test phase of one participant measures, recomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhaseData {
+    /// The phase's skill.
+    pub skill: String,
+    /// ADE over its pairs.
+    pub ade: f64,
+    /// ARMSE of the policy learnt from its pairs.
+    pub armse: f64,
+    /// ATR of that policy.
+    pub atr: f64,
+    /// ATR of the ideal policy.
+    pub atr_ideal: f64,
+    /// `atr_ideal − atr`.
+    pub regret: f64,
+    /// Per pair: state, action, ideal reward, given reward.
+    pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
+    /// The learnt policy's trajectory from the phase's robot start.
+    pub trajectory: Vec<[f64; 2]>,
+    /// The ideal policy's trajectory from there.
+    pub ideal: Vec<[f64; 2]>,
+}
+
+impl PhaseData {
+    /// `|j̃_n − j*_n|` per pair.
+    pub fn abs_errors(&self) -> Vec<f64> {
+        self.pairs.iter().map(|p| (p.3 - p.2).abs()).collect()
+    }
+}
+
+/// One participant who counts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Participant {
+    /// The ID.
+    pub id: String,
+    /// The group.
+    pub group: Group,
+    /// The compared phases, by id.
+    pub phases: BTreeMap<String, PhaseData>,
+}
+
+/// The participants of a folder, and the records left out with why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cohort {
+    /// Who counts, in file-name order.
+    pub participants: Vec<Participant>,
+    /// Files left out, with the reason.
+    pub excluded: Vec<(PathBuf, String)>,
+    /// What the protocol compares.
+    pub comparisons: Vec<Comparison>,
+}
+
+/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
+pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
+    if !dir.is_dir() {
+        return Err(format!(
+            "{} is not a folder of session records",
+            dir.display()
+        ));
+    }
+    let store = Store::reader(dir);
+    let comparisons = comparisons(&protocol.file);
+    let records = store.records();
+    let checked: Vec<(PathBuf, Result<Participant, String>)> = std::thread::scope(|scope| {
+        let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let chunk = records.len().div_ceil(workers).max(1);
+        let handles: Vec<_> = records
+            .chunks(chunk)
+            .map(|part| {
+                let comparisons = &comparisons;
+                scope.spawn(move || {
+                    part.iter()
+                        .map(|(path, r)| {
+                            let r = match r {
+                                Ok(record) => participant(record, protocol, comparisons),
+                                Err(e) => Err(e.to_string()),
+                            };
+                            (path.clone(), r)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("analysis thread"))
+            .collect()
+    });
+    let mut cohort = Cohort {
+        participants: Vec::new(),
+        excluded: Vec::new(),
+        comparisons,
+    };
+    for (path, r) in checked {
+        match r {
+            Ok(p) => cohort.participants.push(p),
+            Err(why) => cohort.excluded.push((path, why)),
+        }
+    }
+    Ok(cohort)
+}
+
+/// A record's participant, or why the record does not count.
+pub fn participant(
+    record: &Record,
+    protocol: &Protocol,
+    comparisons: &[Comparison],
+) -> Result<Participant, String> {
+    if record.status != Status::Complete {
+        let done = record.phases.iter().filter(|p| p.result.is_some()).count();
+        return Err(format!(
+            "unfinished ({done} of {} phases)",
+            record.phases.len()
+        ));
+    }
+    if record.protocol != protocol.file {
+        return Err(format!(
+            "from another protocol (`{}`; this analysis is of `{}`: pass --protocol)",
+            record.protocol.name, protocol.file.name
+        ));
+    }
+    let mut own =
+        Protocol::build(record.protocol.clone()).map_err(|e| format!("its protocol: {e}"))?;
+    own.starts = record
+        .evaluation_starts
+        .iter()
+        .map(|&s| State::from(s))
+        .collect();
+    let mut phases = BTreeMap::new();
+    for id in comparisons.iter().flat_map(|c| [&c.before, &c.after]) {
+        let i = own
+            .phases
+            .iter()
+            .position(|p| &p.spec.id == id)
+            .ok_or_else(|| format!("phase {id} is missing"))?;
+        if rated_pairs(record, i).len() != own.phases[i].pairs.len() {
+            return Err(format!("phase {id} has unanswered pairs"));
+        }
+        let (result, _) = outcome::learn_phase(&own, record, i);
+        let (trajectory, ideal) = outcome::trajectories(&own, i, &result);
+        let pairs = record.phases[i]
+            .pairs
+            .iter()
+            .map(|p| {
+                (
+                    p.state,
+                    p.action,
+                    p.ideal_reward,
+                    p.reward.unwrap_or(f64::NAN),
+                )
+            })
+            .collect();
+        phases.insert(
+            id.clone(),
+            PhaseData {
+                skill: own.phases[i].spec.skill.clone(),
+                ade: result.ade,
+                armse: result.armse,
+                atr: result.atr,
+                atr_ideal: result.atr_ideal,
+                regret: result.regret,
+                pairs,
+                trajectory,
+                ideal,
+            },
+        );
+    }
+    Ok(Participant {
+        id: record.participant.clone(),
+        group: record.group,
+        phases,
+    })
+}

@@ -1,0 +1,78 @@
+//! The table and its data for other programs: JSON Lines (every number of the table with the
+//! values behind it) and tidy CSV tables that load directly in pandas or R.
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use super::cohort::Cohort;
+use super::table::{Line, METRICS};
+
+/// One JSON object per line of the table.
+pub fn json_lines(lines: &[Line], out: &mut impl Write) -> io::Result<()> {
+    for l in lines {
+        serde_json::to_writer(&mut *out, l)?;
+        out.write_all(b"\n")?;
+    }
+    Ok(())
+}
+
+/// `participants.csv` (one row per participant × phase × metric) and `demos.csv` (one row per
+/// rated pair) in `dir`.
+pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let fail = |e: csv::Error| e.to_string();
+    let mut p = csv::Writer::from_path(dir.join("participants.csv")).map_err(fail)?;
+    p.write_record(["participant", "group", "phase", "skill", "metric", "value"])
+        .map_err(fail)?;
+    let mut d = csv::Writer::from_path(dir.join("demos.csv")).map_err(fail)?;
+    d.write_record([
+        "participant",
+        "group",
+        "phase",
+        "skill",
+        "demo",
+        "state_r1",
+        "state_r2",
+        "action_r1",
+        "action_r2",
+        "ideal_reward",
+        "reward",
+        "abs_error",
+    ])
+    .map_err(fail)?;
+    for who in &cohort.participants {
+        for (phase, data) in &who.phases {
+            let values = [data.ade, data.armse, data.atr, data.regret];
+            for (m, v) in METRICS.iter().zip(values) {
+                p.write_record([
+                    &who.id,
+                    who.group.name(),
+                    phase,
+                    &data.skill,
+                    m,
+                    &v.to_string(),
+                ])
+                .map_err(fail)?;
+            }
+            for (k, (x, u, ideal, given)) in data.pairs.iter().enumerate() {
+                let row = [
+                    who.id.clone(),
+                    who.group.name().into(),
+                    phase.clone(),
+                    data.skill.clone(),
+                    (k + 1).to_string(),
+                    x[0].to_string(),
+                    x[1].to_string(),
+                    u[0].to_string(),
+                    u[1].to_string(),
+                    ideal.to_string(),
+                    given.to_string(),
+                    (given - ideal).abs().to_string(),
+                ];
+                d.write_record(&row).map_err(fail)?;
+            }
+        }
+    }
+    p.flush().map_err(|e| e.to_string())?;
+    d.flush().map_err(|e| e.to_string())
+}

@@ -1,0 +1,218 @@
+//! The results table in the paper's terms: per group, comparison and metric, the values before
+//! and after, medians and quartiles, the reduction of the median, and the tests — Wilcoxon per
+//! participant, Wilcoxon pooled over demos for ADE, and Mann–Whitney between the groups.
+
+use serde::Serialize;
+
+use super::cohort::{Cohort, Comparison, Participant, PhaseData};
+use super::stats::{Method, TestResult, mann_whitney_u, median, quantile, wilcoxon};
+use crate::study::Group;
+
+/// The metrics compared.
+pub const METRICS: [&str; 4] = ["ade", "armse", "atr", "regret"];
+
+fn metric(p: &PhaseData, name: &str) -> f64 {
+    match name {
+        "ade" => p.ade,
+        "armse" => p.armse,
+        "atr" => p.atr,
+        _ => p.regret,
+    }
+}
+
+/// One line of the table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Line {
+    /// `target`, `control`, or `target vs control`.
+    pub group: String,
+    /// `h1: P1 → P9 (S1)`.
+    pub comparison: String,
+    /// `ade`, `armse`, `atr` or `regret`.
+    pub metric: String,
+    /// `wilcoxon`, `wilcoxon_pooled_demos` or `mannwhitneyu`.
+    pub test: String,
+    /// Sample size (pairs of values; for Mann–Whitney both groups together).
+    pub n: usize,
+    /// Values before (for Mann–Whitney: the target group's changes, after − before).
+    pub before: Vec<f64>,
+    /// Values after (for Mann–Whitney: the control group's changes).
+    pub after: Vec<f64>,
+    /// Median before.
+    pub median_before: Option<f64>,
+    /// Median after.
+    pub median_after: Option<f64>,
+    /// First and third quartiles before.
+    pub quartiles_before: Option<[f64; 2]>,
+    /// First and third quartiles after.
+    pub quartiles_after: Option<[f64; 2]>,
+    /// `(median_before − median_after) / |median_before| · 100`; for ATR (a reward) a negative
+    /// reduction is an improvement.
+    pub reduction_pct: Option<f64>,
+    /// scipy's statistic.
+    pub statistic: Option<f64>,
+    /// Two-sided p.
+    pub p: Option<f64>,
+    /// `exact`, `permutation` or `normal`.
+    pub method: Option<String>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn method_name(m: Method) -> String {
+    match m {
+        Method::Exact => "exact",
+        Method::Permutation => "permutation",
+        Method::Normal => "normal",
+    }
+    .into()
+}
+
+fn line(
+    group: &str,
+    c: &Comparison,
+    metric: &str,
+    test: &str,
+    before: Vec<f64>,
+    after: Vec<f64>,
+    result: Option<TestResult>,
+) -> Line {
+    let summary = |v: &[f64]| (!v.is_empty()).then(|| [quantile(v, 0.25), quantile(v, 0.75)]);
+    let (mb, ma) = (finite(median(&before)), finite(median(&after)));
+    let reduction = match (mb, ma) {
+        (Some(b), Some(a)) if b != 0.0 && test != "mannwhitneyu" => Some((b - a) / b.abs() * 100.0),
+        _ => None,
+    };
+    Line {
+        group: group.into(),
+        comparison: c.label(),
+        metric: metric.into(),
+        test: test.into(),
+        n: if test == "mannwhitneyu" {
+            before.len() + after.len()
+        } else {
+            before.len()
+        },
+        quartiles_before: summary(&before),
+        quartiles_after: summary(&after),
+        median_before: mb,
+        median_after: ma,
+        reduction_pct: reduction,
+        statistic: result.and_then(|r| finite(r.statistic)),
+        p: result.and_then(|r| finite(r.p)),
+        method: result.map(|r| method_name(r.method)),
+        before,
+        after,
+    }
+}
+
+/// The whole table for a cohort.
+pub fn table(cohort: &Cohort) -> Vec<Line> {
+    let mut lines = Vec::new();
+    let in_group = |g: Group| -> Vec<&Participant> {
+        cohort
+            .participants
+            .iter()
+            .filter(|p| p.group == g)
+            .collect()
+    };
+    for c in &cohort.comparisons {
+        for m in METRICS {
+            let mut changes: Vec<Vec<f64>> = Vec::new();
+            for g in Group::ALL {
+                let people = in_group(g);
+                let before: Vec<f64> = people
+                    .iter()
+                    .map(|p| metric(&p.phases[&c.before], m))
+                    .collect();
+                let after: Vec<f64> = people
+                    .iter()
+                    .map(|p| metric(&p.phases[&c.after], m))
+                    .collect();
+                changes.push(after.iter().zip(&before).map(|(a, b)| a - b).collect());
+                let result = wilcoxon(&before, &after);
+                lines.push(line(g.name(), c, m, "wilcoxon", before, after, result));
+                if m == "ade" {
+                    // Each participant's 8 per-pair errors before and after, paired by pair.
+                    let pooled = |phase: &str| -> Vec<f64> {
+                        people
+                            .iter()
+                            .flat_map(|p| p.phases[phase].abs_errors())
+                            .collect()
+                    };
+                    let (b, a) = (pooled(&c.before), pooled(&c.after));
+                    let result = if b.len() == a.len() {
+                        wilcoxon(&b, &a)
+                    } else {
+                        None
+                    };
+                    lines.push(line(g.name(), c, m, "wilcoxon_pooled_demos", b, a, result));
+                }
+            }
+            let result = mann_whitney_u(&changes[0], &changes[1]);
+            let control = changes.pop().unwrap_or_default();
+            let target = changes.pop().unwrap_or_default();
+            lines.push(line(
+                "target vs control",
+                c,
+                m,
+                "mannwhitneyu",
+                target,
+                control,
+                result,
+            ));
+        }
+    }
+    lines
+}
+
+/// The table as aligned text, one line per row.
+pub fn plain(lines: &[Line]) -> String {
+    let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
+    let fmt_p = |v: Option<f64>| {
+        v.map_or("—".to_string(), |v| {
+            if v < 1e-3 {
+                format!("{v:.2e}")
+            } else {
+                format!("{v:.4}")
+            }
+        })
+    };
+    let mut out = format!(
+        "{:<18} {:<20} {:<7} {:>4} {:>11} {:>11} {:>9} {:>9}  {}\n",
+        "group", "comparison", "metric", "n", "median pre", "median post", "change %", "p", "test"
+    );
+    for l in lines {
+        let test = match (&l.test[..], l.method.as_deref()) {
+            (t, Some(m)) => format!("{t} ({m})"),
+            (t, None) => t.to_string(),
+        };
+        out += &format!(
+            "{:<18} {:<20} {:<7} {:>4} {:>11} {:>11} {:>9} {:>9}  {}\n",
+            l.group,
+            l.comparison,
+            l.metric,
+            l.n,
+            fmt(l.median_before),
+            fmt(l.median_after),
+            l.reduction_pct.map_or("—".into(), |r| match -r {
+                c if c.abs() < 0.05 => "0.0".into(),
+                c => format!("{c:+.1}").replace('-', "−"),
+            }),
+            fmt_p(l.p),
+            test
+        );
+    }
+    out
+}
+
+/// The median of a group's metric at a phase (for the plots).
+pub fn values(cohort: &Cohort, group: Group, phase: &str, m: &str) -> Vec<f64> {
+    cohort
+        .participants
+        .iter()
+        .filter(|p| p.group == group)
+        .filter_map(|p| p.phases.get(phase).map(|d| metric(d, m)))
+        .collect()
+}

@@ -1,0 +1,60 @@
+//! Benchmark of the analysis: 1,000 records read, recomputed and tested.
+
+use std::time::Duration;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{Figure, Measure, median_of};
+use crate::analysis::{cohort, table};
+use crate::simulate::run_session;
+use crate::study::record::Assignment;
+use crate::study::{Group, Protocol, Session, Store};
+
+/// Writes `n` complete records (noisy teachers) into `dir`.
+pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), String> {
+    let store = Store::open(dir).map_err(|e| e.to_string())?;
+    let protocol = Protocol::default_protocol();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for i in 0..n {
+        let group = Group::ALL[i % 2];
+        let noise = rng.random_range(2.0..15.0);
+        let mut r = ChaCha8Rng::seed_from_u64(seed ^ i as u64);
+        let mut teacher = |s: &Session, phase: usize, demo: usize| {
+            let ideal = s.record().phases[phase].pairs[demo].ideal_reward;
+            (ideal + r.random_range(-noise..noise)).clamp(-100.0, 0.0)
+        };
+        let record = run_session(
+            &protocol,
+            &format!("B{i:04}"),
+            group,
+            Assignment::Given,
+            &mut teacher,
+            0,
+        );
+        store.save(&record).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// 1,000 records analysed: read, metrics recomputed with the core, the table and its tests.
+pub fn analysis_figures() -> Vec<Figure> {
+    let dir = std::env::temp_dir().join(format!("rewardlab-bench-analysis-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    if write_records(&dir, 1000, 5).is_err() {
+        return Vec::new();
+    }
+    let protocol = Protocol::default_protocol();
+    let time = median_of(5, || {
+        let c = cohort::load(&dir, &protocol).expect("records");
+        assert_eq!(c.participants.len(), 1000);
+        std::hint::black_box(table::table(&c));
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+    vec![Figure {
+        name: "1,000 records analysed (read, metrics recomputed, table and tests)",
+        value: Measure::Time(time),
+        samples: 5,
+        goal: Measure::Time(Duration::from_secs(1)),
+    }]
+}

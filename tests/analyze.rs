@@ -1,0 +1,262 @@
+//! `rewardlab analyze` on records the tests make through the engine: the table's lines, tests
+//! and reductions, records left out with their reasons, and the JSON, CSV and SVG outputs.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::complete_session;
+use rewardlab::analysis::{cohort, table};
+use rewardlab::study::{Group, Protocol, Store};
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rewardlab-analyze-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Five target participants who reward poorly before (P1, P2) and perfectly after (P8, P9);
+/// five controls who reward the same poor way throughout.
+fn cohort_dir(name: &str) -> PathBuf {
+    let dir = temp(name);
+    let store = Store::open(&dir).unwrap();
+    let p = Protocol::default_protocol();
+    for i in 0..5 {
+        let offset = 10.0 + 3.0 * i as f64; // distinct per participant: no ties between them
+        let poor = move |_: usize, ideal: f64| (0.5 * ideal - offset).clamp(-100.0, 0.0);
+        let target = move |phase: usize, ideal: f64| {
+            if phase >= 7 {
+                ideal
+            } else {
+                poor(phase, ideal)
+            }
+        };
+        store
+            .save(&complete_session(
+                &p,
+                &format!("T{i}"),
+                Group::Target,
+                &target,
+            ))
+            .unwrap();
+        store
+            .save(&complete_session(
+                &p,
+                &format!("C{i}"),
+                Group::Control,
+                &poor,
+            ))
+            .unwrap();
+    }
+    dir
+}
+
+fn find<'a>(
+    lines: &'a [table::Line],
+    group: &str,
+    comparison: &str,
+    metric: &str,
+    test: &str,
+) -> &'a table::Line {
+    lines
+        .iter()
+        .find(|l| {
+            l.group == group
+                && l.comparison.starts_with(comparison)
+                && l.metric == metric
+                && l.test == test
+        })
+        .unwrap_or_else(|| panic!("no line {group} {comparison} {metric} {test}"))
+}
+
+#[test]
+fn the_table_shows_the_improvement_of_the_target_group_only() {
+    let dir = cohort_dir("table");
+    let protocol = Protocol::default_protocol();
+    let c = cohort::load(&dir, &protocol).unwrap();
+    assert_eq!(c.participants.len(), 10);
+    assert!(c.excluded.is_empty());
+    let names: Vec<String> = c.comparisons.iter().map(|c| c.label()).collect();
+    assert_eq!(names, ["h1: P1 → P9 (S1)", "h2: P2 → P8 (S2)"]);
+    let lines = table::table(&c);
+    // 2 comparisons × (4 metrics × (2 groups + between) + ADE pooled for 2 groups).
+    assert_eq!(lines.len(), 2 * (4 * 3 + 2));
+
+    let t = find(&lines, "target", "h1", "ade", "wilcoxon");
+    assert_eq!(t.n, 5);
+    assert_eq!(t.median_after, Some(0.0), "perfect rewards after training");
+    assert_eq!(t.reduction_pct, Some(100.0));
+    // Five distinct positive differences: exact p = 2 · (1/2⁵) = 0.0625.
+    assert!((t.p.unwrap() - 0.0625).abs() < 1e-12, "{:?}", t.p);
+    assert_eq!(t.statistic, Some(0.0));
+
+    let pooled = find(&lines, "target", "h1", "ade", "wilcoxon_pooled_demos");
+    assert_eq!(pooled.n, 40, "5 participants × 8 demos");
+    assert!(pooled.p.unwrap() < 1e-6);
+    assert!(pooled.after.iter().all(|&e| e == 0.0));
+
+    let control = find(&lines, "control", "h1", "ade", "wilcoxon");
+    assert_eq!(control.before, control.after, "no change without guidance");
+    assert_eq!(control.p, Some(1.0), "all differences zero");
+    assert_eq!(control.reduction_pct, Some(0.0));
+
+    let between = find(&lines, "target vs control", "h1", "ade", "mannwhitneyu");
+    assert_eq!(between.n, 10);
+    assert!(between.before.iter().all(|&d| d < 0.0), "target ADE fell");
+    assert!(between.after.iter().all(|&d| d == 0.0));
+    assert_eq!(
+        between.statistic,
+        Some(0.0),
+        "no target change above a control change"
+    );
+    assert!(between.p.unwrap() < 0.05);
+
+    // Transfer: S2 learnt from perfect P8 rewards has zero ADE and (near) ideal trajectories.
+    let h2 = find(&lines, "target", "h2", "armse", "wilcoxon");
+    assert!(h2.median_after.unwrap() < h2.median_before.unwrap());
+}
+
+#[test]
+fn records_that_do_not_count_are_listed_with_their_reason() {
+    let dir = cohort_dir("excluded");
+    let store = Store::open(&dir).unwrap();
+    let p = Protocol::default_protocol();
+    let mut unfinished = complete_session(&p, "U1", Group::Target, &|_, i| i);
+    unfinished.status = rewardlab::study::record::Status::InProgress;
+    store.save(&unfinished).unwrap();
+    let mut other = complete_session(&p, "O1", Group::Target, &|_, i| i);
+    other.protocol.name = "pilot".into();
+    store.save(&other).unwrap();
+    std::fs::write(dir.join("broken.json"), "{ not json").unwrap();
+    let c = cohort::load(&dir, &p).unwrap();
+    assert_eq!(c.participants.len(), 10);
+    let reasons: Vec<String> = c
+        .excluded
+        .iter()
+        .map(|(path, why)| format!("{}: {why}", path.display()))
+        .collect();
+    assert_eq!(reasons.len(), 3, "{reasons:?}");
+    assert!(
+        reasons
+            .iter()
+            .any(|r| r.contains("U1.json") && r.contains("unfinished"))
+    );
+    assert!(
+        reasons
+            .iter()
+            .any(|r| r.contains("O1.json") && r.contains("another protocol"))
+    );
+    assert!(
+        reasons
+            .iter()
+            .any(|r| r.contains("broken.json") && r.contains("cannot read"))
+    );
+}
+
+fn analyze(dir: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .arg("analyze")
+        .arg(dir)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
+    let dir = cohort_dir("cli");
+    let out_dir = temp("cli-out");
+    let json = out_dir.join("table.jsonl");
+    let (csv, svg) = (out_dir.join("csv"), out_dir.join("svg"));
+    let out = analyze(
+        &dir,
+        &[
+            "--json",
+            json.to_str().unwrap(),
+            "--csv",
+            csv.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("10 participants (5 target, 5 control)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("ADE — h1: P1 → P9 (S1)"),
+        "box plots: {stdout}"
+    );
+    assert!(stdout.contains("wilcoxon_pooled_demos"));
+
+    let text = std::fs::read_to_string(&json).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 28);
+    for key in [
+        "group",
+        "comparison",
+        "metric",
+        "test",
+        "n",
+        "before",
+        "after",
+        "median_before",
+        "median_after",
+        "reduction_pct",
+        "statistic",
+        "p",
+    ] {
+        assert!(lines.iter().all(|l| l.get(key).is_some()), "{key}");
+    }
+
+    let participants = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
+    assert!(participants.starts_with("participant,group,phase,skill,metric,value"));
+    assert_eq!(
+        participants.lines().count(),
+        1 + 10 * 4 * 4,
+        "participants × phases × metrics"
+    );
+    let demos = std::fs::read_to_string(csv.join("demos.csv")).unwrap();
+    assert_eq!(demos.lines().count(), 1 + 10 * 4 * 8);
+
+    let figures: Vec<_> = std::fs::read_dir(&svg)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(
+        figures.len(),
+        4 + 10 * 2,
+        "4 box plots, 2 trajectory figures per participant"
+    );
+    for f in figures {
+        let s = std::fs::read_to_string(&f).unwrap();
+        assert!(
+            s.starts_with("<svg") && s.contains("</svg>"),
+            "{}",
+            f.display()
+        );
+    }
+
+    let plain = analyze(&dir, &["--plain"]);
+    let text = String::from_utf8_lossy(&plain.stdout);
+    assert!(text.starts_with("group"), "{text}");
+    assert_eq!(text.lines().count(), 29);
+}
+
+#[test]
+fn a_folder_that_does_not_exist_is_a_clear_error() {
+    let out = analyze(Path::new("/no/such/sessions"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/sessions"));
+}
