@@ -15,6 +15,7 @@ use rewardlab::robot::Robot;
 use rewardlab::robot::calibration::Calibration;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::simulate::teacher::Population;
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
 use rewardlab::tui::update::{Model, Screen};
@@ -40,6 +41,10 @@ enum Command {
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
+    /// Simulated teachers through the whole protocol: one real record per participant.
+    Simulate(SimulateArgs),
+    /// Power analysis: how often each test comes out significant, per cohort size.
+    Power(PowerArgs),
     /// Measure the speed figures quoted in the README (medians; build with --release).
     Bench,
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
@@ -66,6 +71,53 @@ struct AnalyzeArgs {
     csv: Option<PathBuf>,
     /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
     #[arg(long, value_name = "DIR")]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+struct SimulateArgs {
+    /// Participants per group.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    per_group: u32,
+    /// Seed of the teachers' draws.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long, default_value = "rewards")]
+    protocol: String,
+    /// A teacher population file (JSON; see README, "Simulated teachers").
+    #[arg(long, value_name = "FILE")]
+    teachers: Option<PathBuf>,
+    /// Where to write the records (refuses to overwrite existing records).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct PowerArgs {
+    /// Cohort sizes per group, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30")]
+    per_group: Vec<u32>,
+    /// Simulated studies per cohort size.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    cohorts: u32,
+    /// Significance level.
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long, default_value = "rewards")]
+    protocol: String,
+    /// A teacher population file (JSON).
+    #[arg(long, value_name = "FILE")]
+    teachers: Option<PathBuf>,
+    /// Write the power table as JSON Lines.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Write the power curves as SVG.
+    #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
 }
 
@@ -171,6 +223,8 @@ fn main() -> ExitCode {
         Some(Command::Eval { input }) => eval(&input),
         Some(Command::Bench) => bench(),
         Some(Command::Analyze(args)) => analyze(&args),
+        Some(Command::Simulate(args)) => simulate(&args),
+        Some(Command::Power(args)) => power(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::check::list(&mut io::stdout().lock())
@@ -385,6 +439,86 @@ fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
+    let Some(path) = file else {
+        return Ok(Population::default());
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the teachers file {}", path.display()))?;
+    let mut json = serde_json::Deserializer::from_str(&text);
+    let p: Population = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+        anyhow::anyhow!(
+            "teachers file {}: field `{}`: {}",
+            path.display(),
+            e.path(),
+            e.inner()
+        )
+    })?;
+    p.validate()
+        .map_err(|e| anyhow::anyhow!("teachers file {}: {e}", path.display()))?;
+    Ok(p)
+}
+
+fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let population = population(&args.teachers)?;
+    let store = Store::open(&args.out)?;
+    let records = rewardlab::simulate::simulate_cohort(
+        &protocol,
+        population,
+        args.per_group as usize,
+        args.seed,
+    );
+    if let Some(r) = records.iter().find(|r| store.path(&r.participant).exists()) {
+        bail!(
+            "{} already holds a record of {}: simulate into an empty folder",
+            args.out.display(),
+            r.participant
+        );
+    }
+    rewardlab::simulate::save_all(&store, &records).map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "rewardlab simulate: {} records in {}",
+        records.len(),
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
+    use rewardlab::simulate::power;
+    if !(args.alpha > 0.0 && args.alpha < 1.0) {
+        bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
+    }
+    if args.per_group.contains(&0) {
+        bail!("--per-group sizes must be at least 1");
+    }
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let population = population(&args.teachers)?;
+    let sizes: Vec<usize> = args.per_group.iter().map(|&n| n as usize).collect();
+    let table = power::power(
+        &protocol,
+        population,
+        &sizes,
+        args.cohorts as usize,
+        args.alpha,
+        args.seed,
+    );
+    print!("{}", power::plain(&table));
+    if let Some(path) = &args.json {
+        let mut file = io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        );
+        power::json_lines(&table, &mut file)?;
+        file.flush()?;
+    }
+    if let Some(path) = &args.svg {
+        power::svg(&table, path).map_err(anyhow::Error::msg)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn eval(input: &Path) -> anyhow::Result<ExitCode> {
     let text = if input.as_os_str() == "-" {
         let mut s = String::new();
@@ -423,7 +557,8 @@ fn bench() -> anyhow::Result<ExitCode> {
         .into_iter()
         .chain(rewardlab::bench::core::core_figures())
         .chain(rewardlab::bench::tui::tui_figures())
-        .chain(rewardlab::bench::analysis::analysis_figures());
+        .chain(rewardlab::bench::analysis::analysis_figures())
+        .chain(rewardlab::bench::simulate::simulate_figures());
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         println!(

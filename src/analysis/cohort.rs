@@ -243,3 +243,62 @@ pub fn participant(
         phases,
     })
 }
+
+/// The participants of records made in this process (simulations, power analysis), taking the
+/// learner's results as the engine recorded them rather than recomputing them: the engine
+/// computed them with the same function on the same pairs and start states a moment ago.
+pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
+    let comparisons = comparisons(&protocol.file);
+    let mut cohort = Cohort {
+        participants: Vec::new(),
+        excluded: Vec::new(),
+        comparisons,
+    };
+    for r in records {
+        let mut phases = BTreeMap::new();
+        for id in cohort
+            .comparisons
+            .iter()
+            .flat_map(|c| [&c.before, &c.after])
+        {
+            let Some(ph) = r.phases.iter().find(|p| &p.id == id) else {
+                continue;
+            };
+            let Some(result) = ph.result.as_ref() else {
+                continue;
+            };
+            let run = result.robot.as_ref();
+            phases.insert(
+                id.clone(),
+                PhaseData {
+                    skill: ph.skill.clone(),
+                    ade: result.ade,
+                    armse: result.armse,
+                    atr: result.atr,
+                    atr_ideal: result.atr_ideal,
+                    regret: result.regret,
+                    pairs: ph
+                        .pairs
+                        .iter()
+                        .map(|p| {
+                            (
+                                p.state,
+                                p.action,
+                                p.ideal_reward,
+                                p.reward.unwrap_or(f64::NAN),
+                            )
+                        })
+                        .collect(),
+                    trajectory: run.map(|r| r.planned.clone()).unwrap_or_default(),
+                    ideal: run.map(|r| r.ideal.clone()).unwrap_or_default(),
+                },
+            );
+        }
+        cohort.participants.push(Participant {
+            id: r.participant.clone(),
+            group: r.group,
+            phases,
+        });
+    }
+    cohort
+}

@@ -53,3 +53,94 @@ pub fn run_session(
         }
     }
 }
+
+pub mod power;
+pub mod teacher;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use teacher::{Population, SimTeacher};
+
+/// A simulated participant's seed, ID, group and teacher.
+pub fn teachers(
+    population: Population,
+    per_group: usize,
+    seed: u64,
+) -> Vec<(String, Group, SimTeacher)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..per_group * 2)
+        .map(|i| {
+            let group = Group::ALL[i % 2];
+            let id = format!("sim-{}-{:04}", group.name(), i / 2 + 1);
+            (id, group, SimTeacher::novice(population, rng.random()))
+        })
+        .collect()
+}
+
+/// Simulates a cohort of `per_group` participants per group, both cores at work; the records
+/// come back in participant order and are the same for the same seed, bit for bit.
+pub fn simulate_cohort(
+    protocol: &Protocol,
+    population: Population,
+    per_group: usize,
+    seed: u64,
+) -> Vec<Record> {
+    let people = teachers(population, per_group, seed);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = people.len().div_ceil(workers).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = people
+            .chunks(chunk)
+            .enumerate()
+            .map(|(c, part)| {
+                scope.spawn(move || {
+                    part.iter()
+                        .enumerate()
+                        .map(|(k, (id, group, teacher))| {
+                            let mut teacher = teacher.clone();
+                            // Simulated clocks: a fixed base, one hour per participant.
+                            let start = SIMULATED_EPOCH_MS + ((c * chunk + k) as u64) * 3_600_000;
+                            run_session(
+                                protocol,
+                                id,
+                                *group,
+                                Assignment::Given,
+                                &mut teacher,
+                                start,
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("simulation thread"))
+            .collect()
+    })
+}
+
+/// The clock simulated sessions start from (2024-01-01T00:00:00Z), so that records are
+/// reproducible and plainly not real times.
+pub const SIMULATED_EPOCH_MS: u64 = 1_704_067_200_000;
+
+/// Saves records (atomically each), both cores at work.
+pub fn save_all(store: &crate::study::Store, records: &[Record]) -> Result<(), String> {
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()) * 2;
+    let chunk = records.len().div_ceil(workers).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = records
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || {
+                    part.iter()
+                        .try_for_each(|r| store.save(r).map_err(|e| e.to_string()))
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .try_for_each(|h| h.join().map_err(|_| "a saving thread failed".to_string())?)
+    })
+}

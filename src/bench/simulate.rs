@@ -1,0 +1,48 @@
+//! Benchmarks of the simulated study: a cohort written to disk, and the power analysis.
+
+use std::time::Duration;
+
+use super::{Figure, Measure, median_of};
+use crate::simulate::teacher::Population;
+use crate::simulate::{power, save_all, simulate_cohort};
+use crate::study::{Protocol, Store};
+
+/// `simulate` of 1,000 participants with records written, and `power --per-group 10,20
+/// --cohorts 250`.
+pub fn simulate_figures() -> Vec<Figure> {
+    let protocol = Protocol::default_protocol();
+    let base = std::env::temp_dir().join(format!("rewardlab-bench-sim-{}", std::process::id()));
+    let mut run = 0;
+    let written = median_of(3, || {
+        run += 1;
+        let dir = base.join(run.to_string());
+        let store = Store::open(&dir).expect("a temporary folder");
+        let records = simulate_cohort(&protocol, Population::default(), 500, run);
+        save_all(&store, &records).expect("records written");
+    });
+    let _ = std::fs::remove_dir_all(&base);
+    let power_time = median_of(3, || {
+        std::hint::black_box(power::power(
+            &protocol,
+            Population::default(),
+            &[10, 20],
+            250,
+            0.05,
+            1,
+        ));
+    });
+    vec![
+        Figure {
+            name: "simulate 1,000 participants, all nine phases, records written",
+            value: Measure::Time(written),
+            samples: 3,
+            goal: Measure::Time(Duration::from_secs(3)),
+        },
+        Figure {
+            name: "power --per-group 10,20 --cohorts 250 (15,000 participants, analysis, tests)",
+            value: Measure::Time(power_time),
+            samples: 3,
+            goal: Measure::Time(Duration::from_secs(10)),
+        },
+    ]
+}

@@ -1,0 +1,263 @@
+//! Simulated teachers: reproducible cohorts through the engine, the ideal teacher, the default
+//! population's effects as `analyze` sees them, and the power command.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use rewardlab::analysis::{cohort, table};
+use rewardlab::simulate::teacher::{Belief, Population, SimTeacher};
+use rewardlab::simulate::{run_session, simulate_cohort};
+use rewardlab::study::record::Assignment;
+use rewardlab::study::{Group, Protocol};
+use rewardlab::teach;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rewardlab-sim-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn rewardlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_seeded_simulation_is_reproducible_bit_for_bit() {
+    let (a, b, c) = (temp("rep-a"), temp("rep-b"), temp("rep-c"));
+    for (dir, seed) in [(&a, "7"), (&b, "7"), (&c, "8")] {
+        let out = rewardlab(&[
+            "simulate",
+            "--per-group",
+            "3",
+            "--seed",
+            seed,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let files = |d: &PathBuf| {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .map(|p| {
+                (
+                    p.file_name().unwrap().to_string_lossy().to_string(),
+                    std::fs::read(&p).unwrap(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(files(&a).len(), 6);
+    assert_eq!(files(&a), files(&b), "same seed, same bytes");
+    assert_ne!(files(&a), files(&c), "another seed, other teachers");
+    // A second run into the same folder refuses rather than overwrite.
+    let again = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "3",
+        "--seed",
+        "7",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    assert!(!again.status.success());
+}
+
+#[test]
+fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
+    let protocol = Protocol::default_protocol();
+    let population = Population {
+        resolution: 0.0,
+        ..Population::default()
+    };
+    let mut teacher = SimTeacher::with_belief(population, Belief::IDEAL, 1);
+    let record = run_session(
+        &protocol,
+        "ideal",
+        Group::Target,
+        Assignment::Given,
+        &mut teacher,
+        0,
+    );
+    for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
+        let result = rec.result.as_ref().unwrap();
+        assert_eq!(result.ade, 0.0, "{}", rec.id);
+        if result.determined {
+            let gain = result.gain.expect("concave");
+            let ideal = teach::ideal_gain(&ph.skill);
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!(
+                        (gain[i][j] - ideal[(i, j)]).abs() < 1e-9,
+                        "{}: {gain:?}",
+                        rec.id
+                    );
+                }
+            }
+        }
+    }
+    // With the keys' resolution of 1, each reward is off by at most half a step.
+    let mut teacher = SimTeacher::with_belief(Population::default(), Belief::IDEAL, 1);
+    let record = run_session(
+        &protocol,
+        "ideal-keys",
+        Group::Target,
+        Assignment::Given,
+        &mut teacher,
+        0,
+    );
+    assert!(
+        record
+            .phases
+            .iter()
+            .all(|p| p.result.as_ref().unwrap().ade <= 8.0 * 0.5 + 1e-9)
+    );
+}
+
+#[test]
+fn the_default_population_improves_with_guidance_and_not_without() {
+    let protocol = Protocol::default_protocol();
+    let records = simulate_cohort(&protocol, Population::default(), 10, 42);
+    let c = cohort::from_records(&records, &protocol);
+    let lines = table::table(&c);
+    let line = |g: &str, h: &str, m: &str| {
+        lines
+            .iter()
+            .find(|l| {
+                l.group == g && l.comparison.starts_with(h) && l.metric == m && l.test == "wilcoxon"
+            })
+            .unwrap()
+    };
+    let target = line("target", "h1", "ade");
+    assert!(target.p.unwrap() < 0.05, "target improves: {:?}", target.p);
+    assert!(
+        target.reduction_pct.unwrap() > 60.0,
+        "{:?}",
+        target.reduction_pct
+    );
+    let control = line("control", "h1", "ade");
+    assert!(
+        control.p.unwrap() >= 0.05,
+        "control does not: {:?}",
+        control.p
+    );
+    assert!(
+        line("target", "h2", "ade").p.unwrap() < 0.05,
+        "transfer to S2"
+    );
+    // The same records, read back from disk the way analyze does, give the same table.
+    let dir = temp("analyze");
+    let store = rewardlab::study::Store::open(&dir).unwrap();
+    rewardlab::simulate::save_all(&store, &records).unwrap();
+    let from_disk = table::table(&cohort::load(&dir, &protocol).unwrap());
+    assert_eq!(from_disk, lines, "a simulated record is a real record");
+}
+
+#[test]
+fn simulated_records_can_be_resumed_like_a_persons() {
+    let protocol = Protocol::default_protocol();
+    let mut record = simulate_cohort(&protocol, Population::default(), 1, 3).remove(0);
+    // Take the last phase's answers away: the session must resume there.
+    record.status = rewardlab::study::record::Status::InProgress;
+    for p in &mut record.phases[8].pairs {
+        p.reward = None;
+    }
+    record.phases[8].result = None;
+    let (session, _) = rewardlab::study::Session::resume(record, "sim", 0).unwrap();
+    assert_eq!(
+        session.stage(),
+        rewardlab::study::Stage::Instructions { phase: 8 }
+    );
+}
+
+#[test]
+fn the_power_command_prints_writes_and_checks_its_arguments() {
+    let dir = temp("power");
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("power.jsonl");
+    let svg = dir.join("power.svg");
+    let out = rewardlab(&[
+        "power",
+        "--per-group",
+        "3,5",
+        "--cohorts",
+        "4",
+        "--json",
+        json.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("n=3")
+            && stdout.contains("n=5")
+            && stdout.contains("wilcoxon_pooled_demos"),
+        "{stdout}"
+    );
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&json)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2 * 28);
+    assert!(
+        lines
+            .iter()
+            .all(|l| (0.0..=1.0).contains(&l["power"].as_f64().unwrap()))
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    assert!(!rewardlab(&["power", "--alpha", "2"]).status.success());
+    assert!(!rewardlab(&["power", "--per-group", "0"]).status.success());
+}
+
+#[test]
+fn a_bad_teachers_file_is_refused_naming_the_field() {
+    let dir = temp("teachers");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("t.json");
+    let mut v = serde_json::to_value(Population::default()).unwrap();
+    v["lessons"]["state"] = serde_json::json!(1.5);
+    std::fs::write(&file, v.to_string()).unwrap();
+    let out = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "1",
+        "--teachers",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("lessons.state"));
+    std::fs::write(&file, r#"{"w_s": 3}"#).unwrap();
+    let out = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "1",
+        "--teachers",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("w_s"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
