@@ -1,0 +1,74 @@
+//! `rewardlab analyze`: the results table, figures and exports from a folder of records.
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::Args;
+use rewardlab::study::Protocol;
+
+#[derive(Debug, Args)]
+pub(crate) struct AnalyzeArgs {
+    /// The folder of session records.
+    #[arg(default_value = "sessions")]
+    pub(crate) dir: PathBuf,
+    /// The protocol the records must have run (built-in name or file).
+    #[arg(long, default_value = "rewards")]
+    pub(crate) protocol: String,
+    /// Print the table as plain text only (for scripts).
+    #[arg(long)]
+    pub(crate) plain: bool,
+    /// Write every number of the table, with the values behind it, as JSON Lines.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+    /// Write tidy CSV tables (participants.csv, demos.csv) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) csv: Option<PathBuf>,
+    /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) svg: Option<PathBuf>,
+}
+
+pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
+    use rewardlab::analysis::{cohort, export, plots, screen, table};
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let cohort = cohort::load(&args.dir, &protocol).map_err(anyhow::Error::msg)?;
+    for (path, why) in &cohort.excluded {
+        eprintln!("rewardlab analyze: left out {}: {why}", path.display());
+    }
+    let lines = table::table(&cohort);
+    if args.plain {
+        print!("{}", table::plain(&lines));
+    } else {
+        let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
+        print!("{}", screen::render(&cohort, &lines, width));
+    }
+    if let Some(path) = &args.json {
+        let mut file = io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        );
+        export::json_lines(&lines, &mut file)?;
+        file.flush()?;
+    }
+    if let Some(dir) = &args.csv {
+        export::csv(&cohort, dir).map_err(anyhow::Error::msg)?;
+    }
+    if let Some(dir) = &args.svg {
+        let files = plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
+        eprintln!(
+            "rewardlab analyze: {} figures in {}",
+            files.len(),
+            dir.display()
+        );
+    }
+    if cohort.participants.is_empty() {
+        eprintln!(
+            "rewardlab analyze: no complete records of protocol `{}` in {}",
+            protocol.file.name,
+            args.dir.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,27 @@
+//! `rewardlab bench`: the figures quoted in the README.
+
+use std::process::ExitCode;
+
+pub(crate) fn bench() -> anyhow::Result<ExitCode> {
+    if cfg!(debug_assertions) {
+        eprintln!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
+    }
+    // Memory first: the figure is this process's peak so far.
+    let figures = rewardlab::bench::tui::memory_figure()
+        .into_iter()
+        .chain(rewardlab::bench::core::core_figures())
+        .chain(rewardlab::bench::tui::tui_figures())
+        .chain(rewardlab::bench::analysis::analysis_figures())
+        .chain(rewardlab::bench::simulate::simulate_figures());
+    for f in figures {
+        let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
+        println!(
+            "{:<88} {:>11} (n={:>4}, goal ≤ {}: {verdict})",
+            f.name,
+            f.value.to_string(),
+            f.samples,
+            f.goal
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

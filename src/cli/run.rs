@@ -1,0 +1,198 @@
+//! `rewardlab run`: a participant's session on the terminal, or headless from a key script.
+
+use std::io;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::{Context as _, bail};
+use clap::{Args, ValueEnum};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::{event, execute};
+use rewardlab::robot::Robot;
+use rewardlab::robot::sim::SimRobot;
+use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::study::{Group, Protocol, Store};
+use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
+use rewardlab::tui::update::{Model, Screen};
+
+use super::robot::CalibrationArgs;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub(crate) enum GroupArg {
+    Target,
+    Control,
+}
+
+#[derive(Debug, Args, Default)]
+pub(crate) struct RunArgs {
+    /// The participant's ID (letters, digits, '-', '_'; at most 32). Asked on screen if absent.
+    #[arg(long)]
+    pub(crate) participant: Option<String>,
+    /// The group; balanced automatically (block randomisation) if absent.
+    #[arg(long, value_enum)]
+    pub(crate) group: Option<GroupArg>,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long)]
+    pub(crate) protocol: Option<String>,
+    /// Where session records are kept.
+    #[arg(long, default_value = "sessions")]
+    pub(crate) sessions: PathBuf,
+    /// The robot: `sim` (simulated) or `uarm:PORT` (a uArm Swift Pro, e.g. uarm:/dev/ttyACM0).
+    #[arg(long, default_value = "sim")]
+    pub(crate) robot: String,
+    #[command(flatten)]
+    pub(crate) calibration: CalibrationArgs,
+    /// Play keys from this file instead of the keyboard (see README, "Scripted input").
+    #[arg(long)]
+    pub(crate) keys: Option<PathBuf>,
+    /// Draw nothing: render into memory, finish animations at once, exit when the script ends.
+    #[arg(long, requires = "keys")]
+    pub(crate) headless: bool,
+}
+
+pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let protocol = match &args.protocol {
+        Some(p) => Protocol::load(p).map_err(anyhow::Error::msg)?,
+        None => Protocol::default_protocol(),
+    };
+    let store = Store::open(&args.sessions)?;
+    let robot = make_robot(&args.robot, &args.calibration)?;
+    let events: Box<dyn Events> = match &args.keys {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the keys file {}", path.display()))?;
+            let events = rewardlab::tui::script::parse(&text)
+                .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
+            Box::new(ScriptEvents::new(events))
+        }
+        None => Box::new(TerminalEvents),
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGHUP,
+        signal_hook::consts::SIGINT,
+    ] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .context("cannot watch for signals")?;
+    }
+    let group = args.group.map(|g| match g {
+        GroupArg::Target => Group::Target,
+        GroupArg::Control => Group::Control,
+    });
+    let protocol_given = args.protocol.is_some();
+    let mut ctx = Context::new(
+        store,
+        protocol,
+        protocol_given,
+        group,
+        robot,
+        args.headless,
+        stop,
+    );
+    let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        color,
+        args.headless,
+    );
+    if let Some(id) = &args.participant {
+        app::open_given(&mut ctx, id, &mut model).map_err(anyhow::Error::msg)?;
+    }
+    let mut events = events;
+    let exit = if args.headless {
+        let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
+        app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?
+    } else {
+        interactive(events.as_mut(), &mut ctx, &mut model)?
+    };
+    report(&ctx, &model, &exit);
+    Ok(if ctx.save_error.is_some() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Runs on the real terminal, which is restored on every way out: return, error, or panic
+/// (ratatui's panic hook).
+pub(crate) fn interactive(
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+) -> anyhow::Result<Exit> {
+    watchdog(Arc::clone(&ctx.stop));
+    let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
+    // Mouse reporting is optional: a terminal without it still works with the keys.
+    let _ = execute!(io::stdout(), event::EnableMouseCapture);
+    let result = app::run(&mut terminal, events, ctx, model);
+    let _ = execute!(io::stdout(), event::DisableMouseCapture);
+    ratatui::restore();
+    Ok(result?)
+}
+
+/// Makes sure a signal ends the program. The loop notices the signal within half a second and
+/// leaves cleanly; but when the terminal has gone away (a dropped SSH connection), crossterm's
+/// read can spin on end-of-file and never return to the loop, so after a grace period this
+/// thread restores what it can and exits. Every confirmed reward is already on disk, and a save
+/// cut short leaves the previous whole record (the store's rename protocol).
+pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
+    std::thread::spawn(move || {
+        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let _ = execute!(io::stdout(), event::DisableMouseCapture);
+        ratatui::restore();
+        eprintln!("rewardlab: stopped by a signal; every confirmed reward is saved");
+        std::process::exit(0);
+    });
+}
+
+pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
+    if let Some(e) = &ctx.save_error {
+        eprintln!("rewardlab: the last save failed: {e}");
+    }
+    if let Some(s) = model.session() {
+        let r = s.record();
+        let done = r.phases.iter().filter(|p| p.result.is_some()).count();
+        let path = ctx.store.path(&r.participant);
+        let why = match exit {
+            Exit::Signal => " (stopped by a signal)",
+            _ => "",
+        };
+        eprintln!(
+            "rewardlab: participant {} ({} group): {done} of {} parts done, saved in {}{why}",
+            r.participant,
+            r.group.name(),
+            r.phases.len(),
+            path.display()
+        );
+    }
+}
+
+/// `sim`, or `uarm:PORT`: connected, powered and checked for reach before anyone starts.
+pub(crate) fn make_robot(
+    spec: &str,
+    calibration: &CalibrationArgs,
+) -> anyhow::Result<Box<dyn Robot>> {
+    if spec == "sim" {
+        return Ok(Box::new(SimRobot::default()));
+    }
+    let Some(port) = spec.strip_prefix("uarm:").filter(|p| !p.is_empty()) else {
+        bail!(
+            "unknown robot `{spec}`: use `sim` or `uarm:PORT` (e.g. uarm:/dev/ttyACM0; `rewardlab robot list` shows the ports)"
+        );
+    };
+    let calibration = calibration.build()?;
+    let link = open_port(port)?;
+    let mut arm = Uarm::connect(link, port, calibration, Timeouts::default())?;
+    arm.check_reach()?;
+    Ok(Box::new(arm))
+}

@@ -1,0 +1,137 @@
+//! `rewardlab simulate` and `rewardlab power`: simulated cohorts and power analysis.
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context as _, bail};
+use clap::Args;
+use rewardlab::simulate::teacher::Population;
+use rewardlab::study::{Protocol, Store};
+
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    /// Participants per group.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) per_group: u32,
+    /// Seed of the teachers' draws.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long, default_value = "rewards")]
+    pub(crate) protocol: String,
+    /// A teacher population file (JSON; see README, "Simulated teachers").
+    #[arg(long, value_name = "FILE")]
+    pub(crate) teachers: Option<PathBuf>,
+    /// Where to write the records (refuses to overwrite existing records).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct PowerArgs {
+    /// Cohort sizes per group, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30")]
+    pub(crate) per_group: Vec<u32>,
+    /// Simulated studies per cohort size.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub(crate) cohorts: u32,
+    /// Significance level.
+    #[arg(long, default_value_t = 0.05)]
+    pub(crate) alpha: f64,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// A built-in protocol (`rewards`) or a protocol file.
+    #[arg(long, default_value = "rewards")]
+    pub(crate) protocol: String,
+    /// A teacher population file (JSON).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) teachers: Option<PathBuf>,
+    /// Write the power table as JSON Lines.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+    /// Write the power curves as SVG.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) svg: Option<PathBuf>,
+}
+
+pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
+    let Some(path) = file else {
+        return Ok(Population::default());
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the teachers file {}", path.display()))?;
+    let mut json = serde_json::Deserializer::from_str(&text);
+    let p: Population = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+        anyhow::anyhow!(
+            "teachers file {}: field `{}`: {}",
+            path.display(),
+            e.path(),
+            e.inner()
+        )
+    })?;
+    p.validate()
+        .map_err(|e| anyhow::anyhow!("teachers file {}: {e}", path.display()))?;
+    Ok(p)
+}
+
+pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let population = population(&args.teachers)?;
+    let store = Store::open(&args.out)?;
+    let records = rewardlab::simulate::simulate_cohort(
+        &protocol,
+        population,
+        args.per_group as usize,
+        args.seed,
+    );
+    if let Some(r) = records.iter().find(|r| store.path(&r.participant).exists()) {
+        bail!(
+            "{} already holds a record of {}: simulate into an empty folder",
+            args.out.display(),
+            r.participant
+        );
+    }
+    rewardlab::simulate::save_all(&store, &records).map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "rewardlab simulate: {} records in {}",
+        records.len(),
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
+    use rewardlab::simulate::power;
+    if !(args.alpha > 0.0 && args.alpha < 1.0) {
+        bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
+    }
+    if args.per_group.contains(&0) {
+        bail!("--per-group sizes must be at least 1");
+    }
+    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let population = population(&args.teachers)?;
+    let sizes: Vec<usize> = args.per_group.iter().map(|&n| n as usize).collect();
+    let table = power::power(
+        &protocol,
+        population,
+        &sizes,
+        args.cohorts as usize,
+        args.alpha,
+        args.seed,
+    );
+    print!("{}", power::plain(&table));
+    if let Some(path) = &args.json {
+        let mut file = io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        );
+        power::json_lines(&table, &mut file)?;
+        file.flush()?;
+    }
+    if let Some(path) = &args.svg {
+        power::svg(&table, path).map_err(anyhow::Error::msg)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
