@@ -159,7 +159,7 @@ fn backspace_re_rates_the_previous_pair_and_keeps_the_old_reward() {
     assert_eq!(pairs[0].reward, Some(-51.0));
     assert_eq!(pairs[1].reward, Some(0.0), "re-rated with End");
     assert_eq!(pairs[1].revisions.len(), 1);
-    assert_eq!(pairs[1].revisions[0].reward, -51.0);
+    assert_eq!(pairs[1].revisions[0].reward, Some(-51.0));
     assert_eq!(pairs[2].reward, None);
     assert!(
         run.screen.contains("move 3 of 8"),

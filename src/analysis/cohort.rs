@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use crate::study::outcome::{self, rated_pairs};
+use crate::study::outcome;
 use crate::study::protocol::{PhaseKind, Protocol, ProtocolFile};
 use crate::study::record::Status;
 use crate::study::{Group, Record, Store};
@@ -87,17 +87,16 @@ pub struct PhaseData {
     pub regret: f64,
     /// Per pair: state, action, ideal reward, given reward.
     pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
+    /// Per pair, the error of the answer (`|j̃ − j*|`, or `‖ũ − u*‖` for a demonstration).
+    pub errors: Vec<f64>,
+    /// Action phases: per pair, the demonstrated and the ideal action.
+    pub demos: Vec<([f64; 2], [f64; 2])>,
+    /// The learnt policy.
+    pub policy: crate::teach::Policy,
     /// The learnt policy's trajectory from the phase's robot start.
     pub trajectory: Vec<[f64; 2]>,
     /// The ideal policy's trajectory from there.
     pub ideal: Vec<[f64; 2]>,
-}
-
-impl PhaseData {
-    /// `|j̃_n − j*_n|` per pair.
-    pub fn abs_errors(&self) -> Vec<f64> {
-        self.pairs.iter().map(|p| (p.3 - p.2).abs()).collect()
-    }
 }
 
 /// One participant who counts.
@@ -205,23 +204,13 @@ pub fn participant(
             .iter()
             .position(|p| &p.spec.id == id)
             .ok_or_else(|| format!("phase {id} is missing"))?;
-        if rated_pairs(record, i).len() != own.phases[i].pairs.len() {
+        if !record.phases[i].pairs.iter().all(|p| p.answered()) {
             return Err(format!("phase {id} has unanswered pairs"));
         }
         let (result, _) = outcome::learn_phase(&own, record, i);
         let (trajectory, ideal) = outcome::trajectories(&own, i, &result);
-        let pairs = record.phases[i]
-            .pairs
-            .iter()
-            .map(|p| {
-                (
-                    p.state,
-                    p.action,
-                    p.ideal_reward,
-                    p.reward.unwrap_or(f64::NAN),
-                )
-            })
-            .collect();
+        let policy = outcome::policy(&own, i, &result);
+        let (pairs, demos) = answers(&record.phases[i]);
         phases.insert(
             id.clone(),
             PhaseData {
@@ -232,6 +221,9 @@ pub fn participant(
                 atr_ideal: result.atr_ideal,
                 regret: result.regret,
                 pairs,
+                errors: outcome::errors(record, i),
+                demos,
+                policy,
                 trajectory,
                 ideal,
             },
@@ -268,6 +260,8 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
                 continue;
             };
             let run = result.robot.as_ref();
+            let (pairs, demos) = answers(ph);
+            let i = r.phases.iter().position(|p| &p.id == id).unwrap_or(0);
             phases.insert(
                 id.clone(),
                 PhaseData {
@@ -277,18 +271,10 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
                     atr: result.atr,
                     atr_ideal: result.atr_ideal,
                     regret: result.regret,
-                    pairs: ph
-                        .pairs
-                        .iter()
-                        .map(|p| {
-                            (
-                                p.state,
-                                p.action,
-                                p.ideal_reward,
-                                p.reward.unwrap_or(f64::NAN),
-                            )
-                        })
-                        .collect(),
+                    pairs,
+                    errors: outcome::errors(r, i),
+                    demos,
+                    policy: outcome::policy(protocol, i, result),
                     trajectory: run.map(|r| r.planned.clone()).unwrap_or_default(),
                     ideal: run.map(|r| r.ideal.clone()).unwrap_or_default(),
                 },
@@ -302,3 +288,31 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
     }
     cohort
 }
+
+/// A phase's answers: per pair (state, shown action, ideal reward, given reward), and for action
+/// phases (demonstrated action, ideal action).
+fn answers(ph: &crate::study::record::PhaseRecord) -> AnswerRows {
+    let pairs = ph
+        .pairs
+        .iter()
+        .map(|p| {
+            (
+                p.state,
+                p.action,
+                p.ideal_reward,
+                p.reward.unwrap_or(f64::NAN),
+            )
+        })
+        .collect();
+    let demos = ph
+        .pairs
+        .iter()
+        .filter_map(|p| Some((p.demo?, p.ideal_action?)))
+        .collect();
+    (pairs, demos)
+}
+
+type AnswerRows = (
+    Vec<([f64; 2], [f64; 2], f64, f64)>,
+    Vec<([f64; 2], [f64; 2])>,
+);

@@ -138,7 +138,7 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                     let pooled = |phase: &str| -> Vec<f64> {
                         people
                             .iter()
-                            .flat_map(|p| p.phases[phase].abs_errors())
+                            .flat_map(|p| p.phases[phase].errors.clone())
                             .collect()
                     };
                     let (b, a) = (pooled(&c.before), pooled(&c.after));

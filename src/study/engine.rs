@@ -3,12 +3,14 @@
 //! input returns the effects (save, run the robot) its caller must carry out.
 
 use super::outcome;
+use super::protocol::TeachMode;
 use super::protocol::{Group, Protocol, SliderSpec};
+use super::record::ArrowMove;
 use super::record::{
     Assignment, FORMAT, PairRecord, PhaseRecord, Record, Revision, RobotChange, RobotRun, Sitting,
     SliderMove, Status, program,
 };
-use crate::teach::State;
+use crate::teach::{Action, Policy, State, clamp_action, ideal_gain};
 
 /// Where the participant is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,8 +63,12 @@ pub enum Slide {
 /// What the participant (or a simulated teacher, or the robot) does.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
-    /// Move the slider.
+    /// Move the slider (reward phases).
     Slide(Slide),
+    /// Move the arrowhead by this much, mm (action phases).
+    Nudge(Action),
+    /// Put the arrowhead at this action (a mouse click; action phases).
+    Point(Action),
     /// Enter: confirm the reward, or go on.
     Confirm,
     /// Backspace: back to the previous pair of the phase.
@@ -97,6 +103,7 @@ pub struct Session {
     record: Record,
     stage: Stage,
     slider: f64,
+    arrow: Action,
     robot: String,
 }
 
@@ -128,26 +135,41 @@ impl Session {
         let phases = protocol
             .phases
             .iter()
-            .map(|ph| PhaseRecord {
-                id: ph.spec.id.clone(),
-                skill: ph.spec.skill.clone(),
-                guided: ph.guided(group),
-                pairs: ph
-                    .pairs
-                    .iter()
-                    .map(|&(x, u)| PairRecord {
-                        state: x.into(),
-                        action: u.into(),
-                        ideal_reward: ph.skill.reward(x, u),
-                        slider_start: middle,
-                        reward: None,
-                        shown_ms: None,
-                        confirmed_ms: None,
-                        slider: Vec::new(),
-                        revisions: Vec::new(),
-                    })
-                    .collect(),
-                result: None,
+            .map(|ph| {
+                let actions = ph.spec.teach == TeachMode::Actions;
+                let ideal = Policy::linear(ph.skill.centre(), ideal_gain(&ph.skill));
+                PhaseRecord {
+                    id: ph.spec.id.clone(),
+                    skill: ph.spec.skill.clone(),
+                    guided: ph.guided(group),
+                    teach: ph.spec.teach,
+                    pairs: ph
+                        .pairs
+                        .iter()
+                        .map(|&(x, u)| {
+                            // An action phase shows the state only; its answer is a move.
+                            let ideal_action = clamp_action(ideal.act(x));
+                            let shown = if actions { Action::zeros() } else { u };
+                            PairRecord {
+                                state: x.into(),
+                                action: shown.into(),
+                                ideal_reward: ph
+                                    .skill
+                                    .reward(x, if actions { ideal_action } else { u }),
+                                slider_start: middle,
+                                reward: None,
+                                shown_ms: None,
+                                confirmed_ms: None,
+                                slider: Vec::new(),
+                                revisions: Vec::new(),
+                                ideal_action: actions.then(|| ideal_action.into()),
+                                demo: None,
+                                arrow: Vec::new(),
+                            }
+                        })
+                        .collect(),
+                    result: None,
+                }
             })
             .collect();
         let record = Record {
@@ -168,6 +190,7 @@ impl Session {
             record,
             stage: Stage::Welcome,
             slider: middle,
+            arrow: Action::zeros(),
             robot: robot.to_string(),
         }
     }
@@ -192,6 +215,7 @@ impl Session {
             record,
             stage: Stage::Welcome,
             slider: middle,
+            arrow: Action::zeros(),
             robot: robot.to_string(),
         };
         let effects = session.resume_point(now_ms);
@@ -200,17 +224,13 @@ impl Session {
 
     fn resume_point(&mut self, now_ms: u64) -> Vec<Effect> {
         for (i, ph) in self.record.phases.iter().enumerate() {
-            let answered = ph.pairs.iter().filter(|p| p.reward.is_some()).count();
+            let answered = ph.pairs.iter().filter(|p| p.answered()).count();
             if answered == 0 && i > 0 {
                 self.stage = Stage::Instructions { phase: i };
                 return vec![];
             }
             if answered < ph.pairs.len() {
-                let demo = ph
-                    .pairs
-                    .iter()
-                    .position(|p| p.reward.is_none())
-                    .unwrap_or(0);
+                let demo = ph.pairs.iter().position(|p| !p.answered()).unwrap_or(0);
                 if answered == 0 {
                     self.stage = Stage::Welcome;
                 } else {
@@ -253,7 +273,15 @@ impl Session {
     pub fn apply(&mut self, input: Input, now_ms: u64) -> Vec<Effect> {
         self.record.updated_ms = self.record.updated_ms.max(now_ms);
         match (self.stage, input) {
-            (Stage::Rating { phase, demo }, Input::Slide(s)) => {
+            (Stage::Rating { phase, demo }, Input::Nudge(d)) if self.demonstrating(phase) => {
+                self.move_arrow(phase, demo, self.arrow + d, now_ms);
+                vec![]
+            }
+            (Stage::Rating { phase, demo }, Input::Point(u)) if self.demonstrating(phase) => {
+                self.move_arrow(phase, demo, u, now_ms);
+                vec![]
+            }
+            (Stage::Rating { phase, demo }, Input::Slide(s)) if !self.demonstrating(phase) => {
                 let value = self.slid(s);
                 if value != self.slider {
                     self.slider = value;
@@ -297,6 +325,29 @@ impl Session {
         }
     }
 
+    /// Whether phase `phase` is taught by demonstrating actions.
+    pub fn demonstrating(&self, phase: usize) -> bool {
+        self.record.phases[phase].teach == TeachMode::Actions
+    }
+
+    /// The arrowhead's action (action phases).
+    pub fn arrow(&self) -> Action {
+        self.arrow
+    }
+
+    /// Moves the arrowhead, kept inside the admissible square, and records the move.
+    fn move_arrow(&mut self, phase: usize, demo: usize, to: Action, now_ms: u64) {
+        let to = clamp_action(to.map(|v| if v.is_finite() { v } else { 0.0 }));
+        if to != self.arrow {
+            self.arrow = to;
+            let pair = &mut self.record.phases[phase].pairs[demo];
+            pair.arrow.push(ArrowMove {
+                t_ms: now_ms,
+                action: to.into(),
+            });
+        }
+    }
+
     fn slid(&self, s: Slide) -> f64 {
         let sc = self.scale();
         let v = match s {
@@ -315,19 +366,26 @@ impl Session {
         let pair = &mut self.record.phases[phase].pairs[demo];
         pair.shown_ms.get_or_insert(now_ms);
         self.slider = pair.reward.unwrap_or(pair.slider_start);
+        self.arrow = pair.demo.map_or(Action::zeros(), Action::from);
         self.stage = Stage::Rating { phase, demo };
     }
 
     fn confirm(&mut self, phase: usize, demo: usize, now_ms: u64) -> Vec<Effect> {
         let guided = self.record.phases[phase].guided;
+        let actions = self.record.phases[phase].teach == TeachMode::Actions;
         let pair = &mut self.record.phases[phase].pairs[demo];
-        if let (Some(reward), Some(confirmed_ms)) = (pair.reward, pair.confirmed_ms) {
+        if let (true, Some(confirmed_ms)) = (pair.answered(), pair.confirmed_ms) {
             pair.revisions.push(Revision {
-                reward,
+                reward: pair.reward,
+                demo: pair.demo,
                 confirmed_ms,
             });
         }
-        pair.reward = Some(self.slider);
+        if actions {
+            pair.demo = Some(self.arrow.into());
+        } else {
+            pair.reward = Some(self.slider);
+        }
         pair.confirmed_ms = Some(now_ms);
         let mut effects = vec![Effect::Save];
         if guided {
@@ -343,7 +401,7 @@ impl Session {
         let next = self.record.phases[phase]
             .pairs
             .iter()
-            .position(|p| p.reward.is_none());
+            .position(|p| !p.answered());
         match next {
             Some(demo) => {
                 self.show(phase, demo, now_ms);
@@ -428,10 +486,12 @@ fn check_matches(protocol: &Protocol, record: &Record) -> Result<(), ResumeError
         return Err(ResumeError::Mismatch("a different number of phases".into()));
     }
     for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
+        // An action phase shows no action: only its states must match.
+        let shows_action = ph.spec.teach == TeachMode::Rewards;
         let same = ph.spec.id == rec.id
             && ph.pairs.len() == rec.pairs.len()
             && ph.pairs.iter().zip(&rec.pairs).all(|(&(x, u), r)| {
-                <[f64; 2]>::from(x) == r.state && <[f64; 2]>::from(u) == r.action
+                <[f64; 2]>::from(x) == r.state && (!shows_action || <[f64; 2]>::from(u) == r.action)
             });
         if !same {
             return Err(ResumeError::Mismatch(format!("phase {} differs", rec.id)));

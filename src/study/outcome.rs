@@ -1,14 +1,18 @@
-//! The end of a phase: which rated pairs the learner learns from, what it learns, how well the
-//! result does (ADE, ARMSE, ATR), and the trajectory the robot is to follow.
+//! The end of a phase: which answered pairs the learner learns from, what it learns (LSPI from
+//! rewards, ridge regression from demonstrated actions), how well the result does (ADE, ARMSE,
+//! ATR), and the trajectory the robot is to follow.
 
-use super::protocol::{LearnFrom, PhaseKind, Protocol};
+use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
 use super::record::{PhaseResult, Record};
+use crate::teach::ridge::{self, Demo};
 use crate::teach::{self, Pair, Policy, Rollout, State, lspi::Omega, metrics::HORIZON};
 
 /// The learner's features: a set of pairs determines it when the LSTDQ matrix has this rank.
 pub const FEATURES: usize = 8;
+/// The ridge learner's state dimensions: demonstrations determine it at this rank.
+pub const STATE_DIMENSIONS: usize = 2;
 
-/// The confirmed pairs of phase `i` of the record.
+/// The confirmed rewarded pairs of phase `i` of the record.
 pub fn rated_pairs(record: &Record, i: usize) -> Vec<Pair> {
     record.phases[i]
         .pairs
@@ -23,12 +27,45 @@ pub fn rated_pairs(record: &Record, i: usize) -> Vec<Pair> {
         .collect()
 }
 
-/// The indices of the phases the learner learns from at the end of phase `phase`.
+/// The confirmed demonstrations of phase `i` of the record.
+pub fn demos(record: &Record, i: usize) -> Vec<Demo> {
+    record.phases[i]
+        .pairs
+        .iter()
+        .filter_map(|p| {
+            p.demo.map(|a| Demo {
+                state: State::from(p.state),
+                action: State::from(a),
+            })
+        })
+        .collect()
+}
+
+/// Per pair of phase `i`, the error of the answer: `|j̃ − j*|`, or `‖ũ − u*‖` for a
+/// demonstration. Unanswered pairs are left out.
+pub fn errors(record: &Record, i: usize) -> Vec<f64> {
+    record.phases[i]
+        .pairs
+        .iter()
+        .filter_map(|p| match (p.reward, p.demo, p.ideal_action) {
+            (Some(r), _, _) => Some((r - p.ideal_reward).abs()),
+            (None, Some(d), Some(u)) => Some((State::from(d) - State::from(u)).norm()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The indices of the phases the learner learns from at the end of phase `phase`: the phase
+/// itself, or every training phase so far taught the same way.
 pub fn sources(protocol: &Protocol, phase: usize) -> Vec<usize> {
+    let mode = protocol.phases[phase].spec.teach;
     match protocol.phases[phase].learn_from {
         LearnFrom::Phase => vec![phase],
         LearnFrom::Training => (0..=phase)
-            .filter(|&i| protocol.phases[i].spec.kind == PhaseKind::Training)
+            .filter(|&i| {
+                let p = &protocol.phases[i].spec;
+                p.kind == PhaseKind::Training && p.teach == mode
+            })
             .collect(),
     }
 }
@@ -41,31 +78,57 @@ pub fn learn_phase(
 ) -> (PhaseResult, Vec<State>) {
     let ph = &protocol.phases[phase];
     let from = sources(protocol, phase);
-    let pairs: Vec<Pair> = from.iter().flat_map(|&i| rated_pairs(record, i)).collect();
-    let learnt = teach::learn(&ph.skill, &pairs);
-    let own = rated_pairs(record, phase);
-    let m = teach::evaluate(&ph.skill, &own, &learnt.policy, &protocol.starts);
+    let (policy, learner, omega, iterations, converged, rank, determined) = match ph.spec.teach {
+        TeachMode::Rewards => {
+            let pairs: Vec<Pair> = from.iter().flat_map(|&i| rated_pairs(record, i)).collect();
+            let l = teach::learn(&ph.skill, &pairs);
+            (
+                l.policy,
+                "lspi",
+                l.omega.into(),
+                l.iterations,
+                l.converged,
+                l.rank,
+                l.rank == FEATURES,
+            )
+        }
+        TeachMode::Actions => {
+            let demos: Vec<Demo> = from.iter().flat_map(|&i| demos(record, i)).collect();
+            let fit = ridge::fit(&ph.skill, &demos, protocol.file.ridge_lambda);
+            let policy = Policy::linear(ph.skill.centre(), fit.gain);
+            (
+                policy,
+                "ridge",
+                [0.0; 8],
+                1,
+                true,
+                fit.rank,
+                fit.rank == STATE_DIMENSIONS,
+            )
+        }
+    };
+    let m = teach::evaluate(&ph.skill, &[], &policy, &protocol.starts);
     let start = State::from(ph.spec.robot_start);
-    let waypoints: Vec<State> = Rollout::new(&learnt.policy, start, HORIZON)
+    let waypoints: Vec<State> = Rollout::new(&policy, start, HORIZON)
         .map(|(x, _)| x)
         .collect();
-    let gain = learnt
-        .policy
+    let gain = policy
         .gain()
         .map(|k| [[k[(0, 0)], k[(0, 1)]], [k[(1, 0)], k[(1, 1)]]]);
     let result = PhaseResult {
+        learner: learner.into(),
         learnt_from: from
             .iter()
             .map(|&i| protocol.phases[i].spec.id.clone())
             .collect(),
-        omega: learnt.omega.into(),
-        iterations: learnt.iterations,
-        converged: learnt.converged,
-        rank: learnt.rank,
-        determined: learnt.rank == FEATURES,
-        concave: learnt.policy.concave(),
+        omega,
+        iterations,
+        converged,
+        rank,
+        determined,
+        concave: policy.concave(),
         gain,
-        ade: m.ade,
+        ade: errors(record, phase).iter().sum(),
         armse: m.armse,
         atr: m.atr,
         atr_ideal: m.atr_ideal,
@@ -76,6 +139,18 @@ pub fn learn_phase(
     (result, waypoints)
 }
 
+/// The policy a phase result describes.
+pub fn policy(protocol: &Protocol, phase: usize, result: &PhaseResult) -> Policy {
+    let skill = &protocol.phases[phase].skill;
+    match (result.learner.as_str(), result.gain) {
+        ("ridge", Some(k)) => Policy::linear(
+            skill.centre(),
+            nalgebra::Matrix2::new(k[0][0], k[0][1], k[1][0], k[1][1]),
+        ),
+        _ => Policy::greedy(skill.centre(), &Omega::from(result.omega)),
+    }
+}
+
 /// The learnt policy's trajectory from the robot's start, and the ideal one beside it.
 pub fn trajectories(
     protocol: &Protocol,
@@ -83,7 +158,7 @@ pub fn trajectories(
     result: &PhaseResult,
 ) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
     let skill = &protocol.phases[phase].skill;
-    let learnt = Policy::greedy(skill.centre(), &Omega::from(result.omega));
+    let learnt = policy(protocol, phase, result);
     let ideal = Policy::linear(skill.centre(), teach::ideal_gain(skill));
     let start = State::from(result.robot_start);
     let path = |p: &Policy| {

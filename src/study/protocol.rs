@@ -16,7 +16,24 @@ use crate::teach::{
 /// The default protocol's file, compiled in.
 pub const DEFAULT_PROTOCOL: &str = include_str!("protocols/rewards.json");
 /// Built-in protocols by name.
-pub const BUILT_IN: [(&str, &str); 1] = [("rewards", DEFAULT_PROTOCOL)];
+pub const BUILT_IN: [(&str, &str); 2] =
+    [("rewards", DEFAULT_PROTOCOL), ("actions", ACTIONS_PROTOCOL)];
+/// The supervised-LfD protocol: the participant demonstrates actions.
+pub const ACTIONS_PROTOCOL: &str = include_str!("protocols/actions.json");
+
+/// Default ridge regularisation of the action learner, mm².
+pub const DEFAULT_RIDGE_LAMBDA: f64 = 1e-3;
+
+/// How a phase is taught.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TeachMode {
+    /// The participant rewards the action shown (the paper's mode; LSPI learns).
+    #[default]
+    Rewards,
+    /// The participant demonstrates the action for the state shown (ridge regression learns).
+    Actions,
+}
 
 /// The two groups of the between-subjects design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -166,6 +183,17 @@ pub struct PhaseSpec {
     /// What the learner learns from (default: a test its own pairs, training all training pairs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learn_from: Option<LearnFrom>,
+    /// Rewards (default) or action demonstrations.
+    #[serde(default, skip_serializing_if = "is_rewards")]
+    pub teach: TeachMode,
+}
+
+fn is_rewards(m: &TeachMode) -> bool {
+    *m == TeachMode::Rewards
+}
+
+fn default_lambda() -> f64 {
+    DEFAULT_RIDGE_LAMBDA
 }
 
 /// The reward slider's scale.
@@ -233,6 +261,9 @@ pub struct ProtocolFile {
     pub assignment: AssignmentSpec,
     /// The phases, in order.
     pub phases: Vec<PhaseSpec>,
+    /// Ridge regularisation λ of the action learner, mm² (action phases only).
+    #[serde(default = "default_lambda")]
+    pub ridge_lambda: f64,
 }
 
 /// A phase ready to run: its pairs built.
@@ -315,6 +346,9 @@ impl Protocol {
         check_slider(&file.slider)?;
         if file.evaluation.starts == 0 {
             return Err(bad("evaluation.starts", "must be at least 1"));
+        }
+        if !(file.ridge_lambda >= 0.0 && file.ridge_lambda.is_finite()) {
+            return Err(bad("ridge_lambda", "must be a finite number ≥ 0"));
         }
         let a = file.assignment;
         if a.block_size == 0 || !a.block_size.is_multiple_of(Group::ALL.len()) {

@@ -4,7 +4,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::protocol::{Group, ProtocolFile};
+use super::protocol::{Group, ProtocolFile, TeachMode};
+
+fn is_rewards(m: &TeachMode) -> bool {
+    *m == TeachMode::Rewards
+}
+
+fn lspi() -> String {
+    "lspi".into()
+}
 
 /// Version of this format; bumped when a field changes meaning.
 pub const FORMAT: u32 = 1;
@@ -45,11 +53,24 @@ pub struct SliderMove {
     pub value: f64,
 }
 
-/// A reward confirmed earlier and then changed with Backspace.
+/// A position of the arrowhead (action phases), as the participant moved it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ArrowMove {
+    /// When, ms since the Unix epoch.
+    pub t_ms: u64,
+    /// The action the arrow showed.
+    pub action: [f64; 2],
+}
+
+/// An answer confirmed earlier and then changed with Backspace.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Revision {
-    /// The reward it had.
-    pub reward: f64,
+    /// The reward it had (reward phases).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reward: Option<f64>,
+    /// The demonstrated action it had (action phases).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub demo: Option<[f64; 2]>,
     /// When that reward was confirmed.
     pub confirmed_ms: u64,
 }
@@ -73,9 +94,25 @@ pub struct PairRecord {
     pub confirmed_ms: Option<u64>,
     /// Every slider position, in order.
     pub slider: Vec<SliderMove>,
-    /// Earlier confirmed rewards, replaced after Backspace.
+    /// Earlier confirmed answers, replaced after Backspace.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub revisions: Vec<Revision>,
+    /// Action phases: the ideal (LQR) action for the state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ideal_action: Option<[f64; 2]>,
+    /// Action phases: the demonstrated action (absent until confirmed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub demo: Option<[f64; 2]>,
+    /// Action phases: every position of the arrowhead, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub arrow: Vec<ArrowMove>,
+}
+
+impl PairRecord {
+    /// Whether the participant has answered this pair.
+    pub fn answered(&self) -> bool {
+        self.reward.is_some() || self.demo.is_some()
+    }
 }
 
 /// What the robot did with what it learnt.
@@ -96,6 +133,9 @@ pub struct RobotRun {
 /// What the learner learnt at the end of a phase, and how well.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseResult {
+    /// `lspi` (rewards) or `ridge` (action demonstrations).
+    #[serde(default = "lspi")]
+    pub learner: String,
     /// The phases whose pairs it learnt from.
     pub learnt_from: Vec<String>,
     /// The Q-function parameters.
@@ -112,7 +152,7 @@ pub struct PhaseResult {
     pub concave: bool,
     /// The learnt gain (rows), when concave.
     pub gain: Option<[[f64; 2]; 2]>,
-    /// ADE over this phase's own pairs.
+    /// ADE over this phase's own pairs: `Σ |j̃ − j*|`, or `Σ ‖ũ − u*‖` for demonstrations.
     pub ade: f64,
     /// ARMSE over the protocol's evaluation starts.
     pub armse: f64,
@@ -135,8 +175,11 @@ pub struct PhaseRecord {
     pub id: String,
     /// Its skill's name.
     pub skill: String,
-    /// Whether this participant saw the ideal reward.
+    /// Whether this participant saw the ideal reward (or action).
     pub guided: bool,
+    /// Rewards or action demonstrations.
+    #[serde(default, skip_serializing_if = "is_rewards")]
+    pub teach: TeachMode,
     /// Its pairs, in the order shown.
     pub pairs: Vec<PairRecord>,
     /// The learner's result, once every pair is confirmed.

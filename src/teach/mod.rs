@@ -4,6 +4,7 @@
 pub mod lqr;
 pub mod lspi;
 pub mod metrics;
+pub mod ridge;
 pub mod rollout;
 pub mod skill;
 
