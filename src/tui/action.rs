@@ -7,6 +7,10 @@ pub enum Action {
     SlideFine(i32),
     /// Move the slider by coarse steps.
     SlideCoarse(i32),
+    /// Move the arrowhead up (positive) or down by fine steps (action phases).
+    RaiseFine(i32),
+    /// Move the arrowhead up or down by coarse steps (action phases).
+    RaiseCoarse(i32),
     /// Slider to the bottom of the scale.
     SlideMin,
     /// Slider to the top of the scale.

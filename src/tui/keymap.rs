@@ -90,6 +90,30 @@ pub const SESSION: &[Binding] = &[
         "slider +10",
     ),
     (
+        plain(KeyCode::Up),
+        Action::RaiseFine(1),
+        "Up",
+        "arrowhead up 1 mm (demonstrations)",
+    ),
+    (
+        plain(KeyCode::Down),
+        Action::RaiseFine(-1),
+        "Down",
+        "arrowhead down 1 mm",
+    ),
+    (
+        shift(KeyCode::Up),
+        Action::RaiseCoarse(1),
+        "Shift+Up",
+        "arrowhead up 10 mm",
+    ),
+    (
+        shift(KeyCode::Down),
+        Action::RaiseCoarse(-1),
+        "Shift+Down",
+        "arrowhead down 10 mm",
+    ),
+    (
         plain(KeyCode::Home),
         Action::SlideMin,
         "Home",

@@ -265,6 +265,7 @@ fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> 
             }
             m.input(Input::Back, now_ms)
         }
+        action if demonstrating(m) => demonstration(m, action, now_ms),
         Action::SlideFine(n) => slide(m, Slide::Fine(n)),
         Action::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
         Action::SlideMin => slide(m, Slide::Min),
@@ -281,4 +282,37 @@ fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> 
         }
         _ => vec![],
     }
+}
+
+/// Whether the pair on screen asks for a demonstrated action.
+fn demonstrating(m: &Model) -> bool {
+    match m.session().map(|s| (s, s.stage())) {
+        Some((s, Stage::Rating { phase, .. })) => s.demonstrating(phase),
+        _ => false,
+    }
+}
+
+/// The arrow keys and a click on the canvas move the arrowhead: ±1 mm, ±10 mm with Shift.
+fn demonstration(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
+    let nudge =
+        |dx: i32, dy: i32| Input::Nudge(crate::teach::Action::new(f64::from(dx), f64::from(dy)));
+    let input = match action {
+        Action::SlideFine(n) => nudge(n, 0),
+        Action::SlideCoarse(n) => nudge(10 * n, 0),
+        Action::RaiseFine(n) => nudge(0, n),
+        Action::RaiseCoarse(n) => nudge(0, 10 * n),
+        Action::Pointer(col, row) => {
+            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
+            let (Some(at), Some(s)) = (layout::canvas_point(area, col, row), m.session()) else {
+                return vec![];
+            };
+            let Stage::Rating { phase, demo } = s.stage() else {
+                return vec![];
+            };
+            let x = s.protocol().phases[phase].pairs[demo].0;
+            Input::Point((at - x).map(f64::round))
+        }
+        _ => return vec![],
+    };
+    m.input(input, now_ms)
 }

@@ -84,3 +84,31 @@ pub fn slider_value_at(area: Rect, scale: &SliderSpec, col: u16, row: u16) -> Op
     let v = scale.min + frac * (scale.max - scale.min);
     Some(((v - scale.min) / scale.fine).round() * scale.fine + scale.min)
 }
+
+/// The workspace point (mm) under a click at (col, row) on the canvas, inside its border.
+pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::teach::State> {
+    if !fits(area) {
+        return None;
+    }
+    let c = areas(area).canvas;
+    let inner = Rect::new(
+        c.x + 1,
+        c.y + 1,
+        c.width.saturating_sub(2),
+        c.height.saturating_sub(2),
+    );
+    if col < inner.x
+        || col >= inner.x + inner.width
+        || row < inner.y
+        || row >= inner.y + inner.height
+    {
+        return None;
+    }
+    let h = crate::teach::WORKSPACE_HALF;
+    let fx = (f64::from(col - inner.x) + 0.5) / f64::from(inner.width);
+    let fy = (f64::from(row - inner.y) + 0.5) / f64::from(inner.height);
+    Some(crate::teach::State::new(
+        -h + 2.0 * h * fx,
+        h - 2.0 * h * fy,
+    ))
+}

@@ -87,11 +87,22 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         paths: Vec::new(),
         theme: t,
         title: " workspace ",
+        ideal_arrow: None,
     };
     let (planned, ideal): (Vec<State>, Vec<State>);
     match stage {
         Stage::Rating { phase, demo } | Stage::Feedback { phase, demo } => {
-            view.pair = Some(phases[phase].pairs[demo]);
+            let (x, u) = phases[phase].pairs[demo];
+            if s.demonstrating(phase) {
+                let rec = &s.record().phases[phase];
+                view.pair = Some((x, s.arrow()));
+                view.ideal_arrow = rec.pairs[demo]
+                    .ideal_action
+                    .filter(|_| rec.guided)
+                    .map(State::from);
+            } else {
+                view.pair = Some((x, u));
+            }
         }
         Stage::Learnt { phase } => {
             let result = s.record().phases[phase].result.as_ref();
@@ -146,7 +157,13 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         }
         _ => (s.slider(), None, false),
     };
-    if matches!(stage, Stage::Rating { .. } | Stage::Feedback { .. }) {
+    let demonstrating = match stage {
+        Stage::Rating { phase, .. } | Stage::Feedback { phase, .. } => s.demonstrating(phase),
+        _ => false,
+    };
+    if demonstrating {
+        frame.render_widget(move_line(s, t), a.slider);
+    } else if matches!(stage, Stage::Rating { .. } | Stage::Feedback { .. }) {
         frame.render_widget(
             Slider {
                 scale: s.scale(),
@@ -167,6 +184,33 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
 /// The reminder of the keys at the bottom of the session screen.
 const KEYS_LINE: &str =
     " ←→ ±1  PgUp/Dn ±10  Home/End  Enter confirm  Backspace back  ? help  q quit";
+
+/// Action phases: the move the arrow shows, and the ideal one where the phase shows it.
+fn move_line(s: &Session, t: Theme) -> Paragraph<'static> {
+    let (Stage::Rating { phase, demo } | Stage::Feedback { phase, demo }) = s.stage() else {
+        return Paragraph::new("");
+    };
+    let rec = &s.record().phases[phase];
+    let u = s.arrow();
+    let mut lines = vec![Line::styled(
+        format!("move    ({:+.0}, {:+.0}) mm   (the arrow ━▶)", u.x, u.y),
+        t.you(),
+    )];
+    if let (true, Some(ideal)) = (rec.guided, rec.pairs[demo].ideal_action) {
+        lines.push(Line::styled(
+            format!(
+                "ideal   ({:+.0}, {:+.0}) mm   (the dashed arrow ╍▶)",
+                ideal[0], ideal[1]
+            ),
+            t.ideal(),
+        ));
+    }
+    lines.push(Line::styled(
+        "arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it",
+        t.dim(),
+    ));
+    Paragraph::new(lines)
+}
 
 fn header(s: &Session) -> String {
     let phases = &s.protocol().phases;

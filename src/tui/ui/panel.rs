@@ -4,6 +4,7 @@ use ratatui::text::{Line, Span, Text};
 
 use super::slider::format_value;
 use super::theme::{IDEAL_FILL, Theme, YOU_FILL};
+use crate::study::protocol::TeachMode;
 use crate::study::record::PhaseResult;
 use crate::study::{Session, Stage};
 
@@ -19,13 +20,18 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
     match s.stage() {
         Stage::Welcome => {
             lines.push(Line::styled("Welcome", t.strong()));
+            let words = if phases.iter().all(|p| p.spec.teach == TeachMode::Actions) {
+                "You will teach a robot arm a skill by showing it moves. In each situation you see where the robot's hand is (●). Set the arrow to the move the hand should make, with the arrow keys, then press Enter."
+            } else {
+                "You will teach a robot arm a skill by rewarding its moves. In each situation you see where the robot's hand is (●) and the move it makes (the arrow). Use the slider at the bottom to say how good that move is, then press Enter."
+            };
+            para(&mut lines, words);
             para(
                 &mut lines,
-                "You will teach a robot arm a skill by rewarding its moves. In each situation you see where the robot's hand is (●) and the move it makes (the arrow). Use the slider at the bottom to say how good that move is, then press Enter.",
-            );
-            para(
-                &mut lines,
-                "There are 9 short parts. Your answers are saved as you go.",
+                &format!(
+                    "There are {} short parts. Your answers are saved as you go.",
+                    phases.len()
+                ),
             );
             lines.push(Line::styled("Press Enter to begin.", t.strong()));
         }
@@ -43,6 +49,66 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
                 );
             }
             lines.push(Line::styled("Press Enter to start.", t.strong()));
+        }
+        Stage::Rating { phase, .. } if s.demonstrating(phase) => {
+            lines.push(Line::styled("Where should the hand move?", t.strong()));
+            lines.push(Line::from(""));
+            lines.push(Line::from(vec![
+                Span::styled("● ", t.you()),
+                Span::raw("where the hand is"),
+            ]));
+            lines.push(Line::from(vec![
+                Span::styled("━▶ ", t.you()),
+                Span::raw("the move you show"),
+            ]));
+            lines.push(Line::from(vec![
+                Span::styled("□ ", t.you()),
+                Span::raw("the biggest moves allowed"),
+            ]));
+            lines.push(Line::from(vec![
+                Span::styled("+ | ", t.target()),
+                Span::raw("the target"),
+            ]));
+            lines.push(Line::from(""));
+            para(
+                &mut lines,
+                "Set the arrow to the move the robot should make from here, then press Enter.",
+            );
+            if s.record().phases[phase].guided {
+                lines.push(Line::from(vec![
+                    Span::styled("╍▶ ", t.ideal()),
+                    Span::raw("the ideal move from here"),
+                ]));
+            }
+        }
+        Stage::Feedback { phase, demo } if s.demonstrating(phase) => {
+            let pair = &s.record().phases[phase].pairs[demo];
+            let (given, ideal) = (
+                pair.demo.unwrap_or_default(),
+                pair.ideal_action.unwrap_or_default(),
+            );
+            let off = ((given[0] - ideal[0]).powi(2) + (given[1] - ideal[1]).powi(2)).sqrt();
+            lines.push(Line::styled("Your move and the ideal one", t.strong()));
+            lines.push(Line::from(""));
+            lines.push(Line::styled(
+                format!("━▶ you showed  ({:+.0}, {:+.0}) mm", given[0], given[1]),
+                t.you(),
+            ));
+            lines.push(Line::styled(
+                format!("╍▶ ideal       ({:+.1}, {:+.1}) mm", ideal[0], ideal[1]),
+                t.ideal(),
+            ));
+            lines.push(Line::from(""));
+            let verdict = if off < 1.0 {
+                "Spot on.".to_string()
+            } else {
+                format!("Your arrow ends {off:.1} mm from the ideal one.")
+            };
+            para(&mut lines, &verdict);
+            para(
+                &mut lines,
+                "Press Enter for the next one, or Backspace to change this move.",
+            );
         }
         Stage::Rating { phase, .. } => {
             lines.push(Line::styled("How good is this move?", t.strong()));

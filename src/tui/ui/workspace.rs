@@ -42,6 +42,8 @@ pub struct View<'a> {
     pub theme: Theme,
     /// The block's title.
     pub title: &'a str,
+    /// The ideal action, drawn as a second (blue) arrow from the state (guided demonstrations).
+    pub ideal_arrow: Option<Action>,
 }
 
 impl Widget for &View<'_> {
@@ -107,6 +109,10 @@ fn paint(v: &View, ctx: &mut Context) {
             t.canvas(Color::Red),
         ));
         ctx.layer();
+        if let Some(ideal) = v.ideal_arrow {
+            // Every other stretch only, so that the two arrows differ without colour too.
+            dashed_arrow(ctx, x, x + ideal, t.canvas(Color::Blue));
+        }
         arrow(ctx, x, x + u, t.canvas(Color::Red));
         ctx.print(x.x, x.y, "●");
     }
@@ -129,6 +135,21 @@ fn draw_target(v: &View, ctx: &mut Context) {
                 v.theme.canvas(Color::Green),
             );
         }
+    }
+}
+
+/// A dashed arrow: eight stretches, every other one drawn, and the head.
+fn dashed_arrow(ctx: &mut Context, a: State, b: State, color: Color) {
+    for k in (0..8).step_by(2) {
+        let (s, e) = (
+            a + (b - a) * (k as f64 / 8.0),
+            a + (b - a) * ((k + 1) as f64 / 8.0),
+        );
+        segment(ctx, s, e, color);
+    }
+    let d = b - a;
+    if d.norm() > 1e-9 {
+        arrow(ctx, b - d * 0.01, b, color);
     }
 }
 
