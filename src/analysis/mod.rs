@@ -3,6 +3,7 @@
 
 pub mod cohort;
 pub mod export;
+pub mod horizon;
 pub mod plots;
 pub mod screen;
 pub mod stats;

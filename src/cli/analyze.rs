@@ -31,18 +31,46 @@ pub(crate) struct AnalyzeArgs {
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
-    use rewardlab::analysis::{cohort, export, plots, screen, table};
+    use rewardlab::analysis::{cohort, export, horizon, plots, screen, table};
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
     let cohort = cohort::load(&args.dir, &protocol).map_err(anyhow::Error::msg)?;
+    // The other built-in teaching mode in the same folder: the Fig. 7 comparison.
+    let other = other_mode(&protocol.file.name)
+        .map(|name| Protocol::load(name).map_err(anyhow::Error::msg))
+        .transpose()?;
+    let comparison = match &other {
+        Some(p) => {
+            let c = cohort::load(&args.dir, p).map_err(anyhow::Error::msg)?;
+            (!c.participants.is_empty() && !cohort.participants.is_empty()).then(|| {
+                let mut curves = horizon::curves(&cohort, &protocol);
+                let theirs = horizon::curves(&c, p);
+                let crossings = horizon::compare(&curves, &theirs);
+                curves.extend(theirs);
+                (curves, crossings)
+            })
+        }
+        None => None,
+    };
     for (path, why) in &cohort.excluded {
-        eprintln!("rewardlab analyze: left out {}: {why}", path.display());
+        let other_mode = other
+            .as_ref()
+            .is_some_and(|p| why.contains(&format!("`{}`", p.file.name)));
+        if !(other_mode && comparison.is_some()) {
+            eprintln!("rewardlab analyze: left out {}: {why}", path.display());
+        }
     }
     let lines = table::table(&cohort);
+    let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
         print!("{}", table::plain(&lines));
     } else {
-        let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
         print!("{}", screen::render(&cohort, &lines, width));
+    }
+    if let Some((curves, crossings)) = &comparison {
+        println!(
+            "\nrewards vs actions, ARMSE against horizon (guided participants after training):"
+        );
+        print!("{}", horizon::render(curves, crossings, width));
     }
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
@@ -50,13 +78,27 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
                 .with_context(|| format!("cannot write {}", path.display()))?,
         );
         export::json_lines(&lines, &mut file)?;
+        if let Some((curves, crossings)) = &comparison {
+            for c in curves {
+                serde_json::to_writer(&mut file, c)?;
+                file.write_all(b"\n")?;
+            }
+            for x in crossings {
+                serde_json::to_writer(&mut file, x)?;
+                file.write_all(b"\n")?;
+            }
+        }
         file.flush()?;
     }
     if let Some(dir) = &args.csv {
         export::csv(&cohort, dir).map_err(anyhow::Error::msg)?;
     }
     if let Some(dir) = &args.svg {
-        let files = plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
+        let mut files =
+            plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
+        if let Some((curves, crossings)) = &comparison {
+            files.extend(horizon::svg(curves, crossings, dir).map_err(anyhow::Error::msg)?);
+        }
         eprintln!(
             "rewardlab analyze: {} figures in {}",
             files.len(),
@@ -71,4 +113,13 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The built-in protocol of the other teaching mode, for the rewards-vs-actions comparison.
+fn other_mode(name: &str) -> Option<&'static str> {
+    match name {
+        "rewards" => Some("actions"),
+        "actions" => Some("rewards"),
+        _ => None,
+    }
 }

@@ -10,6 +10,12 @@ use crate::study::{Group, Input, Protocol, Record, Session, Slide, Stage};
 pub trait Teacher {
     /// The reward for the pair on screen.
     fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64;
+    /// The move demonstrated for the state on screen (action phases); by default the ideal one.
+    fn demo(&mut self, session: &Session, phase: usize, demo: usize) -> crate::teach::Action {
+        let p = &session.record().phases[phase].pairs[demo];
+        p.ideal_action
+            .map_or(crate::teach::Action::zeros(), crate::teach::Action::from)
+    }
 }
 
 impl<F: FnMut(&Session, usize, usize) -> f64> Teacher for F {
@@ -33,6 +39,11 @@ pub fn run_session(
     loop {
         t += 10;
         match s.stage() {
+            Stage::Rating { phase, demo } if s.demonstrating(phase) => {
+                let u = teacher.demo(&s, phase, demo);
+                s.apply(Input::Point(u), t);
+                s.apply(Input::Confirm, t + 5);
+            }
             Stage::Rating { phase, demo } => {
                 let r = teacher.reward(&s, phase, demo);
                 s.apply(Input::Slide(Slide::To(r)), t);
@@ -67,12 +78,14 @@ pub fn teachers(
     population: Population,
     per_group: usize,
     seed: u64,
+    protocol: &str,
 ) -> Vec<(String, Group, SimTeacher)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..per_group * 2)
         .map(|i| {
             let group = Group::ALL[i % 2];
-            let id = format!("sim-{}-{:04}", group.name(), i / 2 + 1);
+            // The protocol in the ID, so that cohorts of both teaching modes share a folder.
+            let id = format!("sim-{protocol}-{}-{:04}", group.name(), i / 2 + 1);
             (id, group, SimTeacher::novice(population, rng.random()))
         })
         .collect()
@@ -86,7 +99,7 @@ pub fn simulate_cohort(
     per_group: usize,
     seed: u64,
 ) -> Vec<Record> {
-    let people = teachers(population, per_group, seed);
+    let people = teachers(population, per_group, seed, &protocol.file.name);
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = people.len().div_ceil(workers).max(1);
     std::thread::scope(|scope| {

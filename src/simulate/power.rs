@@ -48,7 +48,7 @@ fn study(
     seed: u64,
     alpha: f64,
 ) -> Vec<(Key, bool)> {
-    let records: Vec<_> = teachers(population, per_group, seed)
+    let records: Vec<_> = teachers(population, per_group, seed, &protocol.file.name)
         .into_iter()
         .map(|(id, group, mut t)| {
             run_session(

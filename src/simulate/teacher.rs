@@ -109,6 +109,48 @@ pub struct Population {
     /// How much of what was learnt on the trained skill a teacher applies to a skill it never
     /// trained on (0: none, 1: all of it).
     pub transfer: f64,
+    /// How the same teachers demonstrate actions (action phases).
+    #[serde(default)]
+    pub demonstrator: Demonstrators,
+}
+
+/// Demonstrators: a teacher shows `R(angle) · gain · u* + noise`, rounded to the keys' 1 mm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Demonstrators {
+    /// Novices' gain error: how much of the ideal move they show (ideal 1).
+    pub gain: Range,
+    /// Novices' direction error, radians (ideal 0).
+    pub angle: Range,
+    /// Novices' noise, mm (ideal 0).
+    pub noise: Range,
+    /// After each guided action phase, every error shrinks by this fraction.
+    pub lesson: f64,
+}
+
+impl Default for Demonstrators {
+    fn default() -> Self {
+        Demonstrators {
+            gain: Range { min: 0.4, max: 1.6 },
+            angle: Range {
+                min: -0.5,
+                max: 0.5,
+            },
+            noise: Range { min: 2.0, max: 8.0 },
+            lesson: 0.45,
+        }
+    }
+}
+
+/// What a demonstrator believes the right move is.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DemoBelief {
+    /// Fraction of the ideal move shown.
+    pub gain: f64,
+    /// Rotation of the ideal move, radians.
+    pub angle: f64,
+    /// Noise, mm.
+    pub noise: f64,
 }
 
 impl Default for Population {
@@ -137,6 +179,7 @@ impl Default for Population {
             practice: 0.05,
             resolution: 1.0,
             transfer: 0.93,
+            demonstrator: Demonstrators::default(),
         }
     }
 }
@@ -202,6 +245,10 @@ pub struct SimTeacher {
     pub belief: Belief,
     /// What it believed at the start.
     pub initial: Belief,
+    /// How it demonstrates now.
+    pub demo_belief: DemoBelief,
+    /// How it demonstrated at the start.
+    pub demo_initial: DemoBelief,
     population: Population,
     rng: ChaCha8Rng,
     last_phase: Option<usize>,
@@ -214,14 +261,29 @@ impl SimTeacher {
     pub fn novice(population: Population, seed: u64) -> SimTeacher {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let belief = population.novice(&mut rng);
-        SimTeacher::with_belief(population, belief, seed)
+        let mut t = SimTeacher::with_belief(population, belief, seed);
+        let d = population.demonstrator;
+        t.demo_belief = DemoBelief {
+            gain: d.gain.draw(&mut rng),
+            angle: d.angle.draw(&mut rng),
+            noise: d.noise.draw(&mut rng),
+        };
+        t.demo_initial = t.demo_belief;
+        t
     }
 
     /// A teacher with a given belief.
     pub fn with_belief(population: Population, belief: Belief, seed: u64) -> SimTeacher {
+        let perfect = DemoBelief {
+            gain: 1.0,
+            angle: 0.0,
+            noise: 0.0,
+        };
         SimTeacher {
             belief,
             initial: belief,
+            demo_belief: perfect,
+            demo_initial: perfect,
             population,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed),
             last_phase: None,
@@ -251,6 +313,43 @@ impl SimTeacher {
         r
     }
 
+    /// The move this teacher shows for state `x` of an action phase, seeing the ideal move on
+    /// screen when guided.
+    pub fn demo_for(&mut self, phase: &Phase, x: State, guided_ideal: Option<Action>) -> Action {
+        let ideal = guided_ideal.unwrap_or_else(|| {
+            let k = crate::teach::ideal_gain(&phase.skill);
+            crate::teach::clamp_action(k * (x - phase.skill.centre()))
+        });
+        let d = self.demo_belief_for(&phase.spec.skill);
+        let (s, c) = d.angle.sin_cos();
+        let shown = Action::new(c * ideal.x - s * ideal.y, s * ideal.x + c * ideal.y) * d.gain;
+        let normal = Normal::new(0.0, d.noise.max(0.0)).ok();
+        let mut noise = || normal.map_or(0.0, |n| n.sample(&mut self.rng));
+        let mut u = shown + Action::new(noise(), noise());
+        if guided_ideal.is_some() {
+            u += (ideal - u) * self.population.anchoring;
+        }
+        let step = self.population.resolution;
+        if step > 0.0 {
+            u = u.map(|v| (v / step).round() * step);
+        }
+        crate::teach::clamp_action(u)
+    }
+
+    fn demo_belief_for(&self, skill: &str) -> DemoBelief {
+        if self.trained.is_empty() || self.trained.iter().any(|s| s == skill) {
+            return self.demo_belief;
+        }
+        let t = self.population.transfer;
+        let mix = |now: f64, then: f64| then + t * (now - then);
+        let (b, i) = (self.demo_belief, self.demo_initial);
+        DemoBelief {
+            gain: mix(b.gain, i.gain),
+            angle: mix(b.angle, i.angle),
+            noise: mix(b.noise, i.noise),
+        }
+    }
+
     /// The belief as applied to `skill`: on a skill never trained, only `transfer` of what was
     /// learnt carries over.
     pub fn belief_for(&self, skill: &str) -> Belief {
@@ -277,11 +376,20 @@ impl SimTeacher {
         if !guided {
             if phase.spec.kind == PhaseKind::Training {
                 b.noise *= 1.0 - self.population.practice;
+                self.demo_belief.noise *= 1.0 - self.population.practice;
             }
             return;
         }
         if !self.trained.contains(&phase.spec.skill) {
             self.trained.push(phase.spec.skill.clone());
+        }
+        if phase.spec.teach == crate::study::protocol::TeachMode::Actions {
+            let r = self.population.demonstrator.lesson;
+            let d = &mut self.demo_belief;
+            d.gain += r * (1.0 - d.gain);
+            d.angle *= 1.0 - r;
+            d.noise *= 1.0 - r;
+            return;
         }
         let b = &mut self.belief;
         let l = self.population.lessons;
@@ -303,17 +411,34 @@ impl SimTeacher {
     }
 }
 
-impl Teacher for SimTeacher {
-    fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64 {
-        let phases = &session.protocol().phases;
+impl SimTeacher {
+    /// Entering a new phase: first learn from the one just finished.
+    fn enter(&mut self, session: &Session, phase: usize) {
         if self.last_phase != Some(phase) {
-            // Entering a new phase: first learn from the one just finished.
             if let Some(prev) = self.last_phase {
                 let guided = session.record().phases[prev].guided;
-                self.after_phase(&phases[prev], guided);
+                self.after_phase(&session.protocol().phases[prev], guided);
             }
             self.last_phase = Some(phase);
         }
+    }
+}
+
+impl Teacher for SimTeacher {
+    fn demo(&mut self, session: &Session, phase: usize, demo: usize) -> Action {
+        self.enter(session, phase);
+        let shown = &session.record().phases[phase];
+        let ideal = shown.pairs[demo]
+            .ideal_action
+            .filter(|_| shown.guided)
+            .map(Action::from);
+        let ph = &session.protocol().phases[phase];
+        self.demo_for(ph, ph.pairs[demo].0, ideal)
+    }
+
+    fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64 {
+        let phases = &session.protocol().phases;
+        self.enter(session, phase);
         let shown = &session.record().phases[phase];
         let ideal = shown.guided.then_some(shown.pairs[demo].ideal_reward);
         let (x, u) = phases[phase].pairs[demo];
