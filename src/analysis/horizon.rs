@@ -122,41 +122,6 @@ pub fn crossover(a: &[f64], b: &[f64]) -> Option<usize> {
         .map(|k| k + 1)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn crossover_is_where_the_order_changes() {
-        let a = [0.0, 1.0, 2.0, 3.0, 4.0];
-        let b = [0.0, 2.0, 2.5, 2.9, 2.0];
-        assert_eq!(crossover(&a, &b), Some(4), "a below b until T = 4");
-        assert_eq!(crossover(&a, &a), None);
-        assert_eq!(crossover(&[0.0, 1.0], &[0.0, 2.0]), None);
-    }
-
-    #[test]
-    fn the_ideal_policy_has_zero_armse_at_every_horizon() {
-        let skill = crate::teach::SkillParams::S1.validate().unwrap();
-        let ideal = Policy::linear(skill.centre(), ideal_gain(&skill));
-        let curve = armse_by_horizon(&skill, &ideal, &[State::new(50.0, -20.0)]);
-        assert_eq!(curve.len(), MAX_HORIZON);
-        assert!(curve.iter().all(|&v| v == 0.0));
-    }
-
-    #[test]
-    fn a_still_policy_has_the_closed_form_armse() {
-        // u = 0 from x0 = (10, 0): x̃_k = x0, x*_k = (1+k*)^k x0, so the curve at T = 1 is 0 and
-        // at T = 2 it is sqrt(((k*·10)²)/2) with k* the S1 gain.
-        let skill = crate::teach::SkillParams::S1.validate().unwrap();
-        let still = Policy::zero(skill.centre());
-        let curve = armse_by_horizon(&skill, &still, &[State::new(10.0, 0.0)]);
-        let k = ideal_gain(&skill)[(0, 0)];
-        assert_eq!(curve[0], 0.0);
-        assert!((curve[1] - ((k * 10.0).powi(2) / 2.0).sqrt()).abs() < 1e-12);
-    }
-}
-
 /// Both cohorts' curves and their crossovers, skill by skill.
 pub fn compare(a: &[Curve], b: &[Curve]) -> Vec<Crossover> {
     a.iter()
@@ -323,4 +288,39 @@ pub fn svg(
         files.push(name);
     }
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossover_is_where_the_order_changes() {
+        let a = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let b = [0.0, 2.0, 2.5, 2.9, 2.0];
+        assert_eq!(crossover(&a, &b), Some(4), "a below b until T = 4");
+        assert_eq!(crossover(&a, &a), None);
+        assert_eq!(crossover(&[0.0, 1.0], &[0.0, 2.0]), None);
+    }
+
+    #[test]
+    fn the_ideal_policy_has_zero_armse_at_every_horizon() {
+        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let ideal = Policy::linear(skill.centre(), ideal_gain(&skill));
+        let curve = armse_by_horizon(&skill, &ideal, &[State::new(50.0, -20.0)]);
+        assert_eq!(curve.len(), MAX_HORIZON);
+        assert!(curve.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn a_still_policy_has_the_closed_form_armse() {
+        // u = 0 from x0 = (10, 0): x̃_k = x0, x*_k = (1+k*)^k x0, so the curve at T = 1 is 0 and
+        // at T = 2 it is sqrt(((k*·10)²)/2) with k* the S1 gain.
+        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let still = Policy::zero(skill.centre());
+        let curve = armse_by_horizon(&skill, &still, &[State::new(10.0, 0.0)]);
+        let k = ideal_gain(&skill)[(0, 0)];
+        assert_eq!(curve[0], 0.0);
+        assert!((curve[1] - ((k * 10.0).powi(2) / 2.0).sqrt()).abs() < 1e-12);
+    }
 }
