@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use cli::analyze::{AnalyzeArgs, analyze};
 use cli::bench::bench;
+use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::eval::eval;
 use cli::robot::{RobotCommand, robot_check};
 use cli::run::{RunArgs, run};
@@ -35,6 +36,8 @@ enum Command {
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
+    /// What each participant believes about the reward: the teacher model fitted per phase.
+    Diagnose(DiagnoseArgs),
     /// Simulated teachers through the whole protocol: one real record per participant.
     Simulate(SimulateArgs),
     /// Power analysis: how often each test comes out significant, per cohort size.
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Some(Command::Bench) => bench(),
         Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Simulate(args)) => simulate(&args),
+        Some(Command::Diagnose(args)) => diagnose(&args),
         Some(Command::Power(args)) => power(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {

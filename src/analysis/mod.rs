@@ -2,6 +2,7 @@
 //! and its figures.
 
 pub mod cohort;
+pub mod diagnosis;
 pub mod export;
 pub mod horizon;
 pub mod plots;

@@ -1,0 +1,75 @@
+//! `rewardlab diagnose`: what each participant believes about the reward.
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::Args;
+use rewardlab::analysis::diagnosis;
+use rewardlab::study::Store;
+
+#[derive(Debug, Args)]
+pub(crate) struct DiagnoseArgs {
+    /// Records (files), or folders of records.
+    #[arg(required = true)]
+    pub(crate) records: Vec<PathBuf>,
+    /// Write one JSON line per participant and phase.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+}
+
+pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
+    let mut rows = Vec::new();
+    let mut bad = 0;
+    for path in &args.records {
+        let records = if path.is_dir() {
+            Store::reader(path).records()
+        } else {
+            let dir = path.parent().map(PathBuf::from).unwrap_or_default();
+            let id = path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or_default()
+                .to_string();
+            vec![(
+                path.clone(),
+                Store::reader(dir).load(&id).and_then(|r| {
+                    r.ok_or_else(|| rewardlab::study::store::StoreError::Unreadable {
+                        path: path.clone(),
+                        message: "no such file".into(),
+                    })
+                }),
+            )]
+        };
+        for (p, r) in records {
+            match r
+                .map_err(|e| e.to_string())
+                .and_then(|r| diagnosis::diagnose_record(&r))
+            {
+                Ok(d) => rows.extend(d),
+                Err(e) => {
+                    bad += 1;
+                    eprintln!("rewardlab diagnose: left out {}: {e}", p.display());
+                }
+            }
+        }
+    }
+    print!("{}", diagnosis::plain(&rows));
+    if let Some(path) = &args.json {
+        let mut file = io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        );
+        for r in &rows {
+            serde_json::to_writer(&mut file, r)?;
+            file.write_all(b"\n")?;
+        }
+        file.flush()?;
+    }
+    Ok(if bad > 0 && rows.is_empty() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
