@@ -5,11 +5,13 @@
 use super::outcome;
 use super::protocol::TeachMode;
 use super::protocol::{Group, Protocol, SliderSpec};
+use super::record::Advice;
 use super::record::ArrowMove;
 use super::record::{
     Assignment, FORMAT, PairRecord, PhaseRecord, Record, Revision, RobotChange, RobotRun, Sitting,
     SliderMove, Status, program,
 };
+use crate::teach::diagnose::{self, Rated};
 use crate::teach::{Action, Policy, State, clamp_action, ideal_gain};
 
 /// Where the participant is.
@@ -38,6 +40,11 @@ pub enum Stage {
     },
     /// The learner's result and the robot's run after a phase.
     Learnt {
+        /// Index of the phase.
+        phase: usize,
+    },
+    /// Targeted feedback after a phase: the reading that matters most, with an example.
+    Advice {
         /// Index of the phase.
         phase: usize,
     },
@@ -169,6 +176,7 @@ impl Session {
                         })
                         .collect(),
                     result: None,
+                    advice: None,
                 }
             })
             .collect();
@@ -242,6 +250,9 @@ impl Session {
             if !robot_ran {
                 return self.finish_phase(i);
             }
+            if self.targeted(i) && self.record.phases[i].advice.is_none() {
+                return self.advise(i);
+            }
         }
         self.stage = Stage::Done;
         self.record.status = Status::Complete;
@@ -312,15 +323,13 @@ impl Session {
                 self.robot_done(phase, reached, outcome)
             }
             (Stage::Learnt { phase }, Input::Confirm) if self.robot_ran(phase) => {
-                if phase + 1 < self.protocol.phases.len() {
-                    self.stage = Stage::Instructions { phase: phase + 1 };
-                    vec![]
+                if self.targeted(phase) {
+                    self.advise(phase)
                 } else {
-                    self.stage = Stage::Done;
-                    self.record.status = Status::Complete;
-                    vec![Effect::Save, Effect::Finished]
+                    self.after_phase(phase)
                 }
             }
+            (Stage::Advice { phase }, Input::Confirm) => self.after_phase(phase),
             _ => vec![],
         }
     }
@@ -417,6 +426,55 @@ impl Session {
         self.record.phases[phase].result = Some(result);
         self.stage = Stage::Learnt { phase };
         vec![Effect::Save, Effect::RunRobot { waypoints }]
+    }
+
+    /// The next phase's instructions, or the end.
+    fn after_phase(&mut self, phase: usize) -> Vec<Effect> {
+        if phase + 1 < self.protocol.phases.len() {
+            self.stage = Stage::Instructions { phase: phase + 1 };
+            vec![]
+        } else {
+            self.stage = Stage::Done;
+            self.record.status = Status::Complete;
+            vec![Effect::Save, Effect::Finished]
+        }
+    }
+
+    /// Whether this participant gets targeted feedback after the phase.
+    fn targeted(&self, phase: usize) -> bool {
+        let spec = &self.protocol.phases[phase].spec;
+        spec.teach == TeachMode::Rewards && spec.targeted_feedback.contains(&self.record.group)
+    }
+
+    /// Diagnoses the phase's rewards and shows the reading that matters most.
+    fn advise(&mut self, phase: usize) -> Vec<Effect> {
+        let ph = &self.protocol.phases[phase];
+        let rated: Vec<Rated> = self.record.phases[phase]
+            .pairs
+            .iter()
+            .filter_map(|p| {
+                Some(Rated {
+                    state: State::from(p.state),
+                    action: State::from(p.action),
+                    reward: p.reward?,
+                })
+            })
+            .collect();
+        let fit = diagnose::fit(&ph.skill, &rated);
+        let top = diagnose::readings(&ph.skill, &rated, &fit)
+            .into_iter()
+            .next();
+        let advice = Advice {
+            reading: top.as_ref().map_or_else(
+                || diagnose::summary(&ph.skill, &rated, &fit),
+                |r| r.text.clone(),
+            ),
+            example: top.map_or(0, |r| r.example),
+            weights: fit.weights,
+        };
+        self.record.phases[phase].advice = Some(advice);
+        self.stage = Stage::Advice { phase };
+        vec![Effect::Save]
     }
 
     fn robot_ran(&self, phase: usize) -> bool {

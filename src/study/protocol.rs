@@ -16,8 +16,13 @@ use crate::teach::{
 /// The default protocol's file, compiled in.
 pub const DEFAULT_PROTOCOL: &str = include_str!("protocols/rewards.json");
 /// Built-in protocols by name.
-pub const BUILT_IN: [(&str, &str); 2] =
-    [("rewards", DEFAULT_PROTOCOL), ("actions", ACTIONS_PROTOCOL)];
+pub const BUILT_IN: [(&str, &str); 3] = [
+    ("rewards", DEFAULT_PROTOCOL),
+    ("actions", ACTIONS_PROTOCOL),
+    ("rewards-targeted", TARGETED_PROTOCOL),
+];
+/// The reward protocol with targeted feedback for the guided group after each training phase.
+pub const TARGETED_PROTOCOL: &str = include_str!("protocols/rewards-targeted.json");
 /// The supervised-LfD protocol: the participant demonstrates actions.
 pub const ACTIONS_PROTOCOL: &str = include_str!("protocols/actions.json");
 
@@ -186,6 +191,10 @@ pub struct PhaseSpec {
     /// Rewards (default) or action demonstrations.
     #[serde(default, skip_serializing_if = "is_rewards")]
     pub teach: TeachMode,
+    /// The groups shown, after this phase, the one reading of their rewards that matters most
+    /// (targeted feedback; reward phases only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targeted_feedback: Vec<Group>,
 }
 
 fn is_rewards(m: &TeachMode) -> bool {

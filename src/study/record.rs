@@ -184,6 +184,20 @@ pub struct PhaseRecord {
     pub pairs: Vec<PairRecord>,
     /// The learner's result, once every pair is confirmed.
     pub result: Option<PhaseResult>,
+    /// Targeted feedback shown after the phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub advice: Option<Advice>,
+}
+
+/// The one reading of a participant's rewards shown to them after a phase, with an example.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Advice {
+    /// The reading, in plain words.
+    pub reading: String,
+    /// The example pair's index in the phase.
+    pub example: usize,
+    /// The fitted weights `w_s, w_a, w_p, b` (null where the phase cannot tell them).
+    pub weights: [Option<f64>; 4],
 }
 
 /// One sitting: the first, or a resumption after a quit, crash or dropped connection.

@@ -73,7 +73,8 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         Stage::Instructions { phase }
         | Stage::Rating { phase, .. }
         | Stage::Feedback { phase, .. }
-        | Stage::Learnt { phase } => Some(phase),
+        | Stage::Learnt { phase }
+        | Stage::Advice { phase } => Some(phase),
         Stage::Welcome | Stage::Done => None,
     };
     let phases = &s.protocol().phases;
@@ -103,6 +104,14 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
             } else {
                 view.pair = Some((x, u));
             }
+        }
+        Stage::Advice { phase } => {
+            // The example pair the reading points to.
+            let rec = &s.record().phases[phase];
+            if let Some(advice) = &rec.advice {
+                view.pair = phases[phase].pairs.get(advice.example).copied();
+            }
+            view.title = " an example from this part ";
         }
         Stage::Learnt { phase } => {
             let result = s.record().phases[phase].result.as_ref();
@@ -218,7 +227,7 @@ fn header(s: &Session) -> String {
     match s.stage() {
         Stage::Welcome => " rewardlab".into(),
         Stage::Done => " rewardlab · finished".into(),
-        Stage::Instructions { phase } | Stage::Learnt { phase } => {
+        Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
             format!(
                 " {} · {} · part {} of {n}",
                 phases[phase].spec.id,

@@ -164,6 +164,28 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
                 live,
             );
         }
+        Stage::Advice { phase } => {
+            let rec = &s.record().phases[phase];
+            lines.push(Line::styled("Something to work on", t.strong()));
+            lines.push(Line::from(""));
+            if let Some(advice) = &rec.advice {
+                para(
+                    &mut lines,
+                    &format!("Your rewards in this part: {}.", advice.reading),
+                );
+                if let Some(pair) = rec.pairs.get(advice.example) {
+                    let given = pair.reward.map_or("—".into(), format_value);
+                    para(
+                        &mut lines,
+                        &format!(
+                            "For example, the move drawn here: you gave {given}; the ideal reward is {:.1}.",
+                            pair.ideal_reward
+                        ),
+                    );
+                }
+            }
+            lines.push(Line::styled("Press Enter to continue.", t.strong()));
+        }
         Stage::Done => {
             lines.push(Line::styled("Thank you!", t.strong()));
             lines.push(Line::from(""));
