@@ -202,7 +202,13 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert_eq!(lines.len(), 28);
+    // The 28 lines of the results table and 4 of the beliefs' movement between the groups.
+    assert_eq!(lines.len(), 28 + 4);
+    assert!(
+        lines
+            .iter()
+            .any(|l| l["metric"] == "w_p toward ideal" && l["test"] == "mannwhitneyu")
+    );
     for key in [
         "group",
         "comparison",
@@ -236,8 +242,8 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         .collect();
     assert_eq!(
         figures.len(),
-        4 + 10 * 2,
-        "4 box plots, 2 trajectory figures per participant"
+        4 + 10 * 2 + 4,
+        "4 box plots, 2 trajectory figures per participant, 4 belief curves"
     );
     for f in figures {
         let s = std::fs::read_to_string(&f).unwrap();
@@ -251,7 +257,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     let plain = analyze(&dir, &["--plain"]);
     let text = String::from_utf8_lossy(&plain.stdout);
     assert!(text.starts_with("group"), "{text}");
-    assert_eq!(text.lines().count(), 29);
+    assert_eq!(text.lines().count(), 1 + 28 + 4);
 }
 
 #[test]

@@ -108,6 +108,8 @@ pub struct Participant {
     pub group: Group,
     /// The compared phases, by id.
     pub phases: BTreeMap<String, PhaseData>,
+    /// The teacher model fitted to each reward phase, in phase order.
+    pub beliefs: Vec<super::diagnosis::Diagnosis>,
 }
 
 /// The participants of a folder, and the records left out with why.
@@ -233,6 +235,7 @@ pub fn participant(
         id: record.participant.clone(),
         group: record.group,
         phases,
+        beliefs: super::diagnosis::diagnose_record(record)?,
     })
 }
 
@@ -284,6 +287,8 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
             id: r.participant.clone(),
             group: r.group,
             phases,
+            // The power analysis needs no beliefs; simulate and analyze recompute them.
+            beliefs: Vec::new(),
         });
     }
     cohort

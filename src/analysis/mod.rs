@@ -1,6 +1,7 @@
 //! The experimenter's analysis: the paper's results table from the records, its statistics,
 //! and its figures.
 
+pub mod beliefs;
 pub mod cohort;
 pub mod diagnosis;
 pub mod export;

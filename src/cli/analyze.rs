@@ -31,7 +31,7 @@ pub(crate) struct AnalyzeArgs {
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
-    use rewardlab::analysis::{cohort, export, horizon, plots, screen, table};
+    use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
     let cohort = cohort::load(&args.dir, &protocol).map_err(anyhow::Error::msg)?;
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison.
@@ -59,12 +59,20 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             eprintln!("rewardlab analyze: left out {}: {why}", path.display());
         }
     }
-    let lines = table::table(&cohort);
+    let mut lines = table::table(&cohort);
+    lines.extend(beliefs::between_groups(&cohort));
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
         print!("{}", table::plain(&lines));
     } else {
         print!("{}", screen::render(&cohort, &lines, width));
+    }
+    if !args.plain {
+        let curves = beliefs::plain(&cohort);
+        if !curves.is_empty() {
+            println!("\nwhat the groups believe about the reward, phase by phase:");
+            print!("{curves}");
+        }
     }
     if let Some((curves, crossings)) = &comparison {
         println!(
@@ -96,6 +104,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     if let Some(dir) = &args.svg {
         let mut files =
             plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
+        files.extend(beliefs::svg(&cohort, dir).map_err(anyhow::Error::msg)?);
         if let Some((curves, crossings)) = &comparison {
             files.extend(horizon::svg(curves, crossings, dir).map_err(anyhow::Error::msg)?);
         }
