@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use cli::analyze::{AnalyzeArgs, analyze};
 use cli::bench::bench;
+use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::eval::eval;
 use cli::robot::{RobotCommand, robot_check};
@@ -36,6 +37,8 @@ enum Command {
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
+    /// Machine teaching for the pairs: the set that amplifies reward errors least.
+    Design(DesignArgs),
     /// What each participant believes about the reward: the teacher model fitted per phase.
     Diagnose(DiagnoseArgs),
     /// Simulated teachers through the whole protocol: one real record per participant.
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Simulate(args)) => simulate(&args),
         Some(Command::Diagnose(args)) => diagnose(&args),
+        Some(Command::Design(args)) => design(&args),
         Some(Command::Power(args)) => power(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {

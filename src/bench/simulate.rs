@@ -46,3 +46,30 @@ pub fn simulate_figures() -> Vec<Figure> {
         },
     ]
 }
+
+/// `design` for one skill: the search, as the command runs it.
+pub fn design_figure() -> Figure {
+    use crate::teach::design::{Effort, Objective, search};
+    let skill = crate::teach::SkillParams::S1.validate().expect("S1");
+    let h = crate::teach::WORKSPACE_HALF;
+    let mut seed = 0;
+    let time = median_of(5, || {
+        seed += 1;
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+        std::hint::black_box(search(
+            &skill,
+            8,
+            Objective::Omega,
+            &[-h, h, -h, h],
+            -100.0,
+            &mut rng,
+            Effort::default(),
+        ));
+    });
+    Figure {
+        name: "design: the search for S1's 8 pairs (400 restarts, 10 refined × 6,000 moves)",
+        value: Measure::Time(time),
+        samples: 5,
+        goal: Measure::Time(Duration::from_secs(10)),
+    }
+}

@@ -12,7 +12,8 @@ pub(crate) fn bench() -> anyhow::Result<ExitCode> {
         .chain(rewardlab::bench::core::core_figures())
         .chain(rewardlab::bench::tui::tui_figures())
         .chain(rewardlab::bench::analysis::analysis_figures())
-        .chain(rewardlab::bench::simulate::simulate_figures());
+        .chain(rewardlab::bench::simulate::simulate_figures())
+        .chain(std::iter::once(rewardlab::bench::simulate::design_figure()));
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         println!(

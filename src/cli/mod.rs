@@ -3,6 +3,7 @@
 
 pub mod analyze;
 pub mod bench;
+pub mod design;
 pub mod diagnose;
 pub mod eval;
 pub mod robot;

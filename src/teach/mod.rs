@@ -1,6 +1,7 @@
 //! The mathematics of the study (spec/math.md): skills, the ideal policy, the LSPI learner,
 //! rollouts and the metrics. Pure functions over numbers: no I/O, no screen, no files.
 
+pub mod design;
 pub mod diagnose;
 pub mod lqr;
 pub mod lspi;
