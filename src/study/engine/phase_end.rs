@@ -1,0 +1,119 @@
+//! The end of a phase in the session: the learner runs, the robot reports, targeted feedback,
+//! and the robot switched after a fault.
+
+use super::{Effect, Session, Stage};
+use crate::study::outcome;
+use crate::study::protocol::TeachMode;
+use crate::study::record::{Advice, RobotChange, RobotRun, Status};
+use crate::teach::State;
+use crate::teach::diagnose::{self, Rated};
+
+impl Session {
+    /// Runs the learner on the phase's data, records the result and asks for the robot.
+    pub(super) fn finish_phase(&mut self, phase: usize) -> Vec<Effect> {
+        let (result, waypoints) = outcome::learn_phase(&self.protocol, &self.record, phase);
+        self.record.phases[phase].result = Some(result);
+        self.stage = Stage::Learnt { phase };
+        vec![Effect::Save, Effect::RunRobot { waypoints }]
+    }
+
+    /// The next phase's instructions, or the end.
+    pub(super) fn after_phase(&mut self, phase: usize) -> Vec<Effect> {
+        if phase + 1 < self.protocol.phases.len() {
+            self.stage = Stage::Instructions { phase: phase + 1 };
+            vec![]
+        } else {
+            self.stage = Stage::Done;
+            self.record.status = Status::Complete;
+            vec![Effect::Save, Effect::Finished]
+        }
+    }
+
+    /// Whether this participant gets targeted feedback after the phase.
+    pub(super) fn targeted(&self, phase: usize) -> bool {
+        let spec = &self.protocol.phases[phase].spec;
+        spec.teach == TeachMode::Rewards && spec.targeted_feedback.contains(&self.record.group)
+    }
+
+    /// Diagnoses the phase's rewards and shows the reading that matters most.
+    pub(super) fn advise(&mut self, phase: usize) -> Vec<Effect> {
+        let ph = &self.protocol.phases[phase];
+        let rated: Vec<Rated> = self.record.phases[phase]
+            .pairs
+            .iter()
+            .filter_map(|p| {
+                Some(Rated {
+                    state: State::from(p.state),
+                    action: State::from(p.action),
+                    reward: p.reward?,
+                })
+            })
+            .collect();
+        let fit = diagnose::fit(&ph.skill, &rated);
+        let top = diagnose::readings(&ph.skill, &rated, &fit)
+            .into_iter()
+            .next();
+        let advice = Advice {
+            reading: top.as_ref().map_or_else(
+                || diagnose::summary(&ph.skill, &rated, &fit),
+                |r| r.text.clone(),
+            ),
+            example: top.map_or(0, |r| r.example),
+            weights: fit.weights,
+        };
+        self.record.phases[phase].advice = Some(advice);
+        self.stage = Stage::Advice { phase };
+        vec![Effect::Save]
+    }
+
+    pub(super) fn robot_ran(&self, phase: usize) -> bool {
+        let result = self.record.phases[phase].result.as_ref();
+        result.is_some_and(|r| r.robot.is_some())
+    }
+
+    pub(super) fn robot_done(
+        &mut self,
+        phase: usize,
+        reached: usize,
+        outcome: String,
+    ) -> Vec<Effect> {
+        let robot = self.robot.clone();
+        let Some(result) = self.record.phases[phase].result.as_mut() else {
+            return vec![];
+        };
+        if result.robot.is_some() {
+            return vec![];
+        }
+        let (planned, ideal) = outcome::trajectories(&self.protocol, phase, result);
+        result.robot = Some(RobotRun {
+            robot,
+            planned,
+            ideal,
+            reached,
+            outcome,
+        });
+        vec![Effect::Save]
+    }
+
+    /// Records what the robot of this sitting said of itself (firmware, calibration).
+    pub fn describe_robot(&mut self, settings: Option<serde_json::Value>) {
+        if let Some(s) = self.record.sittings.last_mut() {
+            s.robot_settings = settings;
+        }
+    }
+
+    /// Switches to another robot for the runs to come (after a fault, to the simulation), and
+    /// records the switch and why. Returns the effect of saving it.
+    pub fn switch_robot(&mut self, to: &str, reason: &str, now_ms: u64) -> Vec<Effect> {
+        let from = std::mem::replace(&mut self.robot, to.to_string());
+        if let Some(s) = self.record.sittings.last_mut() {
+            s.robot_changes.push(RobotChange {
+                at_ms: now_ms,
+                from,
+                to: to.to_string(),
+                reason: reason.to_string(),
+            });
+        }
+        vec![Effect::Save]
+    }
+}

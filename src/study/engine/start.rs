@@ -1,0 +1,175 @@
+//! Starting a session: a new record built from the protocol, or a recorded one resumed at its
+//! next unanswered pair after checking it against its own protocol.
+
+use super::{Effect, ResumeError, Session, Stage};
+use crate::study::protocol::{Group, Protocol, SliderSpec, TeachMode};
+use crate::study::record::{
+    Assignment, FORMAT, PairRecord, PhaseRecord, Record, Sitting, Status, program,
+};
+use crate::teach::{Action, Policy, clamp_action, ideal_gain};
+
+impl Session {
+    /// A new session for a participant.
+    pub fn new(
+        protocol: Protocol,
+        participant: &str,
+        group: Group,
+        assignment: Assignment,
+        robot: &str,
+        now_ms: u64,
+    ) -> Session {
+        let middle = slider_middle(&protocol.file.slider);
+        let phases = protocol
+            .phases
+            .iter()
+            .map(|ph| {
+                let actions = ph.spec.teach == TeachMode::Actions;
+                let ideal = Policy::linear(ph.skill.centre(), ideal_gain(&ph.skill));
+                PhaseRecord {
+                    id: ph.spec.id.clone(),
+                    skill: ph.spec.skill.clone(),
+                    guided: ph.guided(group),
+                    teach: ph.spec.teach,
+                    pairs: ph
+                        .pairs
+                        .iter()
+                        .map(|&(x, u)| {
+                            // An action phase shows the state only; its answer is a move.
+                            let ideal_action = clamp_action(ideal.act(x));
+                            let shown = if actions { Action::zeros() } else { u };
+                            PairRecord {
+                                state: x.into(),
+                                action: shown.into(),
+                                ideal_reward: ph
+                                    .skill
+                                    .reward(x, if actions { ideal_action } else { u }),
+                                slider_start: middle,
+                                reward: None,
+                                shown_ms: None,
+                                confirmed_ms: None,
+                                slider: Vec::new(),
+                                revisions: Vec::new(),
+                                ideal_action: actions.then(|| ideal_action.into()),
+                                demo: None,
+                                arrow: Vec::new(),
+                            }
+                        })
+                        .collect(),
+                    result: None,
+                    advice: None,
+                }
+            })
+            .collect();
+        let record = Record {
+            format: FORMAT,
+            participant: participant.to_string(),
+            group,
+            assignment,
+            status: Status::InProgress,
+            created_ms: now_ms,
+            updated_ms: now_ms,
+            sittings: vec![sitting(robot, now_ms)],
+            protocol: protocol.file.clone(),
+            evaluation_starts: protocol.starts.iter().map(|&s| s.into()).collect(),
+            phases,
+        };
+        Session {
+            protocol,
+            record,
+            stage: Stage::Welcome,
+            slider: middle,
+            arrow: Action::zeros(),
+            robot: robot.to_string(),
+        }
+    }
+
+    /// Resumes a recorded session at its next unanswered pair. Returns the effects of getting
+    /// there (a phase whose pairs were all confirmed but whose learner had not run yet runs now).
+    pub fn resume(
+        mut record: Record,
+        robot: &str,
+        now_ms: u64,
+    ) -> Result<(Session, Vec<Effect>), ResumeError> {
+        if record.status == Status::Complete {
+            return Err(ResumeError::Complete);
+        }
+        let protocol = Protocol::build(record.protocol.clone())
+            .map_err(|e| ResumeError::Protocol(e.to_string()))?;
+        check_matches(&protocol, &record)?;
+        record.sittings.push(sitting(robot, now_ms));
+        let middle = slider_middle(&protocol.file.slider);
+        let mut session = Session {
+            protocol,
+            record,
+            stage: Stage::Welcome,
+            slider: middle,
+            arrow: Action::zeros(),
+            robot: robot.to_string(),
+        };
+        let effects = session.resume_point(now_ms);
+        Ok((session, effects))
+    }
+
+    fn resume_point(&mut self, now_ms: u64) -> Vec<Effect> {
+        for (i, ph) in self.record.phases.iter().enumerate() {
+            let answered = ph.pairs.iter().filter(|p| p.answered()).count();
+            if answered == 0 && i > 0 {
+                self.stage = Stage::Instructions { phase: i };
+                return vec![];
+            }
+            if answered < ph.pairs.len() {
+                let demo = ph.pairs.iter().position(|p| !p.answered()).unwrap_or(0);
+                if answered == 0 {
+                    self.stage = Stage::Welcome;
+                } else {
+                    self.show(i, demo, now_ms);
+                }
+                return vec![];
+            }
+            let robot_ran = ph.result.as_ref().is_some_and(|r| r.robot.is_some());
+            if !robot_ran {
+                return self.finish_phase(i);
+            }
+            if self.targeted(i) && self.record.phases[i].advice.is_none() {
+                return self.advise(i);
+            }
+        }
+        self.stage = Stage::Done;
+        self.record.status = Status::Complete;
+        vec![Effect::Save, Effect::Finished]
+    }
+}
+
+pub(super) fn sitting(robot: &str, now_ms: u64) -> Sitting {
+    Sitting {
+        started_ms: now_ms,
+        program: program(),
+        robot: robot.to_string(),
+        robot_settings: None,
+        robot_changes: Vec::new(),
+    }
+}
+
+fn slider_middle(s: &SliderSpec) -> f64 {
+    (s.min + s.max) / 2.0
+}
+
+/// The record's phases and pairs must be the ones its protocol builds.
+fn check_matches(protocol: &Protocol, record: &Record) -> Result<(), ResumeError> {
+    if protocol.phases.len() != record.phases.len() {
+        return Err(ResumeError::Mismatch("a different number of phases".into()));
+    }
+    for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
+        // An action phase shows no action: only its states must match.
+        let shows_action = ph.spec.teach == TeachMode::Rewards;
+        let same = ph.spec.id == rec.id
+            && ph.pairs.len() == rec.pairs.len()
+            && ph.pairs.iter().zip(&rec.pairs).all(|(&(x, u), r)| {
+                <[f64; 2]>::from(x) == r.state && (!shows_action || <[f64; 2]>::from(u) == r.action)
+            });
+        if !same {
+            return Err(ResumeError::Mismatch(format!("phase {} differs", rec.id)));
+        }
+    }
+    Ok(())
+}
