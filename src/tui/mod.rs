@@ -4,6 +4,7 @@
 pub mod action;
 pub mod app;
 pub mod keymap;
+pub mod robot_run;
 pub mod script;
 pub mod ui;
 pub mod update;
