@@ -10,7 +10,7 @@
 use nalgebra::{SMatrix, SVector};
 use rand::Rng;
 
-use super::lspi::RANK_TOLERANCE;
+use super::lspi::{RANK_TOLERANCE, features};
 use super::{ACTION_LIMIT, Action, Skill, State, ideal_gain};
 
 type M8 = SMatrix<f64, 8, 8>;
@@ -28,18 +28,6 @@ pub enum Objective {
     Gain,
 }
 
-fn features(r: State, u: Action) -> V8 {
-    V8::from([
-        r.x * r.x,
-        r.y * r.y,
-        u.x * u.x,
-        u.y * u.y,
-        r.x * u.x,
-        r.x * u.y,
-        r.y * u.x,
-        r.y * u.y,
-    ])
-}
 
 /// `S` and `S_K` of a pair set; both infinite when `A*` is singular.
 pub fn amplification(skill: &Skill, pairs: &[(State, Action)]) -> (f64, f64) {

@@ -144,7 +144,7 @@ pub struct LspiResult {
 }
 
 /// `ψ(r, u) = (r1², r2², u1², u2², r1u1, r1u2, r2u1, r2u2)`.
-fn features(r: Vector2<f64>, u: Action) -> Features {
+pub(crate) fn features(r: Vector2<f64>, u: Action) -> Features {
     Features::from([
         r.x * r.x,
         r.y * r.y,
