@@ -28,7 +28,6 @@ pub enum Objective {
     Gain,
 }
 
-
 /// `S` and `S_K` of a pair set; both infinite when `A*` is singular.
 pub fn amplification(skill: &Skill, pairs: &[(State, Action)]) -> (f64, f64) {
     let c = skill.centre();
