@@ -38,24 +38,31 @@ impl Session {
     /// Diagnoses the phase's rewards and shows the reading that matters most.
     pub(super) fn advise(&mut self, phase: usize) -> Vec<Effect> {
         let ph = &self.protocol.phases[phase];
-        let rated: Vec<Rated> = self.record.phases[phase]
-            .pairs
-            .iter()
-            .filter_map(|p| {
-                Some(Rated {
-                    state: State::from(p.state),
-                    action: State::from(p.action),
-                    reward: p.reward?,
+        let rated = |i: usize| -> Vec<Rated> {
+            self.record.phases[i]
+                .pairs
+                .iter()
+                .filter_map(|p| {
+                    Some(Rated {
+                        state: State::from(p.state),
+                        action: State::from(p.action),
+                        reward: p.reward?,
+                    })
                 })
-            })
-            .collect();
-        let fit = diagnose::fit(&ph.skill, &rated);
-        let top = diagnose::readings(&ph.skill, &rated, &fit)
+                .collect()
+        };
+        // The belief is fitted on every pair the learner learns from (a curriculum phase alone
+        // tells few weights apart); the example is chosen among this phase's pairs.
+        let all: Vec<Rated> = outcome::sources(&self.protocol, phase)
             .into_iter()
-            .next();
+            .flat_map(rated)
+            .collect();
+        let own = rated(phase);
+        let fit = diagnose::fit(&ph.skill, &all);
+        let top = diagnose::readings(&ph.skill, &own, &fit).into_iter().next();
         let advice = Advice {
             reading: top.as_ref().map_or_else(
-                || diagnose::summary(&ph.skill, &rated, &fit),
+                || diagnose::summary(&ph.skill, &own, &fit),
                 |r| r.text.clone(),
             ),
             example: top.map_or(0, |r| r.example),
