@@ -358,3 +358,46 @@ fn groups_are_balanced_in_blocks_when_not_given() {
         assert_eq!(targets, 2, "each block of 4 holds 2 and 2: {groups:?}");
     }
 }
+
+#[test]
+fn no_color_draws_no_colour_and_colour_only_helps() {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use ratatui::style::Color;
+    use rewardlab::tui::update::{Model, Screen};
+    let protocol = rewardlab::study::Protocol::default_protocol();
+    let draw = |color: bool| {
+        let session = rewardlab::study::Session::new(
+            protocol.clone(),
+            "NC",
+            Group::Target,
+            rewardlab::study::record::Assignment::Given,
+            "sim",
+            0,
+        );
+        let mut m = Model::new(Screen::Session(Box::new(session)), color, true);
+        for _ in 0..2 {
+            rewardlab::tui::update::update(&mut m, rewardlab::tui::action::Action::Confirm, 0);
+        }
+        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
+        t.draw(|f| rewardlab::tui::ui::render(&m, f)).unwrap();
+        t.backend().buffer().clone()
+    };
+    let (plain, coloured) = (draw(false), draw(true));
+    let colours =
+        |b: &ratatui::buffer::Buffer| b.content().iter().filter(|c| c.fg != Color::Reset).count();
+    assert_eq!(
+        colours(&plain),
+        0,
+        "NO_COLOR: no foreground colour anywhere"
+    );
+    assert!(colours(&coloured) > 0);
+    // The same glyphs and words either way: shapes and labels carry the meaning.
+    let text = |b: &ratatui::buffer::Buffer| {
+        b.content()
+            .iter()
+            .map(|c| c.symbol().to_string())
+            .collect::<String>()
+    };
+    assert_eq!(text(&plain), text(&coloured));
+}
