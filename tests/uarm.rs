@@ -376,3 +376,19 @@ fn a_robot_that_cannot_be_reached_stops_the_command_before_the_session() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--uarm-centre"));
 }
+
+#[test]
+fn robot_list_runs_without_an_arm() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["robot", "list"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // Either the ports found (each with its kind) or the plain statement that there are none.
+    assert!(!stdout.trim().is_empty());
+    assert!(
+        stdout.contains("no serial ports found") || stdout.lines().all(|l| l.contains("  ")),
+        "{stdout}"
+    );
+}
