@@ -33,11 +33,6 @@ pub fn in_workspace(x: State) -> bool {
     x.iter().all(|v| v.abs() <= WORKSPACE_HALF)
 }
 
-/// Whether an action is admissible.
-pub fn admissible(u: Action) -> bool {
-    u.iter().all(|v| v.abs() <= ACTION_LIMIT)
-}
-
 /// The action clamped to the admissible box, per axis.
 pub fn clamp_action(u: Action) -> Action {
     u.map(|v| v.clamp(-ACTION_LIMIT, ACTION_LIMIT))
