@@ -92,6 +92,7 @@ fn the_diagnose_command_writes_a_line_per_participant_and_phase() {
         "se",
         "residual_sd",
         "r2",
+        "rank",
         "identified",
         "reading",
     ] {
@@ -104,6 +105,8 @@ fn the_diagnose_command_writes_a_line_per_participant_and_phase() {
         "P4 tells only w_p"
     );
     assert!(p4["w_s"].is_null() && p4["b"].is_null());
+    // P4's design: the progress column, and three columns that are one constant.
+    assert_eq!(p4["rank"], 2);
     let missing = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
         .args(["diagnose", "/no/such.json"])
         .output()

@@ -33,6 +33,8 @@ pub struct Diagnosis {
     pub residual_sd: Option<f64>,
     /// R².
     pub r2: Option<f64>,
+    /// Rank of the fit's design (4 when every weight is identified).
+    pub rank: usize,
     /// The weights the phase identifies.
     pub identified: Vec<&'static str>,
     /// Weights it cannot tell apart.
@@ -83,6 +85,7 @@ pub fn diagnose_record(record: &Record) -> Result<Vec<Diagnosis>, String> {
             se: WEIGHTS.iter().zip(f.se).map(|(n, s)| (*n, s)).collect(),
             residual_sd: f.residual_sd,
             r2: f.r2,
+            rank: f.rank,
             identified: f.identified,
             confounded: f.confounded,
             reading,
