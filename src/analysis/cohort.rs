@@ -123,17 +123,29 @@ pub struct Cohort {
     pub comparisons: Vec<Comparison>,
 }
 
-/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
-pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
+/// The record files of a folder, read (each as a record or the reason it could not be).
+pub type Files = Vec<(PathBuf, Result<Record, crate::study::store::StoreError>)>;
+
+/// Reads every record file of `dir`.
+pub fn read(dir: &Path) -> Result<Files, String> {
     if !dir.is_dir() {
         return Err(format!(
             "{} is not a folder of session records",
             dir.display()
         ));
     }
-    let store = Store::reader(dir);
+    Ok(Store::reader(dir).records())
+}
+
+/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
+pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
+    Ok(from_files(&read(dir)?, protocol))
+}
+
+/// The cohort of `protocol` among records already read (so that one folder read serves the
+/// analyses of several protocols).
+pub fn from_files(records: &Files, protocol: &Protocol) -> Cohort {
     let comparisons = comparisons(&protocol.file);
-    let records = store.records();
     let checked: Vec<(PathBuf, Result<Participant, String>)> = std::thread::scope(|scope| {
         let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
         let chunk = records.len().div_ceil(workers).max(1);
@@ -170,7 +182,7 @@ pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
             Err(why) => cohort.excluded.push((path, why)),
         }
     }
-    Ok(cohort)
+    cohort
 }
 
 /// A record's participant, or why the record does not count.
@@ -192,8 +204,8 @@ pub fn participant(
             record.protocol.name, protocol.file.name
         ));
     }
-    let mut own =
-        Protocol::build(record.protocol.clone()).map_err(|e| format!("its protocol: {e}"))?;
+    // The record runs this very protocol (checked above): only its start states are its own.
+    let mut own = protocol.clone();
     own.starts = record
         .evaluation_starts
         .iter()
@@ -235,7 +247,7 @@ pub fn participant(
         id: record.participant.clone(),
         group: record.group,
         phases,
-        beliefs: super::diagnosis::diagnose_record(record)?,
+        beliefs: super::diagnosis::diagnose_with(record, &own),
     })
 }
 

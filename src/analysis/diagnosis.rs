@@ -58,10 +58,15 @@ pub fn rated(record: &Record, phase: usize) -> Vec<Rated> {
         .collect()
 }
 
-/// Every answered reward phase of a record, diagnosed.
+/// Every answered reward phase of a record, diagnosed (its own protocol copy rebuilt).
 pub fn diagnose_record(record: &Record) -> Result<Vec<Diagnosis>, String> {
     let protocol =
         Protocol::build(record.protocol.clone()).map_err(|e| format!("its protocol: {e}"))?;
+    Ok(diagnose_with(record, &protocol))
+}
+
+/// Every answered reward phase of a record of `protocol`, diagnosed.
+pub fn diagnose_with(record: &Record, protocol: &Protocol) -> Vec<Diagnosis> {
     let mut out = Vec::new();
     for (i, (ph, rec)) in protocol.phases.iter().zip(&record.phases).enumerate() {
         if ph.spec.teach != TeachMode::Rewards {
@@ -91,7 +96,7 @@ pub fn diagnose_record(record: &Record) -> Result<Vec<Diagnosis>, String> {
             reading,
         });
     }
-    Ok(out)
+    out
 }
 
 /// The diagnoses as aligned text.

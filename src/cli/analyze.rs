@@ -33,14 +33,16 @@ pub(crate) struct AnalyzeArgs {
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
-    let cohort = cohort::load(&args.dir, &protocol).map_err(anyhow::Error::msg)?;
+    // The folder is read once; each protocol picks its own records from it.
+    let files = cohort::read(&args.dir).map_err(anyhow::Error::msg)?;
+    let cohort = cohort::from_files(&files, &protocol);
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison.
     let other = other_mode(&protocol.file.name)
         .map(|name| Protocol::load(name).map_err(anyhow::Error::msg))
         .transpose()?;
     let comparison = match &other {
         Some(p) => {
-            let c = cohort::load(&args.dir, p).map_err(anyhow::Error::msg)?;
+            let c = cohort::from_files(&files, p);
             (!c.participants.is_empty() && !cohort.participants.is_empty()).then(|| {
                 let mut curves = horizon::curves(&cohort, &protocol);
                 let theirs = horizon::curves(&c, p);

@@ -53,23 +53,7 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
         Stage::Rating { phase, .. } if s.demonstrating(phase) => {
             lines.push(Line::styled("Where should the hand move?", t.strong()));
             lines.push(Line::from(""));
-            lines.push(Line::from(vec![
-                Span::styled("● ", t.you()),
-                Span::raw("where the hand is"),
-            ]));
-            lines.push(Line::from(vec![
-                Span::styled("━▶ ", t.you()),
-                Span::raw("the move you show"),
-            ]));
-            lines.push(Line::from(vec![
-                Span::styled("□ ", t.you()),
-                Span::raw("the biggest moves allowed"),
-            ]));
-            lines.push(Line::from(vec![
-                Span::styled("+ | ", t.target()),
-                Span::raw("the target"),
-            ]));
-            lines.push(Line::from(""));
+            legend(&mut lines, t, "━▶ ", "the move you show");
             para(
                 &mut lines,
                 "Set the arrow to the move the robot should make from here, then press Enter.",
@@ -113,7 +97,7 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
         Stage::Rating { phase, .. } => {
             lines.push(Line::styled("How good is this move?", t.strong()));
             lines.push(Line::from(""));
-            legend(&mut lines, t);
+            legend(&mut lines, t, "→ ", "the move it makes");
             para(
                 &mut lines,
                 "Set the reward with the slider (0 is the best, -100 the worst) and press Enter.",
@@ -199,14 +183,15 @@ pub fn text(s: &Session, theme: Theme, robot_running: bool, live: bool) -> Text<
     Text::from(lines)
 }
 
-fn legend(lines: &mut Vec<Line>, t: Theme) {
+/// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
+fn legend(lines: &mut Vec<Line>, t: Theme, arrow: &'static str, move_words: &'static str) {
     lines.push(Line::from(vec![
         Span::styled("● ", t.you()),
         Span::raw("where the hand is"),
     ]));
     lines.push(Line::from(vec![
-        Span::styled("→ ", t.you()),
-        Span::raw("the move it makes"),
+        Span::styled(arrow, t.you()),
+        Span::raw(move_words),
     ]));
     lines.push(Line::from(vec![
         Span::styled("□ ", t.you()),
