@@ -80,7 +80,11 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("rewardlab: {e:#}");
+            // Errors quote paths, records and ports: nothing from outside may drive the terminal.
+            eprintln!(
+                "rewardlab: {}",
+                rewardlab::text::printable(&format!("{e:#}"))
+            );
             ExitCode::from(2)
         }
     }

@@ -22,6 +22,7 @@ fn temp(name: &str) -> PathBuf {
 fn cohort_dir(name: &str) -> PathBuf {
     let dir = temp(name);
     let store = Store::open(&dir).unwrap();
+    let lock = store.lock_folder().unwrap();
     let p = Protocol::default_protocol();
     for i in 0..5 {
         let offset = 10.0 + 3.0 * i as f64; // distinct per participant: no ties between them
@@ -34,20 +35,16 @@ fn cohort_dir(name: &str) -> PathBuf {
             }
         };
         store
-            .save(&complete_session(
-                &p,
-                &format!("T{i}"),
-                Group::Target,
-                &target,
-            ))
+            .save(
+                &lock,
+                &complete_session(&p, &format!("T{i}"), Group::Target, &target),
+            )
             .unwrap();
         store
-            .save(&complete_session(
-                &p,
-                &format!("C{i}"),
-                Group::Control,
-                &poor,
-            ))
+            .save(
+                &lock,
+                &complete_session(&p, &format!("C{i}"), Group::Control, &poor),
+            )
             .unwrap();
     }
     dir
@@ -122,13 +119,14 @@ fn the_table_shows_the_improvement_of_the_target_group_only() {
 fn records_that_do_not_count_are_listed_with_their_reason() {
     let dir = cohort_dir("excluded");
     let store = Store::open(&dir).unwrap();
+    let lock = store.lock_folder().unwrap();
     let p = Protocol::default_protocol();
     let mut unfinished = complete_session(&p, "U1", Group::Target, &|_, i| i);
     unfinished.status = rewardlab::study::record::Status::InProgress;
-    store.save(&unfinished).unwrap();
+    store.save(&lock, &unfinished).unwrap();
     let mut other = complete_session(&p, "O1", Group::Target, &|_, i| i);
     other.protocol.name = "pilot".into();
-    store.save(&other).unwrap();
+    store.save(&lock, &other).unwrap();
     std::fs::write(dir.join("broken.json"), "{ not json").unwrap();
     let c = cohort::load(&dir, &p).unwrap();
     assert_eq!(c.participants.len(), 10);

@@ -350,7 +350,9 @@ fn groups_are_balanced_in_blocks_when_not_given() {
     let mut groups = Vec::new();
     for i in 0..8 {
         let mut ctx = context(&dir, None);
-        let run = play(&mut ctx, Some(&format!("A{i}")), "", (80, 24)).unwrap();
+        // Welcome, instructions, one answer: a record with an answer holds its position.
+        let keys = "Enter Enter Enter";
+        let run = play(&mut ctx, Some(&format!("A{i}")), keys, (80, 24)).unwrap();
         groups.push(run.record.unwrap().group);
     }
     for block in groups.chunks(4) {

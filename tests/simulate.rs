@@ -159,7 +159,7 @@ fn the_default_population_improves_with_guidance_and_not_without() {
     // The same records, read back from disk the way analyze does, give the same table.
     let dir = temp("analyze");
     let store = rewardlab::study::Store::open(&dir).unwrap();
-    rewardlab::simulate::save_all(&store, &records).unwrap();
+    rewardlab::simulate::save_all(&store, &store.lock_folder().unwrap(), &records).unwrap();
     let from_disk = table::table(&cohort::load(&dir, &protocol).unwrap());
     assert_eq!(from_disk, lines, "a simulated record is a real record");
 }

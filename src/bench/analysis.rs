@@ -14,6 +14,7 @@ use crate::study::{Group, Protocol, Session, Store};
 /// Writes `n` complete records (noisy teachers) into `dir`.
 pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), String> {
     let store = Store::open(dir).map_err(|e| e.to_string())?;
+    let lock = store.lock_folder().map_err(|e| e.to_string())?;
     let protocol = Protocol::default_protocol();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for i in 0..n {
@@ -32,7 +33,7 @@ pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), S
             &mut teacher,
             0,
         );
-        store.save(&record).map_err(|e| e.to_string())?;
+        store.save(&lock, &record).map_err(|e| e.to_string())?;
     }
     Ok(())
 }

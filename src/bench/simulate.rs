@@ -18,7 +18,12 @@ pub fn simulate_figures() -> Vec<Figure> {
         let dir = base.join(run.to_string());
         let store = Store::open(&dir).expect("a temporary folder");
         let records = simulate_cohort(&protocol, Population::default(), 500, run);
-        save_all(&store, &records).expect("records written");
+        save_all(
+            &store,
+            &store.lock_folder().expect("a free folder"),
+            &records,
+        )
+        .expect("records written");
     });
     let _ = std::fs::remove_dir_all(&base);
     let power_time = median_of(3, || {

@@ -15,6 +15,7 @@ use rewardlab::robot::Robot;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Store};
+use rewardlab::text::printable;
 use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
 use rewardlab::tui::update::{Model, Screen};
 
@@ -62,7 +63,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let robot = make_robot(&args.robot, &args.calibration)?;
     let events: Box<dyn Events> = match &args.keys {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
+            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the keys file {}", path.display()))?;
             let events = rewardlab::tui::script::parse(&text)
                 .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
@@ -102,15 +103,20 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         color,
         args.headless,
     );
-    if let Some(id) = &args.participant {
-        app::open_given(&mut ctx, id, &mut model).map_err(anyhow::Error::msg)?;
-    }
     let mut events = events;
     let exit = if args.headless {
+        if let Some(id) = &args.participant {
+            app::open_given(&mut ctx, id, &mut model).map_err(anyhow::Error::msg)?;
+        }
         let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
         app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?
     } else {
-        interactive(events.as_mut(), &mut ctx, &mut model)?
+        interactive(
+            events.as_mut(),
+            &mut ctx,
+            &mut model,
+            args.participant.as_deref(),
+        )?
     };
     report(&ctx, &model, &exit);
     Ok(if ctx.save_error.is_some() {
@@ -121,14 +127,24 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// Runs on the real terminal, which is restored on every way out: return, error, or panic
-/// (ratatui's panic hook).
+/// (ratatui's panic hook). The terminal is opened before the participant, so that a run without
+/// one creates no record.
 pub(crate) fn interactive(
     events: &mut dyn Events,
     ctx: &mut Context,
     model: &mut Model,
+    participant: Option<&str>,
 ) -> anyhow::Result<Exit> {
     watchdog(Arc::clone(&ctx.stop));
-    let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
+    let mut terminal = ratatui::try_init().context(
+        "cannot open the terminal: run rewardlab in a terminal of at least 80×24 (over SSH, connect with `ssh -t`), or play a key script with --keys FILE --headless",
+    )?;
+    if let Some(id) = participant
+        && let Err(e) = app::open_given(ctx, id, model)
+    {
+        ratatui::restore();
+        return Err(anyhow::Error::msg(e));
+    }
     // Mouse reporting is optional: a terminal without it still works with the keys.
     let _ = execute!(io::stdout(), event::EnableMouseCapture);
     let result = app::run(&mut terminal, events, ctx, model);
@@ -155,25 +171,42 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
     });
 }
 
+/// The last lines: what failed, if a save did, and then what is on disk, read back from it.
 pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
+    let Some(session) = model.session() else {
+        return;
+    };
+    let id = &session.record().participant;
+    let path = ctx.store.path(id);
     if let Some(e) = &ctx.save_error {
-        eprintln!("rewardlab: the last save failed: {e}");
-    }
-    if let Some(s) = model.session() {
-        let r = s.record();
-        let done = r.phases.iter().filter(|p| p.result.is_some()).count();
-        let path = ctx.store.path(&r.participant);
-        let why = match exit {
-            Exit::Signal => " (stopped by a signal)",
-            _ => "",
-        };
         eprintln!(
-            "rewardlab: participant {} ({} group): {done} of {} parts done, saved in {}{why}",
-            r.participant,
-            r.group.name(),
-            r.phases.len(),
-            path.display()
+            "rewardlab: saving failed: {}; the session stopped there and nothing after it was kept",
+            printable(e)
         );
+    }
+    let why = match exit {
+        Exit::Signal => " (stopped by a signal)",
+        _ => "",
+    };
+    match ctx.store.load(id) {
+        Ok(Some(r)) => {
+            let done = r.phases.iter().filter(|p| p.result.is_some()).count();
+            let (answered, pairs) = r.answers();
+            eprintln!(
+                "rewardlab: participant {id} ({} group): {done} of {} parts done, {answered} of {pairs} answers saved in {}{why}",
+                r.group.name(),
+                r.phases.len(),
+                path.display()
+            );
+        }
+        Ok(None) => eprintln!(
+            "rewardlab: participant {id}: nothing is saved ({} does not exist){why}",
+            path.display()
+        ),
+        Err(e) => eprintln!(
+            "rewardlab: participant {id}: the record on disk cannot be read back: {}{why}",
+            printable(&e.to_string())
+        ),
     }
 }
 

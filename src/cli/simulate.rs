@@ -7,7 +7,9 @@ use std::process::ExitCode;
 use anyhow::{Context as _, bail};
 use clap::Args;
 use rewardlab::simulate::teacher::Population;
+use rewardlab::study::store::validate_id;
 use rewardlab::study::{Protocol, Store};
+use rewardlab::text::printable;
 
 #[derive(Debug, Args)]
 pub(crate) struct SimulateArgs {
@@ -26,6 +28,10 @@ pub(crate) struct SimulateArgs {
     /// Where to write the records (refuses to overwrite existing records).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
+    /// Write into a folder that holds records not made by `simulate` (real participants' records
+    /// would then share a cohort, and a balanced assignment's count, with simulated ones).
+    #[arg(long)]
+    pub(crate) force: bool,
 }
 
 #[derive(Debug, Args)]
@@ -77,9 +83,33 @@ pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
 }
 
 pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    use rewardlab::simulate::sim_id;
+    use rewardlab::study::Group;
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let longest = sim_id(&protocol.file.name, Group::Control, args.per_group as usize);
+    if validate_id(&longest).is_err() {
+        bail!(
+            "the protocol's name {:?} cannot be part of a simulated participant ID (such as {:?}): rename the protocol with up to 20 letters, digits, '-' or '_'",
+            printable(&protocol.file.name),
+            printable(&longest)
+        );
+    }
     let population = population(&args.teachers)?;
     let store = Store::open(&args.out)?;
+    let lock = store.lock_folder()?;
+    if !args.force {
+        let foreign = store
+            .records()
+            .into_iter()
+            .find(|(_, r)| !r.as_ref().is_ok_and(|r| r.simulated()));
+        if let Some((path, _)) = foreign {
+            bail!(
+                "{} holds {}, which `simulate` did not make (a participant's record, or a file it cannot read); simulate into a folder of its own, or pass --force to mix them",
+                args.out.display(),
+                printable(&path.display().to_string())
+            );
+        }
+    }
     let records = rewardlab::simulate::simulate_cohort(
         &protocol,
         population,
@@ -93,7 +123,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             r.participant
         );
     }
-    rewardlab::simulate::save_all(&store, &records).map_err(anyhow::Error::msg)?;
+    rewardlab::simulate::save_all(&store, &lock, &records).map_err(anyhow::Error::msg)?;
     eprintln!(
         "rewardlab simulate: {} records in {}",
         records.len(),

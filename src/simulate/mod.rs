@@ -35,6 +35,7 @@ pub fn run_session(
     start_ms: u64,
 ) -> Record {
     let mut s = Session::new(protocol.clone(), id, group, assignment, "sim", start_ms);
+    s.mark_simulated();
     let mut t = start_ms;
     loop {
         t += 10;
@@ -73,6 +74,12 @@ use rand_chacha::ChaCha8Rng;
 
 use teacher::{Population, SimTeacher};
 
+/// The ID of the `n`th simulated participant of a group: `sim-<protocol>-t0001`. The protocol is
+/// in the ID so that cohorts of both teaching modes share a folder.
+pub fn sim_id(protocol: &str, group: Group, n: usize) -> String {
+    format!("sim-{protocol}-{}{n:04}", &group.name()[..1])
+}
+
 /// A simulated participant's seed, ID, group and teacher.
 pub fn teachers(
     population: Population,
@@ -84,9 +91,11 @@ pub fn teachers(
     (0..per_group * 2)
         .map(|i| {
             let group = Group::ALL[i % 2];
-            // The protocol in the ID, so that cohorts of both teaching modes share a folder.
-            let id = format!("sim-{protocol}-{}-{:04}", group.name(), i / 2 + 1);
-            (id, group, SimTeacher::novice(population, rng.random()))
+            (
+                sim_id(protocol, group, i / 2 + 1),
+                group,
+                SimTeacher::novice(population, rng.random()),
+            )
         })
         .collect()
 }
@@ -138,8 +147,12 @@ pub fn simulate_cohort(
 /// reproducible and plainly not real times.
 pub const SIMULATED_EPOCH_MS: u64 = 1_704_067_200_000;
 
-/// Saves records (atomically each), both cores at work.
-pub fn save_all(store: &crate::study::Store, records: &[Record]) -> Result<(), String> {
+/// Saves records (atomically each), both cores at work, holding the folder's lock.
+pub fn save_all(
+    store: &crate::study::Store,
+    lock: &crate::study::store::Lock,
+    records: &[Record],
+) -> Result<(), String> {
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get()) * 2;
     let chunk = records.len().div_ceil(workers).max(1);
     std::thread::scope(|scope| {
@@ -148,7 +161,7 @@ pub fn save_all(store: &crate::study::Store, records: &[Record]) -> Result<(), S
             .map(|part| {
                 scope.spawn(move || {
                     part.iter()
-                        .try_for_each(|r| store.save(r).map_err(|e| e.to_string()))
+                        .try_for_each(|r| store.save(lock, r).map_err(|e| e.to_string()))
                 })
             })
             .collect();

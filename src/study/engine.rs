@@ -111,12 +111,9 @@ pub struct Session {
 /// Why a record cannot be resumed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ResumeError {
-    /// The record's own protocol copy does not validate (hand-edited?).
-    #[error("the record's protocol is not valid: {0}")]
-    Protocol(String),
-    /// The record's phases do not match its protocol.
-    #[error("the record does not match its own protocol: {0}")]
-    Mismatch(String),
+    /// The record fails its check (hand-edited, or another program's).
+    #[error("the record is refused: {0}")]
+    Invalid(super::check::RecordError),
     /// The session is already complete.
     #[error("this participant has already finished; a finished session is never overwritten")]
     Complete,

@@ -347,13 +347,15 @@ impl Protocol {
         if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
             return Protocol::parse(text).map_err(|e| format!("built-in protocol: {e}"));
         }
-        let text = std::fs::read_to_string(name_or_path).map_err(|e| {
-            let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
-            format!(
-                "cannot read protocol file {name_or_path}: {e} (built-in protocols: {})",
-                names.join(", ")
-            )
-        })?;
+        let path = std::path::Path::new(name_or_path);
+        let text =
+            crate::safe_file::read_text(path, crate::safe_file::MAX_INPUT_BYTES).map_err(|e| {
+                let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+                format!(
+                    "cannot read protocol file {name_or_path}: {e} (built-in protocols: {})",
+                    names.join(", ")
+                )
+            })?;
         Protocol::parse(&text).map_err(|e| format!("protocol file {name_or_path}: {e}"))
     }
 }

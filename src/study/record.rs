@@ -212,6 +212,9 @@ pub struct Sitting {
     /// What the robot said of itself (firmware, calibration), when it is real.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot_settings: Option<serde_json::Value>,
+    /// Whether a simulated teacher sat it (`rewardlab simulate`), not a person.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub simulated: bool,
     /// Switches of robot during the sitting (after a fault, to the simulation).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robot_changes: Vec<RobotChange>,
@@ -255,6 +258,20 @@ pub struct Record {
     pub evaluation_starts: Vec<[f64; 2]>,
     /// The phases.
     pub phases: Vec<PhaseRecord>,
+}
+
+impl Record {
+    /// Whether every sitting was a simulated teacher's.
+    pub fn simulated(&self) -> bool {
+        !self.sittings.is_empty() && self.sittings.iter().all(|s| s.simulated)
+    }
+
+    /// Confirmed answers, and the pairs there are.
+    pub fn answers(&self) -> (usize, usize) {
+        let pairs = self.phases.iter().flat_map(|p| &p.pairs);
+        let answered = pairs.clone().filter(|p| p.answered()).count();
+        (answered, pairs.count())
+    }
 }
 
 /// The program's name and version, as recorded.

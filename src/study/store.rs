@@ -1,44 +1,74 @@
-//! Where records live: one JSON file per participant in the sessions folder, saved atomically
-//! (temporary file, sync, rename, sync the folder), locked against a second process, checked for
-//! writability before anyone starts, and counted for balanced group assignment.
+//! Where records live: one JSON file per participant in the sessions folder, `<ID>.json` for the
+//! validated and locked ID and nothing else. Saved atomically (a temporary file created
+//! exclusively, synced, renamed over the record, the folder synced), locked against a second
+//! process, read without following links and checked whole before use, and counted for balanced
+//! group assignment under a folder lock. What it guarantees is in `docs/records.md`.
 
 use std::fs::{self, File, TryLockError};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
+use super::check::{self, RecordError};
 use super::protocol::{Group, Protocol};
 use super::record::{Assignment, Record};
+use crate::safe_file::{self, MAX_RECORD_BYTES, ReadError};
 
 /// Longest participant ID accepted.
 pub const MAX_ID_LEN: usize = 32;
+/// Room the writability probe proves before anyone starts, bytes: a complete record of the
+/// default protocol is 40–250 KB, and a save needs the old record and the new one side by side.
+pub const PROBE_BYTES: usize = 1 << 20;
+/// How long a lock is retried before it counts as held (a balanced assignment looks at other
+/// participants' locks for an instant).
+const LOCK_RETRY: Duration = Duration::from_millis(300);
+/// How long to wait for another process's group assignment (which takes milliseconds).
+const FOLDER_LOCK_WAIT: Duration = Duration::from_secs(10);
+/// The folder lock's file name.
+const FOLDER_LOCK: &str = ".folder.lock";
 
 /// What went wrong with the sessions folder or a record.
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
     /// The participant ID is not acceptable.
     #[error(
-        "participant ID {0:?} is not allowed: use 1 to 32 letters, digits, '-' or '_' (no spaces, dots or slashes)"
+        "participant ID {0:?} is not allowed: use 1 to 32 letters, digits, '-' or '_', not starting with '-' (no spaces, dots or slashes)"
     )]
     BadId(String),
     /// The folder cannot be created or written.
     #[error(
-        "the sessions folder {path} cannot be written ({source}); check that it exists and that this user may write to it, or choose another with --sessions"
+        "the sessions folder {path} cannot be written ({cause}); check that it exists, that this user may write to it and that the disk has room, or choose another with --sessions"
     )]
     NotWritable {
         /// The folder.
         path: PathBuf,
         /// Why.
-        source: io::Error,
+        cause: io::Error,
     },
     /// Another process has this participant open.
     #[error(
         "participant {0} is open in another rewardlab right now; close that one first (two at once would corrupt the record)"
     )]
     Locked(String),
+    /// A lock file is a link, a FIFO or a device.
+    #[error(
+        "the lock file {path} cannot be used: {cause}; remove it (no rewardlab makes such a file)"
+    )]
+    BadLockFile {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: ReadError,
+    },
+    /// Another process kept the folder lock too long.
+    #[error(
+        "another rewardlab has held the sessions folder {0} for over 10 s while assigning a group; try again, or look for a stopped rewardlab"
+    )]
+    Busy(PathBuf),
     /// A record could not be read or parsed.
     #[error("cannot read the record {path}: {message}; it is left untouched")]
     Unreadable {
@@ -47,20 +77,62 @@ pub enum StoreError {
         /// Why.
         message: String,
     },
+    /// A record that fails its check.
+    #[error("the record {path} is refused: {cause}; it is left untouched")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: RecordError,
+    },
+    /// A record whose participant is not its file's name (a copy, or an edit).
+    #[error(
+        "the record {path} belongs to participant {inside:?}, not to its file's name; it is left untouched (restore the original file name, or move it out of the folder)"
+    )]
+    WrongParticipant {
+        /// The file.
+        path: PathBuf,
+        /// The participant inside.
+        inside: String,
+    },
+    /// Two records of one participant (IDs that differ only in case count as one).
+    #[error(
+        "participant {id:?} has two records, {path} and {other}; keep the right one and move the other out of the folder"
+    )]
+    Duplicate {
+        /// The participant.
+        id: String,
+        /// This file.
+        path: PathBuf,
+        /// The other file.
+        other: PathBuf,
+    },
+    /// Another spelling of an ID already in the folder.
+    #[error(
+        "participant ID {id:?} is taken as {existing:?} (IDs that differ only in upper and lower case are the same participant); type {existing:?} to resume that session"
+    )]
+    OtherSpelling {
+        /// The ID typed.
+        id: String,
+        /// The one in the folder.
+        existing: String,
+    },
     /// Saving failed.
-    #[error("could not save {path}: {source}")]
+    #[error("could not save {path}: {cause}")]
     Save {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: io::Error,
+        cause: io::Error,
     },
 }
 
-/// Checks a participant ID: letters, digits, `-`, `_`, at most [`MAX_ID_LEN`].
+/// Checks a participant ID: letters, digits, `-`, `_`, at most [`MAX_ID_LEN`], not starting with
+/// `-` (it would read as an option).
 pub fn validate_id(id: &str) -> Result<(), StoreError> {
     let ok = !id.is_empty()
         && id.len() <= MAX_ID_LEN
+        && !id.starts_with('-')
         && id
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
@@ -71,10 +143,30 @@ pub fn validate_id(id: &str) -> Result<(), StoreError> {
     }
 }
 
-/// A held lock on one participant's record; released when dropped (or the process dies).
+/// What a lock holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Scope {
+    /// One participant's record.
+    Participant(String),
+    /// The whole folder (group assignment; a simulation writing its own folder).
+    Folder,
+}
+
+/// A held lock; released when dropped (or when the process dies).
 #[derive(Debug)]
 pub struct Lock {
     _file: File,
+    scope: Scope,
+}
+
+impl Lock {
+    /// The participant whose record this lock holds, if it is a participant's lock.
+    pub fn participant(&self) -> Option<&str> {
+        match &self.scope {
+            Scope::Participant(id) => Some(id),
+            Scope::Folder => None,
+        }
+    }
 }
 
 /// The sessions folder.
@@ -84,20 +176,25 @@ pub struct Store {
 }
 
 impl Store {
-    /// Opens (creating if needed) the folder and proves it writable by writing, syncing and
-    /// removing a probe file, so that a read-only folder is found before the participant starts.
+    /// Opens (creating if needed) the folder and proves it writable, with room for a record, by
+    /// writing, syncing and removing a probe of [`PROBE_BYTES`], so that a read-only or full
+    /// folder is found before the participant starts.
     pub fn open(dir: impl Into<PathBuf>) -> Result<Store, StoreError> {
         let dir = dir.into();
-        let not_writable = |source| StoreError::NotWritable {
+        let not_writable = |cause| StoreError::NotWritable {
             path: dir.clone(),
-            source,
+            cause,
         };
         fs::create_dir_all(&dir).map_err(not_writable)?;
-        let probe = dir.join(format!(".write-check-{}", std::process::id()));
-        let written = File::create(&probe).and_then(|mut f| {
-            f.write_all(b"rewardlab")?;
-            f.sync_all()
-        });
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
+        let probe = dir.join(format!(".write-check-{}-{nanos}", std::process::id()));
+        let mut file = safe_file::create_new(&probe).map_err(not_writable)?;
+        let written = file
+            .write_all(&vec![0u8; PROBE_BYTES])
+            .and_then(|()| file.sync_all());
+        drop(file);
         let removed = fs::remove_file(&probe);
         written.and(removed).map_err(not_writable)?;
         Ok(Store { dir })
@@ -118,103 +215,190 @@ impl Store {
         self.dir.join(format!("{id}.json"))
     }
 
-    /// Locks a participant's record for this process.
-    pub fn lock(&self, id: &str) -> Result<Lock, StoreError> {
-        validate_id(id)?;
-        let path = self.dir.join(format!(".{id}.lock"));
-        let file = File::options()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)
-            .map_err(|source| StoreError::NotWritable {
+    fn lock_file(&self, name: &str) -> Result<(File, PathBuf), StoreError> {
+        let path = self.dir.join(name);
+        match safe_file::open_lock_file(&path) {
+            Ok(file) => Ok((file, path)),
+            Err(ReadError::Io(cause)) => Err(StoreError::NotWritable {
                 path: self.dir.clone(),
-                source,
-            })?;
-        match file.try_lock() {
-            Ok(()) => Ok(Lock { _file: file }),
-            Err(TryLockError::WouldBlock) => Err(StoreError::Locked(id.to_string())),
-            Err(TryLockError::Error(source)) => Err(StoreError::NotWritable {
-                path: path.clone(),
-                source,
+                cause,
             }),
+            Err(cause) => Err(StoreError::BadLockFile { path, cause }),
         }
     }
 
-    /// The participant's record, if there is one.
+    /// Locks a participant's record for this process. IDs that differ only in case share one
+    /// lock, so two spellings can never be open at once.
+    pub fn lock(&self, id: &str) -> Result<Lock, StoreError> {
+        validate_id(id)?;
+        let (file, path) = self.lock_file(&format!(".{}.lock", id.to_ascii_lowercase()))?;
+        let deadline = Instant::now() + LOCK_RETRY;
+        loop {
+            match file.try_lock() {
+                Ok(()) => {
+                    return Ok(Lock {
+                        _file: file,
+                        scope: Scope::Participant(id.to_string()),
+                    });
+                }
+                Err(TryLockError::WouldBlock) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(10));
+                }
+                Err(TryLockError::WouldBlock) => return Err(StoreError::Locked(id.to_string())),
+                Err(TryLockError::Error(cause)) => {
+                    return Err(StoreError::NotWritable { path, cause });
+                }
+            }
+        }
+    }
+
+    /// Locks the whole folder: held from counting the participants to a new participant's
+    /// first save, so that concurrent starts get distinct block positions.
+    pub fn lock_folder(&self) -> Result<Lock, StoreError> {
+        let (file, path) = self.lock_file(FOLDER_LOCK)?;
+        let deadline = Instant::now() + FOLDER_LOCK_WAIT;
+        loop {
+            match file.try_lock() {
+                Ok(()) => {
+                    return Ok(Lock {
+                        _file: file,
+                        scope: Scope::Folder,
+                    });
+                }
+                Err(TryLockError::WouldBlock) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                Err(TryLockError::WouldBlock) => return Err(StoreError::Busy(self.dir.clone())),
+                Err(TryLockError::Error(cause)) => {
+                    return Err(StoreError::NotWritable { path, cause });
+                }
+            }
+        }
+    }
+
+    /// Whether another process holds this participant's lock right now.
+    fn is_open(&self, id: &str) -> bool {
+        let path = self.dir.join(format!(".{}.lock", id.to_ascii_lowercase()));
+        let Ok(file) = safe_file::open_regular(&path) else {
+            return false;
+        };
+        matches!(file.try_lock_shared(), Err(TryLockError::WouldBlock))
+    }
+
+    /// The participant's record, if there is one: read without following a link, refused when
+    /// it names another participant, is another spelling of this ID, or fails its check.
     pub fn load(&self, id: &str) -> Result<Option<Record>, StoreError> {
         validate_id(id)?;
-        let path = self.path(id);
-        match fs::read_to_string(&path) {
-            Ok(text) => parse_record(&path, &text).map(Some),
-            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(StoreError::Unreadable {
-                path,
-                message: e.to_string(),
-            }),
+        if let Some(existing) = self.other_spelling(id) {
+            return Err(StoreError::OtherSpelling {
+                id: id.to_string(),
+                existing,
+            });
         }
+        read_record(&self.path(id), id)
+    }
+
+    /// An ID in the folder that differs from `id` only in case.
+    fn other_spelling(&self, id: &str) -> Option<String> {
+        let entries = fs::read_dir(&self.dir).ok()?;
+        entries.filter_map(Result::ok).find_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let stem = name.strip_suffix(".json")?;
+            (stem != id && stem.eq_ignore_ascii_case(id)).then(|| stem.to_string())
+        })
     }
 
     /// Saves a record so that a crash at any instant leaves the old or the new file whole:
-    /// write a temporary file in the same folder, sync it, rename it over the record, sync the
-    /// folder (so that the rename itself survives a power cut).
-    pub fn save(&self, record: &Record) -> Result<(), StoreError> {
-        let path = self.path(&record.participant);
-        let tmp = self.dir.join(format!(".{}.json.tmp", record.participant));
-        let err = |source| StoreError::Save {
-            path: path.clone(),
-            source,
+    /// write a temporary file in the same folder (created exclusively, never through a link),
+    /// sync it, rename it over the record, sync the folder (so that the rename itself survives a
+    /// power cut). The file is `<ID>.json` of the locked ID; a failed save removes its temporary
+    /// file and leaves the previous record as it was.
+    pub fn save(&self, lock: &Lock, record: &Record) -> Result<(), StoreError> {
+        let id = match &lock.scope {
+            Scope::Participant(id) => id.as_str(),
+            Scope::Folder => {
+                validate_id(&record.participant)?;
+                record.participant.as_str()
+            }
         };
+        let path = self.path(id);
+        let err = |cause| StoreError::Save {
+            path: path.clone(),
+            cause,
+        };
+        if record.participant != id {
+            return Err(err(io::Error::other(format!(
+                "the record is participant {:?}'s, not {id:?}'s",
+                record.participant
+            ))));
+        }
+        let tmp = self.dir.join(format!(".{id}.json.tmp"));
+        // A leftover of a killed save (only this lock's holder writes it): unlink, never follow.
+        match fs::remove_file(&tmp) {
+            Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(err(e)),
+            _ => {}
+        }
         let json = serde_json::to_vec_pretty(record).map_err(|e| err(e.into()))?;
-        let mut file = File::create(&tmp).map_err(err)?;
-        file.write_all(&json).map_err(err)?;
-        file.write_all(b"\n").map_err(err)?;
-        file.sync_all().map_err(err)?;
+        let mut file = safe_file::create_new(&tmp).map_err(err)?;
+        let written = file
+            .write_all(&json)
+            .and_then(|()| file.write_all(b"\n"))
+            .and_then(|()| file.sync_all());
         drop(file);
-        fs::rename(&tmp, &path).map_err(err)?;
+        if let Err(e) = written.and_then(|()| fs::rename(&tmp, &path)) {
+            let _ = fs::remove_file(&tmp);
+            return Err(err(e));
+        }
         File::open(&self.dir)
             .and_then(|d| d.sync_all())
             .map_err(err)?;
         Ok(())
     }
 
-    /// Every record file of the folder, read, in name order.
+    /// Every record file of the folder, read and checked, in name order. Links, FIFOs and
+    /// devices are refused, and so are two records of one participant (both named).
     pub fn records(&self) -> Vec<(PathBuf, Result<Record, StoreError>)> {
         let Ok(entries) = fs::read_dir(&self.dir) else {
             return Vec::new();
         };
-        let mut paths: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-                name.ends_with(".json") && !name.starts_with('.')
+        let mut found: Vec<(PathBuf, String)> = entries
+            .filter_map(|e| {
+                let name = e.ok()?.file_name().into_string().ok()?;
+                let stem = name.strip_suffix(".json")?;
+                (!name.starts_with('.')).then(|| (self.dir.join(&name), stem.to_string()))
             })
             .collect();
-        paths.sort();
-        paths
-            .into_iter()
-            .map(|p| {
-                let r = fs::read_to_string(&p)
-                    .map_err(|e| StoreError::Unreadable {
-                        path: p.clone(),
-                        message: e.to_string(),
+        found.sort();
+        let mut out: Vec<(PathBuf, Result<Record, StoreError>)> = found
+            .iter()
+            .map(|(path, stem)| {
+                let r = read_record(path, stem).and_then(|r| {
+                    r.ok_or_else(|| StoreError::Unreadable {
+                        path: path.clone(),
+                        message: "it disappeared while the folder was read".into(),
                     })
-                    .and_then(|t| parse_record(&p, &t));
-                (p, r)
+                });
+                (path.clone(), r)
             })
-            .collect()
+            .collect();
+        mark_duplicates(&mut out);
+        out
     }
 
-    /// Picks the group of the next participant by block randomisation: the `n`th participant of
-    /// this protocol (counting the readable records already here) gets entry `n mod B` of block
-    /// `n / B`, a seeded permutation of B/2 targets and B/2 controls.
-    pub fn balanced_group(&self, protocol: &Protocol) -> (Group, Assignment) {
+    /// Picks the group of a new participant by block randomisation: the `n`th participant of
+    /// this protocol gets entry `n mod B` of block `n / B`, a seeded permutation of B/2 targets
+    /// and B/2 controls. Counted: the other records of this protocol that hold an answer or are
+    /// open right now (a record left with no answer does not use up a position). Call it
+    /// holding [`Store::lock_folder`] until the new record's first save.
+    pub fn balanced_group(&self, protocol: &Protocol, except: &str) -> (Group, Assignment) {
         let position = self
             .records()
             .into_iter()
-            .filter(|(_, r)| {
-                r.as_ref()
-                    .is_ok_and(|r| r.protocol.name == protocol.file.name)
+            .filter_map(|(_, r)| r.ok())
+            .filter(|r| {
+                r.protocol.name == protocol.file.name
+                    && !r.participant.eq_ignore_ascii_case(except)
+                    && (answered(r) || self.is_open(&r.participant))
             })
             .count();
         let spec = protocol.file.assignment;
@@ -229,6 +413,11 @@ impl Store {
     }
 }
 
+/// Whether a record holds at least one answer.
+pub fn answered(r: &Record) -> bool {
+    r.answers().0 > 0
+}
+
 /// Entry `position mod block_size` of block `position / block_size`.
 pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     let block = (position / block_size) as u64;
@@ -240,10 +429,62 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     order[position % block_size]
 }
 
-fn parse_record(path: &Path, text: &str) -> Result<Record, StoreError> {
-    let mut json = serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(&mut json).map_err(|e| StoreError::Unreadable {
+/// Reads, parses and checks the record at `path`, which must be participant `id`'s; `None`
+/// when there is no such file.
+fn read_record(path: &Path, id: &str) -> Result<Option<Record>, StoreError> {
+    let unreadable = |message: String| StoreError::Unreadable {
         path: path.to_path_buf(),
-        message: format!("field `{}`: {}", e.path(), e.inner()),
-    })
+        message,
+    };
+    let text = match safe_file::read_text(path, MAX_RECORD_BYTES) {
+        Ok(text) => text,
+        Err(e) if e.is_not_found() => return Ok(None),
+        Err(e) => return Err(unreadable(e.to_string())),
+    };
+    let mut json = serde_json::Deserializer::from_str(&text);
+    let record: Record = serde_path_to_error::deserialize(&mut json)
+        .map_err(|e| unreadable(format!("field `{}`: {}", e.path(), e.inner())))?;
+    json.end().map_err(|e| unreadable(e.to_string()))?;
+    if record.participant != id {
+        return Err(StoreError::WrongParticipant {
+            path: path.to_path_buf(),
+            inside: record.participant,
+        });
+    }
+    check::check(&record).map_err(|cause| StoreError::Invalid {
+        path: path.to_path_buf(),
+        cause,
+    })?;
+    Ok(Some(record))
 }
+
+/// Two readable records of one participant (IDs equal but for case): both become errors that
+/// name the other file.
+fn mark_duplicates(out: &mut [(PathBuf, Result<Record, StoreError>)]) {
+    let mut by_id: std::collections::HashMap<String, Vec<usize>> = Default::default();
+    for (i, (_, r)) in out.iter().enumerate() {
+        if let Ok(r) = r {
+            by_id
+                .entry(r.participant.to_ascii_lowercase())
+                .or_default()
+                .push(i);
+        }
+    }
+    for same in by_id.into_values().filter(|v| v.len() > 1) {
+        for (n, &i) in same.iter().enumerate() {
+            let other = out[same[(n + 1) % same.len()]].0.clone();
+            let id = out[i]
+                .1
+                .as_ref()
+                .map_or_else(|_| String::new(), |r| r.participant.clone());
+            out[i].1 = Err(StoreError::Duplicate {
+                id,
+                path: out[i].0.clone(),
+                other,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -14,12 +14,13 @@ use super::action::Action;
 use super::keymap;
 use super::robot_run::{RobotJob, poll_robot, start_robot};
 use super::ui;
-use super::update::{AppEffect, Model, Screen, update};
+use super::update::{AppEffect, Model, Overlay, Screen, update};
 use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
 use crate::study::record::Assignment;
-use crate::study::store::{Lock, validate_id};
+use crate::study::store::{self, Lock, validate_id};
 use crate::study::{Group, Protocol, Session, Stage, Store};
+use crate::text::printable;
 
 /// Where events come from.
 pub trait Events {
@@ -142,6 +143,9 @@ pub enum Exit {
     Signal,
     /// The key script ran out.
     ScriptEnded,
+    /// A save failed (headless runs stop at once; on a terminal the screen says so until the
+    /// experimenter ends the program).
+    SaveFailed,
 }
 
 /// The wall clock, ms since the Unix epoch.
@@ -174,7 +178,15 @@ where
         if done && ctx.exit_when_done {
             return Ok(Exit::Quit);
         }
-        if let Some(effects) = poll_robot(ctx, model) {
+        if ctx.save_error.is_some() && ctx.exit_when_done {
+            return Ok(Exit::SaveFailed);
+        }
+        let polled = if ctx.save_error.is_some() {
+            None
+        } else {
+            poll_robot(ctx, model)
+        };
+        if let Some(effects) = polled {
             dirty = true;
             if perform(ctx, model, effects) {
                 draw(terminal, model)?;
@@ -244,7 +256,12 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
     while let Some(effect) = queue.pop_front() {
         match effect {
             AppEffect::Quit => return true,
-            AppEffect::Save => save(ctx, model),
+            AppEffect::Save => {
+                if !save(ctx, model) {
+                    // Nothing after a failed save may happen: no robot run, no next phase.
+                    return false;
+                }
+            }
             AppEffect::RunRobot(waypoints) => {
                 if let Some(effects) = start_robot(ctx, model, waypoints) {
                     queue.extend(effects);
@@ -267,7 +284,6 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 Ok((session, effects)) => {
                     model.screen = Screen::Session(Box::new(session));
                     describe_robot(ctx, model);
-                    save(ctx, model);
                     queue.extend(model.engine_effects(effects));
                 }
                 Err(message) => {
@@ -282,21 +298,33 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
     false
 }
 
-fn save(ctx: &mut Context, model: &mut Model) {
-    let Some(session) = model.session() else {
-        return;
+/// Saves the open session. After a failed save nothing more is saved or answered: the session
+/// stops taking input and the screen says what failed (the record on disk is the one before).
+fn save(ctx: &mut Context, model: &mut Model) -> bool {
+    if ctx.save_error.is_some() {
+        return false;
+    }
+    let (Some(session), Some(lock)) = (model.session(), ctx.lock.as_ref()) else {
+        return false;
     };
-    if let Err(e) = ctx.store.save(session.record()) {
-        let message = e.to_string();
-        model.notice = Some(format!(
-            "Could not save your answers ({message}). Please tell the experimenter."
-        ));
-        ctx.save_error = Some(message);
+    match ctx.store.save(lock, session.record()) {
+        Ok(()) => true,
+        Err(e) => {
+            let message = e.to_string();
+            model.overlay = Some(Overlay::SaveFailed(message.clone()));
+            model.animation = None;
+            if let Some(job) = &ctx.job {
+                job.abort.store(true, Ordering::Relaxed);
+            }
+            ctx.save_error = Some(message);
+            false
+        }
     }
 }
 
 /// Creates or resumes a participant's session: ID checked, record locked, a finished one never
-/// reopened, an unfinished one resumed where it stopped.
+/// reopened, an unfinished one resumed where it stopped. The session is on disk before it is
+/// returned: its first save is part of opening it.
 pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::Effect>), String> {
     validate_id(id).map_err(|e| e.to_string())?;
     // One participant at a time per process: let go of any earlier one first.
@@ -304,34 +332,65 @@ pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::E
     let lock = ctx.store.lock(id).map_err(|e| e.to_string())?;
     let robot = ctx.robot_name();
     let now = now_ms();
-    let opened = match ctx.store.load(id).map_err(|e| e.to_string())? {
-        Some(record) => {
-            if ctx.protocol_given && record.protocol != ctx.protocol.file {
-                return Err(format!(
-                    "participant {id} started with protocol `{}`, not the one given; resume without --protocol, or use another ID",
-                    record.protocol.name
-                ));
-            }
-            if let Some(g) = ctx.group.filter(|&g| g != record.group) {
-                return Err(format!(
-                    "participant {id} is in the {} group, not {}; resume without --group",
-                    record.group.name(),
-                    g.name()
-                ));
-            }
-            Session::resume(record, &robot, now).map_err(|e| format!("participant {id}: {e}"))?
+    let existing = ctx.store.load(id).map_err(|e| e.to_string())?;
+    if let Some(record) = &existing {
+        check_resumable(ctx, id, record)?;
+    }
+    let opened = match existing {
+        // A record with no answer whose group was drawn is not started yet: it is drawn again
+        // with the others, so that it never holds a block position nobody uses.
+        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
+            let opened = Session::resume(record, &robot, now)
+                .map_err(|e| format!("participant {id}: {e}"))?;
+            // The new sitting is on disk before anything else happens.
+            ctx.store
+                .save(&lock, opened.0.record())
+                .map_err(|e| e.to_string())?;
+            opened
         }
-        None => {
+        unstarted => {
+            let protocol = match unstarted {
+                Some(record) => Protocol::build(record.protocol).map_err(|e| e.to_string())?,
+                None => ctx.protocol.clone(),
+            };
+            let folder = ctx.store.lock_folder().map_err(|e| e.to_string())?;
             let (group, assignment) = match ctx.group {
                 Some(g) => (g, Assignment::Given),
-                None => ctx.store.balanced_group(&ctx.protocol),
+                None => ctx.store.balanced_group(&protocol, id),
             };
-            let s = Session::new(ctx.protocol.clone(), id, group, assignment, &robot, now);
+            let s = Session::new(protocol, id, group, assignment, &robot, now);
+            ctx.store
+                .save(&lock, s.record())
+                .map_err(|e| e.to_string())?;
+            drop(folder);
             (s, vec![])
         }
     };
     ctx.lock = Some(lock);
     Ok(opened)
+}
+
+/// A recorded session may go on: not finished, and run with the protocol and group asked for.
+fn check_resumable(ctx: &Context, id: &str, record: &crate::study::Record) -> Result<(), String> {
+    if record.status == crate::study::record::Status::Complete {
+        return Err(format!(
+            "participant {id} has already finished; a finished session is never reopened or overwritten (use another ID for a new session)"
+        ));
+    }
+    if ctx.protocol_given && record.protocol != ctx.protocol.file {
+        return Err(format!(
+            "participant {id} started with protocol `{}`, not the one given; resume without --protocol, or use another ID",
+            printable(&record.protocol.name)
+        ));
+    }
+    if let Some(g) = ctx.group.filter(|&g| g != record.group) {
+        return Err(format!(
+            "participant {id} is in the {} group, not {}; resume without --group",
+            record.group.name(),
+            g.name()
+        ));
+    }
+    Ok(())
 }
 
 /// Tells the session and the screen what the robot is.
@@ -351,7 +410,6 @@ pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), 
     let (session, effects) = open(ctx, id)?;
     model.screen = Screen::Session(Box::new(session));
     describe_robot(ctx, model);
-    save(ctx, model);
     let effects = model.engine_effects(effects);
     perform(ctx, model, effects);
     Ok(())

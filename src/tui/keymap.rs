@@ -18,6 +18,8 @@ pub enum Mode {
     Help,
     /// The robot failed: the experimenter chooses how to go on.
     RobotFault,
+    /// A save failed: the session takes no more answers.
+    SaveFailed,
 }
 
 /// A key with its modifiers, as bound.
@@ -202,6 +204,13 @@ const ROBOT_FAULT: &[Binding] = &[
     (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
+const SAVE_FAILED: &[Binding] = &[(
+    ctrl('c'),
+    Action::Interrupt,
+    "Ctrl+C",
+    "end the program (the experimenter)",
+)];
+
 const ID_ENTRY: &[Binding] = &[
     (plain(KeyCode::Enter), Action::Confirm, "Enter", "start"),
     (
@@ -222,6 +231,7 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
         Mode::QuitQuestion => QUIT_QUESTION,
         Mode::Help => HELP,
         Mode::RobotFault => ROBOT_FAULT,
+        Mode::SaveFailed => SAVE_FAILED,
     }
 }
 

@@ -33,6 +33,8 @@ pub enum Overlay {
     QuitQuestion,
     /// The robot failed with this message: simulate, or stop?
     RobotFault(String),
+    /// Saving failed with this message: the session takes no more answers.
+    SaveFailed(String),
 }
 
 /// The robot's trajectory being drawn.
@@ -114,6 +116,7 @@ impl Model {
             (Some(Overlay::Help), _) => Mode::Help,
             (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
             (Some(Overlay::RobotFault(_)), _) => Mode::RobotFault,
+            (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
             (None, Screen::IdEntry { .. }) => Mode::IdEntry,
             (None, Screen::Session(_)) => Mode::Session,
         }
@@ -171,6 +174,8 @@ pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
         return vec![];
     }
     match &m.overlay {
+        // Nothing is answered after a failed save: only ending the program (above) works.
+        Some(Overlay::SaveFailed(_)) => return vec![],
         Some(Overlay::RobotFault(why)) => {
             return match action {
                 Action::UseSimulation => {

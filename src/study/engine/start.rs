@@ -1,5 +1,5 @@
 //! Starting a session: a new record built from the protocol, or a recorded one resumed at its
-//! next unanswered pair after checking it against its own protocol.
+//! next unanswered pair after checking it whole against its own protocol (`study::check`).
 
 use super::{Effect, ResumeError, Session, Stage};
 use crate::study::protocol::{Group, Protocol, SliderSpec, TeachMode};
@@ -93,9 +93,7 @@ impl Session {
         if record.status == Status::Complete {
             return Err(ResumeError::Complete);
         }
-        let protocol = Protocol::build(record.protocol.clone())
-            .map_err(|e| ResumeError::Protocol(e.to_string()))?;
-        check_matches(&protocol, &record)?;
+        let protocol = crate::study::check::check(&record).map_err(ResumeError::Invalid)?;
         record.sittings.push(sitting(robot, now_ms));
         let middle = slider_middle(&protocol.file.slider);
         let mut session = Session {
@@ -108,6 +106,13 @@ impl Session {
         };
         let effects = session.resume_point(now_ms);
         Ok((session, effects))
+    }
+
+    /// Marks the sitting under way as a simulated teacher's.
+    pub fn mark_simulated(&mut self) {
+        if let Some(s) = self.record.sittings.last_mut() {
+            s.simulated = true;
+        }
     }
 
     fn resume_point(&mut self, now_ms: u64) -> Vec<Effect> {
@@ -146,30 +151,11 @@ pub(super) fn sitting(robot: &str, now_ms: u64) -> Sitting {
         program: program(),
         robot: robot.to_string(),
         robot_settings: None,
+        simulated: false,
         robot_changes: Vec::new(),
     }
 }
 
 fn slider_middle(s: &SliderSpec) -> f64 {
     (s.min + s.max) / 2.0
-}
-
-/// The record's phases and pairs must be the ones its protocol builds.
-fn check_matches(protocol: &Protocol, record: &Record) -> Result<(), ResumeError> {
-    if protocol.phases.len() != record.phases.len() {
-        return Err(ResumeError::Mismatch("a different number of phases".into()));
-    }
-    for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
-        // An action phase shows no action: only its states must match.
-        let shows_action = ph.spec.teach == TeachMode::Rewards;
-        let same = ph.spec.id == rec.id
-            && ph.pairs.len() == rec.pairs.len()
-            && ph.pairs.iter().zip(&rec.pairs).all(|(&(x, u), r)| {
-                <[f64; 2]>::from(x) == r.state && (!shows_action || <[f64; 2]>::from(u) == r.action)
-            });
-        if !same {
-            return Err(ResumeError::Mismatch(format!("phase {} differs", rec.id)));
-        }
-    }
-    Ok(())
 }

@@ -41,6 +41,7 @@ pub fn render(m: &Model, frame: &mut Frame) {
         Some(Overlay::Help) => help(frame, theme, m.mode()),
         Some(Overlay::QuitQuestion) => quit_question(frame, theme),
         Some(Overlay::RobotFault(why)) => robot_fault(frame, theme, why),
+        Some(Overlay::SaveFailed(why)) => save_failed(frame, theme, why),
         None => {}
     }
 }
@@ -307,6 +308,31 @@ fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
         Paragraph::new(lines)
             .wrap(Wrap { trim: true })
             .block(Block::bordered()),
+        area,
+    );
+}
+
+/// Fills the screen: nothing can go on, and the participant must not think it can.
+fn save_failed(frame: &mut Frame, t: Theme, why: &str) {
+    let lines = vec![
+        Line::styled("Your answers could not be saved", t.strong()),
+        Line::from(""),
+        Line::from(
+            "Please stop here and call the experimenter. Nothing you answer now would be kept.",
+        ),
+        Line::from(""),
+        Line::styled("For the experimenter:", t.strong()),
+        Line::from(format!("{why}.")),
+        Line::from(
+            "Nothing after this failure was kept; the record on disk holds every answer confirmed before it. Fix the cause, then press Ctrl+C and start this participant again with the same ID to resume.",
+        ),
+    ];
+    let area = frame.area();
+    frame.render_widget(Clear, area);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered().title(" saving failed ")),
         area,
     );
 }

@@ -1,0 +1,207 @@
+//! A record checked against its own protocol before anything uses it (resume, analysis,
+//! diagnosis, exports): its format, its phases and pairs, the ideal rewards recomputed from the
+//! skills, every answer on the slider's scale or in the admissible box, and its evaluation starts
+//! in the workspace. A record that fails is named with the reason and never rewritten
+//! (`docs/records.md`).
+
+use super::engine::Session;
+use super::protocol::{Protocol, SliderSpec, TeachMode};
+use super::record::{FORMAT, PairRecord, Record, Status};
+use super::store::validate_id;
+use crate::teach::{ACTION_LIMIT, State, in_workspace};
+
+/// What is wrong with a record.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RecordError {
+    /// Written by another version of the format.
+    #[error(
+        "format {found}, but this rewardlab reads format {FORMAT} only; analyse it with the version that wrote it"
+    )]
+    Format {
+        /// The record's format.
+        found: u32,
+    },
+    /// The participant field is not a valid ID.
+    #[error("its participant {0:?} is not a valid participant ID")]
+    BadId(String),
+    /// Its own protocol copy does not validate.
+    #[error("its protocol is not valid: {0}")]
+    Protocol(String),
+    /// Something in it is not what its protocol makes, or is out of range.
+    #[error("{at}: {what}")]
+    Invalid {
+        /// Where: the phase and pair.
+        at: String,
+        /// What is wrong.
+        what: String,
+    },
+}
+
+fn invalid(at: impl Into<String>, what: impl Into<String>) -> RecordError {
+    RecordError::Invalid {
+        at: at.into(),
+        what: what.into(),
+    }
+}
+
+/// Whether two recomputed numbers agree (they come from the same formulas; the tolerance only
+/// absorbs rounding differences between builds).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+fn in_box(u: [f64; 2]) -> bool {
+    u.iter().all(|v| v.abs() <= ACTION_LIMIT)
+}
+
+fn on_scale(v: f64, s: &SliderSpec) -> bool {
+    (s.min..=s.max).contains(&v)
+}
+
+/// Checks a record whole, returning its protocol (built from the record's own copy).
+pub fn check(record: &Record) -> Result<Protocol, RecordError> {
+    if record.format != FORMAT {
+        return Err(RecordError::Format {
+            found: record.format,
+        });
+    }
+    validate_id(&record.participant).map_err(|_| RecordError::BadId(record.participant.clone()))?;
+    let protocol = Protocol::build(record.protocol.clone())
+        .map_err(|e| RecordError::Protocol(e.to_string()))?;
+    // What this protocol makes for this participant: the pairs, ideal rewards and guidance.
+    let expected = Session::new(
+        protocol.clone(),
+        &record.participant,
+        record.group,
+        record.assignment.clone(),
+        "",
+        0,
+    );
+    let expected = expected.record();
+    if record.phases.len() != expected.phases.len() {
+        return Err(invalid(
+            "phases",
+            format!(
+                "{} phases, but its protocol has {}",
+                record.phases.len(),
+                expected.phases.len()
+            ),
+        ));
+    }
+    let slider = protocol.file.slider;
+    for (i, (got, want)) in record.phases.iter().zip(&expected.phases).enumerate() {
+        let at = format!("phases[{i}] ({})", want.id);
+        let same_phase = got.id == want.id
+            && got.skill == want.skill
+            && got.teach == want.teach
+            && got.guided == want.guided;
+        if !same_phase {
+            return Err(invalid(
+                at,
+                "its id, skill, teaching mode or guidance differs from its protocol's",
+            ));
+        }
+        if got.pairs.len() != want.pairs.len() {
+            return Err(invalid(
+                at,
+                format!(
+                    "{} pairs, but its protocol has {}",
+                    got.pairs.len(),
+                    want.pairs.len()
+                ),
+            ));
+        }
+        for (k, (p, w)) in got.pairs.iter().zip(&want.pairs).enumerate() {
+            check_pair(p, w, got.teach, &slider)
+                .map_err(|what| invalid(format!("{at} pair {}", k + 1), what))?;
+        }
+        let all_answered = got.pairs.iter().all(PairRecord::answered);
+        if got.result.is_some() && !all_answered {
+            return Err(invalid(
+                at,
+                "it has a learner's result but unanswered pairs",
+            ));
+        }
+    }
+    if record.status == Status::Complete && record.phases.iter().any(|p| p.result.is_none()) {
+        return Err(invalid("status", "complete, but a phase has no result"));
+    }
+    let starts = &record.evaluation_starts;
+    if starts.len() != protocol.file.evaluation.starts {
+        return Err(invalid(
+            "evaluation_starts",
+            format!(
+                "{} start states, but its protocol asks for {}",
+                starts.len(),
+                protocol.file.evaluation.starts
+            ),
+        ));
+    }
+    if let Some(k) = starts.iter().position(|&s| !in_workspace(State::from(s))) {
+        return Err(invalid(
+            format!("evaluation_starts[{k}]"),
+            "outside the workspace (±70 mm)",
+        ));
+    }
+    Ok(protocol)
+}
+
+/// One pair against what its protocol makes.
+fn check_pair(
+    p: &PairRecord,
+    want: &PairRecord,
+    teach: TeachMode,
+    slider: &SliderSpec,
+) -> Result<(), String> {
+    if p.state != want.state || p.action != want.action {
+        return Err("its state or action is not the one its protocol makes".into());
+    }
+    if !close(p.ideal_reward, want.ideal_reward) {
+        return Err(format!(
+            "ideal reward {} is not the skill's reward for the pair ({})",
+            p.ideal_reward, want.ideal_reward
+        ));
+    }
+    let ideal_action_ok = match (p.ideal_action, want.ideal_action) {
+        (None, None) => true,
+        (Some(a), Some(b)) => close(a[0], b[0]) && close(a[1], b[1]),
+        _ => false,
+    };
+    if !ideal_action_ok {
+        return Err("its ideal action is not the skill's ideal action for the state".into());
+    }
+    if !on_scale(p.slider_start, slider) {
+        return Err(format!("slider start {} is off the scale", p.slider_start));
+    }
+    let scale = format!("the slider's scale ({} … {})", slider.min, slider.max);
+    let rewards = p
+        .reward
+        .iter()
+        .chain(p.revisions.iter().filter_map(|r| r.reward.as_ref()))
+        .chain(p.slider.iter().map(|m| &m.value));
+    if let Some(r) = rewards.into_iter().find(|&&r| !on_scale(r, slider)) {
+        return Err(format!("reward {r} is off {scale}"));
+    }
+    let demos = p
+        .demo
+        .iter()
+        .chain(p.revisions.iter().filter_map(|r| r.demo.as_ref()))
+        .chain(p.arrow.iter().map(|m| &m.action));
+    if let Some(u) = demos.into_iter().find(|&&u| !in_box(u)) {
+        return Err(format!(
+            "demonstrated action ({}, {}) is outside the admissible box (±{ACTION_LIMIT} mm)",
+            u[0], u[1]
+        ));
+    }
+    let wrong_kind = match teach {
+        TeachMode::Rewards => p.demo.is_some(),
+        TeachMode::Actions => p.reward.is_some(),
+    };
+    if wrong_kind {
+        return Err("its answer is of the other teaching mode".into());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

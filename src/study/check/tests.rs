@@ -1,0 +1,115 @@
+use super::*;
+use crate::study::protocol::Group;
+use crate::study::record::Assignment;
+
+/// A complete record of the default protocol, answered with each pair's ideal reward rounded
+/// to the slider's step, as a participant at the keyboard would leave it.
+fn complete() -> Record {
+    let protocol = Protocol::default_protocol();
+    let mut teacher = |s: &Session, phase: usize, demo: usize| {
+        s.record().phases[phase].pairs[demo].ideal_reward.round()
+    };
+    crate::simulate::run_session(
+        &protocol,
+        "C1",
+        Group::Target,
+        Assignment::Given,
+        &mut teacher,
+        1_000,
+    )
+}
+
+fn refused(edit: impl FnOnce(&mut Record), says: &str) {
+    let mut r = complete();
+    edit(&mut r);
+    let e = check(&r).expect_err(says).to_string();
+    assert!(e.contains(says), "{e:?} should say {says:?}");
+}
+
+#[test]
+fn a_record_the_engine_wrote_passes() {
+    let r = complete();
+    assert_eq!(r.status, Status::Complete);
+    let protocol = check(&r).unwrap();
+    assert_eq!(protocol.file, r.protocol);
+}
+
+#[test]
+fn another_format_is_refused() {
+    refused(|r| r.format = 99, "format 99");
+}
+
+#[test]
+fn an_edited_ideal_reward_is_refused() {
+    refused(
+        |r| r.phases[0].pairs[3].ideal_reward += 5.0,
+        "phases[0] (P1) pair 4: ideal reward",
+    );
+}
+
+#[test]
+fn a_reward_off_the_scale_is_refused() {
+    refused(
+        |r| r.phases[8].pairs[0].reward = Some(-150.0),
+        "off the slider's scale",
+    );
+    refused(
+        |r| r.phases[1].pairs[2].reward = Some(0.5),
+        "reward 0.5 is off",
+    );
+}
+
+#[test]
+fn a_moved_state_or_action_is_refused() {
+    refused(
+        |r| r.phases[2].pairs[0].state[0] += 1.0,
+        "phases[2] (P3) pair 1",
+    );
+    refused(
+        |r| r.phases[2].pairs[7].action[1] = 49.0,
+        "not the one its protocol makes",
+    );
+}
+
+#[test]
+fn missing_phases_and_pairs_are_refused() {
+    refused(|r| drop(r.phases.pop()), "8 phases, but its protocol has 9");
+    refused(
+        |r| drop(r.phases[4].pairs.pop()),
+        "7 pairs, but its protocol has 8",
+    );
+}
+
+#[test]
+fn guidance_that_does_not_match_the_group_is_refused() {
+    refused(|r| r.group = Group::Control, "guidance differs");
+}
+
+#[test]
+fn evaluation_starts_outside_the_workspace_or_missing_are_refused() {
+    refused(
+        |r| r.evaluation_starts[7] = [71.0, 0.0],
+        "evaluation_starts[7]",
+    );
+    refused(|r| r.evaluation_starts.clear(), "0 start states");
+}
+
+#[test]
+fn an_invalid_protocol_copy_or_id_is_refused() {
+    refused(
+        |r| r.protocol.evaluation.starts = 0,
+        "its protocol is not valid",
+    );
+    refused(
+        |r| r.participant = "../x".into(),
+        "not a valid participant ID",
+    );
+}
+
+#[test]
+fn a_complete_record_with_a_phase_without_result_is_refused() {
+    refused(
+        |r| r.phases[3].result = None,
+        "complete, but a phase has no result",
+    );
+}
