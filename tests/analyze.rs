@@ -3,23 +3,21 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use common::complete_session;
 use rewardlab::analysis::{cohort, table};
 use rewardlab::study::{Group, Protocol, Store};
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-analyze-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 /// Five target participants who reward poorly before (P1, P2) and perfectly after (P8, P9);
 /// five controls who reward the same poor way throughout.
-fn cohort_dir(name: &str) -> PathBuf {
+fn cohort_dir(name: &str) -> common::Temp {
     let dir = temp(name);
     let store = Store::open(&dir).unwrap();
     let lock = store.lock_folder().unwrap();

@@ -115,9 +115,8 @@ fn a_designed_set_beats_the_5th_percentile_of_random_sets_on_both_skills() {
 
 #[test]
 fn the_designed_protocol_lowers_armse_at_equal_teacher_noise() {
-    let dir = std::env::temp_dir().join(format!("rewardlab-design-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let protocol_file = dir.join("designed.json");
     let json_file = dir.join("design.json");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))

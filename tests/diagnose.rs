@@ -53,8 +53,8 @@ fn simulated_teachers_beliefs_are_recovered_from_their_records() {
 
 #[test]
 fn the_diagnose_command_writes_a_line_per_participant_and_phase() {
-    let dir = std::env::temp_dir().join(format!("rewardlab-diagnose-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
         .args(["simulate", "--per-group", "1", "--seed", "4", "--out"])
         .arg(&dir)
@@ -116,8 +116,8 @@ fn the_diagnose_command_writes_a_line_per_participant_and_phase() {
 
 #[test]
 fn a_full_rewards_targeted_session_runs_from_a_key_script() {
-    let dir = std::env::temp_dir().join(format!("rewardlab-targeted-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let mut ctx = common::context(&dir, Some(Group::Target));
     ctx.protocol = Protocol::load("rewards-targeted").unwrap();
     let mut keys = String::from("Enter\n");

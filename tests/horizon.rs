@@ -12,9 +12,8 @@ fn rewardlab(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn cohorts_of_both_kinds_give_horizon_curves_with_a_crossover() {
-    let dir = std::env::temp_dir().join(format!("rewardlab-horizon-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     // Reward teachers who know the reward exactly but penalise moves half as much (an eager,
     // exactly learnt policy), against demonstrators who show nearly the ideal move with 1–2 mm
     // of noise. Along S2's line the noise teaches the robot a drift the ideal policy does not

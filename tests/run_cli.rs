@@ -2,15 +2,15 @@
 //! that cannot be written, a bad key script, and kills at random instants that must leave a
 //! whole record that resumes.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 fn rewardlab(args: &[&str]) -> Command {
@@ -197,12 +197,32 @@ fn saving_forever() -> String {
     keys
 }
 
+/// Waits until the record of `id` in `sessions` holds an answer, polling for at most a minute
+/// (the debug binary on a busy machine takes seconds where it usually takes milliseconds).
+fn wait_for_an_answer(sessions: &Path, id: &str) {
+    let path = sessions.join(format!("{id}.json"));
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let answered = std::fs::read(&path)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<rewardlab::study::Record>(&b).ok())
+            .is_some_and(|r| r.answers().0 > 0);
+        if answered {
+            return;
+        }
+        assert!(Instant::now() < deadline, "no answer saved within a minute");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 #[test]
 fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
     let dir = temp("kill");
     let keys = keys_file(&dir, &saving_forever());
     let sessions = dir.join("sessions");
-    for (round, delay_ms) in [150u64, 420, 777, 1234].into_iter().enumerate() {
+    // Each kill lands a different time after the first answer is on disk: in the middle of a
+    // save as often as not, since every Enter saves.
+    for (round, after_ms) in [0u64, 7, 50, 230].into_iter().enumerate() {
         let mut child = rewardlab(&[
             "run",
             "--participant",
@@ -219,18 +239,15 @@ fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-        std::thread::sleep(Duration::from_millis(delay_ms));
+        wait_for_an_answer(&sessions, "K9");
+        std::thread::sleep(Duration::from_millis(after_ms));
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
-        let path = sessions.join("K9.json");
-        if !path.exists() {
-            assert_eq!(round, 0, "once written, the record never disappears");
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
+        let text = std::fs::read_to_string(sessions.join("K9.json")).unwrap();
         let r: rewardlab::study::Record = serde_json::from_str(&text)
             .unwrap_or_else(|e| panic!("round {round}: a torn record ({e})"));
         assert_eq!(r.participant, "K9");
+        assert!(r.answers().0 > 0, "round {round}: the answer is kept");
     }
     // Resume: the first pair keeps its latest confirmed reward, and the session goes on.
     let keys2 = dir.join("more.txt");
@@ -284,7 +301,7 @@ fn sigterm_and_sighup_stop_cleanly_and_keep_the_answers() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-        std::thread::sleep(Duration::from_millis(600));
+        wait_for_an_answer(&sessions, "T1");
         let status = Command::new("kill")
             .args([&format!("-{signal}"), &child.id().to_string()])
             .status()

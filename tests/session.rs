@@ -9,10 +9,9 @@ use rewardlab::study::record::Status;
 use rewardlab::study::{Group, Stage};
 use rewardlab::tui::app::Exit;
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 /// The ideal reward by hand: S1 penalises 0.01·|x|², S2 only 0.01·x1² (and 1e-17·x2²);

@@ -6,10 +6,9 @@ mod common;
 use common::play;
 use rewardlab::study::{Group, Protocol, Stage};
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-actions-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 fn context(dir: &std::path::Path, group: Group) -> rewardlab::tui::app::Context {

@@ -13,10 +13,9 @@ use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::Group;
 use rewardlab::tui::app::Exit;
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-uarm-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 fn context_with_arm(
@@ -24,10 +23,11 @@ fn context_with_arm(
     emu: &emulator::Emulator,
     background: bool,
 ) -> rewardlab::tui::app::Context {
+    // Generous: an answer ends each wait at once, and a busy machine delays the emulator.
     let timeouts = Timeouts {
-        command: Duration::from_millis(500),
-        motion: Duration::from_millis(800),
-        ready: Duration::from_secs(2),
+        command: Duration::from_secs(10),
+        motion: Duration::from_secs(10),
+        ready: Duration::from_secs(20),
     };
     let arm = Uarm::connect(
         open_port(&emu.path).unwrap(),

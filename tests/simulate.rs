@@ -1,7 +1,8 @@
 //! Simulated teachers: reproducible cohorts through the engine, the ideal teacher, the default
 //! population's effects as `analyze` sees them, and the power command.
 
-use std::path::PathBuf;
+mod common;
+
 use std::process::Command;
 
 use rewardlab::analysis::{cohort, table};
@@ -11,10 +12,9 @@ use rewardlab::study::record::Assignment;
 use rewardlab::study::{Group, Protocol};
 use rewardlab::teach;
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rewardlab-sim-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A fresh temporary folder, removed when the test ends.
+fn temp(_name: &str) -> common::Temp {
+    common::Temp::new()
 }
 
 fn rewardlab(args: &[&str]) -> std::process::Output {
@@ -43,7 +43,7 @@ fn a_seeded_simulation_is_reproducible_bit_for_bit() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    let files = |d: &PathBuf| {
+    let files = |d: &std::path::Path| {
         let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
             .unwrap()
             .map(|e| e.unwrap().path())

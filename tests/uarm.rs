@@ -12,7 +12,18 @@ use rewardlab::robot::uarm::{Timeouts, Uarm, UarmError, open_port};
 use rewardlab::robot::{Outcome, Robot};
 use rewardlab::teach::State;
 
-fn quick() -> Timeouts {
+/// Timeouts for tests that expect an answer: generous, since an answer ends the wait at once and
+/// a busy machine can delay the emulator's thread by seconds.
+fn patient() -> Timeouts {
+    Timeouts {
+        command: Duration::from_secs(10),
+        motion: Duration::from_secs(10),
+        ready: Duration::from_secs(20),
+    }
+}
+
+/// Timeouts for tests whose point is that the wait runs out (silence, a mute arm).
+fn impatient() -> Timeouts {
     Timeouts {
         command: Duration::from_millis(500),
         motion: Duration::from_millis(800),
@@ -21,8 +32,15 @@ fn quick() -> Timeouts {
 }
 
 fn connect(emu: &emulator::Emulator) -> Result<Uarm<Box<dyn serialport::SerialPort>>, UarmError> {
+    connect_with(emu, patient())
+}
+
+fn connect_with(
+    emu: &emulator::Emulator,
+    timeouts: Timeouts,
+) -> Result<Uarm<Box<dyn serialport::SerialPort>>, UarmError> {
     let port = open_port(&emu.path).expect("the pty opens like a serial port");
-    Uarm::connect(port, &emu.path, Calibration::default(), quick())
+    Uarm::connect(port, &emu.path, Calibration::default(), timeouts)
 }
 
 fn trajectory() -> Vec<State> {
@@ -142,7 +160,7 @@ fn silence_and_garbage_are_not_a_uarm() {
         },
     ] {
         let emu = start(opts);
-        let err = connect(&emu).unwrap_err();
+        let err = connect_with(&emu, impatient()).unwrap_err();
         assert!(matches!(err, UarmError::NotAUarm(_)), "{err}");
         assert!(err.to_string().contains("robot list"));
     }
@@ -217,7 +235,7 @@ fn no_reply_in_time_is_a_fault_that_says_so() {
         mute_after_moves: Some(5),
         ..Options::default()
     });
-    let mut arm = connect(&emu).unwrap();
+    let mut arm = connect_with(&emu, impatient()).unwrap();
     let report = arm.follow(&trajectory(), &mut |_| true);
     assert_eq!(report.reached, 5);
     match report.outcome {
@@ -292,9 +310,8 @@ fn robot_check_fails_when_the_workspace_is_out_of_reach() {
 #[test]
 fn a_headless_session_runs_on_the_arm_from_the_command_line() {
     let emu = start(Options::default());
-    let dir = std::env::temp_dir().join(format!("rewardlab-uarm-cli-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let keys = dir.join("keys");
     std::fs::write(
         &keys,
@@ -341,7 +358,8 @@ fn a_headless_session_runs_on_the_arm_from_the_command_line() {
 
 #[test]
 fn a_robot_that_cannot_be_reached_stops_the_command_before_the_session() {
-    let dir = std::env::temp_dir().join(format!("rewardlab-uarm-none-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
         .args([
             "run",

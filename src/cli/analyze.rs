@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::Args;
 use rewardlab::study::Protocol;
+use rewardlab::text::printable;
 
 #[derive(Debug, Args)]
 pub(crate) struct AnalyzeArgs {
@@ -58,29 +59,30 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             .as_ref()
             .is_some_and(|p| why.contains(&format!("`{}`", p.file.name)));
         if !(other_mode && comparison.is_some()) {
-            eprintln!("rewardlab analyze: left out {}: {why}", path.display());
+            let why = format!("left out {}: {why}", path.display());
+            eprintln!("rewardlab analyze: {}", printable(&why));
         }
     }
     let mut lines = table::table(&cohort);
     lines.extend(beliefs::between_groups(&cohort));
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
-        print!("{}", table::plain(&lines));
+        print!("{}", printable(&table::plain(&lines)));
     } else {
-        print!("{}", screen::render(&cohort, &lines, width));
+        print!("{}", printable(&screen::render(&cohort, &lines, width)));
     }
     if !args.plain {
         let curves = beliefs::plain(&cohort);
         if !curves.is_empty() {
             println!("\nwhat the groups believe about the reward, phase by phase:");
-            print!("{curves}");
+            print!("{}", printable(&curves));
         }
     }
     if let Some((curves, crossings)) = &comparison {
         println!(
             "\nrewards vs actions, ARMSE against horizon (guided participants after training):"
         );
-        print!("{}", horizon::render(curves, crossings, width));
+        print!("{}", printable(&horizon::render(curves, crossings, width)));
     }
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
@@ -119,7 +121,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     if cohort.participants.is_empty() {
         eprintln!(
             "rewardlab analyze: no complete records of protocol `{}` in {}",
-            protocol.file.name,
+            printable(&protocol.file.name),
             args.dir.display()
         );
     }

@@ -53,7 +53,8 @@ fn skill_params(s: &str) -> anyhow::Result<SkillParams> {
     if let Ok(p) = SkillParams::preset(s) {
         return Ok(p);
     }
-    let text = std::fs::read_to_string(s)
+    let path = std::path::Path::new(s);
+    let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
         .with_context(|| format!("--skill {s}: not S1 or S2, and no such file"))?;
     serde_json::from_str(&text).with_context(|| format!("skill file {s}"))
 }

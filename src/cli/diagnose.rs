@@ -8,6 +8,8 @@ use anyhow::Context as _;
 use clap::Args;
 use rewardlab::analysis::diagnosis;
 use rewardlab::study::Store;
+use rewardlab::study::store::read_file;
+use rewardlab::text::printable;
 
 #[derive(Debug, Args)]
 pub(crate) struct DiagnoseArgs {
@@ -26,21 +28,7 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
         let records = if path.is_dir() {
             Store::reader(path).records()
         } else {
-            let dir = path.parent().map(PathBuf::from).unwrap_or_default();
-            let id = path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or_default()
-                .to_string();
-            vec![(
-                path.clone(),
-                Store::reader(dir).load(&id).and_then(|r| {
-                    r.ok_or_else(|| rewardlab::study::store::StoreError::Unreadable {
-                        path: path.clone(),
-                        message: "no such file".into(),
-                    })
-                }),
-            )]
+            vec![(path.clone(), read_file(path))]
         };
         for (p, r) in records {
             match r
@@ -50,12 +38,13 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
                 Ok(d) => rows.extend(d),
                 Err(e) => {
                     bad += 1;
-                    eprintln!("rewardlab diagnose: left out {}: {e}", p.display());
+                    let why = format!("left out {}: {e}", p.display());
+                    eprintln!("rewardlab diagnose: {}", printable(&why));
                 }
             }
         }
     }
-    print!("{}", diagnosis::plain(&rows));
+    print!("{}", printable(&diagnosis::plain(&rows)));
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
             std::fs::File::create(path)

@@ -14,19 +14,16 @@ pub(crate) fn eval(input: &Path) -> anyhow::Result<ExitCode> {
             .context("could not read standard input (is it UTF-8 JSON?)")?;
         s
     } else {
-        std::fs::read_to_string(input).with_context(|| {
-            format!(
-                "could not read {}: check the path and permissions",
-                input.display()
-            )
-        })?
+        rewardlab::safe_file::read_text(input, rewardlab::safe_file::MAX_EVAL_BYTES)
+            .with_context(|| format!("could not read {}", input.display()))?
     };
     let stdout = io::stdout();
     let mut out = io::BufWriter::new(stdout.lock());
     let errors = rewardlab::eval::run(&text, &mut out)?;
     out.flush()?;
     for e in &errors {
-        eprintln!("rewardlab eval: {}: {e}", input.display());
+        let line = format!("{}: {e}", input.display());
+        eprintln!("rewardlab eval: {}", rewardlab::text::printable(&line));
     }
     Ok(if errors.is_empty() {
         ExitCode::SUCCESS

@@ -43,9 +43,11 @@ impl CalibrationArgs {
     pub(crate) fn build(&self) -> anyhow::Result<Calibration> {
         let mut c = match &self.uarm_calibration {
             Some(path) => {
-                let text = std::fs::read_to_string(path).with_context(|| {
-                    format!("cannot read the calibration file {}", path.display())
-                })?;
+                let text =
+                    rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+                        .with_context(|| {
+                            format!("cannot read the calibration file {}", path.display())
+                        })?;
                 serde_json::from_str(&text)
                     .with_context(|| format!("calibration file {}", path.display()))?
             }

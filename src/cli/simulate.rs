@@ -66,7 +66,7 @@ pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
     let Some(path) = file else {
         return Ok(Population::default());
     };
-    let text = std::fs::read_to_string(path)
+    let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
         .with_context(|| format!("cannot read the teachers file {}", path.display()))?;
     let mut json = serde_json::Deserializer::from_str(&text);
     let p: Population = serde_path_to_error::deserialize(&mut json).map_err(|e| {

@@ -31,7 +31,7 @@ pub fn list(out: &mut impl Write) -> std::io::Result<usize> {
             serialport::SerialPortType::BluetoothPort => format!("{}  Bluetooth", p.port_name),
             serialport::SerialPortType::Unknown => format!("{}  unknown", p.port_name),
         };
-        writeln!(out, "{line}")?;
+        writeln!(out, "{}", crate::text::printable(&line))?;
     }
     Ok(ports.len())
 }
@@ -39,8 +39,9 @@ pub fn list(out: &mut impl Write) -> std::io::Result<usize> {
 /// Connects, reports device, firmware and power, checks reach, moves to the workspace centre,
 /// traces its border once, and returns to the centre. Every step is written as it happens.
 pub fn check(port: &str, calibration: Calibration, out: &mut impl Write) -> Result<(), UarmError> {
+    // The device and firmware names come from the port: never let them drive the terminal.
     let say = |out: &mut dyn Write, s: String| {
-        let _ = writeln!(out, "{s}");
+        let _ = writeln!(out, "{}", crate::text::printable(&s));
         let _ = out.flush();
     };
     say(out, format!("opening {port} at 115200 baud …"));

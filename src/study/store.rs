@@ -28,8 +28,8 @@ pub const PROBE_BYTES: usize = 1 << 20;
 const LOCK_RETRY: Duration = Duration::from_millis(300);
 /// How long to wait for another process's group assignment (which takes milliseconds).
 const FOLDER_LOCK_WAIT: Duration = Duration::from_secs(10);
-/// The folder lock's file name.
-const FOLDER_LOCK: &str = ".folder.lock";
+/// The folder lock's file name (a dot inside: no participant's lock can have it).
+const FOLDER_LOCK: &str = ".rewardlab.folder.lock";
 
 /// What went wrong with the sessions folder or a record.
 #[derive(Debug, thiserror::Error)]
@@ -276,13 +276,21 @@ impl Store {
         }
     }
 
-    /// Whether another process holds this participant's lock right now.
-    fn is_open(&self, id: &str) -> bool {
-        let path = self.dir.join(format!(".{}.lock", id.to_ascii_lowercase()));
-        let Ok(file) = safe_file::open_regular(&path) else {
-            return false;
+    /// The (lower-case) IDs whose lock another process holds right now.
+    fn open_participants(&self) -> std::collections::HashSet<String> {
+        let Ok(entries) = fs::read_dir(&self.dir) else {
+            return Default::default();
         };
-        matches!(file.try_lock_shared(), Err(TryLockError::WouldBlock))
+        entries
+            .filter_map(|e| {
+                let name = e.ok()?.file_name().into_string().ok()?;
+                let id = name.strip_prefix('.')?.strip_suffix(".lock")?.to_string();
+                validate_id(&id).ok()?;
+                let file = safe_file::open_regular(&self.dir.join(&name)).ok()?;
+                let held = matches!(file.try_lock_shared(), Err(TryLockError::WouldBlock));
+                held.then_some(id)
+            })
+            .collect()
     }
 
     /// The participant's record, if there is one: read without following a link, refused when
@@ -295,7 +303,7 @@ impl Store {
                 existing,
             });
         }
-        read_record(&self.path(id), id)
+        read_record(&self.path(id), Some(id))
     }
 
     /// An ID in the folder that differs from `id` only in case.
@@ -372,7 +380,7 @@ impl Store {
         let mut out: Vec<(PathBuf, Result<Record, StoreError>)> = found
             .iter()
             .map(|(path, stem)| {
-                let r = read_record(path, stem).and_then(|r| {
+                let r = read_record(path, Some(stem)).and_then(|r| {
                     r.ok_or_else(|| StoreError::Unreadable {
                         path: path.clone(),
                         message: "it disappeared while the folder was read".into(),
@@ -391,14 +399,18 @@ impl Store {
     /// open right now (a record left with no answer does not use up a position). Call it
     /// holding [`Store::lock_folder`] until the new record's first save.
     pub fn balanced_group(&self, protocol: &Protocol, except: &str) -> (Group, Assignment) {
+        // Locks first, records second: a record read after its lock was seen free is final
+        // (its process has gone), so no answer saved in between is missed.
+        let open = self.open_participants();
         let position = self
             .records()
             .into_iter()
             .filter_map(|(_, r)| r.ok())
             .filter(|r| {
+                let id = r.participant.to_ascii_lowercase();
                 r.protocol.name == protocol.file.name
-                    && !r.participant.eq_ignore_ascii_case(except)
-                    && (answered(r) || self.is_open(&r.participant))
+                    && id != except.to_ascii_lowercase()
+                    && (answered(r) || open.contains(&id))
             })
             .count();
         let spec = protocol.file.assignment;
@@ -429,9 +441,18 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     order[position % block_size]
 }
 
-/// Reads, parses and checks the record at `path`, which must be participant `id`'s; `None`
-/// when there is no such file.
-fn read_record(path: &Path, id: &str) -> Result<Option<Record>, StoreError> {
+/// Reads, parses and checks a record file given by name (not necessarily `<ID>.json` of a
+/// sessions folder: a copy, a backup).
+pub fn read_file(path: &Path) -> Result<Record, StoreError> {
+    read_record(path, None)?.ok_or_else(|| StoreError::Unreadable {
+        path: path.to_path_buf(),
+        message: "there is no such file".into(),
+    })
+}
+
+/// Reads, parses and checks the record at `path`, which must be participant `id`'s when `id` is
+/// given; `None` when there is no such file.
+fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record>, StoreError> {
     let unreadable = |message: String| StoreError::Unreadable {
         path: path.to_path_buf(),
         message,
@@ -445,7 +466,7 @@ fn read_record(path: &Path, id: &str) -> Result<Option<Record>, StoreError> {
     let record: Record = serde_path_to_error::deserialize(&mut json)
         .map_err(|e| unreadable(format!("field `{}`: {}", e.path(), e.inner())))?;
     json.end().map_err(|e| unreadable(e.to_string()))?;
-    if record.participant != id {
+    if id.is_some_and(|id| record.participant != id) {
         return Err(StoreError::WrongParticipant {
             path: path.to_path_buf(),
             inside: record.participant,

@@ -107,3 +107,36 @@ pub fn complete_session(
         1_000,
     )
 }
+
+/// A temporary folder, removed when dropped (also when the test fails), that reads as a path.
+pub struct Temp(tempfile::TempDir);
+
+impl Temp {
+    pub fn new() -> Temp {
+        Temp(
+            tempfile::Builder::new()
+                .prefix("rewardlab-test-")
+                .tempdir()
+                .unwrap(),
+        )
+    }
+}
+
+impl std::ops::Deref for Temp {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Temp {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for Temp {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        self.0.path().as_os_str()
+    }
+}
