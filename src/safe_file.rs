@@ -7,8 +7,8 @@ use std::fs::{File, OpenOptions};
 use std::io::{self, Read};
 use std::path::Path;
 
-/// Largest session record read, bytes. A complete record of the default protocol is about
-/// 40–250 KB (most of it the slider history); 16 MiB leaves room for long protocols.
+/// Largest session record read, bytes. A complete record of the default protocol measured
+/// 219–493 KB; 16 MiB leaves room for long protocols and slow participants.
 pub const MAX_RECORD_BYTES: u64 = 16 << 20;
 /// Largest `eval` input read, bytes (about 1.5 million datasets).
 pub const MAX_EVAL_BYTES: u64 = 1 << 30;

@@ -21,7 +21,8 @@ use crate::safe_file::{self, MAX_RECORD_BYTES, ReadError};
 /// Longest participant ID accepted.
 pub const MAX_ID_LEN: usize = 32;
 /// Room the writability probe proves before anyone starts, bytes: a complete record of the
-/// default protocol is 40–250 KB, and a save needs the old record and the new one side by side.
+/// default protocol measured 219 KB (one slider move per pair) to 493 KB (forty), and a save
+/// needs the old record and the new one side by side.
 pub const PROBE_BYTES: usize = 1 << 20;
 /// How long a lock is retried before it counts as held (a balanced assignment looks at other
 /// participants' locks for an instant).
