@@ -164,8 +164,11 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
             .and_then(|b| serde_json::from_slice::<Record>(&b).ok())
             .is_some_and(|r| r.answers().0 == 1)
     });
-    // From now on every save fails: its temporary file's name is taken by a folder.
-    std::fs::create_dir(sessions.join(".F2.json.tmp")).unwrap();
+    // From now on every save fails: its temporary file's name is taken by a folder (made as
+    // soon as no save is using the name).
+    wait_for("the temporary file's name to be free", || {
+        std::fs::create_dir(sessions.join(".F2.json.tmp")).is_ok()
+    });
     let out = child.wait_with_output_deadline();
     assert_eq!(out.status.code(), Some(1), "exit 1 for a failed save");
     let err = stderr(&out);

@@ -145,25 +145,40 @@ impl Default for Population {
     }
 }
 
+/// Largest magnitude of a belief weight (the ideal teacher's are 1 and 0).
+pub const MAX_WEIGHT: f64 = 1e3;
+/// Largest magnitude of a reward offset, a noise or a rounding step (the slider spans 100).
+pub const MAX_OFFSET: f64 = 1e4;
+
 impl Population {
     /// Checks the values.
     pub fn validate(&self) -> Result<(), String> {
+        let d = self.demonstrator;
+        // Bounds far beyond any teacher a study could model, so that draws and rewards stay
+        // finite numbers (a range of ±1e308 would overflow the draw itself).
         let ranges = [
-            ("w_s", self.w_s),
-            ("w_a", self.w_a),
-            ("w_p", self.w_p),
-            ("b", self.b),
-            ("noise", self.noise),
+            ("w_s", self.w_s, MAX_WEIGHT),
+            ("w_a", self.w_a, MAX_WEIGHT),
+            ("w_p", self.w_p, MAX_WEIGHT),
+            ("b", self.b, MAX_OFFSET),
+            ("noise", self.noise, MAX_OFFSET),
+            ("demonstrator.gain", d.gain, MAX_WEIGHT),
+            ("demonstrator.angle", d.angle, std::f64::consts::PI),
+            ("demonstrator.noise", d.noise, MAX_OFFSET),
         ];
-        for (name, r) in ranges {
-            if !(r.min.is_finite() && r.max.is_finite() && r.min <= r.max) {
+        for (name, r, limit) in ranges {
+            let inside = |v: f64| v.is_finite() && v.abs() <= limit;
+            if !(inside(r.min) && inside(r.max) && r.min <= r.max) {
                 return Err(format!(
-                    "`{name}`: `min` and `max` must be finite, with min ≤ max"
+                    "`{name}`: `min` and `max` must be numbers within ±{limit}, with min ≤ max (got {} … {})",
+                    r.min, r.max
                 ));
             }
         }
-        if self.noise.min < 0.0 {
-            return Err("`noise` must not be negative".into());
+        for (name, r) in [("noise", self.noise), ("demonstrator.noise", d.noise)] {
+            if r.min < 0.0 {
+                return Err(format!("`{name}` must not be negative"));
+            }
         }
         let l = self.lessons;
         let fractions = [
@@ -175,14 +190,17 @@ impl Population {
             ("lessons.state", l.state),
             ("lessons.action", l.action),
             ("lessons.everything", l.everything),
+            ("demonstrator.lesson", d.lesson),
         ];
         for (name, v) in fractions {
             if !(0.0..=1.0).contains(&v) {
                 return Err(format!("`{name}` must be between 0 and 1 (got {v})"));
             }
         }
-        if !(self.resolution >= 0.0 && self.resolution.is_finite()) {
-            return Err("`resolution` must be 0 (none) or a positive step".into());
+        if !(0.0..=MAX_OFFSET).contains(&self.resolution) {
+            return Err(format!(
+                "`resolution` must be 0 (none) or a positive step of at most {MAX_OFFSET}"
+            ));
         }
         Ok(())
     }
@@ -371,5 +389,38 @@ impl Teacher for SimTeacher {
         let ideal = shown.guided.then_some(shown.pairs[demo].ideal_reward);
         let (x, u) = phases[phase].pairs[demo];
         self.reward_for(&phases[phase], x, u, ideal)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn populations_out_of_range_are_refused_with_the_field() {
+        let refused = |edit: fn(&mut Population), says: &str| {
+            let mut p = Population::default();
+            edit(&mut p);
+            let e = p.validate().expect_err(says);
+            assert!(e.contains(says), "{e:?} should name {says:?}");
+        };
+        refused(
+            |p| {
+                p.w_s = Range {
+                    min: -1e308,
+                    max: 1e308,
+                }
+            },
+            "`w_s`",
+        );
+        refused(|p| p.b.max = f64::MAX, "`b`");
+        refused(
+            |p| p.demonstrator.gain = Range { min: 2.0, max: 1.0 },
+            "`demonstrator.gain`",
+        );
+        refused(|p| p.demonstrator.lesson = 5.0, "`demonstrator.lesson`");
+        refused(|p| p.demonstrator.noise.min = -1.0, "`demonstrator.noise`");
+        refused(|p| p.resolution = 1e300, "`resolution`");
+        assert!(Population::default().validate().is_ok());
     }
 }

@@ -26,6 +26,19 @@ pub const ACTIONS_PROTOCOL: &str = include_str!("protocols/actions.json");
 /// Default ridge regularisation of the action learner, mm².
 pub const DEFAULT_RIDGE_LAMBDA: f64 = 1e-3;
 
+/// Most evaluation start states a protocol may ask for (the paper uses 100).
+pub const MAX_STARTS: usize = 10_000;
+/// Most phases in a protocol (the paper has 9).
+pub const MAX_PHASES: usize = 100;
+/// Most pairs in a phase (the paper shows 8).
+pub const MAX_PAIRS: usize = 1_000;
+/// Largest block of the balanced assignment (the default is 4).
+pub const MAX_BLOCK: usize = 1_000;
+/// Largest magnitude of a slider end (the paper's scale is −100 … 0).
+pub const MAX_SLIDER: f64 = 1e6;
+/// Largest ridge λ, mm².
+pub const MAX_RIDGE_LAMBDA: f64 = 1e6;
+
 /// How a phase is taught.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -269,21 +282,32 @@ impl Protocol {
             skills.insert(name.clone(), skill);
         }
         check_slider(&file.slider)?;
-        if file.evaluation.starts == 0 {
-            return Err(bad("evaluation.starts", "must be at least 1"));
+        if !(1..=MAX_STARTS).contains(&file.evaluation.starts) {
+            return Err(bad(
+                "evaluation.starts",
+                format!("must be 1 to {MAX_STARTS}"),
+            ));
         }
-        if !(file.ridge_lambda >= 0.0 && file.ridge_lambda.is_finite()) {
-            return Err(bad("ridge_lambda", "must be a finite number ≥ 0"));
+        if !(0.0..=MAX_RIDGE_LAMBDA).contains(&file.ridge_lambda) {
+            return Err(bad(
+                "ridge_lambda",
+                format!("must be a number from 0 to {MAX_RIDGE_LAMBDA}"),
+            ));
         }
         let a = file.assignment;
-        if a.block_size == 0 || !a.block_size.is_multiple_of(Group::ALL.len()) {
+        if !(1..=MAX_BLOCK).contains(&a.block_size)
+            || !a.block_size.is_multiple_of(Group::ALL.len())
+        {
             return Err(bad(
                 "assignment.block_size",
-                "must be a positive even number",
+                format!("must be an even number from 2 to {MAX_BLOCK}"),
             ));
         }
         if file.phases.is_empty() {
             return Err(bad("phases", "a protocol needs at least one phase"));
+        }
+        if file.phases.len() > MAX_PHASES {
+            return Err(bad("phases", format!("at most {MAX_PHASES} phases")));
         }
         let mut phases: Vec<Phase> = Vec::with_capacity(file.phases.len());
         for (i, spec) in file.phases.iter().enumerate() {
@@ -362,8 +386,11 @@ impl Protocol {
 
 fn check_slider(s: &SliderSpec) -> Result<(), ProtocolError> {
     let all = [s.min, s.max, s.fine, s.coarse];
-    if all.iter().any(|v| !v.is_finite()) {
-        return Err(bad("slider", "every value must be a finite number"));
+    if all.iter().any(|v| !v.is_finite() || v.abs() > MAX_SLIDER) {
+        return Err(bad(
+            "slider",
+            format!("every value must be a number within ±{MAX_SLIDER}"),
+        ));
     }
     if s.min >= s.max {
         return Err(bad("slider", "`min` must be below `max`"));

@@ -270,18 +270,35 @@ fn pseudo_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
 }
 
 /// The SVD route of [`pseudo_solve`], for every `A` (rank-deficient ones included).
+///
+/// The SVD iterates until it converges, which it never does on a matrix holding NaN or ±∞ (it
+/// would spin forever), so such an `A` learns nothing, at once. A finite `A` with entries near
+/// either end of the float range is scaled by a power of two first (`(sA)⁺ (sb) = A⁺ b`, and a
+/// power of two scales every rounding exactly, so the answer is the same), so that nothing
+/// overflows inside the decomposition.
 fn svd_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
-    let svd = a.svd(true, true);
+    let largest = a.amax();
+    if !largest.is_finite() || !b.iter().all(|v| v.is_finite()) || largest == 0.0 {
+        return (Omega::zeros(), 0);
+    }
+    let scale = if (1e-100..=1e100).contains(&largest) {
+        1.0
+    } else {
+        2f64.powi(-(largest.log2().round() as i32))
+    };
+    let svd = (a * scale).svd(true, true);
     let sigma_max = svd.singular_values.max();
-    // All-zero (or NaN) A: nothing was learnt.
     if sigma_max.is_nan() || sigma_max <= 0.0 {
         return (Omega::zeros(), 0);
     }
     let eps = RANK_TOLERANCE * sigma_max;
     let rank = svd.singular_values.iter().filter(|&&s| s > eps).count();
     let omega = svd
-        .solve(b, eps)
+        .solve(&(b * scale), eps)
         .expect("both singular vector sets were computed");
+    if !omega.iter().all(|v| v.is_finite()) {
+        return (Omega::zeros(), 0);
+    }
     (omega, rank)
 }
 
@@ -349,6 +366,27 @@ mod tests {
             skipped > 10,
             "the noisy sets must exercise the cycle path ({skipped})"
         );
+    }
+
+    #[test]
+    fn overflowing_features_learn_nothing_at_once_instead_of_hanging() {
+        // ψ of a state of 1e200 overflows to ∞: the SVD would iterate forever on it.
+        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let huge = Pair {
+            state: Vector2::new(1e200, 0.0),
+            action: Vector2::new(1.0, 0.0),
+            reward: -1.0,
+        };
+        let r = learn(&skill, &[huge]);
+        assert_eq!(r.rank, 0);
+        assert_eq!(r.omega, Omega::zeros());
+        // Finite but enormous entries are scaled before the decomposition.
+        let mut a = SMatrix::<f64, 8, 8>::identity() * 1e300;
+        a[(0, 1)] = 3e299;
+        let b = Features::from_element(1e300);
+        let (omega, rank) = svd_solve(a, &b);
+        assert_eq!(rank, 8);
+        assert!(omega.iter().all(|v| v.is_finite()), "{omega:?}");
     }
 
     #[test]

@@ -12,6 +12,14 @@ pub const DEFAULT_BETA: f64 = 0.01;
 pub const DEFAULT_EPSILON: f64 = 1e-15;
 /// Default discount factor, `γ` (spec/math.md).
 pub const DEFAULT_GAMMA: f64 = 0.9;
+/// Largest `β` accepted: 10⁵ times the paper's, and far below where the features of a 140 mm
+/// workspace would overflow.
+pub const MAX_BETA: f64 = 1e3;
+/// Largest `|d|` of a line, mm: a line this far from the centre misses the workspace by metres.
+pub const MAX_LINE_OFFSET: f64 = 1e3;
+/// Largest `|α|` of a line, radians (any direction is within ±π; this only keeps `cos`/`sin`
+/// meaningful).
+pub const MAX_ALPHA: f64 = 100.0;
 
 /// What the robot must reach, as written in a protocol or an `eval` input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -64,9 +72,19 @@ pub enum SkillError {
     /// A parameter is NaN or infinite.
     #[error("`{0}` must be a finite number")]
     NotFinite(&'static str),
-    /// β must be positive, or every action would be free.
-    #[error("`beta` must be greater than 0 (got {0})")]
+    /// β must be positive, or every action would be free; and not so large that costs overflow.
+    #[error("`beta` must be greater than 0 and at most {MAX_BETA} (got {0})")]
     Beta(f64),
+    /// A parameter outside the range any study could need.
+    #[error("`{name}` must be within ±{limit} (got {value})")]
+    Range {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// ε must lie in [0, 1].
     #[error("`epsilon` must be between 0 and 1 (got {0})")]
     Epsilon(f64),
@@ -135,7 +153,7 @@ impl SkillParams {
         };
         finite("beta", beta)?;
         finite("gamma", gamma)?;
-        if beta <= 0.0 {
+        if !(beta > 0.0 && beta <= MAX_BETA) {
             return Err(SkillError::Beta(beta));
         }
         if !(gamma > 0.0 && gamma < 1.0) {
@@ -166,6 +184,8 @@ impl SkillParams {
                 finite("alpha", alpha)?;
                 finite("d", d)?;
                 finite("epsilon", epsilon)?;
+                within("alpha", alpha, MAX_ALPHA)?;
+                within("d", d, MAX_LINE_OFFSET)?;
                 if !(0.0..=1.0).contains(&epsilon) {
                     return Err(SkillError::Epsilon(epsilon));
                 }
@@ -198,6 +218,14 @@ impl SkillParams {
             beta,
             gamma,
         })
+    }
+}
+
+fn within(name: &'static str, value: f64, limit: f64) -> Result<(), SkillError> {
+    if value.abs() <= limit {
+        Ok(())
+    } else {
+        Err(SkillError::Range { name, value, limit })
     }
 }
 

@@ -8,7 +8,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::Phase;
+use super::{MAX_PAIRS, Phase};
 use crate::teach::{ACTION_LIMIT, Action, Skill, State, WORKSPACE_HALF};
 
 /// How a phase's pairs are made.
@@ -82,6 +82,20 @@ fn eight() -> usize {
     8
 }
 
+impl PairSource {
+    /// The `count` of a rule that builds its pairs.
+    fn count(&self) -> Option<usize> {
+        match self {
+            PairSource::Random { count, .. }
+            | PairSource::Equidistant { count, .. }
+            | PairSource::Directions { count, .. }
+            | PairSource::Receding { count, .. }
+            | PairSource::Growing { count, .. } => Some(*count),
+            PairSource::Fixed { .. } | PairSource::Repeat { .. } => None,
+        }
+    }
+}
+
 /// A pair written in a protocol.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -134,6 +148,9 @@ pub(super) fn build_pairs(
         }
     };
     let ring = |count: usize| (0..count).map(move |k| TAU * k as f64 / count as f64);
+    if let Some(n) = source.count().filter(|n| !(1..=MAX_PAIRS).contains(n)) {
+        return Err(format!("`count` must be 1 to {MAX_PAIRS} (got {n})"));
+    }
     let pairs = match source {
         PairSource::Random {
             seed,
@@ -141,8 +158,11 @@ pub(super) fn build_pairs(
             action,
             count,
         } => {
-            if !(*state > 0.0 && *action > 0.0) {
-                return Err("`state` and `action` half-widths must be positive".into());
+            let state_ok = *state > 0.0 && *state <= WORKSPACE_HALF;
+            if !(state_ok && *action > 0.0 && *action <= ACTION_LIMIT) {
+                return Err(format!(
+                    "the `state` half-width must be in (0, {WORKSPACE_HALF}] mm and the `action` half-width in (0, {ACTION_LIMIT}] mm"
+                ));
             }
             let mut rng = ChaCha8Rng::seed_from_u64(*seed);
             let mut draw = |h: f64| State::new(rng.random_range(-h..=h), rng.random_range(-h..=h));
@@ -195,6 +215,9 @@ pub(super) fn build_pairs(
     };
     if pairs.is_empty() {
         return Err("a phase needs at least one pair".into());
+    }
+    if pairs.len() > MAX_PAIRS {
+        return Err(format!("at most {MAX_PAIRS} pairs in a phase"));
     }
     Ok(pairs)
 }

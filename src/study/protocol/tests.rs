@@ -150,3 +150,58 @@ fn bad_protocols_are_refused_naming_the_field() {
             .contains("rewards")
     );
 }
+
+/// The default protocol's file with one JSON edit applied.
+fn edited(edit: impl FnOnce(&mut serde_json::Value)) -> Result<Protocol, ProtocolError> {
+    let mut v: serde_json::Value = serde_json::from_str(DEFAULT_PROTOCOL).unwrap();
+    edit(&mut v);
+    Protocol::parse(&v.to_string())
+}
+
+#[test]
+fn counts_and_sizes_beyond_any_study_are_field_errors_not_crashes() {
+    use serde_json::json;
+    let random = "/phases/0/pairs/random";
+    let cases = [
+        (
+            "/evaluation/starts",
+            json!(1_000_000_000_000u64),
+            "evaluation.starts",
+        ),
+        ("/evaluation/starts", json!(u64::MAX), "evaluation.starts"),
+        (
+            "/assignment/block_size",
+            json!(1u64 << 63),
+            "assignment.block_size",
+        ),
+        (
+            &format!("{random}/count"),
+            json!(u64::MAX),
+            "phases[0].pairs",
+        ),
+        (
+            &format!("{random}/state"),
+            json!(1.79e308),
+            "phases[0].pairs",
+        ),
+        (&format!("{random}/action"), json!(-1.0), "phases[0].pairs"),
+        ("/slider/min", json!(-1e200), "slider"),
+        ("/ridge_lambda", json!(1e300), "ridge_lambda"),
+        ("/skills/S2/d", json!(1e100), "skills.S2"),
+        ("/skills/S1/beta", json!(1e155), "skills.S1"),
+    ];
+    for (pointer, value, field) in cases {
+        let e = edited(|v| {
+            if let Some(slot) = v.pointer_mut(pointer) {
+                *slot = value;
+            } else {
+                let (parent, key) = pointer.rsplit_once('/').unwrap();
+                v.pointer_mut(parent).unwrap()[key] = value;
+            }
+        })
+        .expect_err(pointer);
+        assert_eq!(e.field, field, "{pointer}: {e}");
+    }
+    let ok = edited(|v| v["evaluation"]["starts"] = json!(MAX_STARTS));
+    assert!(ok.is_ok(), "the bound itself is allowed");
+}
