@@ -1,5 +1,6 @@
 //! The `rewardlab` command: parses the command line and hands off to a subcommand.
 
+#[macro_use]
 mod cli;
 
 use std::io;
@@ -81,7 +82,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             // Errors quote paths, records and ports: nothing from outside may drive the terminal.
-            eprintln!(
+            note!(
                 "rewardlab: {}",
                 rewardlab::text::printable(&format!("{e:#}"))
             );

@@ -10,8 +10,6 @@ use std::path::Path;
 /// Largest session record read, bytes. A complete record of the default protocol measured
 /// 219–493 KB; 16 MiB leaves room for long protocols and slow participants.
 pub const MAX_RECORD_BYTES: u64 = 16 << 20;
-/// Largest `eval` input read, bytes (about 1.5 million datasets).
-pub const MAX_EVAL_BYTES: u64 = 1 << 30;
 /// Largest protocol, key script or calibration file read, bytes.
 pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 

@@ -54,7 +54,7 @@ pub fn core_figures() -> Vec<Figure> {
     };
     let text = lines.join("\n");
     let jsonl = median_of(7, || {
-        black_box(eval::run(&text, &mut std::io::sink()).unwrap());
+        black_box(eval::run(text.as_bytes(), &mut std::io::sink(), &mut |_| {}).unwrap());
     });
     vec![
         Figure {

@@ -60,29 +60,27 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             .is_some_and(|p| why.contains(&format!("`{}`", p.file.name)));
         if !(other_mode && comparison.is_some()) {
             let why = format!("left out {}: {why}", path.display());
-            eprintln!("rewardlab analyze: {}", printable(&why));
+            note!("rewardlab analyze: {}", printable(&why));
         }
     }
     let mut lines = table::table(&cohort);
     lines.extend(beliefs::between_groups(&cohort));
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
-        print!("{}", printable(&table::plain(&lines)));
+        out!("{}", printable(&table::plain(&lines)));
     } else {
-        print!("{}", printable(&screen::render(&cohort, &lines, width)));
+        out!("{}", printable(&screen::render(&cohort, &lines, width)));
     }
     if !args.plain {
         let curves = beliefs::plain(&cohort);
         if !curves.is_empty() {
-            println!("\nwhat the groups believe about the reward, phase by phase:");
-            print!("{}", printable(&curves));
+            outln!("\nwhat the groups believe about the reward, phase by phase:");
+            out!("{}", printable(&curves));
         }
     }
     if let Some((curves, crossings)) = &comparison {
-        println!(
-            "\nrewards vs actions, ARMSE against horizon (guided participants after training):"
-        );
-        print!("{}", printable(&horizon::render(curves, crossings, width)));
+        outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
+        out!("{}", printable(&horizon::render(curves, crossings, width)));
     }
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
@@ -112,14 +110,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         if let Some((curves, crossings)) = &comparison {
             files.extend(horizon::svg(curves, crossings, dir).map_err(anyhow::Error::msg)?);
         }
-        eprintln!(
+        note!(
             "rewardlab analyze: {} figures in {}",
             files.len(),
             dir.display()
         );
     }
     if cohort.participants.is_empty() {
-        eprintln!(
+        note!(
             "rewardlab analyze: no complete records of protocol `{}` in {}",
             printable(&protocol.file.name),
             args.dir.display()

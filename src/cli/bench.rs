@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 pub(crate) fn bench() -> anyhow::Result<ExitCode> {
     if cfg!(debug_assertions) {
-        eprintln!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
+        note!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
     }
     // Memory first: the figure is this process's peak so far.
     let figures = rewardlab::bench::tui::memory_figure()
@@ -16,7 +16,7 @@ pub(crate) fn bench() -> anyhow::Result<ExitCode> {
         .chain(std::iter::once(rewardlab::bench::simulate::design_figure()));
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
-        println!(
+        outln!(
             "{:<88} {:>11} (n={:>4}, goal ≤ {}: {verdict})",
             f.name,
             f.value.to_string(),

@@ -176,17 +176,21 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
         "random": {"S_median": finite(median(&s_random)), "S_p05": finite(quantile(&s_random, 0.05)), "S_K_median": finite(median(&s_k_random))},
         "noise": noise,
     });
-    println!(
+    outln!(
         "designed {n} pairs for {} (objective {:?}):",
-        args.skill, args.objective
+        args.skill,
+        args.objective
     );
     for (x, u) in &best.pairs {
-        println!(
+        outln!(
             "  state ({:7.2}, {:7.2})  action ({:7.2}, {:7.2})",
-            x.x, x.y, u.x, u.y
+            x.x,
+            x.y,
+            u.x,
+            u.y
         );
     }
-    println!(
+    outln!(
         "S = {:.4e}, S_K = {:.4e}; 1,000 random P1-style sets: S median {:.4e}, 5th percentile {:.4e}; S_K median {:.4e}",
         best.s,
         best.s_k,
@@ -195,7 +199,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
         median(&s_k_random)
     );
     for row in report["noise"].as_array().into_iter().flatten() {
-        println!(
+        outln!(
             "reward noise σ = {:>4}: mean ARMSE {:8.3} mm designed, {:8.3} mm random",
             row["sigma"],
             row["armse_designed"].as_f64().unwrap_or(f64::NAN),
@@ -242,7 +246,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
             .map_err(|e| anyhow::anyhow!("the designed protocol does not validate: {e}"))?;
         std::fs::write(path, serde_json::to_string_pretty(&file)? + "\n")
             .with_context(|| format!("cannot write {}", path.display()))?;
-        eprintln!(
+        note!(
             "rewardlab design: protocol `{}` written to {}",
             file.name,
             path.display()

@@ -39,12 +39,12 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
                 Err(e) => {
                     bad += 1;
                     let why = format!("left out {}: {e}", p.display());
-                    eprintln!("rewardlab diagnose: {}", printable(&why));
+                    note!("rewardlab diagnose: {}", printable(&why));
                 }
             }
         }
     }
-    print!("{}", printable(&diagnosis::plain(&rows)));
+    out!("{}", printable(&diagnosis::plain(&rows)));
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
             std::fs::File::create(path)

@@ -166,7 +166,7 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
         std::thread::sleep(std::time::Duration::from_millis(1500));
         let _ = execute!(io::stdout(), event::DisableMouseCapture);
         ratatui::restore();
-        eprintln!("rewardlab: stopped by a signal; every confirmed reward is saved");
+        note!("rewardlab: stopped by a signal; every confirmed reward is saved");
         std::process::exit(0);
     });
 }
@@ -179,7 +179,7 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
     let id = &session.record().participant;
     let path = ctx.store.path(id);
     if let Some(e) = &ctx.save_error {
-        eprintln!(
+        note!(
             "rewardlab: saving failed: {}; the session stopped there and nothing after it was kept",
             printable(e)
         );
@@ -192,18 +192,18 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
         Ok(Some(r)) => {
             let done = r.phases.iter().filter(|p| p.result.is_some()).count();
             let (answered, pairs) = r.answers();
-            eprintln!(
+            note!(
                 "rewardlab: participant {id} ({} group): {done} of {} parts done, {answered} of {pairs} answers saved in {}{why}",
                 r.group.name(),
                 r.phases.len(),
                 path.display()
             );
         }
-        Ok(None) => eprintln!(
+        Ok(None) => note!(
             "rewardlab: participant {id}: nothing is saved ({} does not exist){why}",
             path.display()
         ),
-        Err(e) => eprintln!(
+        Err(e) => note!(
             "rewardlab: participant {id}: the record on disk cannot be read back: {}{why}",
             printable(&e.to_string())
         ),

@@ -124,7 +124,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         );
     }
     rewardlab::simulate::save_all(&store, &lock, &records).map_err(anyhow::Error::msg)?;
-    eprintln!(
+    note!(
         "rewardlab simulate: {} records in {}",
         records.len(),
         args.out.display()
@@ -151,7 +151,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
         args.alpha,
         args.seed,
     );
-    print!("{}", power::plain(&table));
+    out!("{}", power::plain(&table));
     if let Some(path) = &args.json {
         let mut file = io::BufWriter::new(
             std::fs::File::create(path)

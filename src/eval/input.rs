@@ -14,6 +14,11 @@ use crate::teach::{
 
 /// Start states drawn when the input gives none.
 pub const DEFAULT_STARTS: usize = 100;
+/// Most start states an input may give (a protocol's limit too).
+pub const MAX_STARTS: usize = crate::study::protocol::MAX_STARTS;
+/// Largest magnitude of a given reward: a thousand times anything a skill of the workspace
+/// gives, and far from where the learner's sums would overflow.
+pub const MAX_REWARD: f64 = 1e6;
 
 /// A skill as written: a preset name or the parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,8 +158,11 @@ fn validate(raw: RawInput) -> Result<Dataset, InputError> {
                 "action",
             )?;
             let reward = match p.reward {
-                Some(r) if !r.is_finite() => {
-                    return Err(at(format!("pairs[{n}].reward"), "must be a finite number"));
+                Some(r) if !r.is_finite() || r.abs() > MAX_REWARD => {
+                    return Err(at(
+                        format!("pairs[{n}].reward"),
+                        format!("must be a number within ±{MAX_REWARD}"),
+                    ));
                 }
                 Some(r) => r,
                 None => skill.reward(state, action),
@@ -168,10 +176,10 @@ fn validate(raw: RawInput) -> Result<Dataset, InputError> {
         .collect::<Result<Vec<_>, _>>()?;
     let (starts, seed) = match raw.starts {
         Some(starts) => {
-            if starts.is_empty() {
+            if starts.is_empty() || starts.len() > MAX_STARTS {
                 return Err(at(
                     "starts",
-                    "give at least one start state, or leave `starts` out",
+                    format!("give 1 to {MAX_STARTS} start states, or leave `starts` out"),
                 ));
             }
             let starts = starts

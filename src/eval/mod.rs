@@ -1,14 +1,20 @@
-//! `rewardlab eval`: the core on the command line. JSON (one object, or JSON Lines) in, one JSON
-//! result per dataset out; a bad dataset is reported by line and field and does not stop the rest.
+//! `rewardlab eval`: the core on the command line. JSON (JSON Lines, or pretty-printed objects)
+//! streamed in, one JSON result per dataset out as soon as it is ready; a bad dataset is reported
+//! by line and field and does not stop the rest.
 
 pub mod input;
+mod locate;
+pub mod split;
 
-use std::io::{self, Write};
+use std::collections::BTreeMap;
+use std::io::{self, BufRead, Write};
+use std::sync::{Arc, Mutex, mpsc};
 
 use serde::Serialize;
 
 use crate::teach::{self, Evaluation, LspiResult};
 pub use input::{Dataset, InputError, parse};
+pub use split::{Chunk, Datasets};
 
 /// The result of one dataset, as `eval` prints it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -85,67 +91,181 @@ pub struct LineError {
     pub error: InputError,
 }
 
-/// The datasets of an input text: the whole text when it is one JSON value (possibly spread
-/// over several lines), otherwise one per non-blank line. Each comes with its first line number.
-pub fn datasets(text: &str) -> Vec<(usize, &str)> {
-    let trimmed = text.trim();
-    let single = serde_json::from_str::<serde::de::IgnoredAny>(trimmed).is_ok();
-    if single && trimmed.contains('\n') {
-        let first = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0);
-        return vec![(first + 1, trimmed)];
-    }
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(n, l)| (n + 1, l))
-        .collect()
+/// Why a run stopped before the end of its input.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The input could not be read.
+    #[error("cannot read the input: {0}")]
+    Input(io::Error),
+    /// The results could not be written.
+    #[error("cannot write the results: {0}")]
+    Output(io::Error),
 }
 
-/// Evaluates every dataset of `text`, writing one JSON line per good one to `out` and
-/// returning the errors of the bad ones, in order. The datasets are shared among the
-/// processor's cores; the output keeps the input's order.
-pub fn run(text: &str, out: &mut impl Write) -> io::Result<Vec<LineError>> {
-    let sets = datasets(text);
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Summary {
+    /// Datasets evaluated.
+    pub evaluated: usize,
+    /// Datasets refused.
+    pub refused: usize,
+}
+
+/// Datasets in flight per worker: enough to keep every core busy, few enough that memory stays
+/// flat however long the input is.
+const IN_FLIGHT_PER_WORKER: usize = 8;
+
+/// Evaluates every dataset of `input` as it is read, the processor's cores sharing the work,
+/// and writes one JSON line per good dataset to `out` in the input's order as soon as it and
+/// those before it are ready; each bad dataset goes to `refused`, in the same order. Memory is
+/// bounded by the datasets in flight, not by the input's length.
+pub fn run<R: BufRead + Send>(
+    input: R,
+    out: &mut impl Write,
+    refused: &mut dyn FnMut(&LineError),
+) -> Result<Summary, RunError> {
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = sets.len().div_ceil(workers).max(1);
-    let results: Vec<Vec<Result<Vec<u8>, LineError>>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = sets
-            .chunks(chunk)
-            .map(|part| scope.spawn(move || part.iter().map(|&(l, t)| one(l, t)).collect()))
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().expect("an evaluation thread panicked"))
-            .collect()
-    });
-    let mut errors = Vec::new();
-    for result in results.into_iter().flatten() {
-        match result {
-            Ok(json) => out.write_all(&json)?,
-            Err(e) => errors.push(e),
+    let (job_tx, job_rx) = mpsc::sync_channel::<(usize, Chunk)>(workers * IN_FLIGHT_PER_WORKER);
+    // Owned by the workers: when they stop, the reader's next send fails and it stops too.
+    let job_rx = Arc::new(Mutex::new(job_rx));
+    let (result_tx, result_rx) = mpsc::channel::<(usize, Result<Vec<u8>, LineError>)>();
+    std::thread::scope(|scope| {
+        let reader = scope.spawn(move || -> io::Result<()> {
+            for (seq, chunk) in Datasets::new(input).enumerate() {
+                if job_tx.send((seq, chunk?)).is_err() {
+                    break;
+                }
+            }
+            Ok(())
+        });
+        for _ in 0..workers {
+            let (jobs, results) = (Arc::clone(&job_rx), result_tx.clone());
+            scope.spawn(move || {
+                loop {
+                    let job = jobs
+                        .lock()
+                        .map_err(|_| ())
+                        .and_then(|r| r.recv().map_err(|_| ()));
+                    let Ok((seq, chunk)) = job else { break };
+                    if results.send((seq, one(chunk))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop((job_rx, result_tx));
+        let written = write_in_order(&result_rx, out, refused);
+        // On a failed write, stop the workers (their sends fail) and so the reader.
+        drop(result_rx);
+        let read = reader.join().expect("the input reader panicked");
+        let summary = written.map_err(RunError::Output)?;
+        read.map_err(RunError::Input)?;
+        Ok(summary)
+    })
+}
+
+/// Writes results as they come, in sequence order, flushing whenever no result is waiting.
+fn write_in_order(
+    results: &mpsc::Receiver<(usize, Result<Vec<u8>, LineError>)>,
+    out: &mut impl Write,
+    refused: &mut dyn FnMut(&LineError),
+) -> io::Result<Summary> {
+    let mut summary = Summary::default();
+    let mut waiting = BTreeMap::new();
+    let mut next = 0;
+    while let Ok((seq, result)) = results.recv() {
+        waiting.insert(seq, result);
+        while let Some(result) = waiting.remove(&next) {
+            next += 1;
+            match result {
+                Ok(json) => {
+                    out.write_all(&json)?;
+                    summary.evaluated += 1;
+                }
+                Err(e) => {
+                    refused(&e);
+                    summary.refused += 1;
+                }
+            }
+        }
+        if waiting.is_empty() {
+            out.flush()?;
         }
     }
-    Ok(errors)
+    out.flush()?;
+    Ok(summary)
 }
 
 /// One dataset: its JSON line, or the error located in the input.
-fn one(line: usize, chunk: &str) -> Result<Vec<u8>, LineError> {
-    match parse(chunk) {
-        Ok(data) => {
-            let mut json = serde_json::to_vec(&evaluate(&data)).expect("results serialise");
-            json.push(b'\n');
-            Ok(json)
+fn one(chunk: Chunk) -> Result<Vec<u8>, LineError> {
+    let text = chunk.text.map_err(|message| LineError {
+        line: chunk.line,
+        column: None,
+        error: InputError {
+            field: None,
+            message,
+            position: None,
+        },
+    })?;
+    let located = |error: InputError| {
+        let (within, column) = match (&error.position, &error.field) {
+            (Some((within, column)), _) => (*within, Some(*column)),
+            (None, Some(field)) => (locate::line_of(&text, field).unwrap_or(1), None),
+            (None, None) => (1, None),
+        };
+        LineError {
+            line: chunk.line + within - 1,
+            column,
+            error,
         }
-        Err(error) => {
-            let (line, column) = match error.position {
-                Some((within, column)) => (line + within - 1, Some(column)),
-                None => (line, None),
-            };
-            Err(LineError {
-                line,
-                column,
-                error,
+    };
+    let data = parse(&text).map_err(located)?;
+    let result = evaluate(&data);
+    if let Some(name) = result.first_non_finite() {
+        return Err(located(InputError {
+            field: None,
+            message: format!(
+                "the result cannot be computed: `{name}` is not a finite number (are the rewards or the skill's parameters extreme?)"
+            ),
+            position: None,
+        }));
+    }
+    let mut json = serde_json::to_vec(&result).expect("results serialise");
+    json.push(b'\n');
+    Ok(json)
+}
+
+impl Output {
+    /// The first number of the result that is NaN or infinite (JSON would print it as `null`).
+    fn first_non_finite(&self) -> Option<&'static str> {
+        let scalars = [
+            ("ade", self.ade),
+            ("armse", self.armse),
+            ("atr", self.atr),
+            ("atr_ideal", self.atr_ideal),
+            ("regret", self.regret),
+        ];
+        let arrays: [(&'static str, Vec<f64>); 4] = [
+            ("omega", self.omega.to_vec()),
+            (
+                "gain",
+                self.gain.iter().flatten().flatten().copied().collect(),
+            ),
+            (
+                "ideal_gain",
+                self.ideal_gain.iter().flatten().copied().collect(),
+            ),
+            ("ideal_rewards", self.ideal_rewards.clone()),
+        ];
+        scalars
+            .iter()
+            .find(|(_, v)| !v.is_finite())
+            .map(|(n, _)| *n)
+            .or_else(|| {
+                arrays
+                    .iter()
+                    .find(|(_, v)| v.iter().any(|x| !x.is_finite()))
+                    .map(|(n, _)| *n)
             })
-        }
     }
 }

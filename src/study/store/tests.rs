@@ -175,8 +175,16 @@ fn an_unanswered_record_uses_up_no_position_unless_it_is_open() {
     let (_, a) = store.balanced_group(&protocol, "new");
     assert_eq!(a, balanced(1), "open right now: counts");
     drop(l);
-    let (_, a) = store.balanced_group(&protocol, "new");
-    assert_eq!(a, balanced(0), "left with no answer: does not count");
+    // Another test of this binary spawning a process at this instant holds a copy of every
+    // descriptor, the lock's too, until the child's exec: wait for it to let go.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while store.balanced_group(&protocol, "new").1 != balanced(0) {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "left with no answer: does not count"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
     let l = store.lock("Q2").unwrap();
     store.save(&l, &answered_record("Q2")).unwrap();
     drop(l);

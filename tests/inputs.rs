@@ -1,0 +1,254 @@
+//! Every input answered in bounded time and memory: inputs that used to hang, crash or print
+//! `null` are refused by field and line; `eval` streams (a result is out before the input ends);
+//! closed and full output streams end the program with a message, not a panic; FIFOs, devices
+//! and links are refused without blocking.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn rewardlab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+}
+
+/// Runs `eval -` on `input`, killed after a minute so that a hang fails instead of blocking.
+fn eval_stdin(input: &[u8]) -> Output {
+    let mut child = rewardlab()
+        .args(["eval", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = wait_with_deadline(child);
+    writer.join().unwrap();
+    out
+}
+
+fn wait_with_deadline(mut child: std::process::Child) -> Output {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("no answer within a minute: a hang");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+const GOOD: &str =
+    r#"{"skill": "S1", "pairs": [{"state": [10, -20], "action": [-5, 8]}], "starts": [[30, 30]]}"#;
+
+#[test]
+fn values_that_used_to_hang_or_print_null_are_refused_by_field() {
+    let cases = [
+        (
+            r#"{"skill":{"kind":"line","alpha":0,"d":1e100},"pairs":[{"state":[0,0],"action":[0,0]}]}"#,
+            "`d` must be within",
+        ),
+        (
+            r#"{"skill":{"kind":"point","beta":1e155},"pairs":[{"state":[1,2],"action":[3,4]}]}"#,
+            "`beta` must be greater than 0 and at most",
+        ),
+        (
+            r#"{"skill":"S1","pairs":[{"state":[1,2],"action":[3,4],"reward":-1e308}]}"#,
+            "pairs[0].reward",
+        ),
+    ];
+    for (bad, says) in cases {
+        let out = eval_stdin(format!("{GOOD}\n{bad}\n{GOOD}\n").as_bytes());
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let stdout = text(&out.stdout);
+        assert_eq!(stdout.lines().count(), 2, "the good lines are evaluated");
+        for line in stdout.lines() {
+            let v: serde_json::Value = serde_json::from_str(line).unwrap();
+            for key in ["ade", "armse", "atr", "atr_ideal", "regret"] {
+                assert!(v[key].is_number(), "{key} in {line}");
+            }
+        }
+        let err = text(&out.stderr);
+        assert!(err.contains("line 2") && err.contains(says), "{err}");
+    }
+}
+
+#[test]
+fn a_line_that_is_not_utf8_is_named_and_the_others_are_evaluated() {
+    let mut input = format!("{GOOD}\n").into_bytes();
+    input.extend(b"{\"skill\": \"S\xff1\", \"pairs\": []}\n");
+    input.extend(format!("{GOOD}\n").as_bytes());
+    let out = eval_stdin(&input);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(text(&out.stdout).lines().count(), 2);
+    let err = text(&out.stderr);
+    assert!(err.contains("line 2") && err.contains("UTF-8"), "{err}");
+}
+
+#[test]
+fn a_byte_order_mark_and_pretty_printed_objects_one_after_another_are_read() {
+    let pretty = "{\n  \"skill\": \"S1\",\n  \"pairs\": [\n    {\"state\": [1, 2], \"action\": [3, 4]}\n  ]\n}\n";
+    let mut input = b"\xEF\xBB\xBF".to_vec();
+    input.extend(pretty.as_bytes());
+    input.extend(pretty.as_bytes());
+    let out = eval_stdin(&input);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout).lines().count(), 2);
+}
+
+#[test]
+fn a_check_that_fails_in_a_pretty_printed_object_names_the_fields_line() {
+    let input = "{\n  \"skill\": \"S1\",\n  \"pairs\": [\n    {\"state\": [1, 2], \"action\": [3, 4]},\n    {\n      \"state\": [90, 0],\n      \"action\": [0, 0]\n    }\n  ]\n}\n";
+    let out = eval_stdin(input.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("line 6") && err.contains("pairs[1].state"),
+        "{err}"
+    );
+}
+
+#[test]
+fn eval_writes_each_result_before_the_input_ends() {
+    let mut child = rewardlab()
+        .args(["eval", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    writeln!(stdin, "{GOOD}").unwrap();
+    stdin.flush().unwrap();
+    // The input stays open: the first result must come anyway.
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = BufReader::new(stdout).read_line(&mut line);
+        let _ = tx.send(line);
+    });
+    let line = rx.recv_timeout(Duration::from_secs(60));
+    drop(stdin);
+    let _ = child.wait();
+    let line = line.expect("a result while the input was still open");
+    assert!(line.contains("\"armse\""), "{line}");
+}
+
+#[test]
+fn closed_or_full_output_streams_end_with_a_message_not_a_panic() {
+    // `eval >&-`: refused before any work, not exit 0 with every result lost.
+    let out = rewardlab()
+        .args(["eval", "-"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::from(std::fs::File::open("/dev/null").unwrap()))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "an open stdout is fine");
+    let sh = |script: &str| {
+        let out = Command::new("sh")
+            .args(["-c", script])
+            .env("RL", env!("CARGO_BIN_EXE_rewardlab"))
+            .output()
+            .unwrap();
+        (out.status.code(), text(&out.stderr))
+    };
+    let (code, err) = sh(&format!("echo '{GOOD}' | \"$RL\" eval - >&-"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("standard output is closed"), "{err}");
+    let (code, err) = sh(&format!("echo '{GOOD}' | \"$RL\" eval - > /dev/full"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("cannot write the results"), "{err}");
+    // Errors to a full stderr: still exit 2, no panic (101).
+    let (code, _) = sh("echo '{\"skill\": 1}' | \"$RL\" eval - 2> /dev/full");
+    assert_eq!(code, Some(2));
+    let (code, _) = sh("\"$RL\" analyze /nonexistent 2> /dev/full");
+    assert_eq!(code, Some(2));
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_fifos_and_links_are_refused_without_blocking() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let link = dir.path().join("link.jsonl");
+    let real = dir.path().join("real.jsonl");
+    std::fs::write(&real, GOOD).unwrap();
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let sessions = dir.path().join("s");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let runs: Vec<(Vec<String>, &str)> = vec![
+        (vec!["eval".into(), "/dev/zero".into()], "device"),
+        (vec!["eval".into(), s(&fifo)], "FIFO"),
+        (vec!["eval".into(), s(&link)], "symbolic link"),
+        (
+            vec![
+                "run",
+                "--participant",
+                "Z",
+                "--sessions",
+                &s(&sessions),
+                "--keys",
+                "/dev/zero",
+                "--headless",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect(),
+            "device",
+        ),
+        (
+            vec![
+                "robot",
+                "check",
+                "--port",
+                "/dev/null",
+                "--uarm-calibration",
+                "/dev/zero",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect(),
+            "device",
+        ),
+        (
+            vec![
+                "run".into(),
+                "--protocol".into(),
+                s(&fifo),
+                "--sessions".into(),
+                s(&sessions),
+            ],
+            "FIFO",
+        ),
+    ];
+    for (args, says) in runs {
+        let child = rewardlab()
+            .args(&args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let out = wait_with_deadline(child);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = text(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
