@@ -32,7 +32,7 @@ pub enum ReadError {
     #[error("it is not UTF-8 text (byte {0})")]
     NotUtf8(usize),
     /// The system refused.
-    #[error("{0}")]
+    #[error(transparent)]
     Io(#[from] io::Error),
 }
 

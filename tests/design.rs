@@ -91,7 +91,8 @@ fn a_designed_set_beats_the_5th_percentile_of_random_sets_on_both_skills() {
             -100.0,
             &mut rng,
             effort,
-        );
+        )
+        .unwrap();
         let mut random: Vec<f64> = (0..1000)
             .map(|_| amplification(&skill, &random_set(&mut rng)).0)
             .collect();
@@ -218,4 +219,40 @@ fn bad_arguments_are_refused() {
             .unwrap();
         assert!(!out.status.success(), "{args:?}");
     }
+}
+
+#[test]
+fn a_box_where_no_pair_fits_is_refused_in_bounded_time() {
+    // beta = 1: every state of (60..70)² costs far more than the slider's −100.
+    let skill = rewardlab::teach::SkillParams::Point {
+        target: [0.0, 0.0],
+        beta: 1.0,
+        gamma: 0.9,
+    }
+    .validate()
+    .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let e = search(
+        &skill,
+        8,
+        Objective::Omega,
+        &[60.0, 70.0, 60.0, 70.0],
+        -100.0,
+        &mut rng,
+        Effort::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("no pair fits"), "{e}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args([
+            "design",
+            "--skill",
+            r#"{"kind":"point","beta":1}"#,
+            "--states",
+            "60,70,60,70",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("widen --states"));
 }

@@ -252,3 +252,26 @@ fn devices_fifos_and_links_are_refused_without_blocking() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_results_file_that_cannot_be_written_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let records = dir.path().to_str().unwrap();
+    // Found before the work: a folder that does not exist.
+    let out = rewardlab()
+        .args(["analyze", records, "--json", "/nonexistent/dir/table.jsonl"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("cannot write /nonexistent/dir/table.jsonl"), "{err}");
+    assert!(out.stdout.is_empty(), "refused before the analysis was printed");
+    // A full disk: the write fails and says which file.
+    let out = rewardlab()
+        .args(["power", "--per-group", "2", "--cohorts", "2", "--json", "/dev/full"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("cannot write /dev/full"), "{err}");
+}

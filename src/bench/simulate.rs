@@ -69,7 +69,8 @@ pub fn design_figure() -> Figure {
             -100.0,
             &mut rng,
             Effort::default(),
-        ));
+        ))
+        .expect("S1's whole workspace has feasible pairs");
     });
     Figure {
         name: "design: the search for S1's 8 pairs (400 restarts, 10 refined × 6,000 moves)",

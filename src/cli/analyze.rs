@@ -1,12 +1,12 @@
 //! `rewardlab analyze`: the results table, figures and exports from a folder of records.
 
-use std::io::{self, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context as _;
 use clap::Args;
 use rewardlab::study::Protocol;
+
+use super::{OutputFile, json_line};
 use rewardlab::text::printable;
 
 #[derive(Debug, Args)]
@@ -34,6 +34,7 @@ pub(crate) struct AnalyzeArgs {
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     // The folder is read once; each protocol picks its own records from it.
     let files = cohort::read(&args.dir).map_err(anyhow::Error::msg)?;
     let cohort = cohort::from_files(&files, &protocol);
@@ -82,23 +83,15 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
         out!("{}", printable(&horizon::render(curves, crossings, width)));
     }
-    if let Some(path) = &args.json {
-        let mut file = io::BufWriter::new(
-            std::fs::File::create(path)
-                .with_context(|| format!("cannot write {}", path.display()))?,
-        );
-        export::json_lines(&lines, &mut file)?;
-        if let Some((curves, crossings)) = &comparison {
-            for c in curves {
-                serde_json::to_writer(&mut file, c)?;
-                file.write_all(b"\n")?;
+    if let Some(json) = json_out {
+        json.write(|file| {
+            export::json_lines(&lines, file)?;
+            if let Some((curves, crossings)) = &comparison {
+                curves.iter().try_for_each(|c| json_line(file, c))?;
+                crossings.iter().try_for_each(|x| json_line(file, x))?;
             }
-            for x in crossings {
-                serde_json::to_writer(&mut file, x)?;
-                file.write_all(b"\n")?;
-            }
-        }
-        file.flush()?;
+            Ok(())
+        })?;
     }
     if let Some(dir) = &args.csv {
         export::csv(&cohort, dir).map_err(anyhow::Error::msg)?;

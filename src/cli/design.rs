@@ -26,7 +26,7 @@ pub(crate) enum ObjectiveArg {
 
 #[derive(Debug, Args)]
 pub(crate) struct DesignArgs {
-    /// The skill: S1, S2, or a JSON skill file.
+    /// The skill: S1, S2, a JSON skill file, or the JSON itself (`{"kind": "point", "beta": 1}`).
     #[arg(long, default_value = "S1")]
     pub(crate) skill: String,
     /// Pairs per set.
@@ -52,6 +52,9 @@ pub(crate) struct DesignArgs {
 fn skill_params(s: &str) -> anyhow::Result<SkillParams> {
     if let Ok(p) = SkillParams::preset(s) {
         return Ok(p);
+    }
+    if s.trim_start().starts_with('{') {
+        return serde_json::from_str(s).with_context(|| format!("--skill {s}"));
     }
     let path = std::path::Path::new(s);
     let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
@@ -127,7 +130,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
         min_reward,
         &mut rng,
         design::Effort::default(),
-    );
+    )?;
 
     // Random sets drawn as the paper draws P1.
     let p1_like = |rng: &mut ChaCha8Rng| -> Vec<(State, Action)> {

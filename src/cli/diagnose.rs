@@ -1,13 +1,13 @@
 //! `rewardlab diagnose`: what each participant believes about the reward.
 
-use std::io::{self, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context as _;
 use clap::Args;
 use rewardlab::analysis::diagnosis;
 use rewardlab::study::Store;
+
+use super::{OutputFile, json_line};
 use rewardlab::study::store::read_file;
 use rewardlab::text::printable;
 
@@ -22,6 +22,7 @@ pub(crate) struct DiagnoseArgs {
 }
 
 pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
+    let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     let mut rows = Vec::new();
     let mut bad = 0;
     for path in &args.records {
@@ -45,16 +46,8 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
         }
     }
     out!("{}", printable(&diagnosis::plain(&rows)));
-    if let Some(path) = &args.json {
-        let mut file = io::BufWriter::new(
-            std::fs::File::create(path)
-                .with_context(|| format!("cannot write {}", path.display()))?,
-        );
-        for r in &rows {
-            serde_json::to_writer(&mut file, r)?;
-            file.write_all(b"\n")?;
-        }
-        file.flush()?;
+    if let Some(json) = json_out {
+        json.write(|file| rows.iter().try_for_each(|r| json_line(file, r)))?;
     }
     Ok(if bad > 0 && rows.is_empty() {
         ExitCode::from(2)

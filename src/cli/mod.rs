@@ -31,6 +31,47 @@ pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
     anyhow::anyhow!("cannot write the results to standard output: {e}")
 }
 
+/// A results file named on the command line: created before the work (so a bad path is found
+/// at once, not after it), and every failed write reported with its name.
+pub(crate) struct OutputFile {
+    path: std::path::PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+}
+
+impl OutputFile {
+    /// Creates (or truncates) the file.
+    pub(crate) fn create(path: &std::path::Path) -> anyhow::Result<OutputFile> {
+        use anyhow::Context as _;
+        let file = std::fs::File::create(path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(OutputFile {
+            path: path.to_path_buf(),
+            file: std::io::BufWriter::new(file),
+        })
+    }
+
+    /// Writes the contents and flushes them to the file.
+    pub(crate) fn write(
+        mut self,
+        contents: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+    ) -> anyhow::Result<()> {
+        use anyhow::Context as _;
+        use std::io::Write as _;
+        contents(&mut self.file)
+            .and_then(|()| self.file.flush())
+            .with_context(|| format!("cannot write {}", self.path.display()))
+    }
+}
+
+/// One JSON value per line.
+pub(crate) fn json_line(
+    out: &mut impl std::io::Write,
+    value: &impl serde::Serialize,
+) -> std::io::Result<()> {
+    serde_json::to_writer(&mut *out, value)?;
+    out.write_all(b"\n")
+}
+
 pub mod analyze;
 pub mod bench;
 pub mod design;

@@ -1,6 +1,5 @@
 //! `rewardlab simulate` and `rewardlab power`: simulated cohorts and power analysis.
 
-use std::io::{self, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -142,6 +141,11 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
     }
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
     let population = population(&args.teachers)?;
+    let json_out = args
+        .json
+        .as_deref()
+        .map(super::OutputFile::create)
+        .transpose()?;
     let sizes: Vec<usize> = args.per_group.iter().map(|&n| n as usize).collect();
     let table = power::power(
         &protocol,
@@ -152,13 +156,8 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
         args.seed,
     );
     out!("{}", power::plain(&table));
-    if let Some(path) = &args.json {
-        let mut file = io::BufWriter::new(
-            std::fs::File::create(path)
-                .with_context(|| format!("cannot write {}", path.display()))?,
-        );
-        power::json_lines(&table, &mut file)?;
-        file.flush()?;
+    if let Some(json) = json_out {
+        json.write(|file| power::json_lines(&table, file))?;
     }
     if let Some(path) = &args.svg {
         power::svg(&table, path).map_err(anyhow::Error::msg)?;

@@ -83,14 +83,28 @@ fn gain_jacobian(w: &V8) -> SMatrix<f64, 4, 8> {
     j
 }
 
-/// A random feasible pair (see [`search`]).
+/// Draws [`random_pair`] makes before it concludes that no pair fits. A box where one draw in
+/// a thousand fits still finds one with certainty for any practical purpose (1 − e⁻¹⁰⁰).
+pub const MAX_DRAWS: usize = 100_000;
+
+/// Why no set could be designed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "no pair fits: in {MAX_DRAWS} random draws no state in the box with an admissible action kept its arrowhead in the workspace and an ideal reward of at least {min_reward} (the slider's bottom); widen --states or choose a skill with smaller costs"
+)]
+pub struct NothingFits {
+    /// The slider's bottom the ideal rewards had to reach.
+    pub min_reward: f64,
+}
+
+/// A random feasible pair (see [`search`]), or `None` after [`MAX_DRAWS`] draws found none.
 pub fn random_pair(
     skill: &Skill,
     rng: &mut impl Rng,
     states: &StateBox,
     min_reward: f64,
-) -> (State, Action) {
-    loop {
+) -> Option<(State, Action)> {
+    for _ in 0..MAX_DRAWS {
         let x = State::new(
             rng.random_range(states[0]..=states[1]),
             rng.random_range(states[2]..=states[3]),
@@ -100,9 +114,10 @@ pub fn random_pair(
             rng.random_range(-ACTION_LIMIT..=ACTION_LIMIT),
         );
         if feasible(skill, x, u, states, min_reward) {
-            return (x, u);
+            return Some((x, u));
         }
     }
+    None
 }
 
 /// Whether a pair can be shown and rated: the state in the box, the action admissible, the
@@ -163,7 +178,7 @@ pub fn search(
     min_reward: f64,
     rng: &mut impl Rng,
     effort: Effort,
-) -> Designed {
+) -> Result<Designed, NothingFits> {
     let Effort {
         restarts,
         refine,
@@ -176,14 +191,14 @@ pub fn search(
             Objective::Gain => s_k,
         }
     };
-    let mut starts: Vec<(f64, Vec<(State, Action)>)> = (0..restarts)
-        .map(|_| {
-            let p: Vec<_> = (0..n)
-                .map(|_| random_pair(skill, rng, states, min_reward))
-                .collect();
-            (score(&p), p)
-        })
-        .collect();
+    let mut starts: Vec<(f64, Vec<(State, Action)>)> = Vec::with_capacity(restarts);
+    for _ in 0..restarts {
+        let p = (0..n)
+            .map(|_| random_pair(skill, rng, states, min_reward))
+            .collect::<Option<Vec<_>>>()
+            .ok_or(NothingFits { min_reward })?;
+        starts.push((score(&p), p));
+    }
     starts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<(f64, Vec<(State, Action)>)> = None;
     for (mut value, mut set) in starts.into_iter().take(refine.max(1)) {
@@ -214,7 +229,7 @@ pub fn search(
     }
     let (_, pairs) = best.expect("at least one restart");
     let (s, s_k) = amplification(skill, &pairs);
-    Designed { pairs, s, s_k }
+    Ok(Designed { pairs, s, s_k })
 }
 
 #[cfg(test)]

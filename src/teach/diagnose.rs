@@ -207,6 +207,11 @@ pub fn readings(skill: &Skill, pairs: &[Rated], fit: &Fit) -> Vec<Reading> {
 
 /// The one-line reading of a fit: the largest departure, or praise.
 pub fn summary(skill: &Skill, pairs: &[Rated], fit: &Fit) -> String {
+    // NaN compares false with every threshold: without this, it would read as praise.
+    let numbers = fit.weights.iter().flatten().chain(fit.residual_sd.iter());
+    if numbers.into_iter().any(|v| !v.is_finite()) {
+        return "this phase could not be fitted: its rewards give numbers out of range".into();
+    }
     match readings(skill, pairs, fit).first() {
         Some(r) => r.text.clone(),
         None if fit.identified.is_empty() => {

@@ -130,3 +130,16 @@ fn readings_name_the_largest_departure_in_plain_words() {
         "rewards close to the ideal"
     );
 }
+
+#[test]
+fn a_fit_that_is_not_finite_is_never_read_as_praise() {
+    let skill = SkillParams::S1.validate().unwrap();
+    let mut pairs = make(&skill, &random_pairs(8, 9), [1.0, 1.0, 0.0, 0.0], 0.0, 0);
+    for p in &mut pairs {
+        p.reward = 1e308;
+    }
+    let f = fit(&skill, &pairs);
+    let text = summary(&skill, &pairs, &f);
+    assert!(!text.contains("close to the ideal"), "{text}");
+    assert!(text.contains("could not be fitted"), "{text}");
+}
