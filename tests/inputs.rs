@@ -264,11 +264,25 @@ fn a_results_file_that_cannot_be_written_is_named() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = text(&out.stderr);
-    assert!(err.contains("cannot write /nonexistent/dir/table.jsonl"), "{err}");
-    assert!(out.stdout.is_empty(), "refused before the analysis was printed");
+    assert!(
+        err.contains("cannot write /nonexistent/dir/table.jsonl"),
+        "{err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "refused before the analysis was printed"
+    );
     // A full disk: the write fails and says which file.
     let out = rewardlab()
-        .args(["power", "--per-group", "2", "--cohorts", "2", "--json", "/dev/full"])
+        .args([
+            "power",
+            "--per-group",
+            "2",
+            "--cohorts",
+            "2",
+            "--json",
+            "/dev/full",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -6,7 +6,7 @@
 
 use super::engine::Session;
 use super::protocol::{Protocol, SliderSpec, TeachMode};
-use super::record::{FORMAT, PairRecord, Record, Status};
+use super::record::{FORMAT, MAX_HISTORY, PairRecord, Record, Status};
 use super::store::validate_id;
 use crate::teach::{ACTION_LIMIT, State, in_workspace};
 
@@ -191,6 +191,12 @@ fn check_pair(
         return Err(format!(
             "demonstrated action ({}, {}) is outside the admissible box (±{ACTION_LIMIT} mm)",
             u[0], u[1]
+        ));
+    }
+    let over = [p.slider.len(), p.arrow.len(), p.revisions.len()];
+    if over.iter().any(|&n| n > MAX_HISTORY) {
+        return Err(format!(
+            "a history longer than {MAX_HISTORY} entries (this program keeps at most that many)"
         ));
     }
     let wrong_kind = match teach {

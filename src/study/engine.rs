@@ -5,7 +5,7 @@
 use super::protocol::TeachMode;
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
-use super::record::{Record, Revision, SliderMove};
+use super::record::{Record, Revision, SliderMove, push_bounded};
 use crate::teach::{Action, State, clamp_action};
 
 /// Where the participant is.
@@ -158,10 +158,11 @@ impl Session {
                 if value != self.slider {
                     self.slider = value;
                     let pair = &mut self.record.phases[phase].pairs[demo];
-                    pair.slider.push(SliderMove {
+                    let step = SliderMove {
                         t_ms: now_ms,
                         value,
-                    });
+                    };
+                    push_bounded(&mut pair.slider, &mut pair.slider_dropped, step);
                 }
                 vec![]
             }
@@ -211,10 +212,11 @@ impl Session {
         if to != self.arrow {
             self.arrow = to;
             let pair = &mut self.record.phases[phase].pairs[demo];
-            pair.arrow.push(ArrowMove {
+            let step = ArrowMove {
                 t_ms: now_ms,
                 action: to.into(),
-            });
+            };
+            push_bounded(&mut pair.arrow, &mut pair.arrow_dropped, step);
         }
     }
 
@@ -245,11 +247,12 @@ impl Session {
         let actions = self.record.phases[phase].teach == TeachMode::Actions;
         let pair = &mut self.record.phases[phase].pairs[demo];
         if let (true, Some(confirmed_ms)) = (pair.answered(), pair.confirmed_ms) {
-            pair.revisions.push(Revision {
+            let earlier = Revision {
                 reward: pair.reward,
                 demo: pair.demo,
                 confirmed_ms,
-            });
+            };
+            push_bounded(&mut pair.revisions, &mut pair.revisions_dropped, earlier);
         }
         if actions {
             pair.demo = Some(self.arrow.into());

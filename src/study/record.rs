@@ -92,20 +92,49 @@ pub struct PairRecord {
     pub shown_ms: Option<u64>,
     /// When the current reward was confirmed.
     pub confirmed_ms: Option<u64>,
-    /// Every slider position, in order.
+    /// Every slider position, in order (at most [`MAX_HISTORY`]: see [`push_bounded`]).
     pub slider: Vec<SliderMove>,
-    /// Earlier confirmed answers, replaced after Backspace.
+    /// Slider positions dropped from the middle of `slider` to keep it bounded.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub slider_dropped: u64,
+    /// Earlier confirmed answers, replaced after Backspace (bounded like `slider`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub revisions: Vec<Revision>,
+    /// Earlier answers dropped from the middle of `revisions`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub revisions_dropped: u64,
     /// Action phases: the ideal (LQR) action for the state.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ideal_action: Option<[f64; 2]>,
     /// Action phases: the demonstrated action (absent until confirmed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub demo: Option<[f64; 2]>,
-    /// Action phases: every position of the arrowhead, in order.
+    /// Action phases: every position of the arrowhead, in order (bounded like `slider`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub arrow: Vec<ArrowMove>,
+    /// Arrowhead positions dropped from the middle of `arrow`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub arrow_dropped: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
+}
+
+/// Most entries kept in one pair's slider moves, arrowhead moves or revisions. A participant
+/// makes a few dozen; a stuck key or a runaway script makes millions, and every save would
+/// rewrite them all.
+pub const MAX_HISTORY: usize = 1000;
+
+/// Appends to a bounded history. Once it holds [`MAX_HISTORY`] entries, the oldest entry of its
+/// second half is dropped for each new one: the first half (how the participant began) and the
+/// latest moves stay, and `dropped` counts what went in between.
+pub fn push_bounded<T>(history: &mut Vec<T>, dropped: &mut u64, item: T) {
+    if history.len() >= MAX_HISTORY {
+        history.remove(MAX_HISTORY / 2);
+        *dropped += 1;
+    }
+    history.push(item);
 }
 
 impl PairRecord {
@@ -277,4 +306,58 @@ impl Record {
 /// The program's name and version, as recorded.
 pub fn program() -> String {
     format!("rewardlab {}", env!("CARGO_PKG_VERSION"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::engine::{Input, Session, Slide};
+    use crate::study::protocol::{Group, Protocol};
+
+    #[test]
+    fn a_history_keeps_its_beginning_and_its_end_and_counts_what_it_dropped() {
+        let (mut h, mut dropped) = (Vec::new(), 0);
+        for k in 0..3 * MAX_HISTORY {
+            push_bounded(&mut h, &mut dropped, k);
+        }
+        assert_eq!(h.len(), MAX_HISTORY);
+        assert_eq!(dropped, 2 * MAX_HISTORY as u64);
+        let half = MAX_HISTORY / 2;
+        assert_eq!(h[..half], (0..half).collect::<Vec<_>>()[..]);
+        let last: Vec<usize> = (3 * MAX_HISTORY - half..3 * MAX_HISTORY).collect();
+        assert_eq!(h[half..], last[..]);
+    }
+
+    #[test]
+    fn a_runaway_slider_leaves_a_bounded_record() {
+        let mut s = Session::new(
+            Protocol::default_protocol(),
+            "H1",
+            Group::Control,
+            Assignment::Given,
+            "sim",
+            0,
+        );
+        s.apply(Input::Confirm, 1); // welcome
+        s.apply(Input::Confirm, 2); // P1's instructions
+        for k in 0..20_000u64 {
+            let step = if k % 2 == 0 { 1 } else { -1 };
+            s.apply(Input::Slide(Slide::Fine(step)), 10 + k);
+        }
+        for k in 0..3_000u64 {
+            s.apply(Input::Confirm, 30_000 + 2 * k);
+            s.apply(Input::Back, 30_001 + 2 * k);
+        }
+        let pair = &s.record().phases[0].pairs[0];
+        assert_eq!(pair.slider.len(), MAX_HISTORY);
+        assert_eq!(pair.slider_dropped, 20_000 - MAX_HISTORY as u64);
+        assert_eq!(
+            pair.slider.last().unwrap().t_ms,
+            10 + 19_999,
+            "the latest move kept"
+        );
+        assert_eq!(pair.slider[0].t_ms, 10, "the first move kept");
+        assert_eq!(pair.revisions.len(), MAX_HISTORY);
+        assert!(crate::study::check::check(s.record()).is_ok());
+    }
 }

@@ -48,10 +48,13 @@ impl Session {
                                 shown_ms: None,
                                 confirmed_ms: None,
                                 slider: Vec::new(),
+                                slider_dropped: 0,
                                 revisions: Vec::new(),
+                                revisions_dropped: 0,
                                 ideal_action: actions.then(|| ideal_action.into()),
                                 demo: None,
                                 arrow: Vec::new(),
+                                arrow_dropped: 0,
                             }
                         })
                         .collect(),
