@@ -7,9 +7,10 @@ use std::fs::{File, OpenOptions};
 use std::io::{self, Read};
 use std::path::Path;
 
-/// Largest session record read, bytes. A complete record of the default protocol measured
-/// 219–493 KB; 16 MiB leaves room for long protocols and slow participants.
-pub const MAX_RECORD_BYTES: u64 = 16 << 20;
+/// Largest session record read (and written), bytes. A complete record of the default protocol
+/// measured 219–493 KB and cannot pass about 11 MB (histories are bounded); the rest is room
+/// for protocols with many more pairs.
+pub const MAX_RECORD_BYTES: u64 = 256 << 20;
 /// Largest protocol, key script or calibration file read, bytes.
 pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 

@@ -348,6 +348,13 @@ impl Store {
             _ => {}
         }
         let json = serde_json::to_vec_pretty(record).map_err(|e| err(e.into()))?;
+        if json.len() as u64 >= MAX_RECORD_BYTES {
+            // It could never be read back: keep the last record that can.
+            return Err(err(io::Error::other(format!(
+                "the record would be {} bytes, over the {MAX_RECORD_BYTES} this program reads",
+                json.len()
+            ))));
+        }
         let mut file = safe_file::create_new(&tmp).map_err(err)?;
         let written = file
             .write_all(&json)
