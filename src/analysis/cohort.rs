@@ -123,44 +123,45 @@ pub struct Cohort {
     pub comparisons: Vec<Comparison>,
 }
 
-/// The record files of a folder, read (each as a record or the reason it could not be).
-pub type Files = Vec<(PathBuf, Result<Record, crate::study::store::StoreError>)>;
+/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
+pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
+    Ok(load_all(dir, &[protocol])?.remove(0))
+}
 
-/// Reads every record file of `dir`.
-pub fn read(dir: &Path) -> Result<Files, String> {
+/// The cohorts of several protocols from one pass over the folder. Each record is read,
+/// checked and reduced to what the analysis needs by one of the processor's cores, then
+/// dropped, so memory grows with the participants' measures, not with their records.
+pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, String> {
     if !dir.is_dir() {
         return Err(format!(
             "{} is not a folder of session records",
             dir.display()
         ));
     }
-    Ok(Store::reader(dir).records())
-}
-
-/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
-pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
-    Ok(from_files(&read(dir)?, protocol))
-}
-
-/// The cohort of `protocol` among records already read (so that one folder read serves the
-/// analyses of several protocols).
-pub fn from_files(records: &Files, protocol: &Protocol) -> Cohort {
-    let comparisons = comparisons(&protocol.file);
-    let checked: Vec<(PathBuf, Result<Participant, String>)> = std::thread::scope(|scope| {
+    let files = Store::reader(dir).record_files();
+    let comparisons: Vec<Vec<Comparison>> =
+        protocols.iter().map(|p| comparisons(&p.file)).collect();
+    type Outcomes = Vec<Result<Participant, String>>;
+    let checked: Vec<(PathBuf, Outcomes)> = std::thread::scope(|scope| {
         let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let chunk = records.len().div_ceil(workers).max(1);
-        let handles: Vec<_> = records
+        let chunk = files.len().div_ceil(workers).max(1);
+        let handles: Vec<_> = files
             .chunks(chunk)
             .map(|part| {
                 let comparisons = &comparisons;
                 scope.spawn(move || {
                     part.iter()
-                        .map(|(path, r)| {
-                            let r = match r {
-                                Ok(record) => participant(record, protocol, comparisons),
-                                Err(e) => Err(e.to_string()),
-                            };
-                            (path.clone(), r)
+                        .map(|file| {
+                            let record = file.read().map_err(|e| e.to_string());
+                            let outcomes = protocols
+                                .iter()
+                                .zip(comparisons)
+                                .map(|(p, c)| match &record {
+                                    Ok(r) => participant(r, p, c),
+                                    Err(e) => Err(e.clone()),
+                                })
+                                .collect();
+                            (file.path.clone(), outcomes)
                         })
                         .collect::<Vec<_>>()
                 })
@@ -171,18 +172,23 @@ pub fn from_files(records: &Files, protocol: &Protocol) -> Cohort {
             .flat_map(|h| h.join().expect("analysis thread"))
             .collect()
     });
-    let mut cohort = Cohort {
-        participants: Vec::new(),
-        excluded: Vec::new(),
-        comparisons,
-    };
-    for (path, r) in checked {
-        match r {
-            Ok(p) => cohort.participants.push(p),
-            Err(why) => cohort.excluded.push((path, why)),
+    let mut cohorts: Vec<Cohort> = comparisons
+        .into_iter()
+        .map(|comparisons| Cohort {
+            participants: Vec::new(),
+            excluded: Vec::new(),
+            comparisons,
+        })
+        .collect();
+    for (path, outcomes) in checked {
+        for (cohort, r) in cohorts.iter_mut().zip(outcomes) {
+            match r {
+                Ok(p) => cohort.participants.push(p),
+                Err(why) => cohort.excluded.push((path.clone(), why)),
+            }
         }
     }
-    cohort
+    Ok(cohorts)
 }
 
 /// A record's participant, or why the record does not count.

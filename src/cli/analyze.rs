@@ -35,16 +35,17 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
     let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
-    // The folder is read once; each protocol picks its own records from it.
-    let files = cohort::read(&args.dir).map_err(anyhow::Error::msg)?;
-    let cohort = cohort::from_files(&files, &protocol);
-    // The other built-in teaching mode in the same folder: the Fig. 7 comparison.
+    // The other built-in teaching mode in the same folder: the Fig. 7 comparison. The folder
+    // is read once for both.
     let other = other_mode(&protocol.file.name)
         .map(|name| Protocol::load(name).map_err(anyhow::Error::msg))
         .transpose()?;
-    let comparison = match &other {
-        Some(p) => {
-            let c = cohort::from_files(&files, p);
+    let mut wanted = vec![&protocol];
+    wanted.extend(other.as_ref());
+    let mut cohorts = cohort::load_all(&args.dir, &wanted).map_err(anyhow::Error::msg)?;
+    let cohort = cohorts.remove(0);
+    let comparison = match (&other, cohorts.pop()) {
+        (Some(p), Some(c)) => {
             (!c.participants.is_empty() && !cohort.participants.is_empty()).then(|| {
                 let mut curves = horizon::curves(&cohort, &protocol);
                 let theirs = horizon::curves(&c, p);
@@ -53,7 +54,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
                 (curves, crossings)
             })
         }
-        None => None,
+        _ => None,
     };
     for (path, why) in &cohort.excluded {
         let other_mode = other

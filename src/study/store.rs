@@ -374,31 +374,44 @@ impl Store {
     /// Every record file of the folder, read and checked, in name order. Links, FIFOs and
     /// devices are refused, and so are two records of one participant (both named).
     pub fn records(&self) -> Vec<(PathBuf, Result<Record, StoreError>)> {
+        self.record_files()
+            .into_iter()
+            .map(|f| {
+                let r = f.read();
+                (f.path, r)
+            })
+            .collect()
+    }
+
+    /// The record files of the folder, in name order, not yet read: a caller that reads them
+    /// one at a time holds one record at a time. Two files of one participant (names equal but
+    /// for case) are marked so that reading either gives [`StoreError::Duplicate`].
+    pub fn record_files(&self) -> Vec<RecordFile> {
         let Ok(entries) = fs::read_dir(&self.dir) else {
             return Vec::new();
         };
-        let mut found: Vec<(PathBuf, String)> = entries
+        let mut files: Vec<RecordFile> = entries
             .filter_map(|e| {
                 let name = e.ok()?.file_name().into_string().ok()?;
                 let stem = name.strip_suffix(".json")?;
-                (!name.starts_with('.')).then(|| (self.dir.join(&name), stem.to_string()))
+                (!name.starts_with('.')).then(|| RecordFile {
+                    path: self.dir.join(&name),
+                    id: stem.to_string(),
+                    twin: None,
+                })
             })
             .collect();
-        found.sort();
-        let mut out: Vec<(PathBuf, Result<Record, StoreError>)> = found
-            .iter()
-            .map(|(path, stem)| {
-                let r = read_record(path, Some(stem)).and_then(|r| {
-                    r.ok_or_else(|| StoreError::Unreadable {
-                        path: path.clone(),
-                        message: "it disappeared while the folder was read".into(),
-                    })
-                });
-                (path.clone(), r)
-            })
-            .collect();
-        mark_duplicates(&mut out);
-        out
+        files.sort_by(|a, b| a.path.cmp(&b.path));
+        let mut by_id: std::collections::HashMap<String, Vec<usize>> = Default::default();
+        for (i, f) in files.iter().enumerate() {
+            by_id.entry(f.id.to_ascii_lowercase()).or_default().push(i);
+        }
+        for same in by_id.into_values().filter(|v| v.len() > 1) {
+            for (n, &i) in same.iter().enumerate() {
+                files[i].twin = Some(files[same[(n + 1) % same.len()]].path.clone());
+            }
+        }
+        files
     }
 
     /// Picks the group of a new participant by block randomisation: the `n`th participant of
@@ -487,31 +500,31 @@ fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record>, StoreErr
     Ok(Some(record))
 }
 
-/// Two readable records of one participant (IDs equal but for case): both become errors that
-/// name the other file.
-fn mark_duplicates(out: &mut [(PathBuf, Result<Record, StoreError>)]) {
-    let mut by_id: std::collections::HashMap<String, Vec<usize>> = Default::default();
-    for (i, (_, r)) in out.iter().enumerate() {
-        if let Ok(r) = r {
-            by_id
-                .entry(r.participant.to_ascii_lowercase())
-                .or_default()
-                .push(i);
-        }
-    }
-    for same in by_id.into_values().filter(|v| v.len() > 1) {
-        for (n, &i) in same.iter().enumerate() {
-            let other = out[same[(n + 1) % same.len()]].0.clone();
-            let id = out[i]
-                .1
-                .as_ref()
-                .map_or_else(|_| String::new(), |r| r.participant.clone());
-            out[i].1 = Err(StoreError::Duplicate {
-                id,
-                path: out[i].0.clone(),
-                other,
+/// One record file of a sessions folder, listed but not read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The participant its name says it holds.
+    pub id: String,
+    /// Another file of the same participant, if there is one.
+    twin: Option<PathBuf>,
+}
+
+impl RecordFile {
+    /// Reads and checks the record.
+    pub fn read(&self) -> Result<Record, StoreError> {
+        if let Some(other) = &self.twin {
+            return Err(StoreError::Duplicate {
+                id: self.id.clone(),
+                path: self.path.clone(),
+                other: other.clone(),
             });
         }
+        read_record(&self.path, Some(&self.id))?.ok_or_else(|| StoreError::Unreadable {
+            path: self.path.clone(),
+            message: "it disappeared while the folder was read".into(),
+        })
     }
 }
 
