@@ -72,6 +72,21 @@ pub(crate) fn json_line(
     out.write_all(b"\n")
 }
 
+/// A progress bar on stderr for a long run, drawn only when stderr is a terminal (scripts and
+/// logs get nothing), at most a few times a second (cheap over SSH).
+pub(crate) fn progress(total: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(total),
+        indicatif::ProgressDrawTarget::stderr_with_hz(4),
+    );
+    let style = indicatif::ProgressStyle::with_template(&format!(
+        "{what} {{bar:40}} {{pos}}/{{len}} ({{eta}} left)"
+    ))
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
+}
+
 pub mod analyze;
 pub mod bench;
 pub mod design;

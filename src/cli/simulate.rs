@@ -109,23 +109,31 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    let records = rewardlab::simulate::simulate_cohort(
-        &protocol,
-        population,
-        args.per_group as usize,
-        args.seed,
-    );
-    if let Some(r) = records.iter().find(|r| store.path(&r.participant).exists()) {
+    let per_group = args.per_group as usize;
+    let taken = (1..=per_group)
+        .flat_map(|n| Group::ALL.map(|g| sim_id(&protocol.file.name, g, n)))
+        .find(|id| store.path(id).exists());
+    if let Some(id) = taken {
         bail!(
-            "{} already holds a record of {}: simulate into an empty folder",
-            args.out.display(),
-            r.participant
+            "{} already holds a record of {id}: simulate into an empty folder",
+            args.out.display()
         );
     }
-    rewardlab::simulate::save_all(&store, &lock, &records).map_err(anyhow::Error::msg)?;
+    let bar = super::progress(2 * per_group as u64, "simulating");
+    let made = rewardlab::simulate::simulate_each(
+        &protocol,
+        population,
+        per_group,
+        args.seed,
+        &|_, record| {
+            bar.inc(1);
+            store.save(&lock, &record).map_err(|e| e.to_string())
+        },
+    )
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
     note!(
-        "rewardlab simulate: {} records in {}",
-        records.len(),
+        "rewardlab simulate: {made} records in {}",
         args.out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -147,14 +155,18 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
         .map(super::OutputFile::create)
         .transpose()?;
     let sizes: Vec<usize> = args.per_group.iter().map(|&n| n as usize).collect();
-    let table = power::power(
+    let studies = (sizes.len() * args.cohorts as usize) as u64;
+    let bar = super::progress(studies, "simulated studies");
+    let table = power::power_with_progress(
         &protocol,
         population,
         &sizes,
         args.cohorts as usize,
         args.alpha,
         args.seed,
+        &|| bar.inc(1),
     );
+    bar.finish_and_clear();
     out!("{}", power::plain(&table));
     if let Some(json) = json_out {
         json.write(|file| power::json_lines(&table, file))?;

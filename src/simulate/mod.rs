@@ -108,39 +108,69 @@ pub fn simulate_cohort(
     per_group: usize,
     seed: u64,
 ) -> Vec<Record> {
+    let made = std::sync::Mutex::new(Vec::new());
+    simulate_each(protocol, population, per_group, seed, &|i, r| {
+        made.lock().expect("no thread panicked").push((i, r));
+        Ok(())
+    })
+    .expect("collecting never fails");
+    let mut made = made.into_inner().expect("no thread panicked");
+    made.sort_by_key(|(i, _)| *i);
+    made.into_iter().map(|(_, r)| r).collect()
+}
+
+/// Simulates the cohort of [`simulate_cohort`], handing each record (with its participant
+/// number) to `each` on the worker that made it, as soon as it is made, and keeping none: memory
+/// stays flat however large the cohort. Stops at the first error `each` returns; `Ok` holds how
+/// many records were made.
+pub fn simulate_each(
+    protocol: &Protocol,
+    population: Population,
+    per_group: usize,
+    seed: u64,
+    each: &(dyn Fn(usize, Record) -> Result<(), String> + Sync),
+) -> Result<usize, String> {
     let people = teachers(population, per_group, seed, &protocol.file.name);
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = people.len().div_ceil(workers).max(1);
+    let failed = std::sync::atomic::AtomicBool::new(false);
     std::thread::scope(|scope| {
         let handles: Vec<_> = people
             .chunks(chunk)
             .enumerate()
             .map(|(c, part)| {
-                scope.spawn(move || {
-                    part.iter()
-                        .enumerate()
-                        .map(|(k, (id, group, teacher))| {
-                            let mut teacher = teacher.clone();
-                            // Simulated clocks: a fixed base, one hour per participant.
-                            let start = SIMULATED_EPOCH_MS + ((c * chunk + k) as u64) * 3_600_000;
-                            run_session(
-                                protocol,
-                                id,
-                                *group,
-                                Assignment::Given,
-                                &mut teacher,
-                                start,
-                            )
-                        })
-                        .collect::<Vec<_>>()
+                let failed = &failed;
+                scope.spawn(move || -> Result<(), String> {
+                    for (k, (id, group, teacher)) in part.iter().enumerate() {
+                        if failed.load(std::sync::atomic::Ordering::Relaxed) {
+                            break;
+                        }
+                        let i = c * chunk + k;
+                        let mut teacher = teacher.clone();
+                        // Simulated clocks: a fixed base, one hour per participant.
+                        let start = SIMULATED_EPOCH_MS + (i as u64) * 3_600_000;
+                        let record = run_session(
+                            protocol,
+                            id,
+                            *group,
+                            Assignment::Given,
+                            &mut teacher,
+                            start,
+                        );
+                        if let Err(e) = each(i, record) {
+                            failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                            return Err(e);
+                        }
+                    }
+                    Ok(())
                 })
             })
             .collect();
         handles
             .into_iter()
-            .flat_map(|h| h.join().expect("simulation thread"))
-            .collect()
-    })
+            .try_for_each(|h| h.join().expect("simulation thread"))
+    })?;
+    Ok(people.len())
 }
 
 /// The clock simulated sessions start from (2024-01-01T00:00:00Z), so that records are

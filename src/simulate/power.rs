@@ -82,6 +82,19 @@ pub fn power(
     alpha: f64,
     seed: u64,
 ) -> Vec<PowerLine> {
+    power_with_progress(protocol, population, sizes, cohorts, alpha, seed, &|| {})
+}
+
+/// [`power`], calling `done` after each simulated study (for a progress bar).
+pub fn power_with_progress(
+    protocol: &Protocol,
+    population: Population,
+    sizes: &[usize],
+    cohorts: usize,
+    alpha: f64,
+    seed: u64,
+    done: &(dyn Fn() + Sync),
+) -> Vec<PowerLine> {
     let mut out = Vec::new();
     let mut seeds = ChaCha8Rng::seed_from_u64(seed);
     for &n in sizes {
@@ -98,6 +111,7 @@ pub fn power(
                             for (key, significant) in study(protocol, population, n, s, alpha) {
                                 *counts.entry(key).or_default() += usize::from(significant);
                             }
+                            done();
                         }
                         counts
                     })
