@@ -13,11 +13,21 @@ use crate::study::{Group, Protocol, Session, Store};
 
 /// Writes `n` complete records (noisy teachers) into `dir`.
 pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), String> {
+    write_records_from(dir, 0, n, seed)
+}
+
+/// Writes records `from..to` of the sequence [`write_records`] writes.
+pub fn write_records_from(
+    dir: &std::path::Path,
+    from: usize,
+    to: usize,
+    seed: u64,
+) -> Result<(), String> {
     let store = Store::open(dir).map_err(|e| e.to_string())?;
     let lock = store.lock_folder().map_err(|e| e.to_string())?;
     let protocol = Protocol::default_protocol();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    for i in 0..n {
+    for i in 0..to {
         let group = Group::ALL[i % 2];
         let noise = rng.random_range(2.0..15.0);
         let mut r = ChaCha8Rng::seed_from_u64(seed ^ i as u64);
@@ -25,6 +35,9 @@ pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), S
             let ideal = s.record().phases[phase].pairs[demo].ideal_reward;
             (ideal + r.random_range(-noise..noise)).clamp(-100.0, 0.0)
         };
+        if i < from {
+            continue;
+        }
         let record = run_session(
             &protocol,
             &format!("B{i:04}"),

@@ -10,7 +10,7 @@ use super::{Figure, Measure, median_of};
 use crate::eval;
 
 /// A P1-style dataset with noisy rewards, as one `eval` JSON line.
-fn dataset_line(rng: &mut ChaCha8Rng) -> String {
+pub(super) fn dataset_line(rng: &mut ChaCha8Rng) -> String {
     let skill = if rng.random_bool(0.5) { "S1" } else { "S2" };
     let pairs: Vec<String> = (0..8)
         .map(|_| {

@@ -62,7 +62,12 @@ fn temp_sessions(name: &str) -> std::path::PathBuf {
 
 /// Peak resident memory of this process so far, from /proc (Linux).
 fn peak_rss() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    peak_rss_of("self")
+}
+
+/// Peak resident memory of a process so far (`self` or a pid), from /proc (Linux).
+pub(super) fn peak_rss_of(pid: &str) -> Option<u64> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)

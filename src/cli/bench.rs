@@ -24,5 +24,12 @@ pub(crate) fn bench() -> anyhow::Result<ExitCode> {
             f.goal
         );
     }
+    outln!("\nhow time and peak memory grow with the work (one run each, as a child process):");
+    for s in rewardlab::bench::scale::scale_figures() {
+        let rss = s
+            .peak_rss
+            .map_or("?".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
+        outln!("{:<40} {:>9.2?}  peak {rss:>10}", s.name, s.time);
+    }
     Ok(ExitCode::SUCCESS)
 }
