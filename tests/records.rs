@@ -152,11 +152,13 @@ fn saving_forever() -> String {
 fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
-    let child: Child = headless(&sessions, "F2", &saving_forever(), &["--group", "control"])
+    let child = headless(&sessions, "F2", &saving_forever(), &["--group", "control"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+    // Killed if the test fails before it ends: it would save forever.
+    let child = common::Reaped(Some(child));
     let record = sessions.join("F2.json");
     wait_for("the first answer on disk", || {
         std::fs::read(&record)
@@ -169,7 +171,7 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
     wait_for("the temporary file's name to be free", || {
         std::fs::create_dir(sessions.join(".F2.json.tmp")).is_ok()
     });
-    let out = child.wait_with_output_deadline();
+    let out = child.into_inner().wait_with_output_deadline();
     assert_eq!(out.status.code(), Some(1), "exit 1 for a failed save");
     let err = stderr(&out);
     assert!(err.contains("saving failed"), "{err}");

@@ -223,7 +223,7 @@ fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
     // Each kill lands a different time after the first answer is on disk: in the middle of a
     // save as often as not, since every Enter saves.
     for (round, after_ms) in [0u64, 7, 50, 230].into_iter().enumerate() {
-        let mut child = rewardlab(&[
+        let child = rewardlab(&[
             "run",
             "--participant",
             "K9",
@@ -239,10 +239,12 @@ fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
+        // Killed on drop too: if the wait fails, it must not go on saving forever.
+        let mut child = common::Reaped(Some(child));
         wait_for_an_answer(&sessions, "K9");
         std::thread::sleep(Duration::from_millis(after_ms));
-        child.kill().unwrap(); // SIGKILL
-        child.wait().unwrap();
+        child.child().kill().unwrap(); // SIGKILL
+        child.child().wait().unwrap();
         let text = std::fs::read_to_string(sessions.join("K9.json")).unwrap();
         let r: rewardlab::study::Record = serde_json::from_str(&text)
             .unwrap_or_else(|e| panic!("round {round}: a torn record ({e})"));
@@ -301,13 +303,14 @@ fn sigterm_and_sighup_stop_cleanly_and_keep_the_answers() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+        let mut child = common::Reaped(Some(child));
         wait_for_an_answer(&sessions, "T1");
         let status = Command::new("kill")
-            .args([&format!("-{signal}"), &child.id().to_string()])
+            .args([&format!("-{signal}"), &child.child().id().to_string()])
             .status()
             .unwrap();
         assert!(status.success());
-        let out = child.wait_with_output().unwrap();
+        let out = child.into_inner().wait_with_output().unwrap();
         assert!(out.status.success(), "a clean exit on SIG{signal}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains("stopped by a signal"), "{stderr}");

@@ -140,3 +140,28 @@ impl AsRef<std::ffi::OsStr> for Temp {
         self.0.path().as_os_str()
     }
 }
+
+/// A child process that is killed when dropped, so that a test that fails while its child runs
+/// (a session saving forever, say) leaves nothing behind eating a core.
+pub struct Reaped(pub Option<std::process::Child>);
+
+impl Reaped {
+    /// The child, for `id()` and `kill()`.
+    pub fn child(&mut self) -> &mut std::process::Child {
+        self.0.as_mut().expect("not yet waited for")
+    }
+
+    /// Gives up the guard: the caller waits for the child itself.
+    pub fn into_inner(mut self) -> std::process::Child {
+        self.0.take().expect("not yet waited for")
+    }
+}
+
+impl Drop for Reaped {
+    fn drop(&mut self) {
+        if let Some(c) = self.0.as_mut() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
