@@ -139,34 +139,70 @@ pub(crate) fn interactive(
     let mut terminal = ratatui::try_init().context(
         "cannot open the terminal: run rewardlab in a terminal of at least 80×24 (over SSH, connect with `ssh -t`), or play a key script with --keys FILE --headless",
     )?;
+    quiet_panic_hook();
     if let Some(id) = participant
         && let Err(e) = app::open_given(ctx, id, model)
     {
-        ratatui::restore();
+        restore();
         return Err(anyhow::Error::msg(e));
     }
     // Mouse reporting is optional: a terminal without it still works with the keys.
     let _ = execute!(io::stdout(), event::EnableMouseCapture);
     let result = app::run(&mut terminal, events, ctx, model);
     let _ = execute!(io::stdout(), event::DisableMouseCapture);
-    ratatui::restore();
+    restore();
     Ok(result?)
 }
 
-/// Makes sure a signal ends the program. The loop notices the signal within half a second and
-/// leaves cleanly; but when the terminal has gone away (a dropped SSH connection), crossterm's
-/// read can spin on end-of-file and never return to the loop, so after a grace period this
-/// thread restores what it can and exits. Every confirmed reward is already on disk, and a save
+/// Restores the terminal if it can. ratatui's own `restore` reports a failure with `eprintln!`,
+/// which panics when stderr is the terminal that went away (a dropped SSH connection), and a
+/// panic there, inside the panic hook, aborts the program.
+fn restore() {
+    let _ = ratatui::try_restore();
+}
+
+/// Replaces ratatui's panic hook (which calls its panicking `restore`) with one that restores
+/// the terminal and reports the panic without ever panicking itself.
+fn quiet_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        restore();
+        use std::io::Write as _;
+        let _ = writeln!(io::stderr(), "rewardlab: internal error: {info}");
+    }));
+}
+
+/// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
+/// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
+/// crossterm's read spins on end-of-file and never returns to the loop, so this thread exits:
+/// at once when it sees the terminal gone, after a grace period after a signal. Every confirmed reward is already on disk, and a save
 /// cut short leaves the previous whole record (the store's rename protocol).
 pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
+    // Asked here, before the session opens, while the terminal is surely there.
+    let mut answered = ratatui::crossterm::terminal::window_size().is_ok();
     std::thread::spawn(move || {
+        let mut gone = false;
         while !stop.load(std::sync::atomic::Ordering::Relaxed) {
             std::thread::sleep(std::time::Duration::from_millis(100));
+            // A hung-up terminal answers every query with an error (after answering before:
+            // a terminal that never tells its size is not taken for a dropped one). crossterm's
+            // reader then spins on end-of-file inside its own loop and never returns, so end here.
+            let ok = ratatui::crossterm::terminal::window_size().is_ok();
+            if answered && !ok {
+                gone = true;
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+            answered |= ok;
         }
-        std::thread::sleep(std::time::Duration::from_millis(1500));
+        if !gone {
+            std::thread::sleep(std::time::Duration::from_millis(1500));
+        }
         let _ = execute!(io::stdout(), event::DisableMouseCapture);
-        ratatui::restore();
-        note!("rewardlab: stopped by a signal; every confirmed reward is saved");
+        restore();
+        if gone {
+            note!("rewardlab: the terminal went away; every confirmed reward is saved");
+        } else {
+            note!("rewardlab: stopped by a signal; every confirmed reward is saved");
+        }
         std::process::exit(0);
     });
 }
