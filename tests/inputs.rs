@@ -289,3 +289,48 @@ fn a_results_file_that_cannot_be_written_is_named() {
     let err = text(&out.stderr);
     assert!(err.contains("cannot write /dev/full"), "{err}");
 }
+
+#[test]
+fn diagnose_reads_the_file_it_is_given_whatever_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = dir.path().join("sim");
+    let out = rewardlab()
+        .args([
+            "simulate",
+            "--per-group",
+            "1",
+            "--out",
+            sim.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // A backup under a name that is no participant ID, and no `<stem>.json` beside it.
+    let backup = dir.path().join("my record.bak");
+    std::fs::copy(sim.join("sim-rewards-t0001.json"), &backup).unwrap();
+    let out = rewardlab()
+        .args(["diagnose", backup.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("sim-rewards-t0001"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+#[test]
+fn a_sessions_folder_error_says_its_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let out = rewardlab()
+        .args(["run", "--participant", "X", "--sessions"])
+        .arg(file.join("s"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
+}

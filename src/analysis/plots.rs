@@ -60,11 +60,17 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: &str, path: &Path) -> Result<(
             })
         })
         .collect();
+    // plotters never finishes an axis whose end is not a finite f32: keep the values, and the
+    // axis, finite.
+    let series: Vec<(String, Vec<f64>)> = series
+        .into_iter()
+        .map(|(l, v)| (l, v.into_iter().filter(|x| x.is_finite()).collect()))
+        .collect();
     let top = series
         .iter()
         .flat_map(|(_, v)| v.iter().copied())
         .fold(0.0f64, f64::max)
-        .max(1e-9)
+        .clamp(1e-9, 1e30)
         * 1.1;
     let labels: Vec<String> = series.iter().map(|(l, _)| l.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
