@@ -89,13 +89,11 @@ fn kind_of(meta: &std::fs::Metadata) -> &'static str {
     }
 }
 
-/// Opens an existing regular file for reading, without following a link and without blocking
-/// on a FIFO (opened non-blocking, then refused by its type).
-pub fn open_regular(path: &Path) -> Result<File, ReadError> {
-    let mut o = OpenOptions::new();
-    o.read(true);
-    no_follow(&mut o, true);
-    let file = o.open(path).map_err(|e| {
+/// Opens with `options`, never through a link and never blocking on a FIFO, and keeps the file
+/// only if it is a regular one.
+fn open_checked(options: &mut OpenOptions, path: &Path) -> Result<File, ReadError> {
+    no_follow(options, true);
+    let file = options.open(path).map_err(|e| {
         if is_link_error(&e) {
             ReadError::Link
         } else {
@@ -107,6 +105,12 @@ pub fn open_regular(path: &Path) -> Result<File, ReadError> {
         return Err(ReadError::NotRegular(kind_of(&meta)));
     }
     Ok(file)
+}
+
+/// Opens an existing regular file for reading, without following a link and without blocking
+/// on a FIFO (opened non-blocking, then refused by its type).
+pub fn open_regular(path: &Path) -> Result<File, ReadError> {
+    open_checked(OpenOptions::new().read(true), path)
 }
 
 /// Reads a whole regular file of at most `limit` bytes.
@@ -136,26 +140,14 @@ pub fn create_new(path: &Path) -> io::Result<File> {
 
 /// Opens or creates a lock file: never through a link, never a FIFO or a device.
 pub fn open_lock_file(path: &Path) -> Result<File, ReadError> {
-    let mut o = OpenOptions::new();
-    o.read(true).write(true).create(true).truncate(false);
-    no_follow(&mut o, true);
-    let file = o.open(path).map_err(|e| {
-        if is_link_error(&e) {
-            ReadError::Link
-        } else {
-            ReadError::Io(e)
-        }
-    })?;
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(ReadError::NotRegular(kind_of(&meta)));
-    }
-    Ok(file)
-}
-
-/// Whether `path` is itself a symbolic link (not followed).
-pub fn is_link(path: &Path) -> bool {
-    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink())
+    open_checked(
+        OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false),
+        path,
+    )
 }
 
 #[cfg(test)]

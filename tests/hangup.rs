@@ -5,16 +5,11 @@
 
 #![cfg(target_os = "linux")]
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+mod common;
 
-fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while !cond() {
-        assert!(Instant::now() < deadline, "timed out waiting for {what}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
+use std::process::{Command, Stdio};
+
+use common::wait_for;
 
 #[test]
 fn a_terminal_that_goes_away_ends_the_session_cleanly() {

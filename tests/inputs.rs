@@ -3,10 +3,14 @@
 //! closed and full output streams end the program with a message, not a panic; FIFOs, devices
 //! and links are refused without blocking.
 
+mod common;
+
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use common::wait_with_deadline;
 
 fn rewardlab() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rewardlab"))
@@ -29,18 +33,6 @@ fn eval_stdin(input: &[u8]) -> Output {
     let out = wait_with_deadline(child);
     writer.join().unwrap();
     out
-}
-
-fn wait_with_deadline(mut child: std::process::Child) -> Output {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while child.try_wait().unwrap().is_none() {
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            panic!("no answer within a minute: a hang");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    child.wait_with_output().unwrap()
 }
 
 fn text(b: &[u8]) -> String {

@@ -6,10 +6,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Output, Stdio};
 
-use common::{complete_session, context};
+use common::{complete_session, context, wait_for, wait_with_deadline};
 use rewardlab::study::record::Status;
 use rewardlab::study::{Group, Protocol, Record, Store};
 
@@ -34,15 +33,6 @@ fn headless(sessions: &Path, id: &str, keys: &str, extra: &[&str]) -> Command {
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Waits for `cond`, polling, for at most a minute (a busy machine is slow, not stuck).
-fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while !cond() {
-        assert!(Instant::now() < deadline, "timed out waiting for {what}");
-        std::thread::sleep(Duration::from_millis(20));
-    }
 }
 
 /// A complete record of participant `id` in `dir`, saved the way the program saves.
@@ -171,7 +161,7 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
     wait_for("the temporary file's name to be free", || {
         std::fs::create_dir(sessions.join(".F2.json.tmp")).is_ok()
     });
-    let out = child.into_inner().wait_with_output_deadline();
+    let out = wait_with_deadline(child.into_inner());
     assert_eq!(out.status.code(), Some(1), "exit 1 for a failed save");
     let err = stderr(&out);
     assert!(err.contains("saving failed"), "{err}");
@@ -183,25 +173,6 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
         "the last line says what is on disk: {last}"
     );
     assert!(last.contains("0 of 9 parts done"), "{last}");
-}
-
-trait WaitDeadline {
-    fn wait_with_output_deadline(self) -> Output;
-}
-
-impl WaitDeadline for Child {
-    /// Waits for the process, killing it after a minute so that a hang fails the test.
-    fn wait_with_output_deadline(mut self) -> Output {
-        let deadline = Instant::now() + Duration::from_secs(60);
-        while self.try_wait().unwrap().is_none() {
-            if Instant::now() > deadline {
-                let _ = self.kill();
-                panic!("the process did not stop after its save failed");
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        self.wait_with_output().unwrap()
-    }
 }
 
 #[test]
