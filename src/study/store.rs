@@ -13,7 +13,6 @@ use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
-use super::check::{self, RecordError};
 use super::protocol::{Group, Protocol};
 use super::record::{Assignment, Record};
 use crate::safe_file::{self, MAX_RECORD_BYTES, ReadError};
@@ -31,118 +30,6 @@ const LOCK_RETRY: Duration = Duration::from_millis(300);
 const FOLDER_LOCK_WAIT: Duration = Duration::from_secs(10);
 /// The folder lock's file name (a dot inside: no participant's lock can have it).
 const FOLDER_LOCK: &str = ".rewardlab.folder.lock";
-
-/// What went wrong with the sessions folder or a record.
-#[derive(Debug, thiserror::Error)]
-pub enum StoreError {
-    /// The participant ID is not acceptable.
-    #[error(
-        "participant ID {0:?} is not allowed: use 1 to 32 letters, digits, '-' or '_', not starting with '-' (no spaces, dots or slashes)"
-    )]
-    BadId(String),
-    /// The folder cannot be created or written.
-    #[error(
-        "the sessions folder {path} cannot be written ({cause}); check that it exists, that this user may write to it and that the disk has room, or choose another with --sessions"
-    )]
-    NotWritable {
-        /// The folder.
-        path: PathBuf,
-        /// Why.
-        cause: io::Error,
-    },
-    /// Another process has this participant open.
-    #[error(
-        "participant {0} is open in another rewardlab right now; close that one first (two at once would corrupt the record)"
-    )]
-    Locked(String),
-    /// A lock file is a link, a FIFO or a device.
-    #[error(
-        "the lock file {path} cannot be used: {cause}; remove it (no rewardlab makes such a file)"
-    )]
-    BadLockFile {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        cause: ReadError,
-    },
-    /// Another process kept the folder lock too long.
-    #[error(
-        "another rewardlab has held the sessions folder {0} for over 10 s while assigning a group; try again, or look for a stopped rewardlab"
-    )]
-    Busy(PathBuf),
-    /// A record could not be read or parsed.
-    #[error("cannot read the record {path}: {message}; it is left untouched")]
-    Unreadable {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        message: String,
-    },
-    /// A record that fails its check.
-    #[error("the record {path} is refused: {cause}; it is left untouched")]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        cause: RecordError,
-    },
-    /// A record whose participant is not its file's name (a copy, or an edit).
-    #[error(
-        "the record {path} belongs to participant {inside:?}, not to its file's name; it is left untouched (restore the original file name, or move it out of the folder)"
-    )]
-    WrongParticipant {
-        /// The file.
-        path: PathBuf,
-        /// The participant inside.
-        inside: String,
-    },
-    /// Two records of one participant (IDs that differ only in case count as one).
-    #[error(
-        "participant {id:?} has two records, {path} and {other}; keep the right one and move the other out of the folder"
-    )]
-    Duplicate {
-        /// The participant.
-        id: String,
-        /// This file.
-        path: PathBuf,
-        /// The other file.
-        other: PathBuf,
-    },
-    /// Another spelling of an ID already in the folder.
-    #[error(
-        "participant ID {id:?} is taken as {existing:?} (IDs that differ only in upper and lower case are the same participant); type {existing:?} to resume that session"
-    )]
-    OtherSpelling {
-        /// The ID typed.
-        id: String,
-        /// The one in the folder.
-        existing: String,
-    },
-    /// Saving failed.
-    #[error("could not save {path}: {cause}")]
-    Save {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        cause: io::Error,
-    },
-}
-
-/// Checks a participant ID: letters, digits, `-`, `_`, at most [`MAX_ID_LEN`], not starting with
-/// `-` (it would read as an option).
-pub fn validate_id(id: &str) -> Result<(), StoreError> {
-    let ok = !id.is_empty()
-        && id.len() <= MAX_ID_LEN
-        && !id.starts_with('-')
-        && id
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    if ok {
-        Ok(())
-    } else {
-        Err(StoreError::BadId(id.to_string()))
-    }
-}
 
 /// What a lock holds.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -462,71 +349,12 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     order[position % block_size]
 }
 
-/// Reads, parses and checks a record file given by name (not necessarily `<ID>.json` of a
-/// sessions folder: a copy, a backup).
-pub fn read_file(path: &Path) -> Result<Record, StoreError> {
-    read_record(path, None)?.ok_or_else(|| StoreError::Unreadable {
-        path: path.to_path_buf(),
-        message: "there is no such file".into(),
-    })
-}
+mod error;
+mod read;
 
-/// Reads, parses and checks the record at `path`, which must be participant `id`'s when `id` is
-/// given; `None` when there is no such file.
-fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record>, StoreError> {
-    let unreadable = |message: String| StoreError::Unreadable {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = match safe_file::read_text(path, MAX_RECORD_BYTES) {
-        Ok(text) => text,
-        Err(e) if e.is_not_found() => return Ok(None),
-        Err(e) => return Err(unreadable(e.to_string())),
-    };
-    let mut json = serde_json::Deserializer::from_str(&text);
-    let record: Record = serde_path_to_error::deserialize(&mut json)
-        .map_err(|e| unreadable(format!("field `{}`: {}", e.path(), e.inner())))?;
-    json.end().map_err(|e| unreadable(e.to_string()))?;
-    if id.is_some_and(|id| record.participant != id) {
-        return Err(StoreError::WrongParticipant {
-            path: path.to_path_buf(),
-            inside: record.participant,
-        });
-    }
-    check::check(&record).map_err(|cause| StoreError::Invalid {
-        path: path.to_path_buf(),
-        cause,
-    })?;
-    Ok(Some(record))
-}
-
-/// One record file of a sessions folder, listed but not read.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct RecordFile {
-    /// The file.
-    pub path: PathBuf,
-    /// The participant its name says it holds.
-    pub id: String,
-    /// Another file of the same participant, if there is one.
-    twin: Option<PathBuf>,
-}
-
-impl RecordFile {
-    /// Reads and checks the record.
-    pub fn read(&self) -> Result<Record, StoreError> {
-        if let Some(other) = &self.twin {
-            return Err(StoreError::Duplicate {
-                id: self.id.clone(),
-                path: self.path.clone(),
-                other: other.clone(),
-            });
-        }
-        read_record(&self.path, Some(&self.id))?.ok_or_else(|| StoreError::Unreadable {
-            path: self.path.clone(),
-            message: "it disappeared while the folder was read".into(),
-        })
-    }
-}
+pub use error::{StoreError, validate_id};
+use read::read_record;
+pub use read::{RecordFile, read_file};
 
 #[cfg(test)]
 mod tests;

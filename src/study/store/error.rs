@@ -1,0 +1,120 @@
+//! What can go wrong with the sessions folder or a record, and the participant ID rule.
+
+use std::io;
+use std::path::PathBuf;
+
+use super::MAX_ID_LEN;
+use crate::safe_file::ReadError;
+use crate::study::check::RecordError;
+
+/// What went wrong with the sessions folder or a record.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The participant ID is not acceptable.
+    #[error(
+        "participant ID {0:?} is not allowed: use 1 to 32 letters, digits, '-' or '_', not starting with '-' (no spaces, dots or slashes)"
+    )]
+    BadId(String),
+    /// The folder cannot be created or written.
+    #[error(
+        "the sessions folder {path} cannot be written ({cause}); check that it exists, that this user may write to it and that the disk has room, or choose another with --sessions"
+    )]
+    NotWritable {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        cause: io::Error,
+    },
+    /// Another process has this participant open.
+    #[error(
+        "participant {0} is open in another rewardlab right now; close that one first (two at once would corrupt the record)"
+    )]
+    Locked(String),
+    /// A lock file is a link, a FIFO or a device.
+    #[error(
+        "the lock file {path} cannot be used: {cause}; remove it (no rewardlab makes such a file)"
+    )]
+    BadLockFile {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: ReadError,
+    },
+    /// Another process kept the folder lock too long.
+    #[error(
+        "another rewardlab has held the sessions folder {0} for over 10 s while assigning a group; try again, or look for a stopped rewardlab"
+    )]
+    Busy(PathBuf),
+    /// A record could not be read or parsed.
+    #[error("cannot read the record {path}: {message}; it is left untouched")]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// A record that fails its check.
+    #[error("the record {path} is refused: {cause}; it is left untouched")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: RecordError,
+    },
+    /// A record whose participant is not its file's name (a copy, or an edit).
+    #[error(
+        "the record {path} belongs to participant {inside:?}, not to its file's name; it is left untouched (restore the original file name, or move it out of the folder)"
+    )]
+    WrongParticipant {
+        /// The file.
+        path: PathBuf,
+        /// The participant inside.
+        inside: String,
+    },
+    /// Two records of one participant (IDs that differ only in case count as one).
+    #[error(
+        "participant {id:?} has two records, {path} and {other}; keep the right one and move the other out of the folder"
+    )]
+    Duplicate {
+        /// The participant.
+        id: String,
+        /// This file.
+        path: PathBuf,
+        /// The other file.
+        other: PathBuf,
+    },
+    /// Another spelling of an ID already in the folder.
+    #[error(
+        "participant ID {id:?} is taken as {existing:?} (IDs that differ only in upper and lower case are the same participant); type {existing:?} to resume that session"
+    )]
+    OtherSpelling {
+        /// The ID typed.
+        id: String,
+        /// The one in the folder.
+        existing: String,
+    },
+    /// Saving failed.
+    #[error("could not save {path}: {cause}")]
+    Save {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: io::Error,
+    },
+}
+
+/// Checks a participant ID: letters, digits, `-`, `_`, at most [`MAX_ID_LEN`], not starting with
+/// `-` (it would read as an option).
+pub fn validate_id(id: &str) -> Result<(), StoreError> {
+    let ok = !id.is_empty()
+        && id.len() <= MAX_ID_LEN
+        && !id.starts_with('-')
+        && id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(StoreError::BadId(id.to_string()))
+    }
+}

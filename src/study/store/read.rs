@@ -1,0 +1,75 @@
+//! Reading records: a file opened without following a link, bounded in size, parsed with the
+//! path of a bad field, refused when it names another participant, and checked whole.
+
+use std::path::{Path, PathBuf};
+
+use super::StoreError;
+use crate::safe_file::{self, MAX_RECORD_BYTES};
+use crate::study::check;
+use crate::study::record::Record;
+
+/// Reads, parses and checks a record file given by name (not necessarily `<ID>.json` of a
+/// sessions folder: a copy, a backup).
+pub fn read_file(path: &Path) -> Result<Record, StoreError> {
+    read_record(path, None)?.ok_or_else(|| StoreError::Unreadable {
+        path: path.to_path_buf(),
+        message: "there is no such file".into(),
+    })
+}
+
+/// Reads, parses and checks the record at `path`, which must be participant `id`'s when `id` is
+/// given; `None` when there is no such file.
+pub(super) fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record>, StoreError> {
+    let unreadable = |message: String| StoreError::Unreadable {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = match safe_file::read_text(path, MAX_RECORD_BYTES) {
+        Ok(text) => text,
+        Err(e) if e.is_not_found() => return Ok(None),
+        Err(e) => return Err(unreadable(e.to_string())),
+    };
+    let mut json = serde_json::Deserializer::from_str(&text);
+    let record: Record = serde_path_to_error::deserialize(&mut json)
+        .map_err(|e| unreadable(format!("field `{}`: {}", e.path(), e.inner())))?;
+    json.end().map_err(|e| unreadable(e.to_string()))?;
+    if id.is_some_and(|id| record.participant != id) {
+        return Err(StoreError::WrongParticipant {
+            path: path.to_path_buf(),
+            inside: record.participant,
+        });
+    }
+    check::check(&record).map_err(|cause| StoreError::Invalid {
+        path: path.to_path_buf(),
+        cause,
+    })?;
+    Ok(Some(record))
+}
+
+/// One record file of a sessions folder, listed but not read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The participant its name says it holds.
+    pub id: String,
+    /// Another file of the same participant, if there is one.
+    pub(super) twin: Option<PathBuf>,
+}
+
+impl RecordFile {
+    /// Reads and checks the record.
+    pub fn read(&self) -> Result<Record, StoreError> {
+        if let Some(other) = &self.twin {
+            return Err(StoreError::Duplicate {
+                id: self.id.clone(),
+                path: self.path.clone(),
+                other: other.clone(),
+            });
+        }
+        read_record(&self.path, Some(&self.id))?.ok_or_else(|| StoreError::Unreadable {
+            path: self.path.clone(),
+            message: "it disappeared while the folder was read".into(),
+        })
+    }
+}
