@@ -76,7 +76,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
             assert_eq!(robot.planned.len(), 100);
             assert_eq!(robot.planned[0], result.robot_start);
         }
-        // Training phases learn from every training pair so far (study.md's choice).
+        // Training phases learn from every training pair so far (docs/study-design.md's choice).
         let learnt_from = &record.phases[4].result.as_ref().unwrap().learnt_from;
         assert_eq!(learnt_from, &["P3", "P4", "P5"]);
         assert_eq!(

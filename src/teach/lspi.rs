@@ -1,5 +1,5 @@
 //! The robot's learner: least-squares policy iteration (LSTDQ with an SVD pseudo-inverse) over 8
-//! quadratic features, and the greedy per-axis policy it improves to (spec/math.md §Learner).
+//! quadratic features, and the greedy per-axis policy it improves to (docs/learner.md, "LSPI").
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
@@ -157,7 +157,7 @@ pub(crate) fn features(r: Vector2<f64>, u: Action) -> Features {
     ])
 }
 
-/// Runs LSPI on the pairs of a skill (spec/math.md §Learner, steps 1–4).
+/// Runs LSPI on the pairs of a skill (docs/learner.md, "LSPI", steps 1–4).
 pub fn learn(skill: &Skill, pairs: &[Pair]) -> LspiResult {
     learn_with(skill, pairs, true)
 }

@@ -1,4 +1,4 @@
-//! The mathematics of the study (spec/math.md): skills, the ideal policy, the LSPI learner,
+//! The mathematics of the study (docs/learner.md): skills, the ideal policy, the LSPI learner,
 //! rollouts and the metrics. Pure functions over numbers: no I/O, no screen, no files.
 
 pub mod design;

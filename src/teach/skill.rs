@@ -6,11 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use super::{Action, State};
 
-/// Default weight of the state and action costs, `β` (spec/math.md).
+/// Default weight of the state and action costs, `β` (docs/learner.md).
 pub const DEFAULT_BETA: f64 = 0.01;
-/// Default weight of the direction along a target line, `ε` (spec/math.md).
+/// Default weight of the direction along a target line, `ε` (docs/learner.md).
 pub const DEFAULT_EPSILON: f64 = 1e-15;
-/// Default discount factor, `γ` (spec/math.md).
+/// Default discount factor, `γ` (docs/learner.md).
 pub const DEFAULT_GAMMA: f64 = 0.9;
 /// Largest `β` accepted: 10⁵ times the paper's, and far below where the features of a 140 mm
 /// workspace would overflow.

@@ -1,5 +1,5 @@
 //! An emulated uArm Swift Pro firmware on the master end of a pseudo-terminal pair, speaking the
-//! protocol of spec/uarm.md in the V4 or V3 style, with faults on demand.
+//! protocol of docs/uarm.md in the V4 or V3 style, with faults on demand.
 
 #![allow(dead_code)]
 

@@ -1,4 +1,4 @@
-//! Framing and parsing against the protocol as spec/uarm.md describes it.
+//! Framing and parsing against the protocol as docs/uarm.md describes it.
 
 use super::*;
 

@@ -1,4 +1,4 @@
-//! The default protocol against study.md's table, and refusals of bad protocol files.
+//! The default protocol against docs/study-design.md's table, and refusals of bad protocol files.
 
 use super::*;
 use crate::teach::{self, Pair};
@@ -92,7 +92,7 @@ fn curriculum_ranks_are_those_study_md_states() {
     assert_eq!(rank(&["P4"]), 4);
     assert_eq!(rank(&["P5"]), 3);
     assert_eq!(rank(&["P6"]), 3);
-    // study.md's example design reaches 6 here; with P4's state at (40, 0), off P3's ring,
+    // the paper's example design reaches 6 here; with P4's state at (40, 0), off P3's ring,
     // the two phases share less and reach 7. Still short of 8, as the point of accumulating is.
     assert_eq!(rank(&["P3", "P4"]), 7);
     assert_eq!(rank(&["P3", "P4", "P5"]), 8);
