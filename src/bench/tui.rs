@@ -16,7 +16,7 @@ use crate::robot::sim::SimRobot;
 use crate::study::record::Assignment;
 use crate::study::{Group, Protocol, Session, Store};
 use crate::tui::action::Action;
-use crate::tui::app::{self, Context, Events, ScriptEvents};
+use crate::tui::app::{self, Context, Events, RunOptions, ScriptEvents};
 use crate::tui::update::{Model, Screen, update};
 
 /// Counts the bytes a backend sends to the terminal.
@@ -83,13 +83,15 @@ fn cpu_time() -> Option<Duration> {
 }
 
 fn context(dir: &std::path::Path) -> Context {
+    let options = RunOptions {
+        group: Some(Group::Target),
+        headless: true,
+        ..RunOptions::new(Protocol::default_protocol())
+    };
     Context::new(
         Store::open(dir).expect("a temporary folder"),
-        Protocol::default_protocol(),
-        false,
-        Some(Group::Target),
+        options,
         Box::new(SimRobot::default()),
-        true,
         Arc::new(AtomicBool::new(false)),
     )
 }

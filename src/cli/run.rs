@@ -16,7 +16,7 @@ use rewardlab::robot::sim::SimRobot;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
-use rewardlab::tui::app::{self, Context, Events, Exit, ScriptEvents, TerminalEvents};
+use rewardlab::tui::app::{self, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
 use rewardlab::tui::update::{Model, Screen};
 
 use super::robot::CalibrationArgs;
@@ -84,16 +84,13 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         GroupArg::Target => Group::Target,
         GroupArg::Control => Group::Control,
     });
-    let protocol_given = args.protocol.is_some();
-    let mut ctx = Context::new(
-        store,
+    let options = RunOptions {
         protocol,
-        protocol_given,
+        protocol_given: args.protocol.is_some(),
         group,
-        robot,
-        args.headless,
-        stop,
-    );
+        headless: args.headless,
+    };
+    let mut ctx = Context::new(store, options, robot, stop);
     let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
     let mut model = Model::new(
         Screen::IdEntry {

@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod engine;
+pub mod open;
 pub mod outcome;
 pub mod protocol;
 pub mod record;

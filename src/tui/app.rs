@@ -17,10 +17,9 @@ use super::ui;
 use super::update::{AppEffect, Model, Overlay, Screen, update};
 use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
-use crate::study::record::Assignment;
-use crate::study::store::{self, Lock, validate_id};
+use crate::study::open::OpenRequest;
+use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Session, Stage, Store};
-use crate::text::printable;
 
 /// Where events come from.
 pub trait Events {
@@ -100,18 +99,45 @@ pub struct Context {
     pub save_error: Option<String>,
 }
 
+/// How a run was asked for on the command line.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The protocol for new sessions.
+    pub protocol: Protocol,
+    /// Whether `--protocol` was given (a resumed session must then match it).
+    pub protocol_given: bool,
+    /// The group given, if any.
+    pub group: Option<Group>,
+    /// Draw nothing, finish animations at once, and exit when the session is done.
+    pub headless: bool,
+}
+
+impl RunOptions {
+    /// The default protocol, no group, on a terminal.
+    pub fn new(protocol: Protocol) -> RunOptions {
+        RunOptions {
+            protocol,
+            protocol_given: false,
+            group: None,
+            headless: false,
+        }
+    }
+}
+
 impl Context {
     /// A context with the robot given, idle.
-    #[allow(clippy::too_many_arguments)]
     pub fn new(
         store: Store,
-        protocol: Protocol,
-        protocol_given: bool,
-        group: Option<Group>,
+        options: RunOptions,
         robot: Box<dyn Robot>,
-        headless: bool,
         stop: Arc<AtomicBool>,
     ) -> Context {
+        let RunOptions {
+            protocol,
+            protocol_given,
+            group,
+            headless,
+        } = options;
         Context {
             store,
             protocol,
@@ -322,75 +348,23 @@ fn save(ctx: &mut Context, model: &mut Model) -> bool {
     }
 }
 
-/// Creates or resumes a participant's session: ID checked, record locked, a finished one never
-/// reopened, an unfinished one resumed where it stopped. The session is on disk before it is
-/// returned: its first save is part of opening it.
+/// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
+/// holding its lock from then on.
 pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::Effect>), String> {
-    validate_id(id).map_err(|e| e.to_string())?;
     // One participant at a time per process: let go of any earlier one first.
     ctx.lock = None;
-    let lock = ctx.store.lock(id).map_err(|e| e.to_string())?;
     let robot = ctx.robot_name();
-    let now = now_ms();
-    let existing = ctx.store.load(id).map_err(|e| e.to_string())?;
-    if let Some(record) = &existing {
-        check_resumable(ctx, id, record)?;
-    }
-    let opened = match existing {
-        // A record with no answer whose group was drawn is not started yet: it is drawn again
-        // with the others, so that it never holds a block position nobody uses.
-        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
-            let opened = Session::resume(record, &robot, now)
-                .map_err(|e| format!("participant {id}: {e}"))?;
-            // The new sitting is on disk before anything else happens.
-            ctx.store
-                .save(&lock, opened.0.record())
-                .map_err(|e| e.to_string())?;
-            opened
-        }
-        unstarted => {
-            let protocol = match unstarted {
-                Some(record) => Protocol::build(record.protocol).map_err(|e| e.to_string())?,
-                None => ctx.protocol.clone(),
-            };
-            let folder = ctx.store.lock_folder().map_err(|e| e.to_string())?;
-            let (group, assignment) = match ctx.group {
-                Some(g) => (g, Assignment::Given),
-                None => ctx.store.balanced_group(&protocol, id),
-            };
-            let s = Session::new(protocol, id, group, assignment, &robot, now);
-            ctx.store
-                .save(&lock, s.record())
-                .map_err(|e| e.to_string())?;
-            drop(folder);
-            (s, vec![])
-        }
+    let request = OpenRequest {
+        id,
+        protocol: &ctx.protocol,
+        protocol_given: ctx.protocol_given,
+        group: ctx.group,
+        robot: &robot,
+        now_ms: now_ms(),
     };
-    ctx.lock = Some(lock);
-    Ok(opened)
-}
-
-/// A recorded session may go on: not finished, and run with the protocol and group asked for.
-fn check_resumable(ctx: &Context, id: &str, record: &crate::study::Record) -> Result<(), String> {
-    if record.status == crate::study::record::Status::Complete {
-        return Err(format!(
-            "participant {id} has already finished; a finished session is never reopened or overwritten (use another ID for a new session)"
-        ));
-    }
-    if ctx.protocol_given && record.protocol != ctx.protocol.file {
-        return Err(format!(
-            "participant {id} started with protocol `{}`, not the one given; resume without --protocol, or use another ID",
-            printable(&record.protocol.name)
-        ));
-    }
-    if let Some(g) = ctx.group.filter(|&g| g != record.group) {
-        return Err(format!(
-            "participant {id} is in the {} group, not {}; resume without --group",
-            record.group.name(),
-            g.name()
-        ));
-    }
-    Ok(())
+    let opened = crate::study::open::open(&ctx.store, request).map_err(|e| e.to_string())?;
+    ctx.lock = Some(opened.lock);
+    Ok((opened.session, opened.effects))
 }
 
 /// Tells the session and the screen what the robot is.

@@ -10,7 +10,7 @@ use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::study::{Group, Protocol, Record, Store};
-use rewardlab::tui::app::{self, Context, Exit, ScriptEvents};
+use rewardlab::tui::app::{self, Context, Exit, RunOptions, ScriptEvents};
 use rewardlab::tui::script;
 use rewardlab::tui::update::{Model, Screen};
 
@@ -23,13 +23,15 @@ pub struct Run {
 }
 
 pub fn context(dir: &Path, group: Option<Group>) -> Context {
+    let options = RunOptions {
+        group,
+        headless: true,
+        ..RunOptions::new(Protocol::default_protocol())
+    };
     Context::new(
         Store::open(dir).unwrap(),
-        Protocol::default_protocol(),
-        false,
-        group,
+        options,
         Box::new(SimRobot::default()),
-        true,
         Arc::new(AtomicBool::new(false)),
     )
 }

@@ -1,0 +1,257 @@
+//! Opening a participant, the study's rules in one place for the screen and headless runs
+//! alike: the ID checked, the record locked, a finished session never reopened, an unfinished
+//! one resumed only with the protocol and group it began with, and a new one assigned its group
+//! (given, or balanced under the folder lock) and saved before it is handed over.
+
+use super::engine::{Effect, ResumeError, Session};
+use super::protocol::{Group, Protocol};
+use super::record::{Assignment, Record, Status};
+use super::store::{self, Lock, Store, StoreError};
+use crate::text::printable;
+
+/// Who to open, and with what.
+#[derive(Debug, Clone, Copy)]
+pub struct OpenRequest<'a> {
+    /// The participant's ID, as typed.
+    pub id: &'a str,
+    /// The protocol for a new session.
+    pub protocol: &'a Protocol,
+    /// Whether the protocol was asked for (a resumed session must then run it).
+    pub protocol_given: bool,
+    /// The group asked for, if any.
+    pub group: Option<Group>,
+    /// The robot's name, for the sitting.
+    pub robot: &'a str,
+    /// Now, ms since the Unix epoch.
+    pub now_ms: u64,
+}
+
+/// An open session: on disk, locked, and the effects of getting to where it resumes.
+#[derive(Debug)]
+pub struct Opened {
+    /// The session.
+    pub session: Session,
+    /// What must happen next (a phase whose learner had not run yet runs now).
+    pub effects: Vec<Effect>,
+    /// The lock on its record, held as long as the session is open.
+    pub lock: Lock,
+}
+
+/// Why a participant could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// The folder, the lock or the record refused.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// The session is complete.
+    #[error(
+        "participant {0} has already finished; a finished session is never reopened or overwritten (use another ID for a new session)"
+    )]
+    Finished(String),
+    /// It began with another protocol.
+    #[error(
+        "participant {id} started with protocol `{protocol}`, not the one given; resume without --protocol, or use another ID"
+    )]
+    OtherProtocol {
+        /// The participant.
+        id: String,
+        /// The protocol it began with (escaped for printing).
+        protocol: String,
+    },
+    /// It is in the other group.
+    #[error("participant {id} is in the {was} group, not {asked}; resume without --group")]
+    OtherGroup {
+        /// The participant.
+        id: String,
+        /// Its group.
+        was: &'static str,
+        /// The group asked for.
+        asked: &'static str,
+    },
+    /// The record cannot be resumed.
+    #[error("participant {id}: {cause}")]
+    Resume {
+        /// The participant.
+        id: String,
+        /// Why.
+        cause: ResumeError,
+    },
+}
+
+/// Creates or resumes a participant's session. The session is on disk before it is returned:
+/// its first save (or, resumed, its new sitting's) is part of opening it.
+pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
+    let id = req.id;
+    store::validate_id(id)?;
+    let lock = store.lock(id)?;
+    let existing = store.load(id)?;
+    if let Some(record) = &existing {
+        check_resumable(&req, record)?;
+    }
+    let (session, effects) = match existing {
+        // A record with no answer whose group was drawn is not started yet: it is drawn again
+        // with the others, so that it never holds a block position nobody uses.
+        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
+            let (s, effects) = Session::resume(record, req.robot, req.now_ms).map_err(|cause| {
+                OpenError::Resume {
+                    id: id.to_string(),
+                    cause,
+                }
+            })?;
+            store.save(&lock, s.record())?;
+            (s, effects)
+        }
+        unstarted => {
+            let protocol = match unstarted {
+                // Its own copy passed the record's check when it was loaded.
+                Some(record) => {
+                    Protocol::build(record.protocol).map_err(|e| OpenError::Resume {
+                        id: id.to_string(),
+                        cause: ResumeError::Invalid(super::check::RecordError::Protocol(
+                            e.to_string(),
+                        )),
+                    })?
+                }
+                None => req.protocol.clone(),
+            };
+            let folder = store.lock_folder()?;
+            let (group, assignment) = match req.group {
+                Some(g) => (g, Assignment::Given),
+                None => store.balanced_group(&protocol, id),
+            };
+            let s = Session::new(protocol, id, group, assignment, req.robot, req.now_ms);
+            store.save(&lock, s.record())?;
+            drop(folder);
+            (s, vec![])
+        }
+    };
+    Ok(Opened {
+        session,
+        effects,
+        lock,
+    })
+}
+
+/// A recorded session may go on: not finished, and run with the protocol and group asked for.
+fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> {
+    let id = req.id.to_string();
+    if record.status == Status::Complete {
+        return Err(OpenError::Finished(id));
+    }
+    if req.protocol_given && record.protocol != req.protocol.file {
+        return Err(OpenError::OtherProtocol {
+            id,
+            protocol: printable(&record.protocol.name).into_owned(),
+        });
+    }
+    if let Some(g) = req.group.filter(|&g| g != record.group) {
+        return Err(OpenError::OtherGroup {
+            id,
+            was: record.group.name(),
+            asked: g.name(),
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request<'a>(id: &'a str, protocol: &'a Protocol, group: Option<Group>) -> OpenRequest<'a> {
+        OpenRequest {
+            id,
+            protocol,
+            protocol_given: false,
+            group,
+            robot: "sim",
+            now_ms: 5,
+        }
+    }
+
+    #[test]
+    fn a_new_participant_is_on_disk_and_locked_when_opened() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let p = Protocol::default_protocol();
+        let opened = open(&store, request("N1", &p, Some(Group::Target))).unwrap();
+        assert_eq!(opened.lock.participant(), Some("N1"));
+        assert_eq!(store.load("N1").unwrap().unwrap(), *opened.session.record());
+        assert!(matches!(store.lock("N1"), Err(StoreError::Locked(_))));
+    }
+
+    #[test]
+    fn a_finished_or_mismatched_session_is_refused_and_left_as_it_is() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let p = Protocol::default_protocol();
+        let mut teacher = |s: &Session, phase: usize, demo: usize| {
+            s.record().phases[phase].pairs[demo].ideal_reward.round()
+        };
+        let done = crate::simulate::run_session(
+            &p,
+            "F1",
+            Group::Control,
+            Assignment::Given,
+            &mut teacher,
+            0,
+        );
+        store.save(&store.lock("F1").unwrap(), &done).unwrap();
+        let before = std::fs::read(store.path("F1")).unwrap();
+        // Finished is said first, even when the group asked for is wrong too.
+        let e = open(&store, request("F1", &p, Some(Group::Target))).unwrap_err();
+        assert!(matches!(e, OpenError::Finished(_)), "{e}");
+        assert_eq!(std::fs::read(store.path("F1")).unwrap(), before);
+        // An unfinished session in the other group.
+        let fresh = Session::new(p.clone(), "G1", Group::Control, Assignment::Given, "sim", 0);
+        let mut r = fresh.record().clone();
+        r.phases[0].pairs[0].reward = Some(-10.0);
+        store.save(&store.lock("G1").unwrap(), &r).unwrap();
+        let e = open(&store, request("G1", &p, Some(Group::Target))).unwrap_err();
+        assert!(
+            matches!(e, OpenError::OtherGroup { was: "control", .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_unstarted_balanced_record_is_drawn_again_with_the_others() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let p = Protocol::default_protocol();
+        // U0 answered once (position 0); U1 opened and left without an answer.
+        let first = open(&store, request("U0", &p, None)).unwrap();
+        let mut r = first.session.record().clone();
+        r.phases[0].pairs[0].reward = Some(-10.0);
+        store.save(&first.lock, &r).unwrap();
+        drop(first);
+        drop(open(&store, request("U1", &p, None)).unwrap());
+        // Another test of this binary spawning a process holds a copy of every descriptor, the
+        // dropped locks' too, until the child's exec: wait until U1 no longer looks open.
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+        while store.balanced_group(&p, "U2").1
+            != (Assignment::Balanced {
+                position: 1,
+                block_size: p.file.assignment.block_size,
+                seed: p.file.assignment.seed,
+            })
+        {
+            assert!(std::time::Instant::now() < deadline, "U1 still looks open");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        // U2 takes position 1, since U1 holds none; U1, back, is drawn again: position 2.
+        let u2 = open(&store, request("U2", &p, None)).unwrap();
+        let mut r = u2.session.record().clone();
+        r.phases[0].pairs[0].reward = Some(-10.0);
+        store.save(&u2.lock, &r).unwrap();
+        let position = |o: &Opened| match o.session.record().assignment {
+            Assignment::Balanced { position, .. } => position,
+            Assignment::Given => usize::MAX,
+        };
+        assert_eq!(position(&u2), 1);
+        drop(u2);
+        let u1 = open(&store, request("U1", &p, None)).unwrap();
+        assert_eq!(position(&u1), 2);
+        assert_eq!(u1.session.record().sittings.len(), 1, "a fresh record");
+    }
+}
