@@ -207,7 +207,7 @@ pub fn plain(lines: &[Line]) -> String {
     out
 }
 
-/// The median of a group's metric at a phase (for the plots).
+/// Every participant's value of a group's metric at a phase (for the plots).
 pub fn values(cohort: &Cohort, group: Group, phase: &str, m: &str) -> Vec<f64> {
     cohort
         .participants

@@ -91,7 +91,7 @@ fn context(dir: &std::path::Path) -> Context {
     Context::new(
         Store::open(dir).expect("a temporary folder"),
         options,
-        Box::new(SimRobot::default()),
+        Box::new(SimRobot),
         Arc::new(AtomicBool::new(false)),
     )
 }

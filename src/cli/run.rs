@@ -249,7 +249,7 @@ pub(crate) fn make_robot(
     calibration: &CalibrationArgs,
 ) -> anyhow::Result<Box<dyn Robot>> {
     if spec == "sim" {
-        return Ok(Box::new(SimRobot::default()));
+        return Ok(Box::new(SimRobot));
     }
     let Some(port) = spec.strip_prefix("uarm:").filter(|p| !p.is_empty()) else {
         bail!(

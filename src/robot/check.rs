@@ -9,7 +9,12 @@ use crate::teach::{State, WORKSPACE_HALF};
 
 /// One serial port, described.
 pub fn list(out: &mut impl Write) -> std::io::Result<usize> {
-    let ports = serialport::available_ports().unwrap_or_default();
+    // A failure to look is not the same as finding nothing: say which it was.
+    let ports = serialport::available_ports().map_err(|e| {
+        std::io::Error::other(format!(
+            "cannot list the serial ports ({e}); give the arm's port with --port, e.g. /dev/ttyACM0"
+        ))
+    })?;
     if ports.is_empty() {
         writeln!(out, "no serial ports found (is the arm plugged in by USB?)")?;
     }

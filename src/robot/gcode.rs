@@ -76,8 +76,6 @@ pub const FIRMWARE: &str = "P2203";
 pub const DEVICE: &str = "P2201";
 /// Query external power.
 pub const POWER: &str = "P2234";
-/// Motors on.
-pub const MOTORS_ON: &str = "M17";
 /// Is `p` reachable?
 pub fn reachable(p: Point, firmware: Firmware) -> String {
     let flag = match firmware {

@@ -5,16 +5,7 @@ use crate::teach::{State, in_workspace};
 
 /// A robot that is where it is told, inside the workspace.
 #[derive(Debug, Clone, Default)]
-pub struct SimRobot {
-    position: Option<State>,
-}
-
-impl SimRobot {
-    /// Where it last arrived.
-    pub fn position(&self) -> Option<State> {
-        self.position
-    }
-}
+pub struct SimRobot;
 
 impl Robot for SimRobot {
     fn name(&self) -> String {
@@ -32,7 +23,6 @@ impl Robot for SimRobot {
                     )),
                 };
             }
-            self.position = Some(w);
             if !progress(k + 1) {
                 return Report {
                     reached: k + 1,

@@ -117,7 +117,6 @@ impl<P: Read + Write> Uarm<P> {
     fn wait_ready(&mut self) -> Result<(), UarmError> {
         let deadline = Instant::now() + self.timeouts.ready;
         let mut asked: Option<(u16, Instant)> = None;
-        let mut banner = false;
         while Instant::now() < deadline {
             if asked.is_none_or(|(_, at)| at.elapsed() > Duration::from_millis(500)) {
                 asked = Some((self.send(gcode::POWER)?, Instant::now()));
@@ -127,7 +126,6 @@ impl<P: Read + Write> Uarm<P> {
                 continue;
             };
             match gcode::parse_line(&line) {
-                Line::Report(Async::Ready) | Line::Banner(_) => banner = true,
                 Line::Reply {
                     id: Some(id),
                     body: Body::Ok(p),
@@ -138,11 +136,12 @@ impl<P: Read + Write> Uarm<P> {
                         None => Err(UarmError::NotAUarm(self.name.clone())),
                     };
                 }
+                // The banner and `@1` say at most that the board is up; only the power query's
+                // answer says it can move.
                 _ => {}
             }
         }
         // A banner without an answer to the power query is not an arm we can drive.
-        let _ = banner;
         Err(UarmError::NotAUarm(self.name.clone()))
     }
 

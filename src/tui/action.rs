@@ -39,6 +39,8 @@ pub enum Action {
     StopRobot,
     /// After a robot fault: go on with the simulated robot.
     UseSimulation,
+    /// After a robot fault: end the session here (everything is saved).
+    StopSession,
     /// The terminal changed size: redraw.
     Redraw,
     /// Time passed: advance an animation.

@@ -299,7 +299,7 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 }
             }
             AppEffect::UseSimulation(why) => {
-                ctx.robot = Some(Box::new(SimRobot::default()));
+                ctx.robot = Some(Box::new(SimRobot));
                 model.live_robot = false;
                 if let Screen::Session(s) = &mut model.screen {
                     let effects = s.switch_robot("sim", &why, now_ms());

@@ -197,7 +197,7 @@ const ROBOT_FAULT: &[Binding] = &[
     ),
     (
         plain(KeyCode::Char('q')),
-        Action::Yes,
+        Action::StopSession,
         "q",
         "stop the session (everything is saved)",
     ),
@@ -236,7 +236,7 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
 }
 
 /// The action of a key event in a mode; `None` for keys that mean nothing there and for key
-/// releases and repeats of non-slider keys.
+/// releases (a held key's repeats act, so that a held arrow moves the slider on).
 pub fn action_for(mode: Mode, key: KeyEvent) -> Option<Action> {
     if key.kind == KeyEventKind::Release {
         return None;

@@ -183,7 +183,7 @@ pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
                     m.overlay = None;
                     vec![AppEffect::UseSimulation(why)]
                 }
-                Action::Yes => vec![AppEffect::Quit],
+                Action::StopSession => vec![AppEffect::Quit],
                 _ => vec![],
             };
         }

@@ -31,7 +31,7 @@ pub fn context(dir: &Path, group: Option<Group>) -> Context {
     Context::new(
         Store::open(dir).unwrap(),
         options,
-        Box::new(SimRobot::default()),
+        Box::new(SimRobot),
         Arc::new(AtomicBool::new(false)),
     )
 }
