@@ -41,7 +41,8 @@ fn a_terminal_that_goes_away_ends_the_session_cleanly() {
         std::fs::read_to_string(&status).is_ok_and(|s| !s.trim().is_empty())
     });
     let code = std::fs::read_to_string(&status).unwrap();
-    assert_eq!(code.trim(), "0", "a clean exit, not an abort (134)");
+    let said = std::fs::read_to_string(dir.path().join("stderr")).unwrap_or_default();
+    assert_eq!(code.trim(), "0", "a clean exit, not an abort (134): {said}");
     let r: rewardlab::study::Record =
         serde_json::from_slice(&std::fs::read(&record).unwrap()).unwrap();
     assert_eq!(r.participant, "H1");

@@ -4,6 +4,8 @@
 
 mod common;
 
+use rewardlab::study::record::RobotOutcome;
+
 use common::{context, phase_keys, play};
 use rewardlab::study::record::Status;
 use rewardlab::study::{Group, Stage};
@@ -72,7 +74,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
                 .sum();
             assert!((result.ade - ade).abs() < 1e-9, "{}", phase.id);
             let robot = result.robot.as_ref().expect("the robot ran");
-            assert_eq!(robot.outcome, "completed");
+            assert_eq!(robot.outcome, RobotOutcome::Completed);
             assert_eq!(robot.planned.len(), 100);
             assert_eq!(robot.planned[0], result.robot_start);
         }

@@ -2,6 +2,8 @@
 //! the stop key, and the experimenter's choice after a fault.
 
 mod common;
+
+use rewardlab::study::record::RobotOutcome;
 mod emulator;
 
 use std::time::Duration;
@@ -59,7 +61,7 @@ fn the_arm_runs_the_learnt_policy_and_the_record_keeps_its_settings() {
         .robot
         .as_ref()
         .unwrap();
-    assert_eq!(robot.outcome, "completed");
+    assert_eq!(robot.outcome, RobotOutcome::Completed);
     assert_eq!(robot.reached, 100);
     assert!(robot.robot.starts_with("uarm:"));
     assert_eq!(emu.moves().len(), 100);
@@ -90,7 +92,7 @@ fn space_stops_the_arm_at_once() {
         .robot
         .clone()
         .unwrap();
-    assert_eq!(robot.outcome, "stopped");
+    assert_eq!(robot.outcome, RobotOutcome::Stopped);
     assert!(robot.reached < 100, "reached {}", robot.reached);
     assert!(emu.commands().iter().any(|c| c == "RESET"));
 }
@@ -130,6 +132,7 @@ fn after_a_fault_the_experimenter_goes_on_with_the_simulation() {
         .unwrap();
     assert!(
         p1.outcome
+            .to_string()
             .starts_with("fault: the connection to the arm was lost"),
         "{}",
         p1.outcome
@@ -166,5 +169,9 @@ fn after_a_fault_the_experimenter_may_stop_the_session() {
         .robot
         .clone()
         .unwrap();
-    assert!(robot.outcome.contains("detached"), "{}", robot.outcome);
+    assert!(
+        robot.outcome.to_string().contains("detached"),
+        "{}",
+        robot.outcome
+    );
 }

@@ -148,7 +148,12 @@ pub(crate) fn interactive(
     let result = app::run(&mut terminal, events, ctx, model);
     let _ = execute!(io::stdout(), event::DisableMouseCapture);
     restore();
-    Ok(result?)
+    match result {
+        // A draw or a read that fails because the terminal hung up is the participant's
+        // connection ending, not an error of the program: every confirmed answer is saved.
+        Err(_) if ratatui::crossterm::terminal::window_size().is_err() => Ok(Exit::TerminalGone),
+        other => Ok(other?),
+    }
 }
 
 /// Restores the terminal if it can. ratatui's own `restore` reports a failure with `eprintln!`,
@@ -219,6 +224,7 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
     }
     let why = match exit {
         Exit::Signal => " (stopped by a signal)",
+        Exit::TerminalGone => " (the terminal went away)",
         _ => "",
     };
     match ctx.store.load(id) {

@@ -20,17 +20,6 @@ pub enum Outcome {
     Fault(String),
 }
 
-impl Outcome {
-    /// As recorded: `completed`, `stopped` or `fault: …`.
-    pub fn label(&self) -> String {
-        match self {
-            Outcome::Completed => "completed".into(),
-            Outcome::Stopped => "stopped".into(),
-            Outcome::Fault(why) => format!("fault: {why}"),
-        }
-    }
-}
-
 /// What a robot reports after a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {

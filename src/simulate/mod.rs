@@ -53,7 +53,7 @@ pub fn run_session(
             Stage::Learnt { .. } => {
                 let done = Input::RobotDone {
                     reached: crate::teach::metrics::HORIZON,
-                    outcome: "completed".into(),
+                    outcome: crate::study::record::RobotOutcome::Completed,
                 };
                 s.apply(done, t);
                 s.apply(Input::Confirm, t);

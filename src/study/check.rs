@@ -6,7 +6,7 @@
 
 use super::engine::Session;
 use super::protocol::{Protocol, SliderSpec, TeachMode};
-use super::record::{FORMAT, MAX_HISTORY, PairRecord, Record, Status};
+use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, Record, Status};
 use super::store::validate_id;
 use crate::teach::{ACTION_LIMIT, State, in_workspace};
 
@@ -120,6 +120,16 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             return Err(invalid(
                 at,
                 "it has a learner's result but unanswered pairs",
+            ));
+        }
+        let learner = match got.teach {
+            TeachMode::Rewards => Learner::Lspi,
+            TeachMode::Actions => Learner::Ridge,
+        };
+        if got.result.as_ref().is_some_and(|r| r.learner != learner) {
+            return Err(invalid(
+                at,
+                "its result names the other teaching mode's learner",
             ));
         }
     }

@@ -5,7 +5,7 @@
 use super::protocol::TeachMode;
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
-use super::record::{Record, Revision, SliderMove, push_bounded};
+use super::record::{Record, Revision, RobotOutcome, SliderMove, push_bounded};
 use crate::teach::{Action, State, clamp_action};
 
 /// Where the participant is.
@@ -79,7 +79,7 @@ pub enum Input {
         /// Waypoints reached.
         reached: usize,
         /// `completed`, `stopped` or `fault: …`.
-        outcome: String,
+        outcome: RobotOutcome,
     },
 }
 

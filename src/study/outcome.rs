@@ -3,7 +3,7 @@
 //! ATR), and the trajectory the robot is to follow.
 
 use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
-use super::record::{PhaseResult, Record};
+use super::record::{Learner, PhaseResult, Record};
 use crate::teach::ridge::{self, Demo};
 use crate::teach::{self, Pair, Policy, Rollout, State, lspi::Omega, metrics::HORIZON};
 
@@ -84,7 +84,7 @@ pub fn learn_phase(
             let l = teach::learn(&ph.skill, &pairs);
             (
                 l.policy,
-                "lspi",
+                Learner::Lspi,
                 l.omega.into(),
                 l.iterations,
                 l.converged,
@@ -98,7 +98,7 @@ pub fn learn_phase(
             let policy = Policy::linear(ph.skill.centre(), fit.gain);
             (
                 policy,
-                "ridge",
+                Learner::Ridge,
                 [0.0; 8],
                 1,
                 true,
@@ -116,7 +116,7 @@ pub fn learn_phase(
         .gain()
         .map(|k| [[k[(0, 0)], k[(0, 1)]], [k[(1, 0)], k[(1, 1)]]]);
     let result = PhaseResult {
-        learner: learner.into(),
+        learner,
         learnt_from: from
             .iter()
             .map(|&i| protocol.phases[i].spec.id.clone())
@@ -142,8 +142,8 @@ pub fn learn_phase(
 /// The policy a phase result describes.
 pub fn policy(protocol: &Protocol, phase: usize, result: &PhaseResult) -> Policy {
     let skill = &protocol.phases[phase].skill;
-    match (result.learner.as_str(), result.gain) {
-        ("ridge", Some(k)) => Policy::linear(
+    match (result.learner, result.gain) {
+        (Learner::Ridge, Some(k)) => Policy::linear(
             skill.centre(),
             nalgebra::Matrix2::new(k[0][0], k[0][1], k[1][0], k[1][1]),
         ),

@@ -10,8 +10,15 @@ fn is_rewards(m: &TeachMode) -> bool {
     *m == TeachMode::Rewards
 }
 
-fn lspi() -> String {
-    "lspi".into()
+/// Which learner made a phase's result.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Learner {
+    /// LSPI on rewards (`docs/learner.md`), the paper's learner.
+    #[default]
+    Lspi,
+    /// Ridge regression on demonstrated actions.
+    Ridge,
 }
 
 /// Version of this format; bumped when a field changes meaning.
@@ -155,16 +162,58 @@ pub struct RobotRun {
     pub ideal: Vec<[f64; 2]>,
     /// How many waypoints it reached.
     pub reached: usize,
-    /// `completed`, `stopped` (by the participant or experimenter) or `fault: …`.
-    pub outcome: String,
+    /// How the run ended.
+    pub outcome: RobotOutcome,
+}
+
+/// How a robot's run ended, written `completed`, `stopped` or `fault: …` in the record.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub enum RobotOutcome {
+    /// Every waypoint reached.
+    Completed,
+    /// Stopped by the participant or the experimenter.
+    Stopped,
+    /// The robot failed; what happened.
+    Fault(String),
+}
+
+impl std::fmt::Display for RobotOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            RobotOutcome::Completed => f.write_str("completed"),
+            RobotOutcome::Stopped => f.write_str("stopped"),
+            RobotOutcome::Fault(why) => write!(f, "fault: {why}"),
+        }
+    }
+}
+
+impl From<RobotOutcome> for String {
+    fn from(o: RobotOutcome) -> String {
+        o.to_string()
+    }
+}
+
+impl TryFrom<String> for RobotOutcome {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        match s.as_str() {
+            "completed" => Ok(RobotOutcome::Completed),
+            "stopped" => Ok(RobotOutcome::Stopped),
+            _ => s
+                .strip_prefix("fault: ")
+                .map(|why| RobotOutcome::Fault(why.to_string()))
+                .ok_or_else(|| format!("`{s}` is not `completed`, `stopped` or `fault: …`")),
+        }
+    }
 }
 
 /// What the learner learnt at the end of a phase, and how well.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseResult {
     /// `lspi` (rewards) or `ridge` (action demonstrations).
-    #[serde(default = "lspi")]
-    pub learner: String,
+    #[serde(default)]
+    pub learner: Learner,
     /// The phases whose pairs it learnt from.
     pub learnt_from: Vec<String>,
     /// The Q-function parameters.

@@ -169,6 +169,8 @@ pub enum Exit {
     Signal,
     /// The key script ran out.
     ScriptEnded,
+    /// The terminal went away (a dropped connection) while the loop drew or read.
+    TerminalGone,
     /// A save failed (headless runs stop at once; on a terminal the screen says so until the
     /// experimenter ends the program).
     SaveFailed,

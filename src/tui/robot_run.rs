@@ -9,6 +9,7 @@ use super::app::{Context, now_ms};
 use super::update::{AppEffect, Model, Overlay};
 use crate::robot::{Outcome, Report, Robot};
 use crate::study::Input;
+use crate::study::record::RobotOutcome;
 use crate::teach::State;
 
 /// A robot run in its own thread.
@@ -84,7 +85,11 @@ fn robot_done(model: &mut Model, report: Report) -> Vec<AppEffect> {
     }
     let done = Input::RobotDone {
         reached: report.reached,
-        outcome: report.outcome.label(),
+        outcome: match &report.outcome {
+            Outcome::Completed => RobotOutcome::Completed,
+            Outcome::Stopped => RobotOutcome::Stopped,
+            Outcome::Fault(why) => RobotOutcome::Fault(why.clone()),
+        },
     };
     model.input(done, now_ms())
 }

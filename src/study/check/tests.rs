@@ -113,3 +113,20 @@ fn a_complete_record_with_a_phase_without_result_is_refused() {
         "complete, but a phase has no result",
     );
 }
+
+#[test]
+fn a_result_of_the_wrong_learner_is_refused() {
+    refused(
+        |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::Ridge,
+        "the other teaching mode's learner",
+    );
+    let mut json = serde_json::to_value(complete()).unwrap();
+    json["phases"][0]["result"]["learner"] = "Ridge".into();
+    let e = serde_json::from_value::<Record>(json)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unknown variant"),
+        "a misspelt learner is refused: {e}"
+    );
+}

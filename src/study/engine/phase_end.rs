@@ -4,7 +4,7 @@
 use super::{Effect, Session, Stage};
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
-use crate::study::record::{Advice, RobotChange, RobotRun, Status};
+use crate::study::record::{Advice, RobotChange, RobotOutcome, RobotRun, Status};
 use crate::teach::State;
 use crate::teach::diagnose::{self, Rated};
 
@@ -82,7 +82,7 @@ impl Session {
         &mut self,
         phase: usize,
         reached: usize,
-        outcome: String,
+        outcome: RobotOutcome,
     ) -> Vec<Effect> {
         let robot = self.robot.clone();
         let Some(result) = self.record.phases[phase].result.as_mut() else {
