@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod eval;
+pub mod parallel;
 pub mod robot;
 pub mod safe_file;
 pub mod simulate;

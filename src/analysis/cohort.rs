@@ -142,35 +142,17 @@ pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, Stri
     let comparisons: Vec<Vec<Comparison>> =
         protocols.iter().map(|p| comparisons(&p.file)).collect();
     type Outcomes = Vec<Result<Participant, String>>;
-    let checked: Vec<(PathBuf, Outcomes)> = std::thread::scope(|scope| {
-        let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let chunk = files.len().div_ceil(workers).max(1);
-        let handles: Vec<_> = files
-            .chunks(chunk)
-            .map(|part| {
-                let comparisons = &comparisons;
-                scope.spawn(move || {
-                    part.iter()
-                        .map(|file| {
-                            let record = file.read().map_err(|e| e.to_string());
-                            let outcomes = protocols
-                                .iter()
-                                .zip(comparisons)
-                                .map(|(p, c)| match &record {
-                                    Ok(r) => participant(r, p, c),
-                                    Err(e) => Err(e.clone()),
-                                })
-                                .collect();
-                            (file.path.clone(), outcomes)
-                        })
-                        .collect::<Vec<_>>()
-                })
+    let checked: Vec<(PathBuf, Outcomes)> = crate::parallel::map(&files, |_, file| {
+        let record = file.read().map_err(|e| e.to_string());
+        let outcomes = protocols
+            .iter()
+            .zip(&comparisons)
+            .map(|(p, c)| match &record {
+                Ok(r) => participant(r, p, c),
+                Err(e) => Err(e.clone()),
             })
             .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().expect("analysis thread"))
-            .collect()
+        (file.path.clone(), outcomes)
     });
     let mut cohorts: Vec<Cohort> = comparisons
         .into_iter()

@@ -131,44 +131,12 @@ pub fn simulate_each(
     each: &(dyn Fn(usize, Record) -> Result<(), String> + Sync),
 ) -> Result<usize, String> {
     let people = teachers(population, per_group, seed, &protocol.file.name);
-    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = people.len().div_ceil(workers).max(1);
-    let failed = std::sync::atomic::AtomicBool::new(false);
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = people
-            .chunks(chunk)
-            .enumerate()
-            .map(|(c, part)| {
-                let failed = &failed;
-                scope.spawn(move || -> Result<(), String> {
-                    for (k, (id, group, teacher)) in part.iter().enumerate() {
-                        if failed.load(std::sync::atomic::Ordering::Relaxed) {
-                            break;
-                        }
-                        let i = c * chunk + k;
-                        let mut teacher = teacher.clone();
-                        // Simulated clocks: a fixed base, one hour per participant.
-                        let start = SIMULATED_EPOCH_MS + (i as u64) * 3_600_000;
-                        let record = run_session(
-                            protocol,
-                            id,
-                            *group,
-                            Assignment::Given,
-                            &mut teacher,
-                            start,
-                        );
-                        if let Err(e) = each(i, record) {
-                            failed.store(true, std::sync::atomic::Ordering::Relaxed);
-                            return Err(e);
-                        }
-                    }
-                    Ok(())
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .try_for_each(|h| h.join().expect("simulation thread"))
+    crate::parallel::try_for_each(&people, |i, (id, group, teacher)| {
+        let mut teacher = teacher.clone();
+        // Simulated clocks: a fixed base, one hour per participant.
+        let start = SIMULATED_EPOCH_MS + (i as u64) * 3_600_000;
+        let record = run_session(protocol, id, *group, Assignment::Given, &mut teacher, start);
+        each(i, record)
     })?;
     Ok(people.len())
 }
@@ -177,26 +145,11 @@ pub fn simulate_each(
 /// reproducible and plainly not real times.
 pub const SIMULATED_EPOCH_MS: u64 = 1_704_067_200_000;
 
-/// Saves records (atomically each), both cores at work, holding the folder's lock.
+/// Saves records (atomically each), the cores sharing the work, holding the folder's lock.
 pub fn save_all(
     store: &crate::study::Store,
     lock: &crate::study::store::Lock,
     records: &[Record],
 ) -> Result<(), String> {
-    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()) * 2;
-    let chunk = records.len().div_ceil(workers).max(1);
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = records
-            .chunks(chunk)
-            .map(|part| {
-                scope.spawn(move || {
-                    part.iter()
-                        .try_for_each(|r| store.save(lock, r).map_err(|e| e.to_string()))
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .try_for_each(|h| h.join().map_err(|_| "a saving thread failed".to_string())?)
-    })
+    crate::parallel::try_for_each(records, |_, r| store.save(lock, r).map_err(|e| e.to_string()))
 }

@@ -99,32 +99,15 @@ pub fn power_with_progress(
     let mut seeds = ChaCha8Rng::seed_from_u64(seed);
     for &n in sizes {
         let study_seeds: Vec<u64> = (0..cohorts).map(|_| seeds.random()).collect();
-        let workers = std::thread::available_parallelism().map_or(1, |w| w.get());
-        let chunk = study_seeds.len().div_ceil(workers).max(1);
-        let counts: BTreeMap<Key, usize> = std::thread::scope(|scope| {
-            let handles: Vec<_> = study_seeds
-                .chunks(chunk)
-                .map(|part| {
-                    scope.spawn(move || {
-                        let mut counts: BTreeMap<Key, usize> = BTreeMap::new();
-                        for &s in part {
-                            for (key, significant) in study(protocol, population, n, s, alpha) {
-                                *counts.entry(key).or_default() += usize::from(significant);
-                            }
-                            done();
-                        }
-                        counts
-                    })
-                })
-                .collect();
-            let mut all: BTreeMap<Key, usize> = BTreeMap::new();
-            for h in handles {
-                for (k, v) in h.join().expect("power thread") {
-                    *all.entry(k).or_default() += v;
-                }
-            }
-            all
+        let studies = crate::parallel::map(&study_seeds, |_, &s| {
+            let result = study(protocol, population, n, s, alpha);
+            done();
+            result
         });
+        let mut counts: BTreeMap<Key, usize> = BTreeMap::new();
+        for (key, significant) in studies.into_iter().flatten() {
+            *counts.entry(key).or_default() += usize::from(significant);
+        }
         // In the analysis table's order.
         let order = study(protocol, population, n.min(2), 0, alpha);
         for ((group, comparison, metric, test), _) in order {
