@@ -61,7 +61,11 @@ mod tests {
     fn results_come_back_in_order_with_their_indices() {
         let items: Vec<u64> = (0..1000).collect();
         let out = map(&items, |i, &x| (i as u64, x * x));
-        assert!(out.iter().enumerate().all(|(i, &(j, sq))| i as u64 == j && sq == j * j));
+        assert!(
+            out.iter()
+                .enumerate()
+                .all(|(i, &(j, sq))| i as u64 == j && sq == j * j)
+        );
     }
 
     #[test]

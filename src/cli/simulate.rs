@@ -10,11 +10,9 @@ use rewardlab::study::store::validate_id;
 use rewardlab::study::{Protocol, Store};
 use rewardlab::text::printable;
 
+/// What both `simulate` and `power` draw their teachers from.
 #[derive(Debug, Args)]
-pub(crate) struct SimulateArgs {
-    /// Participants per group.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub(crate) per_group: u32,
+pub(crate) struct CohortArgs {
     /// Seed of the teachers' draws.
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
@@ -24,6 +22,15 @@ pub(crate) struct SimulateArgs {
     /// A teacher population file (JSON; see README, "Simulated teachers").
     #[arg(long, value_name = "FILE")]
     pub(crate) teachers: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    /// Participants per group.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) per_group: u32,
+    #[command(flatten)]
+    pub(crate) cohort: CohortArgs,
     /// Where to write the records (refuses to overwrite existing records).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
@@ -36,7 +43,7 @@ pub(crate) struct SimulateArgs {
 #[derive(Debug, Args)]
 pub(crate) struct PowerArgs {
     /// Cohort sizes per group, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30")]
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub(crate) per_group: Vec<u32>,
     /// Simulated studies per cohort size.
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
@@ -44,15 +51,8 @@ pub(crate) struct PowerArgs {
     /// Significance level.
     #[arg(long, default_value_t = 0.05)]
     pub(crate) alpha: f64,
-    /// Seed.
-    #[arg(long, default_value_t = 0)]
-    pub(crate) seed: u64,
-    /// A built-in protocol (`rewards`) or a protocol file.
-    #[arg(long, default_value = "rewards")]
-    pub(crate) protocol: String,
-    /// A teacher population file (JSON).
-    #[arg(long, value_name = "FILE")]
-    pub(crate) teachers: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) cohort: CohortArgs,
     /// Write the power table as JSON Lines.
     #[arg(long, value_name = "FILE")]
     pub(crate) json: Option<PathBuf>,
@@ -84,7 +84,7 @@ pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
 pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     use rewardlab::simulate::sim_id;
     use rewardlab::study::Group;
-    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let protocol = Protocol::load(&args.cohort.protocol).map_err(anyhow::Error::msg)?;
     let longest = sim_id(&protocol.file.name, Group::Control, args.per_group as usize);
     if validate_id(&longest).is_err() {
         bail!(
@@ -93,7 +93,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             printable(&longest)
         );
     }
-    let population = population(&args.teachers)?;
+    let population = population(&args.cohort.teachers)?;
     let store = Store::open(&args.out)?;
     let lock = store.lock_folder()?;
     if !args.force {
@@ -124,7 +124,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         &protocol,
         population,
         per_group,
-        args.seed,
+        args.cohort.seed,
         &|_, record| {
             bar.inc(1);
             store.save(&lock, &record).map_err(|e| e.to_string())
@@ -144,11 +144,8 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
     if !(args.alpha > 0.0 && args.alpha < 1.0) {
         bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
     }
-    if args.per_group.contains(&0) {
-        bail!("--per-group sizes must be at least 1");
-    }
-    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
-    let population = population(&args.teachers)?;
+    let protocol = Protocol::load(&args.cohort.protocol).map_err(anyhow::Error::msg)?;
+    let population = population(&args.cohort.teachers)?;
     let json_out = args
         .json
         .as_deref()
@@ -163,7 +160,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
         &sizes,
         args.cohorts as usize,
         args.alpha,
-        args.seed,
+        args.cohort.seed,
         &|| bar.inc(1),
     );
     bar.finish_and_clear();

@@ -151,5 +151,7 @@ pub fn save_all(
     lock: &crate::study::store::Lock,
     records: &[Record],
 ) -> Result<(), String> {
-    crate::parallel::try_for_each(records, |_, r| store.save(lock, r).map_err(|e| e.to_string()))
+    crate::parallel::try_for_each(records, |_, r| {
+        store.save(lock, r).map_err(|e| e.to_string())
+    })
 }
