@@ -118,7 +118,7 @@ pub struct Cohort {
     /// Who counts, in file-name order.
     pub participants: Vec<Participant>,
     /// Files left out, with the reason.
-    pub excluded: Vec<(PathBuf, String)>,
+    pub excluded: Vec<(PathBuf, Exclusion)>,
     /// What the protocol compares.
     pub comparisons: Vec<Comparison>,
 }
@@ -141,9 +141,11 @@ pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, Stri
     let files = Store::reader(dir).record_files();
     let comparisons: Vec<Vec<Comparison>> =
         protocols.iter().map(|p| comparisons(&p.file)).collect();
-    type Outcomes = Vec<Result<Participant, String>>;
+    type Outcomes = Vec<Result<Participant, Exclusion>>;
     let checked: Vec<(PathBuf, Outcomes)> = crate::parallel::map(&files, |_, file| {
-        let record = file.read().map_err(|e| e.to_string());
+        let record = file
+            .read()
+            .map_err(|e| Exclusion::Unreadable(e.to_string()));
         let outcomes = protocols
             .iter()
             .zip(&comparisons)
@@ -173,24 +175,51 @@ pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, Stri
     Ok(cohorts)
 }
 
+/// Why a record does not count in a cohort.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Exclusion {
+    /// It could not be read, or failed its check.
+    #[error("{0}")]
+    Unreadable(String),
+    /// The participant has not finished.
+    #[error("unfinished ({done} of {of} phases)")]
+    Unfinished {
+        /// Phases with a result.
+        done: usize,
+        /// Phases in all.
+        of: usize,
+    },
+    /// It ran another protocol.
+    #[error("from another protocol (`{theirs}`; this analysis is of `{ours}`: pass --protocol)")]
+    OtherProtocol {
+        /// The record's protocol.
+        theirs: String,
+        /// The analysed one.
+        ours: String,
+    },
+    /// A compared phase is not in it, or not answered.
+    #[error("phase {0}")]
+    Phase(String),
+}
+
 /// A record's participant, or why the record does not count.
 pub fn participant(
     record: &Record,
     protocol: &Protocol,
     comparisons: &[Comparison],
-) -> Result<Participant, String> {
+) -> Result<Participant, Exclusion> {
     if record.status != Status::Complete {
         let done = record.phases.iter().filter(|p| p.result.is_some()).count();
-        return Err(format!(
-            "unfinished ({done} of {} phases)",
-            record.phases.len()
-        ));
+        return Err(Exclusion::Unfinished {
+            done,
+            of: record.phases.len(),
+        });
     }
     if record.protocol != protocol.file {
-        return Err(format!(
-            "from another protocol (`{}`; this analysis is of `{}`: pass --protocol)",
-            record.protocol.name, protocol.file.name
-        ));
+        return Err(Exclusion::OtherProtocol {
+            theirs: record.protocol.name.clone(),
+            ours: protocol.file.name.clone(),
+        });
     }
     // The record runs this very protocol (checked above): only its start states are its own.
     let mut own = protocol.clone();
@@ -205,9 +234,9 @@ pub fn participant(
             .phases
             .iter()
             .position(|p| &p.spec.id == id)
-            .ok_or_else(|| format!("phase {id} is missing"))?;
+            .ok_or_else(|| Exclusion::Phase(format!("{id} is missing")))?;
         if !record.phases[i].pairs.iter().all(|p| p.answered()) {
-            return Err(format!("phase {id} has unanswered pairs"));
+            return Err(Exclusion::Phase(format!("{id} has unanswered pairs")));
         }
         let (result, _) = outcome::learn_phase(&own, record, i);
         let (trajectory, ideal) = outcome::trajectories(&own, i, &result);

@@ -5,7 +5,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use super::cohort::Cohort;
-use super::table::{Line, METRICS};
+use super::table::{Line, Metric};
 
 /// One JSON object per line of the table.
 pub fn json_lines(lines: &[Line], out: &mut impl Write) -> io::Result<()> {
@@ -42,14 +42,14 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
     .map_err(fail)?;
     for who in &cohort.participants {
         for (phase, data) in &who.phases {
-            let values = [data.ade, data.armse, data.atr, data.regret];
-            for (m, v) in METRICS.iter().zip(values) {
+            for m in Metric::ALL {
+                let v = m.of(data);
                 p.write_record([
                     &who.id,
                     who.group.name(),
                     phase,
                     &data.skill,
-                    m,
+                    m.name(),
                     &v.to_string(),
                 ])
                 .map_err(fail)?;

@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::cohort::{Cohort, Comparison, Participant};
-use super::table::values;
+use super::table::{Metric, values};
 use crate::study::Group;
 use crate::teach::{SkillParams, WORKSPACE_HALF};
 
@@ -28,7 +28,7 @@ pub fn svg(
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut files = Vec::new();
     for c in &cohort.comparisons {
-        for metric in ["ade", "armse"] {
+        for metric in [Metric::Ade, Metric::Armse] {
             let name = format!("box_{}_{}_{metric}.svg", c.name, c.skill);
             boxes(cohort, c, metric, &dir.join(&name))?;
             files.push(name);
@@ -46,7 +46,7 @@ pub fn svg(
 }
 
 /// Box plots of one metric: for each group, before and after.
-fn boxes(cohort: &Cohort, c: &Comparison, metric: &str, path: &Path) -> Result<(), String> {
+fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result<(), String> {
     let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
     root.fill(&WHITE).map_err(fail)?;
     let series: Vec<(String, Vec<f64>)> = Group::ALL
@@ -75,7 +75,7 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: &str, path: &Path) -> Result<(
     let labels: Vec<String> = series.iter().map(|(l, _)| l.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            format!("{} — {}", metric.to_uppercase(), c.label()),
+            format!("{} — {}", metric.name().to_uppercase(), c.label()),
             ("sans-serif", 18),
         )
         .margin(12)
@@ -85,7 +85,7 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: &str, path: &Path) -> Result<(
         .map_err(fail)?;
     chart
         .configure_mesh()
-        .y_desc(metric.to_uppercase())
+        .y_desc(metric.name().to_uppercase())
         .x_label_formatter(&|v| match v {
             SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
             SegmentValue::Last => String::new(),

@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Paragraph, Widget};
 
 use super::cohort::Cohort;
 use super::stats::quantile;
-use super::table::{Line, plain, values};
+use super::table::{Line, Metric, plain, values};
 use crate::study::Group;
 
 /// A horizontal box plot of one sample on a shared scale `[0, top]`.
@@ -74,7 +74,7 @@ pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
     let mut buf = Buffer::empty(area);
     let mut y = 0;
     for c in &cohort.comparisons {
-        for metric in ["ade", "armse"] {
+        for metric in [Metric::Ade, Metric::Armse] {
             let rows: Vec<(String, Vec<f64>)> = Group::ALL
                 .iter()
                 .flat_map(|&g| {
@@ -93,7 +93,7 @@ pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
                 .max(1e-9);
             let block = Block::bordered().title(format!(
                 " {} — {} (0 … {top:.1}; ┃ median) ",
-                metric.to_uppercase(),
+                metric.name().to_uppercase(),
                 c.label()
             ));
             let outer = Rect::new(0, y, area.width, 6);

@@ -8,15 +8,48 @@ use super::cohort::{Cohort, Comparison, Participant, PhaseData};
 use super::stats::{Method, TestResult, mann_whitney_u, median, quantile, wilcoxon};
 use crate::study::Group;
 
-/// The metrics compared.
-pub const METRICS: [&str; 4] = ["ade", "armse", "atr", "regret"];
+/// A metric the table compares, written `ade`, `armse`, `atr` or `regret`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Metric {
+    /// Absolute demonstration error.
+    Ade,
+    /// Average RMS error of the learnt trajectories.
+    Armse,
+    /// Average total reward of the learnt policy.
+    Atr,
+    /// The ideal policy's ATR minus the learnt one's.
+    Regret,
+}
 
-fn metric(p: &PhaseData, name: &str) -> f64 {
-    match name {
-        "ade" => p.ade,
-        "armse" => p.armse,
-        "atr" => p.atr,
-        _ => p.regret,
+impl Metric {
+    /// Every metric, in the table's order.
+    pub const ALL: [Metric; 4] = [Metric::Ade, Metric::Armse, Metric::Atr, Metric::Regret];
+
+    /// As written in files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Ade => "ade",
+            Metric::Armse => "armse",
+            Metric::Atr => "atr",
+            Metric::Regret => "regret",
+        }
+    }
+
+    /// Its value in a phase.
+    pub fn of(self, p: &PhaseData) -> f64 {
+        match self {
+            Metric::Ade => p.ade,
+            Metric::Armse => p.armse,
+            Metric::Atr => p.atr,
+            Metric::Regret => p.regret,
+        }
+    }
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -27,7 +60,7 @@ pub struct Line {
     pub group: String,
     /// `h1: P1 → P9 (S1)`.
     pub comparison: String,
-    /// `ade`, `armse`, `atr` or `regret`.
+    /// The metric's name (`ade`, `armse`, `atr`, `regret`), or a belief's (`w_s toward ideal`).
     pub metric: String,
     /// `wilcoxon`, `wilcoxon_pooled_demos` or `mannwhitneyu`.
     pub test: String,
@@ -72,7 +105,7 @@ fn method_name(m: Method) -> String {
 fn line(
     group: &str,
     c: &Comparison,
-    metric: &str,
+    metric: Metric,
     test: &str,
     before: Vec<f64>,
     after: Vec<f64>,
@@ -87,7 +120,7 @@ fn line(
     Line {
         group: group.into(),
         comparison: c.label(),
-        metric: metric.into(),
+        metric: metric.name().into(),
         test: test.into(),
         n: if test == "mannwhitneyu" {
             before.len() + after.len()
@@ -118,22 +151,16 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
             .collect()
     };
     for c in &cohort.comparisons {
-        for m in METRICS {
+        for m in Metric::ALL {
             let mut changes: Vec<Vec<f64>> = Vec::new();
             for g in Group::ALL {
                 let people = in_group(g);
-                let before: Vec<f64> = people
-                    .iter()
-                    .map(|p| metric(&p.phases[&c.before], m))
-                    .collect();
-                let after: Vec<f64> = people
-                    .iter()
-                    .map(|p| metric(&p.phases[&c.after], m))
-                    .collect();
+                let before: Vec<f64> = people.iter().map(|p| m.of(&p.phases[&c.before])).collect();
+                let after: Vec<f64> = people.iter().map(|p| m.of(&p.phases[&c.after])).collect();
                 changes.push(after.iter().zip(&before).map(|(a, b)| a - b).collect());
                 let result = wilcoxon(&before, &after);
                 lines.push(line(g.name(), c, m, "wilcoxon", before, after, result));
-                if m == "ade" {
+                if m == Metric::Ade {
                     // Each participant's 8 per-pair errors before and after, paired by pair.
                     let pooled = |phase: &str| -> Vec<f64> {
                         people
@@ -208,11 +235,11 @@ pub fn plain(lines: &[Line]) -> String {
 }
 
 /// Every participant's value of a group's metric at a phase (for the plots).
-pub fn values(cohort: &Cohort, group: Group, phase: &str, m: &str) -> Vec<f64> {
+pub fn values(cohort: &Cohort, group: Group, phase: &str, m: Metric) -> Vec<f64> {
     cohort
         .participants
         .iter()
         .filter(|p| p.group == group)
-        .filter_map(|p| p.phases.get(phase).map(|d| metric(d, m)))
+        .filter_map(|p| p.phases.get(phase).map(|d| m.of(d)))
         .collect()
 }

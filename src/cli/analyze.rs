@@ -57,9 +57,11 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         _ => None,
     };
     for (path, why) in &cohort.excluded {
-        let other_mode = other
-            .as_ref()
-            .is_some_and(|p| why.contains(&format!("`{}`", p.file.name)));
+        // Records of the other teaching mode are not left out: they are the comparison.
+        let other_mode = matches!(
+            (why, &other),
+            (cohort::Exclusion::OtherProtocol { theirs, .. }, Some(p)) if *theirs == p.file.name
+        );
         if !(other_mode && comparison.is_some()) {
             let why = format!("left out {}: {why}", path.display());
             note!("rewardlab analyze: {}", printable(&why));
