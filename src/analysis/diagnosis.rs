@@ -5,7 +5,6 @@ use serde::Serialize;
 
 use crate::study::protocol::TeachMode;
 use crate::study::{Protocol, Record};
-use crate::teach::State;
 use crate::teach::diagnose::{self, Fit, Rated, WEIGHTS};
 
 /// One participant's phase, diagnosed.
@@ -45,17 +44,7 @@ pub struct Diagnosis {
 
 /// The rated pairs of a phase of a record.
 pub fn rated(record: &Record, phase: usize) -> Vec<Rated> {
-    record.phases[phase]
-        .pairs
-        .iter()
-        .filter_map(|p| {
-            Some(Rated {
-                state: State::from(p.state),
-                action: State::from(p.action),
-                reward: p.reward?,
-            })
-        })
-        .collect()
+    crate::study::outcome::rated_pairs(record, phase)
 }
 
 /// Every answered reward phase of a record, diagnosed (its own protocol copy rebuilt).

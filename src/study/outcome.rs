@@ -27,6 +27,17 @@ pub fn rated_pairs(record: &Record, i: usize) -> Vec<Pair> {
         .collect()
 }
 
+/// What one learner made of a phase's answers.
+struct Learnt {
+    policy: Policy,
+    learner: Learner,
+    omega: [f64; 8],
+    iterations: usize,
+    converged: bool,
+    rank: usize,
+    determined: bool,
+}
+
 /// The confirmed demonstrations of phase `i` of the record.
 pub fn demos(record: &Record, i: usize) -> Vec<Demo> {
     record.phases[i]
@@ -78,35 +89,44 @@ pub fn learn_phase(
 ) -> (PhaseResult, Vec<State>) {
     let ph = &protocol.phases[phase];
     let from = sources(protocol, phase);
-    let (policy, learner, omega, iterations, converged, rank, determined) = match ph.spec.teach {
+    let learnt = match ph.spec.teach {
         TeachMode::Rewards => {
             let pairs: Vec<Pair> = from.iter().flat_map(|&i| rated_pairs(record, i)).collect();
             let l = teach::learn(&ph.skill, &pairs);
-            (
-                l.policy,
-                Learner::Lspi,
-                l.omega.into(),
-                l.iterations,
-                l.converged,
-                l.rank,
-                l.rank == FEATURES,
-            )
+            Learnt {
+                policy: l.policy,
+                learner: Learner::Lspi,
+                omega: l.omega.into(),
+                iterations: l.iterations,
+                converged: l.converged,
+                rank: l.rank,
+                determined: l.rank == FEATURES,
+            }
         }
         TeachMode::Actions => {
             let demos: Vec<Demo> = from.iter().flat_map(|&i| demos(record, i)).collect();
             let fit = ridge::fit(&ph.skill, &demos, protocol.file.ridge_lambda);
-            let policy = Policy::linear(ph.skill.centre(), fit.gain);
-            (
-                policy,
-                Learner::Ridge,
-                [0.0; 8],
-                1,
-                true,
-                fit.rank,
-                fit.rank == STATE_DIMENSIONS,
-            )
+            Learnt {
+                policy: Policy::linear(ph.skill.centre(), fit.gain),
+                learner: Learner::Ridge,
+                // Ridge has no Q-function: ω is not used (the gain is).
+                omega: [0.0; 8],
+                iterations: 1,
+                converged: true,
+                rank: fit.rank,
+                determined: fit.rank == STATE_DIMENSIONS,
+            }
         }
     };
+    let Learnt {
+        policy,
+        learner,
+        omega,
+        iterations,
+        converged,
+        rank,
+        determined,
+    } = learnt;
     let m = teach::evaluate(&ph.skill, &[], &policy, &protocol.starts);
     let start = State::from(ph.spec.robot_start);
     let waypoints: Vec<State> = Rollout::new(&policy, start, HORIZON)

@@ -15,16 +15,8 @@ pub const WEIGHTS: [&str; 4] = ["w_s", "w_a", "w_p", "b"];
 /// The ideal teacher's weights.
 pub const IDEAL: [f64; 4] = [1.0, 1.0, 0.0, 0.0];
 
-/// One rated pair.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rated {
-    /// State.
-    pub state: State,
-    /// Action.
-    pub action: Action,
-    /// The reward given.
-    pub reward: f64,
-}
+/// A rated pair, as the learner sees it.
+pub use super::Pair as Rated;
 
 /// The fitted teacher model of one phase.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -5,7 +5,6 @@ use super::{Effect, Session, Stage};
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
 use crate::study::record::{Advice, RobotChange, RobotOutcome, RobotRun, Status};
-use crate::teach::State;
 use crate::teach::diagnose::{self, Rated};
 
 impl Session {
@@ -38,19 +37,7 @@ impl Session {
     /// Diagnoses the phase's rewards and shows the reading that matters most.
     pub(super) fn advise(&mut self, phase: usize) -> Vec<Effect> {
         let ph = &self.protocol.phases[phase];
-        let rated = |i: usize| -> Vec<Rated> {
-            self.record.phases[i]
-                .pairs
-                .iter()
-                .filter_map(|p| {
-                    Some(Rated {
-                        state: State::from(p.state),
-                        action: State::from(p.action),
-                        reward: p.reward?,
-                    })
-                })
-                .collect()
-        };
+        let rated = |i: usize| outcome::rated_pairs(&self.record, i);
         // The belief is fitted on every pair the learner learns from (a curriculum phase alone
         // tells few weights apart); the example is chosen among this phase's pairs.
         let all: Vec<Rated> = outcome::sources(&self.protocol, phase)
