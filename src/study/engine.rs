@@ -93,8 +93,6 @@ pub enum Effect {
         /// Waypoints, workspace mm.
         waypoints: Vec<State>,
     },
-    /// The session is complete.
-    Finished,
 }
 
 /// A participant's session.
@@ -260,11 +258,14 @@ impl Session {
             pair.reward = Some(self.slider);
         }
         pair.confirmed_ms = Some(now_ms);
-        let mut effects = vec![Effect::Save];
         if guided {
             self.stage = Stage::Feedback { phase, demo };
-        } else {
-            effects.extend(self.next_in_phase(phase, now_ms));
+            return vec![Effect::Save];
+        }
+        let mut effects = self.next_in_phase(phase, now_ms);
+        // The answer is saved, once: the phase's end saves it with the learner's result.
+        if effects.first() != Some(&Effect::Save) {
+            effects.insert(0, Effect::Save);
         }
         effects
     }
@@ -287,3 +288,6 @@ impl Session {
 
 mod phase_end;
 mod start;
+
+#[cfg(test)]
+mod tests;

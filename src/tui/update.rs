@@ -142,8 +142,8 @@ impl Model {
     pub fn engine_effects(&mut self, effects: Vec<Effect>) -> Vec<AppEffect> {
         effects
             .into_iter()
-            .filter_map(|e| match e {
-                Effect::Save => Some(AppEffect::Save),
+            .map(|e| match e {
+                Effect::Save => AppEffect::Save,
                 Effect::RunRobot { waypoints } => {
                     let shown = if self.instant && !self.live_robot {
                         waypoints.len()
@@ -154,9 +154,8 @@ impl Model {
                         waypoints: waypoints.clone(),
                         shown,
                     });
-                    Some(AppEffect::RunRobot(waypoints))
+                    AppEffect::RunRobot(waypoints)
                 }
-                Effect::Finished => None,
             })
             .collect()
     }

@@ -24,7 +24,7 @@ impl Session {
         } else {
             self.stage = Stage::Done;
             self.record.status = Status::Complete;
-            vec![Effect::Save, Effect::Finished]
+            vec![Effect::Save]
         }
     }
 

@@ -144,7 +144,7 @@ impl Session {
         }
         self.stage = Stage::Done;
         self.record.status = Status::Complete;
-        vec![Effect::Save, Effect::Finished]
+        vec![Effect::Save]
     }
 }
 

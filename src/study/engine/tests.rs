@@ -1,0 +1,151 @@
+//! The engine as a table: from a stage, an input leads to a next stage and exactly these
+//! effects. The loop and the simulated teachers rely on nothing else.
+
+use super::*;
+use crate::study::protocol::Group;
+use crate::study::record::{Assignment, RobotOutcome};
+
+/// What an effect is, without its payload.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Save,
+    RunRobot,
+}
+
+fn kinds(effects: &[Effect]) -> Vec<Kind> {
+    effects
+        .iter()
+        .map(|e| match e {
+            Effect::Save => Kind::Save,
+            Effect::RunRobot { .. } => Kind::RunRobot,
+        })
+        .collect()
+}
+
+fn session(group: Group) -> Session {
+    Session::new(
+        Protocol::default_protocol(),
+        "E1",
+        group,
+        Assignment::Given,
+        "sim",
+        0,
+    )
+}
+
+fn done(reached: usize) -> Input {
+    Input::RobotDone {
+        reached,
+        outcome: RobotOutcome::Completed,
+    }
+}
+
+/// Drives `s` with `steps`, checking each (input → stage, effects).
+fn table(s: &mut Session, steps: &[(Input, Stage, Vec<Kind>)]) {
+    for (n, (input, stage, effects)) in steps.iter().enumerate() {
+        let got = s.apply(input.clone(), 10 + n as u64);
+        assert_eq!(
+            (s.stage(), kinds(&got)),
+            (*stage, effects.clone()),
+            "step {n}: {input:?}"
+        );
+    }
+}
+
+#[test]
+fn an_unguided_phase_from_welcome_to_the_robot_and_on() {
+    let mut s = session(Group::Control);
+    let r = |demo| Stage::Rating { phase: 0, demo };
+    let mut steps = vec![
+        (Input::Confirm, Stage::Instructions { phase: 0 }, vec![]),
+        (Input::Confirm, r(0), vec![]),
+        // Back on the first pair: nothing happens.
+        (Input::Back, r(0), vec![]),
+        (Input::Slide(Slide::Fine(-1)), r(0), vec![]),
+    ];
+    for demo in 0..7 {
+        steps.push((Input::Confirm, r(demo + 1), vec![Kind::Save]));
+    }
+    // The last pair: saved, the learner runs, the robot is asked for.
+    steps.push((
+        Input::Confirm,
+        Stage::Learnt { phase: 0 },
+        vec![Kind::Save, Kind::RunRobot],
+    ));
+    // Enter before the robot reports does nothing.
+    steps.push((Input::Confirm, Stage::Learnt { phase: 0 }, vec![]));
+    steps.push((done(100), Stage::Learnt { phase: 0 }, vec![Kind::Save]));
+    // A second report of the same run is not recorded again.
+    steps.push((done(100), Stage::Learnt { phase: 0 }, vec![]));
+    steps.push((Input::Confirm, Stage::Instructions { phase: 1 }, vec![]));
+    table(&mut s, &steps);
+    let result = s.record().phases[0].result.as_ref().unwrap();
+    assert_eq!(result.robot.as_ref().unwrap().reached, 100);
+}
+
+#[test]
+fn a_guided_pair_shows_its_feedback_and_back_changes_it() {
+    let mut s = session(Group::Target);
+    s.apply(Input::Confirm, 0); // welcome
+    // To P3, the first guided phase, through P1 and P2 unguided.
+    for phase in 0..2 {
+        s.apply(Input::Confirm, 1);
+        for _ in 0..8 {
+            s.apply(Input::Confirm, 2);
+        }
+        s.apply(done(100), 3);
+        s.apply(Input::Confirm, 4);
+        assert_eq!(s.stage(), Stage::Instructions { phase: phase + 1 });
+    }
+    let (rating, feedback) = (
+        Stage::Rating { phase: 2, demo: 0 },
+        Stage::Feedback { phase: 2, demo: 0 },
+    );
+    table(
+        &mut s,
+        &[
+            (Input::Confirm, rating, vec![]),
+            (Input::Confirm, feedback, vec![Kind::Save]),
+            // Backspace from the feedback: back to the same pair, to change it.
+            (Input::Back, rating, vec![]),
+            (Input::Slide(Slide::Min), rating, vec![]),
+            (Input::Confirm, feedback, vec![Kind::Save]),
+            (Input::Confirm, Stage::Rating { phase: 2, demo: 1 }, vec![]),
+        ],
+    );
+    let pair = &s.record().phases[2].pairs[0];
+    assert_eq!(pair.reward, Some(-100.0));
+    assert_eq!(
+        pair.revisions.len(),
+        1,
+        "the first answer is kept as a revision"
+    );
+}
+
+#[test]
+fn every_resume_point_is_where_the_record_stopped() {
+    let base = session(Group::Control);
+    let resume = |edit: &dyn Fn(&mut Record)| {
+        let mut r = base.record().clone();
+        edit(&mut r);
+        let (s, effects) = Session::resume(r, "sim", 99).unwrap();
+        (s.stage(), kinds(&effects))
+    };
+    // Nothing answered: the welcome screen.
+    assert_eq!(resume(&|_| {}), (Stage::Welcome, vec![]));
+    // Part of P1 answered: its next pair.
+    assert_eq!(
+        resume(&|r| r.phases[0].pairs[0].reward = Some(-5.0)),
+        (Stage::Rating { phase: 0, demo: 1 }, vec![])
+    );
+    // All of P1 answered, no learner yet: it runs now.
+    let all_p1 = |r: &mut Record| {
+        for p in &mut r.phases[0].pairs {
+            p.reward = Some(-5.0);
+        }
+    };
+    assert_eq!(
+        resume(&all_p1),
+        (Stage::Learnt { phase: 0 }, vec![Kind::Save, Kind::RunRobot])
+    );
+}
