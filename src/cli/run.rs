@@ -103,7 +103,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let mut events = events;
     let exit = if args.headless {
         if let Some(id) = &args.participant {
-            app::open_given(&mut ctx, id, &mut model).map_err(anyhow::Error::msg)?;
+            app::open_given(&mut ctx, id, &mut model)?;
         }
         let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
         app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?

@@ -17,7 +17,7 @@ use super::ui;
 use super::update::{AppEffect, Model, Overlay, Screen, update};
 use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
-use crate::study::open::OpenRequest;
+use crate::study::open::{OpenError, OpenRequest};
 use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Session, Stage, Store};
 
@@ -317,7 +317,7 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 Err(message) => {
                     model.screen = Screen::IdEntry {
                         text: String::new(),
-                        error: Some(message),
+                        error: Some(message.to_string()),
                     };
                 }
             },
@@ -352,7 +352,10 @@ fn save(ctx: &mut Context, model: &mut Model) -> bool {
 
 /// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
 /// holding its lock from then on.
-pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::Effect>), String> {
+pub fn open(
+    ctx: &mut Context,
+    id: &str,
+) -> Result<(Session, Vec<crate::study::Effect>), OpenError> {
     // One participant at a time per process: let go of any earlier one first.
     ctx.lock = None;
     let robot = ctx.robot_name();
@@ -364,7 +367,7 @@ pub fn open(ctx: &mut Context, id: &str) -> Result<(Session, Vec<crate::study::E
         robot: &robot,
         now_ms: now_ms(),
     };
-    let opened = crate::study::open::open(&ctx.store, request).map_err(|e| e.to_string())?;
+    let opened = crate::study::open::open(&ctx.store, request)?;
     ctx.lock = Some(opened.lock);
     Ok((opened.session, opened.effects))
 }
@@ -382,7 +385,7 @@ fn describe_robot(ctx: &Context, model: &mut Model) {
 
 /// Opens the session of a participant given on the command line, before any drawing, so that
 /// a refused ID or a locked record is reported as an error of the command.
-pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), String> {
+pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), OpenError> {
     let (session, effects) = open(ctx, id)?;
     model.screen = Screen::Session(Box::new(session));
     describe_robot(ctx, model);

@@ -52,7 +52,7 @@ pub fn play(
         true,
     );
     if let Some(id) = participant {
-        app::open_given(ctx, id, &mut model)?;
+        app::open_given(ctx, id, &mut model).map_err(|e| e.to_string())?;
     }
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).unwrap();
     let mut events = ScriptEvents::new(script::parse(keys).map_err(|e| e.to_string())?);
