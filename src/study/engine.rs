@@ -92,6 +92,8 @@ pub enum Effect {
     RunRobot {
         /// Waypoints, workspace mm.
         waypoints: Vec<State>,
+        /// The ideal policy's trajectory from the same start, to draw beside it.
+        ideal: Vec<State>,
     },
 }
 

@@ -253,12 +253,11 @@ pub fn draw<B: Backend>(terminal: &mut Terminal<B>, model: &mut Model) -> io::Re
 where
     B::Error: Send + Sync + 'static,
 {
+    // Kept for mapping mouse clicks onto what is drawn; drawing itself only reads the model.
+    let size = terminal.size().map_err(io::Error::other)?;
+    model.size = (size.width, size.height);
     terminal
-        .draw(|f| {
-            // Kept for mapping mouse clicks onto what was drawn.
-            model.size = (f.area().width, f.area().height);
-            ui::render(model, f);
-        })
+        .draw(|f| ui::render(model, f))
         .map(|_| ())
         .map_err(io::Error::other)
 }

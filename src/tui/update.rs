@@ -42,6 +42,8 @@ pub enum Overlay {
 pub struct Animation {
     /// The waypoints.
     pub waypoints: Vec<State>,
+    /// The ideal policy's trajectory from the same start (drawn beside it when guided).
+    pub ideal: Vec<State>,
     /// How many are drawn so far.
     pub shown: usize,
 }
@@ -144,7 +146,7 @@ impl Model {
             .into_iter()
             .map(|e| match e {
                 Effect::Save => AppEffect::Save,
-                Effect::RunRobot { waypoints } => {
+                Effect::RunRobot { waypoints, ideal } => {
                     let shown = if self.instant && !self.live_robot {
                         waypoints.len()
                     } else {
@@ -152,6 +154,7 @@ impl Model {
                     };
                     self.animation = Some(Animation {
                         waypoints: waypoints.clone(),
+                        ideal,
                         shown,
                     });
                     AppEffect::RunRobot(waypoints)

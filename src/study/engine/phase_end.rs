@@ -5,15 +5,18 @@ use super::{Effect, Session, Stage};
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
 use crate::study::record::{Advice, RobotChange, RobotOutcome, RobotRun, Status};
+use crate::teach::State;
 use crate::teach::diagnose::{self, Rated};
 
 impl Session {
     /// Runs the learner on the phase's data, records the result and asks for the robot.
     pub(super) fn finish_phase(&mut self, phase: usize) -> Vec<Effect> {
         let (result, waypoints) = outcome::learn_phase(&self.protocol, &self.record, phase);
+        let (_, ideal) = outcome::trajectories(&self.protocol, phase, &result);
         self.record.phases[phase].result = Some(result);
         self.stage = Stage::Learnt { phase };
-        vec![Effect::Save, Effect::RunRobot { waypoints }]
+        let ideal = ideal.into_iter().map(State::from).collect();
+        vec![Effect::Save, Effect::RunRobot { waypoints, ideal }]
     }
 
     /// The next phase's instructions, or the end.

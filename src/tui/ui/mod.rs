@@ -129,14 +129,11 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
                 color: Color::Red,
             });
             if s.record().phases[phase].guided {
-                ideal = match (run, result) {
-                    (Some(r), _) => r.ideal.iter().map(|&p| State::from(p)).collect(),
-                    (None, Some(r)) => crate::study::outcome::trajectories(s.protocol(), phase, r)
-                        .1
-                        .into_iter()
-                        .map(State::from)
-                        .collect(),
-                    _ => Vec::new(),
+                // Carried with the run (no rollout while drawing), or read from the record.
+                ideal = match (&m.animation, run) {
+                    (Some(a), _) => a.ideal.clone(),
+                    (None, Some(r)) => r.ideal.iter().map(|&p| State::from(p)).collect(),
+                    (None, None) => Vec::new(),
                 };
                 view.paths.push(Path {
                     points: &ideal,
