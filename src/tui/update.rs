@@ -323,3 +323,6 @@ fn demonstration(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
     };
     m.input(input, now_ms)
 }
+
+#[cfg(test)]
+mod tests;
