@@ -107,7 +107,7 @@ pub fn between_groups(cohort: &Cohort) -> Vec<Line> {
                 reduction_pct: None,
                 statistic: r.map(|r| r.statistic).filter(|v| v.is_finite()),
                 p: r.map(|r| r.p).filter(|v| v.is_finite()),
-                method: r.map(|r| format!("{:?}", r.method).to_lowercase()),
+                method: r.map(|r| r.method),
                 before: t,
                 after: k,
             }

@@ -12,8 +12,9 @@
 
 use statrs::distribution::{ContinuousCDF, Normal};
 
-/// How a p-value was computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a p-value was computed, written `exact`, `permutation` or `normal`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Method {
     /// The exact null distribution.
     Exact,
@@ -21,6 +22,17 @@ pub enum Method {
     Permutation,
     /// The normal approximation.
     Normal,
+}
+
+impl Method {
+    /// As written in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Exact => "exact",
+            Method::Permutation => "permutation",
+            Method::Normal => "normal",
+        }
+    }
 }
 
 /// A test's result.

@@ -85,21 +85,12 @@ pub struct Line {
     pub statistic: Option<f64>,
     /// Two-sided p.
     pub p: Option<f64>,
-    /// `exact`, `permutation` or `normal`.
-    pub method: Option<String>,
+    /// How p was computed.
+    pub method: Option<Method>,
 }
 
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
-}
-
-fn method_name(m: Method) -> String {
-    match m {
-        Method::Exact => "exact",
-        Method::Permutation => "permutation",
-        Method::Normal => "normal",
-    }
-    .into()
 }
 
 fn line(
@@ -134,7 +125,7 @@ fn line(
         reduction_pct: reduction,
         statistic: result.and_then(|r| finite(r.statistic)),
         p: result.and_then(|r| finite(r.p)),
-        method: result.map(|r| method_name(r.method)),
+        method: result.map(|r| r.method),
         before,
         after,
     }
@@ -211,8 +202,8 @@ pub fn plain(lines: &[Line]) -> String {
         "group", "comparison", "metric", "n", "median pre", "median post", "change %", "p", "test"
     );
     for l in lines {
-        let test = match (&l.test[..], l.method.as_deref()) {
-            (t, Some(m)) => format!("{t} ({m})"),
+        let test = match (&l.test[..], l.method) {
+            (t, Some(m)) => format!("{t} ({})", m.name()),
             (t, None) => t.to_string(),
         };
         out += &format!(
