@@ -1,25 +1,11 @@
 //! `rewardlab eval` as a user runs it: JSON Lines in, JSON Lines out, bad lines refused by line
 //! and field with exit status 2 while the good lines around them are still evaluated.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
 
-fn eval_stdin(input: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
-        .args(["eval", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
+use std::process::Command;
+
+use common::eval_stdin;
 
 const GOOD: &str =
     r#"{"skill": "S1", "pairs": [{"state": [10, -20], "action": [-5, 8]}], "starts": [[30, 30]]}"#;

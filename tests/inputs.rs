@@ -7,32 +7,13 @@ mod common;
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use common::wait_with_deadline;
+use common::{eval_stdin, wait_with_deadline};
 
 fn rewardlab() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rewardlab"))
-}
-
-/// Runs `eval -` on `input`, killed after a minute so that a hang fails instead of blocking.
-fn eval_stdin(input: &[u8]) -> Output {
-    let mut child = rewardlab()
-        .args(["eval", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let input = input.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = stdin.write_all(&input);
-    });
-    let out = wait_with_deadline(child);
-    writer.join().unwrap();
-    out
 }
 
 fn text(b: &[u8]) -> String {

@@ -176,8 +176,9 @@ fn quiet_panic_hook() {
 /// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
 /// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
 /// crossterm's read spins on end-of-file and never returns to the loop, so this thread exits:
-/// at once when it sees the terminal gone, after a grace period after a signal. Every confirmed reward is already on disk, and a save
-/// cut short leaves the previous whole record (the store's rename protocol).
+/// at once when it sees the terminal gone, after a grace period after a signal. Every confirmed
+/// reward is already on disk, and a save cut short leaves the previous whole record (the
+/// store's rename protocol).
 pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
     // Asked here, before the session opens, while the terminal is surely there.
     let mut answered = ratatui::crossterm::terminal::window_size().is_ok();

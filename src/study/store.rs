@@ -119,44 +119,37 @@ impl Store {
     /// lock, so two spellings can never be open at once.
     pub fn lock(&self, id: &str) -> Result<Lock, StoreError> {
         validate_id(id)?;
-        let (file, path) = self.lock_file(&format!(".{}.lock", id.to_ascii_lowercase()))?;
-        let deadline = Instant::now() + LOCK_RETRY;
-        loop {
-            match file.try_lock() {
-                Ok(()) => {
-                    return Ok(Lock {
-                        _file: file,
-                        scope: Scope::Participant(id.to_string()),
-                    });
-                }
-                Err(TryLockError::WouldBlock) if Instant::now() < deadline => {
-                    std::thread::sleep(Duration::from_millis(10));
-                }
-                Err(TryLockError::WouldBlock) => return Err(StoreError::Locked(id.to_string())),
-                Err(TryLockError::Error(cause)) => {
-                    return Err(StoreError::NotWritable { path, cause });
-                }
-            }
-        }
+        let name = format!(".{}.lock", id.to_ascii_lowercase());
+        let scope = Scope::Participant(id.to_string());
+        self.acquire(&name, scope, LOCK_RETRY, || {
+            StoreError::Locked(id.to_string())
+        })
     }
 
     /// Locks the whole folder: held from counting the participants to a new participant's
     /// first save, so that concurrent starts get distinct block positions.
     pub fn lock_folder(&self) -> Result<Lock, StoreError> {
-        let (file, path) = self.lock_file(FOLDER_LOCK)?;
-        let deadline = Instant::now() + FOLDER_LOCK_WAIT;
+        let busy = || StoreError::Busy(self.dir.clone());
+        self.acquire(FOLDER_LOCK, Scope::Folder, FOLDER_LOCK_WAIT, busy)
+    }
+
+    /// Takes the lock file `name`, retrying for `wait` while another holds it.
+    fn acquire(
+        &self,
+        name: &str,
+        scope: Scope,
+        wait: Duration,
+        held: impl Fn() -> StoreError,
+    ) -> Result<Lock, StoreError> {
+        let (file, path) = self.lock_file(name)?;
+        let deadline = Instant::now() + wait;
         loop {
             match file.try_lock() {
-                Ok(()) => {
-                    return Ok(Lock {
-                        _file: file,
-                        scope: Scope::Folder,
-                    });
-                }
+                Ok(()) => return Ok(Lock { _file: file, scope }),
                 Err(TryLockError::WouldBlock) if Instant::now() < deadline => {
                     std::thread::sleep(Duration::from_millis(5));
                 }
-                Err(TryLockError::WouldBlock) => return Err(StoreError::Busy(self.dir.clone())),
+                Err(TryLockError::WouldBlock) => return Err(held()),
                 Err(TryLockError::Error(cause)) => {
                     return Err(StoreError::NotWritable { path, cause });
                 }

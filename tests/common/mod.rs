@@ -193,3 +193,25 @@ pub fn wait_with_deadline(mut child: std::process::Child) -> std::process::Outpu
     }
     child.wait_with_output().unwrap()
 }
+
+/// Runs `rewardlab eval -` on `input` (written from another thread, so that a large input cannot
+/// deadlock against a full output pipe), killed after a minute so that a hang fails the test.
+pub fn eval_stdin(input: impl AsRef<[u8]>) -> std::process::Output {
+    use std::io::Write as _;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["eval", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.as_ref().to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = wait_with_deadline(child);
+    writer.join().unwrap();
+    out
+}
