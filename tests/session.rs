@@ -380,7 +380,7 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
         );
         let mut m = Model::new(Screen::Session(Box::new(session)), color, true);
         for _ in 0..2 {
-            rewardlab::tui::update::update(&mut m, rewardlab::tui::action::Action::Confirm, 0);
+            rewardlab::tui::update::update(&mut m, rewardlab::tui::command::Command::Confirm, 0);
         }
         let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
         t.draw(|f| rewardlab::tui::ui::render(&m, f)).unwrap();

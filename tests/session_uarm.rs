@@ -39,8 +39,8 @@ fn context_with_arm(
     )
     .unwrap();
     let mut ctx = common::context(dir, Some(Group::Control));
-    ctx.robot = Some(Box::new(arm));
-    ctx.background_robot = background;
+    ctx.arm.replace(Box::new(arm));
+    ctx.arm.set_background(background);
     ctx
 }
 

@@ -15,8 +15,8 @@ use super::{Figure, Measure, median_of};
 use crate::robot::sim::SimRobot;
 use crate::study::record::Assignment;
 use crate::study::{Group, Protocol, Session, Store};
-use crate::tui::action::Action;
 use crate::tui::app::{self, Context, Events, RunOptions, ScriptEvents};
+use crate::tui::command::Command;
 use crate::tui::update::{Model, Screen, update};
 
 /// Counts the bytes a backend sends to the terminal.
@@ -51,8 +51,8 @@ fn rating_model() -> Model {
         0,
     );
     let mut m = Model::new(Screen::Session(Box::new(session)), true, true);
-    update(&mut m, Action::Confirm, 0);
-    update(&mut m, Action::Confirm, 0);
+    update(&mut m, Command::Confirm, 0);
+    update(&mut m, Command::Confirm, 0);
     m
 }
 
@@ -150,7 +150,7 @@ pub fn tui_figures() -> Vec<Figure> {
         let dir = if (step / 100) % 2 == 0 { -1 } else { 1 };
         step += 1;
         let before = counter.0.load(Ordering::Relaxed);
-        update(&mut m, Action::SlideFine(dir), 0);
+        update(&mut m, Command::SlideFine(dir), 0);
         app::draw(&mut term, &mut m).expect("draw");
         bytes.push(counter.0.load(Ordering::Relaxed) - before);
     });

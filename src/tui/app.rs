@@ -4,15 +4,16 @@
 use std::io;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, SystemTime, UNIX_EPOCH};
+use std::time::Duration;
 
 use ratatui::Terminal;
 use ratatui::backend::Backend;
 use ratatui::crossterm::event::{self, Event, MouseButton, MouseEventKind};
 
-use super::action::Action;
+use super::command::Command;
 use super::keymap;
-use super::robot_run::{RobotJob, poll_robot, start_robot};
+use super::now_ms;
+use super::robot_run::Arm;
 use super::ui;
 use super::update::{AppEffect, Model, Overlay, Screen, update};
 use crate::robot::Robot;
@@ -83,12 +84,8 @@ pub struct Context {
     pub protocol_given: bool,
     /// The group given on the command line, if any.
     pub group: Option<Group>,
-    /// The robot (away in its thread while it runs in the background).
-    pub robot: Option<Box<dyn Robot>>,
-    /// Run the robot in a thread so the screen stays live (interactive); headless runs wait.
-    pub background_robot: bool,
-    /// The robot's run under way in the background.
-    pub job: Option<RobotJob>,
+    /// The robot, and its run under way.
+    pub arm: Arm,
     /// Exit when the session is complete instead of waiting on its last screen (headless).
     pub exit_when_done: bool,
     /// Set by a signal handler (SIGTERM, SIGHUP, SIGINT): leave cleanly.
@@ -143,20 +140,12 @@ impl Context {
             protocol,
             protocol_given,
             group,
-            robot: Some(robot),
-            background_robot: !headless,
-            job: None,
+            arm: Arm::new(robot, !headless, Arc::clone(&stop)),
             exit_when_done: headless,
             stop,
             lock: None,
             save_error: None,
         }
-    }
-
-    fn robot_name(&self) -> String {
-        self.robot
-            .as_ref()
-            .map_or_else(|| "sim".into(), |r| r.name())
     }
 }
 
@@ -174,13 +163,6 @@ pub enum Exit {
     /// A save failed (headless runs stop at once; on a terminal the screen says so until the
     /// experimenter ends the program).
     SaveFailed,
-}
-
-/// The wall clock, ms since the Unix epoch.
-pub fn now_ms() -> u64 {
-    SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0, |d| d.as_millis() as u64)
 }
 
 /// Runs until the participant quits, the script ends, or a signal arrives.
@@ -212,7 +194,7 @@ where
         let polled = if ctx.save_error.is_some() {
             None
         } else {
-            poll_robot(ctx, model)
+            ctx.arm.poll(model)
         };
         if let Some(effects) = polled {
             dirty = true;
@@ -222,25 +204,25 @@ where
             }
         }
         // Idle: wake rarely (only to notice a signal) and draw nothing.
-        let timeout = if model.animating() || ctx.job.is_some() {
+        let timeout = if model.animating() || ctx.arm.busy() {
             Duration::from_millis(40)
         } else {
             Duration::from_millis(500)
         };
-        let action = match events.next(timeout)? {
+        let command = match events.next(timeout)? {
             Some(ev) => translate(model, ev),
             // A script that has ended still waits for the robot's run under way.
-            None if events.exhausted() && ctx.job.is_some() => {
+            None if events.exhausted() && ctx.arm.busy() => {
                 std::thread::sleep(Duration::from_millis(5));
                 None
             }
             None if events.exhausted() => return Ok(Exit::ScriptEnded),
-            None if model.animating() => Some(Action::Tick),
+            None if model.animating() => Some(Command::Tick),
             None => None,
         };
-        let Some(action) = action else { continue };
+        let Some(command) = command else { continue };
         dirty = true;
-        let effects = update(model, action, now_ms());
+        let effects = update(model, command, now_ms());
         if perform(ctx, model, effects) {
             draw(terminal, model)?;
             return Ok(Exit::Quit);
@@ -262,17 +244,17 @@ where
         .map_err(io::Error::other)
 }
 
-/// The action of a terminal event in the model's current mode.
-fn translate(model: &Model, ev: Event) -> Option<Action> {
+/// The command of a terminal event in the model's current mode.
+fn translate(model: &Model, ev: Event) -> Option<Command> {
     match ev {
-        Event::Key(k) => keymap::action_for(model.mode(), k),
+        Event::Key(k) => keymap::command_for(model.mode(), k),
         Event::Mouse(m) => match m.kind {
             MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
-                Some(Action::Pointer(m.column, m.row))
+                Some(Command::Pointer(m.column, m.row))
             }
             _ => None,
         },
-        Event::Resize(..) => Some(Action::Redraw),
+        Event::Resize(..) => Some(Command::Redraw),
         _ => None,
     }
 }
@@ -290,17 +272,15 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 }
             }
             AppEffect::RunRobot(waypoints) => {
-                if let Some(effects) = start_robot(ctx, model, waypoints) {
+                if let Some(effects) = ctx.arm.start(model, waypoints) {
                     queue.extend(effects);
                 }
             }
             AppEffect::StopRobot => {
-                if let Some(job) = &ctx.job {
-                    job.abort.store(true, Ordering::Relaxed);
-                }
+                ctx.arm.abort();
             }
             AppEffect::UseSimulation(why) => {
-                ctx.robot = Some(Box::new(SimRobot));
+                ctx.arm.replace(Box::new(SimRobot));
                 model.live_robot = false;
                 if let Screen::Session(s) = &mut model.screen {
                     let effects = s.switch_robot("sim", &why, now_ms());
@@ -340,9 +320,7 @@ fn save(ctx: &mut Context, model: &mut Model) -> bool {
             let message = e.to_string();
             model.overlay = Some(Overlay::SaveFailed(message.clone()));
             model.animation = None;
-            if let Some(job) = &ctx.job {
-                job.abort.store(true, Ordering::Relaxed);
-            }
+            ctx.arm.abort();
             ctx.save_error = Some(message);
             false
         }
@@ -357,7 +335,7 @@ pub fn open(
 ) -> Result<(Session, Vec<crate::study::Effect>), OpenError> {
     // One participant at a time per process: let go of any earlier one first.
     ctx.lock = None;
-    let robot = ctx.robot_name();
+    let robot = ctx.arm.name();
     let request = OpenRequest {
         id,
         protocol: &ctx.protocol,
@@ -373,7 +351,7 @@ pub fn open(
 
 /// Tells the session and the screen what the robot is.
 fn describe_robot(ctx: &Context, model: &mut Model) {
-    let Some(robot) = ctx.robot.as_ref() else {
+    let Some(robot) = ctx.arm.idle() else {
         return;
     };
     model.live_robot = robot.live();

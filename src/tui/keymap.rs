@@ -3,7 +3,7 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
-use super::action::Action;
+use super::command::Command;
 
 /// Which table applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,176 +51,176 @@ const fn ctrl(c: char) -> Key {
 }
 
 /// One binding: the key, what it does, and how the help overlay names it.
-pub type Binding = (Key, Action, &'static str, &'static str);
+pub type Binding = (Key, Command, &'static str, &'static str);
 
 /// The session's keys (fixed, so that scripts and instructions can rely on them).
 pub const SESSION: &[Binding] = &[
     (
         plain(KeyCode::Left),
-        Action::SlideFine(-1),
+        Command::SlideFine(-1),
         "Left",
         "slider −1",
     ),
     (
         plain(KeyCode::Right),
-        Action::SlideFine(1),
+        Command::SlideFine(1),
         "Right",
         "slider +1",
     ),
     (
         shift(KeyCode::Left),
-        Action::SlideCoarse(-1),
+        Command::SlideCoarse(-1),
         "Shift+Left",
         "slider −10",
     ),
     (
         shift(KeyCode::Right),
-        Action::SlideCoarse(1),
+        Command::SlideCoarse(1),
         "Shift+Right",
         "slider +10",
     ),
     (
         plain(KeyCode::PageDown),
-        Action::SlideCoarse(-1),
+        Command::SlideCoarse(-1),
         "PageDown",
         "slider −10",
     ),
     (
         plain(KeyCode::PageUp),
-        Action::SlideCoarse(1),
+        Command::SlideCoarse(1),
         "PageUp",
         "slider +10",
     ),
     (
         plain(KeyCode::Up),
-        Action::RaiseFine(1),
+        Command::RaiseFine(1),
         "Up",
         "arrowhead up 1 mm (demonstrations)",
     ),
     (
         plain(KeyCode::Down),
-        Action::RaiseFine(-1),
+        Command::RaiseFine(-1),
         "Down",
         "arrowhead down 1 mm",
     ),
     (
         shift(KeyCode::Up),
-        Action::RaiseCoarse(1),
+        Command::RaiseCoarse(1),
         "Shift+Up",
         "arrowhead up 10 mm",
     ),
     (
         shift(KeyCode::Down),
-        Action::RaiseCoarse(-1),
+        Command::RaiseCoarse(-1),
         "Shift+Down",
         "arrowhead down 10 mm",
     ),
     (
         plain(KeyCode::Home),
-        Action::SlideMin,
+        Command::SlideMin,
         "Home",
         "slider to the lowest reward",
     ),
     (
         plain(KeyCode::End),
-        Action::SlideMax,
+        Command::SlideMax,
         "End",
         "slider to the highest reward",
     ),
     (
         plain(KeyCode::Enter),
-        Action::Confirm,
+        Command::Confirm,
         "Enter",
         "confirm / continue",
     ),
     (
         plain(KeyCode::Backspace),
-        Action::Back,
+        Command::Back,
         "Backspace",
         "back to the previous pair",
     ),
     (
         plain(KeyCode::Char(' ')),
-        Action::StopRobot,
+        Command::StopRobot,
         "Space",
         "stop the robot at once",
     ),
     (
         plain(KeyCode::Esc),
-        Action::StopRobot,
+        Command::StopRobot,
         "Esc",
         "stop the robot at once",
     ),
     (
         plain(KeyCode::Char('p')),
-        Action::TogglePolar,
+        Command::TogglePolar,
         "p",
         "polar / Cartesian grid",
     ),
-    (plain(KeyCode::Char('?')), Action::Help, "?", "this help"),
-    (shift(KeyCode::Char('?')), Action::Help, "?", "this help"),
+    (plain(KeyCode::Char('?')), Command::Help, "?", "this help"),
+    (shift(KeyCode::Char('?')), Command::Help, "?", "this help"),
     (
         plain(KeyCode::Char('q')),
-        Action::Quit,
+        Command::Quit,
         "q",
         "quit (asks first)",
     ),
     (
         ctrl('c'),
-        Action::Interrupt,
+        Command::Interrupt,
         "Ctrl+C",
         "quit at once (answers are saved)",
     ),
 ];
 
 const QUIT_QUESTION: &[Binding] = &[
-    (plain(KeyCode::Char('y')), Action::Yes, "y", "quit"),
-    (plain(KeyCode::Char('n')), Action::No, "n", "stay"),
-    (plain(KeyCode::Esc), Action::No, "Esc", "stay"),
-    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+    (plain(KeyCode::Char('y')), Command::Yes, "y", "quit"),
+    (plain(KeyCode::Char('n')), Command::No, "n", "stay"),
+    (plain(KeyCode::Esc), Command::No, "Esc", "stay"),
+    (ctrl('c'), Command::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
 const HELP: &[Binding] = &[
-    (plain(KeyCode::Esc), Action::No, "Esc", "close"),
-    (plain(KeyCode::Char('?')), Action::Help, "?", "close"),
-    (shift(KeyCode::Char('?')), Action::Help, "?", "close"),
-    (plain(KeyCode::Enter), Action::No, "Enter", "close"),
-    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+    (plain(KeyCode::Esc), Command::No, "Esc", "close"),
+    (plain(KeyCode::Char('?')), Command::Help, "?", "close"),
+    (shift(KeyCode::Char('?')), Command::Help, "?", "close"),
+    (plain(KeyCode::Enter), Command::No, "Enter", "close"),
+    (ctrl('c'), Command::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
 const ROBOT_FAULT: &[Binding] = &[
     (
         plain(KeyCode::Char('s')),
-        Action::UseSimulation,
+        Command::UseSimulation,
         "s",
         "go on with the simulated robot",
     ),
     (
         plain(KeyCode::Char('q')),
-        Action::StopSession,
+        Command::StopSession,
         "q",
         "stop the session (everything is saved)",
     ),
-    (ctrl('c'), Action::Interrupt, "Ctrl+C", "quit at once"),
+    (ctrl('c'), Command::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
 const SAVE_FAILED: &[Binding] = &[(
     ctrl('c'),
-    Action::Interrupt,
+    Command::Interrupt,
     "Ctrl+C",
     "end the program (the experimenter)",
 )];
 
 const ID_ENTRY: &[Binding] = &[
-    (plain(KeyCode::Enter), Action::Confirm, "Enter", "start"),
+    (plain(KeyCode::Enter), Command::Confirm, "Enter", "start"),
     (
         plain(KeyCode::Backspace),
-        Action::Back,
+        Command::Back,
         "Backspace",
         "delete",
     ),
-    (plain(KeyCode::Esc), Action::Quit, "Esc", "leave"),
-    (ctrl('c'), Action::Interrupt, "Ctrl+C", "leave at once"),
+    (plain(KeyCode::Esc), Command::Quit, "Esc", "leave"),
+    (ctrl('c'), Command::Interrupt, "Ctrl+C", "leave at once"),
 ];
 
 /// The table of a mode.
@@ -235,9 +235,9 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
     }
 }
 
-/// The action of a key event in a mode; `None` for keys that mean nothing there and for key
+/// The command of a key event in a mode; `None` for keys that mean nothing there and for key
 /// releases (a held key's repeats act, so that a held arrow moves the slider on).
-pub fn action_for(mode: Mode, key: KeyEvent) -> Option<Action> {
+pub fn command_for(mode: Mode, key: KeyEvent) -> Option<Command> {
     if key.kind == KeyEventKind::Release {
         return None;
     }
@@ -253,7 +253,7 @@ pub fn action_for(mode: Mode, key: KeyEvent) -> Option<Action> {
     }
     match key.code {
         KeyCode::Char(c) if modifiers - KeyModifiers::SHIFT == KeyModifiers::NONE => {
-            Some(Action::Type(c))
+            Some(Command::Type(c))
         }
         _ => None,
     }
@@ -269,58 +269,64 @@ mod tests {
 
     #[test]
     fn the_documented_keys_do_what_the_issue_says() {
-        let s = |c, m| action_for(Mode::Session, key(c, m));
+        let s = |c, m| command_for(Mode::Session, key(c, m));
         assert_eq!(
             s(KeyCode::Left, KeyModifiers::NONE),
-            Some(Action::SlideFine(-1))
+            Some(Command::SlideFine(-1))
         );
         assert_eq!(
             s(KeyCode::Right, KeyModifiers::SHIFT),
-            Some(Action::SlideCoarse(1))
+            Some(Command::SlideCoarse(1))
         );
         assert_eq!(
             s(KeyCode::PageDown, KeyModifiers::NONE),
-            Some(Action::SlideCoarse(-1))
+            Some(Command::SlideCoarse(-1))
         );
-        assert_eq!(s(KeyCode::Home, KeyModifiers::NONE), Some(Action::SlideMin));
-        assert_eq!(s(KeyCode::Enter, KeyModifiers::NONE), Some(Action::Confirm));
+        assert_eq!(
+            s(KeyCode::Home, KeyModifiers::NONE),
+            Some(Command::SlideMin)
+        );
+        assert_eq!(
+            s(KeyCode::Enter, KeyModifiers::NONE),
+            Some(Command::Confirm)
+        );
         assert_eq!(
             s(KeyCode::Backspace, KeyModifiers::NONE),
-            Some(Action::Back)
+            Some(Command::Back)
         );
         assert_eq!(
             s(KeyCode::Char('q'), KeyModifiers::NONE),
-            Some(Action::Quit)
+            Some(Command::Quit)
         );
         assert_eq!(
             s(KeyCode::Char('c'), KeyModifiers::CONTROL),
-            Some(Action::Interrupt)
+            Some(Command::Interrupt)
         );
     }
 
     #[test]
     fn other_keys_and_releases_are_ignored() {
         assert_eq!(
-            action_for(Mode::Session, key(KeyCode::Char('x'), KeyModifiers::NONE)),
+            command_for(Mode::Session, key(KeyCode::Char('x'), KeyModifiers::NONE)),
             None
         );
         assert_eq!(
-            action_for(Mode::Session, key(KeyCode::F(5), KeyModifiers::NONE)),
+            command_for(Mode::Session, key(KeyCode::F(5), KeyModifiers::NONE)),
             None
         );
         let mut release = key(KeyCode::Enter, KeyModifiers::NONE);
         release.kind = KeyEventKind::Release;
-        assert_eq!(action_for(Mode::Session, release), None);
+        assert_eq!(command_for(Mode::Session, release), None);
     }
 
     #[test]
     fn typing_an_id_takes_characters() {
-        let a = action_for(Mode::IdEntry, key(KeyCode::Char('A'), KeyModifiers::SHIFT));
-        assert_eq!(a, Some(Action::Type('A')));
-        let a = action_for(
+        let a = command_for(Mode::IdEntry, key(KeyCode::Char('A'), KeyModifiers::SHIFT));
+        assert_eq!(a, Some(Command::Type('A')));
+        let a = command_for(
             Mode::IdEntry,
             key(KeyCode::Char('c'), KeyModifiers::CONTROL),
         );
-        assert_eq!(a, Some(Action::Interrupt));
+        assert_eq!(a, Some(Command::Interrupt));
     }
 }

@@ -1,10 +1,18 @@
 //! The participant's terminal: key bindings, the model around the study engine, drawing, and
 //! the loop that ties them to a terminal (or to a key script, headless).
 
-pub mod action;
 pub mod app;
+pub mod command;
 pub mod keymap;
+pub mod layout;
 pub mod robot_run;
 pub mod script;
 pub mod ui;
 pub mod update;
+
+/// The wall clock, ms since the Unix epoch: the times the record keeps.
+pub fn now_ms() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64)
+}

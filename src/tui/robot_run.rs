@@ -5,7 +5,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use super::app::{Context, now_ms};
+use super::now_ms;
 use super::update::{AppEffect, Model, Overlay};
 use crate::robot::{Outcome, Report, Robot};
 use crate::study::Input;
@@ -13,66 +13,122 @@ use crate::study::record::RobotOutcome;
 use crate::teach::State;
 
 /// A robot run in its own thread.
-pub struct RobotJob {
-    pub(super) handle: std::thread::JoinHandle<(Box<dyn Robot>, Report)>,
-    pub(super) reached: Arc<AtomicUsize>,
-    pub(super) abort: Arc<AtomicBool>,
+struct RobotJob {
+    handle: std::thread::JoinHandle<(Box<dyn Robot>, Report)>,
+    reached: Arc<AtomicUsize>,
+    abort: Arc<AtomicBool>,
 }
 
-/// Starts the robot on the waypoints: in a thread (the effects come later, from `poll_robot`),
-/// or at once, returning the effects of its report.
-pub(super) fn start_robot(
-    ctx: &mut Context,
-    model: &mut Model,
-    waypoints: Vec<State>,
-) -> Option<Vec<AppEffect>> {
-    let mut robot = ctx.robot.take()?;
-    let abort = Arc::new(AtomicBool::new(false));
-    let reached = Arc::new(AtomicUsize::new(0));
-    if !ctx.background_robot {
-        let stop = Arc::clone(&ctx.stop);
-        let report = robot.follow(&waypoints, &mut |_| !stop.load(Ordering::Relaxed));
-        ctx.robot = Some(robot);
-        return Some(robot_done(model, report));
+/// The robot the loop drives: idle here, or away in its thread while a run is under way.
+pub struct Arm {
+    robot: Option<Box<dyn Robot>>,
+    job: Option<RobotJob>,
+    /// Run in a thread so the screen stays live (interactive); headless runs wait.
+    background: bool,
+    /// Set by a signal handler: a run under way stops at its next waypoint.
+    stop: Arc<AtomicBool>,
+}
+
+impl Arm {
+    /// An idle arm.
+    pub fn new(robot: Box<dyn Robot>, background: bool, stop: Arc<AtomicBool>) -> Arm {
+        Arm {
+            robot: Some(robot),
+            job: None,
+            background,
+            stop,
+        }
     }
-    let (a, r, stop) = (
-        Arc::clone(&abort),
-        Arc::clone(&reached),
-        Arc::clone(&ctx.stop),
-    );
-    let handle = std::thread::spawn(move || {
-        let report = robot.follow(&waypoints, &mut |k| {
-            r.store(k, Ordering::Relaxed);
-            !a.load(Ordering::Relaxed) && !stop.load(Ordering::Relaxed)
+
+    /// Puts another robot in place of the idle one (the simulation after a fault; a test's arm).
+    pub fn replace(&mut self, robot: Box<dyn Robot>) {
+        self.robot = Some(robot);
+    }
+
+    /// Whether runs go to a thread of their own.
+    pub fn set_background(&mut self, background: bool) {
+        self.background = background;
+    }
+
+    /// Whether a run is under way in the background.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Asks a run under way to stop at its next waypoint.
+    pub fn abort(&self) {
+        if let Some(job) = &self.job {
+            job.abort.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// The idle robot, if it is here.
+    pub fn idle(&self) -> Option<&dyn Robot> {
+        self.robot.as_deref()
+    }
+
+    /// The robot's name for the record (`sim` while it is away).
+    pub fn name(&self) -> String {
+        self.robot
+            .as_ref()
+            .map_or_else(|| "sim".into(), |r| r.name())
+    }
+
+    /// Starts the robot on the waypoints: in a thread (the effects come later, from
+    /// [`Arm::poll`]), or at once, returning the effects of its report.
+    pub(super) fn start(
+        &mut self,
+        model: &mut Model,
+        waypoints: Vec<State>,
+    ) -> Option<Vec<AppEffect>> {
+        let mut robot = self.robot.take()?;
+        let abort = Arc::new(AtomicBool::new(false));
+        let reached = Arc::new(AtomicUsize::new(0));
+        if !self.background {
+            let stop = Arc::clone(&self.stop);
+            let report = robot.follow(&waypoints, &mut |_| !stop.load(Ordering::Relaxed));
+            self.robot = Some(robot);
+            return Some(robot_done(model, report));
+        }
+        let (a, r, stop) = (
+            Arc::clone(&abort),
+            Arc::clone(&reached),
+            Arc::clone(&self.stop),
+        );
+        let handle = std::thread::spawn(move || {
+            let report = robot.follow(&waypoints, &mut |k| {
+                r.store(k, Ordering::Relaxed);
+                !a.load(Ordering::Relaxed) && !stop.load(Ordering::Relaxed)
+            });
+            (robot, report)
         });
-        (robot, report)
-    });
-    ctx.job = Some(RobotJob {
-        handle,
-        reached,
-        abort,
-    });
-    None
-}
+        self.job = Some(RobotJob {
+            handle,
+            reached,
+            abort,
+        });
+        None
+    }
 
-/// Follows a background run: the drawn path keeps up with a live robot, and a finished run's
-/// report goes to the engine. `None` when nothing changed.
-pub(super) fn poll_robot(ctx: &mut Context, model: &mut Model) -> Option<Vec<AppEffect>> {
-    let job = ctx.job.as_ref()?;
-    let reached = job.reached.load(Ordering::Relaxed);
-    let mut changed = false;
-    if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
-        let shown = reached.max(1).min(a.waypoints.len());
-        changed = shown != a.shown;
-        a.shown = shown;
+    /// Follows a background run: the drawn path keeps up with a live robot, and a finished
+    /// run's report goes to the engine. `None` when nothing changed.
+    pub(super) fn poll(&mut self, model: &mut Model) -> Option<Vec<AppEffect>> {
+        let job = self.job.as_ref()?;
+        let reached = job.reached.load(Ordering::Relaxed);
+        let mut changed = false;
+        if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
+            let shown = reached.max(1).min(a.waypoints.len());
+            changed = shown != a.shown;
+            a.shown = shown;
+        }
+        if !job.handle.is_finished() {
+            return changed.then(Vec::new);
+        }
+        let job = self.job.take()?;
+        let (robot, report) = job.handle.join().ok()?;
+        self.robot = Some(robot);
+        Some(robot_done(model, report))
     }
-    if !job.handle.is_finished() {
-        return changed.then(Vec::new);
-    }
-    let job = ctx.job.take()?;
-    let (robot, report) = job.handle.join().ok()?;
-    ctx.robot = Some(robot);
-    Some(robot_done(model, report))
 }
 
 /// Hands a robot's report to the engine; a fault opens the experimenter's choice.

@@ -1,9 +1,9 @@
 //! The screen's state around the study engine (which screen, overlays, grid style, animation)
-//! and `update`, which turns an action into engine inputs and effects for the loop. No I/O.
+//! and `update`, which turns an command into engine inputs and effects for the loop. No I/O.
 
-use super::action::Action;
+use super::command::Command;
 use super::keymap::Mode;
-use super::ui::layout;
+use super::layout;
 use crate::study::{Effect, Input, Session, Slide, Stage};
 use crate::teach::State;
 
@@ -164,12 +164,12 @@ impl Model {
     }
 }
 
-/// Applies one action at time `now_ms`.
-pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
-    if action == Action::Interrupt {
+/// Applies one command at time `now_ms`.
+pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
+    if command == Command::Interrupt {
         return vec![AppEffect::Quit];
     }
-    if action == Action::Tick {
+    if command == Command::Tick {
         if let Some(a) = m.animation.as_mut().filter(|_| !m.live_robot) {
             a.shown = (a.shown + STEPS_PER_TICK).min(a.waypoints.len());
         }
@@ -179,26 +179,26 @@ pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
         // Nothing is answered after a failed save: only ending the program (above) works.
         Some(Overlay::SaveFailed(_)) => return vec![],
         Some(Overlay::RobotFault(why)) => {
-            return match action {
-                Action::UseSimulation => {
+            return match command {
+                Command::UseSimulation => {
                     let why = why.clone();
                     m.overlay = None;
                     vec![AppEffect::UseSimulation(why)]
                 }
-                Action::StopSession => vec![AppEffect::Quit],
+                Command::StopSession => vec![AppEffect::Quit],
                 _ => vec![],
             };
         }
         Some(Overlay::Help) => {
-            if matches!(action, Action::No | Action::Help) {
+            if matches!(command, Command::No | Command::Help) {
                 m.overlay = None;
             }
             return vec![];
         }
         Some(Overlay::QuitQuestion) => {
-            return match action {
-                Action::Yes => vec![AppEffect::Quit],
-                Action::No => {
+            return match command {
+                Command::Yes => vec![AppEffect::Quit],
+                Command::No => {
                     m.overlay = None;
                     vec![]
                 }
@@ -208,76 +208,76 @@ pub fn update(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
         None => {}
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
-        return match action {
-            Action::Type(c) if text.chars().count() < 64 => {
+        return match command {
+            Command::Type(c) if text.chars().count() < 64 => {
                 text.push(c);
                 vec![]
             }
-            Action::Back => {
+            Command::Back => {
                 text.pop();
                 vec![]
             }
-            Action::Confirm => {
+            Command::Confirm => {
                 *error = None;
                 vec![AppEffect::Open(text.clone())]
             }
-            Action::Quit => vec![AppEffect::Quit],
+            Command::Quit => vec![AppEffect::Quit],
             _ => vec![],
         };
     }
-    session_action(m, action, now_ms)
+    session_command(m, command, now_ms)
 }
 
-fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
+fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     let Some(stage) = m.session().map(Session::stage) else {
         return vec![];
     };
     m.notice = None;
     let slide = |m: &mut Model, s: Slide| m.input(Input::Slide(s), now_ms);
-    match action {
-        Action::Help => {
+    match command {
+        Command::Help => {
             m.overlay = Some(Overlay::Help);
             vec![]
         }
-        Action::TogglePolar => {
+        Command::TogglePolar => {
             m.polar = !m.polar;
             vec![]
         }
-        Action::StopRobot if m.animating() => vec![AppEffect::StopRobot],
-        Action::Quit if stage == Stage::Done => vec![AppEffect::Quit],
-        Action::Quit => {
+        Command::StopRobot if m.animating() => vec![AppEffect::StopRobot],
+        Command::Quit if stage == Stage::Done => vec![AppEffect::Quit],
+        Command::Quit => {
             m.overlay = Some(Overlay::QuitQuestion);
             vec![]
         }
-        Action::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
-        Action::Confirm if m.animating() && m.live_robot => vec![],
-        Action::Confirm if m.animating() => {
+        Command::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
+        Command::Confirm if m.animating() && m.live_robot => vec![],
+        Command::Confirm if m.animating() => {
             // The first Enter during the robot's run shows all of it; the next one goes on.
             if let Some(a) = m.animation.as_mut() {
                 a.shown = a.waypoints.len();
             }
             vec![]
         }
-        Action::Confirm => {
+        Command::Confirm => {
             let effects = m.input(Input::Confirm, now_ms);
             if !matches!(m.session().map(Session::stage), Some(Stage::Learnt { .. })) {
                 m.animation = None;
             }
             effects
         }
-        Action::Back => {
+        Command::Back => {
             if matches!(stage, Stage::Rating { demo: 0, .. }) {
                 m.notice =
                     Some("This is the first pair of this part; there is none before it.".into());
             }
             m.input(Input::Back, now_ms)
         }
-        action if demonstrating(m) => demonstration(m, action, now_ms),
-        Action::SlideFine(n) => slide(m, Slide::Fine(n)),
-        Action::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
-        Action::SlideMin => slide(m, Slide::Min),
-        Action::SlideMax => slide(m, Slide::Max),
-        Action::Pointer(col, row) => {
+        command if demonstrating(m) => demonstration(m, command, now_ms),
+        Command::SlideFine(n) => slide(m, Slide::Fine(n)),
+        Command::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
+        Command::SlideMin => slide(m, Slide::Min),
+        Command::SlideMax => slide(m, Slide::Max),
+        Command::Pointer(col, row) => {
             let Some(session) = m.session() else {
                 return vec![];
             };
@@ -291,7 +291,7 @@ fn session_action(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> 
     }
 }
 
-/// Whether the pair on screen asks for a demonstrated action.
+/// Whether the pair on screen asks for a demonstrated command.
 fn demonstrating(m: &Model) -> bool {
     match m.session().map(|s| (s, s.stage())) {
         Some((s, Stage::Rating { phase, .. })) => s.demonstrating(phase),
@@ -300,15 +300,15 @@ fn demonstrating(m: &Model) -> bool {
 }
 
 /// The arrow keys and a click on the canvas move the arrowhead: ±1 mm, ±10 mm with Shift.
-fn demonstration(m: &mut Model, action: Action, now_ms: u64) -> Vec<AppEffect> {
+fn demonstration(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     let nudge =
         |dx: i32, dy: i32| Input::Nudge(crate::teach::Action::new(f64::from(dx), f64::from(dy)));
-    let input = match action {
-        Action::SlideFine(n) => nudge(n, 0),
-        Action::SlideCoarse(n) => nudge(10 * n, 0),
-        Action::RaiseFine(n) => nudge(0, n),
-        Action::RaiseCoarse(n) => nudge(0, 10 * n),
-        Action::Pointer(col, row) => {
+    let input = match command {
+        Command::SlideFine(n) => nudge(n, 0),
+        Command::SlideCoarse(n) => nudge(10 * n, 0),
+        Command::RaiseFine(n) => nudge(0, n),
+        Command::RaiseCoarse(n) => nudge(0, 10 * n),
+        Command::Pointer(col, row) => {
             let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
             let (Some(at), Some(s)) = (layout::canvas_point(area, col, row), m.session()) else {
                 return vec![];

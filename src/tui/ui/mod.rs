@@ -1,6 +1,5 @@
 //! Drawing: every screen as a read-only function of the model.
 
-pub mod layout;
 pub mod panel;
 pub mod slider;
 pub mod theme;
@@ -13,10 +12,10 @@ use ratatui::text::Line;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
 use super::keymap::{self, Mode};
+use super::layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
 use super::update::{Model, Overlay, Screen};
 use crate::study::{Session, Stage};
 use crate::teach::State;
-use layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
 use slider::Slider;
 use theme::Theme;
 use workspace::{Path, View};

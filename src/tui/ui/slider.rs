@@ -6,9 +6,9 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::widgets::Widget;
 
-use super::layout::{cell_of, track};
 use super::theme::{EMPTY, IDEAL_FILL, Theme, YOU_FILL};
 use crate::study::protocol::SliderSpec;
+use crate::tui::layout::{cell_of, track};
 
 /// What the slider shows.
 #[derive(Debug, Clone, Copy)]

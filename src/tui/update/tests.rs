@@ -24,54 +24,59 @@ fn with(overlay: Option<Overlay>) -> Model {
 }
 
 /// An overlay before, an action, the overlay after and the effects.
-type Row = (Option<Overlay>, Action, Option<Overlay>, Vec<AppEffect>);
+type Row = (Option<Overlay>, Command, Option<Overlay>, Vec<AppEffect>);
 
 #[test]
 fn overlays_open_close_and_answer_as_their_tables_say() {
     let fault = Some(Overlay::RobotFault("unplugged".into()));
     let failed = Some(Overlay::SaveFailed("disk full".into()));
     let rows: Vec<Row> = vec![
-        (None, Action::Help, Some(Overlay::Help), vec![]),
-        (Some(Overlay::Help), Action::No, None, vec![]),
-        (Some(Overlay::Help), Action::Help, None, vec![]),
+        (None, Command::Help, Some(Overlay::Help), vec![]),
+        (Some(Overlay::Help), Command::No, None, vec![]),
+        (Some(Overlay::Help), Command::Help, None, vec![]),
         (
             Some(Overlay::Help),
-            Action::Confirm,
+            Command::Confirm,
             Some(Overlay::Help),
             vec![],
         ),
-        (None, Action::Quit, Some(Overlay::QuitQuestion), vec![]),
-        (Some(Overlay::QuitQuestion), Action::No, None, vec![]),
+        (None, Command::Quit, Some(Overlay::QuitQuestion), vec![]),
+        (Some(Overlay::QuitQuestion), Command::No, None, vec![]),
         (
             Some(Overlay::QuitQuestion),
-            Action::Yes,
+            Command::Yes,
             Some(Overlay::QuitQuestion),
             vec![AppEffect::Quit],
         ),
         (
             fault.clone(),
-            Action::UseSimulation,
+            Command::UseSimulation,
             None,
             vec![AppEffect::UseSimulation("unplugged".into())],
         ),
         (
             fault.clone(),
-            Action::StopSession,
+            Command::StopSession,
             fault.clone(),
             vec![AppEffect::Quit],
         ),
-        (fault.clone(), Action::Confirm, fault.clone(), vec![]),
+        (fault.clone(), Command::Confirm, fault.clone(), vec![]),
         // After a failed save nothing is answered; only Ctrl+C ends it.
-        (failed.clone(), Action::Confirm, failed.clone(), vec![]),
-        (failed.clone(), Action::Quit, failed.clone(), vec![]),
-        (failed.clone(), Action::SlideFine(1), failed.clone(), vec![]),
+        (failed.clone(), Command::Confirm, failed.clone(), vec![]),
+        (failed.clone(), Command::Quit, failed.clone(), vec![]),
         (
             failed.clone(),
-            Action::Interrupt,
+            Command::SlideFine(1),
+            failed.clone(),
+            vec![],
+        ),
+        (
+            failed.clone(),
+            Command::Interrupt,
             failed.clone(),
             vec![AppEffect::Quit],
         ),
-        (None, Action::Interrupt, None, vec![AppEffect::Quit]),
+        (None, Command::Interrupt, None, vec![AppEffect::Quit]),
     ];
     for (n, (overlay, action, next, effects)) in rows.into_iter().enumerate() {
         let mut m = with(overlay);
@@ -91,25 +96,25 @@ fn the_id_screen_types_deletes_and_opens() {
         true,
     );
     for c in "P0x".chars() {
-        assert_eq!(update(&mut m, Action::Type(c), 0), vec![]);
+        assert_eq!(update(&mut m, Command::Type(c), 0), vec![]);
     }
-    assert_eq!(update(&mut m, Action::Back, 0), vec![]);
+    assert_eq!(update(&mut m, Command::Back, 0), vec![]);
     assert_eq!(
-        update(&mut m, Action::Confirm, 0),
+        update(&mut m, Command::Confirm, 0),
         vec![AppEffect::Open("P0".into())]
     );
     let Screen::IdEntry { error, .. } = &m.screen else {
         panic!("still the ID screen until the loop opens the session");
     };
     assert_eq!(*error, None, "the old error is cleared");
-    assert_eq!(update(&mut m, Action::Quit, 0), vec![AppEffect::Quit]);
+    assert_eq!(update(&mut m, Command::Quit, 0), vec![AppEffect::Quit]);
 }
 
 #[test]
 fn a_confirmed_answer_asks_for_a_save() {
     let mut m = in_session();
-    assert_eq!(update(&mut m, Action::Confirm, 0), vec![], "welcome");
-    assert_eq!(update(&mut m, Action::Confirm, 1), vec![], "instructions");
-    assert_eq!(update(&mut m, Action::SlideFine(-1), 2), vec![]);
-    assert_eq!(update(&mut m, Action::Confirm, 3), vec![AppEffect::Save]);
+    assert_eq!(update(&mut m, Command::Confirm, 0), vec![], "welcome");
+    assert_eq!(update(&mut m, Command::Confirm, 1), vec![], "instructions");
+    assert_eq!(update(&mut m, Command::SlideFine(-1), 2), vec![]);
+    assert_eq!(update(&mut m, Command::Confirm, 3), vec![AppEffect::Save]);
 }

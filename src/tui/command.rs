@@ -1,8 +1,8 @@
 //! What a key, a mouse click or the clock asks the application to do.
 
-/// One user-level action, whatever produced it.
+/// One user-level command, whatever produced it: a key, a click, the clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Action {
+pub enum Command {
     /// Move the slider by fine steps (negative: toward the minimum).
     SlideFine(i32),
     /// Move the slider by coarse steps.
