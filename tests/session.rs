@@ -193,7 +193,7 @@ fn guided_phases_show_the_ideal_bar_and_then_the_difference() {
     assert!(feedback.screen.contains("too low"), "{}", feedback.screen);
     assert!(matches!(
         feedback.model.session().unwrap().stage(),
-        Stage::Feedback { phase: 2, demo: 0 }
+        Stage::Feedback { phase: 2, pair: 0 }
     ));
 }
 

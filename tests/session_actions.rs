@@ -147,6 +147,6 @@ fn a_click_on_the_workspace_sets_the_arrowhead_and_the_square_limits_it() {
     );
     assert!(matches!(
         run.model.session().unwrap().stage(),
-        Stage::Rating { phase: 0, demo: 2 }
+        Stage::Rating { phase: 0, pair: 2 }
     ));
 }

@@ -31,8 +31,8 @@ pub fn write_records_from(
         let group = Group::ALL[i % 2];
         let noise = rng.random_range(2.0..15.0);
         let mut r = ChaCha8Rng::seed_from_u64(seed ^ i as u64);
-        let mut teacher = |s: &Session, phase: usize, demo: usize| {
-            let ideal = s.record().phases[phase].pairs[demo].ideal_reward;
+        let mut teacher = |s: &Session, phase: usize, pair: usize| {
+            let ideal = s.record().phases[phase].pairs[pair].ideal_reward;
             (ideal + r.random_range(-noise..noise)).clamp(-100.0, 0.0)
         };
         if i < from {

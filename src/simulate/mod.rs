@@ -5,22 +5,27 @@
 use crate::study::record::Assignment;
 use crate::study::{Group, Input, Protocol, Record, Session, Slide, Stage};
 
-/// Who is rewarding: the reward a teacher gives to pair `demo` of phase `phase`, seeing the
+/// Who is rewarding: the reward a teacher gives to pair `pair` of phase `phase`, seeing the
 /// session as it stands (the ideal reward only matters where the phase shows it).
 pub trait Teacher {
     /// The reward for the pair on screen.
-    fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64;
+    fn reward(&mut self, session: &Session, phase: usize, pair: usize) -> f64;
     /// The move demonstrated for the state on screen (action phases); by default the ideal one.
-    fn demo(&mut self, session: &Session, phase: usize, demo: usize) -> crate::teach::Action {
-        let p = &session.record().phases[phase].pairs[demo];
+    fn demonstrate(
+        &mut self,
+        session: &Session,
+        phase: usize,
+        pair: usize,
+    ) -> crate::teach::Action {
+        let p = &session.record().phases[phase].pairs[pair];
         p.ideal_action
             .map_or(crate::teach::Action::zeros(), crate::teach::Action::from)
     }
 }
 
 impl<F: FnMut(&Session, usize, usize) -> f64> Teacher for F {
-    fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64 {
-        self(session, phase, demo)
+    fn reward(&mut self, session: &Session, phase: usize, pair: usize) -> f64 {
+        self(session, phase, pair)
     }
 }
 
@@ -40,13 +45,13 @@ pub fn run_session(
     loop {
         t += 10;
         match s.stage() {
-            Stage::Rating { phase, demo } if s.demonstrating(phase) => {
-                let u = teacher.demo(&s, phase, demo);
+            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
+                let u = teacher.demonstrate(&s, phase, pair);
                 s.apply(Input::Point(u), t);
                 s.apply(Input::Confirm, t + 5);
             }
-            Stage::Rating { phase, demo } => {
-                let r = teacher.reward(&s, phase, demo);
+            Stage::Rating { phase, pair } => {
+                let r = teacher.reward(&s, phase, pair);
                 s.apply(Input::Slide(Slide::To(r)), t);
                 s.apply(Input::Confirm, t + 5);
             }

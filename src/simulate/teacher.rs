@@ -371,23 +371,23 @@ impl SimTeacher {
 }
 
 impl Teacher for SimTeacher {
-    fn demo(&mut self, session: &Session, phase: usize, demo: usize) -> Action {
+    fn demonstrate(&mut self, session: &Session, phase: usize, pair: usize) -> Action {
         self.enter(session, phase);
         let shown = &session.record().phases[phase];
-        let ideal = shown.pairs[demo]
+        let ideal = shown.pairs[pair]
             .ideal_action
             .filter(|_| shown.guided)
             .map(Action::from);
         let ph = &session.protocol().phases[phase];
-        self.demo_for(ph, ph.pairs[demo].0, ideal)
+        self.demo_for(ph, ph.pairs[pair].0, ideal)
     }
 
-    fn reward(&mut self, session: &Session, phase: usize, demo: usize) -> f64 {
+    fn reward(&mut self, session: &Session, phase: usize, pair: usize) -> f64 {
         let phases = &session.protocol().phases;
         self.enter(session, phase);
         let shown = &session.record().phases[phase];
-        let ideal = shown.guided.then_some(shown.pairs[demo].ideal_reward);
-        let (x, u) = phases[phase].pairs[demo];
+        let ideal = shown.guided.then_some(shown.pairs[pair].ideal_reward);
+        let (x, u) = phases[phase].pairs[pair];
         self.reward_for(&phases[phase], x, u, ideal)
     }
 }

@@ -18,19 +18,19 @@ pub enum Stage {
         /// Index of the phase.
         phase: usize,
     },
-    /// Rating a pair.
+    /// Rating a answer.
     Rating {
         /// Index of the phase.
         phase: usize,
         /// Index of the pair within it.
-        demo: usize,
+        pair: usize,
     },
     /// A guided phase's feedback after a confirmed reward: the ideal reward and the difference.
     Feedback {
         /// Index of the phase.
         phase: usize,
         /// Index of the pair within it.
-        demo: usize,
+        pair: usize,
     },
     /// The learner's result and the robot's run after a phase.
     Learnt {
@@ -145,34 +145,34 @@ impl Session {
     pub fn apply(&mut self, input: Input, now_ms: u64) -> Vec<Effect> {
         self.record.updated_ms = self.record.updated_ms.max(now_ms);
         match (self.stage, input) {
-            (Stage::Rating { phase, demo }, Input::Nudge(d)) if self.demonstrating(phase) => {
-                self.move_arrow(phase, demo, self.arrow + d, now_ms);
+            (Stage::Rating { phase, pair }, Input::Nudge(d)) if self.demonstrating(phase) => {
+                self.move_arrow(phase, pair, self.arrow + d, now_ms);
                 vec![]
             }
-            (Stage::Rating { phase, demo }, Input::Point(u)) if self.demonstrating(phase) => {
-                self.move_arrow(phase, demo, u, now_ms);
+            (Stage::Rating { phase, pair }, Input::Point(u)) if self.demonstrating(phase) => {
+                self.move_arrow(phase, pair, u, now_ms);
                 vec![]
             }
-            (Stage::Rating { phase, demo }, Input::Slide(s)) if !self.demonstrating(phase) => {
+            (Stage::Rating { phase, pair }, Input::Slide(s)) if !self.demonstrating(phase) => {
                 let value = self.slid(s);
                 if value != self.slider {
                     self.slider = value;
-                    let pair = &mut self.record.phases[phase].pairs[demo];
+                    let answer = &mut self.record.phases[phase].pairs[pair];
                     let step = SliderMove {
                         t_ms: now_ms,
                         value,
                     };
-                    push_bounded(&mut pair.slider, &mut pair.slider_dropped, step);
+                    push_bounded(&mut answer.slider, &mut answer.slider_dropped, step);
                 }
                 vec![]
             }
-            (Stage::Rating { phase, demo }, Input::Confirm) => self.confirm(phase, demo, now_ms),
-            (Stage::Rating { phase, demo }, Input::Back) if demo > 0 => {
-                self.show(phase, demo - 1, now_ms);
+            (Stage::Rating { phase, pair }, Input::Confirm) => self.confirm(phase, pair, now_ms),
+            (Stage::Rating { phase, pair }, Input::Back) if pair > 0 => {
+                self.show(phase, pair - 1, now_ms);
                 vec![]
             }
-            (Stage::Feedback { phase, demo }, Input::Back) => {
-                self.show(phase, demo, now_ms);
+            (Stage::Feedback { phase, pair }, Input::Back) => {
+                self.show(phase, pair, now_ms);
                 vec![]
             }
             (Stage::Feedback { phase, .. }, Input::Confirm) => self.next_in_phase(phase, now_ms),
@@ -207,16 +207,16 @@ impl Session {
     }
 
     /// Moves the arrowhead, kept inside the admissible square, and records the move.
-    fn move_arrow(&mut self, phase: usize, demo: usize, to: Action, now_ms: u64) {
+    fn move_arrow(&mut self, phase: usize, pair: usize, to: Action, now_ms: u64) {
         let to = clamp_action(to.map(|v| if v.is_finite() { v } else { 0.0 }));
         if to != self.arrow {
             self.arrow = to;
-            let pair = &mut self.record.phases[phase].pairs[demo];
+            let answer = &mut self.record.phases[phase].pairs[pair];
             let step = ArrowMove {
                 t_ms: now_ms,
                 action: to.into(),
             };
-            push_bounded(&mut pair.arrow, &mut pair.arrow_dropped, step);
+            push_bounded(&mut answer.arrow, &mut answer.arrow_dropped, step);
         }
     }
 
@@ -233,35 +233,39 @@ impl Session {
         v.clamp(sc.min, sc.max)
     }
 
-    /// Shows pair `demo` of `phase`: the slider at its confirmed reward, or at its start.
-    fn show(&mut self, phase: usize, demo: usize, now_ms: u64) {
-        let pair = &mut self.record.phases[phase].pairs[demo];
-        pair.shown_ms.get_or_insert(now_ms);
-        self.slider = pair.reward.unwrap_or(pair.slider_start);
-        self.arrow = pair.demo.map_or(Action::zeros(), Action::from);
-        self.stage = Stage::Rating { phase, demo };
+    /// Shows pair `pair` of `phase`: the slider at its confirmed reward, or at its start.
+    fn show(&mut self, phase: usize, pair: usize, now_ms: u64) {
+        let answer = &mut self.record.phases[phase].pairs[pair];
+        answer.shown_ms.get_or_insert(now_ms);
+        self.slider = answer.reward.unwrap_or(answer.slider_start);
+        self.arrow = answer.demo.map_or(Action::zeros(), Action::from);
+        self.stage = Stage::Rating { phase, pair };
     }
 
-    fn confirm(&mut self, phase: usize, demo: usize, now_ms: u64) -> Vec<Effect> {
+    fn confirm(&mut self, phase: usize, pair: usize, now_ms: u64) -> Vec<Effect> {
         let guided = self.record.phases[phase].guided;
         let actions = self.record.phases[phase].teach == TeachMode::Actions;
-        let pair = &mut self.record.phases[phase].pairs[demo];
-        if let (true, Some(confirmed_ms)) = (pair.answered(), pair.confirmed_ms) {
+        let answer = &mut self.record.phases[phase].pairs[pair];
+        if let (true, Some(confirmed_ms)) = (answer.answered(), answer.confirmed_ms) {
             let earlier = Revision {
-                reward: pair.reward,
-                demo: pair.demo,
+                reward: answer.reward,
+                demo: answer.demo,
                 confirmed_ms,
             };
-            push_bounded(&mut pair.revisions, &mut pair.revisions_dropped, earlier);
+            push_bounded(
+                &mut answer.revisions,
+                &mut answer.revisions_dropped,
+                earlier,
+            );
         }
         if actions {
-            pair.demo = Some(self.arrow.into());
+            answer.demo = Some(self.arrow.into());
         } else {
-            pair.reward = Some(self.slider);
+            answer.reward = Some(self.slider);
         }
-        pair.confirmed_ms = Some(now_ms);
+        answer.confirmed_ms = Some(now_ms);
         if guided {
-            self.stage = Stage::Feedback { phase, demo };
+            self.stage = Stage::Feedback { phase, pair };
             return vec![Effect::Save];
         }
         let mut effects = self.next_in_phase(phase, now_ms);
@@ -279,8 +283,8 @@ impl Session {
             .iter()
             .position(|p| !p.answered());
         match next {
-            Some(demo) => {
-                self.show(phase, demo, now_ms);
+            Some(pair) => {
+                self.show(phase, pair, now_ms);
                 vec![]
             }
             None => self.finish_phase(phase),

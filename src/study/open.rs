@@ -185,8 +185,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
         let p = Protocol::default_protocol();
-        let mut teacher = |s: &Session, phase: usize, demo: usize| {
-            s.record().phases[phase].pairs[demo].ideal_reward.round()
+        let mut teacher = |s: &Session, phase: usize, pair: usize| {
+            s.record().phases[phase].pairs[pair].ideal_reward.round()
         };
         let done = crate::simulate::run_session(
             &p,

@@ -9,6 +9,7 @@ pub mod robot_run;
 pub mod script;
 pub mod ui;
 pub mod update;
+pub mod view;
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.
 pub fn now_ms() -> u64 {

@@ -266,7 +266,7 @@ fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
             effects
         }
         Command::Back => {
-            if matches!(stage, Stage::Rating { demo: 0, .. }) {
+            if matches!(stage, Stage::Rating { pair: 0, .. }) {
                 m.notice =
                     Some("This is the first pair of this part; there is none before it.".into());
             }
@@ -313,10 +313,10 @@ fn demonstration(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect>
             let (Some(at), Some(s)) = (layout::canvas_point(area, col, row), m.session()) else {
                 return vec![];
             };
-            let Stage::Rating { phase, demo } = s.stage() else {
+            let Stage::Rating { phase, pair } = s.stage() else {
                 return vec![];
             };
-            let x = s.protocol().phases[phase].pairs[demo].0;
+            let x = s.protocol().phases[phase].pairs[pair].0;
             Input::Point((at - x).map(f64::round))
         }
         _ => return vec![],

@@ -97,8 +97,8 @@ pub fn complete_session(
     group: Group,
     reward: &dyn Fn(usize, f64) -> f64,
 ) -> Record {
-    let mut teacher = |s: &rewardlab::study::Session, phase: usize, demo: usize| {
-        reward(phase, s.record().phases[phase].pairs[demo].ideal_reward)
+    let mut teacher = |s: &rewardlab::study::Session, phase: usize, pair: usize| {
+        reward(phase, s.record().phases[phase].pairs[pair].ideal_reward)
     };
     rewardlab::simulate::run_session(
         protocol,

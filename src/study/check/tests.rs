@@ -6,8 +6,8 @@ use crate::study::record::Assignment;
 /// to the slider's step, as a participant at the keyboard would leave it.
 fn complete() -> Record {
     let protocol = Protocol::default_protocol();
-    let mut teacher = |s: &Session, phase: usize, demo: usize| {
-        s.record().phases[phase].pairs[demo].ideal_reward.round()
+    let mut teacher = |s: &Session, phase: usize, pair: usize| {
+        s.record().phases[phase].pairs[pair].ideal_reward.round()
     };
     crate::simulate::run_session(
         &protocol,

@@ -126,11 +126,11 @@ impl Session {
                 return vec![];
             }
             if answered < ph.pairs.len() {
-                let demo = ph.pairs.iter().position(|p| !p.answered()).unwrap_or(0);
+                let pair = ph.pairs.iter().position(|p| !p.answered()).unwrap_or(0);
                 if answered == 0 {
                     self.stage = Stage::Welcome;
                 } else {
-                    self.show(i, demo, now_ms);
+                    self.show(i, pair, now_ms);
                 }
                 return vec![];
             }

@@ -55,7 +55,7 @@ fn table(s: &mut Session, steps: &[(Input, Stage, Vec<Kind>)]) {
 #[test]
 fn an_unguided_phase_from_welcome_to_the_robot_and_on() {
     let mut s = session(Group::Control);
-    let r = |demo| Stage::Rating { phase: 0, demo };
+    let r = |pair| Stage::Rating { phase: 0, pair };
     let mut steps = vec![
         (Input::Confirm, Stage::Instructions { phase: 0 }, vec![]),
         (Input::Confirm, r(0), vec![]),
@@ -63,8 +63,8 @@ fn an_unguided_phase_from_welcome_to_the_robot_and_on() {
         (Input::Back, r(0), vec![]),
         (Input::Slide(Slide::Fine(-1)), r(0), vec![]),
     ];
-    for demo in 0..7 {
-        steps.push((Input::Confirm, r(demo + 1), vec![Kind::Save]));
+    for pair in 0..7 {
+        steps.push((Input::Confirm, r(pair + 1), vec![Kind::Save]));
     }
     // The last pair: saved, the learner runs, the robot is asked for.
     steps.push((
@@ -98,8 +98,8 @@ fn a_guided_pair_shows_its_feedback_and_back_changes_it() {
         assert_eq!(s.stage(), Stage::Instructions { phase: phase + 1 });
     }
     let (rating, feedback) = (
-        Stage::Rating { phase: 2, demo: 0 },
-        Stage::Feedback { phase: 2, demo: 0 },
+        Stage::Rating { phase: 2, pair: 0 },
+        Stage::Feedback { phase: 2, pair: 0 },
     );
     table(
         &mut s,
@@ -110,7 +110,7 @@ fn a_guided_pair_shows_its_feedback_and_back_changes_it() {
             (Input::Back, rating, vec![]),
             (Input::Slide(Slide::Min), rating, vec![]),
             (Input::Confirm, feedback, vec![Kind::Save]),
-            (Input::Confirm, Stage::Rating { phase: 2, demo: 1 }, vec![]),
+            (Input::Confirm, Stage::Rating { phase: 2, pair: 1 }, vec![]),
         ],
     );
     let pair = &s.record().phases[2].pairs[0];
@@ -136,7 +136,7 @@ fn every_resume_point_is_where_the_record_stopped() {
     // Part of P1 answered: its next pair.
     assert_eq!(
         resume(&|r| r.phases[0].pairs[0].reward = Some(-5.0)),
-        (Stage::Rating { phase: 0, demo: 1 }, vec![])
+        (Stage::Rating { phase: 0, pair: 1 }, vec![])
     );
     // All of P1 answered, no learner yet: it runs now.
     let all_p1 = |r: &mut Record| {

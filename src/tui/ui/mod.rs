@@ -7,18 +7,16 @@ pub mod workspace;
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::style::Color;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
 use super::keymap::{self, Mode};
 use super::layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
 use super::update::{Model, Overlay, Screen};
-use crate::study::{Session, Stage};
-use crate::teach::State;
+use super::view::{self, Answer};
+use crate::study::Session;
 use slider::Slider;
 use theme::Theme;
-use workspace::{Path, View};
 
 /// Draws the model.
 pub fn render(m: &Model, frame: &mut Frame) {
@@ -66,123 +64,22 @@ fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
     );
 }
 
+/// Draws the session screen, region by region, from what [`view::session`] decided.
 fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     let a = areas(frame.area());
-    let stage = s.stage();
-    let phase_index = match stage {
-        Stage::Instructions { phase }
-        | Stage::Rating { phase, .. }
-        | Stage::Feedback { phase, .. }
-        | Stage::Learnt { phase }
-        | Stage::Advice { phase } => Some(phase),
-        Stage::Welcome | Stage::Done => None,
-    };
-    let phases = &s.protocol().phases;
-    frame.render_widget(Line::styled(header(s), t.strong()), a.header);
-
-    let skill = phases[phase_index.unwrap_or(0)].skill.params();
-    let mut view = View {
-        skill,
-        polar: m.polar,
-        pair: None,
-        paths: Vec::new(),
-        theme: t,
-        title: " workspace ",
-        ideal_arrow: None,
-    };
-    let (planned, ideal): (Vec<State>, Vec<State>);
-    match stage {
-        Stage::Rating { phase, demo } | Stage::Feedback { phase, demo } => {
-            let (x, u) = phases[phase].pairs[demo];
-            if s.demonstrating(phase) {
-                let rec = &s.record().phases[phase];
-                view.pair = Some((x, s.arrow()));
-                view.ideal_arrow = rec.pairs[demo]
-                    .ideal_action
-                    .filter(|_| rec.guided)
-                    .map(State::from);
-            } else {
-                view.pair = Some((x, u));
-            }
-        }
-        Stage::Advice { phase } => {
-            // The example pair the reading points to.
-            let rec = &s.record().phases[phase];
-            if let Some(advice) = &rec.advice {
-                view.pair = phases[phase].pairs.get(advice.example).copied();
-            }
-            view.title = " an example from this part ";
-        }
-        Stage::Learnt { phase } => {
-            let result = s.record().phases[phase].result.as_ref();
-            let from_anim = m.animation.as_ref().map(|a| a.waypoints.clone());
-            let run = result.and_then(|r| r.robot.as_ref());
-            planned = from_anim
-                .or_else(|| run.map(|r| r.planned.iter().map(|&p| State::from(p)).collect()))
-                .unwrap_or_default();
-            let shown = m.animation.as_ref().map_or(planned.len(), |a| a.shown);
-            view.paths.push(Path {
-                points: &planned,
-                shown,
-                dotted: false,
-                color: Color::Red,
-            });
-            if s.record().phases[phase].guided {
-                // Carried with the run (no rollout while drawing), or read from the record.
-                ideal = match (&m.animation, run) {
-                    (Some(a), _) => a.ideal.clone(),
-                    (None, Some(r)) => r.ideal.iter().map(|&p| State::from(p)).collect(),
-                    (None, None) => Vec::new(),
-                };
-                view.paths.push(Path {
-                    points: &ideal,
-                    shown,
-                    dotted: true,
-                    color: Color::Blue,
-                });
-            }
-            view.title = " the robot's run ";
-        }
-        _ => {}
-    }
-    frame.render_widget(&view, a.canvas);
-
-    let panel = panel::text(s, t, m.animating(), m.live_robot);
+    let v = view::session(m, s);
+    frame.render_widget(Line::styled(v.header, t.strong()), a.header);
     frame.render_widget(
-        Paragraph::new(panel)
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        a.panel,
+        workspace::Drawn {
+            view: &v.workspace,
+            theme: t,
+        },
+        a.canvas,
     );
-
-    let (value, ideal_bar, active) = match stage {
-        Stage::Rating { phase, demo } | Stage::Feedback { phase, demo } => {
-            let rec = &s.record().phases[phase];
-            let ideal = rec.guided.then_some(rec.pairs[demo].ideal_reward);
-            (s.slider(), ideal, matches!(stage, Stage::Rating { .. }))
-        }
-        _ => (s.slider(), None, false),
-    };
-    let demonstrating = match stage {
-        Stage::Rating { phase, .. } | Stage::Feedback { phase, .. } => s.demonstrating(phase),
-        _ => false,
-    };
-    if demonstrating {
-        frame.render_widget(move_line(s, t), a.slider);
-    } else if matches!(stage, Stage::Rating { .. } | Stage::Feedback { .. }) {
-        frame.render_widget(
-            Slider {
-                scale: s.scale(),
-                value,
-                ideal: ideal_bar,
-                active,
-                theme: t,
-            },
-            a.slider,
-        );
-    }
-    if let Some(n) = &m.notice {
-        frame.render_widget(Line::styled(n.clone(), t.you()), a.status);
+    panel::draw(frame, a.panel, &v.panel, t);
+    answer(frame, a.slider, v.answer, t);
+    if let Some(n) = v.notice {
+        frame.render_widget(Line::styled(n, t.you()), a.status);
     }
     frame.render_widget(Line::styled(KEYS_LINE, t.dim()), a.keys);
 }
@@ -191,57 +88,47 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
 const KEYS_LINE: &str =
     " ←→ ±1  PgUp/Dn ±10  Home/End  Enter confirm  Backspace back  ? help  q quit";
 
-/// Action phases: the move the arrow shows, and the ideal one where the phase shows it.
-fn move_line(s: &Session, t: Theme) -> Paragraph<'static> {
-    let (Stage::Rating { phase, demo } | Stage::Feedback { phase, demo }) = s.stage() else {
-        return Paragraph::new("");
-    };
-    let rec = &s.record().phases[phase];
-    let u = s.arrow();
-    let mut lines = vec![Line::styled(
-        format!("move    ({:+.0}, {:+.0}) mm   (the arrow ━▶)", u.x, u.y),
-        t.you(),
-    )];
-    if let (true, Some(ideal)) = (rec.guided, rec.pairs[demo].ideal_action) {
-        lines.push(Line::styled(
-            format!(
-                "ideal   ({:+.0}, {:+.0}) mm   (the dashed arrow ╍▶)",
-                ideal[0], ideal[1]
-            ),
-            t.ideal(),
-        ));
-    }
-    lines.push(Line::styled(
-        "arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it",
-        t.dim(),
-    ));
-    Paragraph::new(lines)
-}
-
-fn header(s: &Session) -> String {
-    let phases = &s.protocol().phases;
-    let n = phases.len();
-    match s.stage() {
-        Stage::Welcome => " rewardlab".into(),
-        Stage::Done => " rewardlab · finished".into(),
-        Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
-            format!(
-                " {} · {} · part {} of {n}",
-                phases[phase].spec.id,
-                phases[phase].spec.title,
-                phase + 1
-            )
-        }
-        Stage::Rating { phase, demo } | Stage::Feedback { phase, demo } => {
-            let ph = &phases[phase];
-            format!(
-                " {} · part {} of {n} · move {} of {} · {} parts after this",
-                ph.spec.id,
-                phase + 1,
-                demo + 1,
-                ph.pairs.len(),
-                n - phase - 1
-            )
+/// The answer's line: the slider, or the demonstrated move written out.
+fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
+    match answer {
+        Answer::None => {}
+        Answer::Slider {
+            scale,
+            value,
+            ideal,
+            active,
+        } => frame.render_widget(
+            Slider {
+                scale,
+                value,
+                ideal,
+                active,
+                theme: t,
+            },
+            area,
+        ),
+        Answer::Move { given, ideal } => {
+            let mut lines = vec![Line::styled(
+                format!(
+                    "move    ({:+.0}, {:+.0}) mm   (the arrow ━▶)",
+                    given.x, given.y
+                ),
+                t.you(),
+            )];
+            if let Some(ideal) = ideal {
+                lines.push(Line::styled(
+                    format!(
+                        "ideal   ({:+.0}, {:+.0}) mm   (the dashed arrow ╍▶)",
+                        ideal.x, ideal.y
+                    ),
+                    t.ideal(),
+                ));
+            }
+            lines.push(Line::styled(
+                "arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it",
+                t.dim(),
+            ));
+            frame.render_widget(Paragraph::new(lines), area);
         }
     }
 }

@@ -6,9 +6,10 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::widgets::Widget;
 
-use super::theme::{EMPTY, IDEAL_FILL, Theme, YOU_FILL};
+use super::theme::Theme;
 use crate::study::protocol::SliderSpec;
 use crate::tui::layout::{cell_of, track};
+use crate::tui::view::{EMPTY, IDEAL_FILL, YOU_FILL, format_value};
 
 /// What the slider shows.
 #[derive(Debug, Clone, Copy)]
@@ -23,15 +24,6 @@ pub struct Slider {
     pub active: bool,
     /// Colours.
     pub theme: Theme,
-}
-
-/// `-42`, or `-42.5` off the integers: short, so the value is always readable.
-pub fn format_value(v: f64) -> String {
-    if (v - v.round()).abs() < 1e-9 {
-        format!("{}", v.round() as i64)
-    } else {
-        format!("{v:.1}")
-    }
 }
 
 impl Widget for Slider {

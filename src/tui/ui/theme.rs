@@ -4,12 +4,7 @@
 
 use ratatui::style::{Color, Modifier, Style};
 
-/// The participant's slider fill.
-pub const YOU_FILL: &str = "█";
-/// The ideal reward's fill.
-pub const IDEAL_FILL: &str = "▒";
-/// An empty slider cell.
-pub const EMPTY: &str = "·";
+use crate::tui::view::Role;
 
 /// Styles for one terminal.
 #[derive(Debug, Clone, Copy)]
@@ -49,6 +44,17 @@ impl Theme {
     /// The target.
     pub fn target(self) -> Style {
         self.fg(Color::Green)
+    }
+    /// The style of a piece of text in its role.
+    pub fn style(self, role: Role) -> Style {
+        match role {
+            Role::Plain => Style::new(),
+            Role::Strong => self.strong(),
+            Role::You => self.you(),
+            Role::Ideal => self.ideal(),
+            Role::Target => self.target(),
+            Role::Dim => self.dim(),
+        }
     }
     /// Colour for canvas shapes (the canvas takes colours, not styles).
     pub fn canvas(self, c: Color) -> Color {

@@ -10,56 +10,33 @@ use ratatui::widgets::canvas::{Canvas, Context, Line, Points, Rectangle};
 use ratatui::widgets::{Block, Widget};
 
 use super::theme::Theme;
-use crate::teach::{ACTION_LIMIT, Action, SkillParams, State, WORKSPACE_HALF};
+use crate::teach::{ACTION_LIMIT, SkillParams, State, WORKSPACE_HALF};
+use crate::tui::view::{Trace, Workspace};
 
 const H: f64 = WORKSPACE_HALF;
 
-/// A trajectory to draw, and how.
-#[derive(Debug, Clone)]
-pub struct Path<'a> {
-    /// The states, in order.
-    pub points: &'a [State],
-    /// How many of them to draw (an animation draws a growing prefix).
-    pub shown: usize,
-    /// Dotted (every other segment) rather than solid: tells paths apart without colour.
-    pub dotted: bool,
-    /// Its colour, where colour is allowed.
-    pub color: Color,
-}
-
-/// What the workspace shows.
-#[derive(Debug, Clone)]
-pub struct View<'a> {
-    /// The skill whose target is drawn.
-    pub skill: SkillParams,
-    /// Polar grid.
-    pub polar: bool,
-    /// The pair being rated.
-    pub pair: Option<(State, Action)>,
-    /// Trajectories.
-    pub paths: Vec<Path<'a>>,
+/// The workspace drawn in a theme.
+#[derive(Debug, Clone, Copy)]
+pub struct Drawn<'a> {
+    /// What to draw.
+    pub view: &'a Workspace,
     /// Colours.
     pub theme: Theme,
-    /// The block's title.
-    pub title: &'a str,
-    /// The ideal action, drawn as a second (blue) arrow from the state (guided demonstrations).
-    pub ideal_arrow: Option<Action>,
 }
 
-impl Widget for &View<'_> {
+impl Widget for Drawn<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Canvas::default()
-            .block(Block::bordered().title(self.title))
+            .block(Block::bordered().title(self.view.title))
             .marker(Marker::Braille)
             .x_bounds([-H, H])
             .y_bounds([-H, H])
-            .paint(|ctx| paint(self, ctx))
+            .paint(|ctx| paint(self.view, self.theme, ctx))
             .render(area, buf);
     }
 }
 
-fn paint(v: &View, ctx: &mut Context) {
-    let t = v.theme;
+fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
     // A dotted grid: light enough not to compete with the pair drawn over it.
     let grid = t.canvas(Color::DarkGray);
     let mut dots: Vec<(f64, f64)> = Vec::new();
@@ -84,12 +61,13 @@ fn paint(v: &View, ctx: &mut Context) {
     }
     ctx.draw(&Points::new(&dots, grid));
     ctx.layer();
-    draw_target(v, ctx);
+    draw_target(v, t, ctx);
     for p in &v.paths {
         let shown = p.shown.min(p.points.len());
         for (k, w) in p.points[..shown].windows(2).enumerate() {
-            if !p.dotted || k % 2 == 0 {
-                segment(ctx, w[0], w[1], t.canvas(p.color));
+            // The ideal path dotted (every other segment): paths differ without colour too.
+            if !p.ideal || k % 2 == 0 {
+                segment(ctx, w[0], w[1], t.canvas(path_colour(p)));
             }
         }
         if let (Some(first), Some(last)) = (p.points.first(), p.points[..shown].last()) {
@@ -118,11 +96,16 @@ fn paint(v: &View, ctx: &mut Context) {
     }
 }
 
-fn draw_target(v: &View, ctx: &mut Context) {
+/// Red for the robot's path, blue for the ideal one (as in the paper).
+fn path_colour(p: &Trace) -> Color {
+    if p.ideal { Color::Blue } else { Color::Red }
+}
+
+fn draw_target(v: &Workspace, t: Theme, ctx: &mut Context) {
     match v.skill {
         SkillParams::Point { target, .. } => {
             let [tx, ty] = target;
-            ctx.print(tx, ty, Span::styled("+", v.theme.target()));
+            ctx.print(tx, ty, Span::styled("+", t.target()));
         }
         SkillParams::Line { alpha, d, .. } => {
             let n = State::new(alpha.cos(), alpha.sin());
@@ -132,7 +115,7 @@ fn draw_target(v: &View, ctx: &mut Context) {
                 ctx,
                 on - along * 3.0 * H,
                 on + along * 3.0 * H,
-                v.theme.canvas(Color::Green),
+                t.canvas(Color::Green),
             );
         }
     }

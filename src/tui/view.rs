@@ -1,0 +1,264 @@
+//! What the session screen shows, decided from the model alone: a plain value that the drawing
+//! code (`ui`) turns into cells and that tests read without a terminal.
+
+mod panel;
+
+use super::update::Model;
+use crate::study::protocol::SliderSpec;
+use crate::study::{Session, Stage};
+use crate::teach::{Action, SkillParams, State};
+
+/// The participant's slider fill.
+pub const YOU_FILL: &str = "█";
+/// The ideal reward's fill.
+pub const IDEAL_FILL: &str = "▒";
+/// An empty slider cell.
+pub const EMPTY: &str = "·";
+
+/// `-42`, or `-42.5` off the integers: short, so the value is always readable.
+pub fn format_value(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{}", v.round() as i64)
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// What a piece of text is; the theme decides how that looks (colour only helps: every role
+/// also reads in monochrome).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Ordinary words.
+    Plain,
+    /// A heading or what to do now.
+    Strong,
+    /// The participant's answer and the robot's move (red in the paper).
+    You,
+    /// The ideal answer (blue in the paper).
+    Ideal,
+    /// The target's mark.
+    Target,
+    /// Secondary words.
+    Dim,
+}
+
+/// A run of text in one role.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Piece {
+    /// What it is.
+    pub role: Role,
+    /// The words.
+    pub text: String,
+}
+
+/// One line of the panel beside the workspace.
+pub type Row = Vec<Piece>;
+
+/// The session screen, region by region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SessionView {
+    /// The top line: where in the study the participant is.
+    pub header: String,
+    /// The canvas.
+    pub workspace: Workspace,
+    /// The words beside it.
+    pub panel: Vec<Row>,
+    /// The answer's line under it.
+    pub answer: Answer,
+    /// A passing notice (the robot's state), if any.
+    pub notice: Option<String>,
+}
+
+/// What the workspace shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Workspace {
+    /// The skill whose target is drawn.
+    pub skill: SkillParams,
+    /// Polar grid.
+    pub polar: bool,
+    /// The state on screen and its action arrow.
+    pub pair: Option<(State, Action)>,
+    /// The ideal action, drawn as a second, dashed arrow from the state (guided demonstrations).
+    pub ideal_arrow: Option<Action>,
+    /// Trajectories.
+    pub paths: Vec<Trace>,
+    /// The frame's title.
+    pub title: &'static str,
+}
+
+/// A trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// The states, in order.
+    pub points: Vec<State>,
+    /// How many of them to draw (an animation draws a growing prefix).
+    pub shown: usize,
+    /// The ideal policy's path (dotted), rather than the robot's (solid).
+    pub ideal: bool,
+}
+
+/// The line where the participant answers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Answer {
+    /// Nothing to answer on this stage.
+    None,
+    /// The reward slider.
+    Slider {
+        /// The scale.
+        scale: SliderSpec,
+        /// The participant's value.
+        value: f64,
+        /// The ideal reward, in guided phases.
+        ideal: Option<f64>,
+        /// Whether the participant can move it now.
+        active: bool,
+    },
+    /// The demonstrated move, written out (action phases).
+    Move {
+        /// The move the arrow shows.
+        given: Action,
+        /// The ideal move, in guided phases.
+        ideal: Option<Action>,
+    },
+}
+
+/// The session screen for the model's current state.
+pub fn session(m: &Model, s: &Session) -> SessionView {
+    SessionView {
+        header: header(s),
+        workspace: workspace(m, s),
+        panel: panel::rows(s, m.animating(), m.live_robot),
+        answer: answer(s),
+        notice: m.notice.clone(),
+    }
+}
+
+/// The phase a stage belongs to.
+fn phase_of(stage: Stage) -> Option<usize> {
+    match stage {
+        Stage::Instructions { phase }
+        | Stage::Rating { phase, .. }
+        | Stage::Feedback { phase, .. }
+        | Stage::Learnt { phase }
+        | Stage::Advice { phase } => Some(phase),
+        Stage::Welcome | Stage::Done => None,
+    }
+}
+
+fn header(s: &Session) -> String {
+    let phases = &s.protocol().phases;
+    let n = phases.len();
+    match s.stage() {
+        Stage::Welcome => " rewardlab".into(),
+        Stage::Done => " rewardlab · finished".into(),
+        Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
+            let spec = &phases[phase].spec;
+            format!(" {} · {} · part {} of {n}", spec.id, spec.title, phase + 1)
+        }
+        Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
+            let ph = &phases[phase];
+            format!(
+                " {} · part {} of {n} · move {} of {} · {} parts after this",
+                ph.spec.id,
+                phase + 1,
+                pair + 1,
+                ph.pairs.len(),
+                n - phase - 1
+            )
+        }
+    }
+}
+
+fn workspace(m: &Model, s: &Session) -> Workspace {
+    let stage = s.stage();
+    let phases = &s.protocol().phases;
+    let mut view = Workspace {
+        skill: phases[phase_of(stage).unwrap_or(0)].skill.params(),
+        polar: m.polar,
+        pair: None,
+        ideal_arrow: None,
+        paths: Vec::new(),
+        title: " workspace ",
+    };
+    match stage {
+        Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
+            let (x, u) = phases[phase].pairs[pair];
+            let rec = &s.record().phases[phase];
+            if s.demonstrating(phase) {
+                view.pair = Some((x, s.arrow()));
+                view.ideal_arrow = rec.pairs[pair]
+                    .ideal_action
+                    .filter(|_| rec.guided)
+                    .map(State::from);
+            } else {
+                view.pair = Some((x, u));
+            }
+        }
+        Stage::Advice { phase } => {
+            // The example pair the reading points to.
+            let advice = s.record().phases[phase].advice.as_ref();
+            view.pair = advice.and_then(|a| phases[phase].pairs.get(a.example).copied());
+            view.title = " an example from this part ";
+        }
+        Stage::Learnt { phase } => {
+            view.paths = robot_paths(m, s, phase);
+            view.title = " the robot's run ";
+        }
+        Stage::Welcome | Stage::Instructions { .. } | Stage::Done => {}
+    }
+    view
+}
+
+/// The robot's path after a phase, and the ideal one where the phase shows it: from the run
+/// under way (carried with it, so nothing is rolled out while drawing), or from the record.
+fn robot_paths(m: &Model, s: &Session, phase: usize) -> Vec<Trace> {
+    let rec = &s.record().phases[phase];
+    let run = rec.result.as_ref().and_then(|r| r.robot.as_ref());
+    let states = |v: &[[f64; 2]]| v.iter().map(|&p| State::from(p)).collect::<Vec<_>>();
+    let (planned, ideal) = match (&m.animation, run) {
+        (Some(a), _) => (a.waypoints.clone(), a.ideal.clone()),
+        (None, Some(r)) => (states(&r.planned), states(&r.ideal)),
+        (None, None) => (Vec::new(), Vec::new()),
+    };
+    let shown = m.animation.as_ref().map_or(planned.len(), |a| a.shown);
+    let mut paths = vec![Trace {
+        points: planned,
+        shown,
+        ideal: false,
+    }];
+    if rec.guided {
+        paths.push(Trace {
+            points: ideal,
+            shown,
+            ideal: true,
+        });
+    }
+    paths
+}
+
+fn answer(s: &Session) -> Answer {
+    let stage = s.stage();
+    let (Stage::Rating { phase, pair } | Stage::Feedback { phase, pair }) = stage else {
+        return Answer::None;
+    };
+    let rec = &s.record().phases[phase];
+    if s.demonstrating(phase) {
+        Answer::Move {
+            given: s.arrow(),
+            ideal: rec.pairs[pair]
+                .ideal_action
+                .filter(|_| rec.guided)
+                .map(Action::from),
+        }
+    } else {
+        Answer::Slider {
+            scale: s.scale(),
+            value: s.slider(),
+            ideal: rec.guided.then_some(rec.pairs[pair].ideal_reward),
+            active: matches!(stage, Stage::Rating { .. }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,215 @@
+//! The words beside the workspace: what to do now, in plain language, one function per stage.
+
+use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
+use crate::study::protocol::TeachMode;
+use crate::study::record::PhaseResult;
+use crate::study::{Session, Stage};
+
+/// The panel's rows for the session's current stage; `robot_running` while the robot's path is
+/// still being drawn, `live` when a real arm is moving it.
+pub(super) fn rows(s: &Session, robot_running: bool, live: bool) -> Vec<Row> {
+    let mut p = Rows::default();
+    match s.stage() {
+        Stage::Welcome => welcome(&mut p, s),
+        Stage::Instructions { phase } => instructions(&mut p, s, phase),
+        Stage::Rating { phase, .. } if s.demonstrating(phase) => show_move(&mut p, s, phase),
+        Stage::Rating { phase, .. } => rate_move(&mut p, s, phase),
+        Stage::Feedback { phase, pair } if s.demonstrating(phase) => {
+            move_feedback(&mut p, s, phase, pair)
+        }
+        Stage::Feedback { phase, pair } => reward_feedback(&mut p, s, phase, pair),
+        Stage::Learnt { phase } => {
+            let rec = &s.record().phases[phase];
+            learnt(&mut p, rec.result.as_ref(), rec.guided, robot_running, live);
+        }
+        Stage::Advice { phase } => advice(&mut p, s, phase),
+        Stage::Done => {
+            p.line(Role::Strong, "Thank you!");
+            p.blank();
+            p.para("You have finished every part. Your answers are saved.");
+            p.line(Role::Strong, "Press Enter or q to leave.");
+        }
+    }
+    p.0
+}
+
+/// The rows as they are written.
+#[derive(Default)]
+struct Rows(Vec<Row>);
+
+impl Rows {
+    fn line(&mut self, role: Role, text: impl Into<String>) {
+        self.0.push(vec![Piece {
+            role,
+            text: text.into(),
+        }]);
+    }
+    fn blank(&mut self) {
+        self.0.push(Vec::new());
+    }
+    /// A paragraph and the blank line after it.
+    fn para(&mut self, text: impl Into<String>) {
+        self.line(Role::Plain, text);
+        self.blank();
+    }
+    /// A mark in its role, then plain words: a legend's entry.
+    fn marked(&mut self, role: Role, mark: impl Into<String>, words: impl Into<String>) {
+        self.0.push(vec![
+            Piece {
+                role,
+                text: mark.into(),
+            },
+            Piece {
+                role: Role::Plain,
+                text: words.into(),
+            },
+        ]);
+    }
+    fn heading(&mut self, text: impl Into<String>) {
+        self.line(Role::Strong, text);
+        self.blank();
+    }
+}
+
+fn welcome(p: &mut Rows, s: &Session) {
+    let phases = &s.protocol().phases;
+    p.line(Role::Strong, "Welcome");
+    p.para(if phases.iter().all(|ph| ph.spec.teach == TeachMode::Actions) {
+        "You will teach a robot arm a skill by showing it moves. In each situation you see where the robot's hand is (●). Set the arrow to the move the hand should make, with the arrow keys, then press Enter."
+    } else {
+        "You will teach a robot arm a skill by rewarding its moves. In each situation you see where the robot's hand is (●) and the move it makes (the arrow). Use the slider at the bottom to say how good that move is, then press Enter."
+    });
+    p.para(format!(
+        "There are {} short parts. Your answers are saved as you go.",
+        phases.len()
+    ));
+    p.line(Role::Strong, "Press Enter to begin.");
+}
+
+fn instructions(p: &mut Rows, s: &Session, phase: usize) {
+    let spec = &s.protocol().phases[phase].spec;
+    p.heading(spec.title.clone());
+    p.para(spec.instructions.clone());
+    if s.record().phases[phase].guided {
+        p.para(format!(
+            "In this part the ideal reward is shown as a second bar ({IDEAL_FILL}) under yours."
+        ));
+    }
+    p.line(Role::Strong, "Press Enter to start.");
+}
+
+/// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
+fn legend(p: &mut Rows, arrow: &str, move_words: &str) {
+    p.marked(Role::You, "● ", "where the hand is");
+    p.marked(Role::You, arrow, move_words);
+    p.marked(Role::You, "□ ", "the biggest moves allowed");
+    p.marked(Role::Target, "+ | ", "the target");
+    p.blank();
+}
+
+fn show_move(p: &mut Rows, s: &Session, phase: usize) {
+    p.heading("Where should the hand move?");
+    legend(p, "━▶ ", "the move you show");
+    p.para("Set the arrow to the move the robot should make from here, then press Enter.");
+    if s.record().phases[phase].guided {
+        p.marked(Role::Ideal, "╍▶ ", "the ideal move from here");
+    }
+}
+
+fn rate_move(p: &mut Rows, s: &Session, phase: usize) {
+    p.heading("How good is this move?");
+    legend(p, "→ ", "the move it makes");
+    p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
+    if s.record().phases[phase].guided {
+        p.marked(
+            Role::Ideal,
+            IDEAL_FILL.repeat(3),
+            " the ideal reward for this move",
+        );
+    }
+}
+
+fn move_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
+    let answer = &s.record().phases[phase].pairs[pair];
+    let given = answer.demo.unwrap_or_default();
+    let ideal = answer.ideal_action.unwrap_or_default();
+    let off = (given[0] - ideal[0]).hypot(given[1] - ideal[1]);
+    p.heading("Your move and the ideal one");
+    p.line(
+        Role::You,
+        format!("━▶ you showed  ({:+.0}, {:+.0}) mm", given[0], given[1]),
+    );
+    p.line(
+        Role::Ideal,
+        format!("╍▶ ideal       ({:+.1}, {:+.1}) mm", ideal[0], ideal[1]),
+    );
+    p.blank();
+    p.para(if off < 1.0 {
+        "Spot on.".to_string()
+    } else {
+        format!("Your arrow ends {off:.1} mm from the ideal one.")
+    });
+    p.para("Press Enter for the next one, or Backspace to change this move.");
+}
+
+fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
+    let answer = &s.record().phases[phase].pairs[pair];
+    let given = answer.reward.unwrap_or(f64::NAN);
+    let diff = given - answer.ideal_reward;
+    p.heading("Your reward and the ideal one");
+    p.marked(
+        Role::You,
+        format!("{YOU_FILL} you gave   "),
+        format_value(given),
+    );
+    p.marked(
+        Role::Ideal,
+        format!("{IDEAL_FILL} ideal      "),
+        format!("{:.1}", answer.ideal_reward),
+    );
+    p.blank();
+    p.para(if diff.abs() < 0.5 {
+        "Spot on.".to_string()
+    } else if diff > 0.0 {
+        format!("You were {diff:.1} too high.")
+    } else {
+        format!("You were {:.1} too low.", -diff)
+    });
+    p.para("Press Enter for the next one, or Backspace to change this reward.");
+}
+
+fn learnt(p: &mut Rows, result: Option<&PhaseResult>, guided: bool, running: bool, live: bool) {
+    p.heading("The robot learnt from your rewards");
+    p.marked(Role::You, "━━ ", "the robot's path (○ start, ● now)");
+    if guided {
+        p.marked(Role::Ideal, "╍╍ ", "the ideal path");
+    }
+    p.blank();
+    if result.is_some_and(|r| !r.determined) {
+        p.para("The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.");
+    }
+    p.line(
+        Role::Strong,
+        match (running, live) {
+            (true, true) => "The robot arm is moving… (Space or Esc stops it)",
+            (true, false) => "The robot is moving… (Enter shows the whole path)",
+            _ => "Press Enter to continue.",
+        },
+    );
+}
+
+fn advice(p: &mut Rows, s: &Session, phase: usize) {
+    let rec = &s.record().phases[phase];
+    p.heading("Something to work on");
+    if let Some(advice) = &rec.advice {
+        p.para(format!("Your rewards in this part: {}.", advice.reading));
+        if let Some(answer) = rec.pairs.get(advice.example) {
+            let given = answer.reward.map_or("—".into(), format_value);
+            p.para(format!(
+                "For example, the move drawn here: you gave {given}; the ideal reward is {:.1}.",
+                answer.ideal_reward
+            ));
+        }
+    }
+    p.line(Role::Strong, "Press Enter to continue.");
+}

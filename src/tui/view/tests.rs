@@ -1,0 +1,209 @@
+//! The session screen decided without a terminal: each stage's header, workspace, words and
+//! answer line, read off the protocol and the record independently of the view's code.
+
+use super::*;
+use crate::study::protocol::{Group, Protocol};
+use crate::study::record::{Assignment, RobotOutcome};
+use crate::study::{Input, Slide};
+use crate::tui::update::Screen;
+
+fn model(protocol: Protocol, group: Group) -> Model {
+    let s = Session::new(protocol, "V1", group, Assignment::Given, "sim", 0);
+    Model::new(Screen::Session(Box::new(s)), false, false)
+}
+
+fn session(m: &Model) -> &Session {
+    m.session().expect("a session")
+}
+
+/// Answers as a careful participant would (the ideal reward, rounded; the ideal move) until
+/// `until` holds of the stage.
+fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
+    for t in 1..10_000 {
+        let s = session(m);
+        let stage = s.stage();
+        if until(stage) {
+            return;
+        }
+        match stage {
+            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
+                let u = s.record().phases[phase].pairs[pair].ideal_action.unwrap();
+                m.input(Input::Point(Action::from(u)), t);
+            }
+            Stage::Rating { phase, pair } => {
+                let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
+                m.input(Input::Slide(Slide::To(r)), t);
+            }
+            Stage::Learnt { .. } => {
+                let done = Input::RobotDone {
+                    reached: 1,
+                    outcome: RobotOutcome::Completed,
+                };
+                m.input(done, t);
+            }
+            Stage::Done => panic!("the session ended before the stage asked for"),
+            _ => {}
+        }
+        m.input(Input::Confirm, t);
+    }
+    panic!("the stage asked for never came");
+}
+
+fn text(rows: &[Row]) -> Vec<String> {
+    rows.iter()
+        .map(|r| r.iter().map(|p| p.text.as_str()).collect())
+        .collect()
+}
+
+fn has_role(rows: &[Row], role: Role) -> bool {
+    rows.iter().flatten().any(|p| p.role == role)
+}
+
+#[test]
+fn the_first_pair_shows_the_protocols_pair_and_an_active_slider_without_the_ideal() {
+    let p = Protocol::default_protocol();
+    let (n, first) = (p.phases.len(), p.phases[0].clone());
+    let mut m = model(p, Group::Target);
+    walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
+    let v = super::session(&m, session(&m));
+    assert_eq!(
+        v.header,
+        format!(
+            " {} · part 1 of {n} · move 1 of {} · {} parts after this",
+            first.spec.id,
+            first.pairs.len(),
+            n - 1
+        )
+    );
+    assert_eq!(v.workspace.pair, Some(first.pairs[0]));
+    assert_eq!(v.workspace.title, " workspace ");
+    assert!(v.workspace.paths.is_empty());
+    let Answer::Slider { ideal, active, .. } = v.answer else {
+        panic!("{:?}", v.answer)
+    };
+    assert_eq!((ideal, active), (None, true), "P1 is a test: no ideal bar");
+    assert!(!has_role(&v.panel, Role::Ideal), "{:?}", text(&v.panel));
+}
+
+#[test]
+fn a_guided_pair_shows_the_ideal_bar_and_says_what_it_is() {
+    let mut m = model(Protocol::default_protocol(), Group::Target);
+    walk(&mut m, |s| {
+        matches!(s, Stage::Rating { phase, .. } if phase > 0) && session_guided(&s)
+    });
+    let s = session(&m);
+    let Stage::Rating { phase, pair } = s.stage() else {
+        unreachable!()
+    };
+    assert!(s.record().phases[phase].guided);
+    let v = super::session(&m, s);
+    let Answer::Slider { ideal, .. } = v.answer else {
+        panic!("{:?}", v.answer)
+    };
+    assert_eq!(
+        ideal,
+        Some(s.record().phases[phase].pairs[pair].ideal_reward)
+    );
+    assert!(
+        text(&v.panel)
+            .iter()
+            .any(|l| l == "▒▒▒ the ideal reward for this move"),
+        "{:?}",
+        text(&v.panel)
+    );
+}
+
+/// Whether the stage's phase is a guided one for the target group of the default protocol
+/// (P3–P7 are, by the study's design).
+fn session_guided(stage: &Stage) -> bool {
+    let p = Protocol::default_protocol();
+    phase_of(*stage).is_some_and(|i| p.phases[i].guided(Group::Target))
+}
+
+#[test]
+fn feedback_says_how_far_and_which_way_the_reward_was_off() {
+    let mut m = model(Protocol::default_protocol(), Group::Target);
+    walk(&mut m, |s| {
+        matches!(s, Stage::Rating { .. }) && session_guided(&s)
+    });
+    let (phase, pair) = match session(&m).stage() {
+        Stage::Rating { phase, pair } => (phase, pair),
+        s => panic!("{s:?}"),
+    };
+    let ideal = session(&m).record().phases[phase].pairs[pair].ideal_reward;
+    // Ten above the ideal, on the slider's integer steps: off by 10 minus the rounding.
+    let given = (ideal + 10.0).round().min(0.0);
+    m.input(Input::Slide(Slide::To(given)), 1);
+    m.input(Input::Confirm, 2);
+    assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
+    let v = super::session(&m, session(&m));
+    let words = text(&v.panel);
+    let off = given - ideal;
+    assert!(off > 0.5, "the test needs a reward above the ideal: {off}");
+    let want = format!("You were {off:.1} too high.");
+    assert!(words.contains(&want), "{want:?} in {words:?}");
+    let Answer::Slider { value, active, .. } = v.answer else {
+        panic!("{:?}", v.answer)
+    };
+    assert_eq!(
+        (value, active),
+        (given, false),
+        "feedback: the slider is shown, not live"
+    );
+}
+
+#[test]
+fn the_robots_run_is_drawn_as_far_as_the_animation_and_the_ideal_only_when_guided() {
+    for (group, guided_paths) in [(Group::Target, 2), (Group::Control, 1)] {
+        let mut m = model(Protocol::default_protocol(), group);
+        // The end of the first training phase (P3).
+        walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
+        let a = m.animation.as_ref().expect("the run is animated");
+        assert_eq!(a.shown, 1, "an animation starts at the first waypoint");
+        let want = a.waypoints.clone();
+        let v = super::session(&m, session(&m));
+        assert_eq!(v.workspace.title, " the robot's run ");
+        assert_eq!(v.workspace.paths.len(), guided_paths, "{group:?}");
+        assert_eq!(v.workspace.paths[0].points, want);
+        assert_eq!(v.workspace.paths[0].shown, 1);
+        assert!(!v.workspace.paths[0].ideal);
+        assert!(v.workspace.paths.iter().skip(1).all(|p| p.ideal));
+        assert!(
+            text(&v.panel)
+                .iter()
+                .any(|l| l.contains("The robot is moving")),
+            "{:?}",
+            text(&v.panel)
+        );
+    }
+}
+
+#[test]
+fn a_demonstration_writes_the_move_out_and_draws_the_arrow_where_it_is() {
+    let p = Protocol::load("actions").unwrap();
+    let first = p.phases[0].clone();
+    let mut m = model(p, Group::Target);
+    walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
+    m.input(Input::Nudge(Action::new(3.0, -4.0)), 1);
+    let v = super::session(&m, session(&m));
+    assert_eq!(
+        v.answer,
+        Answer::Move {
+            given: Action::new(3.0, -4.0),
+            ideal: None
+        },
+        "a test phase shows no ideal move"
+    );
+    assert_eq!(
+        v.workspace.pair,
+        Some((first.pairs[0].0, Action::new(3.0, -4.0)))
+    );
+    assert_eq!(v.workspace.ideal_arrow, None);
+}
+
+#[test]
+fn the_values_are_written_short_and_exact() {
+    assert_eq!(format_value(-42.0), "-42");
+    assert_eq!(format_value(-42.5), "-42.5");
+    assert_eq!(format_value(0.0), "0");
+}
