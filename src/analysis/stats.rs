@@ -12,6 +12,8 @@
 
 use statrs::distribution::{ContinuousCDF, Normal};
 
+pub use crate::teach::quantile::{median, quantile};
+
 /// How a p-value was computed, written `exact`, `permutation` or `normal`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -223,24 +225,6 @@ fn u_counts(m: usize, n: usize) -> Vec<i128> {
     c
 }
 
-/// The `q`-quantile (0 ≤ q ≤ 1) with linear interpolation between order statistics (numpy's
-/// default). NaN for no values.
-pub fn quantile(values: &[f64], q: f64) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let pos = q * (v.len() - 1) as f64;
-    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
-    v[lo] + (v[hi] - v[lo]) * (pos - lo as f64)
-}
-
-/// The median.
-pub fn median(values: &[f64]) -> f64 {
-    quantile(values, 0.5)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,13 +248,5 @@ mod tests {
         assert_eq!(c.iter().sum::<i128>(), 35);
         assert_eq!(c, c.iter().rev().copied().collect::<Vec<_>>());
         assert_eq!(c[0], 1);
-    }
-
-    #[test]
-    fn quantiles_interpolate_like_numpy() {
-        let v = [1.0, 2.0, 3.0, 4.0];
-        assert_eq!(median(&v), 2.5);
-        assert_eq!(quantile(&v, 0.25), 1.75);
-        assert!(median(&[]).is_nan());
     }
 }

@@ -6,15 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context as _, bail};
 use clap::{Args, ValueEnum};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
-use rewardlab::analysis::stats::{median, quantile};
 use rewardlab::study::Protocol;
 use rewardlab::study::protocol::{PairSource, PairSpec, PhaseKind};
-use rewardlab::teach::design::{self, Objective, StateBox};
-use rewardlab::teach::{self, Action, Pair, SkillParams, State, rollout::random_starts};
-use serde_json::json;
+use rewardlab::teach::design::{self, DesignReport, Objective, Request, StateBox};
+use rewardlab::teach::{self, SkillParams};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub(crate) enum ObjectiveArg {
@@ -83,30 +78,12 @@ fn state_box(s: &Option<String>) -> anyhow::Result<StateBox> {
     Ok([v[0], v[1], v[2], v[3]])
 }
 
-/// Mean ARMSE of the policy learnt from ideal rewards plus Gaussian noise σ.
-fn noisy_armse(
-    skill: &teach::Skill,
-    sets: &mut dyn FnMut(&mut ChaCha8Rng) -> Vec<(State, Action)>,
-    sigma: f64,
-    trials: usize,
-    rng: &mut ChaCha8Rng,
-    starts: &[State],
-) -> f64 {
-    let noise = Normal::new(0.0, sigma).expect("σ > 0");
-    let mut total = 0.0;
-    for _ in 0..trials {
-        let pairs: Vec<Pair> = sets(rng)
-            .into_iter()
-            .map(|(state, action)| Pair {
-                state,
-                action,
-                reward: skill.reward(state, action) + noise.sample(rng),
-            })
-            .collect();
-        let learnt = teach::learn(skill, &pairs);
-        total += teach::evaluate(skill, &[], &learnt.policy, starts).armse;
-    }
-    total / trials as f64
+/// The report as written with `--json`: the skill as it was given, then the report.
+#[derive(serde::Serialize)]
+struct Written<'a> {
+    skill: &'a str,
+    #[serde(flatten)]
+    report: &'a DesignReport,
 }
 
 pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
@@ -119,98 +96,21 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
         ObjectiveArg::Omega => Objective::Omega,
         ObjectiveArg::Gain => Objective::Gain,
     };
-    let n = args.pairs as usize;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let min_reward = Protocol::default_protocol().file.slider.min;
-    let best = design::search(
-        &skill,
-        n,
+    let report = design::report(Request {
+        skill: &skill,
+        pairs: args.pairs as usize,
         objective,
-        &states,
-        min_reward,
-        &mut rng,
-        design::Effort::default(),
-    )?;
-
-    // Random sets drawn as the paper draws P1.
-    let p1_like = |rng: &mut ChaCha8Rng| -> Vec<(State, Action)> {
-        (0..n)
-            .map(|_| {
-                let mut c = || rng.random_range(-35.0..=35.0);
-                (State::new(c(), c()), Action::new(c(), c()))
-            })
-            .collect()
-    };
-    let (mut s_random, mut s_k_random) = (Vec::new(), Vec::new());
-    for _ in 0..1000 {
-        let (s, s_k) = design::amplification(&skill, &p1_like(&mut rng));
-        s_random.push(s);
-        s_k_random.push(s_k);
-    }
-    let starts = random_starts(&mut ChaCha8Rng::seed_from_u64(args.seed ^ 0xa11), 100);
-    let mut noise = Vec::new();
-    for sigma in [2.0, 5.0, 10.0] {
-        let designed = best.pairs.clone();
-        let d = noisy_armse(
-            &skill,
-            &mut |_| designed.clone(),
-            sigma,
-            200,
-            &mut rng,
-            &starts,
-        );
-        let r = noisy_armse(
-            &skill,
-            &mut |rng| p1_like(rng),
-            sigma,
-            200,
-            &mut rng,
-            &starts,
-        );
-        noise.push(json!({"sigma": sigma, "armse_designed": d, "armse_random": r}));
-    }
-    let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
-    let report = json!({
-        "skill": args.skill,
-        "objective": match objective { Objective::Omega => "omega", Objective::Gain => "gain" },
-        "pairs": best.pairs.iter().map(|(x, u)| json!({"state": [x.x, x.y], "action": [u.x, u.y]})).collect::<Vec<_>>(),
-        "S": finite(best.s),
-        "S_K": finite(best.s_k),
-        "random": {"S_median": finite(median(&s_random)), "S_p05": finite(quantile(&s_random, 0.05)), "S_K_median": finite(median(&s_k_random))},
-        "noise": noise,
-    });
-    outln!(
-        "designed {n} pairs for {} (objective {:?}):",
-        args.skill,
-        args.objective
-    );
-    for (x, u) in &best.pairs {
-        outln!(
-            "  state ({:7.2}, {:7.2})  action ({:7.2}, {:7.2})",
-            x.x,
-            x.y,
-            u.x,
-            u.y
-        );
-    }
-    outln!(
-        "S = {:.4e}, S_K = {:.4e}; 1,000 random P1-style sets: S median {:.4e}, 5th percentile {:.4e}; S_K median {:.4e}",
-        best.s,
-        best.s_k,
-        median(&s_random),
-        quantile(&s_random, 0.05),
-        median(&s_k_random)
-    );
-    for row in report["noise"].as_array().into_iter().flatten() {
-        outln!(
-            "reward noise σ = {:>4}: mean ARMSE {:8.3} mm designed, {:8.3} mm random",
-            row["sigma"],
-            row["armse_designed"].as_f64().unwrap_or(f64::NAN),
-            row["armse_random"].as_f64().unwrap_or(f64::NAN)
-        );
-    }
+        states: &states,
+        min_reward: Protocol::default_protocol().file.slider.min,
+        seed: args.seed,
+    })?;
+    print(args, &report)?;
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
+        let written = Written {
+            skill: &args.skill,
+            report: &report,
+        };
+        std::fs::write(path, serde_json::to_string_pretty(&written)? + "\n")
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if let Some(path) = &args.protocol_out {
@@ -231,12 +131,12 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
             bail!("--protocol-out: the default protocol has no test of {name}");
         };
         first_test.pairs = PairSource::Fixed {
-            pairs: best
+            pairs: report
                 .pairs
                 .iter()
-                .map(|(x, u)| PairSpec {
-                    state: [x.x, x.y],
-                    action: [u.x, u.y],
+                .map(|p| PairSpec {
+                    state: p.state,
+                    action: p.action,
                 })
                 .collect(),
         };
@@ -256,4 +156,35 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The report in plain words.
+fn print(args: &DesignArgs, r: &DesignReport) -> anyhow::Result<()> {
+    outln!(
+        "designed {} pairs for {} (objective {:?}):",
+        r.pairs.len(),
+        args.skill,
+        args.objective
+    );
+    for p in &r.pairs {
+        let ([x, y], [ux, uy]) = (p.state, p.action);
+        outln!("  state ({x:7.2}, {y:7.2})  action ({ux:7.2}, {uy:7.2})");
+    }
+    outln!(
+        "S = {:.4e}, S_K = {:.4e}; 1,000 random P1-style sets: S median {:.4e}, 5th percentile {:.4e}; S_K median {:.4e}",
+        r.s,
+        r.s_k,
+        r.random.S_median,
+        r.random.S_p05,
+        r.random.S_K_median
+    );
+    for row in &r.noise {
+        outln!(
+            "reward noise σ = {:>4.1}: mean ARMSE {:8.3} mm designed, {:8.3} mm random",
+            row.sigma,
+            row.armse_designed,
+            row.armse_random
+        );
+    }
+    Ok(())
 }

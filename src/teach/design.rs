@@ -13,6 +13,10 @@ use rand::Rng;
 use super::lspi::{RANK_TOLERANCE, features};
 use super::{ACTION_LIMIT, Action, Skill, State, ideal_gain};
 
+mod report;
+
+pub use report::{DesignReport, DesignedPair, NoiseCheck, RandomSets, Request, report};
+
 type M8 = SMatrix<f64, 8, 8>;
 type V8 = SVector<f64, 8>;
 
@@ -20,7 +24,8 @@ type V8 = SVector<f64, 8>;
 pub type StateBox = [f64; 4];
 
 /// What the search minimises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Objective {
     /// `S`, on the parameters.
     Omega,

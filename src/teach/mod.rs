@@ -6,6 +6,7 @@ pub mod diagnose;
 pub mod lqr;
 pub mod lspi;
 pub mod metrics;
+pub mod quantile;
 pub mod ridge;
 pub mod rollout;
 pub mod skill;
