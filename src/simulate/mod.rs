@@ -3,73 +3,9 @@
 //! record that `analyze` reads and a person could resume.
 
 use crate::study::record::Assignment;
-use crate::study::{Group, Input, Protocol, Record, Session, Slide, Stage};
+use crate::study::{Group, Protocol, Record};
 
-/// Who is rewarding: the reward a teacher gives to pair `pair` of phase `phase`, seeing the
-/// session as it stands (the ideal reward only matters where the phase shows it).
-pub trait Teacher {
-    /// The reward for the pair on screen.
-    fn reward(&mut self, session: &Session, phase: usize, pair: usize) -> f64;
-    /// The move demonstrated for the state on screen (action phases); by default the ideal one.
-    fn demonstrate(
-        &mut self,
-        session: &Session,
-        phase: usize,
-        pair: usize,
-    ) -> crate::teach::Action {
-        let p = &session.record().phases[phase].pairs[pair];
-        p.ideal_action
-            .map_or(crate::teach::Action::zeros(), crate::teach::Action::from)
-    }
-}
-
-impl<F: FnMut(&Session, usize, usize) -> f64> Teacher for F {
-    fn reward(&mut self, session: &Session, phase: usize, pair: usize) -> f64 {
-        self(session, phase, pair)
-    }
-}
-
-/// Runs a whole session with a teacher at the keys and the simulated robot; returns the record.
-/// Times advance by 10 ms per input from `start_ms`.
-pub fn run_session(
-    protocol: &Protocol,
-    id: &str,
-    group: Group,
-    assignment: Assignment,
-    teacher: &mut dyn Teacher,
-    start_ms: u64,
-) -> Record {
-    let mut s = Session::new(protocol.clone(), id, group, assignment, "sim", start_ms);
-    s.mark_simulated();
-    let mut t = start_ms;
-    loop {
-        t += 10;
-        match s.stage() {
-            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
-                let u = teacher.demonstrate(&s, phase, pair);
-                s.apply(Input::Point(u), t);
-                s.apply(Input::Confirm, t + 5);
-            }
-            Stage::Rating { phase, pair } => {
-                let r = teacher.reward(&s, phase, pair);
-                s.apply(Input::Slide(Slide::To(r)), t);
-                s.apply(Input::Confirm, t + 5);
-            }
-            Stage::Learnt { .. } => {
-                let done = Input::RobotDone {
-                    reached: crate::teach::metrics::HORIZON,
-                    outcome: crate::study::record::RobotOutcome::Completed,
-                };
-                s.apply(done, t);
-                s.apply(Input::Confirm, t);
-            }
-            Stage::Done => return s.record().clone(),
-            _ => {
-                s.apply(Input::Confirm, t);
-            }
-        }
-    }
-}
+pub use crate::study::drive::{Teacher, run_session};
 
 pub mod power;
 pub mod teacher;

@@ -2,6 +2,7 @@
 //! where records are stored. Knows nothing of screens or hardware.
 
 pub mod check;
+pub mod drive;
 pub mod engine;
 pub mod open;
 pub mod outcome;

@@ -188,7 +188,7 @@ mod tests {
         let mut teacher = |s: &Session, phase: usize, pair: usize| {
             s.record().phases[phase].pairs[pair].ideal_reward.round()
         };
-        let done = crate::simulate::run_session(
+        let done = crate::study::drive::run_session(
             &p,
             "F1",
             Group::Control,

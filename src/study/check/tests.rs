@@ -9,7 +9,7 @@ fn complete() -> Record {
     let mut teacher = |s: &Session, phase: usize, pair: usize| {
         s.record().phases[phase].pairs[pair].ideal_reward.round()
     };
-    crate::simulate::run_session(
+    crate::study::drive::run_session(
         &protocol,
         "C1",
         Group::Target,

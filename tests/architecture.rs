@@ -1,0 +1,172 @@
+//! The shape of the house: no import cycles between the crate's top-level modules, and none
+//! between the modules inside `tui/` (the layering the README's layout section describes).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Every `.rs` file under `dir`.
+fn sources(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(sources(&path));
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+    out
+}
+
+/// The module path of a file under `src/`: `tui/ui/mod.rs` → `[tui, ui]`.
+fn module_path(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if parts.last().is_some_and(|p| p == "mod") {
+        parts.pop();
+    }
+    parts
+}
+
+/// The module paths a file names: `crate::a::b` as `[a, b]`, and `super::x` resolved against
+/// the file's own path. Comments are left out.
+fn references(text: &str, own: &[String]) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        for (prefix, base) in [
+            ("crate::", Vec::new()),
+            ("super::", own[..own.len().saturating_sub(1)].to_vec()),
+        ] {
+            let mut rest = code;
+            while let Some(at) = rest.find(prefix) {
+                let before = rest[..at].chars().next_back();
+                rest = &rest[at + prefix.len()..];
+                if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
+                    continue;
+                }
+                let mut path = base.clone();
+                let mut tail = rest;
+                // `super::super::x`
+                while let Some(t) = tail.strip_prefix("super::") {
+                    path.pop();
+                    tail = t;
+                }
+                rest = tail;
+                let names: Vec<String> = tail
+                    .split("::")
+                    .map(|s| {
+                        s.chars()
+                            .take_while(|c| c.is_alphanumeric() || *c == '_')
+                            .collect::<String>()
+                    })
+                    .take_while(|s| !s.is_empty())
+                    .collect();
+                path.extend(names);
+                out.push(path);
+            }
+        }
+    }
+    out
+}
+
+/// A cycle in the graph, if there is one.
+fn cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        n: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        stack: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = stack.iter().position(|s| s == n) {
+            let mut c = stack[at..].to_vec();
+            c.push(n.to_string());
+            return Some(c);
+        }
+        if done.contains(n) {
+            return None;
+        }
+        stack.push(n.to_string());
+        for m in graph.get(n).into_iter().flatten() {
+            if let Some(c) = visit(m, graph, stack, done) {
+                return Some(c);
+            }
+        }
+        stack.pop();
+        done.insert(n.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|n| visit(n, graph, &mut Vec::new(), &mut done))
+}
+
+/// The graph between the children of `within` (the crate's top level when empty): an edge from
+/// the child a file belongs to, to each other child it names.
+fn graph(within: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let depth = within.len();
+    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for file in sources(&src) {
+        let own = module_path(&src, &file);
+        if own.len() <= depth
+            || own[..depth] != *within
+            || ["lib", "main"].contains(&own[0].as_str())
+        {
+            continue;
+        }
+        let from = own[depth].clone();
+        let text = std::fs::read_to_string(&file).unwrap();
+        for r in references(&text, &own) {
+            if r.len() > depth && r[..depth] == *within && r[depth] != from {
+                g.entry(from.clone()).or_default().insert(r[depth].clone());
+            }
+        }
+        g.entry(from).or_default();
+    }
+    g
+}
+
+#[test]
+fn the_reference_parser_resolves_crate_and_super_paths() {
+    let own: Vec<String> = ["tui", "ui", "slider"].map(String::from).to_vec();
+    let refs = references(
+        "use super::theme::Theme;\nuse crate::tui::view::{A, B};\nlet x = super::super::layout::f(); // crate::nope",
+        &own,
+    );
+    assert_eq!(
+        refs,
+        [
+            vec!["tui", "ui", "theme", "Theme"],
+            vec!["tui", "view"],
+            vec!["tui", "layout", "f"],
+        ]
+    );
+    let mut g = BTreeMap::new();
+    g.insert("a".to_string(), BTreeSet::from(["b".to_string()]));
+    g.insert("b".to_string(), BTreeSet::from(["a".to_string()]));
+    assert_eq!(cycle(&g), Some(vec!["a".into(), "b".into(), "a".into()]));
+}
+
+#[test]
+fn the_top_level_modules_form_no_cycle() {
+    let g = graph(&[]);
+    assert!(g.contains_key("teach") && g.contains_key("study"), "{g:?}");
+    assert!(
+        g["teach"].is_empty(),
+        "the core needs nothing else: {:?}",
+        g["teach"]
+    );
+    assert_eq!(cycle(&g), None, "{g:?}");
+}
+
+#[test]
+fn the_modules_inside_tui_form_no_cycle() {
+    let g = graph(&["tui"]);
+    assert!(g.contains_key("app") && g.contains_key("view"), "{g:?}");
+    assert_eq!(cycle(&g), None, "{g:?}");
+}
