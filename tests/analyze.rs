@@ -61,7 +61,7 @@ fn find<'a>(
             l.group == group
                 && l.comparison.starts_with(comparison)
                 && l.metric == metric
-                && l.test == test
+                && l.test.name() == test
         })
         .unwrap_or_else(|| panic!("no line {group} {comparison} {metric} {test}"))
 }

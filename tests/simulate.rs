@@ -135,7 +135,10 @@ fn the_default_population_improves_with_guidance_and_not_without() {
         lines
             .iter()
             .find(|l| {
-                l.group == g && l.comparison.starts_with(h) && l.metric == m && l.test == "wilcoxon"
+                l.group == g
+                    && l.comparison.starts_with(h)
+                    && l.metric == m
+                    && l.test.name() == "wilcoxon"
             })
             .unwrap()
     };

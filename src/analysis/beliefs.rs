@@ -4,7 +4,7 @@
 
 use super::cohort::Cohort;
 use super::stats::{mann_whitney_u, median};
-use super::table::Line;
+use super::table::{Line, Test};
 use crate::study::Group;
 use crate::teach::diagnose::{IDEAL, WEIGHTS};
 
@@ -98,7 +98,7 @@ pub fn between_groups(cohort: &Cohort) -> Vec<Line> {
                 group: "target vs control".into(),
                 comparison: c.label(),
                 metric: format!("{name} toward ideal"),
-                test: "mannwhitneyu".into(),
+                test: Test::MannWhitneyU,
                 n: t.len() + k.len(),
                 median_before: (!t.is_empty()).then(|| median(&t)),
                 median_after: (!k.is_empty()).then(|| median(&k)),

@@ -53,6 +53,43 @@ impl std::fmt::Display for Metric {
     }
 }
 
+/// The test of a line, written `wilcoxon`, `wilcoxon_pooled_demos` or `mannwhitneyu` (scipy's
+/// names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub enum Test {
+    /// Wilcoxon signed-rank, one value per participant before and after.
+    #[serde(rename = "wilcoxon")]
+    Wilcoxon,
+    /// Wilcoxon signed-rank over every participant's per-pair errors, paired by pair (ADE).
+    #[serde(rename = "wilcoxon_pooled_demos")]
+    WilcoxonPooledDemos,
+    /// Mann–Whitney U between the two groups' changes.
+    #[serde(rename = "mannwhitneyu")]
+    MannWhitneyU,
+}
+
+impl Test {
+    /// As written in files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Test::Wilcoxon => "wilcoxon",
+            Test::WilcoxonPooledDemos => "wilcoxon_pooled_demos",
+            Test::MannWhitneyU => "mannwhitneyu",
+        }
+    }
+
+    /// Whether it compares two groups (rather than before and after within one).
+    pub fn between_groups(self) -> bool {
+        self == Test::MannWhitneyU
+    }
+}
+
+impl std::fmt::Display for Test {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One line of the table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Line {
@@ -62,8 +99,8 @@ pub struct Line {
     pub comparison: String,
     /// The metric's name (`ade`, `armse`, `atr`, `regret`), or a belief's (`w_s toward ideal`).
     pub metric: String,
-    /// `wilcoxon`, `wilcoxon_pooled_demos` or `mannwhitneyu`.
-    pub test: String,
+    /// The test.
+    pub test: Test,
     /// Sample size (pairs of values; for Mann–Whitney both groups together).
     pub n: usize,
     /// Values before (for Mann–Whitney: the target group's changes, after − before).
@@ -97,7 +134,7 @@ fn line(
     group: &str,
     c: &Comparison,
     metric: Metric,
-    test: &str,
+    test: Test,
     before: Vec<f64>,
     after: Vec<f64>,
     result: Option<TestResult>,
@@ -105,15 +142,15 @@ fn line(
     let summary = |v: &[f64]| (!v.is_empty()).then(|| [quantile(v, 0.25), quantile(v, 0.75)]);
     let (mb, ma) = (finite(median(&before)), finite(median(&after)));
     let reduction = match (mb, ma) {
-        (Some(b), Some(a)) if b != 0.0 && test != "mannwhitneyu" => Some((b - a) / b.abs() * 100.0),
+        (Some(b), Some(a)) if b != 0.0 && !test.between_groups() => Some((b - a) / b.abs() * 100.0),
         _ => None,
     };
     Line {
         group: group.into(),
         comparison: c.label(),
         metric: metric.name().into(),
-        test: test.into(),
-        n: if test == "mannwhitneyu" {
+        test,
+        n: if test.between_groups() {
             before.len() + after.len()
         } else {
             before.len()
@@ -150,7 +187,7 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                 let after: Vec<f64> = people.iter().map(|p| m.of(&p.phases[&c.after])).collect();
                 changes.push(after.iter().zip(&before).map(|(a, b)| a - b).collect());
                 let result = wilcoxon(&before, &after);
-                lines.push(line(g.name(), c, m, "wilcoxon", before, after, result));
+                lines.push(line(g.name(), c, m, Test::Wilcoxon, before, after, result));
                 if m == Metric::Ade {
                     // Each participant's 8 per-pair errors before and after, paired by pair.
                     let pooled = |phase: &str| -> Vec<f64> {
@@ -165,7 +202,15 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                     } else {
                         None
                     };
-                    lines.push(line(g.name(), c, m, "wilcoxon_pooled_demos", b, a, result));
+                    lines.push(line(
+                        g.name(),
+                        c,
+                        m,
+                        Test::WilcoxonPooledDemos,
+                        b,
+                        a,
+                        result,
+                    ));
                 }
             }
             let result = mann_whitney_u(&changes[0], &changes[1]);
@@ -175,7 +220,7 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                 "target vs control",
                 c,
                 m,
-                "mannwhitneyu",
+                Test::MannWhitneyU,
                 target,
                 control,
                 result,
@@ -202,7 +247,7 @@ pub fn plain(lines: &[Line]) -> String {
         "group", "comparison", "metric", "n", "median pre", "median post", "change %", "p", "test"
     );
     for l in lines {
-        let test = match (&l.test[..], l.method) {
+        let test = match (l.test.name(), l.method) {
             (t, Some(m)) => format!("{t} ({})", m.name()),
             (t, None) => t.to_string(),
         };

@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use super::teacher::Population;
 use super::{SIMULATED_EPOCH_MS, run_session, teachers};
+use crate::analysis::table::Test;
 use crate::analysis::{cohort, table};
 use crate::study::Protocol;
 use crate::study::record::Assignment;
@@ -29,7 +30,7 @@ pub struct PowerLine {
     /// As in the analysis table.
     pub metric: String,
     /// As in the analysis table.
-    pub test: String,
+    pub test: Test,
     /// Fraction of the simulated studies with p < alpha.
     pub power: f64,
     /// Simulated studies.
@@ -38,7 +39,7 @@ pub struct PowerLine {
     pub alpha: f64,
 }
 
-type Key = (String, String, String, String);
+type Key = (String, String, String, Test);
 
 /// One simulated study, serially (the caller spreads studies over the cores).
 fn study(
@@ -112,12 +113,7 @@ pub fn power_with_progress(
         let order = study(protocol, population, n.min(2), 0, alpha);
         for ((group, comparison, metric, test), _) in order {
             let hits = counts
-                .get(&(
-                    group.clone(),
-                    comparison.clone(),
-                    metric.clone(),
-                    test.clone(),
-                ))
+                .get(&(group.clone(), comparison.clone(), metric.clone(), test))
                 .copied()
                 .unwrap_or(0);
             out.push(PowerLine {
@@ -218,7 +214,11 @@ pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), String> {
             l.group,
             &l.comparison[..2],
             l.metric,
-            if l.test == "wilcoxon" { "" } else { "pooled" }
+            if l.test == Test::Wilcoxon {
+                ""
+            } else {
+                "pooled"
+            }
         );
         series
             .entry(name)
