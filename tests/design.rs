@@ -162,7 +162,7 @@ fn the_designed_protocol_lowers_armse_at_equal_teacher_noise() {
         let records = simulate_cohort(p, noisy, 10, 21);
         records
             .iter()
-            .map(|r| r.phases[0].result.as_ref().unwrap().armse)
+            .map(|r| r.phases[0].result.as_ref().unwrap().scores.armse)
             .sum::<f64>()
             / records.len() as f64
     };

@@ -148,8 +148,8 @@ fn ideal_policy_scores_zero_armse_and_zero_regret() {
     let ideal = teach::Policy::linear(skill.centre(), teach::ideal_gain(&skill));
     let starts = [State::new(60.0, 10.0), State::new(-70.0, 70.0)];
     let m = teach::evaluate(&skill, &[], &ideal, &starts);
-    assert_eq!(m.armse, 0.0);
-    assert_eq!(m.regret, 0.0);
+    assert_eq!(m.scores.armse, 0.0);
+    assert_eq!(m.scores.regret, 0.0);
 }
 
 fn close(got: f64, want: f64, what: &str, note: &str) {

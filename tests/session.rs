@@ -72,7 +72,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
                 .iter()
                 .map(|p| (-61.0 - ideal(&phase.skill, p.state, p.action)).abs())
                 .sum();
-            assert!((result.ade - ade).abs() < 1e-9, "{}", phase.id);
+            assert!((result.scores.ade - ade).abs() < 1e-9, "{}", phase.id);
             let robot = result.robot.as_ref().expect("the robot ran");
             assert_eq!(robot.outcome, RobotOutcome::Completed);
             assert_eq!(robot.planned.len(), 100);

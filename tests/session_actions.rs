@@ -65,7 +65,7 @@ fn a_full_supervised_session_runs_from_a_key_script() {
                     ((-2.0 - u[0]).powi(2) + (-9.0 - u[1]).powi(2)).sqrt()
                 })
                 .sum();
-            assert!((result.ade - ade).abs() < 1e-9, "ADE is Σ‖ũ − u*‖");
+            assert!((result.scores.ade - ade).abs() < 1e-9, "ADE is Σ‖ũ − u*‖");
             assert_eq!(
                 phase.guided,
                 group == Group::Target && (3..=7).contains(&phase.id[1..].parse::<u32>().unwrap())

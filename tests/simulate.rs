@@ -92,7 +92,7 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
     );
     for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
         let result = rec.result.as_ref().unwrap();
-        assert_eq!(result.ade, 0.0, "{}", rec.id);
+        assert_eq!(result.scores.ade, 0.0, "{}", rec.id);
         if result.determined {
             let gain = result.gain.expect("concave");
             let ideal = teach::ideal_gain(&ph.skill);
@@ -121,7 +121,7 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
         record
             .phases
             .iter()
-            .all(|p| p.result.as_ref().unwrap().ade <= 8.0 * 0.5 + 1e-9)
+            .all(|p| p.result.as_ref().unwrap().scores.ade <= 8.0 * 0.5 + 1e-9)
     );
 }
 

@@ -75,16 +75,8 @@ pub fn comparisons(protocol: &ProtocolFile) -> Vec<Comparison> {
 pub struct PhaseData {
     /// The phase's skill.
     pub skill: String,
-    /// ADE over its pairs.
-    pub ade: f64,
-    /// ARMSE of the policy learnt from its pairs.
-    pub armse: f64,
-    /// ATR of that policy.
-    pub atr: f64,
-    /// ATR of the ideal policy.
-    pub atr_ideal: f64,
-    /// `atr_ideal − atr`.
-    pub regret: f64,
+    /// The scores of the phase's result.
+    pub scores: crate::teach::Scores,
     /// Per pair: state, action, ideal reward, given reward.
     pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
     /// Per pair, the error of the answer (`|j̃ − j*|`, or `‖ũ − u*‖` for a demonstration).
@@ -246,11 +238,7 @@ pub fn participant(
             id.clone(),
             PhaseData {
                 skill: own.phases[i].spec.skill.clone(),
-                ade: result.ade,
-                armse: result.armse,
-                atr: result.atr,
-                atr_ideal: result.atr_ideal,
-                regret: result.regret,
+                scores: result.scores,
                 pairs,
                 errors: outcome::errors(record, i),
                 demos,
@@ -298,11 +286,7 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
                 id.clone(),
                 PhaseData {
                     skill: ph.skill.clone(),
-                    ade: result.ade,
-                    armse: result.armse,
-                    atr: result.atr,
-                    atr_ideal: result.atr_ideal,
-                    regret: result.regret,
+                    scores: result.scores,
                     pairs,
                     errors: outcome::errors(r, i),
                     demos,

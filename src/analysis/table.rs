@@ -39,10 +39,10 @@ impl Metric {
     /// Its value in a phase.
     pub fn of(self, p: &PhaseData) -> f64 {
         match self {
-            Metric::Ade => p.ade,
-            Metric::Armse => p.armse,
-            Metric::Atr => p.atr,
-            Metric::Regret => p.regret,
+            Metric::Ade => p.scores.ade,
+            Metric::Armse => p.scores.armse,
+            Metric::Atr => p.scores.atr,
+            Metric::Regret => p.scores.regret,
         }
     }
 }

@@ -35,16 +35,9 @@ pub struct Output {
     pub ideal_gain: [[f64; 2]; 2],
     /// The ideal reward of each pair.
     pub ideal_rewards: Vec<f64>,
-    /// Absolute demonstration error.
-    pub ade: f64,
-    /// Average RMS error of the learnt trajectories against the ideal ones.
-    pub armse: f64,
-    /// Average total (ideal) reward of the learnt policy.
-    pub atr: f64,
-    /// The same for the ideal policy.
-    pub atr_ideal: f64,
-    /// `atr_ideal − atr`.
-    pub regret: f64,
+    /// ADE, ARMSE, ATR (learnt and ideal) and regret, written flat.
+    #[serde(flatten)]
+    pub scores: crate::teach::Scores,
     /// How many start states the trajectories used.
     pub starts: usize,
     /// The seed the start states were drawn from (absent when they were given).
@@ -69,11 +62,7 @@ pub fn evaluate(data: &Dataset) -> Output {
         gain: learnt.policy.gain().map(rows),
         ideal_gain: rows(teach::ideal_gain(&data.skill)),
         ideal_rewards: m.ideal_rewards,
-        ade: m.ade,
-        armse: m.armse,
-        atr: m.atr,
-        atr_ideal: m.atr_ideal,
-        regret: m.regret,
+        scores: m.scores,
         starts: data.starts.len(),
         seed: data.seed,
     }
@@ -239,11 +228,11 @@ impl Output {
     /// The first number of the result that is NaN or infinite (JSON would print it as `null`).
     fn first_non_finite(&self) -> Option<&'static str> {
         let scalars = [
-            ("ade", self.ade),
-            ("armse", self.armse),
-            ("atr", self.atr),
-            ("atr_ideal", self.atr_ideal),
-            ("regret", self.regret),
+            ("ade", self.scores.ade),
+            ("armse", self.scores.armse),
+            ("atr", self.scores.atr),
+            ("atr_ideal", self.scores.atr_ideal),
+            ("regret", self.scores.regret),
         ];
         let arrays: [(&'static str, Vec<f64>); 4] = [
             ("omega", self.omega.to_vec()),

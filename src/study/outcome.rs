@@ -5,7 +5,7 @@
 use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
 use super::record::{Learner, PhaseResult, Record};
 use crate::teach::ridge::{self, Demo};
-use crate::teach::{self, Pair, Policy, Rollout, State, lspi::Omega, metrics::HORIZON};
+use crate::teach::{self, Pair, Policy, Rollout, Scores, State, lspi::Omega, metrics::HORIZON};
 
 /// The learner's features: a set of pairs determines it when the LSTDQ matrix has this rank.
 pub const FEATURES: usize = 8;
@@ -148,11 +148,11 @@ pub fn learn_phase(
         determined,
         concave: policy.concave(),
         gain,
-        ade: errors(record, phase).iter().sum(),
-        armse: m.armse,
-        atr: m.atr,
-        atr_ideal: m.atr_ideal,
-        regret: m.regret,
+        // ADE of this phase's own answers (rewards or demonstrations), whatever was learnt from.
+        scores: Scores {
+            ade: errors(record, phase).iter().sum(),
+            ..m.scores
+        },
         robot_start: ph.spec.robot_start,
         robot: None,
     };

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::protocol::{Group, ProtocolFile, TeachMode};
+use crate::teach::Scores;
 
 fn is_rewards(m: &TeachMode) -> bool {
     *m == TeachMode::Rewards
@@ -230,16 +231,9 @@ pub struct PhaseResult {
     pub concave: bool,
     /// The learnt gain (rows), when concave.
     pub gain: Option<[[f64; 2]; 2]>,
-    /// ADE over this phase's own pairs: `Σ |j̃ − j*|`, or `Σ ‖ũ − u*‖` for demonstrations.
-    pub ade: f64,
-    /// ARMSE over the protocol's evaluation starts.
-    pub armse: f64,
-    /// ATR of the learnt policy.
-    pub atr: f64,
-    /// ATR of the ideal policy.
-    pub atr_ideal: f64,
-    /// `atr_ideal − atr`.
-    pub regret: f64,
+    /// ADE, ARMSE, ATR (learnt and ideal) and regret, written flat.
+    #[serde(flatten)]
+    pub scores: Scores,
     /// Where the robot started.
     pub robot_start: [f64; 2],
     /// The robot's run (absent until it has run).

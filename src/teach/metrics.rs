@@ -16,7 +16,15 @@ pub const HORIZON: usize = 100;
 pub struct Evaluation {
     /// `j*(x_n, u_n)` of each pair.
     pub ideal_rewards: Vec<f64>,
-    /// `Σ |j̃_n − j*_n|`.
+    /// The five scores.
+    pub scores: Scores,
+}
+
+/// The study's scores of one learnt policy and the answers it was learnt from: the one
+/// declaration of them, written flat in records and results (`"ade": …, "armse": …`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Scores {
+    /// `Σ |j̃_n − j*_n|` (for demonstrations, `Σ ‖ũ_n − u*_n‖`).
     pub ade: f64,
     /// Mean over starts of the RMS distance between learnt and ideal trajectories.
     pub armse: f64,
@@ -90,11 +98,13 @@ pub fn evaluate(skill: &Skill, pairs: &[Pair], learnt: &Policy, starts: &[State]
             .iter()
             .map(|p| skill.reward(p.state, p.action))
             .collect(),
-        ade: ade(skill, pairs),
-        armse,
-        atr,
-        atr_ideal,
-        regret: atr_ideal - atr,
+        scores: Scores {
+            ade: ade(skill, pairs),
+            armse,
+            atr,
+            atr_ideal,
+            regret: atr_ideal - atr,
+        },
     }
 }
 
@@ -270,9 +280,9 @@ mod tests {
             let (armse, atr, atr_ideal) = reference(&skill, p, &starts);
             // The trajectories are the same to the bit; the rewards are summed in another
             // order (through the moments), so they agree to rounding.
-            assert_eq!(got.armse, armse);
-            assert!((got.atr - atr).abs() <= 1e-12 * atr.abs());
-            assert!((got.atr_ideal - atr_ideal).abs() <= 1e-12 * atr_ideal.abs());
+            assert_eq!(got.scores.armse, armse);
+            assert!((got.scores.atr - atr).abs() <= 1e-12 * atr.abs());
+            assert!((got.scores.atr_ideal - atr_ideal).abs() <= 1e-12 * atr_ideal.abs());
         }
     }
 }

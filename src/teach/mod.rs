@@ -15,7 +15,7 @@ use nalgebra::Vector2;
 
 pub use lqr::ideal_gain;
 pub use lspi::{LspiResult, Pair, Policy, learn};
-pub use metrics::{Evaluation, evaluate};
+pub use metrics::{Evaluation, Scores, evaluate};
 pub use rollout::Rollout;
 pub use skill::{Skill, SkillError, SkillParams};
 

@@ -184,7 +184,9 @@ fn noisy_armse(
             })
             .collect();
         let learnt = teach::learn(skill, &pairs);
-        total += teach::evaluate(skill, &[], &learnt.policy, starts).armse;
+        total += teach::evaluate(skill, &[], &learnt.policy, starts)
+            .scores
+            .armse;
     }
     total / NOISE_TRIALS as f64
 }
