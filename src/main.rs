@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use cli::Status;
 use cli::analyze::{AnalyzeArgs, analyze};
 use cli::bench::bench;
 use cli::design::{DesignArgs, design};
@@ -66,7 +67,7 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::check::list(&mut io::stdout().lock())
-                .map(|_| ExitCode::SUCCESS)
+                .map(|_| Status::Done)
                 .map_err(anyhow::Error::from)
         }
         Some(Command::Robot(RobotCommand::Check { port, calibration })) => {
@@ -78,8 +79,15 @@ fn main() -> ExitCode {
             ..RunArgs::default()
         }),
     };
+    exit_code(result)
+}
+
+/// The one place where a way of ending becomes an exit status (the README's list).
+fn exit_code(result: anyhow::Result<Status>) -> ExitCode {
     match result {
-        Ok(code) => code,
+        Ok(Status::Done) => ExitCode::SUCCESS,
+        Ok(Status::SaveFailed) => ExitCode::from(1),
+        Ok(Status::SomeRefused) => ExitCode::from(2),
         Err(e) => {
             // Errors quote paths, records and ports: nothing from outside may drive the terminal.
             note!(

@@ -5,6 +5,7 @@
 use super::cohort::Cohort;
 use super::stats::{mann_whitney_u, median};
 use super::table::{Line, Test};
+use crate::analysis::WriteError;
 use crate::study::Group;
 use crate::teach::diagnose::{IDEAL, WEIGHTS};
 
@@ -116,7 +117,7 @@ pub fn between_groups(cohort: &Cohort) -> Vec<Line> {
 }
 
 /// One SVG per weight: the groups' median against the phase.
-pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, String> {
+pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, WriteError> {
     use plotters::prelude::*;
     let phases = phases(cohort);
     let mut files = Vec::new();
@@ -126,8 +127,9 @@ pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, String
     for (j, name) in WEIGHTS.iter().enumerate() {
         let file = format!("beliefs_{name}.svg");
         let path = dir.join(&file);
+        let fail = WriteError::at(&path);
         let root = SVGBackend::new(&path, (640, 400)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(&fail)?;
         let curves: Vec<(Group, Vec<Option<f64>>)> = Group::ALL
             .iter()
             .map(|&g| (g, curve(cohort, g, j)))
@@ -150,14 +152,14 @@ pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, String
                 0.0..(phases.len() - 1).max(1) as f64,
                 (lo - pad)..(hi + pad),
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
         let labels = phases.clone();
         chart
             .configure_mesh()
             .x_labels(phases.len())
             .x_label_formatter(&|x| labels.get(x.round() as usize).cloned().unwrap_or_default())
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
         for (g, c) in curves {
             let colour = if g == Group::Target {
                 RGBColor(40, 90, 200)
@@ -171,22 +173,22 @@ pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, String
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                .map_err(|e| e.to_string())?
+                .map_err(&fail)?
                 .label(g.name())
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
                 });
             chart
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, colour.filled())))
-                .map_err(|e| e.to_string())?;
+                .map_err(&fail)?;
         }
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
+        root.present().map_err(&fail)?;
         files.push(file);
     }
     Ok(files)

@@ -115,20 +115,22 @@ pub struct Cohort {
     pub comparisons: Vec<Comparison>,
 }
 
+/// The folder given to read records from is not a folder.
+#[derive(Debug, thiserror::Error)]
+#[error("{} is not a folder of session records; give the sessions folder (by default ./sessions)", .0.display())]
+pub struct NotAFolder(pub PathBuf);
+
 /// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
-pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, String> {
+pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, NotAFolder> {
     Ok(load_all(dir, &[protocol])?.remove(0))
 }
 
 /// The cohorts of several protocols from one pass over the folder. Each record is read,
 /// checked and reduced to what the analysis needs by one of the processor's cores, then
 /// dropped, so memory grows with the participants' measures, not with their records.
-pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, String> {
+pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, NotAFolder> {
     if !dir.is_dir() {
-        return Err(format!(
-            "{} is not a folder of session records",
-            dir.display()
-        ));
+        return Err(NotAFolder(dir.to_path_buf()));
     }
     let files = Store::reader(dir).record_files();
     let comparisons: Vec<Vec<Comparison>> =

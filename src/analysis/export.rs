@@ -4,6 +4,7 @@
 use std::io::{self, Write};
 use std::path::Path;
 
+use super::WriteError;
 use super::cohort::Cohort;
 use super::table::{Line, Metric};
 
@@ -18,13 +19,17 @@ pub fn json_lines(lines: &[Line], out: &mut impl Write) -> io::Result<()> {
 
 /// `participants.csv` (one row per participant × phase × metric) and `demos.csv` (one row per
 /// rated pair) in `dir`.
-pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let fail = |e: csv::Error| e.to_string();
-    let mut p = csv::Writer::from_path(dir.join("participants.csv")).map_err(fail)?;
+pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
+    std::fs::create_dir_all(dir).map_err(WriteError::at(dir))?;
+    let (p_path, d_path) = (dir.join("participants.csv"), dir.join("demos.csv"));
+    let (p_fail, d_fail) = (
+        WriteError::at::<csv::Error>(&p_path),
+        WriteError::at::<csv::Error>(&d_path),
+    );
+    let mut p = csv::Writer::from_path(&p_path).map_err(&p_fail)?;
     p.write_record(["participant", "group", "phase", "skill", "metric", "value"])
-        .map_err(fail)?;
-    let mut d = csv::Writer::from_path(dir.join("demos.csv")).map_err(fail)?;
+        .map_err(&p_fail)?;
+    let mut d = csv::Writer::from_path(&d_path).map_err(&d_fail)?;
     d.write_record([
         "participant",
         "group",
@@ -39,7 +44,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
         "reward",
         "abs_error",
     ])
-    .map_err(fail)?;
+    .map_err(&d_fail)?;
     for who in &cohort.participants {
         for (phase, data) in &who.phases {
             for m in Metric::ALL {
@@ -52,7 +57,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
                     m.name(),
                     &v.to_string(),
                 ])
-                .map_err(fail)?;
+                .map_err(&p_fail)?;
             }
             for (k, (x, u, ideal, given)) in data.pairs.iter().enumerate() {
                 let row = [
@@ -69,10 +74,10 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), String> {
                     given.to_string(),
                     (given - ideal).abs().to_string(),
                 ];
-                d.write_record(&row).map_err(fail)?;
+                d.write_record(&row).map_err(&d_fail)?;
             }
         }
     }
-    p.flush().map_err(|e| e.to_string())?;
-    d.flush().map_err(|e| e.to_string())
+    p.flush().map_err(WriteError::at(&p_path))?;
+    d.flush().map_err(WriteError::at(&d_path))
 }

@@ -2,6 +2,7 @@
 //! per cohort (the guided participants' post-training phases), for policies taught by rewards
 //! and by demonstrated actions, and the horizons where the curves cross.
 
+use crate::analysis::WriteError;
 use serde::Serialize;
 
 use super::cohort::Cohort;
@@ -215,15 +216,16 @@ pub fn svg(
     curves: &[Curve],
     crossovers: &[Crossover],
     dir: &std::path::Path,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, WriteError> {
     use plotters::prelude::*;
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(WriteError::at(dir))?;
     let mut files = Vec::new();
     for x in crossovers {
         let name = format!("horizon_{}.svg", x.skill);
         let path = dir.join(&name);
+        let fail = WriteError::at(&path);
         let root = SVGBackend::new(&path, (720, 440)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(&fail)?;
         let mine: Vec<&Curve> = curves.iter().filter(|c| c.skill == x.skill).collect();
         let top = mine
             .iter()
@@ -240,13 +242,13 @@ pub fn svg(
             .x_label_area_size(32)
             .y_label_area_size(48)
             .build_cartesian_2d(1.0..MAX_HORIZON as f64, 0.0..top * 1.05)
-            .map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
         chart
             .configure_mesh()
             .x_desc("horizon T")
             .y_desc("ARMSE (mm)")
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
         for (i, c) in mine.iter().enumerate() {
             let colour = if i == 0 {
                 RGBColor(200, 40, 40)
@@ -263,7 +265,7 @@ pub fn svg(
                 .collect();
             chart
                 .draw_series(std::iter::once(Polygon::new(band, colour.mix(0.15))))
-                .map_err(|e| e.to_string())?;
+                .map_err(&fail)?;
             let line: Vec<(f64, f64)> = c
                 .armse_mean
                 .iter()
@@ -272,7 +274,7 @@ pub fn svg(
                 .collect();
             chart
                 .draw_series(LineSeries::new(line, colour.stroke_width(2)))
-                .map_err(|e| e.to_string())?
+                .map_err(&fail)?
                 .label(format!("{} (n = {}), mean ± s.d.", c.cohort, c.n))
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
@@ -283,8 +285,8 @@ pub fn svg(
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+            .map_err(&fail)?;
+        root.present().map_err(&fail)?;
         files.push(name);
     }
     Ok(files)

@@ -10,3 +10,6 @@ pub mod plots;
 pub mod screen;
 pub mod stats;
 pub mod table;
+mod write_error;
+
+pub use write_error::WriteError;

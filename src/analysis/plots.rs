@@ -2,6 +2,7 @@
 //! and after per group (Figs. 5–6), and each participant's top-view trajectories of the learnt
 //! policy before and after training, with the target and the ideal path (Figs. 5a/6a).
 
+use crate::analysis::WriteError;
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -15,17 +16,13 @@ const BLUE_IDEAL: RGBColor = RGBColor(40, 90, 200);
 const RED_YOU: RGBColor = RGBColor(200, 40, 40);
 const GREY: RGBColor = RGBColor(120, 120, 120);
 
-fn fail<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
-
 /// Every figure into `dir`; returns the files written.
 pub fn svg(
     cohort: &Cohort,
     skills: &std::collections::BTreeMap<String, SkillParams>,
     dir: &Path,
-) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+) -> Result<Vec<String>, WriteError> {
+    std::fs::create_dir_all(dir).map_err(WriteError::at(dir))?;
     let mut files = Vec::new();
     for c in &cohort.comparisons {
         for metric in [Metric::Ade, Metric::Armse] {
@@ -46,9 +43,10 @@ pub fn svg(
 }
 
 /// Box plots of one metric: for each group, before and after.
-fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result<(), String> {
+fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result<(), WriteError> {
+    let fail = WriteError::at(path);
     let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
-    root.fill(&WHITE).map_err(fail)?;
+    root.fill(&WHITE).map_err(&fail)?;
     let series: Vec<(String, Vec<f64>)> = Group::ALL
         .iter()
         .flat_map(|&g| {
@@ -82,7 +80,7 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result
         .x_label_area_size(34)
         .y_label_area_size(56)
         .build_cartesian_2d(labels.into_segmented(), 0.0f32..top as f32)
-        .map_err(fail)?;
+        .map_err(&fail)?;
     chart
         .configure_mesh()
         .y_desc(metric.name().to_uppercase())
@@ -91,7 +89,7 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result
             SegmentValue::Last => String::new(),
         })
         .draw()
-        .map_err(fail)?;
+        .map_err(&fail)?;
     let boxes = series
         .iter()
         .filter(|(_, v)| !v.is_empty())
@@ -103,8 +101,8 @@ fn boxes(cohort: &Cohort, c: &Comparison, metric: Metric, path: &Path) -> Result
             };
             Boxplot::new_vertical(SegmentValue::CenterOf(label), &Quartiles::new(v)).style(colour)
         });
-    chart.draw_series(boxes).map_err(fail)?;
-    root.present().map_err(fail)
+    chart.draw_series(boxes).map_err(&fail)?;
+    root.present().map_err(&fail)
 }
 
 /// The learnt policy's path before and after, the ideal path, and the target, seen from above.
@@ -113,9 +111,10 @@ fn trajectories(
     c: &Comparison,
     skill: SkillParams,
     path: &Path,
-) -> Result<(), String> {
+) -> Result<(), WriteError> {
+    let fail = WriteError::at(path);
     let root = SVGBackend::new(path, (480, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(fail)?;
+    root.fill(&WHITE).map_err(&fail)?;
     let h = WORKSPACE_HALF;
     let mut chart = ChartBuilder::on(&root)
         .caption(
@@ -126,13 +125,13 @@ fn trajectories(
         .x_label_area_size(30)
         .y_label_area_size(36)
         .build_cartesian_2d(-h..h, -h..h)
-        .map_err(fail)?;
+        .map_err(&fail)?;
     chart
         .configure_mesh()
         .x_desc("r1 (mm)")
         .y_desc("r2 (mm)")
         .draw()
-        .map_err(fail)?;
+        .map_err(&fail)?;
     match skill {
         SkillParams::Point { target, .. } => {
             chart
@@ -141,7 +140,7 @@ fn trajectories(
                     6,
                     BLACK.stroke_width(2),
                 )))
-                .map_err(fail)?
+                .map_err(&fail)?
                 .label("target");
         }
         SkillParams::Line { alpha, d, .. } => {
@@ -150,7 +149,7 @@ fn trajectories(
             let ends = [-3.0 * h, 3.0 * h].map(|s| (on.0 + s * along.0, on.1 + s * along.1));
             chart
                 .draw_series(LineSeries::new(ends, BLACK.stroke_width(2)))
-                .map_err(fail)?
+                .map_err(&fail)?
                 .label("target");
         }
     }
@@ -175,7 +174,7 @@ fn trajectories(
         let pts: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
         chart
             .draw_series(LineSeries::new(pts, colour.stroke_width(width)))
-            .map_err(fail)?
+            .map_err(&fail)?
             .label(label)
             .legend(move |(x, y)| {
                 PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(width))
@@ -186,6 +185,6 @@ fn trajectories(
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
-        .map_err(fail)?;
-    root.present().map_err(fail)
+        .map_err(&fail)?;
+    root.present().map_err(&fail)
 }

@@ -9,10 +9,11 @@ use super::{Figure, Measure, median_of};
 use crate::analysis::{cohort, table};
 use crate::simulate::run_session;
 use crate::study::record::Assignment;
+use crate::study::store::StoreError;
 use crate::study::{Group, Protocol, Session, Store};
 
 /// Writes `n` complete records (noisy teachers) into `dir`.
-pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), String> {
+pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), StoreError> {
     write_records_from(dir, 0, n, seed)
 }
 
@@ -22,9 +23,9 @@ pub fn write_records_from(
     from: usize,
     to: usize,
     seed: u64,
-) -> Result<(), String> {
-    let store = Store::open(dir).map_err(|e| e.to_string())?;
-    let lock = store.lock_folder().map_err(|e| e.to_string())?;
+) -> Result<(), StoreError> {
+    let store = Store::open(dir)?;
+    let lock = store.lock_folder()?;
     let protocol = Protocol::default_protocol();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for i in 0..to {
@@ -46,7 +47,7 @@ pub fn write_records_from(
             &mut teacher,
             0,
         );
-        store.save(&lock, &record).map_err(|e| e.to_string())?;
+        store.save(&lock, &record)?;
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `rewardlab analyze`: the results table, figures and exports from a folder of records.
 
+use super::Status;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use clap::Args;
 use rewardlab::study::Protocol;
@@ -31,18 +31,18 @@ pub(crate) struct AnalyzeArgs {
     pub(crate) svg: Option<PathBuf>,
 }
 
-pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
-    let protocol = Protocol::load(&args.protocol).map_err(anyhow::Error::msg)?;
+    let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison. The folder
     // is read once for both.
     let other = other_mode(&protocol.file.name)
-        .map(|name| Protocol::load(name).map_err(anyhow::Error::msg))
+        .map(Protocol::load)
         .transpose()?;
     let mut wanted = vec![&protocol];
     wanted.extend(other.as_ref());
-    let mut cohorts = cohort::load_all(&args.dir, &wanted).map_err(anyhow::Error::msg)?;
+    let mut cohorts = cohort::load_all(&args.dir, &wanted)?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {
@@ -97,14 +97,13 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         })?;
     }
     if let Some(dir) = &args.csv {
-        export::csv(&cohort, dir).map_err(anyhow::Error::msg)?;
+        export::csv(&cohort, dir)?;
     }
     if let Some(dir) = &args.svg {
-        let mut files =
-            plots::svg(&cohort, &protocol.file.skills, dir).map_err(anyhow::Error::msg)?;
-        files.extend(beliefs::svg(&cohort, dir).map_err(anyhow::Error::msg)?);
+        let mut files = plots::svg(&cohort, &protocol.file.skills, dir)?;
+        files.extend(beliefs::svg(&cohort, dir)?);
         if let Some((curves, crossings)) = &comparison {
-            files.extend(horizon::svg(curves, crossings, dir).map_err(anyhow::Error::msg)?);
+            files.extend(horizon::svg(curves, crossings, dir)?);
         }
         note!(
             "rewardlab analyze: {} figures in {}",
@@ -119,7 +118,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             args.dir.display()
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }
 
 /// The built-in protocol of the other teaching mode, for the rewards-vs-actions comparison.

@@ -1,8 +1,8 @@
 //! `rewardlab bench`: the figures quoted in the README.
 
-use std::process::ExitCode;
+use super::Status;
 
-pub(crate) fn bench() -> anyhow::Result<ExitCode> {
+pub(crate) fn bench() -> anyhow::Result<Status> {
     if cfg!(debug_assertions) {
         note!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
     }
@@ -31,5 +31,5 @@ pub(crate) fn bench() -> anyhow::Result<ExitCode> {
             .map_or("?".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
         outln!("{:<40} {:>9.2?}  peak {rss:>10}", s.name, s.time);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }

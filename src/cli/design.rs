@@ -1,8 +1,8 @@
 //! `rewardlab design`: the pair set that amplifies teachers' reward errors least, compared with
 //! random sets, checked by Monte Carlo, and written as a protocol if asked.
 
+use super::Status;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use anyhow::{Context as _, bail};
 use clap::{Args, ValueEnum};
@@ -86,7 +86,7 @@ struct Written<'a> {
     report: &'a DesignReport,
 }
 
-pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
     let params = skill_params(&args.skill)?;
     let skill = params
         .validate()
@@ -155,7 +155,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<ExitCode> {
             path.display()
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }
 
 /// The report in plain words.

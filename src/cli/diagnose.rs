@@ -1,7 +1,7 @@
 //! `rewardlab diagnose`: what each participant believes about the reward.
 
+use super::Status;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use clap::Args;
 use rewardlab::analysis::diagnosis;
@@ -21,7 +21,7 @@ pub(crate) struct DiagnoseArgs {
     pub(crate) json: Option<PathBuf>,
 }
 
-pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     let mut rows = Vec::new();
     let mut bad = 0;
@@ -50,8 +50,8 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<ExitCode> {
         json.write(|file| rows.iter().try_for_each(|r| json_line(file, r)))?;
     }
     Ok(if bad > 0 && rows.is_empty() {
-        ExitCode::from(2)
+        Status::SomeRefused
     } else {
-        ExitCode::SUCCESS
+        Status::Done
     })
 }

@@ -1,14 +1,14 @@
 //! `rewardlab eval`: the learner and metrics on JSON Lines, streamed.
 
+use super::Status;
 use std::io::{self, BufReader};
 use std::path::Path;
-use std::process::ExitCode;
 
 use anyhow::{Context as _, bail};
 use rewardlab::eval::{LineError, RunError};
 use rewardlab::text::printable;
 
-pub(crate) fn eval(input: &Path) -> anyhow::Result<ExitCode> {
+pub(crate) fn eval(input: &Path) -> anyhow::Result<Status> {
     check_stdout()?;
     let stdout = io::stdout();
     let mut out = io::BufWriter::new(stdout.lock());
@@ -28,9 +28,9 @@ pub(crate) fn eval(input: &Path) -> anyhow::Result<ExitCode> {
         Err(RunError::Input(e)) => bail!("cannot read {source}: {e}"),
     };
     Ok(if summary.refused > 0 {
-        ExitCode::from(2)
+        Status::SomeRefused
     } else {
-        ExitCode::SUCCESS
+        Status::Done
     })
 }
 

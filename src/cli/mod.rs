@@ -26,6 +26,18 @@ macro_rules! outln {
     }};
 }
 
+/// How a command ended. Each way has one exit status, given in one place (`main`) and listed in
+/// the README; an error of the command (a refused argument, file or record) is exit 2 as well.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Status {
+    /// Everything asked for was done: exit 0.
+    Done,
+    /// Some inputs were refused, each named on stderr; the rest were done: exit 2.
+    SomeRefused,
+    /// A participant's confirmed answer could not be saved: exit 1.
+    SaveFailed,
+}
+
 /// The error of a failed write to standard output.
 pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
     anyhow::anyhow!("cannot write the results to standard output: {e}")

@@ -1,8 +1,8 @@
 //! `rewardlab robot list|check`, and the calibration flags shared with `run`.
 
+use super::Status;
 use std::io;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::{Args, Subcommand};
@@ -73,8 +73,8 @@ impl CalibrationArgs {
     }
 }
 
-pub(crate) fn robot_check(port: &str, calibration: &CalibrationArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn robot_check(port: &str, calibration: &CalibrationArgs) -> anyhow::Result<Status> {
     let calibration = calibration.build()?;
     rewardlab::robot::check::check(port, calibration, &mut io::stdout().lock())?;
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }

@@ -1,8 +1,8 @@
 //! `rewardlab run`: a participant's session on the terminal, or headless from a key script.
 
+use super::Status;
 use std::io;
 use std::path::PathBuf;
-use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -54,9 +54,9 @@ pub(crate) struct RunArgs {
     pub(crate) headless: bool,
 }
 
-pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     let protocol = match &args.protocol {
-        Some(p) => Protocol::load(p).map_err(anyhow::Error::msg)?,
+        Some(p) => Protocol::load(p)?,
         None => Protocol::default_protocol(),
     };
     let store = Store::open(&args.sessions)?;
@@ -117,9 +117,9 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     };
     report(&ctx, &model, &exit);
     Ok(if ctx.save_error.is_some() {
-        ExitCode::from(1)
+        Status::SaveFailed
     } else {
-        ExitCode::SUCCESS
+        Status::Done
     })
 }
 
@@ -141,7 +141,7 @@ pub(crate) fn interactive(
         && let Err(e) = app::open_given(ctx, id, model)
     {
         restore();
-        return Err(anyhow::Error::msg(e));
+        return Err(e.into());
     }
     // Mouse reporting is optional: a terminal without it still works with the keys.
     let _ = execute!(io::stdout(), event::EnableMouseCapture);

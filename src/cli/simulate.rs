@@ -1,7 +1,7 @@
 //! `rewardlab simulate` and `rewardlab power`: simulated cohorts and power analysis.
 
+use super::Status;
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use anyhow::{Context as _, bail};
 use clap::Args;
@@ -81,10 +81,10 @@ pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
     Ok(p)
 }
 
-pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     use rewardlab::simulate::sim_id;
     use rewardlab::study::Group;
-    let protocol = Protocol::load(&args.cohort.protocol).map_err(anyhow::Error::msg)?;
+    let protocol = Protocol::load(&args.cohort.protocol)?;
     let longest = sim_id(&protocol.file.name, Group::Control, args.per_group as usize);
     if validate_id(&longest).is_err() {
         bail!(
@@ -127,24 +127,23 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         args.cohort.seed,
         &|_, record| {
             bar.inc(1);
-            store.save(&lock, &record).map_err(|e| e.to_string())
+            store.save(&lock, &record)
         },
-    )
-    .map_err(anyhow::Error::msg)?;
+    )?;
     bar.finish_and_clear();
     note!(
         "rewardlab simulate: {made} records in {}",
         args.out.display()
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }
 
-pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
+pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
     use rewardlab::simulate::power;
     if !(args.alpha > 0.0 && args.alpha < 1.0) {
         bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
     }
-    let protocol = Protocol::load(&args.cohort.protocol).map_err(anyhow::Error::msg)?;
+    let protocol = Protocol::load(&args.cohort.protocol)?;
     let population = population(&args.cohort.teachers)?;
     let json_out = args
         .json
@@ -169,7 +168,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<ExitCode> {
         json.write(|file| power::json_lines(&table, file))?;
     }
     if let Some(path) = &args.svg {
-        power::svg(&table, path).map_err(anyhow::Error::msg)?;
+        power::svg(&table, path)?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::Done)
 }

@@ -50,11 +50,11 @@ pub fn simulate_cohort(
     seed: u64,
 ) -> Vec<Record> {
     let made = std::sync::Mutex::new(Vec::new());
-    simulate_each(protocol, population, per_group, seed, &|i, r| {
+    let collected = simulate_each(protocol, population, per_group, seed, &|i, r| {
         made.lock().expect("no thread panicked").push((i, r));
-        Ok(())
-    })
-    .expect("collecting never fails");
+        Ok::<(), std::convert::Infallible>(())
+    });
+    let Ok(_) = collected;
     let mut made = made.into_inner().expect("no thread panicked");
     made.sort_by_key(|(i, _)| *i);
     made.into_iter().map(|(_, r)| r).collect()
@@ -64,13 +64,13 @@ pub fn simulate_cohort(
 /// number) to `each` on the worker that made it, as soon as it is made, and keeping none: memory
 /// stays flat however large the cohort. Stops at the first error `each` returns; `Ok` holds how
 /// many records were made.
-pub fn simulate_each(
+pub fn simulate_each<E: Send>(
     protocol: &Protocol,
     population: Population,
     per_group: usize,
     seed: u64,
-    each: &(dyn Fn(usize, Record) -> Result<(), String> + Sync),
-) -> Result<usize, String> {
+    each: &(dyn Fn(usize, Record) -> Result<(), E> + Sync),
+) -> Result<usize, E> {
     let people = teachers(population, per_group, seed, &protocol.file.name);
     crate::parallel::try_for_each(&people, |i, (id, group, teacher)| {
         let mut teacher = teacher.clone();
@@ -91,8 +91,6 @@ pub fn save_all(
     store: &crate::study::Store,
     lock: &crate::study::store::Lock,
     records: &[Record],
-) -> Result<(), String> {
-    crate::parallel::try_for_each(records, |_, r| {
-        store.save(lock, r).map_err(|e| e.to_string())
-    })
+) -> Result<(), crate::study::store::StoreError> {
+    crate::parallel::try_for_each(records, |_, r| store.save(lock, r))
 }

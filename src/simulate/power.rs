@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use super::teacher::Population;
 use super::{SIMULATED_EPOCH_MS, run_session, teachers};
+use crate::analysis::WriteError;
 use crate::analysis::table::Test;
 use crate::analysis::{cohort, table};
 use crate::study::Protocol;
@@ -183,10 +184,10 @@ pub fn json_lines(lines: &[PowerLine], out: &mut impl Write) -> io::Result<()> {
 }
 
 /// Power against cohort size for the per-participant and pooled tests of each group.
-pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), String> {
-    let fail = |e: &dyn std::fmt::Display| e.to_string();
+pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), WriteError> {
+    let fail = WriteError::at(path);
     let root = SVGBackend::new(path, (760, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    root.fill(&WHITE).map_err(&fail)?;
     let max_n = lines.iter().map(|l| l.per_group).max().unwrap_or(1) as f64;
     let mut chart = ChartBuilder::on(&root)
         .caption(
@@ -197,13 +198,13 @@ pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), String> {
         .x_label_area_size(34)
         .y_label_area_size(44)
         .build_cartesian_2d(0.0..max_n * 1.05, 0.0..1.0)
-        .map_err(|e| fail(&e))?;
+        .map_err(&fail)?;
     chart
         .configure_mesh()
         .x_desc("participants per group")
         .y_desc("power")
         .draw()
-        .map_err(|e| fail(&e))?;
+        .map_err(&fail)?;
     let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for l in lines
         .iter()
@@ -229,7 +230,7 @@ pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), String> {
         let colour = Palette99::pick(k).to_rgba();
         chart
             .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-            .map_err(|e| fail(&e))?
+            .map_err(&fail)?
             .label(name)
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2)));
     }
@@ -239,6 +240,6 @@ pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), String> {
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
-        .map_err(|e| fail(&e))?;
-    root.present().map_err(|e| fail(&e))
+        .map_err(&fail)?;
+    root.present().map_err(&fail)
 }

@@ -144,10 +144,11 @@ fn bad_protocols_are_refused_naming_the_field() {
     let e = with(|v| v["phases"][3]["id"] = "P1".into()).unwrap_err();
     assert_eq!(e.field, "phases[3].id");
 
+    let e = Protocol::load("/no/such/protocol.json").unwrap_err();
+    assert!(matches!(e, LoadError::Unreadable { .. }), "{e}");
     assert!(
-        Protocol::load("/no/such/protocol.json")
-            .unwrap_err()
-            .contains("rewards")
+        e.to_string().contains("rewards"),
+        "the built-in names are offered: {e}"
     );
 }
 
