@@ -4,11 +4,11 @@
 pub mod analysis;
 pub mod bench;
 pub mod eval;
+pub mod math;
 pub mod parallel;
 pub mod robot;
 pub mod safe_file;
 pub mod simulate;
 pub mod study;
-pub mod teach;
 pub mod text;
 pub mod tui;

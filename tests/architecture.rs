@@ -155,11 +155,11 @@ fn the_reference_parser_resolves_crate_and_super_paths() {
 #[test]
 fn the_top_level_modules_form_no_cycle() {
     let g = graph(&[]);
-    assert!(g.contains_key("teach") && g.contains_key("study"), "{g:?}");
+    assert!(g.contains_key("math") && g.contains_key("study"), "{g:?}");
     assert!(
-        g["teach"].is_empty(),
+        g["math"].is_empty(),
         "the core needs nothing else: {:?}",
-        g["teach"]
+        g["math"]
     );
     assert_eq!(cycle(&g), None, "{g:?}");
 }

@@ -4,11 +4,11 @@
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rewardlab::math::design::{Effort, Objective, amplification, search};
+use rewardlab::math::{Action, SkillParams, State, ideal_gain};
 use rewardlab::simulate::simulate_cohort;
 use rewardlab::simulate::teacher::{Population, Range};
 use rewardlab::study::Protocol;
-use rewardlab::teach::design::{Effort, Objective, amplification, search};
-use rewardlab::teach::{Action, SkillParams, State, ideal_gain};
 
 fn psi(r: State, u: Action) -> [f64; 8] {
     [
@@ -224,7 +224,7 @@ fn bad_arguments_are_refused() {
 #[test]
 fn a_box_where_no_pair_fits_is_refused_in_bounded_time() {
     // beta = 1: every state of (60..70)² costs far more than the slider's −100.
-    let skill = rewardlab::teach::SkillParams::Point {
+    let skill = rewardlab::math::SkillParams::Point {
         target: [0.0, 0.0],
         beta: 1.0,
         gamma: 0.9,

@@ -5,11 +5,11 @@ use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rewardlab::eval;
-use rewardlab::teach::{self, Pair, SkillParams, State};
+use rewardlab::math::{self, Pair, SkillParams, State};
 use serde_json::Value;
 
 /// P1-style pairs: `r_i, δr_i ~ U[−35, 35]`, rewarded ideally.
-fn random_pairs(skill: &teach::Skill, rng: &mut ChaCha8Rng, n: usize) -> Vec<Pair> {
+fn random_pairs(skill: &math::Skill, rng: &mut ChaCha8Rng, n: usize) -> Vec<Pair> {
     (0..n)
         .map(|_| {
             let mut draw =
@@ -42,7 +42,7 @@ fn ideal_gain_matches_the_hand_derived_closed_form() {
         }
         .validate()
         .unwrap();
-        let k = teach::ideal_gain(&skill);
+        let k = math::ideal_gain(&skill);
         assert!((k[(0, 0)] - s1_gain(gamma)).abs() < 1e-12, "γ = {gamma}");
         assert!((k[(1, 1)] - s1_gain(gamma)).abs() < 1e-12);
     }
@@ -77,14 +77,14 @@ fn lspi_from_ideal_rewards_recovers_the_lqr_gain_on_random_pairs() {
             let skill = params.validate().unwrap();
             for _ in 0..20 {
                 let pairs = random_pairs(&skill, &mut rng, 8);
-                let learnt = teach::learn(&skill, &pairs);
+                let learnt = math::learn(&skill, &pairs);
                 assert_eq!(learnt.rank, 8);
                 assert!(learnt.converged);
                 let gain = learnt
                     .policy
                     .gain()
                     .expect("ideal rewards give a concave Q");
-                let ideal = teach::ideal_gain(&skill);
+                let ideal = math::ideal_gain(&skill);
                 assert!(
                     (gain - ideal).abs().max() < 1e-9,
                     "{params:?}: {gain} vs {ideal}"
@@ -111,7 +111,7 @@ fn one_state_eight_directions_is_rank_deficient_but_finite() {
         .collect();
     // Hand count: with r fixed, ψ spans u1², u2², u1, u2 (r2 = 0 kills two features, r1² is a
     // constant absorbed with the others) → rank 4 of 8.
-    let learnt = teach::learn(&skill, &pairs);
+    let learnt = math::learn(&skill, &pairs);
     assert_eq!(learnt.rank, 4);
     assert!(learnt.omega.iter().all(|w| w.is_finite()));
     // All ideal rewards are equal: 0.01·(2500 + 625) = 31.25 (direction does not matter).
@@ -129,12 +129,12 @@ fn rewarding_bigger_actions_gives_a_non_concave_q_and_a_saturated_policy() {
         // The misconception "big moves are good": reward grows with the action's size.
         p.reward = 0.05 * p.action.norm_squared() - 0.01 * p.state.norm_squared();
     }
-    let learnt = teach::learn(&skill, &pairs);
+    let learnt = math::learn(&skill, &pairs);
     assert!(!learnt.policy.concave());
     assert_eq!(learnt.policy.gain(), None);
     let u = learnt.policy.act(State::new(30.0, -20.0));
     let saturated: Vec<usize> = (0..2)
-        .filter(|&i| matches!(learnt.policy.axes()[i], teach::lspi::AxisRule::Saturated(_)))
+        .filter(|&i| matches!(learnt.policy.axes()[i], math::lspi::AxisRule::Saturated(_)))
         .collect();
     assert!(!saturated.is_empty());
     for i in saturated {
@@ -145,9 +145,9 @@ fn rewarding_bigger_actions_gives_a_non_concave_q_and_a_saturated_policy() {
 #[test]
 fn ideal_policy_scores_zero_armse_and_zero_regret() {
     let skill = SkillParams::S2.validate().unwrap();
-    let ideal = teach::Policy::linear(skill.centre(), teach::ideal_gain(&skill));
+    let ideal = math::Policy::linear(skill.centre(), math::ideal_gain(&skill));
     let starts = [State::new(60.0, 10.0), State::new(-70.0, 70.0)];
-    let m = teach::evaluate(&skill, &[], &ideal, &starts);
+    let m = math::evaluate(&skill, &[], &ideal, &starts);
     assert_eq!(m.scores.armse, 0.0);
     assert_eq!(m.scores.regret, 0.0);
 }

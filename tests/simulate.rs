@@ -6,11 +6,11 @@ mod common;
 use std::process::Command;
 
 use rewardlab::analysis::{cohort, table};
+use rewardlab::math;
 use rewardlab::simulate::teacher::{Belief, Population, SimTeacher};
 use rewardlab::simulate::{run_session, simulate_cohort};
 use rewardlab::study::record::Assignment;
 use rewardlab::study::{Group, Protocol};
-use rewardlab::teach;
 
 /// A fresh temporary folder, removed when the test ends.
 fn temp(_name: &str) -> common::Temp {
@@ -95,7 +95,7 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
         assert_eq!(result.scores.ade, 0.0, "{}", rec.id);
         if result.determined {
             let gain = result.gain.expect("concave");
-            let ideal = teach::ideal_gain(&ph.skill);
+            let ideal = math::ideal_gain(&ph.skill);
             for i in 0..2 {
                 for j in 0..2 {
                     assert!(

@@ -6,8 +6,8 @@ use super::cohort::Cohort;
 use super::stats::{mann_whitney_u, median};
 use super::table::{Line, Test};
 use crate::analysis::WriteError;
+use crate::math::diagnose::{IDEAL, WEIGHTS};
 use crate::study::Group;
-use crate::teach::diagnose::{IDEAL, WEIGHTS};
 
 fn weight(d: &super::diagnosis::Diagnosis, j: usize) -> Option<f64> {
     [d.w_s, d.w_a, d.w_p, d.b][j]

@@ -5,11 +5,11 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::math::State;
 use crate::study::outcome;
 use crate::study::protocol::{PhaseKind, Protocol, ProtocolFile};
 use crate::study::record::Status;
 use crate::study::{Group, Record, Store};
-use crate::teach::State;
 
 /// A before/after comparison of the study: a skill's first and last test phases.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -76,7 +76,7 @@ pub struct PhaseData {
     /// The phase's skill.
     pub skill: String,
     /// The scores of the phase's result.
-    pub scores: crate::teach::Scores,
+    pub scores: crate::math::Scores,
     /// Per pair: state, action, ideal reward, given reward.
     pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
     /// Per pair, the error of the answer (`|j̃ − j*|`, or `‖ũ − u*‖` for a demonstration).
@@ -84,7 +84,7 @@ pub struct PhaseData {
     /// Action phases: per pair, the demonstrated and the ideal action.
     pub demos: Vec<([f64; 2], [f64; 2])>,
     /// The learnt policy.
-    pub policy: crate::teach::Policy,
+    pub policy: crate::math::Policy,
     /// The learnt policy's trajectory from the phase's robot start.
     pub trajectory: Vec<[f64; 2]>,
     /// The ideal policy's trajectory from there.

@@ -3,9 +3,9 @@
 
 use serde::Serialize;
 
+use crate::math::diagnose::{self, Fit, Rated, WEIGHTS};
 use crate::study::protocol::TeachMode;
 use crate::study::{Protocol, Record};
-use crate::teach::diagnose::{self, Fit, Rated, WEIGHTS};
 
 /// One participant's phase, diagnosed.
 #[derive(Debug, Clone, PartialEq, Serialize)]

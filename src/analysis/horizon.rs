@@ -6,8 +6,8 @@ use crate::analysis::WriteError;
 use serde::Serialize;
 
 use super::cohort::Cohort;
+use crate::math::{Policy, Rollout, State, ideal_gain};
 use crate::study::{Group, Protocol};
-use crate::teach::{Policy, Rollout, State, ideal_gain};
 
 /// The longest horizon compared.
 pub const MAX_HORIZON: usize = 400;
@@ -42,11 +42,7 @@ pub struct Crossover {
 
 /// ARMSE of `policy` against the ideal policy at every horizon 1 … `MAX_HORIZON`:
 /// `(1/M) Σ_m sqrt((1/T) Σ_{k<T} ‖x̃_k − x*_k‖²)` from each of `starts`.
-pub fn armse_by_horizon(
-    skill: &crate::teach::Skill,
-    policy: &Policy,
-    starts: &[State],
-) -> Vec<f64> {
+pub fn armse_by_horizon(skill: &crate::math::Skill, policy: &Policy, starts: &[State]) -> Vec<f64> {
     let ideal = Policy::linear(skill.centre(), ideal_gain(skill));
     let mut sum = vec![0.0; MAX_HORIZON];
     for &s in starts {
@@ -307,7 +303,7 @@ mod tests {
 
     #[test]
     fn the_ideal_policy_has_zero_armse_at_every_horizon() {
-        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let skill = crate::math::SkillParams::S1.validate().unwrap();
         let ideal = Policy::linear(skill.centre(), ideal_gain(&skill));
         let curve = armse_by_horizon(&skill, &ideal, &[State::new(50.0, -20.0)]);
         assert_eq!(curve.len(), MAX_HORIZON);
@@ -318,7 +314,7 @@ mod tests {
     fn a_still_policy_has_the_closed_form_armse() {
         // u = 0 from x0 = (10, 0): x̃_k = x0, x*_k = (1+k*)^k x0, so the curve at T = 1 is 0 and
         // at T = 2 it is sqrt(((k*·10)²)/2) with k* the S1 gain.
-        let skill = crate::teach::SkillParams::S1.validate().unwrap();
+        let skill = crate::math::SkillParams::S1.validate().unwrap();
         let still = Policy::zero(skill.centre());
         let curve = armse_by_horizon(&skill, &still, &[State::new(10.0, 0.0)]);
         let k = ideal_gain(&skill)[(0, 0)];

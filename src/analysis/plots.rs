@@ -9,8 +9,8 @@ use plotters::prelude::*;
 
 use super::cohort::{Cohort, Comparison, Participant};
 use super::table::{Metric, values};
+use crate::math::{SkillParams, WORKSPACE_HALF};
 use crate::study::Group;
-use crate::teach::{SkillParams, WORKSPACE_HALF};
 
 const BLUE_IDEAL: RGBColor = RGBColor(40, 90, 200);
 const RED_YOU: RGBColor = RGBColor(200, 40, 40);

@@ -12,7 +12,7 @@
 
 use statrs::distribution::{ContinuousCDF, Normal};
 
-pub use crate::teach::quantile::{median, quantile};
+pub use crate::math::quantile::{median, quantile};
 
 /// How a p-value was computed, written `exact`, `permutation` or `normal`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

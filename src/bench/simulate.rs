@@ -54,9 +54,9 @@ pub fn simulate_figures() -> Vec<Figure> {
 
 /// `design` for one skill: the search, as the command runs it.
 pub fn design_figure() -> Figure {
-    use crate::teach::design::{Effort, Objective, search};
-    let skill = crate::teach::SkillParams::S1.validate().expect("S1");
-    let h = crate::teach::WORKSPACE_HALF;
+    use crate::math::design::{Effort, Objective, search};
+    let skill = crate::math::SkillParams::S1.validate().expect("S1");
+    let h = crate::math::WORKSPACE_HALF;
     let mut seed = 0;
     let time = median_of(5, || {
         seed += 1;

@@ -6,10 +6,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
 use clap::{Args, ValueEnum};
+use rewardlab::math::design::{self, DesignReport, Objective, Request, StateBox};
+use rewardlab::math::{self, SkillParams};
 use rewardlab::study::Protocol;
 use rewardlab::study::protocol::{PairSource, PairSpec, PhaseKind};
-use rewardlab::teach::design::{self, DesignReport, Objective, Request, StateBox};
-use rewardlab::teach::{self, SkillParams};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub(crate) enum ObjectiveArg {
@@ -58,7 +58,7 @@ fn skill_params(s: &str) -> anyhow::Result<SkillParams> {
 }
 
 fn state_box(s: &Option<String>) -> anyhow::Result<StateBox> {
-    let h = teach::WORKSPACE_HALF;
+    let h = math::WORKSPACE_HALF;
     let Some(s) = s else {
         return Ok([-h, h, -h, h]);
     };

@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 
-use crate::teach::{
+use crate::math::{
     ACTION_LIMIT, Action, Pair, Skill, SkillParams, State, WORKSPACE_HALF, rollout::random_starts,
 };
 

@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex, mpsc};
 
 use serde::Serialize;
 
-use crate::teach::{self, Evaluation, LspiResult};
+use crate::math::{self, Evaluation, LspiResult};
 pub use input::{Dataset, InputError, parse};
 pub use split::{Chunk, Datasets};
 
@@ -37,7 +37,7 @@ pub struct Output {
     pub ideal_rewards: Vec<f64>,
     /// ADE, ARMSE, ATR (learnt and ideal) and regret, written flat.
     #[serde(flatten)]
-    pub scores: crate::teach::Scores,
+    pub scores: crate::math::Scores,
     /// How many start states the trajectories used.
     pub starts: usize,
     /// The seed the start states were drawn from (absent when they were given).
@@ -51,8 +51,8 @@ fn rows(m: nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
 
 /// Learns from a dataset and measures the result.
 pub fn evaluate(data: &Dataset) -> Output {
-    let learnt: LspiResult = teach::learn(&data.skill, &data.pairs);
-    let m: Evaluation = teach::evaluate(&data.skill, &data.pairs, &learnt.policy, &data.starts);
+    let learnt: LspiResult = math::learn(&data.skill, &data.pairs);
+    let m: Evaluation = math::evaluate(&data.skill, &data.pairs, &learnt.policy, &data.starts);
     Output {
         omega: learnt.omega.into(),
         iterations: learnt.iterations,
@@ -60,7 +60,7 @@ pub fn evaluate(data: &Dataset) -> Output {
         rank: learnt.rank,
         concave: learnt.policy.concave(),
         gain: learnt.policy.gain().map(rows),
-        ideal_gain: rows(teach::ideal_gain(&data.skill)),
+        ideal_gain: rows(math::ideal_gain(&data.skill)),
         ideal_rewards: m.ideal_rewards,
         scores: m.scores,
         starts: data.starts.len(),

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::gcode::Point;
-use crate::teach::{State, WORKSPACE_HALF};
+use crate::math::{State, WORKSPACE_HALF};
 
 /// The workspace mapped onto the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

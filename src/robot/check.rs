@@ -5,7 +5,7 @@ use std::io::Write;
 
 use super::calibration::Calibration;
 use super::uarm::{Timeouts, USB_PID, USB_VID, Uarm, UarmError, open_port};
-use crate::teach::{State, WORKSPACE_HALF};
+use crate::math::{State, WORKSPACE_HALF};
 
 /// One serial port, described.
 pub fn list(out: &mut impl Write) -> std::io::Result<usize> {

@@ -7,7 +7,7 @@ pub mod gcode;
 pub mod sim;
 pub mod uarm;
 
-use crate::teach::State;
+use crate::math::State;
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,7 +1,7 @@
 //! The simulated robot: it moves exactly as the metrics' simulated step says, at once.
 
 use super::{Outcome, Report, Robot};
-use crate::teach::{State, in_workspace};
+use crate::math::{State, in_workspace};
 
 /// A robot that is where it is told, inside the workspace.
 #[derive(Debug, Clone, Default)]

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use super::calibration::Calibration;
 use super::gcode::{self, Body, Firmware, Line, Point, Report as Async};
 use super::{Outcome, Report, Robot};
-use crate::teach::{State, WORKSPACE_HALF};
+use crate::math::{State, WORKSPACE_HALF};
 
 /// The Swift Pro's USB ids (an Arduino Mega 2560).
 pub const USB_VID: u16 = 0x2341;

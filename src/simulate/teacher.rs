@@ -11,9 +11,9 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 use super::Teacher;
+use crate::math::{Action, Skill, State};
 use crate::study::Session;
 use crate::study::protocol::{PairSource, Phase};
-use crate::teach::{Action, Skill, State};
 
 /// A belief about the reward.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -8,7 +8,7 @@ use super::engine::Session;
 use super::protocol::{Protocol, SliderSpec, TeachMode};
 use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, Record, Status};
 use super::store::validate_id;
-use crate::teach::{ACTION_LIMIT, State, in_workspace};
+use crate::math::{ACTION_LIMIT, State, in_workspace};
 
 /// What is wrong with a record.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -4,8 +4,8 @@
 
 use super::record::{Assignment, RobotOutcome};
 use super::{Group, Input, Protocol, Record, Session, Slide, Stage};
-use crate::teach::Action;
-use crate::teach::metrics::HORIZON;
+use crate::math::Action;
+use crate::math::metrics::HORIZON;
 
 /// Who is rewarding: the reward a teacher gives to pair `pair` of phase `phase`, seeing the
 /// session as it stands (the ideal reward only matters where the phase shows it).

@@ -6,7 +6,7 @@ use super::protocol::TeachMode;
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
 use super::record::{Record, Revision, RobotOutcome, SliderMove, push_bounded};
-use crate::teach::{Action, State, clamp_action};
+use crate::math::{Action, State, clamp_action};
 
 /// Where the participant is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -4,8 +4,8 @@
 
 use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
 use super::record::{Learner, PhaseResult, Record};
-use crate::teach::ridge::{self, Demo};
-use crate::teach::{self, Pair, Policy, Rollout, Scores, State, lspi::Omega, metrics::HORIZON};
+use crate::math::ridge::{self, Demo};
+use crate::math::{self, Pair, Policy, Rollout, Scores, State, lspi::Omega, metrics::HORIZON};
 
 /// The learner's features: a set of pairs determines it when the LSTDQ matrix has this rank.
 pub const FEATURES: usize = 8;
@@ -92,7 +92,7 @@ pub fn learn_phase(
     let learnt = match ph.spec.teach {
         TeachMode::Rewards => {
             let pairs: Vec<Pair> = from.iter().flat_map(|&i| rated_pairs(record, i)).collect();
-            let l = teach::learn(&ph.skill, &pairs);
+            let l = math::learn(&ph.skill, &pairs);
             Learnt {
                 policy: l.policy,
                 learner: Learner::Lspi,
@@ -127,7 +127,7 @@ pub fn learn_phase(
         rank,
         determined,
     } = learnt;
-    let m = teach::evaluate(&ph.skill, &[], &policy, &protocol.starts);
+    let m = math::evaluate(&ph.skill, &[], &policy, &protocol.starts);
     let start = State::from(ph.spec.robot_start);
     let waypoints: Vec<State> = Rollout::new(&policy, start, HORIZON)
         .map(|(x, _)| x)
@@ -179,7 +179,7 @@ pub fn trajectories(
 ) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
     let skill = &protocol.phases[phase].skill;
     let learnt = policy(protocol, phase, result);
-    let ideal = Policy::linear(skill.centre(), teach::ideal_gain(skill));
+    let ideal = Policy::linear(skill.centre(), math::ideal_gain(skill));
     let start = State::from(result.robot_start);
     let path = |p: &Policy| {
         Rollout::new(p, start, HORIZON)

@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::teach::{Action, Skill, SkillParams, State, rollout::random_starts};
+use crate::math::{Action, Skill, SkillParams, State, rollout::random_starts};
 
 /// The default protocol's file, compiled in.
 pub const DEFAULT_PROTOCOL: &str = include_str!("protocols/rewards.json");
@@ -364,7 +364,7 @@ impl Protocol {
                 check_pair(*x, *u).map_err(|m| bad(at("pairs"), format!("pair {}: {m}", n + 1)))?;
             }
             let start = State::from(spec.robot_start);
-            if !crate::teach::in_workspace(start) || spec.robot_start.iter().any(|v| !v.is_finite())
+            if !crate::math::in_workspace(start) || spec.robot_start.iter().any(|v| !v.is_finite())
             {
                 return Err(bad(
                     at("robot_start"),

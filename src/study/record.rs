@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::protocol::{Group, ProtocolFile, TeachMode};
-use crate::teach::Scores;
+use crate::math::Scores;
 
 fn is_rewards(m: &TeachMode) -> bool {
     *m == TeachMode::Rewards

@@ -86,7 +86,7 @@ pub fn slider_value_at(area: Rect, scale: &SliderSpec, col: u16, row: u16) -> Op
 }
 
 /// The workspace point (mm) under a click at (col, row) on the canvas, inside its border.
-pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::teach::State> {
+pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::math::State> {
     if !fits(area) {
         return None;
     }
@@ -104,11 +104,8 @@ pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::teach::Stat
     {
         return None;
     }
-    let h = crate::teach::WORKSPACE_HALF;
+    let h = crate::math::WORKSPACE_HALF;
     let fx = (f64::from(col - inner.x) + 0.5) / f64::from(inner.width);
     let fy = (f64::from(row - inner.y) + 0.5) / f64::from(inner.height);
-    Some(crate::teach::State::new(
-        -h + 2.0 * h * fx,
-        h - 2.0 * h * fy,
-    ))
+    Some(crate::math::State::new(-h + 2.0 * h * fx, h - 2.0 * h * fy))
 }

@@ -7,10 +7,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use super::now_ms;
 use super::update::{AppEffect, Model, Overlay};
+use crate::math::State;
 use crate::robot::{Outcome, Report, Robot};
 use crate::study::Input;
 use crate::study::record::RobotOutcome;
-use crate::teach::State;
 
 /// A robot run in its own thread.
 struct RobotJob {

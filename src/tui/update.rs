@@ -4,8 +4,8 @@
 use super::command::Command;
 use super::keymap::Mode;
 use super::layout;
+use crate::math::State;
 use crate::study::{Effect, Input, Session, Slide, Stage};
-use crate::teach::State;
 
 /// States of a trajectory drawn per animation tick.
 pub const STEPS_PER_TICK: usize = 4;
@@ -302,7 +302,7 @@ fn demonstrating(m: &Model) -> bool {
 /// The arrow keys and a click on the canvas move the arrowhead: ±1 mm, ±10 mm with Shift.
 fn demonstration(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     let nudge =
-        |dx: i32, dy: i32| Input::Nudge(crate::teach::Action::new(f64::from(dx), f64::from(dy)));
+        |dx: i32, dy: i32| Input::Nudge(crate::math::Action::new(f64::from(dx), f64::from(dy)));
     let input = match command {
         Command::SlideFine(n) => nudge(n, 0),
         Command::SlideCoarse(n) => nudge(10 * n, 0),

@@ -4,9 +4,9 @@
 mod panel;
 
 use super::update::Model;
+use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::SliderSpec;
 use crate::study::{Session, Stage};
-use crate::teach::{Action, SkillParams, State};
 
 /// The participant's slider fill.
 pub const YOU_FILL: &str = "█";

@@ -5,8 +5,8 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 use super::{Range, SimTeacher};
+use crate::math::{Action, State};
 use crate::study::protocol::Phase;
-use crate::teach::{Action, State};
 
 /// Demonstrators: a teacher shows `R(angle) · gain · u* + noise`, rounded to the keys' 1 mm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -52,8 +52,8 @@ impl SimTeacher {
     /// screen when guided.
     pub fn demo_for(&mut self, phase: &Phase, x: State, guided_ideal: Option<Action>) -> Action {
         let ideal = guided_ideal.unwrap_or_else(|| {
-            let k = crate::teach::ideal_gain(&phase.skill);
-            crate::teach::clamp_action(k * (x - phase.skill.centre()))
+            let k = crate::math::ideal_gain(&phase.skill);
+            crate::math::clamp_action(k * (x - phase.skill.centre()))
         });
         let d = self.demo_belief_for(&phase.spec.skill);
         let (s, c) = d.angle.sin_cos();
@@ -68,7 +68,7 @@ impl SimTeacher {
         if step > 0.0 {
             u = u.map(|v| (v / step).round() * step);
         }
-        crate::teach::clamp_action(u)
+        crate::math::clamp_action(u)
     }
 
     pub(super) fn demo_belief_for(&self, skill: &str) -> DemoBelief {

@@ -2,11 +2,11 @@
 //! and the robot switched after a fault.
 
 use super::{Effect, Session, Stage};
+use crate::math::State;
+use crate::math::diagnose::{self, Rated};
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
 use crate::study::record::{Advice, RobotChange, RobotOutcome, RobotRun, Status};
-use crate::teach::State;
-use crate::teach::diagnose::{self, Rated};
 
 impl Session {
     /// Runs the learner on the phase's data, records the result and asks for the robot.

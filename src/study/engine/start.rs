@@ -2,11 +2,11 @@
 //! next unanswered pair after checking it whole against its own protocol (`study::check`).
 
 use super::{Effect, ResumeError, Session, Stage};
+use crate::math::{Action, Policy, clamp_action, ideal_gain};
 use crate::study::protocol::{Group, Protocol, SliderSpec, TeachMode};
 use crate::study::record::{
     Assignment, FORMAT, PairRecord, PhaseRecord, Record, Sitting, Status, program,
 };
-use crate::teach::{Action, Policy, clamp_action, ideal_gain};
 
 impl Session {
     /// A new session for a participant.

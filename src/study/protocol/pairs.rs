@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{MAX_PAIRS, Phase};
-use crate::teach::{ACTION_LIMIT, Action, Skill, State, WORKSPACE_HALF};
+use crate::math::{ACTION_LIMIT, Action, Skill, State, WORKSPACE_HALF};
 
 /// How a phase's pairs are made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! The default protocol against docs/study-design.md's table, and refusals of bad protocol files.
 
 use super::*;
-use crate::teach::{self, Pair};
+use crate::math::{self, Pair};
 
 fn phase<'a>(p: &'a Protocol, id: &str) -> &'a Phase {
     p.phases.iter().find(|ph| ph.spec.id == id).unwrap()
@@ -86,7 +86,7 @@ fn curriculum_ranks_are_those_study_md_states() {
             .iter()
             .flat_map(|id| ideal_pairs(phase(&p, id)))
             .collect();
-        teach::learn(&phase(&p, ids[0]).skill, &pairs).rank
+        math::learn(&phase(&p, ids[0]).skill, &pairs).rank
     };
     assert_eq!(rank(&["P3"]), 3);
     assert_eq!(rank(&["P4"]), 4);
@@ -102,8 +102,8 @@ fn curriculum_ranks_are_those_study_md_states() {
         .flat_map(|id| ideal_pairs(phase(&p, id)))
         .collect();
     let skill = phase(&p, "P5").skill;
-    let gain = teach::learn(&skill, &pairs).policy.gain().unwrap();
-    assert!((gain - teach::ideal_gain(&skill)).abs().max() < 1e-9);
+    let gain = math::learn(&skill, &pairs).policy.gain().unwrap();
+    assert!((gain - math::ideal_gain(&skill)).abs().max() < 1e-9);
 }
 
 fn with(edit: impl FnOnce(&mut serde_json::Value)) -> Result<Protocol, ProtocolError> {

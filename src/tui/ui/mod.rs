@@ -1,4 +1,4 @@
-//! Drawing: every screen as a read-only function of the model.
+//! Drawing only: each screen and region from what `view` decided and the model holds; nothing here decides what to show.
 
 pub mod panel;
 pub mod slider;

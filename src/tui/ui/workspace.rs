@@ -10,7 +10,7 @@ use ratatui::widgets::canvas::{Canvas, Context, Line, Points, Rectangle};
 use ratatui::widgets::{Block, Widget};
 
 use super::theme::Theme;
-use crate::teach::{ACTION_LIMIT, SkillParams, State, WORKSPACE_HALF};
+use crate::math::{ACTION_LIMIT, SkillParams, State, WORKSPACE_HALF};
 use crate::tui::view::{Trace, Workspace};
 
 const H: f64 = WORKSPACE_HALF;

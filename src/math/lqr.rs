@@ -51,7 +51,7 @@ fn riccati_root(q: f64, beta: f64, gamma: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::teach::SkillParams;
+    use crate::math::SkillParams;
 
     /// Iterates the general Riccati recursion to a fixed point: an independent route to `P`.
     fn iterate_riccati(skill: &Skill) -> Matrix2<f64> {

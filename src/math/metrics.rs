@@ -167,7 +167,7 @@ struct Lanes {
 }
 
 impl Lanes {
-    /// The simulated step of `teach::step`, lane by lane.
+    /// The simulated step of `math::step`, lane by lane.
     fn step(&mut self, u: &Lanes) {
         for i in 0..LANES {
             self.x[i] = (self.x[i] + u.x[i]).clamp(-WORKSPACE_HALF, WORKSPACE_HALF);
@@ -234,7 +234,7 @@ mod tests {
     use nalgebra::{Matrix2, Vector2};
 
     use super::*;
-    use crate::teach::lspi::Omega;
+    use crate::math::lspi::Omega;
 
     /// The metrics computed the plain way, one `Rollout` at a time.
     fn reference(skill: &Skill, learnt: &Policy, starts: &[State]) -> (f64, f64, f64) {
@@ -259,7 +259,7 @@ mod tests {
 
     #[test]
     fn lanes_compute_what_one_rollout_at_a_time_computes() {
-        let skill = crate::teach::SkillParams::S2.validate().unwrap();
+        let skill = crate::math::SkillParams::S2.validate().unwrap();
         let starts: Vec<State> = (0..13)
             .map(|i| State::new(i as f64 * 10.0 - 65.0, 70.0 - i as f64 * 11.0))
             .collect();

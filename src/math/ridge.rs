@@ -59,7 +59,7 @@ pub fn fit(skill: &Skill, demos: &[Demo], lambda: f64) -> RidgeResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::teach::{SkillParams, ideal_gain};
+    use crate::math::{SkillParams, ideal_gain};
 
     #[test]
     fn ideal_actions_give_back_the_lqr_gain() {

@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::*;
-use crate::teach::SkillParams;
+use crate::math::SkillParams;
 
 fn make(
     skill: &Skill,

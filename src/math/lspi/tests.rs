@@ -35,7 +35,7 @@ fn the_well_conditioned_shortcut_agrees_with_the_svd() {
 #[test]
 fn skipping_a_cycle_gives_exactly_what_iterating_to_the_cap_gives() {
     use rand::{Rng, SeedableRng};
-    let skill = crate::teach::SkillParams::S1.validate().unwrap();
+    let skill = crate::math::SkillParams::S1.validate().unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
     let mut skipped = 0;
     for _ in 0..300 {
@@ -65,7 +65,7 @@ fn skipping_a_cycle_gives_exactly_what_iterating_to_the_cap_gives() {
 #[test]
 fn overflowing_features_learn_nothing_at_once_instead_of_hanging() {
     // ψ of a state of 1e200 overflows to ∞: the SVD would iterate forever on it.
-    let skill = crate::teach::SkillParams::S1.validate().unwrap();
+    let skill = crate::math::SkillParams::S1.validate().unwrap();
     let huge = Pair {
         state: Vector2::new(1e200, 0.0),
         action: Vector2::new(1.0, 0.0),

@@ -7,9 +7,9 @@ use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
 use super::{Effort, NothingFits, Objective, StateBox, amplification, search};
-use crate::teach::quantile::{median, quantile};
-use crate::teach::rollout::random_starts;
-use crate::teach::{self, Action, Pair, Skill, State};
+use crate::math::quantile::{median, quantile};
+use crate::math::rollout::random_starts;
+use crate::math::{self, Action, Pair, Skill, State};
 
 /// Random sets the designed one is compared with.
 const RANDOM_SETS: usize = 1000;
@@ -183,8 +183,8 @@ fn noisy_armse(
                 reward: skill.reward(state, action) + noise.sample(rng),
             })
             .collect();
-        let learnt = teach::learn(skill, &pairs);
-        total += teach::evaluate(skill, &[], &learnt.policy, starts)
+        let learnt = math::learn(skill, &pairs);
+        total += math::evaluate(skill, &[], &learnt.policy, starts)
             .scores
             .armse;
     }
