@@ -1,4 +1,5 @@
-//! Drawing only: each screen and region from what `view` decided and the model holds; nothing here decides what to show.
+//! Drawing only: each screen and region from what `view` decided and the model holds; nothing
+//! here decides what to show.
 
 pub mod panel;
 pub mod slider;
