@@ -331,6 +331,29 @@ fn a_terminal_that_is_too_small_says_so() {
 }
 
 #[test]
+fn keys_do_nothing_while_the_window_is_too_small_but_ctrl_c() {
+    let dir = temp("small-keys");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // As measured: Enter Enter Home Enter at 60×20 recorded −100 for P1's first pair.
+    let run = play(&mut ctx, Some("S2"), "Enter Enter Home Enter q", (60, 20)).unwrap();
+    assert!(run.screen.contains("Ctrl+C"), "{}", run.screen);
+    let record = run.record.unwrap();
+    assert!(
+        record.phases.iter().flat_map(|p| &p.pairs).all(|p| p.reward.is_none()),
+        "nothing unseen is recorded"
+    );
+    assert_eq!(run.model.overlay, None, "q opened no question unseen");
+    assert_eq!(run.model.session().unwrap().stage(), Stage::Welcome);
+    // The same keys once the window is big enough: the session goes on from where it was.
+    let run = play(&mut ctx, Some("S2"), "Enter Enter Home Enter", (80, 24)).unwrap();
+    let first = &run.record.unwrap().phases[0].pairs[0];
+    assert_eq!(first.reward, Some(-100.0));
+    // Ctrl+C still leaves at once while the window is too small.
+    let run = play(&mut ctx, Some("S2"), "C-c Enter", (60, 20)).unwrap();
+    assert_eq!(run.exit, Exit::Quit);
+}
+
+#[test]
 fn a_bigger_terminal_uses_the_room() {
     let dir = temp("big");
     let mut ctx = context(&dir, Some(Group::Control));

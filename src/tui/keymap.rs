@@ -20,6 +20,8 @@ pub enum Mode {
     RobotFault,
     /// A save failed: the session takes no more answers.
     SaveFailed,
+    /// The window is too small to show the session: nothing but quitting works.
+    TooSmall,
 }
 
 /// A key with its modifiers, as bound.
@@ -223,6 +225,13 @@ const ID_ENTRY: &[Binding] = &[
     (ctrl('c'), Command::Interrupt, "Ctrl+C", "leave at once"),
 ];
 
+const TOO_SMALL: &[Binding] = &[(
+    ctrl('c'),
+    Command::Interrupt,
+    "Ctrl+C",
+    "quit at once (answers are saved)",
+)];
+
 /// The table of a mode.
 pub fn bindings(mode: Mode) -> &'static [Binding] {
     match mode {
@@ -232,6 +241,7 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
         Mode::Help => HELP,
         Mode::RobotFault => ROBOT_FAULT,
         Mode::SaveFailed => SAVE_FAILED,
+        Mode::TooSmall => TOO_SMALL,
     }
 }
 

@@ -114,6 +114,10 @@ impl Model {
 
     /// Which key table applies now.
     pub fn mode(&self) -> Mode {
+        let (width, height) = self.size;
+        if !layout::fits(ratatui::layout::Rect::new(0, 0, width, height)) {
+            return Mode::TooSmall;
+        }
         match (&self.overlay, &self.screen) {
             (Some(Overlay::Help), _) => Mode::Help,
             (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
@@ -168,6 +172,11 @@ impl Model {
 pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     if command == Command::Interrupt {
         return vec![AppEffect::Quit];
+    }
+    // Nothing the participant cannot see may happen: while the window is too small only
+    // Ctrl+C (above) works, and the session waits as it was.
+    if m.mode() == Mode::TooSmall {
+        return vec![];
     }
     if command == Command::Tick {
         if let Some(a) = m.animation.as_mut().filter(|_| !m.live_robot) {

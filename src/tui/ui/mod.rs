@@ -25,7 +25,7 @@ pub fn render(m: &Model, frame: &mut Frame) {
     let theme = Theme { color: m.color };
     if !fits(area) {
         let msg = format!(
-            "This window is too small ({}×{}). Please make it at least {MIN_WIDTH}×{MIN_HEIGHT}.",
+            "This window is too small ({}×{}). Please make it at least {MIN_WIDTH}×{MIN_HEIGHT}: the session waits here as it was, and no key does anything until then (Ctrl+C quits at once; your answers are saved).",
             area.width, area.height
         );
         frame.render_widget(Paragraph::new(msg).wrap(Wrap { trim: true }), area);
