@@ -354,6 +354,34 @@ fn keys_do_nothing_while_the_window_is_too_small_but_ctrl_c() {
 }
 
 #[test]
+fn the_first_frame_paints_over_whatever_the_terminal_held() {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::script;
+    use rewardlab::tui::update::{Model, Screen};
+    let dir = temp("stale");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // As after `kill -9` or `yes STALE | head -30`: the old text is still in every cell.
+    let stale = vec!["STALE ".repeat(14)[..80].to_string(); 24];
+    let mut terminal = Terminal::new(TestBackend::with_lines(stale)).unwrap();
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        false,
+        true,
+    );
+    app::open_given(&mut ctx, "ST1", &mut model).unwrap();
+    let mut events = ScriptEvents::new(script::parse("Enter").unwrap());
+    app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    let screen = common::text(terminal.backend().buffer());
+    assert!(!screen.contains("STALE"), "{screen}");
+    assert!(screen.contains("part 1 of 9"), "{screen}");
+}
+
+#[test]
 fn a_bigger_terminal_uses_the_room() {
     let dir = temp("big");
     let mut ctx = context(&dir, Some(Group::Control));

@@ -176,9 +176,17 @@ where
     B::Error: Send + Sync + 'static,
 {
     let mut dirty = true;
+    // Whatever the terminal held before (a shell's text, a killed session's screen) must not
+    // show through the blank cells: the first frame, and the first after a resize, repaint all.
+    let mut repaint = true;
     loop {
         if ctx.stop.load(Ordering::Relaxed) {
             return Ok(Exit::Signal);
+        }
+        if repaint {
+            terminal.clear().map_err(io::Error::other)?;
+            repaint = false;
+            dirty = true;
         }
         if dirty {
             draw(terminal, model)?;
@@ -222,6 +230,7 @@ where
         };
         let Some(command) = command else { continue };
         dirty = true;
+        repaint = command == Command::Redraw;
         let effects = update(model, command, now_ms());
         if perform(ctx, model, effects) {
             draw(terminal, model)?;
