@@ -309,6 +309,30 @@ fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
 }
 
 #[test]
+fn the_id_screen_shows_every_message_whole_and_takes_no_more_than_32_characters() {
+    let dir = temp("id-long");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // The message about `../x` ends with the characters it refuses: all of it is on screen.
+    let run = play(&mut ctx, None, ". . / x Enter", (80, 24)).unwrap();
+    let flat: String = run
+        .screen
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(flat.contains("(no spaces, dots or slashes)"), "{}", run.screen);
+    // 40 characters typed: the field keeps 32 and says why the rest was refused.
+    let keys = vec!["a"; 40].join(" ");
+    let run = play(&mut ctx, None, &keys, (80, 24)).unwrap();
+    let Some(field) = run.screen.lines().find(|l| l.contains("ID: ")) else {
+        panic!("{}", run.screen)
+    };
+    assert!(field.contains(&format!("ID: {}_", "a".repeat(32))), "{field}");
+    assert!(!field.contains(&"a".repeat(33)), "{field}");
+    assert!(run.screen.contains("at most 32"), "{}", run.screen);
+}
+
+#[test]
 fn a_finished_session_is_never_reopened() {
     let dir = temp("finished");
     let mut ctx = context(&dir, Some(Group::Control));

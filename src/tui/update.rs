@@ -1,6 +1,7 @@
 //! The screen's state around the study engine (which screen, overlays, grid style, animation)
 //! and `update`, which turns an command into engine inputs and effects for the loop. No I/O.
 
+use crate::study::store::MAX_ID_LEN;
 use super::command::Command;
 use super::keymap::Mode;
 use super::layout;
@@ -218,8 +219,16 @@ pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
         return match command {
-            Command::Type(c) if text.chars().count() < 64 => {
+            // Refused as it is typed: an ID longer than the rule allows could never be opened.
+            Command::Type(_) if text.chars().count() >= MAX_ID_LEN => {
+                *error = Some(format!(
+                    "An ID has at most {MAX_ID_LEN} characters; the rest was not taken."
+                ));
+                vec![]
+            }
+            Command::Type(c) => {
                 text.push(c);
+                *error = None;
                 vec![]
             }
             Command::Back => {

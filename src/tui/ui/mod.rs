@@ -45,7 +45,8 @@ pub fn render(m: &Model, frame: &mut Frame) {
 }
 
 fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
-    let area = centered(frame.area(), 60, 9);
+    // Tall enough for the longest message to wrap in full (the ID rule is three lines).
+    let area = centered(frame.area(), 64, 14);
     let mut lines = vec![
         Line::styled("rewardlab — teaching a robot by rewards", t.strong()),
         Line::from(""),
