@@ -155,7 +155,6 @@ fn move_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
 fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     let answer = &s.record().phases[phase].pairs[pair];
     let given = answer.reward.unwrap_or(f64::NAN);
-    let diff = given - answer.ideal_reward;
     p.heading("Your reward and the ideal one");
     p.marked(
         Role::You,
@@ -165,17 +164,16 @@ fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     p.marked(
         Role::Ideal,
         format!("{IDEAL_FILL} ideal      "),
-        format!("{:.1}", answer.ideal_reward),
+        ideal_shown(answer.ideal_reward),
     );
     p.blank();
-    p.para(if diff.abs() < 0.5 {
-        "Spot on.".to_string()
-    } else if diff > 0.0 {
-        format!("You were {diff:.1} too high.")
-    } else {
-        format!("You were {:.1} too low.", -diff)
-    });
+    p.para(verdict(given, answer.ideal_reward));
     p.para("Press Enter for the next one, or Backspace to change this reward.");
+}
+
+/// The ideal reward as the feedback writes it.
+fn ideal_shown(ideal: f64) -> String {
+    format!("{ideal:.1}")
 }
 
 fn learnt(p: &mut Rows, result: Option<&PhaseResult>, guided: bool, running: bool, live: bool) {
@@ -212,4 +210,19 @@ fn advice(p: &mut Rows, s: &Session, phase: usize) {
         }
     }
     p.line(Role::Strong, "Press Enter to continue.");
+}
+
+/// The verdict on a reward, decided from the very numbers the screen shows (the same
+/// formatting, read back), so that the words and the numbers beside them always agree.
+pub(super) fn verdict(given: f64, ideal: f64) -> String {
+    let read = |shown: String| shown.parse::<f64>().unwrap_or(f64::NAN);
+    let (given, ideal) = (read(format_value(given)), read(ideal_shown(ideal)));
+    let tenths = ((given - ideal) * 10.0).round();
+    if tenths == 0.0 {
+        "Spot on.".to_string()
+    } else if tenths > 0.0 {
+        format!("You were {:.1} too high.", tenths / 10.0)
+    } else {
+        format!("You were {:.1} too low.", -tenths / 10.0)
+    }
 }
