@@ -320,14 +320,21 @@ fn the_id_screen_shows_every_message_whole_and_takes_no_more_than_32_characters(
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ");
-    assert!(flat.contains("(no spaces, dots or slashes)"), "{}", run.screen);
+    assert!(
+        flat.contains("(no spaces, dots or slashes)"),
+        "{}",
+        run.screen
+    );
     // 40 characters typed: the field keeps 32 and says why the rest was refused.
     let keys = vec!["a"; 40].join(" ");
     let run = play(&mut ctx, None, &keys, (80, 24)).unwrap();
     let Some(field) = run.screen.lines().find(|l| l.contains("ID: ")) else {
         panic!("{}", run.screen)
     };
-    assert!(field.contains(&format!("ID: {}_", "a".repeat(32))), "{field}");
+    assert!(
+        field.contains(&format!("ID: {}_", "a".repeat(32))),
+        "{field}"
+    );
     assert!(!field.contains(&"a".repeat(33)), "{field}");
     assert!(run.screen.contains("at most 32"), "{}", run.screen);
 }
@@ -363,7 +370,11 @@ fn keys_do_nothing_while_the_window_is_too_small_but_ctrl_c() {
     assert!(run.screen.contains("Ctrl+C"), "{}", run.screen);
     let record = run.record.unwrap();
     assert!(
-        record.phases.iter().flat_map(|p| &p.pairs).all(|p| p.reward.is_none()),
+        record
+            .phases
+            .iter()
+            .flat_map(|p| &p.pairs)
+            .all(|p| p.reward.is_none()),
         "nothing unseen is recorded"
     );
     assert_eq!(run.model.overlay, None, "q opened no question unseen");
@@ -403,6 +414,48 @@ fn the_first_frame_paints_over_whatever_the_terminal_held() {
     let screen = common::text(terminal.backend().buffer());
     assert!(!screen.contains("STALE"), "{screen}");
     assert!(screen.contains("part 1 of 9"), "{screen}");
+}
+
+#[test]
+fn space_stops_the_simulated_robot_and_the_record_says_so() {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::script;
+    use rewardlab::tui::update::{Model, Screen};
+    let dir = temp("sim-stop");
+    let mut ctx = context(&dir, Some(Group::Control));
+    // Animated as on a terminal (not headless): the robot's path is drawn step by step, and
+    // Space comes before the first step is drawn.
+    let mut model = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        false,
+        false,
+    );
+    app::open_given(&mut ctx, "SP1", &mut model).unwrap();
+    let keys = format!(
+        "Enter {} Space",
+        phase_keys(false, "Left")
+            .trim_end()
+            .trim_end_matches("Enter")
+    );
+    let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
+    let mut events = ScriptEvents::new(script::parse(&keys).unwrap());
+    app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    let record = model.session().unwrap().record().clone();
+    let run = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .as_ref()
+        .unwrap();
+    assert_eq!(run.outcome, RobotOutcome::Stopped, "{run:?}");
+    assert!(run.reached < run.planned.len(), "{run:?}");
+    assert!(!model.animating(), "the drawing stops where the robot did");
 }
 
 #[test]

@@ -286,7 +286,7 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 }
             }
             AppEffect::StopRobot => {
-                ctx.arm.abort();
+                ctx.arm.abort(model);
             }
             AppEffect::UseSimulation(why) => {
                 ctx.arm.replace(Box::new(SimRobot));
@@ -329,7 +329,7 @@ fn save(ctx: &mut Context, model: &mut Model) -> bool {
             let message = e.to_string();
             model.overlay = Some(Overlay::SaveFailed(message.clone()));
             model.animation = None;
-            ctx.arm.abort();
+            ctx.arm.abort(model);
             ctx.save_error = Some(message);
             false
         }

@@ -23,6 +23,9 @@ struct RobotJob {
 pub struct Arm {
     robot: Option<Box<dyn Robot>>,
     job: Option<RobotJob>,
+    /// A simulated robot's report, held back while its run is drawn: the drawing is its run,
+    /// so it ends when the drawing does, or where the participant stopped it.
+    pending: Option<Report>,
     /// Run in a thread so the screen stays live (interactive); headless runs wait.
     background: bool,
     /// Set by a signal handler: a run under way stops at its next waypoint.
@@ -35,6 +38,7 @@ impl Arm {
         Arm {
             robot: Some(robot),
             job: None,
+            pending: None,
             background,
             stop,
         }
@@ -55,10 +59,20 @@ impl Arm {
         self.job.is_some()
     }
 
-    /// Asks a run under way to stop at its next waypoint.
-    pub fn abort(&self) {
+    /// Asks a run under way to stop at its next waypoint (an arm), or where its drawing is now
+    /// (the simulated robot): the record then says `stopped`, as it does for the arm.
+    pub fn abort(&mut self, model: &mut Model) {
         if let Some(job) = &self.job {
             job.abort.store(true, Ordering::Relaxed);
+        }
+        if let (Some(report), Some(a)) = (self.pending.as_mut(), model.animation.as_mut()) {
+            let reached = a.shown.min(report.reached);
+            a.waypoints.truncate(reached.max(1));
+            a.shown = a.waypoints.len();
+            *report = Report {
+                reached,
+                outcome: Outcome::Stopped,
+            };
         }
     }
 
@@ -84,6 +98,16 @@ impl Arm {
         let mut robot = self.robot.take()?;
         let abort = Arc::new(AtomicBool::new(false));
         let reached = Arc::new(AtomicUsize::new(0));
+        if !robot.live() {
+            // At once; its report waits for the drawing (unless that is already complete).
+            let report = robot.follow(&waypoints, &mut |_| true);
+            self.robot = Some(robot);
+            if model.animating() {
+                self.pending = Some(report);
+                return None;
+            }
+            return Some(robot_done(model, report));
+        }
         if !self.background {
             let stop = Arc::clone(&self.stop);
             let report = robot.follow(&waypoints, &mut |_| !stop.load(Ordering::Relaxed));
@@ -113,6 +137,10 @@ impl Arm {
     /// Follows a background run: the drawn path keeps up with a live robot, and a finished
     /// run's report goes to the engine. `None` when nothing changed.
     pub(super) fn poll(&mut self, model: &mut Model) -> Option<Vec<AppEffect>> {
+        if self.pending.is_some() && !model.animating() {
+            let report = self.pending.take()?;
+            return Some(robot_done(model, report));
+        }
         let job = self.job.as_ref()?;
         let reached = job.reached.load(Ordering::Relaxed);
         let mut changed = false;

@@ -1,11 +1,11 @@
 //! The screen's state around the study engine (which screen, overlays, grid style, animation)
 //! and `update`, which turns an command into engine inputs and effects for the loop. No I/O.
 
-use crate::study::store::MAX_ID_LEN;
 use super::command::Command;
 use super::keymap::Mode;
 use super::layout;
 use crate::math::State;
+use crate::study::store::MAX_ID_LEN;
 use crate::study::{Effect, Input, Session, Slide, Stage};
 
 /// States of a trajectory drawn per animation tick.
