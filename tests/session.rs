@@ -179,18 +179,24 @@ fn backspace_on_the_first_pair_says_so_and_changes_nothing() {
 }
 
 #[test]
-fn guided_phases_show_the_ideal_bar_and_then_the_difference() {
+fn guided_phases_show_the_ideal_bar_and_the_difference_once_the_reward_is_given() {
     let dir = temp("guided");
     let mut ctx = context(&dir, Some(Group::Target));
     let skip_tests = format!("Enter {}{}", phase_keys(false, ""), phase_keys(false, ""));
     let keys = format!("{skip_tests} Enter");
+    // While answering, the ideal is not in view (it could be copied); the screen says when it comes.
     let rating = play(&mut ctx, Some("G1"), &keys, (80, 24)).unwrap();
-    assert!(rating.screen.contains("ideal "), "{}", rating.screen);
-    // P3's pairs all have the ideal reward −31.25 (radius 50, moves of 25).
-    assert!(rating.screen.contains("-31.2"), "{}", rating.screen);
+    assert!(!rating.screen.contains("-31.2"), "{}", rating.screen);
+    assert!(
+        rating.screen.contains("After Enter you see the ideal"),
+        "{}",
+        rating.screen
+    );
     // Resumed with nothing answered in P3, the session shows P3's instructions again first.
     let feedback = play(&mut ctx, Some("G1"), "Enter Enter", (80, 24)).unwrap();
     assert!(feedback.screen.contains("too low"), "{}", feedback.screen);
+    // P3's pairs all have the ideal reward −31.25 (radius 50, moves of 25): written −31.2.
+    assert!(feedback.screen.contains("-31.2"), "{}", feedback.screen);
     assert!(matches!(
         feedback.model.session().unwrap().stage(),
         Stage::Feedback { phase: 2, pair: 0 }

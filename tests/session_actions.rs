@@ -97,8 +97,14 @@ fn the_screen_asks_for_a_move_and_guided_phases_show_the_ideal_one() {
         "Enter {}",
         format!("Enter {} Enter ", "Enter ".repeat(8)).repeat(2)
     );
+    // The ideal move is feedback: not in view while answering, shown once the move is confirmed.
     let run = play(&mut ctx, Some("S2"), &format!("{skip} Enter"), (80, 24)).unwrap();
-    assert!(run.screen.contains("ideal   ("), "{}", run.screen);
+    assert!(!run.screen.contains("ideal   ("), "{}", run.screen);
+    assert!(
+        run.screen.contains("After Enter you see the ideal move"),
+        "{}",
+        run.screen
+    );
     let confirmed = play(
         &mut ctx,
         Some("S3"),
@@ -108,6 +114,11 @@ fn the_screen_asks_for_a_move_and_guided_phases_show_the_ideal_one() {
     .unwrap();
     assert!(
         confirmed.screen.contains("Your arrow ends 29.4 mm"),
+        "{}",
+        confirmed.screen
+    );
+    assert!(
+        confirmed.screen.contains("ideal   ("),
         "{}",
         confirmed.screen
     );

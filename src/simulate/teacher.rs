@@ -374,9 +374,10 @@ impl Teacher for SimTeacher {
     fn demonstrate(&mut self, session: &Session, phase: usize, pair: usize) -> Action {
         self.enter(session, phase);
         let shown = &session.record().phases[phase];
+        // Copied only where it is in view while answering; feedback after teaches by lessons.
         let ideal = shown.pairs[pair]
             .ideal_action
-            .filter(|_| shown.guided)
+            .filter(|_| shown.ideal_while_answering())
             .map(Action::from);
         let ph = &session.protocol().phases[phase];
         self.demo_for(ph, ph.pairs[pair].0, ideal)
@@ -386,7 +387,9 @@ impl Teacher for SimTeacher {
         let phases = &session.protocol().phases;
         self.enter(session, phase);
         let shown = &session.record().phases[phase];
-        let ideal = shown.guided.then_some(shown.pairs[pair].ideal_reward);
+        let ideal = shown
+            .ideal_while_answering()
+            .then_some(shown.pairs[pair].ideal_reward);
         let (x, u) = phases[phase].pairs[pair];
         self.reward_for(&phases[phase], x, u, ideal)
     }

@@ -94,7 +94,9 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
         let same_phase = got.id == want.id
             && got.skill == want.skill
             && got.teach == want.teach
-            && got.guided == want.guided;
+            && got.guided == want.guided
+            // Older records hold no timing; a record that holds one holds its protocol's.
+            && (got.show_ideal.is_none() || got.show_ideal == want.show_ideal);
         if !same_phase {
             return Err(invalid(
                 at,

@@ -110,6 +110,10 @@ pub struct PhaseSpec {
     /// The groups that see the ideal reward.
     #[serde(default)]
     pub guidance: Vec<Group>,
+    /// When those groups see it: `after` an answer, as feedback (the default), or `before`,
+    /// beside the slider while answering (a worked example).
+    #[serde(default, skip_serializing_if = "ShowIdeal::is_after")]
+    pub show_ideal: ShowIdeal,
     /// Plain-words instructions shown before the phase.
     pub instructions: String,
     /// Where the robot starts when it executes what it learnt.
@@ -124,6 +128,24 @@ pub struct PhaseSpec {
     /// (targeted feedback; reward phases only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub targeted_feedback: Vec<Group>,
+}
+
+/// When a guided phase shows the ideal reward (or move).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShowIdeal {
+    /// Once the answer is confirmed, beside it, with the difference in words: feedback, as the
+    /// paper's blue bar is. The participant cannot copy it.
+    #[default]
+    After,
+    /// Beside the slider while answering: a worked example.
+    Before,
+}
+
+impl ShowIdeal {
+    fn is_after(&self) -> bool {
+        *self == ShowIdeal::After
+    }
 }
 
 fn is_rewards(m: &TeachMode) -> bool {

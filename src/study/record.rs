@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::protocol::{Group, ProtocolFile, TeachMode};
+use super::protocol::{Group, ProtocolFile, ShowIdeal, TeachMode};
 use crate::math::Scores;
 
 fn is_rewards(m: &TeachMode) -> bool {
@@ -249,6 +249,10 @@ pub struct PhaseRecord {
     pub skill: String,
     /// Whether this participant saw the ideal reward (or action).
     pub guided: bool,
+    /// When a guided phase showed it. Absent in records made before the setting existed,
+    /// which showed it while answering (`before`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub show_ideal: Option<ShowIdeal>,
     /// Rewards or action demonstrations.
     #[serde(default, skip_serializing_if = "is_rewards")]
     pub teach: TeachMode,
@@ -259,6 +263,14 @@ pub struct PhaseRecord {
     /// Targeted feedback shown after the phase.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub advice: Option<Advice>,
+}
+
+impl PhaseRecord {
+    /// Whether the ideal answer is in view while the participant answers (guided `before`, and
+    /// guided phases of records older than the setting), rather than only once they have.
+    pub fn ideal_while_answering(&self) -> bool {
+        self.guided && self.show_ideal.unwrap_or(ShowIdeal::Before) == ShowIdeal::Before
+    }
 }
 
 /// The one reading of a participant's rewards shown to them after a phase, with an example.

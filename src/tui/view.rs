@@ -188,7 +188,7 @@ fn workspace(m: &Model, s: &Session) -> Workspace {
                 view.pair = Some((x, s.arrow()));
                 view.ideal_arrow = rec.pairs[pair]
                     .ideal_action
-                    .filter(|_| rec.guided)
+                    .filter(|_| ideal_in_view(s, stage))
                     .map(State::from);
             } else {
                 view.pair = Some((x, u));
@@ -236,25 +236,36 @@ fn robot_paths(m: &Model, s: &Session, phase: usize) -> Vec<Trace> {
     paths
 }
 
+/// Whether the ideal answer is shown on this stage: in a guided phase's feedback, and while
+/// answering only where the phase shows it `before`.
+pub(super) fn ideal_in_view(s: &Session, stage: Stage) -> bool {
+    match stage {
+        Stage::Rating { phase, .. } => s.record().phases[phase].ideal_while_answering(),
+        Stage::Feedback { phase, .. } => s.record().phases[phase].guided,
+        _ => false,
+    }
+}
+
 fn answer(s: &Session) -> Answer {
     let stage = s.stage();
     let (Stage::Rating { phase, pair } | Stage::Feedback { phase, pair }) = stage else {
         return Answer::None;
     };
     let rec = &s.record().phases[phase];
+    let shown = ideal_in_view(s, stage);
     if s.demonstrating(phase) {
         Answer::Move {
             given: s.arrow(),
             ideal: rec.pairs[pair]
                 .ideal_action
-                .filter(|_| rec.guided)
+                .filter(|_| shown)
                 .map(Action::from),
         }
     } else {
         Answer::Slider {
             scale: s.scale(),
             value: s.slider(),
-            ideal: rec.guided.then_some(rec.pairs[pair].ideal_reward),
+            ideal: shown.then_some(rec.pairs[pair].ideal_reward),
             active: matches!(stage, Stage::Rating { .. }),
         }
     }

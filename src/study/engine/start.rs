@@ -29,6 +29,7 @@ impl Session {
                     id: ph.spec.id.clone(),
                     skill: ph.spec.skill.clone(),
                     guided: ph.guided(group),
+                    show_ideal: ph.guided(group).then_some(ph.spec.show_ideal),
                     teach: ph.spec.teach,
                     pairs: ph
                         .pairs

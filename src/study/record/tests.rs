@@ -48,3 +48,24 @@ fn a_runaway_slider_leaves_a_bounded_record() {
     assert_eq!(pair.revisions.len(), MAX_HISTORY);
     assert!(crate::study::check::check(s.record()).is_ok());
 }
+
+#[test]
+fn a_guided_phase_of_an_older_record_showed_the_ideal_while_answering() {
+    let mut phase: PhaseRecord = serde_json::from_value(serde_json::json!({
+        "id": "P3", "skill": "S1", "guided": true, "pairs": []
+    }))
+    .unwrap();
+    assert_eq!(phase.show_ideal, None);
+    assert!(
+        phase.ideal_while_answering(),
+        "what the program did before the setting"
+    );
+    phase.show_ideal = Some(ShowIdeal::After);
+    assert!(!phase.ideal_while_answering());
+    phase.guided = false;
+    phase.show_ideal = Some(ShowIdeal::Before);
+    assert!(
+        !phase.ideal_while_answering(),
+        "an unguided phase never shows it"
+    );
+}

@@ -90,9 +90,18 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
     let spec = &s.protocol().phases[phase].spec;
     p.heading(spec.title.clone());
     p.para(spec.instructions.clone());
-    if s.record().phases[phase].guided {
+    let rec = &s.record().phases[phase];
+    let (ideal, mark) = match rec.teach {
+        TeachMode::Rewards => ("reward", format!("a second bar ({IDEAL_FILL}) under yours")),
+        TeachMode::Actions => ("move", "a dashed arrow (╍▶) beside yours".to_string()),
+    };
+    if rec.ideal_while_answering() {
         p.para(format!(
-            "In this part the ideal reward is shown as a second bar ({IDEAL_FILL}) under yours."
+            "In this part the ideal {ideal} is shown as {mark} while you answer: a worked example."
+        ));
+    } else if rec.guided {
+        p.para(format!(
+            "In this part, once you press Enter, the ideal {ideal} is shown as {mark}, with the difference in words."
         ));
     }
     p.line(Role::Strong, "Press Enter to start.");
@@ -111,8 +120,11 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize) {
     p.heading("Where should the hand move?");
     legend(p, "━▶ ", "the move you show");
     p.para("Set the arrow to the move the robot should make from here, then press Enter.");
-    if s.record().phases[phase].guided {
+    let rec = &s.record().phases[phase];
+    if rec.ideal_while_answering() {
         p.marked(Role::Ideal, "╍▶ ", "the ideal move from here");
+    } else if rec.guided {
+        p.para("After Enter you see the ideal move beside yours.");
     }
 }
 
@@ -120,12 +132,15 @@ fn rate_move(p: &mut Rows, s: &Session, phase: usize) {
     p.heading("How good is this move?");
     legend(p, "→ ", "the move it makes");
     p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
-    if s.record().phases[phase].guided {
+    let rec = &s.record().phases[phase];
+    if rec.ideal_while_answering() {
         p.marked(
             Role::Ideal,
             IDEAL_FILL.repeat(3),
             " the ideal reward for this move",
         );
+    } else if rec.guided {
+        p.para("After Enter you see the ideal reward beside yours.");
     }
 }
 

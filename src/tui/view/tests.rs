@@ -85,17 +85,64 @@ fn the_first_pair_shows_the_protocols_pair_and_an_active_slider_without_the_idea
     assert!(!has_role(&v.panel, Role::Ideal), "{:?}", text(&v.panel));
 }
 
-#[test]
-fn a_guided_pair_shows_the_ideal_bar_and_says_what_it_is() {
-    let mut m = model(Protocol::default_protocol(), Group::Target);
-    walk(&mut m, |s| {
-        matches!(s, Stage::Rating { phase, .. } if phase > 0) && session_guided(&s)
+/// The default protocol with every phase's `show_ideal` set.
+fn showing(when: &str) -> Protocol {
+    let mut v = serde_json::to_value(&Protocol::default_protocol().file).unwrap();
+    for ph in v["phases"].as_array_mut().unwrap() {
+        ph["show_ideal"] = when.into();
+    }
+    Protocol::build(serde_json::from_value(v).unwrap()).unwrap()
+}
+
+/// Walks to the first pair of the first guided phase.
+fn first_guided_pair(m: &mut Model) -> (usize, usize) {
+    walk(m, |s| {
+        matches!(s, Stage::Rating { .. }) && session_guided(&s)
     });
-    let s = session(&m);
-    let Stage::Rating { phase, pair } = s.stage() else {
+    let Stage::Rating { phase, pair } = session(m).stage() else {
         unreachable!()
     };
-    assert!(s.record().phases[phase].guided);
+    (phase, pair)
+}
+
+#[test]
+fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
+    // The default: the ideal is feedback, revealed on Enter, so it cannot be copied.
+    assert_eq!(showing("after"), Protocol::default_protocol());
+    let mut m = model(Protocol::default_protocol(), Group::Target);
+    let (phase, pair) = first_guided_pair(&mut m);
+    let v = super::session(&m, session(&m));
+    let Answer::Slider { ideal, .. } = v.answer else {
+        panic!("{:?}", v.answer)
+    };
+    assert_eq!(ideal, None, "no ideal bar while answering");
+    assert!(!has_role(&v.panel, Role::Ideal), "{:?}", text(&v.panel));
+    assert!(
+        text(&v.panel)
+            .iter()
+            .any(|l| l.contains("After Enter you see the ideal reward")),
+        "{:?}",
+        text(&v.panel)
+    );
+    m.input(Input::Confirm, 1);
+    assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
+    let v = super::session(&m, session(&m));
+    let want = session(&m).record().phases[phase].pairs[pair].ideal_reward;
+    let Answer::Slider { ideal, .. } = v.answer else {
+        panic!("{:?}", v.answer)
+    };
+    assert_eq!(ideal, Some(want), "the ideal bar as feedback");
+}
+
+#[test]
+fn a_worked_example_shows_the_ideal_while_answering_and_the_record_says_so() {
+    let mut m = model(showing("before"), Group::Target);
+    let (phase, pair) = first_guided_pair(&mut m);
+    let s = session(&m);
+    assert_eq!(
+        s.record().phases[phase].show_ideal,
+        Some(crate::study::protocol::ShowIdeal::Before)
+    );
     let v = super::session(&m, s);
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
