@@ -3,6 +3,7 @@
 
 mod panel;
 
+use super::hints::{self, Situation};
 use super::update::Model;
 use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::SliderSpec;
@@ -67,6 +68,8 @@ pub struct SessionView {
     pub answer: Answer,
     /// A passing notice (the robot's state), if any.
     pub notice: Option<String>,
+    /// The footer: the keys that do something here.
+    pub keys: String,
 }
 
 /// What the workspace shows.
@@ -130,6 +133,23 @@ pub fn session(m: &Model, s: &Session) -> SessionView {
         panel: panel::rows(s, m.animating(), m.live_robot),
         answer: answer(s),
         notice: m.notice.clone(),
+        keys: hints::footer(situation(m, s)),
+    }
+}
+
+/// Where the participant is, as far as the keys are concerned.
+pub fn situation(m: &Model, s: &Session) -> Situation {
+    match s.stage() {
+        Stage::Rating { phase, .. } if s.demonstrating(phase) => Situation::Demonstrating,
+        Stage::Rating { .. } => Situation::Rewarding,
+        Stage::Feedback { .. } => Situation::Feedback,
+        Stage::Learnt { .. } if m.animating() && m.live_robot => Situation::ArmMoving,
+        Stage::Learnt { .. } if m.animating() => Situation::RobotDrawn,
+        Stage::Done => Situation::Done,
+        Stage::Welcome
+        | Stage::Instructions { .. }
+        | Stage::Learnt { .. }
+        | Stage::Advice { .. } => Situation::Reading,
     }
 }
 
@@ -157,13 +177,17 @@ fn header(s: &Session) -> String {
         }
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
             let ph = &phases[phase];
+            let after = match n - phase - 1 {
+                0 => "the last part".to_string(),
+                1 => "1 part after this".to_string(),
+                k => format!("{k} parts after this"),
+            };
             format!(
-                " {} · part {} of {n} · move {} of {} · {} parts after this",
+                " {} · part {} of {n} · move {} of {} · {after}",
                 ph.spec.id,
                 phase + 1,
                 pair + 1,
                 ph.pairs.len(),
-                n - phase - 1
             )
         }
     }

@@ -11,7 +11,7 @@ use ratatui::layout::Rect;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
-use super::keymap::{self, Mode};
+use super::hints::{self, Situation};
 use super::layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
 use super::update::{Model, Overlay, Screen};
 use super::view::{self, Answer};
@@ -36,7 +36,11 @@ pub fn render(m: &Model, frame: &mut Frame) {
         Screen::Session(s) => session(frame, m, theme, s),
     }
     match &m.overlay {
-        Some(Overlay::Help) => help(frame, theme, m.mode()),
+        Some(Overlay::Help) => {
+            if let Some(s) = m.session() {
+                help(frame, theme, view::situation(m, s));
+            }
+        }
         Some(Overlay::QuitQuestion) => quit_question(frame, theme),
         Some(Overlay::RobotFault(why)) => robot_fault(frame, theme, why),
         Some(Overlay::SaveFailed(why)) => save_failed(frame, theme, why),
@@ -83,12 +87,8 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     if let Some(n) = v.notice {
         frame.render_widget(Line::styled(n, t.you()), a.status);
     }
-    frame.render_widget(Line::styled(KEYS_LINE, t.dim()), a.keys);
+    frame.render_widget(Line::styled(v.keys, t.dim()), a.keys);
 }
-
-/// The reminder of the keys at the bottom of the session screen.
-const KEYS_LINE: &str =
-    " ←→ ±1  PgUp/Dn ±10  Home/End  Enter confirm  Backspace back  ? help  q quit";
 
 /// The answer's line: the slider, or the demonstrated move written out.
 fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
@@ -135,24 +135,23 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
     }
 }
 
-fn help(frame: &mut Frame, t: Theme, mode: Mode) {
-    let under = if mode == Mode::Help {
-        Mode::Session
-    } else {
-        mode
-    };
+/// The keys that do something where the participant is (the same table as the footer).
+fn help(frame: &mut Frame, t: Theme, situation: Situation) {
     let mut lines = vec![Line::styled("Keys", t.strong()), Line::from("")];
-    let mut seen = Vec::new();
-    for (_, _, name, what) in keymap::bindings(under) {
-        if !seen.contains(name) {
-            seen.push(name);
-            lines.push(Line::from(format!("{name:<12} {what}")));
-        }
+    for h in hints::hints(situation) {
+        lines.push(Line::from(format!("{:<18} {}", h.keys, h.what)));
     }
     lines.push(Line::from(""));
-    lines.push(Line::from("A mouse click on the slider also sets it."));
+    let pointer = match situation {
+        Situation::Rewarding => "A mouse click on the slider also sets it.",
+        Situation::Demonstrating => "A mouse click on the workspace sets the arrowhead.",
+        _ => "",
+    };
+    if !pointer.is_empty() {
+        lines.push(Line::from(pointer));
+    }
     lines.push(Line::styled("Esc or ? closes this help.", t.dim()));
-    let area = centered(frame.area(), 56, lines.len() as u16 + 2);
+    let area = centered(frame.area(), 72, lines.len() as u16 + 2);
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(" help ")),

@@ -1,6 +1,7 @@
 //! The words beside the workspace: what to do now, in plain language, one function per stage.
 
 use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
+use crate::math::SkillParams;
 use crate::study::protocol::TeachMode;
 use crate::study::record::PhaseResult;
 use crate::study::{Session, Stage};
@@ -108,17 +109,20 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
 }
 
 /// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
-fn legend(p: &mut Rows, arrow: &str, move_words: &str) {
+fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str) {
     p.marked(Role::You, "● ", "where the hand is");
     p.marked(Role::You, arrow, move_words);
     p.marked(Role::You, "□ ", "the biggest moves allowed");
-    p.marked(Role::Target, "+ | ", "the target");
+    match s.protocol().phases[phase].skill.params() {
+        SkillParams::Point { .. } => p.marked(Role::Target, "+ ", "the target point"),
+        SkillParams::Line { .. } => p.marked(Role::Target, "── ", "the target line"),
+    }
     p.blank();
 }
 
 fn show_move(p: &mut Rows, s: &Session, phase: usize) {
     p.heading("Where should the hand move?");
-    legend(p, "━▶ ", "the move you show");
+    legend(p, s, phase, "━▶ ", "the move you show");
     p.para("Set the arrow to the move the robot should make from here, then press Enter.");
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
@@ -130,7 +134,7 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize) {
 
 fn rate_move(p: &mut Rows, s: &Session, phase: usize) {
     p.heading("How good is this move?");
-    legend(p, "→ ", "the move it makes");
+    legend(p, s, phase, "→ ", "the move it makes");
     p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {

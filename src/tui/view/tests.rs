@@ -268,3 +268,52 @@ fn the_verdict_agrees_with_the_numbers_shown() {
     assert_eq!(format!("{:.1}", -31.25), "-31.2");
     assert_eq!(verdict(-31.0, -31.25), "You were 0.2 too high.");
 }
+
+#[test]
+fn the_footer_and_header_say_what_holds_where_the_participant_is() {
+    let mut m = model(Protocol::default_protocol(), Group::Control);
+    walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
+    let v = super::session(&m, session(&m));
+    assert!(v.keys.contains("←→ ±1"), "{}", v.keys);
+    // P2's legend names its target as a line, P1's as a point.
+    assert!(
+        text(&v.panel).iter().any(|l| l == "+ the target point"),
+        "{:?}",
+        text(&v.panel)
+    );
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
+    let v = super::session(&m, session(&m));
+    assert!(
+        text(&v.panel).iter().any(|l| l == "── the target line"),
+        "{:?}",
+        text(&v.panel)
+    );
+    // The robot's run being drawn: stop and whole-path keys, no slider keys.
+    walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));
+    assert!(m.animating());
+    let v = super::session(&m, session(&m));
+    assert!(v.keys.contains("Space/Esc stop the robot"), "{}", v.keys);
+    assert!(!v.keys.contains("±1"), "{}", v.keys);
+    // The last two parts: "1 part after this", then "the last part".
+    let n = Protocol::default_protocol().phases.len();
+    walk(
+        &mut m,
+        |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 2),
+    );
+    assert!(
+        super::session(&m, session(&m))
+            .header
+            .ends_with("· 1 part after this")
+    );
+    walk(
+        &mut m,
+        |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 1),
+    );
+    assert!(
+        super::session(&m, session(&m))
+            .header
+            .ends_with("· the last part")
+    );
+    walk(&mut m, |s| s == Stage::Done);
+    assert_eq!(super::session(&m, session(&m)).keys, " Enter or q leave");
+}
