@@ -2,6 +2,7 @@
 //! code (`ui`) turns into cells and that tests read without a terminal.
 
 mod panel;
+mod robot_words;
 
 use super::hints::{self, Situation};
 use super::update::Model;

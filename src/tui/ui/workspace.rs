@@ -70,9 +70,10 @@ fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
                 segment(ctx, w[0], w[1], t.canvas(path_colour(p)));
             }
         }
+        // The two ends tell the paths apart by shape, not only by colour.
         if let (Some(first), Some(last)) = (p.points.first(), p.points[..shown].last()) {
             ctx.print(first.x, first.y, "○");
-            ctx.print(last.x, last.y, "●");
+            ctx.print(last.x, last.y, if p.ideal { "◆" } else { "●" });
         }
     }
     if let Some((x, u)) = v.pair {

@@ -1,9 +1,9 @@
 //! The words beside the workspace: what to do now, in plain language, one function per stage.
 
+use super::robot_words;
 use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
-use crate::math::SkillParams;
+use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
-use crate::study::record::PhaseResult;
 use crate::study::{Session, Stage};
 
 /// The panel's rows for the session's current stage; `robot_running` while the robot's path is
@@ -19,10 +19,7 @@ pub(super) fn rows(s: &Session, robot_running: bool, live: bool) -> Vec<Row> {
             move_feedback(&mut p, s, phase, pair)
         }
         Stage::Feedback { phase, pair } => reward_feedback(&mut p, s, phase, pair),
-        Stage::Learnt { phase } => {
-            let rec = &s.record().phases[phase];
-            learnt(&mut p, rec.result.as_ref(), rec.guided, robot_running, live);
-        }
+        Stage::Learnt { phase } => learnt(&mut p, s, phase, robot_running, live),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
             p.line(Role::Strong, "Thank you!");
@@ -195,13 +192,28 @@ fn ideal_shown(ideal: f64) -> String {
     format!("{ideal:.1}")
 }
 
-fn learnt(p: &mut Rows, result: Option<&PhaseResult>, guided: bool, running: bool, live: bool) {
+fn learnt(p: &mut Rows, s: &Session, phase: usize, running: bool, live: bool) {
+    let rec = &s.record().phases[phase];
+    let result = rec.result.as_ref();
     p.heading("The robot learnt from your rewards");
     p.marked(Role::You, "━━ ", "the robot's path (○ start, ● now)");
-    if guided {
-        p.marked(Role::Ideal, "╍╍ ", "the ideal path");
+    if rec.guided {
+        p.marked(Role::Ideal, "╍╍ ", "the ideal path (◆ its end)");
     }
     p.blank();
+    if let Some(run) = result.and_then(|r| r.robot.as_ref()).filter(|_| !running) {
+        let path: Vec<State> = run.planned[..run.reached.min(run.planned.len())]
+            .iter()
+            .map(|&x| State::from(x))
+            .collect();
+        let skill = &s.protocol().phases[phase].skill;
+        p.para(robot_words::describe(
+            skill,
+            &path,
+            run.planned.len(),
+            &run.outcome,
+        ));
+    }
     if result.is_some_and(|r| !r.determined) {
         p.para("The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.");
     }
