@@ -1,0 +1,238 @@
+//! Every screen a participant can see, rendered at 80×24 with and without colour and held by a
+//! committed snapshot (`tests/snapshots/`): any change to what a participant sees is a diff to
+//! review. A snapshot is the screen's text, then each styled run (row, columns, style).
+
+mod common;
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::style::{Color, Modifier};
+use rewardlab::math::Action;
+use rewardlab::study::protocol::{Group, Protocol};
+use rewardlab::study::record::{Assignment, RobotOutcome};
+use rewardlab::study::{Input, Session, Slide, Stage};
+use rewardlab::tui::app;
+use rewardlab::tui::update::{Model, Overlay, Screen};
+
+/// The screen as text, then its styled runs.
+fn dump(buf: &Buffer) -> String {
+    let mut out = common::text(buf);
+    out.push_str("--- styles\n");
+    for y in 0..buf.area.height {
+        let mut x = 0;
+        while x < buf.area.width {
+            let style = |x: u16| {
+                let c = &buf[(x, y)];
+                (c.fg, c.bg, c.modifier)
+            };
+            let s = style(x);
+            let start = x;
+            while x < buf.area.width && style(x) == s {
+                x += 1;
+            }
+            let (fg, bg, m) = s;
+            if (fg, bg, m) != (Color::Reset, Color::Reset, Modifier::empty()) {
+                out.push_str(&format!(
+                    "row {y:2} cols {start:2}-{:2}: fg {fg:?} bg {bg:?} {m:?}\n",
+                    x - 1
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Snapshots of the model's screen in colour and without.
+fn snap(name: &str, m: &mut Model) {
+    for (color, suffix) in [(true, "colour"), (false, "mono")] {
+        m.color = color;
+        let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
+        app::draw(&mut terminal, m).unwrap();
+        insta::assert_snapshot!(
+            format!("{name}_{suffix}"),
+            dump(terminal.backend().buffer())
+        );
+    }
+}
+
+fn model(protocol: Protocol, group: Group, instant: bool) -> Model {
+    let s = Session::new(protocol, "SNAP1", group, Assignment::Given, "sim", 0);
+    Model::new(Screen::Session(Box::new(s)), true, instant)
+}
+
+fn session(m: &Model) -> &Session {
+    m.session().unwrap()
+}
+
+/// Answers carefully (the ideal reward, rounded; the ideal move) until `until` holds; the
+/// robot's runs complete.
+fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
+    for t in 1..10_000 {
+        let s = session(m);
+        let stage = s.stage();
+        if until(stage) {
+            return;
+        }
+        match stage {
+            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
+                let u = s.record().phases[phase].pairs[pair].ideal_action.unwrap();
+                m.input(Input::Point(Action::from(u)), t);
+            }
+            Stage::Rating { phase, pair } => {
+                let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
+                m.input(Input::Slide(Slide::To(r)), t);
+            }
+            Stage::Learnt { .. } => {
+                robot_done(m, RobotOutcome::Completed, usize::MAX);
+            }
+            Stage::Done => panic!("the session ended first"),
+            _ => {}
+        }
+        m.input(Input::Confirm, t);
+        m.animation = None;
+    }
+    panic!("never reached");
+}
+
+/// The robot's report, as the loop hands it over.
+fn robot_done(m: &mut Model, outcome: RobotOutcome, reached: usize) {
+    let Stage::Learnt { phase } = session(m).stage() else {
+        panic!("not at a robot's run")
+    };
+    let n = session(m).record().phases[phase]
+        .result
+        .as_ref()
+        .and_then(|r| r.robot.as_ref())
+        .map_or(100, |r| r.planned.len());
+    m.input(
+        Input::RobotDone {
+            reached: reached.min(n),
+            outcome,
+        },
+        1,
+    );
+    m.animation = None;
+}
+
+fn default_model(group: Group) -> Model {
+    model(Protocol::default_protocol(), group, true)
+}
+
+#[test]
+fn the_id_screen_with_each_message() {
+    let dir = common::Temp::new();
+    let mut ctx = common::context(&dir, Some(Group::Control));
+    let cases = [
+        ("id_empty", ""),
+        ("id_refused", ". . / x Enter"),
+        ("id_too_long", &"a ".repeat(40)),
+    ];
+    for (name, keys) in cases {
+        let mut run = common::play(&mut ctx, None, keys, (80, 24)).unwrap();
+        run.model.overlay = None;
+        snap(name, &mut run.model);
+    }
+}
+
+#[test]
+fn welcome_and_every_instructions_screen() {
+    let mut m = default_model(Group::Target);
+    snap("welcome", &mut m);
+    for i in 0..Protocol::default_protocol().phases.len() {
+        walk(&mut m, |s| s == Stage::Instructions { phase: i });
+        snap(&format!("instructions_p{}", i + 1), &mut m);
+    }
+}
+
+#[test]
+fn rating_feedback_and_worked_example() {
+    let mut m = default_model(Group::Target);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+    snap("rating_p1", &mut m);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, .. }));
+    snap("rating_guided_after", &mut m);
+    m.input(Input::Slide(Slide::To(-20.0)), 1);
+    m.input(Input::Confirm, 2);
+    snap("feedback_after", &mut m);
+    // A worked example: the ideal in view while answering.
+    let mut v = serde_json::to_value(&Protocol::default_protocol().file).unwrap();
+    v["phases"][2]["show_ideal"] = "before".into();
+    let before = Protocol::build(serde_json::from_value(v).unwrap()).unwrap();
+    let mut m = model(before, Group::Target, true);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, .. }));
+    snap("rating_guided_before", &mut m);
+}
+
+#[test]
+fn demonstrating_a_move_and_its_feedback() {
+    let mut m = model(Protocol::load("actions").unwrap(), Group::Target, true);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+    m.input(Input::Nudge(Action::new(12.0, -7.0)), 1);
+    snap("demonstrating_p1", &mut m);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, .. }));
+    m.input(Input::Nudge(Action::new(-10.0, 4.0)), 1);
+    m.input(Input::Confirm, 2);
+    snap("demonstration_feedback", &mut m);
+}
+
+#[test]
+fn the_robots_run_while_it_moves_and_for_each_outcome() {
+    // Moving: the path drawn as far as the animation has come.
+    let mut m = model(Protocol::default_protocol(), Group::Target, false);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, pair: 7 }));
+    m.input(Input::Slide(Slide::To(-31.0)), 1);
+    m.input(Input::Confirm, 2);
+    m.input(Input::Confirm, 3);
+    if let Some(a) = m.animation.as_mut() {
+        a.shown = 3;
+    }
+    snap("robot_moving", &mut m);
+    // P3 learns from P3 alone: too few kinds of example, which the screen says.
+    robot_done(&mut m, RobotOutcome::Completed, usize::MAX);
+    snap("robot_completed_rank_deficient", &mut m);
+    for (name, outcome, reached) in [
+        ("robot_completed", RobotOutcome::Completed, usize::MAX),
+        ("robot_stopped", RobotOutcome::Stopped, 4),
+        (
+            "robot_fault",
+            RobotOutcome::Fault("the arm stopped answering".into()),
+            6,
+        ),
+    ] {
+        let mut m = default_model(Group::Control);
+        walk(&mut m, |s| s == Stage::Learnt { phase: 0 });
+        robot_done(&mut m, outcome.clone(), reached);
+        if let RobotOutcome::Fault(why) = outcome {
+            m.overlay = Some(Overlay::RobotFault(why));
+        }
+        snap(name, &mut m);
+    }
+}
+
+#[test]
+fn overlays_too_small_and_finished() {
+    let mut m = default_model(Group::Control);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+    m.overlay = Some(Overlay::QuitQuestion);
+    snap("quit_question", &mut m);
+    m.overlay = Some(Overlay::Help);
+    snap("help_rating", &mut m);
+    m.overlay = Some(Overlay::SaveFailed(
+        "could not save sessions/SNAP1.json: No space left on device (os error 28)".into(),
+    ));
+    snap("save_failed", &mut m);
+    m.overlay = None;
+    for color in [true, false] {
+        m.color = color;
+        let mut terminal = Terminal::new(TestBackend::new(60, 20)).unwrap();
+        app::draw(&mut terminal, &mut m).unwrap();
+        let suffix = if color { "colour" } else { "mono" };
+        insta::assert_snapshot!(
+            format!("too_small_{suffix}"),
+            dump(terminal.backend().buffer())
+        );
+    }
+    walk(&mut m, |s| s == Stage::Done);
+    snap("finished", &mut m);
+}
