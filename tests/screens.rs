@@ -236,3 +236,26 @@ fn overlays_too_small_and_finished() {
     walk(&mut m, |s| s == Stage::Done);
     snap("finished", &mut m);
 }
+
+#[test]
+fn the_readme_shows_the_rating_and_feedback_screens_as_they_are() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    for name in ["rating_guided_after", "feedback_after"] {
+        let snap = std::fs::read_to_string(
+            root.join(format!("tests/snapshots/screens__{name}_mono.snap")),
+        )
+        .unwrap();
+        let body = snap.splitn(3, "---\n").nth(2).unwrap();
+        let text = body.split("--- styles").next().unwrap();
+        let trimmed: Vec<&str> = text
+            .trim_end_matches('\n')
+            .lines()
+            .map(str::trim_end)
+            .collect();
+        assert!(
+            readme.contains(&trimmed.join("\n")),
+            "README.md's screen section no longer shows {name} as the snapshot holds it"
+        );
+    }
+}
