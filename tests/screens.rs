@@ -152,6 +152,11 @@ fn rating_feedback_and_worked_example() {
     snap("rating_p1", &mut m);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, .. }));
     snap("rating_guided_after", &mut m);
+    let mut short = default_model(Group::Control);
+    walk(&mut short, |s| {
+        matches!(s, Stage::Rating { phase: 4, pair: 3 })
+    });
+    snap("rating_short_move_inset", &mut short);
     m.input(Input::Slide(Slide::To(-20.0)), 1);
     m.input(Input::Confirm, 2);
     snap("feedback_after", &mut m);

@@ -88,6 +88,39 @@ pub struct Workspace {
     pub paths: Vec<Trace>,
     /// The frame's title.
     pub title: &'static str,
+    /// A magnified view round the state, when the move is too short to read at full scale.
+    pub inset: Option<Inset>,
+}
+
+/// The inset's width over its height, in mm (16 cells across, 5 down).
+pub const INSET_ASPECT: f64 = 1.6;
+
+/// Moves shorter than this (mm) are a few Braille dots at full scale: they get an inset.
+pub const SHORT_MOVE_MM: f64 = 15.0;
+
+/// A magnified view of the state's neighbourhood, in a corner of the workspace that holds
+/// neither the state, the move's end nor the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inset {
+    /// The point it is centred on (the state), mm.
+    pub centre: State,
+    /// Half its height, mm (its width follows from its cells).
+    pub half_height: f64,
+    /// Where it sits.
+    pub corner: Corner,
+}
+
+/// A corner of the workspace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Corner {
+    /// Top left.
+    TopLeft,
+    /// Top right.
+    TopRight,
+    /// Bottom left.
+    BottomLeft,
+    /// Bottom right.
+    BottomRight,
 }
 
 /// A trajectory.
@@ -128,10 +161,12 @@ pub enum Answer {
 
 /// The session screen for the model's current state.
 pub fn session(m: &Model, s: &Session) -> SessionView {
+    let workspace = workspace(m, s);
+    let magnified = workspace.inset.is_some();
     SessionView {
         header: header(s),
-        workspace: workspace(m, s),
-        panel: panel::rows(s, m.animating(), m.live_robot),
+        panel: panel::rows(s, m.animating(), m.live_robot, magnified),
+        workspace,
         answer: answer(s),
         notice: m.notice.clone(),
         keys: hints::footer(situation(m, s)),
@@ -204,6 +239,7 @@ fn workspace(m: &Model, s: &Session) -> Workspace {
         ideal_arrow: None,
         paths: Vec::new(),
         title: " workspace ",
+        inset: None,
     };
     match stage {
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
@@ -231,7 +267,53 @@ fn workspace(m: &Model, s: &Session) -> Workspace {
         }
         Stage::Welcome | Stage::Instructions { .. } | Stage::Done => {}
     }
+    view.inset = inset(&view);
     view
+}
+
+/// The inset a short move needs: centred on the state, tall enough for every arrow drawn from
+/// it, in the first corner (top left, top right, bottom left, bottom right) that covers none
+/// of the state, the arrowheads and the target.
+fn inset(v: &Workspace) -> Option<Inset> {
+    let (x, u) = v.pair?;
+    let longest = u.norm().max(v.ideal_arrow.map_or(0.0, |a| a.norm()));
+    if longest == 0.0 || longest >= SHORT_MOVE_MM {
+        return None;
+    }
+    let mut marks = vec![x, x + u];
+    marks.extend(v.ideal_arrow.map(|a| x + a));
+    if let SkillParams::Point { target, .. } = v.skill {
+        marks.push(State::from(target));
+    }
+    // A corner inset covers about half the workspace's width and two fifths of its height.
+    let h = crate::math::WORKSPACE_HALF;
+    let covers = |c: Corner, p: &State| {
+        let right = matches!(c, Corner::TopRight | Corner::BottomRight);
+        let top = matches!(c, Corner::TopLeft | Corner::TopRight);
+        let in_x = if right { p.x > 0.0 } else { p.x < 0.0 };
+        let in_y = if top { p.y > 0.2 * h } else { p.y < -0.2 * h };
+        in_x && in_y
+    };
+    let corner = [
+        Corner::TopLeft,
+        Corner::TopRight,
+        Corner::BottomLeft,
+        Corner::BottomRight,
+    ]
+    .into_iter()
+    .find(|&c| !marks.iter().any(|p| covers(c, p)))?;
+    // Centred on the box round the state and the arrowheads, which fills most of it (the
+    // inset is 1.6 times as wide as tall).
+    let mut ends = vec![x, x + u];
+    ends.extend(v.ideal_arrow.map(|a| x + a));
+    let lo = ends.iter().fold(x, |m, e| m.inf(e));
+    let hi = ends.iter().fold(x, |m, e| m.sup(e));
+    let half = (hi - lo) / 2.0;
+    Some(Inset {
+        centre: (lo + hi) / 2.0,
+        half_height: half.y.max(half.x / INSET_ASPECT) * 1.25 + 1.0,
+        corner,
+    })
 }
 
 /// The robot's path after a phase, and the ideal one where the phase shows it: from the run

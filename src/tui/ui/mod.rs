@@ -1,6 +1,7 @@
 //! Drawing only: each screen and region from what `view` decided and the model holds; nothing
 //! here decides what to show.
 
+mod inset;
 pub mod panel;
 pub mod slider;
 pub mod theme;

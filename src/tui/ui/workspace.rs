@@ -4,8 +4,8 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
+use ratatui::style::Style;
 use ratatui::symbols::Marker;
-use ratatui::text::Span;
 use ratatui::widgets::canvas::{Canvas, Context, Line, Points, Rectangle};
 use ratatui::widgets::{Block, Widget};
 
@@ -26,14 +26,74 @@ pub struct Drawn<'a> {
 
 impl Widget for Drawn<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
+        let block = Block::bordered().title(self.view.title);
+        let inner = block.inner(area);
         Canvas::default()
-            .block(Block::bordered().title(self.view.title))
+            .block(block)
             .marker(Marker::Braille)
             .x_bounds([-H, H])
             .y_bounds([-H, H])
             .paint(|ctx| paint(self.view, self.theme, ctx))
             .render(area, buf);
+        let bounds = Bounds {
+            centre: State::zeros(),
+            half: State::new(H, H),
+        };
+        for (at, glyph, style) in glyphs(self.view, self.theme) {
+            put(buf, inner, &bounds, at, glyph, style);
+        }
+        if let Some(inset) = &self.view.inset {
+            super::inset::draw(buf, inner, self.view, inset, self.theme);
+        }
     }
+}
+
+/// The part of the plane a canvas shows: its centre and half-extents, mm.
+pub(super) struct Bounds {
+    pub(super) centre: State,
+    pub(super) half: State,
+}
+
+/// The cell holding the point, by the canvas's own mapping of points to Braille dots (rounded,
+/// two dots across and four down per cell), so that a glyph sits on its point's dots.
+/// `None` outside the bounds.
+pub(super) fn cell_of(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
+    let rel = p - b.centre;
+    if rel.x.abs() > b.half.x || rel.y.abs() > b.half.y || inner.width == 0 || inner.height == 0 {
+        return None;
+    }
+    let dots = |cells: u16, per: f64| f64::from(cells) * per - 1.0;
+    let dx = ((rel.x + b.half.x) * dots(inner.width, 2.0) / (2.0 * b.half.x)).round();
+    let dy = ((b.half.y - rel.y) * dots(inner.height, 4.0) / (2.0 * b.half.y)).round();
+    Some((inner.x + (dx as u16) / 2, inner.y + (dy as u16) / 4))
+}
+
+/// Writes a glyph on the cell of its point.
+pub(super) fn put(buf: &mut Buffer, inner: Rect, b: &Bounds, at: State, glyph: &str, style: Style) {
+    if let Some((x, y)) = cell_of(inner, b, at) {
+        buf[(x, y)].set_symbol(glyph).set_style(style);
+    }
+}
+
+/// The glyphs over the drawing: the target point, each path's ends, the state.
+pub(super) fn glyphs(v: &Workspace, t: Theme) -> Vec<(State, &'static str, Style)> {
+    let mut out = Vec::new();
+    if let SkillParams::Point { target, .. } = v.skill {
+        out.push((State::from(target), "+", t.target()));
+    }
+    for p in &v.paths {
+        let shown = p.shown.min(p.points.len());
+        // The two ends tell the paths apart by shape, not only by colour.
+        if let (Some(&first), Some(&last)) = (p.points.first(), p.points[..shown].last()) {
+            let style = if p.ideal { t.ideal() } else { t.you() };
+            out.push((first, "○", style));
+            out.push((last, if p.ideal { "◆" } else { "●" }, style));
+        }
+    }
+    if let Some((x, _)) = v.pair {
+        out.push((x, "●", t.you()));
+    }
+    out
 }
 
 fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
@@ -70,11 +130,6 @@ fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
                 segment(ctx, w[0], w[1], t.canvas(path_colour(p)));
             }
         }
-        // The two ends tell the paths apart by shape, not only by colour.
-        if let (Some(first), Some(last)) = (p.points.first(), p.points[..shown].last()) {
-            ctx.print(first.x, first.y, "○");
-            ctx.print(last.x, last.y, if p.ideal { "◆" } else { "●" });
-        }
     }
     if let Some((x, u)) = v.pair {
         // The admissible actions: the square of side 2·50 around the state, cut at the walls.
@@ -93,7 +148,6 @@ fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
             dashed_arrow(ctx, x, x + ideal, t.canvas(Color::Blue));
         }
         arrow(ctx, x, x + u, t.canvas(Color::Red));
-        ctx.print(x.x, x.y, "●");
     }
 }
 
@@ -102,14 +156,15 @@ fn path_colour(p: &Trace) -> Color {
     if p.ideal { Color::Blue } else { Color::Red }
 }
 
-fn draw_target(v: &Workspace, t: Theme, ctx: &mut Context) {
+pub(super) fn draw_target(v: &Workspace, t: Theme, ctx: &mut Context) {
     match v.skill {
-        SkillParams::Point { target, .. } => {
-            let [tx, ty] = target;
-            ctx.print(tx, ty, Span::styled("+", t.target()));
-        }
+        // The point's `+` is a glyph on its cell (see `glyphs`).
+        SkillParams::Point { .. } => {}
         SkillParams::Line { alpha, d, .. } => {
-            let n = State::new(alpha.cos(), alpha.sin());
+            // cos π is not exactly −1 nor sin π 0: the tiny remainders would tilt a vertical
+            // line by a dot where it crosses a cell's middle.
+            let snap = |c: f64| if c.abs() < 1e-12 { 0.0 } else { c };
+            let n = State::new(snap(alpha.cos()), snap(alpha.sin()));
             let along = State::new(-n.y, n.x);
             let on = -n * d;
             segment(
@@ -123,7 +178,7 @@ fn draw_target(v: &Workspace, t: Theme, ctx: &mut Context) {
 }
 
 /// A dashed arrow: eight stretches, every other one drawn, and the head.
-fn dashed_arrow(ctx: &mut Context, a: State, b: State, color: Color) {
+pub(super) fn dashed_arrow(ctx: &mut Context, a: State, b: State, color: Color) {
     for k in (0..8).step_by(2) {
         let (s, e) = (
             a + (b - a) * (k as f64 / 8.0),
@@ -131,15 +186,17 @@ fn dashed_arrow(ctx: &mut Context, a: State, b: State, color: Color) {
         );
         segment(ctx, s, e, color);
     }
-    let d = b - a;
-    if d.norm() > 1e-9 {
-        arrow(ctx, b - d * 0.01, b, color);
-    }
+    head(ctx, a, b, color);
 }
 
 /// An arrow from `a` to `b` with a two-stroke head.
-fn arrow(ctx: &mut Context, a: State, b: State, color: Color) {
+pub(super) fn arrow(ctx: &mut Context, a: State, b: State, color: Color) {
     segment(ctx, a, b, color);
+    head(ctx, a, b, color);
+}
+
+/// The two strokes of an arrow's head at `b`, a third of its length (at most 7 mm).
+fn head(ctx: &mut Context, a: State, b: State, color: Color) {
     let d = b - a;
     let len = d.norm();
     if len < 1e-9 {
@@ -155,7 +212,7 @@ fn arrow(ctx: &mut Context, a: State, b: State, color: Color) {
 }
 
 /// A segment cut to the workspace (Liang–Barsky), so nothing is drawn outside the grid.
-fn segment(ctx: &mut Context, a: State, b: State, color: Color) {
+pub(super) fn segment(ctx: &mut Context, a: State, b: State, color: Color) {
     let d = b - a;
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for (p, q) in [
@@ -180,5 +237,80 @@ fn segment(ctx: &mut Context, a: State, b: State, color: Color) {
     if t0 <= t1 {
         let (s, e) = (a + d * t0, a + d * t1);
         ctx.draw(&Line::new(s.x, s.y, e.x, e.y, color));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cells a canvas painting `paint` fills, rendered by ratatui itself.
+    fn filled(area: Rect, b: &Bounds, paint: impl Fn(&mut Context)) -> Vec<(u16, u16)> {
+        let mut buf = Buffer::empty(area);
+        Canvas::default()
+            .marker(Marker::Braille)
+            .x_bounds([b.centre.x - b.half.x, b.centre.x + b.half.x])
+            .y_bounds([b.centre.y - b.half.y, b.centre.y + b.half.y])
+            .paint(|ctx| paint(ctx))
+            .render(area, &mut buf);
+        let mut out = Vec::new();
+        for y in area.top()..area.bottom() {
+            for x in area.left()..area.right() {
+                let s = buf[(x, y)].symbol();
+                if s != " " && s != "\u{2800}" {
+                    out.push((x, y));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_glyph_sits_on_the_cell_of_its_points_dot() {
+        let area = Rect::new(1, 1, 34, 16);
+        let b = Bounds {
+            centre: State::zeros(),
+            half: State::new(H, H),
+        };
+        // The grid's intersections, the corners, and points either side of a cell's middle.
+        for p in [
+            [0.0, 0.0],
+            [35.0, -35.0],
+            [-70.0, 70.0],
+            [70.0, -70.0],
+            [12.3, 4.56],
+            [-3.0, -61.0],
+        ] {
+            let p = State::from(p);
+            let dots = filled(area, &b, |ctx| {
+                ctx.draw(&Points::new(&[(p.x, p.y)], Color::Red))
+            });
+            assert_eq!(dots, vec![cell_of(area, &b, p).unwrap()], "{p:?}");
+        }
+        assert_eq!(cell_of(area, &b, State::new(71.0, 0.0)), None);
+    }
+
+    #[test]
+    fn the_line_target_is_drawn_without_a_jog() {
+        // S2's line r1 = 0 from α = π, whose cosine and sine are not exactly −1 and 0.
+        let view = Workspace {
+            skill: SkillParams::S2,
+            polar: false,
+            pair: None,
+            ideal_arrow: None,
+            paths: Vec::new(),
+            title: "",
+            inset: None,
+        };
+        let area = Rect::new(0, 0, 34, 16);
+        let b = Bounds {
+            centre: State::zeros(),
+            half: State::new(H, H),
+        };
+        let theme = Theme { color: true };
+        let cells = filled(area, &b, |ctx| draw_target(&view, theme, ctx));
+        let columns: std::collections::BTreeSet<u16> = cells.iter().map(|c| c.0).collect();
+        assert_eq!(columns.len(), 1, "one column, top to bottom: {cells:?}");
+        assert_eq!(cells.len(), 16);
     }
 }

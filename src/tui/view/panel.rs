@@ -8,13 +8,15 @@ use crate::study::{Session, Stage};
 
 /// The panel's rows for the session's current stage; `robot_running` while the robot's path is
 /// still being drawn, `live` when a real arm is moving it.
-pub(super) fn rows(s: &Session, robot_running: bool, live: bool) -> Vec<Row> {
+pub(super) fn rows(s: &Session, robot_running: bool, live: bool, magnified: bool) -> Vec<Row> {
     let mut p = Rows::default();
     match s.stage() {
         Stage::Welcome => welcome(&mut p, s),
         Stage::Instructions { phase } => instructions(&mut p, s, phase),
-        Stage::Rating { phase, .. } if s.demonstrating(phase) => show_move(&mut p, s, phase),
-        Stage::Rating { phase, .. } => rate_move(&mut p, s, phase),
+        Stage::Rating { phase, .. } if s.demonstrating(phase) => {
+            show_move(&mut p, s, phase, magnified)
+        }
+        Stage::Rating { phase, .. } => rate_move(&mut p, s, phase, magnified),
         Stage::Feedback { phase, pair } if s.demonstrating(phase) => {
             move_feedback(&mut p, s, phase, pair)
         }
@@ -105,6 +107,19 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
     p.line(Role::Strong, "Press Enter to start.");
 }
 
+/// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots every 7 mm).
+const GRID_WORDS: &str = "Grid lines are 35 mm apart, their dots 7 mm.";
+
+/// The move's length in words; a short one is also shown magnified in a corner.
+fn move_length(u: crate::math::Action, magnified: bool) -> String {
+    let len = u.norm();
+    if magnified {
+        format!("This move is {len:.1} mm long (magnified in the corner).")
+    } else {
+        format!("This move is {len:.1} mm long.")
+    }
+}
+
 /// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
 fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str) {
     p.marked(Role::You, "● ", "where the hand is");
@@ -117,9 +132,13 @@ fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str
     p.blank();
 }
 
-fn show_move(p: &mut Rows, s: &Session, phase: usize) {
+fn show_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
     p.heading("Where should the hand move?");
     legend(p, s, phase, "━▶ ", "the move you show");
+    p.para(format!(
+        "{} {GRID_WORDS}",
+        move_length(s.arrow(), magnified)
+    ));
     p.para("Set the arrow to the move the robot should make from here, then press Enter.");
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
@@ -129,9 +148,13 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize) {
     }
 }
 
-fn rate_move(p: &mut Rows, s: &Session, phase: usize) {
+fn rate_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
     p.heading("How good is this move?");
     legend(p, s, phase, "→ ", "the move it makes");
+    if let Stage::Rating { pair, .. } = s.stage() {
+        let (_, u) = s.protocol().phases[phase].pairs[pair];
+        p.para(format!("{} {GRID_WORDS}", move_length(u, magnified)));
+    }
     p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {

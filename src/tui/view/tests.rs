@@ -317,3 +317,37 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     walk(&mut m, |s| s == Stage::Done);
     assert_eq!(super::session(&m, session(&m)).keys, " Enter or q leave");
 }
+
+#[test]
+fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
+    let mut m = model(Protocol::default_protocol(), Group::Control);
+    // P5's moves cover an eighth of the way back from (50, 50): about 8.8 mm.
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 4, .. }));
+    let v = super::session(&m, session(&m));
+    let (x, u) = v.workspace.pair.unwrap();
+    assert!(u.norm() < SHORT_MOVE_MM, "{}", u.norm());
+    let inset = v.workspace.inset.expect("a short move is magnified");
+    // The state and the arrowhead both inside it.
+    for p in [x, x + u] {
+        let d = p - inset.centre;
+        assert!(d.y.abs() < inset.half_height, "{p:?} in {inset:?}");
+        assert!(
+            d.x.abs() < inset.half_height * INSET_ASPECT,
+            "{p:?} in {inset:?}"
+        );
+    }
+    // The state is up and to the right of the target at the centre: the inset goes top left.
+    assert!(x.x > 0.0 && x.y > 0.0, "{x:?}");
+    assert_eq!(inset.corner, Corner::TopLeft);
+    let words = text(&v.panel).join(" ");
+    assert!(
+        words.contains(&format!("This move is {:.1} mm long (magnified", u.norm())),
+        "{words}"
+    );
+    // A long move: no inset.
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 8, .. }));
+    let v = super::session(&m, session(&m));
+    if v.workspace.pair.unwrap().1.norm() >= SHORT_MOVE_MM {
+        assert_eq!(v.workspace.inset, None);
+    }
+}
