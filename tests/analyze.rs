@@ -252,8 +252,10 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
 
     let plain = analyze(&dir, &["--plain"]);
     let text = String::from_utf8_lossy(&plain.stdout);
-    assert!(text.starts_with("group"), "{text}");
-    assert_eq!(text.lines().count(), 1 + 28 + 4);
+    // The key of the medians, the header, 28 table rows and 4 belief rows.
+    assert!(text.starts_with("# median 1 → 2: before → after"), "{text}");
+    assert!(text.lines().nth(1).unwrap().starts_with("group"), "{text}");
+    assert_eq!(text.lines().count(), 2 + 28 + 4);
 }
 
 #[test]

@@ -49,16 +49,20 @@ pub fn plain(cohort: &Cohort) -> String {
     if phases.is_empty() {
         return String::new();
     }
-    let mut out = format!("{:<9} {:<6}", "group", "weight");
+    // Nine phases in 80 columns: 16 for the row's name, 7 a phase.
+    let mut out = String::from(
+        "median fitted weight (—: phase cannot tell); ideal w_s = w_a = 1, w_p = b = 0\n",
+    );
+    out += &format!("{:<9}{:<7}", "group", "weight");
     for ph in &phases {
-        out += &format!(" {ph:>7}");
+        out += &format!(" {ph:>6}");
     }
-    out += "   (median fitted weight; — where the phase cannot tell it; ideal w_s = w_a = 1, w_p = b = 0)\n";
+    out.push('\n');
     for g in Group::ALL {
         for (j, name) in WEIGHTS.iter().enumerate() {
-            out += &format!("{:<9} {:<6}", g.name(), name);
+            out += &format!("{:<9}{:<7}", g.name(), name);
             for v in curve(cohort, g, j) {
-                out += &v.map_or(format!(" {:>7}", "—"), |v| format!(" {v:>7.2}"));
+                out += &v.map_or(format!(" {:>6}", "—"), |v| format!(" {v:>6.2}"));
             }
             out.push('\n');
         }

@@ -10,6 +10,7 @@ pub mod plots;
 pub mod screen;
 pub mod stats;
 pub mod table;
+pub mod table_text;
 mod write_error;
 
 pub use write_error::WriteError;

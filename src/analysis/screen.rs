@@ -9,7 +9,8 @@ use ratatui::widgets::{Block, Paragraph, Widget};
 
 use super::cohort::Cohort;
 use super::stats::quantile;
-use super::table::{Line, Metric, plain, values};
+use super::table::{Line, Metric, values};
+use super::table_text::fitted;
 use crate::study::Group;
 
 /// A horizontal box plot of one sample on a shared scale `[0, top]`.
@@ -50,7 +51,7 @@ impl Widget for BoxRow<'_> {
 
 /// The table and the box plots as text `width` columns wide.
 pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
-    let table = plain(lines);
+    let table = fitted(lines, width);
     let mut text = String::new();
     text += &format!(
         "{} participants ({} target, {} control); {} records left out\n\n",

@@ -230,46 +230,6 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
     lines
 }
 
-/// The table as aligned text, one line per row.
-pub fn plain(lines: &[Line]) -> String {
-    let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
-    let fmt_p = |v: Option<f64>| {
-        v.map_or("—".to_string(), |v| {
-            if v < 1e-3 {
-                format!("{v:.2e}")
-            } else {
-                format!("{v:.4}")
-            }
-        })
-    };
-    let mut out = format!(
-        "{:<18} {:<20} {:<7} {:>4} {:>11} {:>11} {:>9} {:>9}  {}\n",
-        "group", "comparison", "metric", "n", "median pre", "median post", "change %", "p", "test"
-    );
-    for l in lines {
-        let test = match (l.test.name(), l.method) {
-            (t, Some(m)) => format!("{t} ({})", m.name()),
-            (t, None) => t.to_string(),
-        };
-        out += &format!(
-            "{:<18} {:<20} {:<7} {:>4} {:>11} {:>11} {:>9} {:>9}  {}\n",
-            l.group,
-            l.comparison,
-            l.metric,
-            l.n,
-            fmt(l.median_before),
-            fmt(l.median_after),
-            l.reduction_pct.map_or("—".into(), |r| match -r {
-                c if c.abs() < 0.05 => "0.0".into(),
-                c => format!("{c:+.1}").replace('-', "−"),
-            }),
-            fmt_p(l.p),
-            test
-        );
-    }
-    out
-}
-
 /// Every participant's value of a group's metric at a phase (for the plots).
 pub fn values(cohort: &Cohort, group: Group, phase: &str, m: Metric) -> Vec<f64> {
     cohort

@@ -32,7 +32,7 @@ pub(crate) struct AnalyzeArgs {
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
-    use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table};
+    use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table, table_text};
     let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison. The folder
@@ -71,7 +71,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     lines.extend(beliefs::between_groups(&cohort));
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
-        out!("{}", printable(&table::plain(&lines)));
+        out!("{}", printable(&table_text::plain(&lines)));
     } else {
         out!("{}", printable(&screen::render(&cohort, &lines, width)));
     }
