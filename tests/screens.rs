@@ -133,6 +133,17 @@ fn the_id_screen_with_each_message() {
         run.model.overlay = None;
         snap(name, &mut run.model);
     }
+    // A participant who has finished, typed again.
+    let done = common::complete_session(
+        &Protocol::default_protocol(),
+        "F1",
+        Group::Control,
+        &|_, ideal| ideal.round(),
+    );
+    let store = rewardlab::study::Store::open(&dir).unwrap();
+    store.save(&store.lock("F1").unwrap(), &done).unwrap();
+    let mut run = common::play(&mut ctx, None, "F 1 Enter", (80, 24)).unwrap();
+    snap("id_finished", &mut run.model);
 }
 
 #[test]

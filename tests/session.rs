@@ -93,6 +93,34 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
 }
 
 #[test]
+fn a_scripted_session_and_a_resumed_one_make_records_that_analyze_reads() {
+    let dir = temp("analyzed");
+    let mut ctx = context(&dir, Some(Group::Target));
+    let whole = play(&mut ctx, Some("A1"), &full_run_keys(true), (80, 24)).unwrap();
+    assert_eq!(whole.record.unwrap().status, Status::Complete);
+    // The second sitting stops after P2 (the program ends) and is resumed at P3.
+    let mut ctx = context(&dir, Some(Group::Target));
+    let first = format!(
+        "Enter\n{}{}",
+        phase_keys(false, "Left"),
+        phase_keys(false, "Left")
+    );
+    play(&mut ctx, Some("A2"), &first, (80, 24)).unwrap();
+    // The program ends: its lock goes with it.
+    drop(ctx);
+    let rest: String = (2..9)
+        .map(|phase| phase_keys((2..=6).contains(&phase), "PageDown"))
+        .collect();
+    let mut ctx = context(&dir, None);
+    let resumed = play(&mut ctx, Some("A2"), &rest, (80, 24)).unwrap();
+    assert_eq!(resumed.record.unwrap().status, Status::Complete);
+    let protocol = rewardlab::study::Protocol::default_protocol();
+    let cohort = rewardlab::analysis::cohort::load(&dir, &protocol).unwrap();
+    assert_eq!(cohort.participants.len(), 2, "{:?}", cohort.excluded);
+    assert!(cohort.excluded.is_empty(), "{:?}", cohort.excluded);
+}
+
+#[test]
 fn a_session_resumes_at_the_next_unanswered_pair() {
     let dir = temp("resume");
     let mut ctx = context(&dir, Some(Group::Control));
