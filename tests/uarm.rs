@@ -82,7 +82,7 @@ fn connects_to_v3_without_a_banner_and_uses_its_reach_flag() {
 }
 
 #[test]
-fn follows_a_whole_trajectory_with_at_most_two_outstanding() {
+fn follows_a_whole_trajectory_one_move_at_a_time_on_v4() {
     let emu = start(Options {
         move_time: Duration::from_millis(3),
         ..Options::default()
@@ -95,10 +95,14 @@ fn follows_a_whole_trajectory_with_at_most_two_outstanding() {
     });
     assert_eq!(report.outcome, Outcome::Completed);
     assert_eq!(report.reached, 100);
-    assert_eq!(seen, (1..=100).collect::<Vec<_>>());
+    // Asked while each move is under way too (a prompt stop): the counts rise one by one.
+    seen.dedup();
+    assert_eq!(seen, (0..=100).collect::<Vec<_>>());
     assert_eq!(emu.moves().len(), 100);
+    // V4.10.0 answers the first of two queued moves only when both have arrived (seen on the
+    // vendor's firmware, tests/firmware.rs): one at a time.
     let max = emu.log.lock().unwrap().max_outstanding;
-    assert!((1..=2).contains(&max), "outstanding moves: {max}");
+    assert_eq!(max, 1, "outstanding moves: {max}");
     // The first waypoint (60, 0) maps to robot (200, −60) at Z = 100 (screen-right = −Y).
     assert_eq!(emu.moves()[0], "G0 X200.00 Y-60.00 Z100.00 F200.00");
 }
@@ -140,7 +144,7 @@ fn unreachable_corners_are_refused_before_any_move() {
     let msg = err.to_string();
     assert!(matches!(err, UarmError::Unreachable(_)));
     assert!(
-        msg.contains("(130, 70, 100)") && msg.contains("--uarm-centre"),
+        msg.contains("bottom left (arm X130 Y70 Z100)") && msg.contains("--uarm-centre"),
         "{msg}"
     );
     assert!(emu.moves().is_empty());

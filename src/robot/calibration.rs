@@ -78,8 +78,19 @@ impl Calibration {
 
     /// The four corners of the workspace, in the arm's frame.
     pub fn corners(&self) -> [Point; 4] {
+        self.named_corners().map(|(_, p)| p)
+    }
+
+    /// The corners with their names as the participant's screen shows them.
+    pub fn named_corners(&self) -> [(&'static str, Point); 4] {
         let h = WORKSPACE_HALF;
-        [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(a, b)| self.to_robot(State::new(a, b)))
+        [
+            ("bottom left", -h, -h),
+            ("bottom right", h, -h),
+            ("top right", h, h),
+            ("top left", -h, h),
+        ]
+        .map(|(name, a, b)| (name, self.to_robot(State::new(a, b))))
     }
 }
 

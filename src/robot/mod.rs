@@ -34,7 +34,9 @@ pub trait Robot: Send {
     /// How the record names it (`sim`, `uarm:/dev/ttyACM0`).
     fn name(&self) -> String;
     /// Follows the waypoints (workspace mm) in order. `progress` hears the number reached so
-    /// far and answers whether to go on (false: stop at once).
+    /// far and answers whether to go on (false: stop at once). A live robot also asks it while
+    /// a move is under way (with the same number, at least every 50 ms), so that a stop is
+    /// prompt rather than at the next waypoint.
     fn follow(&mut self, waypoints: &[State], progress: &mut dyn FnMut(usize) -> bool) -> Report;
     /// Whether it moves in real time (the screen then follows its progress, not a timer).
     fn live(&self) -> bool {

@@ -193,10 +193,30 @@ impl<P: Read + Write> Uarm<P> {
         command: &str,
         timeout: Duration,
     ) -> Result<String, UarmError> {
+        let reply = self.wait_reply_until(id, command, timeout, &mut || true)?;
+        Ok(reply.expect("never abandoned"))
+    }
+
+    /// [`Uarm::wait_reply`], asking `keep_waiting` between reads (at least every port timeout,
+    /// 50 ms): `None` as soon as it says no.
+    fn wait_reply_until(
+        &mut self,
+        id: u16,
+        command: &str,
+        timeout: Duration,
+        keep_waiting: &mut dyn FnMut() -> bool,
+    ) -> Result<Option<String>, UarmError> {
         let deadline = Instant::now() + timeout;
         loop {
-            let Some(line) = self.read_line(deadline)? else {
-                return Err(UarmError::Timeout(timeout, command.to_string()));
+            if !keep_waiting() {
+                return Ok(None);
+            }
+            let soon = (Instant::now() + Duration::from_millis(20)).min(deadline);
+            let Some(line) = self.read_line(soon)? else {
+                if Instant::now() >= deadline {
+                    return Err(UarmError::Timeout(timeout, command.to_string()));
+                }
+                continue;
             };
             match gcode::parse_line(&line) {
                 Line::Reply {
@@ -204,7 +224,7 @@ impl<P: Read + Write> Uarm<P> {
                     body,
                 } if got == id => {
                     return match body {
-                        Body::Ok(payload) => Ok(payload),
+                        Body::Ok(payload) => Ok(Some(payload)),
                         Body::Error(code) if code.0 == 24 => Err(UarmError::NoPower),
                         Body::Error(code) => {
                             Err(UarmError::Refused(command.to_string(), code.meaning()))
@@ -229,12 +249,12 @@ impl<P: Read + Write> Uarm<P> {
     /// Checks that the four workspace corners are reachable at the working height.
     pub fn check_reach(&mut self) -> Result<(), UarmError> {
         let mut out = Vec::new();
-        for corner in self.calibration.corners() {
+        for (name, corner) in self.calibration.named_corners() {
             let command = gcode::reachable(corner, self.firmware);
             let payload = self.request(&command, self.timeouts.command)?;
             if gcode::parse_flag(&payload) != Some(true) {
                 out.push(format!(
-                    "({:.0}, {:.0}, {:.0})",
+                    "the workspace's {name} (arm X{:.0} Y{:.0} Z{:.0})",
                     corner.x, corner.y, corner.z
                 ));
             }
@@ -285,16 +305,31 @@ impl<P: Read + Write> Uarm<P> {
                     .to_robot(s.map(|v| v.clamp(-WORKSPACE_HALF, WORKSPACE_HALF)))
             })
             .collect();
+        // V4 answers a move when it has arrived, but with two moves queued the vendor's
+        // V4.10.0 firmware answers the first only when the second has arrived too (seen on the
+        // simulated board): one at a time keeps the progress true and a stop prompt. V3's ok
+        // means "queued", so two keep it moving, as the SDK does.
+        let depth = match self.firmware {
+            Firmware::V4 => 1,
+            Firmware::V3 => 2,
+        };
         let mut outstanding: VecDeque<(u16, String)> = VecDeque::new();
         let (mut sent, mut reached) = (0, 0);
         while reached < targets.len() {
-            while outstanding.len() < 2 && sent < targets.len() {
+            while outstanding.len() < depth && sent < targets.len() {
                 let command = gcode::move_to(targets[sent], self.calibration.speed);
                 outstanding.push_back((self.send(&command)?, command));
                 sent += 1;
             }
             let (id, command) = outstanding.pop_front().expect("one is outstanding");
-            self.wait_reply(id, &command, self.timeouts.motion)?;
+            // A stop is asked for while the arm moves, not only between moves.
+            let timeout = self.timeouts.motion;
+            let replied =
+                self.wait_reply_until(id, &command, timeout, &mut || progress(reached))?;
+            if replied.is_none() {
+                self.stop()?;
+                return Err(UarmError::Stopped);
+            }
             reached += 1;
             if !progress(reached) {
                 self.stop()?;

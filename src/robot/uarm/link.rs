@@ -36,7 +36,7 @@ pub enum UarmError {
     NotUnderstood(String),
     /// Workspace corners out of reach at the working height.
     #[error(
-        "the workspace does not fit the arm's reach: corner(s) {0} cannot be reached; move the workspace (--uarm-centre) or change the height (--uarm-z)"
+        "the workspace does not fit the arm's reach: {0} cannot be reached; move the workspace's centre nearer the arm's base (--uarm-centre X,Y, e.g. 200,0) or change the height (--uarm-z)"
     )]
     Unreachable(String),
     /// The port failed mid-way (USB unplugged).
