@@ -222,12 +222,44 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         assert!(lines.iter().all(|l| l.get(key).is_some()), "{key}");
     }
 
+    // Lines about the learnt policies say on how many phases the learner did not settle, as
+    // the records themselves say (each phase's result, made when the session ran).
+    let unsettled = |group: &str, phase: usize| {
+        Store::reader(&dir)
+            .records()
+            .into_iter()
+            .map(|(_, r)| r.unwrap())
+            .filter(|r| r.group.name() == group)
+            .filter(|r| !r.phases[phase].result.as_ref().unwrap().converged)
+            .count()
+    };
+    for group in ["target", "control"] {
+        let l = lines
+            .iter()
+            .find(|l| {
+                l["group"] == group
+                    && l["metric"] == "armse"
+                    && l["test"] == "wilcoxon"
+                    && l["comparison"].as_str().unwrap().starts_with("h1")
+            })
+            .unwrap();
+        assert_eq!(l["unconverged"]["before"], unsettled(group, 0), "{l}");
+        assert_eq!(l["unconverged"]["after"], unsettled(group, 8), "{l}");
+        assert_eq!(l["unconverged"]["of"], 5);
+    }
+    assert!(
+        lines
+            .iter()
+            .filter(|l| l["metric"] == "ade")
+            .all(|l| l.get("unconverged").is_none())
+    );
+
     let participants = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
     assert!(participants.starts_with("participant,group,phase,skill,metric,value"));
     assert_eq!(
         participants.lines().count(),
-        1 + 10 * 4 * 4,
-        "participants × phases × metrics"
+        1 + 10 * 4 * (4 + 1),
+        "participants × phases × (metrics and whether the learner settled)"
     );
     let demos = std::fs::read_to_string(csv.join("demos.csv")).unwrap();
     assert_eq!(demos.lines().count(), 1 + 10 * 4 * 8);

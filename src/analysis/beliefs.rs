@@ -113,6 +113,7 @@ pub fn between_groups(cohort: &Cohort) -> Vec<Line> {
                 statistic: r.map(|r| r.statistic).filter(|v| v.is_finite()),
                 p: r.map(|r| r.p).filter(|v| v.is_finite()),
                 method: r.map(|r| r.method),
+                unconverged: None,
                 before: t,
                 after: k,
             }

@@ -77,6 +77,9 @@ pub struct PhaseData {
     pub skill: String,
     /// The scores of the phase's result.
     pub scores: crate::math::Scores,
+    /// Whether the learner settled (LSPI before its iteration cap; ridge always): where it did
+    /// not, ARMSE, ATR and regret describe wherever the iteration stopped.
+    pub converged: bool,
     /// Per pair: state, action, ideal reward, given reward.
     pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
     /// Per pair, the error of the answer (`|j̃ − j*|`, or `‖ũ − u*‖` for a demonstration).
@@ -241,6 +244,7 @@ pub fn participant(
             PhaseData {
                 skill: own.phases[i].spec.skill.clone(),
                 scores: result.scores,
+                converged: result.converged,
                 pairs,
                 errors: outcome::errors(record, i),
                 demos,
@@ -289,6 +293,7 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
                 PhaseData {
                     skill: ph.skill.clone(),
                     scores: result.scores,
+                    converged: result.converged,
                     pairs,
                     errors: outcome::errors(r, i),
                     demos,

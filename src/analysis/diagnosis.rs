@@ -34,6 +34,9 @@ pub struct Diagnosis {
     pub r2: Option<f64>,
     /// Rank of the fit's design (4 when every weight is identified).
     pub rank: usize,
+    /// Whether the robot's learner settled on this phase's answers (LSPI before its cap), as the
+    /// record says; absent for a phase without a result.
+    pub learner_converged: Option<bool>,
     /// The weights the phase identifies.
     pub identified: Vec<&'static str>,
     /// Weights it cannot tell apart.
@@ -80,6 +83,7 @@ pub fn diagnose_with(record: &Record, protocol: &Protocol) -> Vec<Diagnosis> {
             residual_sd: f.residual_sd,
             r2: f.r2,
             rank: f.rank,
+            learner_converged: rec.result.as_ref().map(|r| r.converged),
             identified: f.identified,
             confounded: f.confounded,
             reading,
@@ -96,12 +100,22 @@ pub fn plain(rows: &[Diagnosis]) -> String {
         (None, _) => "     —      ".into(),
     };
     let mut out = format!(
-        "{:<22} {:<8} {:<5} {:<4} {:>12} {:>12} {:>12} {:>12} {:>6} {:>5}  reading\n",
-        "participant", "group", "phase", "skill", "w_s", "w_a", "w_p", "b", "resid", "R²"
+        "{:<22} {:<8} {:<5} {:<4} {:>12} {:>12} {:>12} {:>12} {:>6} {:>5} {:<7}  reading\n",
+        "participant",
+        "group",
+        "phase",
+        "skill",
+        "w_s",
+        "w_a",
+        "w_p",
+        "b",
+        "resid",
+        "R²",
+        "settled"
     );
     for r in rows {
         out += &format!(
-            "{:<22} {:<8} {:<5} {:<4} {} {} {} {} {:>6} {:>5}  {}\n",
+            "{:<22} {:<8} {:<5} {:<4} {} {} {} {} {:>6} {:>5} {:<7}  {}\n",
             r.participant,
             r.group,
             r.phase,
@@ -112,6 +126,11 @@ pub fn plain(rows: &[Diagnosis]) -> String {
             v(r.b, r.se["b"]),
             r.residual_sd.map_or("—".into(), |s| format!("{s:.1}")),
             r.r2.map_or("—".into(), |s| format!("{s:.2}")),
+            match r.learner_converged {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "—",
+            },
             r.reading
         );
     }

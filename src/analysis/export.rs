@@ -59,6 +59,17 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                 ])
                 .map_err(&p_fail)?;
             }
+            // Whether the learner settled: 1, or 0 where ARMSE, ATR and regret are wherever
+            // LSPI stopped at its cap.
+            p.write_record([
+                who.id.as_str(),
+                who.group.name(),
+                phase.as_str(),
+                data.skill.as_str(),
+                "converged",
+                if data.converged { "1" } else { "0" },
+            ])
+            .map_err(&p_fail)?;
             for (k, (x, u, ideal, given)) in data.pairs.iter().enumerate() {
                 let row = [
                     who.id.clone(),

@@ -116,9 +116,20 @@ fn trajectories(
     let root = SVGBackend::new(path, (480, 480)).into_drawing_area();
     root.fill(&WHITE).map_err(&fail)?;
     let h = WORKSPACE_HALF;
+    // A path the learner did not settle on is wherever LSPI stopped: the caption says so.
+    let unsettled: Vec<&str> = [&c.before, &c.after]
+        .into_iter()
+        .filter(|ph| who.phases.get(*ph).is_some_and(|d| !d.converged))
+        .map(String::as_str)
+        .collect();
+    let note = if unsettled.is_empty() {
+        String::new()
+    } else {
+        format!(" (unsettled: {})", unsettled.join(", "))
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            format!("{} ({}) — {}", who.id, who.group.name(), c.label()),
+            format!("{} ({}) — {}{note}", who.id, who.group.name(), c.label()),
             ("sans-serif", 16),
         )
         .margin(12)

@@ -124,6 +124,39 @@ pub struct Line {
     pub p: Option<f64>,
     /// How p was computed.
     pub method: Option<Method>,
+    /// ARMSE, ATR and regret lines: how many of the phases behind them the learner did not
+    /// settle on (LSPI at its iteration cap), where their values are wherever it stopped.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unconverged: Option<Unconverged>,
+}
+
+/// Phases behind a line whose learner did not settle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Unconverged {
+    /// Of the phases before.
+    pub before: usize,
+    /// Of the phases after.
+    pub after: usize,
+    /// Phases on each side.
+    pub of: usize,
+}
+
+impl Metric {
+    /// Whether the metric measures the learnt policy (ARMSE, ATR, regret), rather than the
+    /// answers (ADE): only those depend on whether the learner settled.
+    pub fn of_the_policy(self) -> bool {
+        self != Metric::Ade
+    }
+}
+
+/// How many of the people's phases `before` and `after` the learner did not settle on.
+fn unconverged(people: &[&Participant], c: &Comparison) -> Unconverged {
+    let count = |phase: &str| people.iter().filter(|p| !p.phases[phase].converged).count();
+    Unconverged {
+        before: count(&c.before),
+        after: count(&c.after),
+        of: people.len(),
+    }
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -165,6 +198,7 @@ fn line(
         method: result.map(|r| r.method),
         before,
         after,
+        unconverged: None,
     }
 }
 
@@ -187,7 +221,9 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                 let after: Vec<f64> = people.iter().map(|p| m.of(&p.phases[&c.after])).collect();
                 changes.push(after.iter().zip(&before).map(|(a, b)| a - b).collect());
                 let result = wilcoxon(&before, &after);
-                lines.push(line(g.name(), c, m, Test::Wilcoxon, before, after, result));
+                let mut l = line(g.name(), c, m, Test::Wilcoxon, before, after, result);
+                l.unconverged = m.of_the_policy().then(|| unconverged(&people, c));
+                lines.push(l);
                 if m == Metric::Ade {
                     // Each participant's 8 per-pair errors before and after, paired by pair.
                     let pooled = |phase: &str| -> Vec<f64> {
@@ -216,7 +252,7 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
             let result = mann_whitney_u(&changes[0], &changes[1]);
             let control = changes.pop().unwrap_or_default();
             let target = changes.pop().unwrap_or_default();
-            lines.push(line(
+            let mut l = line(
                 "target vs control",
                 c,
                 m,
@@ -224,7 +260,10 @@ pub fn table(cohort: &Cohort) -> Vec<Line> {
                 target,
                 control,
                 result,
-            ));
+            );
+            let everyone: Vec<&Participant> = cohort.participants.iter().collect();
+            l.unconverged = m.of_the_policy().then(|| unconverged(&everyone, c));
+            lines.push(l);
         }
     }
     lines

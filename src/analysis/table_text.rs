@@ -53,19 +53,27 @@ fn untested(l: &Line) -> Option<&'static str> {
     }
 }
 
-/// The test as printed: its name and how p was computed, or why there is none.
+/// The test as printed: its name and how p was computed, or why there is none; then, for a
+/// line about the learnt policies, how many of them the learner did not settle on.
 fn test(l: &Line) -> String {
-    if let Some(why) = untested(l) {
-        return why.to_string();
+    let mut t = test_name(l);
+    if let Some(u) = l.unconverged {
+        t += &format!("; unsettled {}/{} → {}/{}", u.before, u.of, u.after, u.of);
     }
-    match l.method {
-        Some(m) => format!("{} ({})", l.test.name(), m.name()),
-        None => l.test.name().to_string(),
+    t
+}
+
+/// The test's name and how p was computed, or why there is none.
+fn test_name(l: &Line) -> String {
+    match (untested(l), l.method) {
+        (Some(why), _) => why.to_string(),
+        (None, Some(m)) => format!("{} ({})", l.test.name(), m.name()),
+        (None, None) => l.test.name().to_string(),
     }
 }
 
-/// What the two medians of a row are.
-const KEY: &str = "median 1 → 2: before → after; for target vs control, the target's and the control's median change (after − before)";
+/// What the two medians of a row are, and what "unsettled" counts.
+const KEY: &str = "median 1 → 2: before → after; for target vs control, the target's and the control's median change (after − before); unsettled k/n: phases where LSPI reached its iteration cap without settling, before → after";
 
 /// One aligned row per line, with a header and the key of the medians.
 pub fn plain(lines: &[Line]) -> String {
@@ -131,7 +139,7 @@ pub fn fitted(lines: &[Line], width: u16) -> String {
             l.group,
             l.comparison,
             l.metric,
-            test(l)
+            test_name(l)
         );
         let medians = if l.test.between_groups() {
             format!(
@@ -148,6 +156,12 @@ pub fn fitted(lines: &[Line], width: u16) -> String {
             )
         };
         out += &format!("    n {}   {medians}   p {}\n", sizes(l), p_value(l.p));
+        if let Some(u) = l.unconverged {
+            out += &format!(
+                "    LSPI did not settle on {} of {} phases before, {} of {} after\n",
+                u.before, u.of, u.after, u.of
+            );
+        }
     }
     out
 }
@@ -179,6 +193,7 @@ mod tests {
             method: None,
             before,
             after,
+            unconverged: None,
         }
     }
 

@@ -237,6 +237,9 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, running: bool, live: bool) {
             &run.outcome,
         ));
     }
+    if result.is_some_and(|r| r.determined && !r.converged) {
+        p.para("The robot's learning did not settle on one answer from these rewards: it kept changing its mind, so the path it took is partly chance. Rewards that agree with each other help it settle.");
+    }
     if result.is_some_and(|r| !r.determined) {
         p.para("The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.");
     }
