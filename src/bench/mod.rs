@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod core;
 pub mod scale;
 pub mod simulate;
+pub mod stability;
 pub mod tui;
 
 use std::time::{Duration, Instant};

@@ -24,6 +24,22 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
             f.goal
         );
     }
+    outln!(
+        "\nthe learner's answer under a 1e-9 nudge of every reward ({} random 8-pair sets each, plain LSPI):",
+        rewardlab::bench::stability::SETS
+    );
+    for r in rewardlab::bench::stability::stability_rows() {
+        let f = r.figures;
+        outln!(
+            "{} sigma {:>3}: ARMSE moved > 0.1 mm in {:5.1} % of sets; LSPI unsettled in {:5.1} % (of those: curvature sign flips {}, saturated at the cap {})",
+            r.skill,
+            r.sigma,
+            f.moved_pct(),
+            f.unconverged_pct(),
+            f.curvature_flips,
+            f.saturated
+        );
+    }
     outln!("\nhow time and peak memory grow with the work (one run each, as a child process):");
     for s in rewardlab::bench::scale::scale_figures() {
         let rss = s

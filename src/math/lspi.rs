@@ -159,7 +159,15 @@ pub(crate) fn features(r: Vector2<f64>, u: Action) -> Features {
 
 /// Runs LSPI on the pairs of a skill (docs/learner.md, "LSPI", steps 1–4).
 pub fn learn(skill: &Skill, pairs: &[Pair]) -> LspiResult {
-    learn_with(skill, pairs, true)
+    learn_with(skill, pairs, true, None)
+}
+
+/// Every iterate `ω₁, ω₂, …` of plain LSPI on the pairs, up to convergence or the cap (for the
+/// study of iterations that do not settle, `math::stability`).
+pub fn iterates(skill: &Skill, pairs: &[Pair]) -> Vec<Omega> {
+    let mut trace = Vec::with_capacity(MAX_ITERATIONS);
+    learn_with(skill, pairs, false, Some(&mut trace));
+    trace
 }
 
 /// One evaluated iterate: what it learnt and the rank it learnt it with.
@@ -176,7 +184,12 @@ struct Iterate {
 /// values ±50 and 0, so rewards that oscillate between saturated policies do this), every later
 /// iterate repeats too, with the same period, and the one at the iteration cap is known without
 /// computing it. The result is identical to iterating all the way (a test checks it).
-fn learn_with(skill: &Skill, pairs: &[Pair], skip_cycles: bool) -> LspiResult {
+fn learn_with(
+    skill: &Skill,
+    pairs: &[Pair],
+    skip_cycles: bool,
+    mut trace: Option<&mut Vec<Omega>>,
+) -> LspiResult {
     let centre = skill.centre();
     let gamma = skill.gamma();
     let psi: Vec<Features> = pairs
@@ -223,6 +236,9 @@ fn learn_with(skill: &Skill, pairs: &[Pair], skip_cycles: bool) -> LspiResult {
                 Iterate { omega, rank }
             }
         };
+        if let Some(t) = trace.as_deref_mut() {
+            t.push(now.omega);
+        }
         let change = (now.omega - last.omega).norm();
         let converged = change <= CONVERGENCE * now.omega.norm().max(1.0);
         if let (Some(i), false) = (repeat, converged) {

@@ -10,6 +10,7 @@ pub mod quantile;
 pub mod ridge;
 pub mod rollout;
 pub mod skill;
+pub mod stability;
 
 use nalgebra::Vector2;
 

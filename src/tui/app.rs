@@ -244,11 +244,15 @@ pub fn draw<B: Backend>(terminal: &mut Terminal<B>, model: &mut Model) -> io::Re
 where
     B::Error: Send + Sync + 'static,
 {
-    // Kept for mapping mouse clicks onto what is drawn; drawing itself only reads the model.
-    let size = terminal.size().map_err(io::Error::other)?;
-    model.size = (size.width, size.height);
     terminal
-        .draw(|f| ui::render(model, f))
+        .draw(|f| {
+            // The frame's area is the size ratatui has just read (and resized to), kept for
+            // mapping mouse clicks and for the too-small rule; drawing itself only reads the
+            // model. (Asking the backend again would cost a second query of the terminal, and
+            // without a terminal crossterm answers it by running `tput`.)
+            model.size = (f.area().width, f.area().height);
+            ui::render(model, f)
+        })
         .map(|_| ())
         .map_err(io::Error::other)
 }

@@ -51,8 +51,8 @@ fn skipping_a_cycle_gives_exactly_what_iterating_to_the_cap_gives() {
                 }
             })
             .collect();
-        let fast = learn_with(&skill, &pairs, true);
-        let full = learn_with(&skill, &pairs, false);
+        let fast = learn_with(&skill, &pairs, true, None);
+        let full = learn_with(&skill, &pairs, false, None);
         assert_eq!(fast, full);
         skipped += usize::from(!fast.converged);
     }

@@ -1,0 +1,138 @@
+//! How far the learner's answer is a function of the rewards: the nudge experiment (every reward
+//! of a set moved by 1e−9, the answer's ARMSE compared) and what the unsettled iterations do
+//! (docs/learner.md, "When LSPI does not settle").
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::lspi::{self, Omega};
+use super::rollout::random_starts;
+use super::{Action, Pair, Skill, State, evaluate, learn};
+
+/// The nudge added to every reward.
+pub const NUDGE: f64 = 1e-9;
+/// An ARMSE that moves by more than this (mm) under the nudge is an accident of rounding.
+pub const MOVED_MM: f64 = 0.1;
+
+/// What the experiment found over a number of random sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NudgeFigures {
+    /// Sets tried.
+    pub sets: usize,
+    /// Sets whose ARMSE moved by more than [`MOVED_MM`].
+    pub moved: usize,
+    /// Sets on which plain LSPI reached its iteration cap (unnudged).
+    pub unconverged: usize,
+    /// Of the unconverged: an action axis's curvature (`ω₃` or `ω₄`) changed sign in the last
+    /// half of the iterations, so the greedy policy jumped between a gain and the box's edge.
+    pub curvature_flips: usize,
+    /// Of the unconverged: the last policy saturates an axis (bang-bang ±50).
+    pub saturated: usize,
+}
+
+impl NudgeFigures {
+    /// The share of sets whose ARMSE moved, in percent.
+    pub fn moved_pct(&self) -> f64 {
+        100.0 * self.moved as f64 / self.sets.max(1) as f64
+    }
+    /// The share of sets plain LSPI did not settle on, in percent.
+    pub fn unconverged_pct(&self) -> f64 {
+        100.0 * self.unconverged as f64 / self.sets.max(1) as f64
+    }
+}
+
+/// Eight pairs drawn as the paper draws P1 (states and actions uniform in ±35 mm), rewarded
+/// with the ideal reward plus Gaussian noise σ.
+pub fn noisy_set(skill: &Skill, sigma: f64, rng: &mut ChaCha8Rng) -> Vec<Pair> {
+    let noise = Normal::new(0.0, sigma).expect("σ ≥ 0");
+    (0..8)
+        .map(|_| {
+            let mut c = || rng.random_range(-35.0..=35.0);
+            let (state, action) = (State::new(c(), c()), Action::new(c(), c()));
+            Pair {
+                state,
+                action,
+                reward: skill.reward(state, action) + noise.sample(rng),
+            }
+        })
+        .collect()
+}
+
+/// The experiment on `sets` random sets of noise σ from `seed`, with `learner` (plain LSPI is
+/// [`learn`]): each set learnt as given and with every reward nudged, ARMSE compared.
+pub fn nudge(
+    skill: &Skill,
+    sigma: f64,
+    sets: usize,
+    seed: u64,
+    learner: &dyn Fn(&Skill, &[Pair]) -> lspi::LspiResult,
+) -> NudgeFigures {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let starts = random_starts(&mut ChaCha8Rng::seed_from_u64(seed ^ 0x57a), 100);
+    let mut f = NudgeFigures {
+        sets,
+        ..NudgeFigures::default()
+    };
+    for _ in 0..sets {
+        let pairs = noisy_set(skill, sigma, &mut rng);
+        let nudged: Vec<Pair> = pairs
+            .iter()
+            .map(|p| Pair {
+                reward: p.reward + NUDGE,
+                ..*p
+            })
+            .collect();
+        let (a, b) = (learner(skill, &pairs), learner(skill, &nudged));
+        let armse = |r: &lspi::LspiResult| evaluate(skill, &[], &r.policy, &starts).scores.armse;
+        if (armse(&a) - armse(&b)).abs() > MOVED_MM {
+            f.moved += 1;
+        }
+        let plain = learn(skill, &pairs);
+        if !plain.converged {
+            f.unconverged += 1;
+            let trace = lspi::iterates(skill, &pairs);
+            if curvature_flips(&trace[trace.len() / 2..]) {
+                f.curvature_flips += 1;
+            }
+            if !plain.policy.concave() {
+                f.saturated += 1;
+            }
+        }
+    }
+    f
+}
+
+/// Whether an action axis's curvature changes sign along the iterates.
+fn curvature_flips(iterates: &[Omega]) -> bool {
+    [2, 3].iter().any(|&i| {
+        iterates
+            .windows(2)
+            .any(|w| (w[0][i] < 0.0) != (w[1][i] < 0.0))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SkillParams;
+
+    #[test]
+    fn ideal_rewards_neither_move_nor_fail_to_settle() {
+        let skill = SkillParams::S1.validate().unwrap();
+        let f = nudge(&skill, 0.0, 20, 3, &learn);
+        assert_eq!(f.unconverged, 0, "{f:?}");
+        assert_eq!(f.moved, 0, "{f:?}");
+    }
+
+    #[test]
+    fn a_sign_change_of_either_curvature_is_a_flip() {
+        let mut a = Omega::zeros();
+        a[2] = -1.0;
+        a[3] = -1.0;
+        let mut b = a;
+        assert!(!curvature_flips(&[a, b]));
+        b[3] = 0.5;
+        assert!(curvature_flips(&[a, b]));
+    }
+}
