@@ -191,19 +191,7 @@ fn learn_with(
     mut trace: Option<&mut Vec<Omega>>,
 ) -> LspiResult {
     let centre = skill.centre();
-    let gamma = skill.gamma();
-    let psi: Vec<Features> = pairs
-        .iter()
-        .map(|p| features(p.state - centre, p.action))
-        .collect();
-    let b: Features = psi
-        .iter()
-        .zip(pairs)
-        .map(|(f, p)| f * p.reward)
-        .fold(Features::zeros(), |acc, v| acc + v);
-
-    // A = Σ ψ ψᵀ − γ Σ ψ ψ'ᵀ: the first sum does not change between iterations.
-    let a_fixed: SMatrix<f64, 8, 8> = psi.iter().map(|f| f * f.transpose()).sum();
+    let system = Lstdq::new(skill, pairs);
     let mut policy = Policy::zero(centre);
     let mut last = Iterate {
         omega: Omega::zeros(),
@@ -213,10 +201,7 @@ fn learn_with(
     let mut seen_actions: Vec<Action> = Vec::new();
     let mut seen: Vec<Iterate> = Vec::new();
     for iterations in 1..=MAX_ITERATIONS {
-        let actions: Vec<Action> = pairs
-            .iter()
-            .map(|p| policy.act(p.state + p.action))
-            .collect();
+        let actions: Vec<Action> = system.next.iter().map(|&x| policy.act(x)).collect();
         let repeat = skip_cycles
             .then(|| {
                 seen_actions
@@ -226,15 +211,7 @@ fn learn_with(
             .flatten();
         let now = match repeat {
             Some(i) => seen[i],
-            None => {
-                let mut a = a_fixed;
-                for ((f, p), u) in psi.iter().zip(pairs).zip(&actions) {
-                    let f_next = features(p.state + p.action - centre, *u);
-                    a -= f * (f_next * gamma).transpose();
-                }
-                let (omega, rank) = pseudo_solve(a, &b);
-                Iterate { omega, rank }
-            }
+            None => system.evaluate(&actions),
         };
         if let Some(t) = trace.as_deref_mut() {
             t.push(now.omega);
@@ -257,6 +234,53 @@ fn learn_with(
         policy = Policy::greedy(centre, &now.omega);
     }
     unreachable!("the loop returns by its last iteration")
+}
+
+/// The LSTDQ system of a set of pairs: what does not change between policy evaluations.
+struct Lstdq {
+    centre: Vector2<f64>,
+    gamma: f64,
+    psi: Vec<Features>,
+    b: Features,
+    /// `Σ ψ ψᵀ`.
+    a_fixed: SMatrix<f64, 8, 8>,
+    /// The pairs' next states `x + u`.
+    next: Vec<State>,
+}
+
+impl Lstdq {
+    fn new(skill: &Skill, pairs: &[Pair]) -> Lstdq {
+        let centre = skill.centre();
+        let psi: Vec<Features> = pairs
+            .iter()
+            .map(|p| features(p.state - centre, p.action))
+            .collect();
+        let b = psi
+            .iter()
+            .zip(pairs)
+            .map(|(f, p)| f * p.reward)
+            .fold(Features::zeros(), |acc, v| acc + v);
+        Lstdq {
+            centre,
+            gamma: skill.gamma(),
+            a_fixed: psi.iter().map(|f| f * f.transpose()).sum(),
+            b,
+            psi,
+            next: pairs.iter().map(|p| p.state + p.action).collect(),
+        }
+    }
+
+    /// Evaluates the policy that takes `actions` at the next states:
+    /// `A = Σ ψ ψᵀ − γ Σ ψ ψ'ᵀ`, `ω = A⁺ b`.
+    fn evaluate(&self, actions: &[Action]) -> Iterate {
+        let mut a = self.a_fixed;
+        for ((f, x), u) in self.psi.iter().zip(&self.next).zip(actions) {
+            let f_next = features(x - self.centre, *u);
+            a -= f * (f_next * self.gamma).transpose();
+        }
+        let (omega, rank) = pseudo_solve(a, &self.b);
+        Iterate { omega, rank }
+    }
 }
 
 fn finish(centre: Vector2<f64>, it: Iterate, iterations: usize, converged: bool) -> LspiResult {
