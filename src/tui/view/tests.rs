@@ -351,3 +351,33 @@ fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
         assert_eq!(v.workspace.inset, None);
     }
 }
+
+#[test]
+fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
+    // Rewards ±k off the ideal, alternating by pair, until one set leaves LSPI unsettled.
+    for k in 1..40 {
+        let mut m = model(Protocol::default_protocol(), Group::Control);
+        walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+        for t in 0..8u64 {
+            let Stage::Rating { phase, pair } = session(&m).stage() else {
+                unreachable!()
+            };
+            let ideal = session(&m).record().phases[phase].pairs[pair].ideal_reward;
+            let off = if pair % 2 == 0 { k as f64 } else { -(k as f64) };
+            m.input(
+                Input::Slide(Slide::To((ideal + off).round().clamp(-100.0, 0.0))),
+                t,
+            );
+            m.input(Input::Confirm, t);
+        }
+        let result = session(&m).record().phases[0].result.clone().unwrap();
+        if result.converged || !result.determined {
+            continue;
+        }
+        m.animation = None;
+        let words = text(&super::session(&m, session(&m)).panel).join(" ");
+        assert!(words.contains("did not settle"), "{words}");
+        return;
+    }
+    panic!("no reward pattern left the learner unsettled");
+}
