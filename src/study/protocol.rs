@@ -39,60 +39,6 @@ pub const MAX_SLIDER: f64 = 1e6;
 /// Largest ridge λ, mm².
 pub const MAX_RIDGE_LAMBDA: f64 = 1e6;
 
-/// How a phase is taught.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TeachMode {
-    /// The participant rewards the action shown (the paper's mode; LSPI learns).
-    #[default]
-    Rewards,
-    /// The participant demonstrates the action for the state shown (ridge regression learns).
-    Actions,
-}
-
-/// The two groups of the between-subjects design.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Group {
-    /// Guided: sees the ideal reward in training phases.
-    Target,
-    /// Not guided: same pairs, no ideal reward.
-    Control,
-}
-
-impl Group {
-    /// Both groups, in the order block randomisation lists them.
-    pub const ALL: [Group; 2] = [Group::Target, Group::Control];
-
-    /// The group's name as written in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Group::Target => "target",
-            Group::Control => "control",
-        }
-    }
-}
-
-/// Whether a phase measures the participant or trains them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PhaseKind {
-    /// A test phase (no guidance in the default protocol).
-    Test,
-    /// A training phase.
-    Training,
-}
-
-/// Which rated pairs the learner learns from at the end of a phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum LearnFrom {
-    /// The phase's own pairs.
-    Phase,
-    /// Every training pair rated so far, this phase's included.
-    Training,
-}
-
 /// One phase as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -128,24 +74,6 @@ pub struct PhaseSpec {
     /// (targeted feedback; reward phases only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub targeted_feedback: Vec<Group>,
-}
-
-/// When a guided phase shows the ideal reward (or move).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShowIdeal {
-    /// Once the answer is confirmed, beside it, with the difference in words: feedback, as the
-    /// paper's blue bar is. The participant cannot copy it.
-    #[default]
-    After,
-    /// Beside the slider while answering: a worked example.
-    Before,
-}
-
-impl ShowIdeal {
-    fn is_after(&self) -> bool {
-        *self == ShowIdeal::After
-    }
 }
 
 fn is_rewards(m: &TeachMode) -> bool {
@@ -274,37 +202,6 @@ fn bad(field: impl Into<String>, message: impl Into<String>) -> ProtocolError {
     }
 }
 
-/// Why `--protocol` could not be loaded.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadError {
-    /// A built-in protocol failed its own check (a defect of the program).
-    #[error("built-in protocol {name}: {cause}")]
-    BuiltIn {
-        /// Its name.
-        name: &'static str,
-        /// What is wrong.
-        cause: ProtocolError,
-    },
-    /// Neither a built-in name nor a readable file.
-    #[error("cannot read protocol file {path}: {cause} (built-in protocols: {built_in})")]
-    Unreadable {
-        /// The name given.
-        path: String,
-        /// Why it cannot be read.
-        cause: crate::safe_file::ReadError,
-        /// The built-in names, for the person who meant one of them.
-        built_in: String,
-    },
-    /// The file is not a valid protocol.
-    #[error("protocol file {path}: {cause}")]
-    Invalid {
-        /// The name given.
-        path: String,
-        /// What is wrong, and where.
-        cause: ProtocolError,
-    },
-}
-
 impl Protocol {
     /// The default protocol.
     pub fn default_protocol() -> Protocol {
@@ -418,29 +315,6 @@ impl Protocol {
             starts,
         })
     }
-
-    /// Loads a built-in protocol by name, or else a protocol file.
-    pub fn load(name_or_path: &str) -> Result<Protocol, LoadError> {
-        if let Some((name, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
-            return Protocol::parse(text).map_err(|cause| LoadError::BuiltIn { name, cause });
-        }
-        let path = std::path::Path::new(name_or_path);
-        let text = crate::safe_file::read_text(path, crate::safe_file::MAX_INPUT_BYTES).map_err(
-            |cause| LoadError::Unreadable {
-                path: name_or_path.to_string(),
-                cause,
-                built_in: BUILT_IN
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            },
-        )?;
-        Protocol::parse(&text).map_err(|cause| LoadError::Invalid {
-            path: name_or_path.to_string(),
-            cause,
-        })
-    }
 }
 
 fn check_slider(s: &SliderSpec) -> Result<(), ProtocolError> {
@@ -460,7 +334,13 @@ fn check_slider(s: &SliderSpec) -> Result<(), ProtocolError> {
     Ok(())
 }
 
+mod kinds;
+mod load;
 mod pairs;
+
+pub use kinds::{Group, LearnFrom, PhaseKind, ShowIdeal, TeachMode};
+
+pub use load::LoadError;
 
 pub use pairs::{PairSource, PairSpec};
 use pairs::{build_pairs, check_pair};

@@ -1,0 +1,60 @@
+//! Loading `--protocol`: a built-in protocol by name, or a protocol file, read safely and
+//! validated, with what went wrong said in terms of the name given.
+
+use super::{BUILT_IN, Protocol, ProtocolError};
+
+/// Why `--protocol` could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// A built-in protocol failed its own check (a defect of the program).
+    #[error("built-in protocol {name}: {cause}")]
+    BuiltIn {
+        /// Its name.
+        name: &'static str,
+        /// What is wrong.
+        cause: ProtocolError,
+    },
+    /// Neither a built-in name nor a readable file.
+    #[error("cannot read protocol file {path}: {cause} (built-in protocols: {built_in})")]
+    Unreadable {
+        /// The name given.
+        path: String,
+        /// Why it cannot be read.
+        cause: crate::safe_file::ReadError,
+        /// The built-in names, for the person who meant one of them.
+        built_in: String,
+    },
+    /// The file is not a valid protocol.
+    #[error("protocol file {path}: {cause}")]
+    Invalid {
+        /// The name given.
+        path: String,
+        /// What is wrong, and where.
+        cause: ProtocolError,
+    },
+}
+
+impl Protocol {
+    /// Loads a built-in protocol by name, or else a protocol file.
+    pub fn load(name_or_path: &str) -> Result<Protocol, LoadError> {
+        if let Some((name, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
+            return Protocol::parse(text).map_err(|cause| LoadError::BuiltIn { name, cause });
+        }
+        let path = std::path::Path::new(name_or_path);
+        let text = crate::safe_file::read_text(path, crate::safe_file::MAX_INPUT_BYTES).map_err(
+            |cause| LoadError::Unreadable {
+                path: name_or_path.to_string(),
+                cause,
+                built_in: BUILT_IN
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            },
+        )?;
+        Protocol::parse(&text).map_err(|cause| LoadError::Invalid {
+            path: name_or_path.to_string(),
+            cause,
+        })
+    }
+}
