@@ -13,6 +13,7 @@ use rewardlab::study::protocol::{Group, Protocol};
 use rewardlab::study::record::{Assignment, RobotOutcome};
 use rewardlab::study::{Input, Session, Slide, Stage};
 use rewardlab::tui::app;
+use rewardlab::tui::drive::walk;
 use rewardlab::tui::update::{Model, Overlay, Screen};
 
 /// The screen as text, then its styled runs.
@@ -63,36 +64,6 @@ fn model(protocol: Protocol, group: Group, instant: bool) -> Model {
 
 fn session(m: &Model) -> &Session {
     m.session().unwrap()
-}
-
-/// Answers carefully (the ideal reward, rounded; the ideal move) until `until` holds; the
-/// robot's runs complete.
-fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
-    for t in 1..10_000 {
-        let s = session(m);
-        let stage = s.stage();
-        if until(stage) {
-            return;
-        }
-        match stage {
-            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
-                let u = s.record().phases[phase].pairs[pair].ideal_action.unwrap();
-                m.input(Input::Point(Action::from(u)), t);
-            }
-            Stage::Rating { phase, pair } => {
-                let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
-                m.input(Input::Slide(Slide::To(r)), t);
-            }
-            Stage::Learnt { .. } => {
-                robot_done(m, RobotOutcome::Completed, usize::MAX);
-            }
-            Stage::Done => panic!("the session ended first"),
-            _ => {}
-        }
-        m.input(Input::Confirm, t);
-        m.animation = None;
-    }
-    panic!("never reached");
 }
 
 /// The robot's report, as the loop hands it over.

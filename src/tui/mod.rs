@@ -3,6 +3,7 @@
 
 pub mod app;
 pub mod command;
+pub mod drive;
 pub mod hints;
 pub mod keymap;
 pub mod layout;

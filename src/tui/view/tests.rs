@@ -3,8 +3,9 @@
 
 use super::*;
 use crate::study::protocol::{Group, Protocol};
-use crate::study::record::{Assignment, RobotOutcome};
+use crate::study::record::Assignment;
 use crate::study::{Input, Slide};
+use crate::tui::drive::walk;
 use crate::tui::update::Screen;
 
 fn model(protocol: Protocol, group: Group) -> Model {
@@ -14,39 +15,6 @@ fn model(protocol: Protocol, group: Group) -> Model {
 
 fn session(m: &Model) -> &Session {
     m.session().expect("a session")
-}
-
-/// Answers as a careful participant would (the ideal reward, rounded; the ideal move) until
-/// `until` holds of the stage.
-fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
-    for t in 1..10_000 {
-        let s = session(m);
-        let stage = s.stage();
-        if until(stage) {
-            return;
-        }
-        match stage {
-            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
-                let u = s.record().phases[phase].pairs[pair].ideal_action.unwrap();
-                m.input(Input::Point(Action::from(u)), t);
-            }
-            Stage::Rating { phase, pair } => {
-                let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
-                m.input(Input::Slide(Slide::To(r)), t);
-            }
-            Stage::Learnt { .. } => {
-                let done = Input::RobotDone {
-                    reached: 1,
-                    outcome: RobotOutcome::Completed,
-                };
-                m.input(done, t);
-            }
-            Stage::Done => panic!("the session ended before the stage asked for"),
-            _ => {}
-        }
-        m.input(Input::Confirm, t);
-    }
-    panic!("the stage asked for never came");
 }
 
 fn text(rows: &[Row]) -> Vec<String> {

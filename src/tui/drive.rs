@@ -1,0 +1,48 @@
+//! A model driven by a careful participant, for tests and benches: the ideal reward (rounded to
+//! the slider's steps) or the ideal move for every pair, Enter everywhere, the robot's runs
+//! completed. Each input goes through the model, as keys would.
+
+use super::update::Model;
+use crate::math::Action;
+use crate::study::record::RobotOutcome;
+use crate::study::{Input, Session, Slide, Stage};
+
+/// Answers until `until` holds of the stage. Panics if the session ends first (a test's
+/// mistake), or after 10,000 inputs.
+pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
+    for t in 1..10_000 {
+        let s: &Session = m.session().expect("a session is open");
+        let stage = s.stage();
+        if until(stage) {
+            return;
+        }
+        match stage {
+            Stage::Rating { phase, pair } if s.demonstrating(phase) => {
+                let u = s.record().phases[phase].pairs[pair]
+                    .ideal_action
+                    .expect("an action phase records the ideal move");
+                m.input(Input::Point(Action::from(u)), t);
+            }
+            Stage::Rating { phase, pair } => {
+                let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
+                m.input(Input::Slide(Slide::To(r)), t);
+            }
+            Stage::Learnt { .. } => {
+                let reached = m.animation.as_ref().map_or(0, |a| a.waypoints.len());
+                let done = Input::RobotDone {
+                    reached,
+                    outcome: RobotOutcome::Completed,
+                };
+                m.input(done, t);
+                // Leaving the robot's screen ends its drawing, as Enter does on a terminal.
+                m.input(Input::Confirm, t);
+                m.animation = None;
+                continue;
+            }
+            Stage::Done => panic!("the session ended before the stage asked for"),
+            _ => {}
+        }
+        m.input(Input::Confirm, t);
+    }
+    panic!("the stage asked for never came");
+}
