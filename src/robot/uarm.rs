@@ -1,5 +1,5 @@
 //! The uArm Swift Pro over USB serial: connecting (readiness, firmware style, power), checking
-//! reach, and following a trajectory as waypoints with at most two commands outstanding, with
+//! reach, and following a trajectory as waypoints (one move outstanding on V4, two on V3), with
 //! every fault turned into a plain message. Generic over the port, so tests run it on a pty.
 
 use std::collections::VecDeque;
@@ -291,7 +291,7 @@ impl<P: Read + Write> Uarm<P> {
     }
 
     /// Sends the waypoints (each clamped to the workspace, so a run-away policy cannot drive the
-    /// arm into the table or its base) with at most two commands outstanding, as the SDK does.
+    /// arm into the table or its base), one move outstanding on V4 and two on V3 (see below).
     /// Returns how many were reached.
     fn stream(
         &mut self,
