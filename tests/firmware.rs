@@ -233,6 +233,59 @@ fn the_board_unplugged_mid_run_is_a_fault_not_a_hang() {
 }
 
 #[test]
+fn the_board_unplugged_during_a_session_is_the_fault_screen_and_the_session_resumes() {
+    let dir = common::Temp::new();
+    let log = dir.join("uart.log");
+    let Some(board) = Board::start(&["-l", log.to_str().unwrap()], 300) else {
+        return;
+    };
+    let arm = connect(&board, Calibration::default());
+    let mut ctx = common::context(&dir, Some(rewardlab::study::Group::Control));
+    ctx.arm.replace(Box::new(arm));
+    // Pull the plug once the robot's run of P1 is under way (its third move sent).
+    let board = Arc::new(Mutex::new(board));
+    let unplugger = Arc::clone(&board);
+    let watcher = std::thread::spawn(move || {
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while Instant::now() < deadline {
+            let sent = std::fs::read_to_string(&log).unwrap_or_default();
+            if sent.lines().filter(|l| l.contains("G0 X")).count() >= 3 {
+                unplugger.lock().unwrap().unplug();
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        false
+    });
+    let p1 = "Enter Enter Enter Enter Enter Enter Enter Enter Enter Enter";
+    let run = common::play(&mut ctx, Some("UP1"), p1, (80, 24)).unwrap();
+    assert!(watcher.join().unwrap(), "the run never got under way");
+    assert!(run.screen.contains("fault"), "{}", run.screen);
+    let record = run.record.unwrap();
+    let robot = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert!(
+        robot.outcome.to_string().starts_with("fault: "),
+        "{}",
+        robot.outcome
+    );
+    assert!(robot.reached < robot.planned.len(), "{robot:?}");
+    // Every answer is on disk, and the session resumes (with the simulated robot) at P2.
+    drop(ctx);
+    let saved: rewardlab::study::Record =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("UP1.json")).unwrap()).unwrap();
+    assert!(saved.phases[0].pairs.iter().all(|p| p.reward.is_some()));
+    let mut ctx = common::context(&dir, None);
+    let resumed = common::play(&mut ctx, Some("UP1"), "", (80, 24)).unwrap();
+    assert!(resumed.screen.contains("P2"), "{}", resumed.screen);
+}
+
+#[test]
 fn a_corner_out_of_reach_is_named_with_what_to_change() {
     let Some(board) = Board::start(&[], 120) else {
         return;
