@@ -36,6 +36,9 @@ enum Command {
         /// The input file, or `-` for standard input.
         #[arg(default_value = "-")]
         input: PathBuf,
+        /// The reward learner.
+        #[arg(long, value_enum, default_value = "lspi")]
+        learner: cli::LearnerArg,
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
@@ -57,7 +60,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Some(Command::Eval { input }) => eval(&input),
+        Some(Command::Eval { input, learner }) => eval(&input, learner.into()),
         Some(Command::Bench) => bench(),
         Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Simulate(args)) => simulate(&args),

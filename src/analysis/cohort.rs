@@ -2,6 +2,7 @@
 //! each one's test phases measure (recomputed from the recorded pairs and rewards with the core,
 //! so that a record is its own evidence), and which phases the study compares.
 
+use crate::math::RewardLearner;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -132,6 +133,15 @@ pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, NotAFolder> {
 /// checked and reduced to what the analysis needs by one of the processor's cores, then
 /// dropped, so memory grows with the participants' measures, not with their records.
 pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, NotAFolder> {
+    load_all_with(dir, protocols, RewardLearner::Lspi)
+}
+
+/// [`load_all`], the reward phases' metrics recomputed with `learner`.
+pub fn load_all_with(
+    dir: &Path,
+    protocols: &[&Protocol],
+    learner: RewardLearner,
+) -> Result<Vec<Cohort>, NotAFolder> {
     if !dir.is_dir() {
         return Err(NotAFolder(dir.to_path_buf()));
     }
@@ -147,7 +157,7 @@ pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, NotA
             .iter()
             .zip(&comparisons)
             .map(|(p, c)| match &record {
-                Ok(r) => participant(r, p, c),
+                Ok(r) => participant(r, p, c, learner),
                 Err(e) => Err(e.clone()),
             })
             .collect();
@@ -204,6 +214,7 @@ pub fn participant(
     record: &Record,
     protocol: &Protocol,
     comparisons: &[Comparison],
+    learner: RewardLearner,
 ) -> Result<Participant, Exclusion> {
     if record.status != Status::Complete {
         let done = record.phases.iter().filter(|p| p.result.is_some()).count();
@@ -235,7 +246,7 @@ pub fn participant(
         if !record.phases[i].pairs.iter().all(|p| p.answered()) {
             return Err(Exclusion::Phase(format!("{id} has unanswered pairs")));
         }
-        let (result, _) = outcome::learn_phase(&own, record, i);
+        let (result, _) = outcome::learn_phase_with(&own, record, i, learner);
         let (trajectory, ideal) = outcome::trajectories(&own, i, &result);
         let policy = outcome::policy(&own, i, &result);
         let (pairs, demos) = answers(&record.phases[i]);

@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{Figure, Measure, median_of};
 use crate::eval;
+use crate::math::RewardLearner;
 
 /// A P1-style dataset with noisy rewards, as one `eval` JSON line.
 pub(super) fn dataset_line(rng: &mut ChaCha8Rng) -> String {
@@ -45,13 +46,14 @@ pub fn core_figures() -> Vec<Figure> {
             p.reward = d.skill.reward(p.state, p.action);
         }
     }
-    let phase = |data: &[eval::Dataset]| {
+    let phase_with = |data: &[eval::Dataset], learner: RewardLearner| {
         let mut k = 0;
         median_of(4001, || {
             k = (k + 1) % data.len();
-            black_box(eval::evaluate(black_box(&data[k])));
+            black_box(eval::evaluate_with(black_box(&data[k]), learner));
         })
     };
+    let phase = |data: &[eval::Dataset]| phase_with(data, RewardLearner::Lspi);
     let text = lines.join("\n");
     let jsonl = median_of(7, || {
         black_box(eval::run(text.as_bytes(), &mut std::io::sink(), &mut |_| {}).unwrap());
@@ -68,6 +70,12 @@ pub fn core_figures() -> Vec<Figure> {
             value: Measure::Time(phase(&noisy)),
             samples: 4001,
             goal: Measure::Time(Duration::from_micros(50)),
+        },
+        Figure {
+            name: "one phase, the same noisy rewards, lspi-early (the issue's bound: 100 µs)",
+            value: Measure::Time(phase_with(&noisy, RewardLearner::LspiEarly)),
+            samples: 4001,
+            goal: Measure::Time(Duration::from_micros(100)),
         },
         Figure {
             name: "10,000 JSON Lines datasets through eval (parse, learn, measure, print)",

@@ -29,6 +29,9 @@ pub(crate) struct AnalyzeArgs {
     /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
     #[arg(long, value_name = "DIR")]
     pub(crate) svg: Option<PathBuf>,
+    /// The reward learner the metrics are recomputed with.
+    #[arg(long, value_enum, default_value = "lspi")]
+    pub(crate) learner: super::LearnerArg,
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
@@ -42,7 +45,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         .transpose()?;
     let mut wanted = vec![&protocol];
     wanted.extend(other.as_ref());
-    let mut cohorts = cohort::load_all(&args.dir, &wanted)?;
+    let mut cohorts = cohort::load_all_with(&args.dir, &wanted, args.learner.into())?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {

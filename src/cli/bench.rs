@@ -25,13 +25,14 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
         );
     }
     outln!(
-        "\nthe learner's answer under a 1e-9 nudge of every reward ({} random 8-pair sets each, plain LSPI):",
+        "\nthe learner's answer under a 1e-9 nudge of every reward ({} random 8-pair sets each):",
         rewardlab::bench::stability::SETS
     );
     for r in rewardlab::bench::stability::stability_rows() {
         let f = r.figures;
         outln!(
-            "{} sigma {:>3}: ARMSE moved > 0.1 mm in {:5.1} % of sets; LSPI unsettled in {:5.1} % (of those: curvature sign flips {}, saturated at the cap {})",
+            "{:<10} {} sigma {:>3}: ARMSE moved > 0.1 mm in {:5.1} % of sets; LSPI unsettled in {:5.1} % (of those: curvature sign flips {}, saturated at the cap {})",
+            r.learner.name(),
             r.skill,
             r.sigma,
             f.moved_pct(),

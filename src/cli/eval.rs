@@ -6,9 +6,10 @@ use std::path::Path;
 
 use anyhow::{Context as _, bail};
 use rewardlab::eval::{LineError, RunError};
+use rewardlab::math::RewardLearner;
 use rewardlab::text::printable;
 
-pub(crate) fn eval(input: &Path) -> anyhow::Result<Status> {
+pub(crate) fn eval(input: &Path, learner: RewardLearner) -> anyhow::Result<Status> {
     check_stdout()?;
     let stdout = io::stdout();
     let mut out = io::BufWriter::new(stdout.lock());
@@ -16,11 +17,11 @@ pub(crate) fn eval(input: &Path) -> anyhow::Result<Status> {
     let mut refused =
         |e: &LineError| note!("rewardlab eval: {}", printable(&format!("{source}: {e}")));
     let run = if input.as_os_str() == "-" {
-        rewardlab::eval::run(BufReader::new(io::stdin()), &mut out, &mut refused)
+        rewardlab::eval::run_with(BufReader::new(io::stdin()), &mut out, &mut refused, learner)
     } else {
         let file = rewardlab::safe_file::open_regular(input)
             .with_context(|| format!("could not read {}", input.display()))?;
-        rewardlab::eval::run(BufReader::new(file), &mut out, &mut refused)
+        rewardlab::eval::run_with(BufReader::new(file), &mut out, &mut refused, learner)
     };
     let summary = match run {
         Ok(s) => s,

@@ -38,6 +38,26 @@ pub(crate) enum Status {
     SaveFailed,
 }
 
+/// The reward learner, as chosen on the command line.
+#[derive(Debug, Clone, Copy, Default, clap::ValueEnum)]
+pub(crate) enum LearnerArg {
+    /// The paper's: plain LSPI to its iteration cap.
+    #[default]
+    Lspi,
+    /// Plain LSPI where it converges; elsewhere its early, most self-consistent iterate, a far
+    /// steadier function of the rewards (docs/learner.md).
+    LspiEarly,
+}
+
+impl From<LearnerArg> for rewardlab::math::RewardLearner {
+    fn from(a: LearnerArg) -> Self {
+        match a {
+            LearnerArg::Lspi => rewardlab::math::RewardLearner::Lspi,
+            LearnerArg::LspiEarly => rewardlab::math::RewardLearner::LspiEarly,
+        }
+    }
+}
+
 /// The error of a failed write to standard output.
 pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
     anyhow::anyhow!("cannot write the results to standard output: {e}")

@@ -12,13 +12,15 @@ use std::sync::{Arc, Mutex, mpsc};
 
 use serde::Serialize;
 
-use crate::math::{self, Evaluation, LspiResult};
+use crate::math::{self, Evaluation, LspiResult, RewardLearner};
 pub use input::{Dataset, InputError, parse};
 pub use split::{Chunk, Datasets};
 
 /// The result of one dataset, as `eval` prints it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Output {
+    /// Which learner learnt it (`lspi`, or `lspi-early`).
+    pub learner: RewardLearner,
     /// The learnt Q-function parameters.
     pub omega: [f64; 8],
     /// Policy evaluations performed.
@@ -49,11 +51,17 @@ fn rows(m: nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
     [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
 }
 
-/// Learns from a dataset and measures the result.
+/// Learns from a dataset with plain LSPI and measures the result.
 pub fn evaluate(data: &Dataset) -> Output {
-    let learnt: LspiResult = math::learn(&data.skill, &data.pairs);
+    evaluate_with(data, RewardLearner::Lspi)
+}
+
+/// Learns from a dataset with `learner` and measures the result.
+pub fn evaluate_with(data: &Dataset, learner: RewardLearner) -> Output {
+    let learnt: LspiResult = learner.learn(&data.skill, &data.pairs);
     let m: Evaluation = math::evaluate(&data.skill, &data.pairs, &learnt.policy, &data.starts);
     Output {
+        learner,
         omega: learnt.omega.into(),
         iterations: learnt.iterations,
         converged: learnt.converged,
@@ -113,6 +121,16 @@ pub fn run<R: BufRead + Send>(
     out: &mut impl Write,
     refused: &mut dyn FnMut(&LineError),
 ) -> Result<Summary, RunError> {
+    run_with(input, out, refused, RewardLearner::Lspi)
+}
+
+/// [`run`] with a chosen learner.
+pub fn run_with<R: BufRead + Send>(
+    input: R,
+    out: &mut impl Write,
+    refused: &mut dyn FnMut(&LineError),
+    learner: RewardLearner,
+) -> Result<Summary, RunError> {
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (job_tx, job_rx) = mpsc::sync_channel::<(usize, Chunk)>(workers * IN_FLIGHT_PER_WORKER);
     // Owned by the workers: when they stop, the reader's next send fails and it stops too.
@@ -136,7 +154,7 @@ pub fn run<R: BufRead + Send>(
                         .map_err(|_| ())
                         .and_then(|r| r.recv().map_err(|_| ()));
                     let Ok((seq, chunk)) = job else { break };
-                    if results.send((seq, one(chunk))).is_err() {
+                    if results.send((seq, one(chunk, learner))).is_err() {
                         break;
                     }
                 }
@@ -186,7 +204,7 @@ fn write_in_order(
 }
 
 /// One dataset: its JSON line, or the error located in the input.
-fn one(chunk: Chunk) -> Result<Vec<u8>, LineError> {
+fn one(chunk: Chunk, learner: RewardLearner) -> Result<Vec<u8>, LineError> {
     let text = chunk.text.map_err(|message| LineError {
         line: chunk.line,
         column: None,
@@ -209,7 +227,7 @@ fn one(chunk: Chunk) -> Result<Vec<u8>, LineError> {
         }
     };
     let data = parse(&text).map_err(located)?;
-    let result = evaluate(&data);
+    let result = evaluate_with(&data, learner);
     if let Some(name) = result.first_non_finite() {
         return Err(located(InputError {
             field: None,

@@ -136,3 +136,54 @@ mod tests {
         assert!(curvature_flips(&[a, b]));
     }
 }
+
+#[cfg(test)]
+mod learners {
+    use super::*;
+    use crate::math::{RewardLearner, SkillParams};
+
+    fn skill(name: &str) -> Skill {
+        SkillParams::preset(name).unwrap().validate().unwrap()
+    }
+
+    #[test]
+    fn the_early_learner_is_plain_lspi_wherever_that_settles() {
+        let s = skill("S1");
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut settled = 0;
+        for sigma in [0.0, 2.0, 5.0] {
+            for _ in 0..100 {
+                let pairs = noisy_set(&s, sigma, &mut rng);
+                let plain = learn(&s, &pairs);
+                if plain.converged {
+                    settled += 1;
+                    assert_eq!(RewardLearner::LspiEarly.learn(&s, &pairs), plain);
+                }
+            }
+        }
+        assert!(settled > 100, "the test needs settled sets: {settled}");
+    }
+
+    #[test]
+    fn a_nudge_moves_the_early_learners_answer_far_less_often() {
+        // Fixed seeds: the figures are deterministic, so a regression shows as a failure. (The
+        // bench measures 1,000 sets per condition; a debug build allows fewer here.)
+        let (mut plain, mut early) = (0, 0);
+        for (name, sigma) in [("S1", 2.0), ("S1", 5.0), ("S2", 0.5), ("S2", 2.0)] {
+            let s = skill(name);
+            plain += nudge(&s, sigma, 60, 21, &learn).moved;
+            early += nudge(&s, sigma, 60, 21, &|s, p| {
+                RewardLearner::LspiEarly.learn(s, p)
+            })
+            .moved;
+        }
+        assert!(
+            plain >= 6,
+            "the sets must trouble plain LSPI: {plain} of 240 moved"
+        );
+        assert!(
+            early * 3 <= plain,
+            "early {early} vs plain {plain} of 240 moved"
+        );
+    }
+}

@@ -5,7 +5,9 @@
 use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
 use super::record::{Learner, PhaseResult, Record};
 use crate::math::ridge::{self, Demo};
-use crate::math::{self, Pair, Policy, Rollout, Scores, State, lspi::Omega, metrics::HORIZON};
+use crate::math::{
+    self, Pair, Policy, RewardLearner, Rollout, Scores, State, lspi::Omega, metrics::HORIZON,
+};
 
 /// The learner's features: a set of pairs determines it when the LSTDQ matrix has this rank.
 pub const FEATURES: usize = 8;
@@ -87,15 +89,29 @@ pub fn learn_phase(
     record: &Record,
     phase: usize,
 ) -> (PhaseResult, Vec<State>) {
+    learn_phase_with(protocol, record, phase, RewardLearner::Lspi)
+}
+
+/// [`learn_phase`] with the reward phases' learner chosen (the analysis can recompute a study
+/// with either).
+pub fn learn_phase_with(
+    protocol: &Protocol,
+    record: &Record,
+    phase: usize,
+    reward_learner: RewardLearner,
+) -> (PhaseResult, Vec<State>) {
     let ph = &protocol.phases[phase];
     let from = sources(protocol, phase);
     let learnt = match ph.spec.teach {
         TeachMode::Rewards => {
             let pairs: Vec<Pair> = from.iter().flat_map(|&i| rated_pairs(record, i)).collect();
-            let l = math::learn(&ph.skill, &pairs);
+            let l = reward_learner.learn(&ph.skill, &pairs);
             Learnt {
                 policy: l.policy,
-                learner: Learner::Lspi,
+                learner: match reward_learner {
+                    RewardLearner::Lspi => Learner::Lspi,
+                    RewardLearner::LspiEarly => Learner::LspiEarly,
+                },
                 omega: l.omega.into(),
                 iterations: l.iterations,
                 converged: l.converged,

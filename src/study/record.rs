@@ -20,6 +20,10 @@ pub enum Learner {
     Lspi,
     /// Ridge regression on demonstrated actions.
     Ridge,
+    /// LSPI, with the early, most self-consistent iterate where it does not settle (analysis
+    /// only: sessions run the paper's learner, so a record holding it is refused).
+    #[serde(rename = "lspi-early")]
+    LspiEarly,
 }
 
 /// Version of this format; bumped when a field changes meaning.
