@@ -296,3 +296,27 @@ fn a_folder_that_does_not_exist_is_a_clear_error() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/sessions"));
 }
+
+#[test]
+fn the_early_learner_recomputes_the_table_and_says_so() {
+    let dir = cohort_dir("early");
+    let plain = analyze(&dir, &["--plain"]);
+    let early = analyze(&dir, &["--plain", "--learner", "lspi-early"]);
+    assert!(
+        early.status.success(),
+        "{}",
+        String::from_utf8_lossy(&early.stderr)
+    );
+    assert!(String::from_utf8_lossy(&early.stderr).contains("recomputed with lspi-early"));
+    // ADE is the answers' error: the same whichever learner runs.
+    let ade = |out: &std::process::Output| -> Vec<String> {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| l.contains(" ade "))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(ade(&plain), ade(&early));
+    let bad = analyze(&dir, &["--learner", "nope"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -45,7 +45,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         .transpose()?;
     let mut wanted = vec![&protocol];
     wanted.extend(other.as_ref());
-    let mut cohorts = cohort::load_all_with(&args.dir, &wanted, args.learner.into())?;
+    let learner: rewardlab::math::RewardLearner = args.learner.into();
+    if learner != rewardlab::math::RewardLearner::Lspi {
+        note!(
+            "rewardlab analyze: the reward phases' metrics are recomputed with {}, not the paper's lspi",
+            learner.name()
+        );
+    }
+    let mut cohorts = cohort::load_all_with(&args.dir, &wanted, learner)?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {
