@@ -131,7 +131,7 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
         if got.result.as_ref().is_some_and(|r| r.learner != learner) {
             return Err(invalid(
                 at,
-                "its result names the other teaching mode's learner",
+                "its result names a learner sessions of this teaching mode never run (rewards: lspi; actions: ridge)",
             ));
         }
     }

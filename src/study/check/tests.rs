@@ -118,7 +118,12 @@ fn a_complete_record_with_a_phase_without_result_is_refused() {
 fn a_result_of_the_wrong_learner_is_refused() {
     refused(
         |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::Ridge,
-        "the other teaching mode's learner",
+        "a learner sessions of this teaching mode never run",
+    );
+    // The analysis-only learner is never a session's.
+    refused(
+        |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::LspiEarly,
+        "a learner sessions of this teaching mode never run",
     );
     let mut json = serde_json::to_value(complete()).unwrap();
     json["phases"][0]["result"]["learner"] = "Ridge".into();
