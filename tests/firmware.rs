@@ -46,6 +46,33 @@ fn rewardlab(args: &[&str]) -> std::process::Output {
     common::wait_with_deadline(child)
 }
 
+/// `rewardlab run --headless` on the board: `script` as the key script, the record in `dir`.
+fn run_on_board(
+    board: &Board,
+    dir: &std::path::Path,
+    participant: &str,
+    script: &str,
+    extra: &[&str],
+) -> std::process::Output {
+    let keys = dir.join("keys.txt");
+    std::fs::write(&keys, script).unwrap();
+    let robot = format!("uarm:{}", board.port());
+    let mut args = vec![
+        "run",
+        "--robot",
+        &robot,
+        "--keys",
+        keys.to_str().unwrap(),
+        "--headless",
+        "--participant",
+        participant,
+        "--sessions",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    rewardlab(&args)
+}
+
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
@@ -108,28 +135,12 @@ fn a_whole_headless_session_runs_on_the_board() {
         return;
     };
     let dir = common::Temp::new();
-    let keys = dir.join("keys.txt");
     let mut script = String::from("Enter\n");
     for phase in 0..9 {
         script += &common::phase_keys((2..=6).contains(&phase), "PageDown Left");
     }
-    std::fs::write(&keys, script).unwrap();
     let started = Instant::now();
-    let robot = format!("uarm:{}", board.port());
-    let out = rewardlab(&[
-        "run",
-        "--robot",
-        &robot,
-        "--keys",
-        keys.to_str().unwrap(),
-        "--headless",
-        "--participant",
-        "FW1",
-        "--group",
-        "target",
-        "--sessions",
-        dir.to_str().unwrap(),
-    ]);
+    let out = run_on_board(&board, &dir, "FW1", &script, &["--group", "target"]);
     let took = started.elapsed();
     assert!(
         out.status.success(),
@@ -169,21 +180,7 @@ fn without_12_volts_the_session_is_refused_before_it_starts() {
         return;
     };
     let dir = common::Temp::new();
-    let keys = dir.join("keys.txt");
-    std::fs::write(&keys, "Enter\n").unwrap();
-    let robot = format!("uarm:{}", board.port());
-    let out = rewardlab(&[
-        "run",
-        "--robot",
-        &robot,
-        "--keys",
-        keys.to_str().unwrap(),
-        "--headless",
-        "--participant",
-        "NP1",
-        "--sessions",
-        dir.to_str().unwrap(),
-    ]);
+    let out = run_on_board(&board, &dir, "NP1", "Enter\n", &[]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("power supply"), "{stderr}");

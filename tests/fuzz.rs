@@ -256,7 +256,7 @@ fn calibration_file() {
         if let Ok(c) = serde_json::from_slice::<rewardlab::robot::calibration::Calibration>(input)
             && c.validate().is_ok()
         {
-            for corner in c.corners() {
+            for (_, corner) in c.named_corners() {
                 assert!(corner.x.is_finite() && corner.y.is_finite() && corner.z.is_finite());
             }
         }

@@ -76,12 +76,8 @@ impl Calibration {
         }
     }
 
-    /// The four corners of the workspace, in the arm's frame.
-    pub fn corners(&self) -> [Point; 4] {
-        self.named_corners().map(|(_, p)| p)
-    }
-
-    /// The corners with their names as the participant's screen shows them.
+    /// The four corners of the workspace in the arm's frame, with their names as the
+    /// participant's screen shows them.
     pub fn named_corners(&self) -> [(&'static str, Point); 4] {
         let h = WORKSPACE_HALF;
         [
