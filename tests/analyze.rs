@@ -320,3 +320,72 @@ fn the_early_learner_recomputes_the_table_and_says_so() {
     let bad = analyze(&dir, &["--learner", "nope"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn both_learners_side_by_side_are_each_learners_own_table() {
+    let dir = cohort_dir("both");
+    let json_of = |learner: &str| {
+        let file = dir.join(format!("{learner}.jsonl"));
+        let out = analyze(
+            &dir,
+            &["--learner", learner, "--json", file.to_str().unwrap()],
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let lines: Vec<serde_json::Value> = std::fs::read_to_string(&file)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        (out, lines)
+    };
+    let (_, plain) = json_of("lspi");
+    let (_, early) = json_of("lspi-early");
+    let (both_out, both) = json_of("both");
+    // The table of `both` is lspi's; after it come lspi-early's policy lines, each naming it.
+    assert_eq!(both[..plain.len()], plain[..]);
+    let early_policy: Vec<&serde_json::Value> = early
+        .iter()
+        .filter(|l| l["learner"] == "lspi-early")
+        .collect();
+    let both_early: Vec<&serde_json::Value> = both[plain.len()..].iter().collect();
+    assert_eq!(
+        early_policy.len(),
+        18,
+        "3 metrics × 3 groups × 2 comparisons"
+    );
+    assert_eq!(both_early, early_policy);
+    // ADE lines name no learner: they do not depend on one.
+    assert!(
+        plain
+            .iter()
+            .filter(|l| l["metric"] == "ade")
+            .all(|l| l.get("learner").is_none())
+    );
+    // On screen: each policy line's label, then a row per learner, within 80 columns.
+    let text = String::from_utf8_lossy(&both_out.stdout);
+    let section = text
+        .split("under each reward learner")
+        .nth(1)
+        .expect("the side-by-side section");
+    assert_eq!(
+        section
+            .lines()
+            .filter(|l| l.starts_with("    lspi "))
+            .count(),
+        18
+    );
+    assert_eq!(
+        section
+            .lines()
+            .filter(|l| l.starts_with("    lspi-early "))
+            .count(),
+        18
+    );
+    for line in section.lines() {
+        assert!(line.chars().count() <= 80, "{line}");
+    }
+}

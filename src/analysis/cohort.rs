@@ -124,20 +124,17 @@ pub struct Cohort {
 #[error("{} is not a folder of session records; give the sessions folder (by default ./sessions)", .0.display())]
 pub struct NotAFolder(pub PathBuf);
 
-/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed.
+/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed. The
+/// reward phases are learnt with the protocol's own learner, as its sessions learnt them.
 pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, NotAFolder> {
-    Ok(load_all(dir, &[protocol])?.remove(0))
+    Ok(load_all(dir, &[protocol], protocol.file.learner)?.remove(0))
 }
 
-/// The cohorts of several protocols from one pass over the folder. Each record is read,
-/// checked and reduced to what the analysis needs by one of the processor's cores, then
-/// dropped, so memory grows with the participants' measures, not with their records.
-pub fn load_all(dir: &Path, protocols: &[&Protocol]) -> Result<Vec<Cohort>, NotAFolder> {
-    load_all_with(dir, protocols, RewardLearner::Lspi)
-}
-
-/// [`load_all`], the reward phases' metrics recomputed with `learner`.
-pub fn load_all_with(
+/// The cohorts of several protocols from one pass over the folder, the reward phases learnt
+/// with `learner`. Each record is read, checked and reduced to what the analysis needs by one
+/// of the processor's cores, then dropped, so memory grows with the participants' measures,
+/// not with their records.
+pub fn load_all(
     dir: &Path,
     protocols: &[&Protocol],
     learner: RewardLearner,
@@ -223,7 +220,13 @@ pub fn participant(
             of: record.phases.len(),
         });
     }
-    if record.protocol != protocol.file {
+    // The learner the robot ran is not what the participant was asked: the analysis recomputes
+    // every phase with one learner, so records that ran either count together.
+    let asked = ProtocolFile {
+        learner: protocol.file.learner,
+        ..record.protocol.clone()
+    };
+    if asked != protocol.file {
         return Err(Exclusion::OtherProtocol {
             theirs: record.protocol.name.clone(),
             ours: protocol.file.name.clone(),

@@ -8,10 +8,21 @@ use super::WriteError;
 use super::cohort::Cohort;
 use super::table::{Line, Metric};
 
-/// One JSON object per line of the table.
-pub fn json_lines(lines: &[Line], out: &mut impl Write) -> io::Result<()> {
-    for l in lines {
-        serde_json::to_writer(&mut *out, l)?;
+/// A line of the table as written, naming the reward learner where the line depends on it.
+#[derive(serde::Serialize)]
+struct LearntLine<'a> {
+    #[serde(flatten)]
+    line: &'a Line,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    learner: Option<&'a str>,
+}
+
+/// One JSON object per line of the table; the lines about the learnt policies (ARMSE, ATR,
+/// regret) name the reward `learner` that made them.
+pub fn json_lines(lines: &[Line], learner: &str, out: &mut impl Write) -> io::Result<()> {
+    for line in lines {
+        let learner = line.unconverged.is_some().then_some(learner);
+        serde_json::to_writer(&mut *out, &LearntLine { line, learner })?;
         out.write_all(b"\n")?;
     }
     Ok(())

@@ -73,7 +73,7 @@ fn test_name(l: &Line) -> String {
 }
 
 /// What the two medians of a row are, and what "unsettled" counts.
-const KEY: &str = "median 1 → 2: before → after; for target vs control, the target's and the control's median change (after − before); unsettled k/n: phases where LSPI reached its iteration cap without settling, before → after";
+const KEY: &str = "median 1 → 2: before → after; for target vs control, the target's and the control's median change (after − before); unsettled k/n: phases the learner did not settle on (plain LSPI: it reached its iteration cap), before → after";
 
 /// One aligned row per line, with a header and the key of the medians.
 pub fn plain(lines: &[Line]) -> String {
@@ -158,8 +158,65 @@ pub fn fitted(lines: &[Line], width: u16) -> String {
         out += &format!("    n {}   {medians}   p {}\n", sizes(l), p_value(l.p));
         if let Some(u) = l.unconverged {
             out += &format!(
-                "    LSPI did not settle on {} of {} phases before, {} of {} after\n",
+                "    the learner did not settle on {} of {} phases before, {} of {} after\n",
                 u.before, u.of, u.after, u.of
+            );
+        }
+    }
+    out
+}
+
+/// What the rows of [`side_by_side`] hold, in lines that fit 80 columns.
+const SIDE_BY_SIDE_KEY: &str = "# each row: median before → after and the change (for target vs control, the\n# target's and the control's median change), p, and the phases the learner did\n# not settle on, before → after\n";
+
+/// The lines about the learnt policies (ARMSE, ATR, regret: the ones a learner changes) of
+/// several learners' tables, side by side: each line's label once, then one row per learner
+/// with its medians, change, p and unsettled phases. The first table's lines lead; a line the
+/// others lack shows `—`.
+pub fn side_by_side(tables: &[(&str, &[Line])]) -> String {
+    let same = |a: &Line, b: &Line| {
+        (&a.group, &a.comparison, &a.metric, a.test) == (&b.group, &b.comparison, &b.metric, b.test)
+    };
+    let name_width = tables
+        .iter()
+        .map(|(n, _)| n.chars().count())
+        .max()
+        .unwrap_or(0);
+    let one = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.1}"));
+    let mut out = String::from(SIDE_BY_SIDE_KEY);
+    let Some((_, first)) = tables.first() else {
+        return out;
+    };
+    for lead in first.iter().filter(|l| l.unconverged.is_some()) {
+        out += &format!(
+            "{} · {} · {} · {}, n {}\n",
+            lead.group,
+            lead.comparison,
+            lead.metric,
+            lead.test.name(),
+            sizes(lead)
+        );
+        for (name, lines) in tables {
+            let Some(l) = lines.iter().find(|l| same(l, lead)) else {
+                out += &format!("    {name:<name_width$}   —\n");
+                continue;
+            };
+            let medians = if l.test.between_groups() {
+                format!("{}, {}", one(l.median_before), one(l.median_after))
+            } else {
+                format!(
+                    "{} → {}, {} %",
+                    one(l.median_before),
+                    one(l.median_after),
+                    change(l)
+                )
+            };
+            let unsettled = l.unconverged.map_or(String::new(), |u| {
+                format!("   unsettled {} → {} of {}", u.before, u.after, u.of)
+            });
+            out += &format!(
+                "    {name:<name_width$}   {medians}   p {}{unsettled}\n",
+                p_value(l.p)
             );
         }
     }
@@ -244,6 +301,48 @@ mod tests {
         assert_eq!(col(rows[0], "1.000"), col(rows[1], "1.000"), "{text}");
         assert_eq!(col(rows[0], "0.5000"), col(rows[1], "0.5000"), "{text}");
         for row in fitted(&lines, 80).lines() {
+            assert!(row.chars().count() <= 80, "{row}");
+        }
+    }
+
+    #[test]
+    fn learners_side_by_side_show_each_policy_line_once_with_a_row_per_learner() {
+        use crate::analysis::table::Unconverged;
+        let mut armse = line(
+            "target vs control",
+            "armse",
+            Test::MannWhitneyU,
+            vec![-13569.414; 10],
+            vec![-7424.371; 10],
+        );
+        let unsettled = |before, after| {
+            Some(Unconverged {
+                before,
+                after,
+                of: 20,
+            })
+        };
+        armse.unconverged = unsettled(17, 19);
+        let ade = line(
+            "target",
+            "ade",
+            Test::Wilcoxon,
+            vec![1.0; 10],
+            vec![2.0; 10],
+        );
+        let plain_lines = vec![ade.clone(), armse.clone()];
+        armse.unconverged = unsettled(3, 2);
+        armse.p = Some(0.0123);
+        let early_lines = vec![ade, armse];
+        let text = side_by_side(&[("lspi", &plain_lines), ("lspi-early", &early_lines)]);
+        let rows: Vec<&str> = text.lines().skip(3).collect();
+        // ADE does not depend on the learner: only the ARMSE line, with one row per learner.
+        assert_eq!(rows.len(), 3, "{text}");
+        assert!(rows[0].starts_with("target vs control · h1: P1 → P9 (S1) · armse"));
+        assert!(rows[1].contains("lspi ") && rows[1].contains("unsettled 17 → 19 of 20"));
+        assert!(rows[2].contains("lspi-early") && rows[2].contains("p 0.0123"));
+        assert!(rows[2].contains("-13569.4, -7424.4"), "{text}");
+        for row in text.lines() {
             assert!(row.chars().count() <= 80, "{row}");
         }
     }

@@ -4,6 +4,7 @@ use super::Status;
 use std::path::PathBuf;
 
 use clap::Args;
+use rewardlab::math::RewardLearner;
 use rewardlab::study::Protocol;
 
 use super::{OutputFile, json_line};
@@ -29,9 +30,34 @@ pub(crate) struct AnalyzeArgs {
     /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
     #[arg(long, value_name = "DIR")]
     pub(crate) svg: Option<PathBuf>,
-    /// The reward learner the metrics are recomputed with.
+    /// The reward learner the metrics are recomputed with: `lspi` (the paper's, whatever the
+    /// sessions' robot ran), `lspi-early`, or `both` (the table with lspi, then the learnt
+    /// policies' lines of both side by side).
     #[arg(long, value_enum, default_value = "lspi")]
-    pub(crate) learner: super::LearnerArg,
+    pub(crate) learner: AnalyzeLearner,
+}
+
+/// The reward learner(s) of an analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum AnalyzeLearner {
+    /// The paper's: plain LSPI to its iteration cap.
+    Lspi,
+    /// Plain LSPI where it settles within 30 iterations; elsewhere its early, most
+    /// self-consistent iterate (docs/learner.md).
+    LspiEarly,
+    /// The table with lspi, then both learners' policy lines side by side.
+    Both,
+}
+
+impl AnalyzeLearner {
+    /// The learner of the main table, and the one beside it, if any.
+    fn learners(self) -> (RewardLearner, Option<RewardLearner>) {
+        match self {
+            AnalyzeLearner::Lspi => (RewardLearner::Lspi, None),
+            AnalyzeLearner::LspiEarly => (RewardLearner::LspiEarly, None),
+            AnalyzeLearner::Both => (RewardLearner::Lspi, Some(RewardLearner::LspiEarly)),
+        }
+    }
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
@@ -45,14 +71,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         .transpose()?;
     let mut wanted = vec![&protocol];
     wanted.extend(other.as_ref());
-    let learner: rewardlab::math::RewardLearner = args.learner.into();
-    if learner != rewardlab::math::RewardLearner::Lspi {
+    let (learner, beside) = args.learner.learners();
+    if learner != RewardLearner::Lspi {
         note!(
             "rewardlab analyze: the reward phases' metrics are recomputed with {}, not the paper's lspi",
             learner.name()
         );
     }
-    let mut cohorts = cohort::load_all_with(&args.dir, &wanted, learner)?;
+    let mut cohorts = cohort::load_all(&args.dir, &wanted, learner)?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {
@@ -79,6 +105,13 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     }
     let mut lines = table::table(&cohort);
     lines.extend(beliefs::between_groups(&cohort));
+    // The other learner's table, from the same folder read again (records are not kept).
+    let beside = beside
+        .map(|l| {
+            let c = cohort::load_all(&args.dir, &[&protocol], l)?.remove(0);
+            anyhow::Ok((l, table::table(&c)))
+        })
+        .transpose()?;
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
         out!("{}", printable(&table_text::plain(&lines)));
@@ -92,13 +125,31 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             out!("{}", printable(&curves));
         }
     }
+    if let Some((other, other_lines)) = &beside {
+        outln!("\nthe learnt policies' lines under each reward learner (docs/learner.md):");
+        out!(
+            "{}",
+            printable(&table_text::side_by_side(&[
+                (learner.name(), &lines),
+                (other.name(), other_lines)
+            ]))
+        );
+    }
     if let Some((curves, crossings)) = &comparison {
         outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
         out!("{}", printable(&horizon::render(curves, crossings, width)));
     }
     if let Some(json) = json_out {
         json.write(|file| {
-            export::json_lines(&lines, file)?;
+            export::json_lines(&lines, learner.name(), file)?;
+            if let Some((other, other_lines)) = &beside {
+                let policy_lines: Vec<_> = other_lines
+                    .iter()
+                    .filter(|l| l.unconverged.is_some())
+                    .cloned()
+                    .collect();
+                export::json_lines(&policy_lines, other.name(), file)?;
+            }
             if let Some((curves, crossings)) = &comparison {
                 curves.iter().try_for_each(|c| json_line(file, c))?;
                 crossings.iter().try_for_each(|x| json_line(file, x))?;

@@ -44,8 +44,8 @@ pub(crate) enum LearnerArg {
     /// The paper's: plain LSPI to its iteration cap.
     #[default]
     Lspi,
-    /// Plain LSPI where it converges; elsewhere its early, most self-consistent iterate, a far
-    /// steadier function of the rewards (docs/learner.md).
+    /// Plain LSPI where it settles within 30 iterations; elsewhere its early, most
+    /// self-consistent iterate, a far steadier function of the rewards (docs/learner.md).
     LspiEarly,
 }
 

@@ -344,7 +344,7 @@ fn svd_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
 
 mod early;
 
-pub use early::{EARLY_WINDOW, RewardLearner, learn_early};
+pub use early::{EARLY_WINDOW, RewardLearner, SETTLED_BY, learn_early};
 
 #[cfg(test)]
 mod tests;

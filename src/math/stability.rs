@@ -140,50 +140,75 @@ mod tests {
 #[cfg(test)]
 mod learners {
     use super::*;
-    use crate::math::{RewardLearner, SkillParams};
+    use crate::math::{RewardLearner, SETTLED_BY, SkillParams, ideal_gain};
 
     fn skill(name: &str) -> Skill {
         SkillParams::preset(name).unwrap().validate().unwrap()
     }
 
     #[test]
-    fn the_early_learner_is_plain_lspi_wherever_that_settles() {
+    fn the_early_learner_is_plain_lspi_wherever_that_settles_early() {
         let s = skill("S1");
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut settled = 0;
+        let (mut early, mut late) = (0, 0);
         for sigma in [0.0, 2.0, 5.0] {
-            for _ in 0..100 {
+            for _ in 0..300 {
                 let pairs = noisy_set(&s, sigma, &mut rng);
                 let plain = learn(&s, &pairs);
-                if plain.converged {
-                    settled += 1;
-                    assert_eq!(RewardLearner::LspiEarly.learn(&s, &pairs), plain);
+                let ours = RewardLearner::LspiEarly.learn(&s, &pairs);
+                if plain.converged && plain.iterations <= SETTLED_BY {
+                    early += 1;
+                    assert_eq!(ours, plain);
+                } else {
+                    // The early iterate: one of the first ten, never called settled.
+                    late += 1;
+                    assert!(!ours.converged && ours.iterations <= 10, "{ours:?}");
+                    let trace = lspi::iterates(&s, &pairs);
+                    assert_eq!(ours.omega, trace[ours.iterations - 1]);
                 }
             }
         }
-        assert!(settled > 100, "the test needs settled sets: {settled}");
+        assert!(
+            early > 300 && late > 100,
+            "the test needs both: {early}, {late}"
+        );
     }
 
     #[test]
-    fn a_nudge_moves_the_early_learners_answer_far_less_often() {
-        // Fixed seeds: the figures are deterministic, so a regression shows as a failure. (The
-        // bench measures 1,000 sets per condition; a debug build allows fewer here.)
+    fn ideal_rewards_settle_early_on_the_ideal_gain() {
+        // The gain LSPI learns from ideal rewards is the discounted LQR gain (docs/learner.md);
+        // the early learner must keep it, so ideal sets must settle within SETTLED_BY.
+        for name in ["S1", "S2"] {
+            let s = skill(name);
+            let want = ideal_gain(&s);
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            for _ in 0..300 {
+                let pairs = noisy_set(&s, 0.0, &mut rng);
+                let r = RewardLearner::LspiEarly.learn(&s, &pairs);
+                assert!(r.converged && r.iterations <= SETTLED_BY, "{name}: {r:?}");
+                let k = r.policy.gain().expect("a linear policy");
+                assert!((k - want).amax() < 1e-5, "{name}: {k} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_nudge_moves_the_early_learners_answer_in_at_most_one_set_in_a_hundred() {
+        // The bar, on fixed seeds so that a regression shows as a failure. (The bench
+        // measures 1,000 sets per condition; a debug build allows fewer here.)
         let (mut plain, mut early) = (0, 0);
         for (name, sigma) in [("S1", 2.0), ("S1", 5.0), ("S2", 0.5), ("S2", 2.0)] {
             let s = skill(name);
-            plain += nudge(&s, sigma, 60, 21, &learn).moved;
-            early += nudge(&s, sigma, 60, 21, &|s, p| {
+            plain += nudge(&s, sigma, 100, 21, &learn).moved;
+            early += nudge(&s, sigma, 100, 21, &|s, p| {
                 RewardLearner::LspiEarly.learn(s, p)
             })
             .moved;
         }
         assert!(
-            plain >= 6,
-            "the sets must trouble plain LSPI: {plain} of 240 moved"
+            plain >= 20,
+            "the sets must trouble plain LSPI: {plain} of 400 moved"
         );
-        assert!(
-            early * 3 <= plain,
-            "early {early} vs plain {plain} of 240 moved"
-        );
+        assert!(early <= 4, "early {early} of 400 moved (plain {plain})");
     }
 }

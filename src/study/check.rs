@@ -125,13 +125,16 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             ));
         }
         let learner = match got.teach {
-            TeachMode::Rewards => Learner::Lspi,
+            TeachMode::Rewards => Learner::from(protocol.file.learner),
             TeachMode::Actions => Learner::Ridge,
         };
         if got.result.as_ref().is_some_and(|r| r.learner != learner) {
             return Err(invalid(
                 at,
-                "its result names a learner sessions of this teaching mode never run (rewards: lspi; actions: ridge)",
+                format!(
+                    "its result names a learner its protocol does not run (this one runs {} on rewards, ridge on actions)",
+                    protocol.file.learner.name()
+                ),
             ));
         }
     }

@@ -89,7 +89,7 @@ pub fn learn_phase(
     record: &Record,
     phase: usize,
 ) -> (PhaseResult, Vec<State>) {
-    learn_phase_with(protocol, record, phase, RewardLearner::Lspi)
+    learn_phase_with(protocol, record, phase, protocol.file.learner)
 }
 
 /// [`learn_phase`] with the reward phases' learner chosen (the analysis can recompute a study
@@ -108,10 +108,7 @@ pub fn learn_phase_with(
             let l = reward_learner.learn(&ph.skill, &pairs);
             Learnt {
                 policy: l.policy,
-                learner: match reward_learner {
-                    RewardLearner::Lspi => Learner::Lspi,
-                    RewardLearner::LspiEarly => Learner::LspiEarly,
-                },
+                learner: reward_learner.into(),
                 omega: l.omega.into(),
                 iterations: l.iterations,
                 converged: l.converged,

@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::math::{Action, Skill, SkillParams, State, rollout::random_starts};
+use crate::math::{Action, RewardLearner, Skill, SkillParams, State, rollout::random_starts};
 
 /// The default protocol's file, compiled in.
 pub const DEFAULT_PROTOCOL: &str = include_str!("protocols/rewards.json");
@@ -152,6 +152,11 @@ pub struct ProtocolFile {
     /// Ridge regularisation λ of the action learner, mm² (action phases only).
     #[serde(default = "default_lambda")]
     pub ridge_lambda: f64,
+    /// The reward phases' learner, whose policy the robot executes: `lspi` (the paper's plain
+    /// iteration to its cap, and what a file without this field means) or `lspi-early`
+    /// (docs/learner.md, "When LSPI does not settle").
+    #[serde(default)]
+    pub learner: RewardLearner,
 }
 
 /// A phase ready to run: its pairs built.

@@ -20,10 +20,19 @@ pub enum Learner {
     Lspi,
     /// Ridge regression on demonstrated actions.
     Ridge,
-    /// LSPI, with the early, most self-consistent iterate where it does not settle (analysis
-    /// only: sessions run the paper's learner, so a record holding it is refused).
+    /// LSPI where it settles early, elsewhere its early, most self-consistent iterate
+    /// (`docs/learner.md`, "When LSPI does not settle").
     #[serde(rename = "lspi-early")]
     LspiEarly,
+}
+
+impl From<crate::math::RewardLearner> for Learner {
+    fn from(l: crate::math::RewardLearner) -> Self {
+        match l {
+            crate::math::RewardLearner::Lspi => Learner::Lspi,
+            crate::math::RewardLearner::LspiEarly => Learner::LspiEarly,
+        }
+    }
 }
 
 /// Version of this format; bumped when a field changes meaning.

@@ -1,5 +1,5 @@
 //! The reward learners to choose from: the paper's plain LSPI, and `lspi-early`, which keeps
-//! plain LSPI's answer wherever it converges and elsewhere takes its early, most
+//! plain LSPI's answer wherever it settles early and elsewhere takes its early, most
 //! self-consistent iterate (docs/learner.md, "When LSPI does not settle").
 
 use super::{Iterate, LspiResult, MAX_ITERATIONS, Pair, finish, learn, learn_with};
@@ -7,6 +7,11 @@ use crate::math::Skill;
 
 /// How many of the first iterates [`learn_early`] chooses among.
 pub const EARLY_WINDOW: usize = 10;
+/// Plain LSPI's answer is kept when it settles within this many iterations. Measured: every one
+/// of 3,609 noisy sets that settled within 30 settled on the same answer with a 10⁻⁹ nudge of
+/// the rewards, but only 85 % of those settling at 31–50 and 57 % at 51–99
+/// (docs/learner.md, "When LSPI does not settle").
+pub const SETTLED_BY: usize = 30;
 
 /// The reward learners.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -15,8 +20,8 @@ pub enum RewardLearner {
     /// The paper's: plain LSPI to its iteration cap ([`learn`]).
     #[default]
     Lspi,
-    /// Plain LSPI where it converges; where it does not, the early, most self-consistent
-    /// iterate ([`learn_early`]).
+    /// Plain LSPI where it settles within [`SETTLED_BY`] iterations; elsewhere the early, most
+    /// self-consistent iterate ([`learn_early`]).
     LspiEarly,
 }
 
@@ -38,17 +43,21 @@ impl RewardLearner {
     }
 }
 
-/// Plain LSPI where it converges (exactly its answer, so the ideal gain for ideal rewards);
-/// where it does not, of the first [`EARLY_WINDOW`] iterates the one whose greedy policy's
-/// evaluation is nearest to itself (the smallest `‖ω_{k+1} − ω_k‖ / max(1, ‖ω_{k+1}‖)`, ties to
-/// the earlier). Rounding differences grow about tenfold every ten iterations on these orbits,
-/// so the first ten are still the same function of the rewards in any correct implementation
-/// (docs/learner.md, "When LSPI does not settle"). Reported as not converged.
+/// Plain LSPI's answer where it settles within [`SETTLED_BY`] iterations (so the ideal gain for
+/// ideal rewards, which settle within 15); elsewhere, of the first [`EARLY_WINDOW`] iterates the
+/// one whose greedy policy's evaluation is nearest to itself (the smallest `‖ω_{k+1} − ω_k‖ /
+/// max(1, ‖ω_{k+1}‖)`, ties to the earlier), reported as not converged.
+///
+/// Why not plain LSPI's answer wherever it settles: a 10⁻⁹ change of the rewards grows to 10⁻³
+/// of ω within 15–60 iterations on these orbits, so whether, and where, an orbit settles after
+/// that is decided by rounding, and any correct implementation decides it differently. The first
+/// ten iterates, and a convergence within thirty, are still the same function of the rewards in
+/// every one (docs/learner.md, "When LSPI does not settle").
 pub fn learn_early(skill: &Skill, pairs: &[Pair]) -> LspiResult {
     // One pass: plain LSPI's answer (the same as `learn`'s) and its iterates as it goes.
     let mut trace = Vec::with_capacity(MAX_ITERATIONS);
     let plain = learn_with(skill, pairs, true, Some(&mut trace));
-    if plain.converged {
+    if plain.converged && plain.iterations <= SETTLED_BY {
         return plain;
     }
     let last = EARLY_WINDOW.min(trace.len().saturating_sub(1));

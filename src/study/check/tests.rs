@@ -1,4 +1,5 @@
 use super::*;
+use crate::math::RewardLearner;
 use crate::study::protocol::Group;
 use crate::study::record::Assignment;
 
@@ -118,12 +119,13 @@ fn a_complete_record_with_a_phase_without_result_is_refused() {
 fn a_result_of_the_wrong_learner_is_refused() {
     refused(
         |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::Ridge,
-        "a learner sessions of this teaching mode never run",
+        "a learner its protocol does not run",
     );
-    // The analysis-only learner is never a session's.
+    // The built-in protocol runs lspi-early: a result of plain LSPI is another protocol's.
+    assert_eq!(complete().protocol.learner, RewardLearner::LspiEarly);
     refused(
-        |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::LspiEarly,
-        "a learner sessions of this teaching mode never run",
+        |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::Lspi,
+        "this one runs lspi-early on rewards",
     );
     let mut json = serde_json::to_value(complete()).unwrap();
     json["phases"][0]["result"]["learner"] = "Ridge".into();
