@@ -41,6 +41,35 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
             f.saturated
         );
     }
+    outln!(
+        "\nplain LSPI's settled sets by the iteration they settled at: settled the same nudged / settled ({} sets each):",
+        rewardlab::bench::stability::SETS
+    );
+    for (skill, sigma, buckets) in rewardlab::bench::stability::settling_rows() {
+        let cells: Vec<String> = buckets
+            .iter()
+            .map(|b| format!("{}-{}: {}/{}", b.first, b.last, b.same, b.settled))
+            .collect();
+        outln!("{skill} sigma {sigma:>3}: {}", cells.join("   "));
+    }
+    outln!(
+        "\nsimulated cohorts ({} per group, default teachers), test phases whose ARMSE a 1e-9 nudge moves by > 0.1 mm:",
+        rewardlab::bench::stability::COHORT_PER_GROUP
+    );
+    for row in rewardlab::bench::stability::cohort_rows() {
+        let cells: Vec<String> = row
+            .moved
+            .iter()
+            .map(|(l, all, informative)| format!("{} {all} ({informative} informative)", l.name()))
+            .collect();
+        outln!(
+            "seed {:>2}: {} phases, {} with every reward 0; moved: {}",
+            row.seed,
+            row.phases,
+            row.all_zero,
+            cells.join(", ")
+        );
+    }
     outln!("\nhow time and peak memory grow with the work (one run each, as a child process):");
     for s in rewardlab::bench::scale::scale_figures() {
         let rss = s

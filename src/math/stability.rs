@@ -76,14 +76,7 @@ pub fn nudge(
     };
     for _ in 0..sets {
         let pairs = noisy_set(skill, sigma, &mut rng);
-        let nudged: Vec<Pair> = pairs
-            .iter()
-            .map(|p| Pair {
-                reward: p.reward + NUDGE,
-                ..*p
-            })
-            .collect();
-        let (a, b) = (learner(skill, &pairs), learner(skill, &nudged));
+        let (a, b) = (learner(skill, &pairs), learner(skill, &nudged(&pairs)));
         let armse = |r: &lspi::LspiResult| evaluate(skill, &[], &r.policy, &starts).scores.armse;
         if (armse(&a) - armse(&b)).abs() > MOVED_MM {
             f.moved += 1;
@@ -101,6 +94,68 @@ pub fn nudge(
         }
     }
     f
+}
+
+/// The pairs with every reward moved by [`NUDGE`].
+pub fn nudged(pairs: &[Pair]) -> Vec<Pair> {
+    pairs
+        .iter()
+        .map(|p| Pair {
+            reward: p.reward + NUDGE,
+            ..*p
+        })
+        .collect()
+}
+
+/// Sets plain LSPI settled on within a range of iterations, and how many of them it settles on
+/// the same answer (ARMSE within [`MOVED_MM`]) with every reward nudged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SettlingBucket {
+    /// The first iteration of the range.
+    pub first: usize,
+    /// The last.
+    pub last: usize,
+    /// Sets that settled within it (unnudged).
+    pub settled: usize,
+    /// Of those, the sets that settle on the same answer nudged.
+    pub same: usize,
+}
+
+/// The ranges [`settling`] counts in.
+pub const SETTLING_RANGES: [(usize, usize); 5] = [(1, 10), (11, 20), (21, 30), (31, 50), (51, 100)];
+
+/// When plain LSPI's settling is still a function of the rewards: on `sets` random sets of
+/// noise σ from `seed`, by the iteration it settled at, how often the nudged set settles on the
+/// same answer.
+pub fn settling(skill: &Skill, sigma: f64, sets: usize, seed: u64) -> Vec<SettlingBucket> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let starts = random_starts(&mut ChaCha8Rng::seed_from_u64(seed ^ 0x57a), 100);
+    let mut buckets: Vec<SettlingBucket> = SETTLING_RANGES
+        .iter()
+        .map(|&(first, last)| SettlingBucket {
+            first,
+            last,
+            settled: 0,
+            same: 0,
+        })
+        .collect();
+    for _ in 0..sets {
+        let pairs = noisy_set(skill, sigma, &mut rng);
+        let a = learn(skill, &pairs);
+        let Some(bucket) = buckets
+            .iter_mut()
+            .find(|b| a.converged && (b.first..=b.last).contains(&a.iterations))
+        else {
+            continue;
+        };
+        let b = learn(skill, &nudged(&pairs));
+        let armse = |r: &lspi::LspiResult| evaluate(skill, &[], &r.policy, &starts).scores.armse;
+        bucket.settled += 1;
+        if b.converged && (armse(&a) - armse(&b)).abs() <= MOVED_MM {
+            bucket.same += 1;
+        }
+    }
+    buckets
 }
 
 /// Whether an action axis's curvature changes sign along the iterates.
@@ -123,6 +178,16 @@ mod tests {
         let f = nudge(&skill, 0.0, 20, 3, &learn);
         assert_eq!(f.unconverged, 0, "{f:?}");
         assert_eq!(f.moved, 0, "{f:?}");
+    }
+
+    #[test]
+    fn ideal_sets_settle_early_and_the_same_nudged() {
+        let skill = SkillParams::S1.validate().unwrap();
+        let b = settling(&skill, 0.0, 30, 3);
+        let settled: usize = b.iter().map(|b| b.settled).sum();
+        assert_eq!(settled, 30, "{b:?}");
+        assert_eq!(b[0].same, b[0].settled, "{b:?}");
+        assert!(b[2..].iter().all(|b| b.settled == 0), "{b:?}");
     }
 
     #[test]
