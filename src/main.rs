@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use cli::Status;
 use cli::analyze::{AnalyzeArgs, analyze};
 use cli::bench::bench;
+use cli::calibrate::{CalibrateArgs, calibrate};
 use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::eval::eval;
@@ -50,6 +51,8 @@ enum Command {
     Simulate(SimulateArgs),
     /// Power analysis: how often each test comes out significant, per cohort size.
     Power(PowerArgs),
+    /// Fit the simulated teachers to published results (the paper's by default) and report.
+    Calibrate(CalibrateArgs),
     /// Measure the speed figures quoted in the README (medians; build with --release).
     Bench,
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Some(Command::Diagnose(args)) => diagnose(&args),
         Some(Command::Design(args)) => design(&args),
         Some(Command::Power(args)) => power(&args),
+        Some(Command::Calibrate(args)) => calibrate(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::check::list(&mut io::stdout().lock())

@@ -121,6 +121,7 @@ pub(crate) fn progress(total: u64, what: &str) -> indicatif::ProgressBar {
 
 pub mod analyze;
 pub mod bench;
+pub mod calibrate;
 pub mod design;
 pub mod diagnose;
 pub mod eval;

@@ -19,9 +19,11 @@ pub(crate) struct CohortArgs {
     /// A built-in protocol (`rewards`) or a protocol file.
     #[arg(long, default_value = "rewards")]
     pub(crate) protocol: String,
-    /// A teacher population file (JSON; see README, "Simulated teachers").
-    #[arg(long, value_name = "FILE")]
-    pub(crate) teachers: Option<PathBuf>,
+    /// The teacher population: `paper` (the default: fitted by `rewardlab calibrate` to the
+    /// paper's table), `hand` (the earlier hand-tuned one), or a population file (JSON; see
+    /// README, "Simulated teachers").
+    #[arg(long, value_name = "paper|hand|FILE", default_value = "paper")]
+    pub(crate) teachers: String,
 }
 
 #[derive(Debug, Args)]
@@ -59,12 +61,19 @@ pub(crate) struct PowerArgs {
     /// Write the power curves as SVG.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// The reward learner of the simulated studies: `lspi` (the paper's, as `analyze` recomputes
+    /// by default and as the `paper` teachers were fitted) or `lspi-early`.
+    #[arg(long, value_enum, default_value = "lspi")]
+    pub(crate) learner: super::LearnerArg,
 }
 
-pub(crate) fn population(file: &Option<PathBuf>) -> anyhow::Result<Population> {
-    let Some(path) = file else {
-        return Ok(Population::default());
-    };
+pub(crate) fn population(name_or_file: &str) -> anyhow::Result<Population> {
+    match name_or_file {
+        "paper" => return Ok(Population::paper()),
+        "hand" => return Ok(Population::default()),
+        _ => {}
+    }
+    let path = std::path::Path::new(name_or_file);
     let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
         .with_context(|| format!("cannot read the teachers file {}", path.display()))?;
     let mut json = serde_json::Deserializer::from_str(&text);
@@ -143,7 +152,8 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
     if !(args.alpha > 0.0 && args.alpha < 1.0) {
         bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
     }
-    let protocol = Protocol::load(&args.cohort.protocol)?;
+    let mut protocol = Protocol::load(&args.cohort.protocol)?;
+    protocol.file.learner = args.learner.into();
     let population = population(&args.cohort.teachers)?;
     let json_out = args
         .json

@@ -7,6 +7,7 @@ use crate::study::{Group, Protocol, Record};
 
 pub use crate::study::drive::{Teacher, run_session};
 
+pub mod calibrate;
 pub mod power;
 pub mod teacher;
 

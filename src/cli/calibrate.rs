@@ -1,0 +1,138 @@
+//! `rewardlab calibrate`: fits the simulated teachers to published results and reports how
+//! close they come (README, "Calibrating the teachers").
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use clap::Args;
+use rewardlab::simulate::calibrate::report::Report;
+use rewardlab::simulate::calibrate::targets::Targets;
+use rewardlab::simulate::calibrate::{self, Study};
+use std::io::Write as _;
+
+use super::{LearnerArg, OutputFile, Status, json_line};
+
+#[derive(Debug, Args)]
+pub(crate) struct CalibrateArgs {
+    /// Results to fit (JSON, the format of the built-in paper's; see README). Default: the
+    /// paper's table.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) targets: Option<PathBuf>,
+    /// The reward learner the simulated sessions run.
+    #[arg(long, value_enum, default_value = "lspi")]
+    pub(crate) learner: LearnerArg,
+    /// Simulated cohorts (of the targets' size) behind each population's score.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub(crate) cohorts: u32,
+    /// Populations to evaluate at most.
+    #[arg(long, default_value_t = 1200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) evaluations: u32,
+    /// Fresh cohorts the fitted population is reported on (not those it was fitted on).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub(crate) check_cohorts: u32,
+    /// Seed of the cohorts.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// The population to start from: `hand` (the default), `paper`, or a population file.
+    #[arg(long, value_name = "paper|hand|FILE", default_value = "hand")]
+    pub(crate) start: String,
+    /// Where to write the fitted population (for `--teachers FILE`).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: PathBuf,
+    /// Write the report as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+}
+
+/// The report's JSON: what was fitted, how, and how close it came.
+#[derive(serde::Serialize)]
+struct ReportFile<'a> {
+    learner: &'static str,
+    seed: u64,
+    fitted_on_cohorts: u32,
+    evaluations: usize,
+    loss: f64,
+    start_loss: f64,
+    unmatched: Vec<String>,
+    population: &'a rewardlab::simulate::teacher::Population,
+    #[serde(flatten)]
+    report: &'a Report,
+}
+
+pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
+    let targets = match &args.targets {
+        None => Targets::paper(),
+        Some(path) => {
+            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+                .with_context(|| format!("cannot read the targets file {}", path.display()))?;
+            Targets::parse(&text)
+                .map_err(|e| anyhow::anyhow!("targets file {}: {e}", path.display()))?
+        }
+    };
+    let start = super::simulate::population(&args.start)?;
+    // Both files are created before the work, so that a bad path is found at once.
+    let out = OutputFile::create(&args.out)?;
+    let json = args.json.as_deref().map(OutputFile::create).transpose()?;
+    let learner: rewardlab::math::RewardLearner = args.learner.into();
+    let study = Study::built_in(learner);
+    let bar = super::progress(u64::from(args.evaluations), "populations evaluated");
+    let fit = calibrate::fit(
+        &study,
+        &targets,
+        start,
+        args.cohorts as usize,
+        args.evaluations as usize,
+        args.seed,
+        &|| bar.inc(1),
+    );
+    bar.finish_and_clear();
+    let check = calibrate::cohort_seeds(!args.seed, args.check_cohorts as usize);
+    let report = Report::new(
+        &targets,
+        &calibrate::measure(&study, &targets, fit.population, &check),
+    );
+    outln!(
+        "fitted ({}, {} cohorts, {} populations): loss {:.3}, at the start {:.3}\n",
+        learner.name(),
+        args.cohorts,
+        fit.evaluations,
+        fit.loss,
+        fit.start_loss
+    );
+    out!("{}", rewardlab::text::printable(&report.text()));
+    let unmatched = report.unmatched();
+    if !unmatched.is_empty() {
+        outln!("\nnot matched by the fitted population (README, \"Calibrating the teachers\"):");
+        for u in &unmatched {
+            outln!("  {}", rewardlab::text::printable(u));
+        }
+    }
+    out.write(|f| {
+        serde_json::to_writer_pretty(&mut *f, &fit.population)?;
+        f.write_all(b"\n")
+    })?;
+    if let Some(json) = json {
+        json.write(|f| {
+            json_line(
+                f,
+                &ReportFile {
+                    learner: learner.name(),
+                    seed: args.seed,
+                    fitted_on_cohorts: args.cohorts,
+                    evaluations: fit.evaluations,
+                    loss: fit.loss,
+                    start_loss: fit.start_loss,
+                    unmatched,
+                    population: &fit.population,
+                    report: &report,
+                },
+            )
+        })?;
+    }
+    note!(
+        "rewardlab calibrate: the fitted population is in {} (use it with --teachers {})",
+        args.out.display(),
+        args.out.display()
+    );
+    Ok(Status::Done)
+}

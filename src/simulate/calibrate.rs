@@ -1,0 +1,414 @@
+//! Fitting the simulated teachers to published results (`rewardlab calibrate`): a simulated
+//! method of moments. A population is measured by simulating cohorts of the study's size (the
+//! same cohort seeds for every population: common random numbers) through the engine and the
+//! analysis, and scored by how far the cohorts' median changes, their share of significant tests
+//! and Fig. 7's crossovers are from the targets; argmin's Nelder–Mead moves the population's
+//! [`knobs`] to lower the score (README, "Calibrating the teachers").
+
+pub mod knobs;
+pub mod report;
+pub mod targets;
+
+use std::sync::Mutex;
+
+use argmin::core::{CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::teacher::Population;
+use super::{SIMULATED_EPOCH_MS, run_session, teachers};
+use crate::analysis::{cohort, horizon, table};
+use crate::math::RewardLearner;
+use crate::math::quantile::quantile;
+use crate::study::Protocol;
+use crate::study::record::{Assignment, Record};
+use targets::Targets;
+
+/// What one simulated cohort gave for every target, in the targets' order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CohortFigures {
+    /// Per change target: the median change in percent (`None` where the median before is 0)
+    /// and p (`None` where the test could not run).
+    pub changes: Vec<(Option<f64>, Option<f64>)>,
+    /// Per crossover target: the first horizon from which the reward-taught policies' mean ARMSE
+    /// is below the action-taught ones' ([`rewards_lower_from`]).
+    pub crossovers: Vec<Option<usize>>,
+}
+
+/// The two protocols a calibration simulates: the reward study, and the action study for
+/// Fig. 7, both running the chosen reward learner.
+pub struct Study {
+    /// The reward-teaching protocol.
+    pub rewards: Protocol,
+    /// The action-teaching protocol.
+    pub actions: Protocol,
+}
+
+impl Study {
+    /// The built-in protocols, the reward phases learnt with `learner`.
+    pub fn built_in(learner: RewardLearner) -> Study {
+        let load = |name: &str| Protocol::load(name).expect("a built-in protocol");
+        let mut rewards = load("rewards");
+        rewards.file.learner = learner;
+        Study {
+            rewards,
+            actions: load("actions"),
+        }
+    }
+}
+
+/// One cohort of `per_group` per group, serially (the caller spreads cohorts over the cores).
+fn cohort_records(
+    protocol: &Protocol,
+    population: Population,
+    per_group: usize,
+    seed: u64,
+) -> Vec<Record> {
+    teachers(population, per_group, seed, &protocol.file.name)
+        .into_iter()
+        .map(|(id, group, mut t)| {
+            run_session(
+                protocol,
+                &id,
+                group,
+                Assignment::Given,
+                &mut t,
+                SIMULATED_EPOCH_MS,
+            )
+        })
+        .collect()
+}
+
+/// The targets' figures in one simulated cohort of `seed`.
+pub fn cohort_figures(
+    study: &Study,
+    targets: &Targets,
+    population: Population,
+    seed: u64,
+) -> CohortFigures {
+    let rewards = cohort::from_records(
+        &cohort_records(&study.rewards, population, targets.per_group, seed),
+        &study.rewards,
+    );
+    let lines = table::table(&rewards);
+    let changes = targets
+        .changes
+        .iter()
+        .map(|t| {
+            let line = lines.iter().find(|l| {
+                l.group == t.group
+                    && l.comparison.split(':').next() == Some(t.comparison.as_str())
+                    && l.metric == t.metric
+                    && l.test == t.test.test()
+            });
+            line.map_or((None, None), |l| (l.reduction_pct.map(|r| -r), l.p))
+        })
+        .collect();
+    let crossovers = if targets.crossovers.is_empty() {
+        Vec::new()
+    } else {
+        let actions = cohort::from_records(
+            &cohort_records(&study.actions, population, targets.per_group, seed),
+            &study.actions,
+        );
+        let theirs = horizon::curves(&actions, &study.actions);
+        let ours = horizon::curves(&rewards, &study.rewards);
+        targets
+            .crossovers
+            .iter()
+            .map(|t| {
+                let curve = |c: &[horizon::Curve]| {
+                    c.iter()
+                        .find(|c| c.skill == t.skill)
+                        .map(|c| c.armse_mean.clone())
+                };
+                rewards_lower_from(&curve(&ours)?, &curve(&theirs)?)
+            })
+            .collect()
+    };
+    CohortFigures {
+        changes,
+        crossovers,
+    }
+}
+
+/// The first horizon (1-based) from which the reward-taught curve is the lower one: 1 when it
+/// starts lower, else where the order first changes, `None` when it never does.
+pub fn rewards_lower_from(rewards: &[f64], actions: &[f64]) -> Option<usize> {
+    match rewards.first()?.partial_cmp(actions.first()?)? {
+        std::cmp::Ordering::Less => Some(1),
+        _ => horizon::crossover(rewards, actions),
+    }
+}
+
+/// The cohort seeds of a calibration: `count` drawn from `seed`.
+pub fn cohort_seeds(seed: u64, count: usize) -> Vec<u64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count).map(|_| rng.random()).collect()
+}
+
+/// Every cohort's figures, both cores at work.
+pub fn measure(
+    study: &Study,
+    targets: &Targets,
+    population: Population,
+    seeds: &[u64],
+) -> Vec<CohortFigures> {
+    crate::parallel::map(seeds, |_, &s| cohort_figures(study, targets, population, s))
+}
+
+/// A horizon a crossover that never happens is counted at: one past the longest compared.
+const NEVER: f64 = (horizon::MAX_HORIZON + 1) as f64;
+
+/// How far the cohorts are from the targets (0 when every cohort matches every target):
+/// per change target, the median change's distance in units of 50 percentage points, squared,
+/// plus the share of cohorts whose significance differs from the target's, squared; per
+/// crossover, the median horizon's ratio to the target's in factors of 2 (`log₂`), squared.
+pub fn loss(targets: &Targets, figures: &[CohortFigures]) -> f64 {
+    let mut total = 0.0;
+    for (i, t) in targets.changes.iter().enumerate() {
+        let changes: Vec<f64> = figures.iter().filter_map(|f| f.changes[i].0).collect();
+        if let Some(want) = t.change_pct {
+            // A cohort without a change (median before 0) counts as no change.
+            let got = if changes.is_empty() {
+                0.0
+            } else {
+                quantile(&changes, 0.5)
+            };
+            total += ((got - want) / 50.0).powi(2);
+        }
+        let significant = figures
+            .iter()
+            .filter(|f| f.changes[i].1.is_some_and(|p| p < targets.alpha))
+            .count() as f64
+            / figures.len().max(1) as f64;
+        total += (significant - f64::from(u8::from(t.significant))).powi(2);
+    }
+    for (i, t) in targets.crossovers.iter().enumerate() {
+        let at: Vec<f64> = figures
+            .iter()
+            .map(|f| f.crossovers[i].map_or(NEVER, |t| t as f64))
+            .collect();
+        total += ((quantile(&at, 0.5) / t.t as f64).ln() / std::f64::consts::LN_2).powi(2);
+    }
+    total
+}
+
+/// What a calibration found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// The best population evaluated.
+    pub population: Population,
+    /// Its loss.
+    pub loss: f64,
+    /// The starting population's loss.
+    pub start_loss: f64,
+    /// Populations evaluated.
+    pub evaluations: usize,
+}
+
+/// The best point evaluated so far: its loss, vector and population.
+type Best = Option<(f64, Vec<f64>, Population)>;
+
+/// The cost the optimisers see, keeping the best population evaluated, within a budget.
+struct Objective<'a> {
+    study: &'a Study,
+    targets: &'a Targets,
+    base: Population,
+    seeds: &'a [u64],
+    /// Evaluations this objective may still make.
+    budget: usize,
+    /// Populations evaluated (across every objective of a fit), and the best.
+    best: &'a Mutex<(usize, Best)>,
+    done: &'a (dyn Fn() + Sync),
+}
+
+impl CostFunction for Objective<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, v: &Vec<f64>) -> Result<f64, Error> {
+        // Past the budget every point is the worst (argmin's solvers cannot be stopped by an
+        // error), so a solver only shrinks or circles, at no cost, until its iterations end.
+        if self.best.lock().expect("no panic").0 >= self.budget {
+            return Ok(f64::INFINITY);
+        }
+        let population = knobs::to_population(v, &self.base);
+        let l = loss(
+            self.targets,
+            &measure(self.study, self.targets, population, self.seeds),
+        );
+        let mut best = self.best.lock().expect("no panic");
+        best.0 += 1;
+        if best.1.as_ref().is_none_or(|(b, ..)| l < *b) {
+            best.1 = Some((l, v.clone(), population));
+        }
+        (self.done)();
+        Ok(l)
+    }
+}
+
+/// Particles of the global search.
+const PARTICLES: usize = 20;
+/// Share of the budget the global search spends before Nelder–Mead polishes its best.
+const GLOBAL_SHARE: f64 = 0.6;
+/// The global search's box, in the knobs' logit units: 2 % to 98 % of each range.
+const LOGIT_BOX: f64 = 4.0;
+
+/// Fits `start`'s knobs to the targets on `cohorts` cohorts from `seed`, evaluating at most
+/// `evaluations` populations (`start` first), calling `done` after each: a particle swarm over
+/// the knobs' ranges (argmin's, seeded from `seed`), then Nelder–Mead from the best point found.
+/// The answer is the best population evaluated, whichever found it.
+pub fn fit(
+    study: &Study,
+    targets: &Targets,
+    start: Population,
+    cohorts: usize,
+    evaluations: usize,
+    seed: u64,
+    done: &(dyn Fn() + Sync),
+) -> Fit {
+    let seeds = cohort_seeds(seed, cohorts);
+    let best = Mutex::new((0, None));
+    let budget = evaluations.max(1);
+    let objective = |budget: usize| Objective {
+        study,
+        targets,
+        base: start,
+        seeds: &seeds,
+        budget,
+        best: &best,
+        done,
+    };
+    let x0 = knobs::to_vector(&start);
+    let start_loss = objective(budget).cost(&x0).expect("the cost never fails");
+    let global = ((budget as f64 * GLOBAL_SHARE) as usize).max(1);
+    let d = x0.len();
+    let swarm = ParticleSwarm::new((vec![-LOGIT_BOX; d], vec![LOGIT_BOX; d]), PARTICLES)
+        .with_rng_generator(ChaCha8Rng::seed_from_u64(seed));
+    // The cost never fails, so neither does a run; its answer is kept in `best`.
+    let _ = Executor::new(objective(global), swarm)
+        .configure(|state| state.max_iters((global / PARTICLES + 1) as u64))
+        .run();
+    let from = best
+        .lock()
+        .expect("no panic")
+        .1
+        .clone()
+        .map_or(x0, |(_, v, _)| v);
+    // The first simplex: the best point, and a step of 1 (logit units: a fifth or so of a knob's
+    // range near its middle) along each knob.
+    let simplex: Vec<Vec<f64>> = std::iter::once(from.clone())
+        .chain((0..d).map(|i| {
+            let mut x = from.clone();
+            x[i] += 1.0;
+            x
+        }))
+        .collect();
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(1e-9)
+        .expect("a positive tolerance");
+    let _ = Executor::new(objective(budget), solver)
+        .configure(|state| state.max_iters(budget as u64))
+        .run();
+    let (evaluated, best) = best.into_inner().expect("no panic");
+    let (loss, _, population) = best.expect("the start was evaluated");
+    Fit {
+        population,
+        loss,
+        start_loss,
+        evaluations: evaluated,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use targets::{ChangeTarget, CrossoverTarget, TestName};
+
+    fn targets() -> Targets {
+        Targets {
+            name: "t".into(),
+            description: String::new(),
+            per_group: 10,
+            alpha: 0.05,
+            changes: vec![
+                ChangeTarget {
+                    group: "target".into(),
+                    comparison: "h1".into(),
+                    metric: "armse".into(),
+                    test: TestName::Wilcoxon,
+                    change_pct: Some(-50.0),
+                    significant: true,
+                    p: None,
+                },
+                ChangeTarget {
+                    group: "control".into(),
+                    comparison: "h1".into(),
+                    metric: "armse".into(),
+                    test: TestName::Wilcoxon,
+                    change_pct: None,
+                    significant: false,
+                    p: None,
+                },
+            ],
+            crossovers: vec![CrossoverTarget {
+                skill: "S1".into(),
+                t: 100,
+            }],
+        }
+    }
+
+    fn figures(change: f64, p: f64, control_p: f64, t: Option<usize>) -> CohortFigures {
+        CohortFigures {
+            changes: vec![(Some(change), Some(p)), (Some(3.0), Some(control_p))],
+            crossovers: vec![t],
+        }
+    }
+
+    #[test]
+    fn cohorts_that_match_every_target_score_zero() {
+        let f = vec![figures(-50.0, 0.01, 0.4, Some(100)); 3];
+        assert_eq!(loss(&targets(), &f), 0.0);
+    }
+
+    #[test]
+    fn each_miss_adds_its_squared_distance() {
+        // No change where −50 % is wanted: (50/50)² = 1; never significant where it should be:
+        // 1² = 1; the control significant in every cohort: 1; no crossover where t = 100:
+        // (log₂(401/100))² = (1.388791/0.693147)² = 4.014421.
+        let f = vec![figures(0.0, 0.5, 0.01, None); 2];
+        assert!((loss(&targets(), &f) - 7.014421).abs() < 1e-6);
+        // Half the cohorts significant: 0.5² = 0.25 each for the two tests.
+        let half = vec![
+            figures(-50.0, 0.01, 0.01, Some(100)),
+            figures(-50.0, 0.5, 0.5, Some(100)),
+        ];
+        assert!((loss(&targets(), &half) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_report_matches_direction_and_significance_and_crossings_within_a_factor_of_two() {
+        let t = targets();
+        let r = report::Report::new(&t, &vec![figures(-10.0, 0.01, 0.4, Some(190)); 4]);
+        // −10 % goes the way of −50 %, and is significant: matched, though far smaller.
+        assert!(r.changes[0].matched && r.changes[1].matched, "{r:?}");
+        assert_eq!(r.changes[0].change_pct, Some([-10.0; 3]));
+        assert!(r.crossovers[0].matched);
+        let r = report::Report::new(&t, &vec![figures(5.0, 0.01, 0.01, Some(201)); 4]);
+        assert!(!r.changes[0].matched && !r.changes[1].matched && !r.crossovers[0].matched);
+        assert_eq!(r.unmatched().len(), 3);
+    }
+
+    #[test]
+    fn the_reward_curve_is_lower_from_its_first_horizon_or_from_the_crossing() {
+        assert_eq!(rewards_lower_from(&[1.0, 1.0], &[2.0, 0.5]), Some(1));
+        assert_eq!(
+            rewards_lower_from(&[3.0, 2.0, 1.0], &[1.0, 1.5, 2.0]),
+            Some(3)
+        );
+        assert_eq!(rewards_lower_from(&[3.0, 3.0], &[1.0, 1.0]), None);
+    }
+}

@@ -1,0 +1,182 @@
+//! What a calibrated population gives against each target, over fresh cohorts: the paper's
+//! value beside the simulated median and 90 % interval, and whether it is matched (README,
+//! "Calibrating the teachers").
+
+use serde::Serialize;
+
+use super::CohortFigures;
+use super::targets::Targets;
+use crate::math::quantile::quantile;
+
+/// One change target against the cohorts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChangeRow {
+    /// `target · h1 · armse (wilcoxon)`.
+    pub label: String,
+    /// The target's change, where it gives one.
+    pub paper_change_pct: Option<f64>,
+    /// Whether the target's test was significant.
+    pub paper_significant: bool,
+    /// The target's p, where it gives one.
+    pub paper_p: Option<f64>,
+    /// The cohorts' median change, and its 5 % and 95 % quantiles.
+    pub change_pct: Option<[f64; 3]>,
+    /// Share of the cohorts whose test was significant.
+    pub share_significant: f64,
+    /// The change goes the target's way (where it gives one) and the test is significant in
+    /// most cohorts exactly where the target's was.
+    pub matched: bool,
+}
+
+/// One crossover target against the cohorts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrossoverRow {
+    /// The skill.
+    pub skill: String,
+    /// The target's horizon.
+    pub paper_t: usize,
+    /// The cohorts' median horizon and its 5 % and 95 % quantiles (a crossover that never
+    /// happens counts as 401); `None` when no cohort crosses.
+    pub t: Option<[f64; 3]>,
+    /// Share of the cohorts whose curves cross at all.
+    pub share_crossing: f64,
+    /// The median horizon is within a factor of 2 of the target's.
+    pub matched: bool,
+}
+
+/// The whole comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The targets' name.
+    pub targets: String,
+    /// Cohorts behind every figure.
+    pub cohorts: usize,
+    /// The change targets.
+    pub changes: Vec<ChangeRow>,
+    /// The crossover targets.
+    pub crossovers: Vec<CrossoverRow>,
+}
+
+impl Report {
+    /// The report of `figures`, one per cohort.
+    pub fn new(targets: &Targets, figures: &[CohortFigures]) -> Report {
+        let spread = |v: &[f64]| {
+            (!v.is_empty()).then(|| [quantile(v, 0.5), quantile(v, 0.05), quantile(v, 0.95)])
+        };
+        let n = figures.len().max(1) as f64;
+        let changes = targets
+            .changes
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let values: Vec<f64> = figures.iter().filter_map(|f| f.changes[i].0).collect();
+                let change_pct = spread(&values);
+                let share_significant = figures
+                    .iter()
+                    .filter(|f| f.changes[i].1.is_some_and(|p| p < targets.alpha))
+                    .count() as f64
+                    / n;
+                let direction = match (t.change_pct, change_pct) {
+                    (Some(want), Some([got, ..])) => want.signum() == got.signum(),
+                    (Some(_), None) => false,
+                    (None, _) => true,
+                };
+                ChangeRow {
+                    label: t.label(),
+                    paper_change_pct: t.change_pct,
+                    paper_significant: t.significant,
+                    paper_p: t.p,
+                    change_pct,
+                    share_significant,
+                    matched: direction && (share_significant > 0.5) == t.significant,
+                }
+            })
+            .collect();
+        let crossovers = targets
+            .crossovers
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let at: Vec<Option<usize>> = figures.iter().map(|f| f.crossovers[i]).collect();
+                let crossing = at.iter().flatten().count();
+                let all: Vec<f64> = at
+                    .iter()
+                    .map(|x| x.map_or(super::NEVER, |t| t as f64))
+                    .collect();
+                let t_spread = (crossing > 0).then(|| spread(&all)).flatten();
+                let want = t.t as f64;
+                CrossoverRow {
+                    skill: t.skill.clone(),
+                    paper_t: t.t,
+                    matched: t_spread.is_some_and(|[m, ..]| m >= want / 2.0 && m <= want * 2.0),
+                    t: t_spread,
+                    share_crossing: crossing as f64 / n,
+                }
+            })
+            .collect();
+        Report {
+            targets: targets.name.clone(),
+            cohorts: figures.len(),
+            changes,
+            crossovers,
+        }
+    }
+
+    /// The targets the population does not match.
+    pub fn unmatched(&self) -> Vec<String> {
+        self.changes
+            .iter()
+            .filter(|r| !r.matched)
+            .map(|r| r.label.clone())
+            .chain(
+                self.crossovers
+                    .iter()
+                    .filter(|r| !r.matched)
+                    .map(|r| format!("Fig. 7 crossover ({})", r.skill)),
+            )
+            .collect()
+    }
+
+    /// The report as text within 80 columns.
+    pub fn text(&self) -> String {
+        let pct = |v: f64| format!("{v:+.0} %").replace('-', "−");
+        let num = |v: f64| format!("{v:+.0}").replace('-', "−");
+        let verdict = |m: bool| if m { "matched" } else { "NOT matched" };
+        let mut out = format!(
+            "{} targets against {} simulated cohorts\n    {:<18}{:<31}{:<12}\n",
+            self.targets, self.cohorts, "paper", "simulated: median [5 %, 95 %]", "p < α in"
+        );
+        for r in &self.changes {
+            let paper = format!(
+                "{}, {}",
+                r.paper_change_pct.map_or("—".into(), pct),
+                if r.paper_significant { "sig." } else { "n.s." }
+            );
+            let sim = r.change_pct.map_or("—".into(), |[m, lo, hi]| {
+                format!("{} [{}, {}]", pct(m), num(lo), num(hi))
+            });
+            out += &format!(
+                "{}\n    {paper:<18}{sim:<31}{:<12}{}\n",
+                r.label,
+                format!("{:.0} %", 100.0 * r.share_significant),
+                verdict(r.matched)
+            );
+        }
+        for r in &self.crossovers {
+            let sim = r.t.map_or("never".into(), |[m, lo, hi]| {
+                format!("t {m:.0} [{lo:.0}, {hi:.0}]")
+            });
+            out += &format!(
+                "Fig. 7 crossover ({}), rewards lower from\n    {:<18}{sim:<31}{:<12}{}\n",
+                r.skill,
+                format!("t {}", r.paper_t),
+                format!("{:.0} % cross", 100.0 * r.share_crossing),
+                verdict(r.matched)
+            );
+        }
+        // The padded columns leave no trailing blanks.
+        out.lines()
+            .map(|l| l.trim_end().to_string() + "\n")
+            .collect()
+    }
+}

@@ -1,0 +1,201 @@
+//! What a teacher population is fitted to: published results as data (the paper's are built
+//! in), in the format `rewardlab calibrate --targets FILE` reads (README, "Calibrating the
+//! teachers").
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::table::Test;
+
+/// The paper's results (`paper.json`).
+pub const PAPER: &str = include_str!("paper.json");
+
+/// Largest number of targets of either kind a file may hold.
+pub const MAX_TARGETS: usize = 100;
+
+/// A set of published results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Targets {
+    /// What they are called in reports.
+    pub name: String,
+    /// Where they come from.
+    #[serde(default)]
+    pub description: String,
+    /// Participants per group of the study that reported them.
+    pub per_group: usize,
+    /// Its significance level.
+    pub alpha: f64,
+    /// Pre/post changes and whether their tests were significant.
+    pub changes: Vec<ChangeTarget>,
+    /// Fig. 7's crossovers: the horizon from which the reward-taught policies' ARMSE is below the
+    /// action-taught ones'.
+    #[serde(default)]
+    pub crossovers: Vec<CrossoverTarget>,
+}
+
+/// One line of a results table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChangeTarget {
+    /// `target` or `control`.
+    pub group: String,
+    /// The comparison's name (`h1`, `h2`).
+    pub comparison: String,
+    /// `ade`, `armse`, `atr` or `regret`.
+    pub metric: String,
+    /// The test, by scipy's name.
+    pub test: TestName,
+    /// `(after − before) / |before| · 100` of the medians, where reported.
+    #[serde(default)]
+    pub change_pct: Option<f64>,
+    /// Whether the test was significant at `alpha`.
+    pub significant: bool,
+    /// The reported p, for the report only.
+    #[serde(default)]
+    pub p: Option<f64>,
+}
+
+/// A pre/post test, as written in target files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TestName {
+    /// Wilcoxon signed-rank per participant.
+    #[serde(rename = "wilcoxon")]
+    Wilcoxon,
+    /// Wilcoxon signed-rank pooled over the pairs (ADE).
+    #[serde(rename = "wilcoxon_pooled_demos")]
+    WilcoxonPooledDemos,
+}
+
+impl TestName {
+    /// The analysis table's test.
+    pub fn test(self) -> Test {
+        match self {
+            TestName::Wilcoxon => Test::Wilcoxon,
+            TestName::WilcoxonPooledDemos => Test::WilcoxonPooledDemos,
+        }
+    }
+}
+
+/// A horizon where Fig. 7's curves cross.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrossoverTarget {
+    /// The skill.
+    pub skill: String,
+    /// The first horizon (1-based) at which the reward-taught curve is the lower one.
+    pub t: usize,
+}
+
+impl ChangeTarget {
+    /// How the target is named in reports: `target · h1 · armse (wilcoxon)`.
+    pub fn label(&self) -> String {
+        format!(
+            "{} · {} · {} ({})",
+            self.group,
+            self.comparison,
+            self.metric,
+            self.test.test().name()
+        )
+    }
+}
+
+impl Targets {
+    /// The paper's.
+    pub fn paper() -> Targets {
+        Targets::parse(PAPER).expect("the built-in targets are valid")
+    }
+
+    /// Parses and checks a targets file's text; the error names the field.
+    pub fn parse(text: &str) -> Result<Targets, String> {
+        let mut json = serde_json::Deserializer::from_str(text);
+        let t: Targets = serde_path_to_error::deserialize(&mut json)
+            .map_err(|e| format!("field `{}`: {}", e.path(), e.inner()))?;
+        json.end().map_err(|e| e.to_string())?;
+        t.validate()?;
+        Ok(t)
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if !(1..=1000).contains(&self.per_group) {
+            return Err("`per_group` must be 1 to 1000".into());
+        }
+        if !(self.alpha > 0.0 && self.alpha < 1.0) {
+            return Err("`alpha` must be between 0 and 1".into());
+        }
+        if self.changes.is_empty() && self.crossovers.is_empty() {
+            return Err("there is nothing to fit: `changes` and `crossovers` are empty".into());
+        }
+        if self.changes.len() > MAX_TARGETS || self.crossovers.len() > MAX_TARGETS {
+            return Err(format!(
+                "at most {MAX_TARGETS} changes and {MAX_TARGETS} crossovers"
+            ));
+        }
+        for (i, c) in self.changes.iter().enumerate() {
+            let at = |what: &str| format!("`changes[{i}].{what}`");
+            if !["target", "control"].contains(&c.group.as_str()) {
+                return Err(format!("{}: `target` or `control`", at("group")));
+            }
+            if !["ade", "armse", "atr", "regret"].contains(&c.metric.as_str()) {
+                return Err(format!(
+                    "{}: `ade`, `armse`, `atr` or `regret`",
+                    at("metric")
+                ));
+            }
+            if c.change_pct
+                .is_some_and(|v| !(v.is_finite() && v.abs() <= 1e6))
+            {
+                return Err(format!("{}: a number within ±10⁶", at("change_pct")));
+            }
+        }
+        for (i, c) in self.crossovers.iter().enumerate() {
+            if !(1..=crate::analysis::horizon::MAX_HORIZON).contains(&c.t) {
+                return Err(format!(
+                    "`crossovers[{i}].t`: a horizon from 1 to {}",
+                    crate::analysis::horizon::MAX_HORIZON
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_papers_targets_are_its_table() {
+        let t = Targets::paper();
+        assert_eq!((t.per_group, t.alpha), (10, 0.05));
+        assert_eq!(t.changes.len(), 12);
+        let armse = &t.changes[2];
+        assert_eq!(armse.label(), "target · h1 · armse (wilcoxon)");
+        assert_eq!((armse.change_pct, armse.significant), (Some(-89.0), true));
+        assert_eq!(
+            t.crossovers[0],
+            CrossoverTarget {
+                skill: "S1".into(),
+                t: 280
+            }
+        );
+    }
+
+    #[test]
+    fn a_bad_file_is_refused_naming_the_field() {
+        let mut v: serde_json::Value = serde_json::from_str(PAPER).unwrap();
+        v["changes"][3]["metric"] = "speed".into();
+        let e = Targets::parse(&v.to_string()).unwrap_err();
+        assert!(e.contains("changes[3].metric"), "{e}");
+        v["changes"][3]["metric"] = "ade".into();
+        v["changes"][0]["test"] = "ttest".into();
+        let e = Targets::parse(&v.to_string()).unwrap_err();
+        assert!(e.contains("changes[0].test"), "{e}");
+        v["changes"][0]["test"] = "wilcoxon".into();
+        v["crossovers"][1]["t"] = 9999.into();
+        assert!(
+            Targets::parse(&v.to_string())
+                .unwrap_err()
+                .contains("crossovers[1].t")
+        );
+    }
+}

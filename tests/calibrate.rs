@@ -1,0 +1,135 @@
+//! `rewardlab calibrate` on a small budget: it fits, reports every target, keeps the best
+//! population it evaluated, writes a population `simulate` takes, and does it again the same
+//! from the same seed.
+
+mod common;
+
+use std::process::Command;
+
+fn rewardlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn calibrate(dir: &std::path::Path, name: &str, extra: &[&str]) -> (std::process::Output, String) {
+    let out = dir.join(format!("{name}.json"));
+    let report = dir.join(format!("{name}-report.json"));
+    let mut args = vec![
+        "calibrate",
+        "--cohorts",
+        "1",
+        "--evaluations",
+        "3",
+        "--check-cohorts",
+        "1",
+        "--seed",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        report.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = rewardlab(&args);
+    let report = std::fs::read_to_string(&report).unwrap_or_default();
+    (o, report)
+}
+
+#[test]
+fn a_small_calibration_reports_every_target_and_writes_a_population_simulate_takes() {
+    let dir = common::Temp::new();
+    let (out, report) = calibrate(&dir, "fit", &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_str(&report).unwrap();
+    assert_eq!(r["targets"], "paper");
+    assert_eq!(r["evaluations"], 3);
+    assert_eq!(r["changes"].as_array().unwrap().len(), 12);
+    assert_eq!(r["crossovers"].as_array().unwrap().len(), 2);
+    // The answer is the best population evaluated, and the start was one of them.
+    assert!(r["loss"].as_f64().unwrap() <= r["start_loss"].as_f64().unwrap());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("target · h1 · armse (wilcoxon)"), "{text}");
+    for line in text.lines() {
+        assert!(line.chars().count() <= 80, "{line}");
+    }
+    // The fitted file is a population: a simulated cohort runs on it.
+    let fitted = dir.join("fit.json");
+    let sessions = dir.join("sessions");
+    let sim = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "1",
+        "--teachers",
+        fitted.to_str().unwrap(),
+        "--out",
+        sessions.to_str().unwrap(),
+    ]);
+    assert!(
+        sim.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sim.stderr)
+    );
+    // The same seed gives the same population, bit for bit.
+    let (again, _) = calibrate(&dir, "again", &[]);
+    assert!(again.status.success());
+    assert_eq!(
+        std::fs::read(dir.join("fit.json")).unwrap(),
+        std::fs::read(dir.join("again.json")).unwrap()
+    );
+}
+
+#[test]
+fn a_bad_targets_file_is_refused_naming_the_field() {
+    let dir = common::Temp::new();
+    let bad = dir.join("targets.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(rewardlab::simulate::calibrate::targets::PAPER).unwrap();
+    v["changes"][1]["group"] = "everyone".into();
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let (out, _) = calibrate(&dir, "x", &["--targets", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("targets.json") && err.contains("changes[1].group"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_built_in_populations_are_named_and_a_missing_file_is_an_error() {
+    let dir = common::Temp::new();
+    for teachers in ["paper", "hand"] {
+        let sessions = dir.join(teachers);
+        let sim = rewardlab(&[
+            "simulate",
+            "--per-group",
+            "1",
+            "--teachers",
+            teachers,
+            "--out",
+            sessions.to_str().unwrap(),
+        ]);
+        assert!(
+            sim.status.success(),
+            "{}",
+            String::from_utf8_lossy(&sim.stderr)
+        );
+    }
+    let sim = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "1",
+        "--teachers",
+        "/no/such/teachers.json",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(sim.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&sim.stderr).contains("/no/such/teachers.json"));
+}
