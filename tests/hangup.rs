@@ -47,3 +47,104 @@ fn a_terminal_that_goes_away_ends_the_session_cleanly() {
         serde_json::from_slice(&std::fs::read(&record).unwrap()).unwrap();
     assert_eq!(r.participant, "H1");
 }
+
+/// The rewardlab process whose command line holds `needle`, if one runs.
+fn pid_of(needle: &str) -> Option<i32> {
+    std::fs::read_dir("/proc").ok()?.flatten().find_map(|e| {
+        let pid: i32 = e.file_name().to_str()?.parse().ok()?;
+        let cmd = std::fs::read(e.path().join("cmdline")).ok()?;
+        let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
+        let program = env!("CARGO_BIN_EXE_rewardlab");
+        (cmd.starts_with(program) && cmd.contains(needle)).then_some(pid)
+    })
+}
+
+/// Seconds of CPU in a line of bash's `times` (`0m0.010s 0m0.004s`: user, then system).
+fn cpu_seconds(line: &str) -> f64 {
+    line.split_whitespace()
+        .map(|t| {
+            let (m, s) = t.trim_end_matches('s').split_once('m').unwrap();
+            m.parse::<f64>().unwrap() * 60.0 + s.parse::<f64>().unwrap()
+        })
+        .sum()
+}
+
+#[test]
+fn a_hang_up_then_a_dropped_terminal_costs_no_spinning() {
+    // A dropped connection: the terminal closes and SIGHUP arrives with it. crossterm's reader
+    // spins on the closed terminal; the program must end at once, not after its grace for
+    // signals (1.5 s of a full core before). The test is the terminal: a pseudo-terminal whose
+    // master it holds.
+    use serialport::{SerialPort, TTYPort};
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("spin-sessions");
+    let (status, times) = (dir.path().join("status"), dir.path().join("times"));
+    // The pseudo-terminal's master is inherited (it is not close-on-exec): the shell closes
+    // every descriptor but the standard three, or the terminal could never go away.
+    let inner = format!(
+        "for fd in $(seq 3 255); do eval \"exec $fd>&-\"; done; trap '' HUP; {} run --participant H2 --group control --sessions {} 2>/dev/null; echo $? > {}; times > {}",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display(),
+        status.display(),
+        times.display()
+    );
+    let (mut master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
+    master
+        .set_timeout(std::time::Duration::from_millis(20))
+        .unwrap();
+    let path = slave.name().unwrap();
+    // 80×24, as a participant's terminal (a new pseudo-terminal is 0×0).
+    let size = Command::new("stty")
+        .args(["-F", &path, "cols", "80", "rows", "24"])
+        .status();
+    assert!(
+        size.unwrap().success(),
+        "stty sets the pseudo-terminal's size"
+    );
+    let tty = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(&path)
+        .unwrap();
+    // `setsid -c` makes the pseudo-terminal the session's controlling terminal, as sshd does.
+    let mut child = Command::new("setsid")
+        .args(["-c", "bash", "-c", &inner])
+        .stdin(tty.try_clone().unwrap())
+        .stdout(tty.try_clone().unwrap())
+        .stderr(tty)
+        .spawn()
+        .expect("util-linux setsid");
+    drop(slave);
+    // The screen asks the terminal where its cursor is before the first frame, and waits for
+    // the answer: the connection drops right then (crossterm's reader spun there before).
+    let mut seen = Vec::new();
+    wait_for("the screen's cursor query", || {
+        let mut buf = [0u8; 4096];
+        if let Ok(n) = master.read(&mut buf) {
+            seen.extend_from_slice(&buf[..n]);
+        }
+        seen.windows(4).any(|w| w == b"\x1b[6n")
+    });
+    // sshd, losing the connection, sends SIGHUP and closes the terminal.
+    let pid = pid_of(&sessions.display().to_string()).expect("the session's process");
+    let hup = Command::new("kill")
+        .args(["-HUP", &pid.to_string()])
+        .status();
+    assert!(hup.unwrap().success());
+    drop(master);
+    wait_for("the session to end", || {
+        std::fs::read_to_string(&times).is_ok_and(|s| s.lines().count() >= 2)
+    });
+    child.wait().unwrap();
+    assert_eq!(std::fs::read_to_string(&status).unwrap().trim(), "0");
+    // `times`' second line is the children's: the session's whole life, start-up included.
+    let used = cpu_seconds(
+        std::fs::read_to_string(&times)
+            .unwrap()
+            .lines()
+            .nth(1)
+            .unwrap(),
+    );
+    assert!(used < 0.5, "the session used {used} s of CPU");
+}

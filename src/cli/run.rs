@@ -175,33 +175,41 @@ fn quiet_panic_hook() {
 
 /// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
 /// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
-/// crossterm's read spins on end-of-file and never returns to the loop, so this thread exits:
-/// at once when it sees the terminal gone, after a grace period after a signal. Every confirmed
-/// reward is already on disk, and a save cut short leaves the previous whole record (the
-/// store's rename protocol).
+/// crossterm's reader spins on end-of-file inside its own loop and never returns to ours, a full
+/// core spent. So this thread asks the terminal every [`WATCH_PERIOD`] whether it is still there
+/// and ends the program the first time it is not: before a signal, and during the grace after
+/// one (sshd sends SIGHUP just before it closes the terminal). After a signal with the terminal
+/// still there, the loop gets [`SIGNAL_GRACE`] to leave by itself. Every confirmed reward is
+/// already on disk, and a save cut short leaves the previous whole record (the store's rename
+/// protocol).
 pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
     // Asked here, before the session opens, while the terminal is surely there.
     let mut answered = ratatui::crossterm::terminal::window_size().is_ok();
     std::thread::spawn(move || {
-        let mut gone = false;
-        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
-            std::thread::sleep(std::time::Duration::from_millis(100));
-            // A hung-up terminal answers every query with an error (after answering before:
-            // a terminal that never tells its size is not taken for a dropped one). crossterm's
-            // reader then spins on end-of-file inside its own loop and never returns, so end here.
+        // A hung-up terminal answers every query with an error (after answering before: a
+        // terminal that never tells its size is not taken for a dropped one).
+        let mut gone = move || {
             let ok = ratatui::crossterm::terminal::window_size().is_ok();
-            if answered && !ok {
-                gone = true;
+            let dropped = answered && !ok;
+            answered |= ok;
+            dropped
+        };
+        let mut terminal_gone = false;
+        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            std::thread::sleep(WATCH_PERIOD);
+            if gone() {
+                terminal_gone = true;
                 stop.store(true, std::sync::atomic::Ordering::Relaxed);
             }
-            answered |= ok;
         }
-        if !gone {
-            std::thread::sleep(std::time::Duration::from_millis(1500));
+        let grace_ends = std::time::Instant::now() + SIGNAL_GRACE;
+        while !terminal_gone && std::time::Instant::now() < grace_ends {
+            std::thread::sleep(WATCH_PERIOD);
+            terminal_gone = gone();
         }
         let _ = execute!(io::stdout(), event::DisableMouseCapture);
         restore();
-        if gone {
+        if terminal_gone {
             note!("rewardlab: the terminal went away; every confirmed reward is saved");
         } else {
             note!("rewardlab: stopped by a signal; every confirmed reward is saved");
@@ -209,6 +217,12 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
         std::process::exit(0);
     });
 }
+
+/// How often the watchdog asks whether the terminal is still there: the longest crossterm can
+/// spin after a hang-up.
+const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
+/// How long the loop has to leave by itself after a signal.
+const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);
 
 /// The last lines: what failed, if a save did, and then what is on disk, read back from it.
 pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
