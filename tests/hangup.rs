@@ -6,6 +6,7 @@
 #![cfg(target_os = "linux")]
 
 mod common;
+mod pty;
 
 use std::process::{Command, Stdio};
 
@@ -75,56 +76,22 @@ fn a_hang_up_then_a_dropped_terminal_costs_no_spinning() {
     // spins on the closed terminal; the program must end at once, not after its grace for
     // signals (1.5 s of a full core before). The test is the terminal: a pseudo-terminal whose
     // master it holds.
-    use serialport::{SerialPort, TTYPort};
-    use std::io::Read;
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("spin-sessions");
     let (status, times) = (dir.path().join("status"), dir.path().join("times"));
-    // The pseudo-terminal's master is inherited (it is not close-on-exec): the shell closes
-    // every descriptor but the standard three, or the terminal could never go away.
-    let inner = format!(
-        "for fd in $(seq 3 255); do eval \"exec $fd>&-\"; done; trap '' HUP; {} run --participant H2 --group control --sessions {} 2>/dev/null; echo $? > {}; times > {}",
+    let command = format!(
+        "trap '' HUP; {} run --participant H2 --group control --sessions {} 2>/dev/null; echo $? > {}; times > {}",
         env!("CARGO_BIN_EXE_rewardlab"),
         sessions.display(),
         status.display(),
         times.display()
     );
-    let (mut master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
-    master
-        .set_timeout(std::time::Duration::from_millis(20))
-        .unwrap();
-    let path = slave.name().unwrap();
-    // 80×24, as a participant's terminal (a new pseudo-terminal is 0×0).
-    let size = Command::new("stty")
-        .args(["-F", &path, "cols", "80", "rows", "24"])
-        .status();
-    assert!(
-        size.unwrap().success(),
-        "stty sets the pseudo-terminal's size"
-    );
-    let tty = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(&path)
-        .unwrap();
-    // `setsid -c` makes the pseudo-terminal the session's controlling terminal, as sshd does.
-    let mut child = Command::new("setsid")
-        .args(["-c", "bash", "-c", &inner])
-        .stdin(tty.try_clone().unwrap())
-        .stdout(tty.try_clone().unwrap())
-        .stderr(tty)
-        .spawn()
-        .expect("util-linux setsid");
-    drop(slave);
+    let mut pty = pty::Pty::spawn(&command, &[]);
     // The screen asks the terminal where its cursor is before the first frame, and waits for
-    // the answer: the connection drops right then (crossterm's reader spun there before).
-    let mut seen = Vec::new();
+    // the answer: the connection drops right then.
     wait_for("the screen's cursor query", || {
-        let mut buf = [0u8; 4096];
-        if let Ok(n) = master.read(&mut buf) {
-            seen.extend_from_slice(&buf[..n]);
-        }
-        seen.windows(4).any(|w| w == b"\x1b[6n")
+        pty.pump(false);
+        pty.has(b"\x1b[6n")
     });
     // sshd, losing the connection, sends SIGHUP and closes the terminal.
     let pid = pid_of(&sessions.display().to_string()).expect("the session's process");
@@ -132,6 +99,9 @@ fn a_hang_up_then_a_dropped_terminal_costs_no_spinning() {
         .args(["-HUP", &pid.to_string()])
         .status();
     assert!(hup.unwrap().success());
+    let pty::Pty {
+        master, mut child, ..
+    } = pty;
     drop(master);
     wait_for("the session to end", || {
         std::fs::read_to_string(&times).is_ok_and(|s| s.lines().count() >= 2)

@@ -91,7 +91,20 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         headless: args.headless,
     };
     let mut ctx = Context::new(store, options, robot, stop);
-    let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let env = |k: &str| std::env::var(k).ok();
+    let color = if args.headless {
+        // No terminal to ask: colour unless NO_COLOR (key scripts check both themes).
+        env("NO_COLOR").is_none_or(|v| v.is_empty())
+    } else {
+        if let Some(why) = rewardlab::tui::terminal_caps::refusal(env("TERM").as_deref()) {
+            bail!("{why}");
+        }
+        rewardlab::tui::terminal_caps::colour(
+            env("TERM").as_deref(),
+            env("COLORTERM").as_deref(),
+            env("NO_COLOR").as_deref(),
+        )
+    };
     let mut model = Model::new(
         Screen::IdEntry {
             text: String::new(),
@@ -134,7 +147,7 @@ pub(crate) fn interactive(
 ) -> anyhow::Result<Exit> {
     watchdog(Arc::clone(&ctx.stop));
     let mut terminal = ratatui::try_init().context(
-        "cannot open the terminal: run rewardlab in a terminal of at least 80×24 (over SSH, connect with `ssh -t`), or play a key script with --keys FILE --headless",
+        "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",
     )?;
     quiet_panic_hook();
     if let Some(id) = participant

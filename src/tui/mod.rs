@@ -9,6 +9,7 @@ pub mod keymap;
 pub mod layout;
 pub mod robot_run;
 pub mod script;
+pub mod terminal_caps;
 pub mod ui;
 pub mod update;
 pub mod view;

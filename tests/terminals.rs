@@ -1,0 +1,84 @@
+//! The participant's terminal as it is: a terminal without cursor addressing is refused with
+//! what to do, a VT100 gets no colour escapes, a 256-colour one gets them, and no terminal at
+//! all (`ssh -T`) is told to connect with `ssh -t`.
+
+#![cfg(target_os = "linux")]
+
+mod common;
+mod pty;
+
+use std::process::Command;
+
+use common::wait_for;
+
+fn session(term: &str, dir: &std::path::Path) -> pty::Pty {
+    let command = format!(
+        "{} run --participant T1 --group control --sessions {}",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        dir.display()
+    );
+    pty::Pty::spawn(&command, &[("TERM", term)])
+}
+
+/// The first frame: the session's first screen drawn in full.
+fn first_frame(pty: &mut pty::Pty) {
+    wait_for("the first frame", || {
+        pty.pump(true);
+        pty.has("Welcome".as_bytes()) || pty.has("welcome".as_bytes())
+    });
+}
+
+#[test]
+fn a_vt100_gets_the_monochrome_screen_and_a_256_colour_terminal_colour() {
+    for (term, colour) in [("vt100", false), ("xterm-256color", true)] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut pty = session(term, dir.path());
+        first_frame(&mut pty);
+        assert_eq!(pty.has(b"\x1b[38;5;"), colour, "TERM={term}");
+        pty.child.kill().unwrap();
+        pty.child.wait().unwrap();
+    }
+}
+
+#[test]
+fn a_dumb_terminal_is_refused_before_any_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let out = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args([
+            "run",
+            "--participant",
+            "D1",
+            "--sessions",
+            sessions.to_str().unwrap(),
+        ])
+        .env("TERM", "dumb")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("TERM=dumb") && err.contains("xterm-256color"),
+        "{err}"
+    );
+    assert!(!sessions.join("D1.json").exists());
+}
+
+#[test]
+fn no_terminal_at_all_is_told_to_connect_with_ssh_t() {
+    // `ssh -T` runs the program with no terminal: no controlling terminal, pipes for stdio.
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new("setsid")
+        .args(["-w", env!("CARGO_BIN_EXE_rewardlab"), "run", "--sessions"])
+        .arg(dir.path().join("s"))
+        .env("TERM", "xterm-256color")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("ssh -t") && err.contains("80×24") && err.contains("UTF-8"),
+        "{err}"
+    );
+}
