@@ -14,6 +14,7 @@ use cli::bench::bench;
 use cli::calibrate::{CalibrateArgs, calibrate};
 use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
+use cli::enroll::{EnrollArgs, enroll};
 use cli::eval::eval;
 use cli::robot::{RobotCommand, robot_check};
 use cli::run::{RunArgs, run};
@@ -53,6 +54,8 @@ enum Command {
     Power(PowerArgs),
     /// Fit the simulated teachers to published results (the paper's by default) and report.
     Calibrate(CalibrateArgs),
+    /// Issue participant IDs that cannot be guessed, for `run --enrolled`.
+    Enroll(EnrollArgs),
     /// Measure the speed figures quoted in the README (medians; build with --release).
     Bench,
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Some(Command::Design(args)) => design(&args),
         Some(Command::Power(args)) => power(&args),
         Some(Command::Calibrate(args)) => calibrate(&args),
+        Some(Command::Enroll(args)) => enroll(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::check::list(&mut io::stdout().lock())

@@ -318,3 +318,69 @@ fn sigterm_and_sighup_stop_cleanly_and_keep_the_answers() {
         assert!(r["phases"][0]["pairs"][0]["reward"].is_number());
     }
 }
+
+#[test]
+fn enrolled_ids_are_the_only_ones_a_study_accepts() {
+    let dir = temp("enroll");
+    let list = dir.join("ids.txt");
+    let out = rewardlab(&["enroll", "--count", "3", "--out", list.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&list).unwrap();
+    let ids: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(ids.len(), 3);
+    assert!(
+        ids.iter()
+            .all(|id| id.len() == "P01-ABCD-EFGH".len() && id.starts_with('P'))
+    );
+    // A list handed out is never overwritten.
+    let again = rewardlab(&["enroll", "--count", "3", "--out", list.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&list).unwrap(), text);
+    let keys = keys_file(&dir, "Enter\n");
+    let sessions = dir.join("sessions");
+    let run = |id: &str| {
+        rewardlab(&[
+            "run",
+            "--participant",
+            id,
+            "--group",
+            "control",
+            "--enrolled",
+            list.to_str().unwrap(),
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--keys",
+            keys.to_str().unwrap(),
+            "--headless",
+        ])
+        .output()
+        .unwrap()
+    };
+    // The number alone, as a guess would be, is refused before anything is made.
+    let guess = run(&ids[0][..3]);
+    assert_eq!(guess.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&guess.stderr);
+    assert!(
+        said.contains("not one of this study's participant IDs"),
+        "{said}"
+    );
+    assert!(std::fs::read_dir(&sessions).map_or(true, |d| {
+        d.flatten()
+            .all(|e| !e.file_name().to_string_lossy().ends_with(".json"))
+    }));
+    // The ID as issued, typed in any case, opens.
+    let ok = run(&ids[1].to_lowercase());
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+}

@@ -124,6 +124,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod design;
 pub mod diagnose;
+pub mod enroll;
 pub mod eval;
 pub mod robot;
 pub mod run;

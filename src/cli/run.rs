@@ -52,6 +52,9 @@ pub(crate) struct RunArgs {
     /// Draw nothing: render into memory, finish animations at once, exit when the script ends.
     #[arg(long, requires = "keys")]
     pub(crate) headless: bool,
+    /// Accept only the participant IDs in this file (one a line, as `rewardlab enroll` writes).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) enrolled: Option<PathBuf>,
 }
 
 pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
@@ -59,6 +62,16 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         Some(p) => Protocol::load(p)?,
         None => Protocol::default_protocol(),
     };
+    let enrolled = args
+        .enrolled
+        .as_deref()
+        .map(|path| {
+            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+                .with_context(|| format!("cannot read the list of IDs {}", path.display()))?;
+            rewardlab::study::enrolment::Enrolment::parse(&text)
+                .map_err(|e| anyhow::anyhow!("list of IDs {}: {e}", path.display()))
+        })
+        .transpose()?;
     let store = Store::open(&args.sessions)?;
     let robot = make_robot(&args.robot, &args.calibration)?;
     let events: Box<dyn Events> = match &args.keys {
@@ -89,6 +102,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         protocol_given: args.protocol.is_some(),
         group,
         headless: args.headless,
+        enrolled,
     };
     let mut ctx = Context::new(store, options, robot, stop);
     let env = |k: &str| std::env::var(k).ok();

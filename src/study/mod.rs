@@ -4,6 +4,7 @@
 pub mod check;
 pub mod drive;
 pub mod engine;
+pub mod enrolment;
 pub mod open;
 pub mod outcome;
 pub mod protocol;

@@ -4,6 +4,7 @@
 //! (given, or balanced under the folder lock) and saved before it is handed over.
 
 use super::engine::{Effect, ResumeError, Session};
+use super::enrolment::Enrolment;
 use super::protocol::{Group, Protocol};
 use super::record::{Assignment, Record, Status};
 use super::store::{self, Lock, Store, StoreError};
@@ -24,6 +25,8 @@ pub struct OpenRequest<'a> {
     pub robot: &'a str,
     /// Now, ms since the Unix epoch.
     pub now_ms: u64,
+    /// The IDs the study issued, when it only accepts those (`run --enrolled`).
+    pub enrolled: Option<&'a Enrolment>,
 }
 
 /// An open session: on disk, locked, and the effects of getting to where it resumes.
@@ -43,6 +46,11 @@ pub enum OpenError {
     /// The folder, the lock or the record refused.
     #[error(transparent)]
     Store(#[from] StoreError),
+    /// The study accepts only the IDs it issued, and this is not one.
+    #[error(
+        "{0} is not one of this study's participant IDs: type the ID exactly as you were given it, or ask the experimenter"
+    )]
+    NotEnrolled(String),
     /// The session is complete.
     #[error(
         "participant {0} has already finished; a finished session is never reopened or overwritten (use another ID for a new session)"
@@ -83,6 +91,9 @@ pub enum OpenError {
 pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
     let id = req.id;
     store::validate_id(id)?;
+    if req.enrolled.is_some_and(|e| !e.contains(id)) {
+        return Err(OpenError::NotEnrolled(id.to_string()));
+    }
     let lock = store.lock(id)?;
     let existing = store.load(id)?;
     if let Some(record) = &existing {
@@ -166,7 +177,27 @@ mod tests {
             group,
             robot: "sim",
             now_ms: 5,
+            enrolled: None,
         }
+    }
+
+    #[test]
+    fn with_a_list_only_its_ids_open_and_nothing_is_made_for_another() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let p = Protocol::default_protocol();
+        let list = Enrolment::parse("P01-ABCD-EFGH\n").unwrap();
+        let with_list = |id| OpenRequest {
+            enrolled: Some(&list),
+            ..request(id, &p, Some(Group::Control))
+        };
+        let e = open(&store, with_list("P01")).unwrap_err();
+        assert!(matches!(e, OpenError::NotEnrolled(_)), "{e}");
+        assert!(
+            store.load("P01").unwrap().is_none(),
+            "no record for a refused ID"
+        );
+        assert!(open(&store, with_list("p01-abcd-efgh")).is_ok());
     }
 
     #[test]

@@ -94,6 +94,8 @@ pub struct Context {
     pub lock: Option<Lock>,
     /// The last save error, kept to report at exit.
     pub save_error: Option<String>,
+    /// The IDs the study issued, when it accepts only those.
+    pub enrolled: Option<crate::study::enrolment::Enrolment>,
 }
 
 /// How a run was asked for on the command line.
@@ -107,6 +109,8 @@ pub struct RunOptions {
     pub group: Option<Group>,
     /// Draw nothing, finish animations at once, and exit when the session is done.
     pub headless: bool,
+    /// The IDs the study issued, when it accepts only those (`--enrolled`).
+    pub enrolled: Option<crate::study::enrolment::Enrolment>,
 }
 
 impl RunOptions {
@@ -117,6 +121,7 @@ impl RunOptions {
             protocol_given: false,
             group: None,
             headless: false,
+            enrolled: None,
         }
     }
 }
@@ -134,6 +139,7 @@ impl Context {
             protocol_given,
             group,
             headless,
+            enrolled,
         } = options;
         Context {
             store,
@@ -145,6 +151,7 @@ impl Context {
             stop,
             lock: None,
             save_error: None,
+            enrolled,
         }
     }
 }
@@ -356,6 +363,7 @@ pub fn open(
         group: ctx.group,
         robot: &robot,
         now_ms: now_ms(),
+        enrolled: ctx.enrolled.as_ref(),
     };
     let opened = crate::study::open::open(&ctx.store, request)?;
     ctx.lock = Some(opened.lock);

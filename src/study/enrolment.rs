@@ -1,0 +1,136 @@
+//! Participant IDs an experimenter issues (`rewardlab enroll`): a running number and a code
+//! drawn from the operating system's randomness, so that on a shared study account nobody can
+//! continue another participant's session by guessing its ID; and the list `run --enrolled`
+//! accepts (README, "Running the study over SSH").
+
+use std::collections::BTreeSet;
+
+use rand::Rng;
+
+use super::store::{MAX_ID_LEN, validate_id};
+
+/// The code's alphabet: Crockford's base 32 (no I, L, O or U, which read as 1, 0 or V).
+const ALPHABET: &[u8; 32] = b"0123456789ABCDEFGHJKMNPQRSTVWXYZ";
+/// Characters of the code: 40 bits, about 10¹² codes.
+pub const CODE_LEN: usize = 8;
+/// Most IDs one list may hold.
+pub const MAX_IDS: usize = 100_000;
+
+/// The IDs of a study.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Enrolment {
+    /// Upper-cased, as IDs compare without case.
+    ids: BTreeSet<String>,
+}
+
+/// `count` new IDs `<prefix><n>-<code>` (`P07-K3M9-XT4Q`), numbered from 1, codes from `rng`.
+pub fn issue(prefix: &str, count: usize, rng: &mut impl Rng) -> Result<Vec<String>, String> {
+    if !(1..=MAX_IDS).contains(&count) {
+        return Err(format!("the count must be 1 to {MAX_IDS}"));
+    }
+    let digits = count.to_string().len().max(2);
+    let ids: Vec<String> = (1..=count)
+        .map(|n| {
+            let code: String = (0..CODE_LEN)
+                .map(|_| char::from(ALPHABET[rng.random_range(0..ALPHABET.len())]))
+                .collect();
+            format!("{prefix}{n:0digits$}-{}-{}", &code[..4], &code[4..])
+        })
+        .collect();
+    let longest = ids.last().map_or(0, String::len);
+    if longest > MAX_ID_LEN || validate_id(&ids[0]).is_err() {
+        return Err(format!(
+            "the prefix must be letters, digits, '-' or '_', not starting with '-', and short enough for IDs of at most {MAX_ID_LEN} characters (these would be {longest})"
+        ));
+    }
+    Ok(ids)
+}
+
+impl Enrolment {
+    /// The list in a file's text: one ID a line; blank lines and lines starting with `#` are
+    /// skipped. The error names the line.
+    pub fn parse(text: &str) -> Result<Enrolment, String> {
+        let mut ids = BTreeSet::new();
+        for (i, line) in text.lines().enumerate() {
+            let id = line.trim();
+            if id.is_empty() || id.starts_with('#') {
+                continue;
+            }
+            validate_id(id).map_err(|_| {
+                format!(
+                    "line {}: {:?} is not a participant ID (letters, digits, '-' and '_', at most {MAX_ID_LEN})",
+                    i + 1,
+                    crate::text::printable(id)
+                )
+            })?;
+            if ids.len() == MAX_IDS {
+                return Err(format!("line {}: more than {MAX_IDS} IDs", i + 1));
+            }
+            ids.insert(id.to_ascii_uppercase());
+        }
+        if ids.is_empty() {
+            return Err("it holds no IDs".into());
+        }
+        Ok(Enrolment { ids })
+    }
+
+    /// Whether `id` is on the list (without regard to case, as IDs are).
+    pub fn contains(&self, id: &str) -> bool {
+        self.ids.contains(&id.to_ascii_uppercase())
+    }
+
+    /// How many IDs the list holds.
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Whether the list is empty (never, once parsed).
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn issued_ids_are_numbered_coded_distinct_and_valid() {
+        let ids = issue("P", 120, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+        assert_eq!(ids.len(), 120);
+        assert!(
+            ids[0].starts_with("P001-") && ids[119].starts_with("P120-"),
+            "{ids:?}"
+        );
+        let codes: BTreeSet<&str> = ids.iter().map(|id| &id[5..]).collect();
+        assert_eq!(codes.len(), 120, "codes repeat");
+        for id in &ids {
+            assert!(validate_id(id).is_ok(), "{id}");
+            let code = id[5..].replace('-', "");
+            assert_eq!(code.len(), CODE_LEN);
+            assert!(code.bytes().all(|b| ALPHABET.contains(&b)), "{id}");
+        }
+    }
+
+    #[test]
+    fn a_bad_prefix_or_count_is_refused() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        assert!(issue("-P", 3, &mut rng).is_err());
+        assert!(issue("a b", 3, &mut rng).is_err());
+        assert!(issue(&"X".repeat(30), 3, &mut rng).is_err());
+        assert!(issue("P", 0, &mut rng).is_err());
+    }
+
+    #[test]
+    fn the_list_accepts_its_ids_in_any_case_and_nothing_else() {
+        let e = Enrolment::parse("# study 3\n\nP01-ABCD-EFGH\n  P02-JKMN-PQRS  \n").unwrap();
+        assert_eq!(e.len(), 2);
+        assert!(e.contains("p01-abcd-efgh") && e.contains("P02-JKMN-PQRS"));
+        assert!(!e.contains("P01") && !e.contains("P03-ABCD-EFGH"));
+        let bad = Enrolment::parse("P01-ABCD-EFGH\nnot an id\n").unwrap_err();
+        assert!(bad.starts_with("line 2:"), "{bad}");
+        assert!(Enrolment::parse("# nothing\n").is_err());
+    }
+}
