@@ -115,6 +115,14 @@ fn the_id_screen_with_each_message() {
     store.save(&store.lock("F1").unwrap(), &done).unwrap();
     let mut run = common::play(&mut ctx, None, "F 1 Enter", (80, 24)).unwrap();
     snap("id_finished", &mut run.model);
+    // A participant whose session is open elsewhere (here: this test holds the lock).
+    let held = store.lock("L1").unwrap();
+    let mut run = common::play(&mut ctx, None, "L 1 Enter", (80, 24)).unwrap();
+    assert_eq!(run.model.overlay, Some(Overlay::TakeOver("L1".into())));
+    snap("id_take_over", &mut run.model);
+    let mut run = common::play(&mut ctx, None, "L 1 Enter n", (80, 24)).unwrap();
+    snap("id_take_over_declined", &mut run.model);
+    drop(held);
 }
 
 #[test]

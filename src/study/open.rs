@@ -27,6 +27,9 @@ pub struct OpenRequest<'a> {
     pub now_ms: u64,
     /// The IDs the study issued, when it only accepts those (`run --enrolled`).
     pub enrolled: Option<&'a Enrolment>,
+    /// Take the record over from another process of this program that holds it
+    /// ([`Store::take_over`]) instead of refusing.
+    pub take_over: bool,
 }
 
 /// An open session: on disk, locked, and the effects of getting to where it resumes.
@@ -94,7 +97,11 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
     if req.enrolled.is_some_and(|e| !e.contains(id)) {
         return Err(OpenError::NotEnrolled(id.to_string()));
     }
-    let lock = store.lock(id)?;
+    let lock = if req.take_over {
+        store.take_over(id)?
+    } else {
+        store.lock(id)?
+    };
     let existing = store.load(id)?;
     if let Some(record) = &existing {
         check_resumable(&req, record)?;
@@ -178,6 +185,7 @@ mod tests {
             robot: "sim",
             now_ms: 5,
             enrolled: None,
+            take_over: false,
         }
     }
 

@@ -57,6 +57,11 @@ impl Lock {
     }
 }
 
+/// The lock file of a participant's record: IDs that differ only in case share it.
+fn participant_lock_name(id: &str) -> String {
+    format!(".{}.lock", id.to_ascii_lowercase())
+}
+
 /// The sessions folder.
 #[derive(Debug, Clone)]
 pub struct Store {
@@ -119,11 +124,12 @@ impl Store {
     /// lock, so two spellings can never be open at once.
     pub fn lock(&self, id: &str) -> Result<Lock, StoreError> {
         validate_id(id)?;
-        let name = format!(".{}.lock", id.to_ascii_lowercase());
         let scope = Scope::Participant(id.to_string());
-        self.acquire(&name, scope, LOCK_RETRY, || {
+        let mut lock = self.acquire(&participant_lock_name(id), scope, LOCK_RETRY, || {
             StoreError::Locked(id.to_string())
-        })
+        })?;
+        lock.name_holder();
+        Ok(lock)
     }
 
     /// Locks the whole folder: held from counting the participants to a new participant's
@@ -344,6 +350,9 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
 
 mod error;
 mod read;
+mod takeover;
+
+pub use takeover::TAKE_OVER_WAIT;
 
 pub use error::{StoreError, validate_id};
 use read::read_record;

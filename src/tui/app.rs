@@ -18,9 +18,8 @@ use super::ui;
 use super::update::{AppEffect, Model, Overlay, Screen, update};
 use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
-use crate::study::open::{OpenError, OpenRequest};
 use crate::study::store::Lock;
-use crate::study::{Group, Protocol, Session, Stage, Store};
+use crate::study::{Group, Protocol, Stage, Store};
 
 /// Where events come from.
 pub trait Events {
@@ -307,19 +306,8 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                     queue.extend(model.engine_effects(effects));
                 }
             }
-            AppEffect::Open(id) => match open(ctx, &id) {
-                Ok((session, effects)) => {
-                    model.screen = Screen::Session(Box::new(session));
-                    describe_robot(ctx, model);
-                    queue.extend(model.engine_effects(effects));
-                }
-                Err(message) => {
-                    model.screen = Screen::IdEntry {
-                        text: String::new(),
-                        error: Some(message.to_string()),
-                    };
-                }
-            },
+            AppEffect::Open(id) => open_or_offer(ctx, model, &mut queue, id, false),
+            AppEffect::TakeOver(id) => open_or_offer(ctx, model, &mut queue, id, true),
         }
     }
     false
@@ -347,29 +335,6 @@ fn save(ctx: &mut Context, model: &mut Model) -> bool {
     }
 }
 
-/// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
-/// holding its lock from then on.
-pub fn open(
-    ctx: &mut Context,
-    id: &str,
-) -> Result<(Session, Vec<crate::study::Effect>), OpenError> {
-    // One participant at a time per process: let go of any earlier one first.
-    ctx.lock = None;
-    let robot = ctx.arm.name();
-    let request = OpenRequest {
-        id,
-        protocol: &ctx.protocol,
-        protocol_given: ctx.protocol_given,
-        group: ctx.group,
-        robot: &robot,
-        now_ms: now_ms(),
-        enrolled: ctx.enrolled.as_ref(),
-    };
-    let opened = crate::study::open::open(&ctx.store, request)?;
-    ctx.lock = Some(opened.lock);
-    Ok((opened.session, opened.effects))
-}
-
 /// Tells the session and the screen what the robot is.
 fn describe_robot(ctx: &Context, model: &mut Model) {
     let Some(robot) = ctx.arm.idle() else {
@@ -381,13 +346,7 @@ fn describe_robot(ctx: &Context, model: &mut Model) {
     }
 }
 
-/// Opens the session of a participant given on the command line, before any drawing, so that
-/// a refused ID or a locked record is reported as an error of the command.
-pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), OpenError> {
-    let (session, effects) = open(ctx, id)?;
-    model.screen = Screen::Session(Box::new(session));
-    describe_robot(ctx, model);
-    let effects = model.engine_effects(effects);
-    perform(ctx, model, effects);
-    Ok(())
-}
+mod opening;
+
+use opening::open_or_offer;
+pub use opening::{open, open_given};

@@ -14,6 +14,8 @@ pub enum Mode {
     Session,
     /// The quit question is open.
     QuitQuestion,
+    /// The question whether to take over a session open elsewhere.
+    TakeOverQuestion,
     /// The help overlay is open.
     Help,
     /// The robot failed: the experimenter chooses how to go on.
@@ -182,6 +184,13 @@ const QUIT_QUESTION: &[Binding] = &[
     (ctrl('c'), Command::Interrupt, "Ctrl+C", "quit at once"),
 ];
 
+const TAKE_OVER_QUESTION: &[Binding] = &[
+    (plain(KeyCode::Char('y')), Command::Yes, "y", "take it over"),
+    (plain(KeyCode::Char('n')), Command::No, "n", "leave it"),
+    (plain(KeyCode::Esc), Command::No, "Esc", "leave it"),
+    (ctrl('c'), Command::Interrupt, "Ctrl+C", "quit at once"),
+];
+
 const HELP: &[Binding] = &[
     (plain(KeyCode::Esc), Command::No, "Esc", "close"),
     (plain(KeyCode::Char('?')), Command::Help, "?", "close"),
@@ -238,6 +247,7 @@ pub fn bindings(mode: Mode) -> &'static [Binding] {
         Mode::IdEntry => ID_ENTRY,
         Mode::Session => SESSION,
         Mode::QuitQuestion => QUIT_QUESTION,
+        Mode::TakeOverQuestion => TAKE_OVER_QUESTION,
         Mode::Help => HELP,
         Mode::RobotFault => ROBOT_FAULT,
         Mode::SaveFailed => SAVE_FAILED,

@@ -36,6 +36,8 @@ pub enum Overlay {
     RobotFault(String),
     /// Saving failed with this message: the session takes no more answers.
     SaveFailed(String),
+    /// This participant's session is open elsewhere: take it over?
+    TakeOver(String),
 }
 
 /// The robot's trajectory being drawn.
@@ -85,6 +87,8 @@ pub enum AppEffect {
     UseSimulation(String),
     /// Open (create or resume) this participant's session.
     Open(String),
+    /// Open it, taking its record over from the process of this program that holds it.
+    TakeOver(String),
     /// Leave the program.
     Quit,
 }
@@ -124,6 +128,7 @@ impl Model {
             (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
             (Some(Overlay::RobotFault(_)), _) => Mode::RobotFault,
             (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
+            (Some(Overlay::TakeOver(_)), _) => Mode::TakeOverQuestion,
             (None, Screen::IdEntry { .. }) => Mode::IdEntry,
             (None, Screen::Session(_)) => Mode::Session,
         }
@@ -204,6 +209,26 @@ pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
                 m.overlay = None;
             }
             return vec![];
+        }
+        Some(Overlay::TakeOver(id)) => {
+            let id = id.clone();
+            return match command {
+                Command::Yes => {
+                    m.overlay = None;
+                    vec![AppEffect::TakeOver(id)]
+                }
+                Command::No => {
+                    m.overlay = None;
+                    m.screen = Screen::IdEntry {
+                        text: String::new(),
+                        error: Some(format!(
+                            "The session of {id} stays where it is open. Type another ID, or ask the experimenter."
+                        )),
+                    };
+                    vec![]
+                }
+                _ => vec![],
+            };
         }
         Some(Overlay::QuitQuestion) => {
             return match command {

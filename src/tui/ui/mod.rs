@@ -45,6 +45,7 @@ pub fn render(m: &Model, frame: &mut Frame) {
         Some(Overlay::QuitQuestion) => quit_question(frame, theme),
         Some(Overlay::RobotFault(why)) => robot_fault(frame, theme, why),
         Some(Overlay::SaveFailed(why)) => save_failed(frame, theme, why),
+        Some(Overlay::TakeOver(id)) => take_over_question(frame, theme, id),
         None => {}
     }
 }
@@ -169,6 +170,25 @@ fn quit_question(frame: &mut Frame, t: Theme) {
         Line::from("y = quit    n = stay"),
     ];
     let area = centered(frame.area(), 50, 8);
+    frame.render_widget(Clear, area);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered()),
+        area,
+    );
+}
+
+fn take_over_question(frame: &mut Frame, t: Theme, id: &str) {
+    let lines = vec![
+        Line::styled(format!("The session of {id} is open elsewhere"), t.strong()),
+        Line::from(""),
+        Line::from("Perhaps a connection that dropped, or another window."),
+        Line::from("Take it over? It saves every answer and closes there, and you go on here."),
+        Line::from(""),
+        Line::from("y = take it over    n = leave it"),
+    ];
+    let area = centered(frame.area(), 64, 9);
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)

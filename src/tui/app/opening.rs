@@ -1,0 +1,76 @@
+//! Opening a participant from the screen or the command line: the study's rules
+//! ([`crate::study::open`]) with the record locked for this process, and, for a record open
+//! elsewhere, the offer to take it over.
+
+use std::collections::VecDeque;
+
+use super::{Context, describe_robot, perform};
+use crate::study::Session;
+use crate::study::open::{OpenError, OpenRequest};
+use crate::study::store::StoreError;
+use crate::tui::now_ms;
+use crate::tui::update::{AppEffect, Model, Overlay, Screen};
+
+/// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
+/// holding its lock from then on; with `take_over`, taking the record over from the process of
+/// this program that holds it.
+pub fn open(
+    ctx: &mut Context,
+    id: &str,
+    take_over: bool,
+) -> Result<(Session, Vec<crate::study::Effect>), OpenError> {
+    // One participant at a time per process: let go of any earlier one first.
+    ctx.lock = None;
+    let robot = ctx.arm.name();
+    let request = OpenRequest {
+        id,
+        protocol: &ctx.protocol,
+        protocol_given: ctx.protocol_given,
+        group: ctx.group,
+        robot: &robot,
+        now_ms: now_ms(),
+        enrolled: ctx.enrolled.as_ref(),
+        take_over,
+    };
+    let opened = crate::study::open::open(&ctx.store, request)?;
+    ctx.lock = Some(opened.lock);
+    Ok((opened.session, opened.effects))
+}
+
+/// Opens the session of a participant given on the command line, before any drawing, so that
+/// a refused ID or a locked record is reported as an error of the command.
+pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), OpenError> {
+    let (session, effects) = open(ctx, id, false)?;
+    model.screen = Screen::Session(Box::new(session));
+    describe_robot(ctx, model);
+    let effects = model.engine_effects(effects);
+    perform(ctx, model, effects);
+    Ok(())
+}
+
+/// Opens a participant typed on the ID screen; a record open elsewhere (a connection that
+/// dropped, perhaps) is offered for taking over, any other refusal said on the ID screen.
+pub(super) fn open_or_offer(
+    ctx: &mut Context,
+    model: &mut Model,
+    queue: &mut VecDeque<AppEffect>,
+    id: String,
+    take_over: bool,
+) {
+    match open(ctx, &id, take_over) {
+        Ok((session, effects)) => {
+            model.screen = Screen::Session(Box::new(session));
+            describe_robot(ctx, model);
+            queue.extend(model.engine_effects(effects));
+        }
+        Err(OpenError::Store(StoreError::Locked(_))) if !take_over => {
+            model.overlay = Some(Overlay::TakeOver(id));
+        }
+        Err(message) => {
+            model.screen = Screen::IdEntry {
+                text: String::new(),
+                error: Some(message.to_string()),
+            };
+        }
+    }
+}

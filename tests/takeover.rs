@@ -1,0 +1,78 @@
+//! A participant's session held by a process that no longer answers (its connection died
+//! without a word; here it is even stopped with SIGSTOP) is taken over by a second login: the
+//! first saves and ends, the second resumes the record, and never are both writing.
+
+#![cfg(target_os = "linux")]
+
+mod common;
+mod pty;
+
+use std::process::Command;
+
+use common::wait_for;
+
+#[test]
+fn a_second_login_takes_over_a_stopped_session() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let status = dir.path().join("first-status");
+    // The first login: a session on a terminal, which then stops answering.
+    let first = format!(
+        "{} run --participant K1 --group control --sessions {} 2>/dev/null; echo $? > {}",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display(),
+        status.display()
+    );
+    let mut pty = pty::Pty::spawn(&first, &[("TERM", "xterm-256color")]);
+    wait_for("the first login's first frame", || {
+        pty.pump(true);
+        pty.has(b"Welcome")
+    });
+    let pid = std::fs::read_dir("/proc")
+        .unwrap()
+        .flatten()
+        .find_map(|e| {
+            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
+            let cmd = std::fs::read(e.path().join("cmdline")).ok()?;
+            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
+            let ours = cmd.starts_with(env!("CARGO_BIN_EXE_rewardlab"))
+                && cmd.contains(&sessions.display().to_string());
+            ours.then_some(pid)
+        })
+        .expect("the first session's process");
+    assert!(
+        Command::new("kill")
+            .args(["-STOP", &pid.to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    // The second login types the same ID, is asked, and takes it over.
+    let keys = dir.path().join("keys.txt");
+    std::fs::write(&keys, "K 1 Enter y Enter").unwrap();
+    let second = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["run", "--sessions", sessions.to_str().unwrap(), "--keys"])
+        .arg(&keys)
+        .arg("--headless")
+        .output()
+        .unwrap();
+    assert!(
+        second.status.success(),
+        "{}",
+        String::from_utf8_lossy(&second.stderr)
+    );
+    // The first one saved and ended cleanly (it was woken to do so); it held the lock until it
+    // was gone, so the second wrote only after it.
+    wait_for("the first session to end", || {
+        std::fs::read_to_string(&status).is_ok_and(|s| !s.trim().is_empty())
+    });
+    assert_eq!(std::fs::read_to_string(&status).unwrap().trim(), "0");
+    let record: rewardlab::study::Record =
+        serde_json::from_slice(&std::fs::read(sessions.join("K1.json")).unwrap()).unwrap();
+    assert_eq!(
+        record.sittings.len(),
+        2,
+        "the second login resumed the same record"
+    );
+    let _ = pty.child.wait();
+}
