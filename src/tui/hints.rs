@@ -254,3 +254,26 @@ mod tests {
         assert!(!footer(Demonstrating).contains("Home/End"));
     }
 }
+
+#[cfg(test)]
+mod fits {
+    use super::*;
+
+    #[test]
+    fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
+        // The help box: a title line, a blank, a line per hint, a blank, the pointer line, the
+        // closing line, and its two borders (ui::help).
+        for s in [
+            Reading,
+            Rewarding,
+            Demonstrating,
+            Feedback,
+            RobotDrawn,
+            ArmMoving,
+            Done,
+        ] {
+            let rows = 2 + hints(s).count() + 1 + 1 + 1 + 2;
+            assert!(rows <= 24, "{s:?}: {rows} rows");
+        }
+    }
+}
