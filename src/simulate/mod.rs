@@ -83,6 +83,29 @@ pub fn simulate_each<E: Send>(
     Ok(people.len())
 }
 
+/// One cohort of `per_group` per group, serially (for callers that spread whole cohorts over
+/// the cores: power analysis, calibration).
+pub fn cohort_serially(
+    protocol: &Protocol,
+    population: Population,
+    per_group: usize,
+    seed: u64,
+) -> Vec<Record> {
+    teachers(population, per_group, seed, &protocol.file.name)
+        .into_iter()
+        .map(|(id, group, mut t)| {
+            run_session(
+                protocol,
+                &id,
+                group,
+                Assignment::Given,
+                &mut t,
+                SIMULATED_EPOCH_MS,
+            )
+        })
+        .collect()
+}
+
 /// The clock simulated sessions start from (2024-01-01T00:00:00Z), so that records are
 /// reproducible and plainly not real times.
 pub const SIMULATED_EPOCH_MS: u64 = 1_704_067_200_000;

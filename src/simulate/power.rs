@@ -12,12 +12,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::teacher::Population;
-use super::{SIMULATED_EPOCH_MS, run_session, teachers};
 use crate::analysis::WriteError;
 use crate::analysis::table::Test;
 use crate::analysis::{cohort, table};
 use crate::study::Protocol;
-use crate::study::record::Assignment;
 
 /// How often one test was significant at one cohort size.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,19 +48,7 @@ fn study(
     seed: u64,
     alpha: f64,
 ) -> Vec<(Key, bool)> {
-    let records: Vec<_> = teachers(population, per_group, seed, &protocol.file.name)
-        .into_iter()
-        .map(|(id, group, mut t)| {
-            run_session(
-                protocol,
-                &id,
-                group,
-                Assignment::Given,
-                &mut t,
-                SIMULATED_EPOCH_MS,
-            )
-        })
-        .collect();
+    let records = super::cohort_serially(protocol, population, per_group, seed);
     let c = cohort::from_records(&records, protocol);
     table::table(&c)
         .into_iter()

@@ -145,20 +145,6 @@ impl Default for Population {
     }
 }
 
-/// The population `rewardlab calibrate` fitted to the paper's table (`teacher/paper.json`,
-/// README, "Calibrating the teachers").
-pub const PAPER_POPULATION: &str = include_str!("teacher/paper.json");
-
-impl Population {
-    /// The population fitted to the paper's table, the default of `simulate` and `power`.
-    pub fn paper() -> Population {
-        let p: Population =
-            serde_json::from_str(PAPER_POPULATION).expect("the built-in population parses");
-        p.validate().expect("the built-in population is valid");
-        p
-    }
-}
-
 /// Largest magnitude of a belief weight (the ideal teacher's are 1 and 0).
 pub const MAX_WEIGHT: f64 = 1e3;
 /// Largest magnitude of a reward offset, a noise or a rounding step (the slider spans 100).
@@ -231,6 +217,7 @@ impl Population {
     }
 }
 
+mod builtin;
 mod demonstrator;
 
 pub use demonstrator::{DemoBelief, Demonstrators};
