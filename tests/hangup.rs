@@ -49,17 +49,6 @@ fn a_terminal_that_goes_away_ends_the_session_cleanly() {
     assert_eq!(r.participant, "H1");
 }
 
-/// The rewardlab process whose command line holds `needle`, if one runs.
-fn pid_of(needle: &str) -> Option<i32> {
-    std::fs::read_dir("/proc").ok()?.flatten().find_map(|e| {
-        let pid: i32 = e.file_name().to_str()?.parse().ok()?;
-        let cmd = std::fs::read(e.path().join("cmdline")).ok()?;
-        let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
-        let program = env!("CARGO_BIN_EXE_rewardlab");
-        (cmd.starts_with(program) && cmd.contains(needle)).then_some(pid)
-    })
-}
-
 /// Seconds of CPU in a line of bash's `times` (`0m0.010s 0m0.004s`: user, then system).
 fn cpu_seconds(line: &str) -> f64 {
     line.split_whitespace()
@@ -94,7 +83,7 @@ fn a_hang_up_then_a_dropped_terminal_costs_no_spinning() {
         pty.has(b"\x1b[6n")
     });
     // sshd, losing the connection, sends SIGHUP and closes the terminal.
-    let pid = pid_of(&sessions.display().to_string()).expect("the session's process");
+    let pid = pty::sessions_running(&sessions.display().to_string())[0];
     let hup = Command::new("kill")
         .args(["-HUP", &pid.to_string()])
         .status();

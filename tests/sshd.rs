@@ -100,17 +100,9 @@ fn login(dir: &Path, port: u16) -> pty::Pty {
 }
 
 /// Waits until the screen has shown `text` (one word: the screen places words one by one)
-/// since the last call, answering cursor queries.
+/// since the last call.
 fn wait_screen(pty: &mut pty::Pty, text: &str) {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    while !pty.has(text.as_bytes()) {
-        assert!(
-            std::time::Instant::now() < deadline,
-            "timed out waiting for {text:?}; the screen sent {:?}",
-            String::from_utf8_lossy(&pty.seen)
-        );
-        pty.pump(true);
-    }
+    pty.wait_text(text);
     pty.seen.clear();
 }
 
@@ -202,13 +194,8 @@ fn a_study_account_over_ssh_survives_a_silent_drop_and_a_kill() {
     // Killed: the server side ends, and nothing is lost.
     signal(second.child.id(), "-KILL");
     let _ = second.child.wait();
-    let program = env!("CARGO_BIN_EXE_rewardlab");
     wait_for("every session on the server to end", || {
-        std::fs::read_dir("/proc").unwrap().flatten().all(|e| {
-            let cmd = std::fs::read(e.path().join("cmdline")).unwrap_or_default();
-            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
-            !(cmd.starts_with(program) && cmd.contains(&sessions.display().to_string()))
-        })
+        pty::sessions_running(&sessions.display().to_string()).is_empty()
     });
     assert_eq!(record(&sessions, &id).unwrap().answers().0, 1);
     signal(first_pid, "-CONT");

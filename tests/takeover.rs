@@ -24,22 +24,8 @@ fn a_second_login_takes_over_a_stopped_session() {
         status.display()
     );
     let mut pty = pty::Pty::spawn(&first, &[("TERM", "xterm-256color")]);
-    wait_for("the first login's first frame", || {
-        pty.pump(true);
-        pty.has(b"Welcome")
-    });
-    let pid = std::fs::read_dir("/proc")
-        .unwrap()
-        .flatten()
-        .find_map(|e| {
-            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
-            let cmd = std::fs::read(e.path().join("cmdline")).ok()?;
-            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
-            let ours = cmd.starts_with(env!("CARGO_BIN_EXE_rewardlab"))
-                && cmd.contains(&sessions.display().to_string());
-            ours.then_some(pid)
-        })
-        .expect("the first session's process");
+    pty.wait_text("Welcome");
+    let pid = pty::sessions_running(&sessions.display().to_string())[0];
     assert!(
         Command::new("kill")
             .args(["-STOP", &pid.to_string()])

@@ -4,12 +4,9 @@
 
 #![cfg(target_os = "linux")]
 
-mod common;
 mod pty;
 
 use std::process::Command;
-
-use common::wait_for;
 
 fn session(term: &str, dir: &std::path::Path) -> pty::Pty {
     let command = format!(
@@ -20,20 +17,12 @@ fn session(term: &str, dir: &std::path::Path) -> pty::Pty {
     pty::Pty::spawn(&command, &[("TERM", term)])
 }
 
-/// The first frame: the session's first screen drawn in full.
-fn first_frame(pty: &mut pty::Pty) {
-    wait_for("the first frame", || {
-        pty.pump(true);
-        pty.has("Welcome".as_bytes()) || pty.has("welcome".as_bytes())
-    });
-}
-
 #[test]
 fn a_vt100_gets_the_monochrome_screen_and_a_256_colour_terminal_colour() {
     for (term, colour) in [("vt100", false), ("xterm-256color", true)] {
         let dir = tempfile::tempdir().unwrap();
         let mut pty = session(term, dir.path());
-        first_frame(&mut pty);
+        pty.wait_text("Welcome");
         assert_eq!(pty.has(b"\x1b[38;5;"), colour, "TERM={term}");
         pty.child.kill().unwrap();
         pty.child.wait().unwrap();

@@ -25,6 +25,19 @@ pub enum Situation {
 
 use Situation::*;
 
+impl Situation {
+    /// Every situation.
+    pub const ALL: [Situation; 7] = [
+        Reading,
+        Rewarding,
+        Demonstrating,
+        Feedback,
+        RobotDrawn,
+        ArmMoving,
+        Done,
+    ];
+}
+
 /// One line of help: the keys, what they do, and the commands they send (held to the key table
 /// by a test).
 #[derive(Debug, Clone, Copy)]
@@ -179,15 +192,7 @@ pub const HINTS: &[Hint] = &[
         keys: "Ctrl+C",
         what: "quit at once (your answers are saved)",
         short: None,
-        when: &[
-            Reading,
-            Rewarding,
-            Demonstrating,
-            Feedback,
-            RobotDrawn,
-            ArmMoving,
-            Done,
-        ],
+        when: &Situation::ALL,
         commands: &[Command::Interrupt],
     },
 ];
@@ -224,15 +229,7 @@ mod tests {
 
     #[test]
     fn every_footer_fits_80_columns_and_names_only_what_works_there() {
-        for s in [
-            Reading,
-            Rewarding,
-            Demonstrating,
-            Feedback,
-            RobotDrawn,
-            ArmMoving,
-            Done,
-        ] {
+        for s in Situation::ALL {
             let f = footer(s);
             assert!(f.chars().count() <= 80, "{s:?}: {f}");
         }
@@ -253,25 +250,12 @@ mod tests {
         );
         assert!(!footer(Demonstrating).contains("Home/End"));
     }
-}
-
-#[cfg(test)]
-mod fits {
-    use super::*;
 
     #[test]
     fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
         // The help box: a title line, a blank, a line per hint, a blank, the pointer line, the
         // closing line, and its two borders (ui::help).
-        for s in [
-            Reading,
-            Rewarding,
-            Demonstrating,
-            Feedback,
-            RobotDrawn,
-            ArmMoving,
-            Done,
-        ] {
+        for s in Situation::ALL {
             let rows = 2 + hints(s).count() + 1 + 1 + 1 + 2;
             assert!(rows <= 24, "{s:?}: {rows} rows");
         }

@@ -1,6 +1,8 @@
 //! A terminal the test holds: a pseudo-terminal of 80×24 whose master the test reads and
 //! writes, with a shell command running on its slave as the controlling terminal (`setsid -c`),
-//! as sshd runs a participant's login.
+//! as sshd runs a participant's login; and the sessions running on this machine.
+
+#![allow(dead_code)]
 
 use std::io::{Read, Write};
 use std::process::{Child, Command};
@@ -72,4 +74,36 @@ impl Pty {
     pub fn has(&self, bytes: &[u8]) -> bool {
         self.seen.windows(bytes.len()).any(|w| w == bytes)
     }
+}
+
+impl Pty {
+    /// Waits until the output holds `text`, reading and answering cursor queries, for at most a
+    /// minute; a timeout fails with what the terminal was sent.
+    pub fn wait_text(&mut self, text: &str) {
+        let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        while !self.has(text.as_bytes()) {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "timed out waiting for {text:?}; the terminal was sent {:?}",
+                String::from_utf8_lossy(&self.seen)
+            );
+            self.pump(true);
+        }
+    }
+}
+
+/// The rewardlab processes running whose command line holds `needle` (a sessions folder).
+pub fn sessions_running(needle: &str) -> Vec<u32> {
+    let program = env!("CARGO_BIN_EXE_rewardlab");
+    let Ok(dir) = std::fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    dir.flatten()
+        .filter_map(|e| {
+            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
+            let cmd = std::fs::read(e.path().join("cmdline")).ok()?;
+            let cmd = String::from_utf8_lossy(&cmd).replace('\0', " ");
+            (cmd.starts_with(program) && cmd.contains(needle)).then_some(pid)
+        })
+        .collect()
 }
