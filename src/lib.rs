@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod eval;
+pub mod folder;
 pub mod math;
 pub mod parallel;
 pub mod robot;

@@ -1,11 +1,15 @@
 //! Files from outside, opened safely: regular files only (never a FIFO or a device, which would
 //! block or never end), the last path component never followed when it is a symbolic link, and
 //! every read bounded in size. New files are created exclusively, so that a link planted at the
-//! name cannot redirect a write. See `docs/records.md`.
+//! name cannot redirect a write. Files inside a folder opened once are reached through
+//! [`crate::folder::Folder`], which uses the same opening rules. See `docs/records.md`.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{self, Read};
+use std::os::fd::BorrowedFd;
 use std::path::Path;
+
+use rustix::fs::{FileType, Mode, OFlags};
 
 /// Largest session record read (and written), bytes. A complete record of the default protocol
 /// measured 219–493 KB and cannot pass about 11 MB (histories are bounded); the rest is room
@@ -14,7 +18,7 @@ pub const MAX_RECORD_BYTES: u64 = 256 << 20;
 /// Largest protocol, key script or calibration file read, bytes.
 pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 
-/// Why a file could not be read.
+/// Why a file could not be read (or, for the names a program writes, used).
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
     /// The name is a symbolic link, which is never followed.
@@ -23,6 +27,11 @@ pub enum ReadError {
     /// Not a regular file.
     #[error("it is {0}, not a regular file")]
     NotRegular(&'static str),
+    /// A file with more than one name, where the program needs one that is only its own.
+    #[error(
+        "it has {0} names (hard links), so it is also another file; remove this name (no rewardlab makes such a file)"
+    )]
+    HardLinked(u64),
     /// Larger than the limit.
     #[error("it is larger than {limit} bytes, more than any such file needs")]
     TooLarge {
@@ -44,78 +53,60 @@ impl ReadError {
     }
 }
 
-#[cfg(unix)]
-fn no_follow(o: &mut OpenOptions, nonblock: bool) {
-    use std::os::unix::fs::OpenOptionsExt;
-    let flags = libc::O_NOFOLLOW | libc::O_CLOEXEC | if nonblock { libc::O_NONBLOCK } else { 0 };
-    o.custom_flags(flags);
-}
-
-#[cfg(not(unix))]
-fn no_follow(_: &mut OpenOptions, _: bool) {}
-
-/// ELOOP: what `O_NOFOLLOW` answers for a link.
-fn is_link_error(e: &io::Error) -> bool {
-    #[cfg(unix)]
-    {
-        e.raw_os_error() == Some(libc::ELOOP)
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = e;
-        false
-    }
-}
-
-fn kind_of(meta: &std::fs::Metadata) -> &'static str {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        let t = meta.file_type();
-        if t.is_fifo() {
-            return "a FIFO (named pipe)";
-        }
-        if t.is_char_device() || t.is_block_device() {
-            return "a device";
-        }
-        if t.is_socket() {
-            return "a socket";
-        }
-    }
-    if meta.is_dir() {
-        "a folder"
-    } else {
-        "not a file"
-    }
-}
-
-/// Opens with `options`, never through a link and never blocking on a FIFO, and keeps the file
-/// only if it is a regular one.
-fn open_checked(options: &mut OpenOptions, path: &Path) -> Result<File, ReadError> {
-    no_follow(options, true);
-    let file = options.open(path).map_err(|e| {
-        if is_link_error(&e) {
+impl From<rustix::io::Errno> for ReadError {
+    fn from(e: rustix::io::Errno) -> ReadError {
+        if e == rustix::io::Errno::LOOP {
             ReadError::Link
         } else {
-            ReadError::Io(e)
+            ReadError::Io(e.into())
         }
-    })?;
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(ReadError::NotRegular(kind_of(&meta)));
+    }
+}
+
+/// What a file type is called in a message.
+pub(crate) fn kind_name(t: FileType) -> &'static str {
+    match t {
+        FileType::Fifo => "a FIFO (named pipe)",
+        FileType::CharacterDevice | FileType::BlockDevice => "a device",
+        FileType::Socket => "a socket",
+        FileType::Directory => "a folder",
+        FileType::Symlink => "a symbolic link",
+        _ => "not a file",
+    }
+}
+
+/// Opens `path` relative to `dir` with `flags`, never following a link at its last component
+/// and never leaking the descriptor into a child.
+pub(crate) fn open_at(
+    dir: BorrowedFd<'_>,
+    path: &Path,
+    flags: OFlags,
+    mode: u32,
+) -> Result<File, ReadError> {
+    let flags = flags | OFlags::NOFOLLOW | OFlags::CLOEXEC;
+    Ok(File::from(rustix::fs::openat(
+        dir,
+        path,
+        flags,
+        Mode::from_raw_mode(mode),
+    )?))
+}
+
+/// Keeps `file` only if it is a regular file, and with `single`, one with one name only.
+pub(crate) fn regular(file: File, single: bool) -> Result<File, ReadError> {
+    let stat = rustix::fs::fstat(&file)?;
+    let kind = FileType::from_raw_mode(stat.st_mode);
+    if kind != FileType::RegularFile {
+        return Err(ReadError::NotRegular(kind_name(kind)));
+    }
+    if single && stat.st_nlink > 1 {
+        return Err(ReadError::HardLinked(stat.st_nlink as u64));
     }
     Ok(file)
 }
 
-/// Opens an existing regular file for reading, without following a link and without blocking
-/// on a FIFO (opened non-blocking, then refused by its type).
-pub fn open_regular(path: &Path) -> Result<File, ReadError> {
-    open_checked(OpenOptions::new().read(true), path)
-}
-
-/// Reads a whole regular file of at most `limit` bytes.
-pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
-    let file = open_regular(path)?;
+/// Reads all of `file`, refusing more than `limit` bytes.
+pub(crate) fn read_limited(file: File, limit: u64) -> Result<Vec<u8>, ReadError> {
     let mut bytes = Vec::new();
     file.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
@@ -124,32 +115,42 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
     Ok(bytes)
 }
 
+/// UTF-8 text, or the byte where it stops being UTF-8.
+pub(crate) fn utf8(bytes: Vec<u8>) -> Result<String, ReadError> {
+    String::from_utf8(bytes).map_err(|e| ReadError::NotUtf8(e.utf8_error().valid_up_to()))
+}
+
+/// The flags of a read that never blocks on a FIFO (it is then refused by its type).
+pub(crate) const READ: OFlags = OFlags::RDONLY.union(OFlags::NONBLOCK);
+/// The flags of a new file, created exclusively.
+pub(crate) const CREATE_NEW: OFlags = OFlags::WRONLY.union(OFlags::CREATE).union(OFlags::EXCL);
+/// Mode of every file created: read and write for all, less the umask (a study's `2770` folder
+/// and its `umask 007` decide who reads records).
+pub(crate) const NEW_FILE_MODE: u32 = 0o666;
+
+/// Opens an existing regular file for reading, without following a link and without blocking
+/// on a FIFO (opened non-blocking, then refused by its type).
+pub fn open_regular(path: &Path) -> Result<File, ReadError> {
+    regular(open_at(rustix::fs::CWD, path, READ, 0)?, false)
+}
+
+/// Reads a whole regular file of at most `limit` bytes.
+pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    read_limited(open_regular(path)?, limit)
+}
+
 /// Reads a whole regular file of at most `limit` bytes as UTF-8 text.
 pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
-    String::from_utf8(read_bytes(path, limit)?)
-        .map_err(|e| ReadError::NotUtf8(e.utf8_error().valid_up_to()))
+    utf8(read_bytes(path, limit)?)
 }
 
 /// Creates a new file for writing; fails if anything (a file, a link, a FIFO) has the name.
 pub fn create_new(path: &Path) -> io::Result<File> {
-    let mut o = OpenOptions::new();
-    o.write(true).create_new(true);
-    no_follow(&mut o, false);
-    o.open(path)
+    open_at(rustix::fs::CWD, path, CREATE_NEW, NEW_FILE_MODE).map_err(|e| match e {
+        ReadError::Io(e) => e,
+        other => io::Error::other(other.to_string()),
+    })
 }
-
-/// Opens or creates a lock file: never through a link, never a FIFO or a device.
-pub fn open_lock_file(path: &Path) -> Result<File, ReadError> {
-    open_checked(
-        OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false),
-        path,
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,10 +199,6 @@ mod tests {
         assert!(made.success());
         assert!(matches!(
             read_text(&fifo, 10),
-            Err(ReadError::NotRegular("a FIFO (named pipe)"))
-        ));
-        assert!(matches!(
-            open_lock_file(&fifo),
             Err(ReadError::NotRegular("a FIFO (named pipe)"))
         ));
     }

@@ -226,6 +226,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     // the records themselves say (each phase's result, made when the session ran).
     let unsettled = |group: &str, phase: usize| {
         Store::reader(&dir)
+            .unwrap()
             .records()
             .into_iter()
             .map(|(_, r)| r.unwrap())

@@ -119,10 +119,15 @@ pub struct Cohort {
     pub comparisons: Vec<Comparison>,
 }
 
-/// The folder given to read records from is not a folder.
+/// The folder given to read records from is not a folder (or is a link to one).
 #[derive(Debug, thiserror::Error)]
-#[error("{} is not a folder of session records; give the sessions folder (by default ./sessions)", .0.display())]
-pub struct NotAFolder(pub PathBuf);
+#[error("{} cannot be read as a folder of session records: {}; give the sessions folder itself (by default ./sessions)", .path.display(), .cause)]
+pub struct NotAFolder {
+    /// The path given.
+    pub path: PathBuf,
+    /// Why it cannot be read.
+    pub cause: crate::safe_file::ReadError,
+}
 
 /// Reads every record of `dir`; complete records of `protocol` count, the rest are listed. The
 /// reward phases are learnt with the protocol's own learner, as its sessions learnt them.
@@ -139,10 +144,11 @@ pub fn load_all(
     protocols: &[&Protocol],
     learner: RewardLearner,
 ) -> Result<Vec<Cohort>, NotAFolder> {
-    if !dir.is_dir() {
-        return Err(NotAFolder(dir.to_path_buf()));
-    }
-    let files = Store::reader(dir).record_files();
+    let folder = crate::folder::Folder::open(dir).map_err(|cause| NotAFolder {
+        path: dir.to_path_buf(),
+        cause,
+    })?;
+    let files = Store::from_folder(folder).record_files();
     let comparisons: Vec<Vec<Comparison>> =
         protocols.iter().map(|p| comparisons(&p.file)).collect();
     type Outcomes = Vec<Result<Participant, Exclusion>>;

@@ -27,7 +27,9 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
     let mut bad = 0;
     for path in &args.records {
         let records = if path.is_dir() {
-            Store::reader(path).records()
+            let folder = rewardlab::folder::Folder::open(path)
+                .map_err(|e| anyhow::anyhow!("cannot read the folder {}: {e}", path.display()))?;
+            Store::from_folder(folder).records()
         } else {
             vec![(path.clone(), read_file(path))]
         };

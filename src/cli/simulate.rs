@@ -121,7 +121,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     let per_group = args.per_group as usize;
     let taken = (1..=per_group)
         .flat_map(|n| Group::ALL.map(|g| sim_id(&protocol.file.name, g, n)))
-        .find(|id| store.path(id).exists());
+        .find(|id| store.has_record(id));
     if let Some(id) = taken {
         bail!(
             "{} already holds a record of {id}: simulate into an empty folder",

@@ -4,7 +4,7 @@
 //! process, read without following links and checked whole before use, and counted for balanced
 //! group assignment under a folder lock. What it guarantees is in `docs/records.md`.
 
-use std::fs::{self, File, TryLockError};
+use std::fs::{File, TryLockError};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -15,7 +15,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::protocol::{Group, Protocol};
 use super::record::{Assignment, Record};
-use crate::safe_file::{self, MAX_RECORD_BYTES, ReadError};
+use crate::folder::{Existing, Folder};
+use crate::safe_file::{MAX_RECORD_BYTES, ReadError};
 
 /// Longest participant ID accepted.
 pub const MAX_ID_LEN: usize = 32;
@@ -43,7 +44,9 @@ enum Scope {
 /// A held lock; released when dropped (or when the process dies).
 #[derive(Debug)]
 pub struct Lock {
-    _file: File,
+    file: File,
+    /// The lock file's name in the folder, checked before every save to be this very file.
+    name: String,
     scope: Scope,
 }
 
@@ -62,61 +65,95 @@ fn participant_lock_name(id: &str) -> String {
     format!(".{}.lock", id.to_ascii_lowercase())
 }
 
-/// The sessions folder.
+/// The sessions folder, opened once: every later open, save and listing goes through its
+/// handle, so the folder moved away (and a link put at its name) changes nothing.
 #[derive(Debug, Clone)]
 pub struct Store {
-    dir: PathBuf,
+    folder: Folder,
 }
 
 impl Store {
     /// Opens (creating if needed) the folder and proves it writable, with room for a record, by
     /// writing, syncing and removing a probe of [`PROBE_BYTES`], so that a read-only or full
-    /// folder is found before the participant starts.
+    /// folder is found before the participant starts. A folder that is a symbolic link is
+    /// refused: the folder itself must be named.
     pub fn open(dir: impl Into<PathBuf>) -> Result<Store, StoreError> {
         let dir = dir.into();
         let not_writable = |cause| StoreError::NotWritable {
             path: dir.clone(),
             cause,
         };
-        fs::create_dir_all(&dir).map_err(not_writable)?;
+        let folder = Folder::create(&dir).map_err(|cause| match cause {
+            ReadError::Io(cause) => not_writable(cause),
+            cause => StoreError::BadFolder {
+                path: dir.clone(),
+                cause,
+            },
+        })?;
         let nanos = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.subsec_nanos());
-        let probe = dir.join(format!(".write-check-{}-{nanos}", std::process::id()));
-        let mut file = safe_file::create_new(&probe).map_err(not_writable)?;
+        let probe = format!(".write-check-{}-{nanos}", std::process::id());
+        let mut file = folder.create_new(&probe).map_err(not_writable)?;
         let written = file
             .write_all(&vec![0u8; PROBE_BYTES])
             .and_then(|()| file.sync_all());
         drop(file);
-        let removed = fs::remove_file(&probe);
+        let removed = folder.remove(&probe);
         written.and(removed).map_err(not_writable)?;
-        Ok(Store { dir })
+        Ok(Store { folder })
     }
 
     /// A folder to read records from, without the writability check (analysis only reads).
-    pub fn reader(dir: impl Into<PathBuf>) -> Store {
-        Store { dir: dir.into() }
+    pub fn reader(dir: impl Into<PathBuf>) -> Result<Store, StoreError> {
+        let dir = dir.into();
+        let folder = Folder::open(&dir).map_err(|cause| StoreError::BadFolder {
+            path: dir.clone(),
+            cause,
+        })?;
+        Ok(Store { folder })
     }
 
-    /// The folder.
+    /// The records of a folder already opened, without the writability check.
+    pub fn from_folder(folder: Folder) -> Store {
+        Store { folder }
+    }
+
+    /// The folder's path as given (for messages).
     pub fn dir(&self) -> &Path {
-        &self.dir
+        self.folder.path()
     }
 
-    /// The record file of a participant.
+    /// The record file of a participant (for messages: files are reached through the folder's
+    /// handle).
     pub fn path(&self, id: &str) -> PathBuf {
-        self.dir.join(format!("{id}.json"))
+        self.folder.join(&record_name(id))
     }
 
-    fn lock_file(&self, name: &str) -> Result<(File, PathBuf), StoreError> {
-        let path = self.dir.join(name);
-        match safe_file::open_lock_file(&path) {
-            Ok(file) => Ok((file, path)),
-            Err(ReadError::Io(cause)) => Err(StoreError::NotWritable {
-                path: self.dir.clone(),
+    /// Whether the folder holds a record file of this participant.
+    pub fn has_record(&self, id: &str) -> bool {
+        self.folder.contains(&record_name(id))
+    }
+
+    fn lock_file(&self, name: &str) -> Result<File, StoreError> {
+        match self.folder.open_lock(name) {
+            Ok(file) => Ok(file),
+            Err(ReadError::Io(cause))
+                if cause.raw_os_error() != Some(rustix::io::Errno::ISDIR.raw_os_error()) =>
+            {
+                Err(StoreError::NotWritable {
+                    path: self.dir().to_path_buf(),
+                    cause,
+                })
+            }
+            Err(ReadError::Io(_)) => Err(StoreError::BadLockFile {
+                path: self.folder.join(name),
+                cause: ReadError::NotRegular("a folder"),
+            }),
+            Err(cause) => Err(StoreError::BadLockFile {
+                path: self.folder.join(name),
                 cause,
             }),
-            Err(cause) => Err(StoreError::BadLockFile { path, cause }),
         }
     }
 
@@ -125,21 +162,21 @@ impl Store {
     pub fn lock(&self, id: &str) -> Result<Lock, StoreError> {
         validate_id(id)?;
         let scope = Scope::Participant(id.to_string());
-        let mut lock = self.acquire(&participant_lock_name(id), scope, LOCK_RETRY, || {
+        self.acquire(&participant_lock_name(id), scope, LOCK_RETRY, || {
             StoreError::Locked(id.to_string())
-        })?;
-        lock.name_holder();
-        Ok(lock)
+        })
     }
 
     /// Locks the whole folder: held from counting the participants to a new participant's
     /// first save, so that concurrent starts get distinct block positions.
     pub fn lock_folder(&self) -> Result<Lock, StoreError> {
-        let busy = || StoreError::Busy(self.dir.clone());
+        let busy = || StoreError::Busy(self.dir().to_path_buf());
         self.acquire(FOLDER_LOCK, Scope::Folder, FOLDER_LOCK_WAIT, busy)
     }
 
-    /// Takes the lock file `name`, retrying for `wait` while another holds it.
+    /// Takes the lock file `name`, retrying for `wait` while another holds it. A lock is only
+    /// held once the name is seen, after locking, to be the very file locked: a lock file
+    /// removed (or replaced) between the open and the lock is opened again.
     fn acquire(
         &self,
         name: &str,
@@ -147,37 +184,62 @@ impl Store {
         wait: Duration,
         held: impl Fn() -> StoreError,
     ) -> Result<Lock, StoreError> {
-        let (file, path) = self.lock_file(name)?;
         let deadline = Instant::now() + wait;
+        let mut file = self.lock_file(name)?;
         loop {
             match file.try_lock() {
-                Ok(()) => return Ok(Lock { _file: file, scope }),
+                Ok(()) if self.folder.names_file(name, &file) => {
+                    return Ok(Lock {
+                        file,
+                        name: name.to_string(),
+                        scope,
+                    });
+                }
+                // Removed or replaced in between: the name is someone else's file now.
+                Ok(()) => file = self.lock_file(name)?,
                 Err(TryLockError::WouldBlock) if Instant::now() < deadline => {
                     std::thread::sleep(Duration::from_millis(5));
                 }
                 Err(TryLockError::WouldBlock) => return Err(held()),
                 Err(TryLockError::Error(cause)) => {
-                    return Err(StoreError::NotWritable { path, cause });
+                    return Err(StoreError::NotWritable {
+                        path: self.folder.join(name),
+                        cause,
+                    });
                 }
             }
         }
     }
 
+    /// Whether `lock` still locks the file at its name: a lock file removed or replaced means
+    /// another process may now hold the record.
+    fn check_held(&self, lock: &Lock) -> Result<(), StoreError> {
+        if self.folder.names_file(&lock.name, &lock.file) {
+            Ok(())
+        } else {
+            Err(StoreError::LockLost {
+                path: self.folder.join(&lock.name),
+            })
+        }
+    }
+
     /// The (lower-case) IDs whose lock another process holds right now.
     fn open_participants(&self) -> std::collections::HashSet<String> {
-        let Ok(entries) = fs::read_dir(&self.dir) else {
-            return Default::default();
-        };
-        entries
-            .filter_map(|e| {
-                let name = e.ok()?.file_name().into_string().ok()?;
+        self.names()
+            .into_iter()
+            .filter_map(|name| {
                 let id = name.strip_prefix('.')?.strip_suffix(".lock")?.to_string();
                 validate_id(&id).ok()?;
-                let file = safe_file::open_regular(&self.dir.join(&name)).ok()?;
+                let file = self.folder.open_regular(&name).ok()?;
                 let held = matches!(file.try_lock_shared(), Err(TryLockError::WouldBlock));
                 held.then_some(id)
             })
             .collect()
+    }
+
+    /// The names in the folder (none when it cannot be listed).
+    fn names(&self) -> Vec<String> {
+        self.folder.names().unwrap_or_default()
     }
 
     /// The participant's record, if there is one: read without following a link, refused when
@@ -190,14 +252,12 @@ impl Store {
                 existing,
             });
         }
-        read_record(&self.path(id), Some(id))
+        read_record(&self.folder, &record_name(id), Some(id))
     }
 
     /// An ID in the folder that differs from `id` only in case.
     fn other_spelling(&self, id: &str) -> Option<String> {
-        let entries = fs::read_dir(&self.dir).ok()?;
-        entries.filter_map(Result::ok).find_map(|e| {
-            let name = e.file_name().into_string().ok()?;
+        self.names().into_iter().find_map(|name| {
             let stem = name.strip_suffix(".json")?;
             (stem != id && stem.eq_ignore_ascii_case(id)).then(|| stem.to_string())
         })
@@ -206,8 +266,9 @@ impl Store {
     /// Saves a record so that a crash at any instant leaves the old or the new file whole:
     /// write a temporary file in the same folder (created exclusively, never through a link),
     /// sync it, rename it over the record, sync the folder (so that the rename itself survives a
-    /// power cut). The file is `<ID>.json` of the locked ID; a failed save removes its temporary
-    /// file and leaves the previous record as it was.
+    /// power cut). The file is `<ID>.json` of the locked ID, and only while the lock file at its
+    /// name is still the one locked; a failed save removes its temporary file and leaves the
+    /// previous record as it was.
     pub fn save(&self, lock: &Lock, record: &Record) -> Result<(), StoreError> {
         let id = match &lock.scope {
             Scope::Participant(id) => id.as_str(),
@@ -216,6 +277,7 @@ impl Store {
                 record.participant.as_str()
             }
         };
+        self.check_held(lock)?;
         let path = self.path(id);
         let err = |cause| StoreError::Save {
             path: path.clone(),
@@ -227,12 +289,6 @@ impl Store {
                 record.participant
             ))));
         }
-        let tmp = self.dir.join(format!(".{id}.json.tmp"));
-        // A leftover of a killed save (only this lock's holder writes it): unlink, never follow.
-        match fs::remove_file(&tmp) {
-            Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(err(e)),
-            _ => {}
-        }
         let json = serde_json::to_vec_pretty(record).map_err(|e| err(e.into()))?;
         if json.len() as u64 >= MAX_RECORD_BYTES {
             // It could never be read back: keep the last record that can.
@@ -241,20 +297,17 @@ impl Store {
                 json.len()
             ))));
         }
-        let mut file = safe_file::create_new(&tmp).map_err(err)?;
-        let written = file
-            .write_all(&json)
-            .and_then(|()| file.write_all(b"\n"))
-            .and_then(|()| file.sync_all());
-        drop(file);
-        if let Err(e) = written.and_then(|()| fs::rename(&tmp, &path)) {
-            let _ = fs::remove_file(&tmp);
-            return Err(err(e));
-        }
-        File::open(&self.dir)
-            .and_then(|d| d.sync_all())
-            .map_err(err)?;
-        Ok(())
+        // The temporary file: only this lock's holder writes it.
+        let tmp = format!(".{id}.json.tmp");
+        self.folder
+            .write_whole(&record_name(id), &tmp, Existing::Replace, |file| {
+                file.write_all(&json)?;
+                file.write_all(b"\n")
+            })
+            .map_err(|e| match e {
+                ReadError::Io(cause) => err(cause),
+                other => err(io::Error::other(other.to_string())),
+            })
     }
 
     /// Every record file of the folder, read and checked, in name order. Links, FIFOs and
@@ -273,17 +326,17 @@ impl Store {
     /// one at a time holds one record at a time. Two files of one participant (names equal but
     /// for case) are marked so that reading either gives [`StoreError::Duplicate`].
     pub fn record_files(&self) -> Vec<RecordFile> {
-        let Ok(entries) = fs::read_dir(&self.dir) else {
-            return Vec::new();
-        };
-        let mut files: Vec<RecordFile> = entries
-            .filter_map(|e| {
-                let name = e.ok()?.file_name().into_string().ok()?;
+        let mut files: Vec<RecordFile> = self
+            .names()
+            .into_iter()
+            .filter_map(|name| {
                 let stem = name.strip_suffix(".json")?;
                 (!name.starts_with('.')).then(|| RecordFile {
-                    path: self.dir.join(&name),
+                    path: self.folder.join(&name),
                     id: stem.to_string(),
                     twin: None,
+                    folder: self.folder.clone(),
+                    name: name.clone(),
                 })
             })
             .collect();
@@ -330,6 +383,11 @@ impl Store {
             },
         )
     }
+}
+
+/// The file name of a participant's record.
+fn record_name(id: &str) -> String {
+    format!("{id}.json")
 }
 
 /// Whether a record holds at least one answer.

@@ -25,12 +25,30 @@ pub enum StoreError {
         /// Why.
         cause: io::Error,
     },
+    /// The sessions folder is a link, or not a folder.
+    #[error(
+        "the sessions folder {path} cannot be used: {cause}; give the folder itself with --sessions"
+    )]
+    BadFolder {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        cause: ReadError,
+    },
+    /// This session's lock file was removed or replaced while it was held.
+    #[error(
+        "the lock file {path} was removed or replaced while this session held it, so another rewardlab may be writing the same record; this session saves nothing more (what it saved before is in the record)"
+    )]
+    LockLost {
+        /// The lock file.
+        path: PathBuf,
+    },
     /// Another process has this participant open.
     #[error(
         "participant {0} is open in another rewardlab right now; close that one first (two at once would corrupt the record)"
     )]
     Locked(String),
-    /// A lock file is a link, a FIFO or a device.
+    /// A lock file is a link (symbolic or hard), a folder, a FIFO or a device.
     #[error(
         "the lock file {path} cannot be used: {cause}; remove it (no rewardlab makes such a file)"
     )]

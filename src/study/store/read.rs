@@ -4,27 +4,43 @@
 use std::path::{Path, PathBuf};
 
 use super::StoreError;
-use crate::safe_file::{self, MAX_RECORD_BYTES};
+use crate::folder::Folder;
+use crate::safe_file::{self, MAX_RECORD_BYTES, ReadError};
 use crate::study::check;
 use crate::study::record::Record;
 
 /// Reads, parses and checks a record file given by name (not necessarily `<ID>.json` of a
 /// sessions folder: a copy, a backup).
 pub fn read_file(path: &Path) -> Result<Record, StoreError> {
-    read_record(path, None)?.ok_or_else(|| StoreError::Unreadable {
+    let text = safe_file::read_text(path, MAX_RECORD_BYTES);
+    parse_record(text, path, None)?.ok_or_else(|| StoreError::Unreadable {
         path: path.to_path_buf(),
         message: "there is no such file".into(),
     })
 }
 
-/// Reads, parses and checks the record at `path`, which must be participant `id`'s when `id` is
-/// given; `None` when there is no such file.
-pub(super) fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record>, StoreError> {
+/// Reads, parses and checks the record `name` of `folder`, which must be participant `id`'s
+/// when `id` is given; `None` when there is no such file.
+pub(super) fn read_record(
+    folder: &Folder,
+    name: &str,
+    id: Option<&str>,
+) -> Result<Option<Record>, StoreError> {
+    let text = folder.read_text(name, MAX_RECORD_BYTES);
+    parse_record(text, &folder.join(name), id)
+}
+
+/// Parses and checks a record read from `path`.
+fn parse_record(
+    text: Result<String, ReadError>,
+    path: &Path,
+    id: Option<&str>,
+) -> Result<Option<Record>, StoreError> {
     let unreadable = |message: String| StoreError::Unreadable {
         path: path.to_path_buf(),
         message,
     };
-    let text = match safe_file::read_text(path, MAX_RECORD_BYTES) {
+    let text = match text {
         Ok(text) => text,
         Err(e) if e.is_not_found() => return Ok(None),
         Err(e) => return Err(unreadable(e.to_string())),
@@ -47,14 +63,18 @@ pub(super) fn read_record(path: &Path, id: Option<&str>) -> Result<Option<Record
 }
 
 /// One record file of a sessions folder, listed but not read.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone)]
 pub struct RecordFile {
-    /// The file.
+    /// The file (for messages: it is read through the folder's handle).
     pub path: PathBuf,
     /// The participant its name says it holds.
     pub id: String,
     /// Another file of the same participant, if there is one.
     pub(super) twin: Option<PathBuf>,
+    /// The folder it is in.
+    pub(super) folder: Folder,
+    /// Its name there.
+    pub(super) name: String,
 }
 
 impl RecordFile {
@@ -67,9 +87,11 @@ impl RecordFile {
                 other: other.clone(),
             });
         }
-        read_record(&self.path, Some(&self.id))?.ok_or_else(|| StoreError::Unreadable {
-            path: self.path.clone(),
-            message: "it disappeared while the folder was read".into(),
+        read_record(&self.folder, &self.name, Some(&self.id))?.ok_or_else(|| {
+            StoreError::Unreadable {
+                path: self.path.clone(),
+                message: "it disappeared while the folder was read".into(),
+            }
         })
     }
 }

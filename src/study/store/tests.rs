@@ -1,5 +1,6 @@
 use super::*;
 use crate::study::engine::Session;
+use std::fs;
 
 fn fresh(id: &str) -> Record {
     let s = Session::new(

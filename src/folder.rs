@@ -1,0 +1,274 @@
+//! A folder opened once and then used only through its handle: every later open, create,
+//! rename, removal, listing and sync is relative to the folder that was opened, so moving the
+//! folder away and planting a link at its name cannot redirect a write. Names inside are single
+//! components, never followed when they are links; files are written whole, into a temporary
+//! file that is renamed over the name, so nothing is ever written through a link (symbolic or
+//! hard) to another file. See `docs/records.md`.
+
+use std::fs::File;
+use std::io;
+use std::os::fd::{AsFd, OwnedFd};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rustix::fs::{AtFlags, FileType, Mode, OFlags, RenameFlags};
+
+use crate::safe_file::{self, CREATE_NEW, NEW_FILE_MODE, READ, ReadError, kind_name, regular};
+
+/// An open folder; clones share the one handle.
+#[derive(Debug, Clone)]
+pub struct Folder {
+    path: PathBuf,
+    fd: Arc<OwnedFd>,
+}
+
+/// Whether [`Folder::write_whole`] may replace a file already at the name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Existing {
+    /// A regular file at the name is replaced (atomically: the old or the new, never a mix).
+    Replace,
+    /// Anything at the name refuses the write (a list handed out must stay as it was).
+    Keep,
+}
+
+/// A name inside the folder: one component, never `.`/`..`, never empty.
+fn single_component(name: &str) -> io::Result<&str> {
+    if name.is_empty() || name == "." || name == ".." || name.contains('/') || name.contains('\0') {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("{:?} is not a file name", crate::text::printable(name)),
+        ));
+    }
+    Ok(name)
+}
+
+impl Folder {
+    /// Opens an existing folder. The last component of `path` is never followed when it is a
+    /// symbolic link (the folder itself must be named).
+    pub fn open(path: &Path) -> Result<Folder, ReadError> {
+        let flags = OFlags::RDONLY | OFlags::DIRECTORY | OFlags::NOFOLLOW | OFlags::CLOEXEC;
+        let fd = rustix::fs::openat(rustix::fs::CWD, path, flags, Mode::empty()).map_err(|e| {
+            match e {
+                // O_DIRECTORY answers a link with ENOTDIR before O_NOFOLLOW can say ELOOP.
+                rustix::io::Errno::NOTDIR => {
+                    match rustix::fs::statat(rustix::fs::CWD, path, AtFlags::SYMLINK_NOFOLLOW) {
+                        Ok(st) if FileType::from_raw_mode(st.st_mode) == FileType::Symlink => {
+                            ReadError::Link
+                        }
+                        _ => ReadError::NotRegular("not a folder"),
+                    }
+                }
+                e => ReadError::from(e),
+            }
+        })?;
+        Ok(Folder {
+            path: path.to_path_buf(),
+            fd: Arc::new(fd),
+        })
+    }
+
+    /// Creates the folder (and its parents) if needed, then opens it as [`Folder::open`] does.
+    pub fn create(path: &Path) -> Result<Folder, ReadError> {
+        if rustix::fs::statat(rustix::fs::CWD, path, AtFlags::SYMLINK_NOFOLLOW).is_err() {
+            std::fs::create_dir_all(path)?;
+        }
+        Folder::open(path)
+    }
+
+    /// The folder's path as it was given (for messages: the handle, not the path, is used).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The path of a name inside, for messages.
+    pub fn join(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+
+    fn openat(&self, name: &str, flags: OFlags, mode: u32) -> Result<File, ReadError> {
+        let name = single_component(name)?;
+        safe_file::open_at(self.fd.as_fd(), Path::new(name), flags, mode)
+    }
+
+    /// Opens an existing regular file for reading: never through a link, never blocking on a
+    /// FIFO (opened non-blocking, then refused by its type).
+    pub fn open_regular(&self, name: &str) -> Result<File, ReadError> {
+        regular(self.openat(name, READ, 0)?, false)
+    }
+
+    /// Reads a whole regular file of at most `limit` bytes as UTF-8 text.
+    pub fn read_text(&self, name: &str, limit: u64) -> Result<String, ReadError> {
+        safe_file::utf8(safe_file::read_limited(self.open_regular(name)?, limit)?)
+    }
+
+    /// Creates a new file for writing; fails if anything (a file, a link, a FIFO) has the name.
+    pub fn create_new(&self, name: &str) -> io::Result<File> {
+        self.openat(name, CREATE_NEW, NEW_FILE_MODE)
+            .map_err(|e| match e {
+                ReadError::Io(e) => e,
+                other => io::Error::other(other.to_string()),
+            })
+    }
+
+    /// Opens or creates a lock file: a regular file with one name only (a hard link at a lock's
+    /// name would make it another file), never through a symbolic link, never a FIFO. The lock
+    /// file is never written: its content means nothing.
+    pub fn open_lock(&self, name: &str) -> Result<File, ReadError> {
+        let flags = OFlags::RDWR | OFlags::CREATE | OFlags::NONBLOCK;
+        regular(self.openat(name, flags, NEW_FILE_MODE)?, true)
+    }
+
+    /// Whether the name is, right now, the very file `file` is (not removed, not replaced).
+    pub fn names_file(&self, name: &str, file: &File) -> bool {
+        let (Ok(at), Ok(open)) = (
+            rustix::fs::statat(&*self.fd, name, AtFlags::SYMLINK_NOFOLLOW),
+            rustix::fs::fstat(file),
+        ) else {
+            return false;
+        };
+        (at.st_dev, at.st_ino) == (open.st_dev, open.st_ino) && open.st_nlink == 1
+    }
+
+    /// Whether anything (a file, a link, a folder) has the name.
+    pub fn contains(&self, name: &str) -> bool {
+        rustix::fs::statat(&*self.fd, name, AtFlags::SYMLINK_NOFOLLOW).is_ok()
+    }
+
+    /// Removes the name (a link itself, never what it points to); a missing name is no error.
+    pub fn remove(&self, name: &str) -> io::Result<()> {
+        let name = single_component(name)?;
+        match rustix::fs::unlinkat(&*self.fd, name, AtFlags::empty()) {
+            Ok(()) | Err(rustix::io::Errno::NOENT) => Ok(()),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// Syncs the folder itself, so that a rename in it survives a power cut.
+    pub fn sync(&self) -> io::Result<()> {
+        Ok(rustix::fs::fsync(&*self.fd)?)
+    }
+
+    /// The names in the folder (not `.` and `..`; names that are not UTF-8 are left out: no
+    /// file of this program has one).
+    pub fn names(&self) -> io::Result<Vec<String>> {
+        let dir = rustix::fs::Dir::read_from(&*self.fd)?;
+        let mut names = Vec::new();
+        for entry in dir {
+            let entry = entry?;
+            if let Ok(name) = entry.file_name().to_str()
+                && name != "."
+                && name != ".."
+            {
+                names.push(name.to_string());
+            }
+        }
+        Ok(names)
+    }
+
+    /// Writes a whole file at `name`: into the temporary file `tmp` of this folder (created
+    /// exclusively, never through a link), synced, then renamed over `name` and the folder
+    /// synced, so that a crash leaves the old file or the new one, and a link at `name` is
+    /// replaced, never written through. Anything at `name` that is not a regular file (a link,
+    /// a FIFO, a folder) refuses the write; with [`Existing::Keep`] anything at all does. A
+    /// failed write removes its temporary file and leaves `name` as it was.
+    pub fn write_whole(
+        &self,
+        name: &str,
+        tmp: &str,
+        existing: Existing,
+        contents: impl FnOnce(&mut File) -> io::Result<()>,
+    ) -> Result<(), ReadError> {
+        let mut pending = self.begin(name, tmp, existing)?;
+        contents(pending.file())?;
+        pending.commit()
+    }
+
+    /// Starts writing a whole file at `name` as [`Folder::write_whole`] does, for a writer that
+    /// streams: [`Pending::commit`] puts it in place, dropping it uncommitted removes it.
+    pub fn begin(&self, name: &str, tmp: &str, existing: Existing) -> Result<Pending, ReadError> {
+        let name = single_component(name)?;
+        match rustix::fs::statat(&*self.fd, name, AtFlags::SYMLINK_NOFOLLOW) {
+            Ok(_) if existing == Existing::Keep => {
+                return Err(ReadError::Io(io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    "a file of that name exists, and it is never overwritten",
+                )));
+            }
+            Ok(stat) => {
+                let kind = FileType::from_raw_mode(stat.st_mode);
+                if kind == FileType::Symlink {
+                    return Err(ReadError::Link);
+                }
+                if kind != FileType::RegularFile {
+                    return Err(ReadError::NotRegular(kind_name(kind)));
+                }
+            }
+            Err(rustix::io::Errno::NOENT) => {}
+            Err(e) => return Err(ReadError::Io(e.into())),
+        }
+        // A leftover of a killed write: unlinked, never followed.
+        self.remove(tmp)?;
+        let file = self.create_new(tmp)?;
+        Ok(Pending {
+            folder: self.clone(),
+            name: name.to_string(),
+            tmp: tmp.to_string(),
+            existing,
+            file: Some(file),
+        })
+    }
+}
+
+/// A whole file being written; see [`Folder::begin`].
+#[derive(Debug)]
+pub struct Pending {
+    folder: Folder,
+    name: String,
+    tmp: String,
+    existing: Existing,
+    file: Option<File>,
+}
+
+impl Pending {
+    /// The temporary file being written.
+    pub fn file(&mut self) -> &mut File {
+        self.file
+            .as_mut()
+            .expect("a pending file until it is committed")
+    }
+
+    /// Syncs the file, renames it over the name and syncs the folder.
+    pub fn commit(mut self) -> Result<(), ReadError> {
+        let file = self.file.take().expect("committed once");
+        let flags = match self.existing {
+            Existing::Replace => RenameFlags::empty(),
+            Existing::Keep => RenameFlags::NOREPLACE,
+        };
+        let done = file.sync_all().and_then(|()| {
+            drop(file);
+            let fd = &*self.folder.fd;
+            Ok(rustix::fs::renameat_with(
+                fd, &self.tmp, fd, &self.name, flags,
+            )?)
+        });
+        if let Err(e) = done {
+            let _ = self.folder.remove(&self.tmp);
+            return Err(ReadError::Io(e));
+        }
+        Ok(self.folder.sync()?)
+    }
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = self.folder.remove(&self.tmp);
+        }
+    }
+}
+
+impl AsFd for Folder {
+    fn as_fd(&self) -> std::os::fd::BorrowedFd<'_> {
+        self.fd.as_fd()
+    }
+}
