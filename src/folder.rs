@@ -188,12 +188,7 @@ impl Folder {
     pub fn begin(&self, name: &str, tmp: &str, existing: Existing) -> Result<Pending, ReadError> {
         let name = single_component(name)?;
         match rustix::fs::statat(&*self.fd, name, AtFlags::SYMLINK_NOFOLLOW) {
-            Ok(_) if existing == Existing::Keep => {
-                return Err(ReadError::Io(io::Error::new(
-                    io::ErrorKind::AlreadyExists,
-                    "a file of that name exists, and it is never overwritten",
-                )));
-            }
+            Ok(_) if existing == Existing::Keep => return Err(ReadError::Exists),
             Ok(stat) => {
                 let kind = FileType::from_raw_mode(stat.st_mode);
                 if kind == FileType::Symlink {
@@ -253,6 +248,9 @@ impl Pending {
         });
         if let Err(e) = done {
             let _ = self.folder.remove(&self.tmp);
+            if e.kind() == io::ErrorKind::AlreadyExists && self.existing == Existing::Keep {
+                return Err(ReadError::Exists);
+            }
             return Err(ReadError::Io(e));
         }
         Ok(self.folder.sync()?)
@@ -265,6 +263,41 @@ impl Drop for Pending {
             let _ = self.folder.remove(&self.tmp);
         }
     }
+}
+
+/// The folder of a results file named on the command line (`--json out/a.json`), opened as
+/// [`Folder::open`] opens one, and the file's name in it.
+pub fn output_place(path: &Path) -> Result<(Folder, String), ReadError> {
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .filter(|_| !path.as_os_str().to_string_lossy().ends_with('/'))
+        .ok_or_else(|| {
+            ReadError::Io(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "it does not end in a file name",
+            ))
+        })?;
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    Ok((Folder::open(parent)?, name.to_string()))
+}
+
+/// Writes a whole results file named on the command line, as [`Folder::write_whole`] does, in
+/// the folder [`output_place`] finds.
+pub fn write_output(path: &Path, existing: Existing, bytes: &[u8]) -> Result<(), ReadError> {
+    let (folder, name) = output_place(path)?;
+    folder.write_whole(&name, &temporary_name(&name), existing, |f| {
+        io::Write::write_all(f, bytes)
+    })
+}
+
+/// The temporary name a results file `name` is written under before it is renamed into place:
+/// hidden, and this process's own, so that two runs writing one folder never share one.
+pub fn temporary_name(name: &str) -> String {
+    format!(".{name}.{}.tmp", std::process::id())
 }
 
 impl AsFd for Folder {

@@ -32,6 +32,9 @@ pub enum ReadError {
         "it has {0} names (hard links), so it is also another file; remove this name (no rewardlab makes such a file)"
     )]
     HardLinked(u64),
+    /// Something has the name, and what the program writes there is never overwritten.
+    #[error("a file of that name exists, and it is never overwritten")]
+    Exists,
     /// Larger than the limit.
     #[error("it is larger than {limit} bytes, more than any such file needs")]
     TooLarge {

@@ -129,71 +129,65 @@ pub fn svg(cohort: &Cohort, dir: &std::path::Path) -> Result<Vec<String>, WriteE
     if phases.is_empty() {
         return Ok(files);
     }
+    let folder = super::write_error::out_folder(dir)?;
     for (j, name) in WEIGHTS.iter().enumerate() {
         let file = format!("beliefs_{name}.svg");
-        let path = dir.join(&file);
-        let fail = WriteError::at(&path);
-        let root = SVGBackend::new(&path, (640, 400)).into_drawing_area();
-        root.fill(&WHITE).map_err(&fail)?;
-        let curves: Vec<(Group, Vec<Option<f64>>)> = Group::ALL
-            .iter()
-            .map(|&g| (g, curve(cohort, g, j)))
-            .collect();
-        let values = curves
-            .iter()
-            .flat_map(|(_, c)| c.iter().flatten().copied())
-            .chain([IDEAL[j]]);
-        let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
-        let pad = ((hi - lo) * 0.1).max(0.1);
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("{name}: median belief by phase (ideal {})", IDEAL[j]),
-                ("sans-serif", 17),
-            )
-            .margin(12)
-            .x_label_area_size(30)
-            .y_label_area_size(44)
-            .build_cartesian_2d(
-                0.0..(phases.len() - 1).max(1) as f64,
-                (lo - pad)..(hi + pad),
-            )
-            .map_err(&fail)?;
-        let labels = phases.clone();
-        chart
-            .configure_mesh()
-            .x_labels(phases.len())
-            .x_label_formatter(&|x| labels.get(x.round() as usize).cloned().unwrap_or_default())
-            .draw()
-            .map_err(&fail)?;
-        for (g, c) in curves {
-            let colour = if g == Group::Target {
-                RGBColor(40, 90, 200)
-            } else {
-                RGBColor(120, 120, 120)
-            };
-            let pts: Vec<(f64, f64)> = c
+        super::write_error::svg_file(&folder, &file, (640, 400), |root| {
+            root.fill(&WHITE)?;
+            let curves: Vec<(Group, Vec<Option<f64>>)> = Group::ALL
                 .iter()
-                .enumerate()
-                .filter_map(|(k, v)| v.map(|v| (k as f64, v)))
+                .map(|&g| (g, curve(cohort, g, j)))
                 .collect();
+            let values = curves
+                .iter()
+                .flat_map(|(_, c)| c.iter().flatten().copied())
+                .chain([IDEAL[j]]);
+            let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+            let pad = ((hi - lo) * 0.1).max(0.1);
+            let mut chart = ChartBuilder::on(root)
+                .caption(
+                    format!("{name}: median belief by phase (ideal {})", IDEAL[j]),
+                    ("sans-serif", 17),
+                )
+                .margin(12)
+                .x_label_area_size(30)
+                .y_label_area_size(44)
+                .build_cartesian_2d(
+                    0.0..(phases.len() - 1).max(1) as f64,
+                    (lo - pad)..(hi + pad),
+                )?;
+            let labels = phases.clone();
             chart
-                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                .map_err(&fail)?
-                .label(g.name())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
+                .configure_mesh()
+                .x_labels(phases.len())
+                .x_label_formatter(&|x| labels.get(x.round() as usize).cloned().unwrap_or_default())
+                .draw()?;
+            for (g, c) in curves {
+                let colour = if g == Group::Target {
+                    RGBColor(40, 90, 200)
+                } else {
+                    RGBColor(120, 120, 120)
+                };
+                let pts: Vec<(f64, f64)> = c
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(k, v)| v.map(|v| (k as f64, v)))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                    .label(g.name())
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+                    });
+                chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?;
+            }
             chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, colour.filled())))
-                .map_err(&fail)?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&fail)?;
-        root.present().map_err(&fail)?;
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+            Ok(())
+        })?;
         files.push(file);
     }
     Ok(files)

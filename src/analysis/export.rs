@@ -7,6 +7,7 @@ use std::path::Path;
 use super::WriteError;
 use super::cohort::Cohort;
 use super::table::{Line, Metric};
+use crate::folder::{Existing, temporary_name};
 
 /// A line of the table as written, naming the reward learner where the line depends on it.
 #[derive(serde::Serialize)]
@@ -31,16 +32,25 @@ pub fn json_lines(lines: &[Line], learner: &str, out: &mut impl Write) -> io::Re
 /// `participants.csv` (one row per participant × phase × metric) and `demos.csv` (one row per
 /// rated pair) in `dir`.
 pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
-    std::fs::create_dir_all(dir).map_err(WriteError::at(dir))?;
-    let (p_path, d_path) = (dir.join("participants.csv"), dir.join("demos.csv"));
+    let folder = super::write_error::out_folder(dir)?;
+    let (p_name, d_name) = ("participants.csv", "demos.csv");
+    let (p_path, d_path) = (folder.join(p_name), folder.join(d_name));
     let (p_fail, d_fail) = (
         WriteError::at::<csv::Error>(&p_path),
         WriteError::at::<csv::Error>(&d_path),
     );
-    let mut p = csv::Writer::from_path(&p_path).map_err(&p_fail)?;
+    // Each table is written whole into a temporary file and renamed into place: a link at its
+    // name is replaced, never written through.
+    let begin = |name: &str, path: &Path| {
+        folder
+            .begin(name, &temporary_name(name), Existing::Replace)
+            .map_err(WriteError::at(path))
+    };
+    let (mut p_file, mut d_file) = (begin(p_name, &p_path)?, begin(d_name, &d_path)?);
+    let mut p = csv::Writer::from_writer(io::BufWriter::new(p_file.file()));
     p.write_record(["participant", "group", "phase", "skill", "metric", "value"])
         .map_err(&p_fail)?;
-    let mut d = csv::Writer::from_path(&d_path).map_err(&d_fail)?;
+    let mut d = csv::Writer::from_writer(io::BufWriter::new(d_file.file()));
     d.write_record([
         "participant",
         "group",
@@ -101,5 +111,8 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
         }
     }
     p.flush().map_err(WriteError::at(&p_path))?;
-    d.flush().map_err(WriteError::at(&d_path))
+    d.flush().map_err(WriteError::at(&d_path))?;
+    drop((p, d));
+    p_file.commit().map_err(WriteError::at(&p_path))?;
+    d_file.commit().map_err(WriteError::at(&d_path))
 }

@@ -214,75 +214,68 @@ pub fn svg(
     dir: &std::path::Path,
 ) -> Result<Vec<String>, WriteError> {
     use plotters::prelude::*;
-    std::fs::create_dir_all(dir).map_err(WriteError::at(dir))?;
+    let folder = super::write_error::out_folder(dir)?;
     let mut files = Vec::new();
     for x in crossovers {
         let name = format!("horizon_{}.svg", x.skill);
-        let path = dir.join(&name);
-        let fail = WriteError::at(&path);
-        let root = SVGBackend::new(&path, (720, 440)).into_drawing_area();
-        root.fill(&WHITE).map_err(&fail)?;
-        let mine: Vec<&Curve> = curves.iter().filter(|c| c.skill == x.skill).collect();
-        let top = mine
-            .iter()
-            .flat_map(|c| c.armse_mean.iter().zip(&c.armse_sd).map(|(m, s)| m + s))
-            .fold(0.0f64, f64::max)
-            .max(1e-9);
-        let caption = match x.t {
-            Some(t) => format!("ARMSE against horizon — {} (crossover at T = {t})", x.skill),
-            None => format!("ARMSE against horizon — {} (no crossover)", x.skill),
-        };
-        let mut chart = ChartBuilder::on(&root)
-            .caption(caption, ("sans-serif", 17))
-            .margin(12)
-            .x_label_area_size(32)
-            .y_label_area_size(48)
-            .build_cartesian_2d(1.0..MAX_HORIZON as f64, 0.0..top * 1.05)
-            .map_err(&fail)?;
-        chart
-            .configure_mesh()
-            .x_desc("horizon T")
-            .y_desc("ARMSE (mm)")
-            .draw()
-            .map_err(&fail)?;
-        for (i, c) in mine.iter().enumerate() {
-            let colour = if i == 0 {
-                RGBColor(200, 40, 40)
-            } else {
-                RGBColor(40, 90, 200)
-            };
-            let band: Vec<(f64, f64)> = (0..MAX_HORIZON)
-                .map(|k| ((k + 1) as f64, c.armse_mean[k] + c.armse_sd[k]))
-                .chain(
-                    (0..MAX_HORIZON)
-                        .rev()
-                        .map(|k| ((k + 1) as f64, (c.armse_mean[k] - c.armse_sd[k]).max(0.0))),
-                )
-                .collect();
-            chart
-                .draw_series(std::iter::once(Polygon::new(band, colour.mix(0.15))))
-                .map_err(&fail)?;
-            let line: Vec<(f64, f64)> = c
-                .armse_mean
+        super::write_error::svg_file(&folder, &name, (720, 440), |root| {
+            root.fill(&WHITE)?;
+            let mine: Vec<&Curve> = curves.iter().filter(|c| c.skill == x.skill).collect();
+            let top = mine
                 .iter()
-                .enumerate()
-                .map(|(k, &v)| ((k + 1) as f64, v))
-                .collect();
+                .flat_map(|c| c.armse_mean.iter().zip(&c.armse_sd).map(|(m, s)| m + s))
+                .fold(0.0f64, f64::max)
+                .max(1e-9);
+            let caption = match x.t {
+                Some(t) => format!("ARMSE against horizon — {} (crossover at T = {t})", x.skill),
+                None => format!("ARMSE against horizon — {} (no crossover)", x.skill),
+            };
+            let mut chart = ChartBuilder::on(root)
+                .caption(caption, ("sans-serif", 17))
+                .margin(12)
+                .x_label_area_size(32)
+                .y_label_area_size(48)
+                .build_cartesian_2d(1.0..MAX_HORIZON as f64, 0.0..top * 1.05)?;
             chart
-                .draw_series(LineSeries::new(line, colour.stroke_width(2)))
-                .map_err(&fail)?
-                .label(format!("{} (n = {}), mean ± s.d.", c.cohort, c.n))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&fail)?;
-        root.present().map_err(&fail)?;
+                .configure_mesh()
+                .x_desc("horizon T")
+                .y_desc("ARMSE (mm)")
+                .draw()?;
+            for (i, c) in mine.iter().enumerate() {
+                let colour = if i == 0 {
+                    RGBColor(200, 40, 40)
+                } else {
+                    RGBColor(40, 90, 200)
+                };
+                let band: Vec<(f64, f64)> = (0..MAX_HORIZON)
+                    .map(|k| ((k + 1) as f64, c.armse_mean[k] + c.armse_sd[k]))
+                    .chain(
+                        (0..MAX_HORIZON)
+                            .rev()
+                            .map(|k| ((k + 1) as f64, (c.armse_mean[k] - c.armse_sd[k]).max(0.0))),
+                    )
+                    .collect();
+                chart.draw_series(std::iter::once(Polygon::new(band, colour.mix(0.15))))?;
+                let line: Vec<(f64, f64)> = c
+                    .armse_mean
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &v)| ((k + 1) as f64, v))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(line, colour.stroke_width(2)))?
+                    .label(format!("{} (n = {}), mean ± s.d.", c.cohort, c.n))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+            Ok(())
+        })?;
         files.push(name);
     }
     Ok(files)

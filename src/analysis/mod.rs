@@ -11,6 +11,6 @@ pub mod screen;
 pub mod stats;
 pub mod table;
 pub mod table_text;
-mod write_error;
+pub(crate) mod write_error;
 
 pub use write_error::WriteError;

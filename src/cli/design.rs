@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
 use clap::{Args, ValueEnum};
+use rewardlab::folder::{Existing, write_output};
 use rewardlab::math::design::{self, DesignReport, Objective, Request, StateBox};
 use rewardlab::math::{self, SkillParams};
 use rewardlab::study::Protocol;
@@ -110,8 +111,9 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
             skill: &args.skill,
             report: &report,
         };
-        std::fs::write(path, serde_json::to_string_pretty(&written)? + "\n")
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let text = serde_json::to_string_pretty(&written)? + "\n";
+        write_output(path, Existing::Replace, text.as_bytes())
+            .with_context(|| format!("cannot write {}", super::printable_path(path)))?;
     }
     if let Some(path) = &args.protocol_out {
         let mut file = Protocol::default_protocol().file;
@@ -147,8 +149,9 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
         );
         Protocol::build(file.clone())
             .map_err(|e| anyhow::anyhow!("the designed protocol does not validate: {e}"))?;
-        std::fs::write(path, serde_json::to_string_pretty(&file)? + "\n")
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let text = serde_json::to_string_pretty(&file)? + "\n";
+        write_output(path, Existing::Replace, text.as_bytes())
+            .with_context(|| format!("cannot write {}", super::printable_path(path)))?;
         note!(
             "rewardlab design: protocol `{}` written to {}",
             file.name,

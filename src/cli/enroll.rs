@@ -1,11 +1,11 @@
 //! `rewardlab enroll`: participant IDs that cannot be guessed, for `run --enrolled` (README,
 //! "Running the study over SSH").
 
-use std::io::Write as _;
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use clap::Args;
+use rewardlab::folder::{Existing, write_output};
+use rewardlab::safe_file::ReadError;
 
 use super::Status;
 
@@ -31,28 +31,19 @@ pub(crate) fn enroll(args: &EnrollArgs) -> anyhow::Result<Status> {
                     rewardlab::text::printable(&args.prefix)
                 )
             })?;
-    let mut file = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&args.out)
-        .with_context(|| {
-            format!(
-                "cannot create {} (an existing list is never overwritten: give a new file)",
-                args.out.display()
-            )
-        })?;
-    let mut text = format!(
-        "# rewardlab participant IDs: {} issued; give each participant one, and run the study with\n# rewardlab run --enrolled {}\n",
-        ids.len(),
-        args.out.display()
-    );
-    for id in &ids {
-        text += id;
-        text.push('\n');
-    }
-    file.write_all(text.as_bytes())
-        .and_then(|()| file.sync_all())
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    let text = rewardlab::study::enrolment::list_text(&ids, &args.out.display().to_string());
+    // Written whole and renamed into place only if nothing has the name: a full disk leaves no
+    // partial list, and a list handed out is never overwritten.
+    write_output(&args.out, Existing::Keep, text.as_bytes()).map_err(|e| {
+        let why = match e {
+            ReadError::Exists => "an existing list is never overwritten: give a new file".into(),
+            ReadError::Io(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                "its folder does not exist: create it first, or give another path".into()
+            }
+            e => e.to_string(),
+        };
+        anyhow::anyhow!("cannot create {}: {why}", super::printable_path(&args.out))
+    })?;
     note!(
         "rewardlab enroll: {} IDs in {} (from {} to {})",
         ids.len(),

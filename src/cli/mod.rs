@@ -63,36 +63,53 @@ pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
     anyhow::anyhow!("cannot write the results to standard output: {e}")
 }
 
-/// A results file named on the command line: created before the work (so a bad path is found
-/// at once, not after it), and every failed write reported with its name.
+/// A results file named on the command line: started before the work (so a bad path is found
+/// at once, not after it), written whole into a temporary file and renamed into place (a link at
+/// the name is replaced, never written through; a FIFO or a folder there is refused), and every
+/// failed write reported with its name.
 pub(crate) struct OutputFile {
     path: std::path::PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+    pending: rewardlab::folder::Pending,
 }
 
 impl OutputFile {
-    /// Creates (or truncates) the file.
+    /// Starts the file (a regular file already at the name is replaced when it is written).
     pub(crate) fn create(path: &std::path::Path) -> anyhow::Result<OutputFile> {
-        use anyhow::Context as _;
-        let file = std::fs::File::create(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        use rewardlab::folder::{Existing, output_place, temporary_name};
+        let cannot = |e: rewardlab::safe_file::ReadError| {
+            anyhow::anyhow!("cannot write {}: {e}", printable_path(path))
+        };
+        let (folder, name) = output_place(path).map_err(cannot)?;
+        let pending = folder
+            .begin(&name, &temporary_name(&name), Existing::Replace)
+            .map_err(cannot)?;
         Ok(OutputFile {
             path: path.to_path_buf(),
-            file: std::io::BufWriter::new(file),
+            pending,
         })
     }
 
-    /// Writes the contents and flushes them to the file.
+    /// Writes the contents and puts the file in place.
     pub(crate) fn write(
         mut self,
-        contents: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+        contents: impl FnOnce(&mut std::io::BufWriter<&mut std::fs::File>) -> std::io::Result<()>,
     ) -> anyhow::Result<()> {
-        use anyhow::Context as _;
         use std::io::Write as _;
-        contents(&mut self.file)
-            .and_then(|()| self.file.flush())
-            .with_context(|| format!("cannot write {}", self.path.display()))
+        let cannot = |e: &dyn std::fmt::Display| {
+            anyhow::anyhow!("cannot write {}: {e}", printable_path(&self.path))
+        };
+        let mut out = std::io::BufWriter::new(self.pending.file());
+        contents(&mut out)
+            .and_then(|()| out.flush())
+            .map_err(|e| cannot(&e))?;
+        drop(out);
+        self.pending.commit().map_err(|e| cannot(&e))
     }
+}
+
+/// A path from the command line, escaped for printing.
+pub(crate) fn printable_path(path: &std::path::Path) -> String {
+    rewardlab::text::printable(&path.display().to_string()).into_owned()
 }
 
 /// One JSON value per line.

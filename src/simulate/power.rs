@@ -171,61 +171,59 @@ pub fn json_lines(lines: &[PowerLine], out: &mut impl Write) -> io::Result<()> {
 
 /// Power against cohort size for the per-participant and pooled tests of each group.
 pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), WriteError> {
-    let fail = WriteError::at(path);
-    let root = SVGBackend::new(path, (760, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(&fail)?;
-    let max_n = lines.iter().map(|l| l.per_group).max().unwrap_or(1) as f64;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Power of each test against participants per group",
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(34)
-        .y_label_area_size(44)
-        .build_cartesian_2d(0.0..max_n * 1.05, 0.0..1.0)
-        .map_err(&fail)?;
-    chart
-        .configure_mesh()
-        .x_desc("participants per group")
-        .y_desc("power")
-        .draw()
-        .map_err(&fail)?;
-    let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
-    for l in lines
-        .iter()
-        .filter(|l| l.group != "target vs control" && (l.metric == "ade" || l.metric == "armse"))
-    {
-        let name = format!(
-            "{} {} {} {}",
-            l.group,
-            &l.comparison[..2],
-            l.metric,
-            if l.test == Test::Wilcoxon {
-                ""
-            } else {
-                "pooled"
-            }
-        );
-        series
-            .entry(name)
-            .or_default()
-            .push((l.per_group as f64, l.power));
-    }
-    for (k, (name, pts)) in series.into_iter().enumerate() {
-        let colour = Palette99::pick(k).to_rgba();
+    let (folder, name) = crate::folder::output_place(path).map_err(WriteError::at(path))?;
+    crate::analysis::write_error::svg_file(&folder, &name, (760, 480), |root| {
+        root.fill(&WHITE)?;
+        let max_n = lines.iter().map(|l| l.per_group).max().unwrap_or(1) as f64;
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                "Power of each test against participants per group",
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(34)
+            .y_label_area_size(44)
+            .build_cartesian_2d(0.0..max_n * 1.05, 0.0..1.0)?;
         chart
-            .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-            .map_err(&fail)?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2)));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(&fail)?;
-    root.present().map_err(&fail)
+            .configure_mesh()
+            .x_desc("participants per group")
+            .y_desc("power")
+            .draw()?;
+        let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+        for l in lines.iter().filter(|l| {
+            l.group != "target vs control" && (l.metric == "ade" || l.metric == "armse")
+        }) {
+            let name = format!(
+                "{} {} {} {}",
+                l.group,
+                &l.comparison[..2],
+                l.metric,
+                if l.test == Test::Wilcoxon {
+                    ""
+                } else {
+                    "pooled"
+                }
+            );
+            series
+                .entry(name)
+                .or_default()
+                .push((l.per_group as f64, l.power));
+        }
+        for (k, (name, pts)) in series.into_iter().enumerate() {
+            let colour = Palette99::pick(k).to_rgba();
+            chart
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    })
 }

@@ -46,11 +46,62 @@ pub fn issue(prefix: &str, count: usize, rng: &mut impl Rng) -> Result<Vec<Strin
     Ok(ids)
 }
 
+/// The first line of a list `enroll` writes, up to its count.
+const HEADER: &str = "# rewardlab participant IDs: ";
+/// The last line of a list `enroll` writes, up to its count: a list cut short has none.
+const CLOSING: &str = "# end of the list: ";
+
+/// The text of a list of `ids` for the file `path`: a header with the count, an ID a line, and
+/// a closing line with the count again, so that a list cut short (a full disk, a copy
+/// interrupted) is refused when it is read.
+pub fn list_text(ids: &[String], path: &str) -> String {
+    let mut text = format!(
+        "{HEADER}{} issued; give each participant one, and run the study with\n# rewardlab run --enrolled {path}\n",
+        ids.len()
+    );
+    for id in ids {
+        text += id;
+        text.push('\n');
+    }
+    text + &format!("{CLOSING}{} IDs\n", ids.len())
+}
+
+/// The count a line starting with `prefix` gives, if it is such a line.
+fn counted(line: &str, prefix: &str) -> Option<usize> {
+    let rest = line.trim().strip_prefix(prefix)?;
+    rest.split(' ').next()?.parse().ok()
+}
+
+/// A list `enroll` wrote must hold the count of IDs its header and closing line say.
+fn check_whole(text: &str, found: usize) -> Result<(), String> {
+    let Some(issued) = text.lines().next().and_then(|l| counted(l, HEADER)) else {
+        return Ok(());
+    };
+    let last = text
+        .lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("");
+    // The closing line whole, to its last letter: a line cut inside it is no closing line.
+    let closing = counted(last, CLOSING).filter(|n| last.trim() == format!("{CLOSING}{n} IDs"));
+    match closing {
+        Some(closing) if closing == issued && issued == found => Ok(()),
+        Some(_) => Err(format!(
+            "it was written by `rewardlab enroll` for {issued} IDs but holds {found}: it was edited or damaged; use the list as it was written"
+        )),
+        None => Err(format!(
+            "it was written by `rewardlab enroll` for {issued} IDs but ends after {found} without its closing line (`{CLOSING}{issued} IDs`): it was cut short (a full disk, or a copy interrupted); make a new list"
+        )),
+    }
+}
+
 impl Enrolment {
     /// The list in a file's text: one ID a line; blank lines and lines starting with `#` are
-    /// skipped. The error names the line.
+    /// skipped. A list `enroll` wrote must be whole (its header's count, its closing line). The
+    /// error names the line.
     pub fn parse(text: &str) -> Result<Enrolment, String> {
         let mut ids = BTreeSet::new();
+        let mut found = 0;
         for (i, line) in text.lines().enumerate() {
             let id = line.trim();
             if id.is_empty() || id.starts_with('#') {
@@ -67,7 +118,9 @@ impl Enrolment {
                 return Err(format!("line {}: more than {MAX_IDS} IDs", i + 1));
             }
             ids.insert(id.to_ascii_uppercase());
+            found += 1;
         }
+        check_whole(text, found)?;
         if ids.is_empty() {
             return Err("it holds no IDs".into());
         }
@@ -132,5 +185,31 @@ mod tests {
         let bad = Enrolment::parse("P01-ABCD-EFGH\nnot an id\n").unwrap_err();
         assert!(bad.starts_with("line 2:"), "{bad}");
         assert!(Enrolment::parse("# nothing\n").is_err());
+    }
+
+    #[test]
+    fn a_list_enroll_wrote_is_read_only_whole() {
+        let ids = issue("P", 12, &mut ChaCha8Rng::seed_from_u64(2)).unwrap();
+        let text = list_text(&ids, "ids.txt");
+        let e = Enrolment::parse(&text).unwrap();
+        assert_eq!(e.len(), 12);
+        assert!(ids.iter().all(|id| e.contains(id)));
+        // Cut short anywhere after the header, even on a line's end or inside the last ID.
+        let body = text.find("P01").unwrap();
+        for cut in [
+            body,
+            body + 2,
+            text.find("P12").unwrap() + 3,
+            text.len() - 4,
+        ] {
+            let err = Enrolment::parse(&text[..cut]).unwrap_err();
+            assert!(
+                err.contains("cut short") || err.contains("no IDs"),
+                "{cut}: {err}"
+            );
+        }
+        // An ID removed or added: the counts disagree.
+        let fewer = text.replacen(&format!("{}\n", ids[3]), "", 1);
+        assert!(Enrolment::parse(&fewer).unwrap_err().contains("holds 11"));
     }
 }
