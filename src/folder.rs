@@ -36,7 +36,7 @@ fn single_component(name: &str) -> io::Result<&str> {
     if name.is_empty() || name == "." || name == ".." || name.contains('/') || name.contains('\0') {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
-            format!("{:?} is not a file name", crate::text::printable(name)),
+            format!("{} is not a file name", crate::text::quoted(name)),
         ));
     }
     Ok(name)

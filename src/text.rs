@@ -22,9 +22,31 @@ pub fn printable(s: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// Most characters of a value from outside that a message quotes: enough to recognise it, never
+/// a whole line of a file (a 100-digit number, a megabyte without a newline).
+pub const QUOTE_CHARS: usize = 48;
+
+/// A value from outside as a message quotes it: in double quotes, control characters escaped once
+/// (`\u{1b}`, never `\\u{1b}`), and cut to [`QUOTE_CHARS`] characters with `…` after.
+pub fn quoted(s: &str) -> String {
+    let mut chars = s.chars();
+    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    let more = if chars.next().is_some() { "…" } else { "" };
+    format!("{head:?}{more}")
+}
+
 #[cfg(test)]
 mod tests {
-    use super::printable;
+    use super::{QUOTE_CHARS, printable, quoted};
+
+    #[test]
+    fn a_quoted_value_is_escaped_once_and_bounded() {
+        assert_eq!(quoted("S2\u{1b}]0;X\u{7}"), "\"S2\\u{1b}]0;X\\u{7}\"");
+        let long = "9".repeat(120);
+        let q = quoted(&long);
+        assert_eq!(q, format!("\"{}\"…", "9".repeat(QUOTE_CHARS)));
+        assert_eq!(quoted("P1"), "\"P1\"");
+    }
 
     #[test]
     fn escape_sequences_are_shown_not_obeyed() {

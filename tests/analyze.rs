@@ -125,6 +125,9 @@ fn records_that_do_not_count_are_listed_with_their_reason() {
     let mut other = complete_session(&p, "O1", Group::Target, &|_, i| i);
     other.protocol.name = "pilot".into();
     store.save(&lock, &other).unwrap();
+    let mut edited = complete_session(&p, "V1", Group::Target, &|_, i| i);
+    edited.protocol.description = "the same name, edited".into();
+    store.save(&lock, &edited).unwrap();
     std::fs::write(dir.join("broken.json"), "{ not json").unwrap();
     let c = cohort::load(&dir, &p).unwrap();
     assert_eq!(c.participants.len(), 10);
@@ -133,7 +136,7 @@ fn records_that_do_not_count_are_listed_with_their_reason() {
         .iter()
         .map(|(path, why)| format!("{}: {why}", path.display()))
         .collect();
-    assert_eq!(reasons.len(), 3, "{reasons:?}");
+    assert_eq!(reasons.len(), 4, "{reasons:?}");
     assert!(
         reasons
             .iter()
@@ -142,7 +145,13 @@ fn records_that_do_not_count_are_listed_with_their_reason() {
     assert!(
         reasons
             .iter()
-            .any(|r| r.contains("O1.json") && r.contains("another protocol"))
+            .any(|r| r.contains("O1.json") && r.contains("protocol `pilot`, not `rewards`"))
+    );
+    assert!(
+        reasons.iter().any(|r| r.contains("V1.json")
+            && r.contains("another version of protocol `rewards`")
+            && !r.contains("not `rewards`")),
+        "{reasons:?}"
     );
     assert!(
         reasons

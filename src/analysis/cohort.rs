@@ -200,7 +200,10 @@ pub enum Exclusion {
         of: usize,
     },
     /// It ran another protocol.
-    #[error("from another protocol (`{theirs}`; this analysis is of `{ours}`: pass --protocol)")]
+    #[error(
+        "it ran {} (pass --protocol with the file it ran)",
+        crate::study::open::other_protocol(.theirs, .ours)
+    )]
     OtherProtocol {
         /// The record's protocol.
         theirs: String,

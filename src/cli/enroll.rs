@@ -26,10 +26,7 @@ pub(crate) fn enroll(args: &EnrollArgs) -> anyhow::Result<Status> {
     let ids =
         rewardlab::study::enrolment::issue(&args.prefix, args.count as usize, &mut rand::rng())
             .map_err(|e| {
-                anyhow::anyhow!(
-                    "--prefix {:?}: {e}",
-                    rewardlab::text::printable(&args.prefix)
-                )
+                anyhow::anyhow!("--prefix {}: {e}", rewardlab::text::quoted(&args.prefix))
             })?;
     let text = rewardlab::study::enrolment::list_text(&ids, &args.out.display().to_string());
     // Written whole and renamed into place only if nothing has the name: a full disk leaves no

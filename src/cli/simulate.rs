@@ -8,7 +8,7 @@ use clap::Args;
 use rewardlab::simulate::teacher::Population;
 use rewardlab::study::store::validate_id;
 use rewardlab::study::{Protocol, Store};
-use rewardlab::text::printable;
+use rewardlab::text::{printable, quoted};
 
 /// What both `simulate` and `power` draw their teachers from.
 #[derive(Debug, Args)]
@@ -97,9 +97,9 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     let longest = sim_id(&protocol.file.name, Group::Control, args.per_group as usize);
     if validate_id(&longest).is_err() {
         bail!(
-            "the protocol's name {:?} cannot be part of a simulated participant ID (such as {:?}): rename the protocol with up to 20 letters, digits, '-' or '_'",
-            printable(&protocol.file.name),
-            printable(&longest)
+            "the protocol's name {} cannot be part of a simulated participant ID (such as {}): rename the protocol with up to 20 letters, digits, '-' or '_'",
+            quoted(&protocol.file.name),
+            quoted(&longest)
         );
     }
     let population = population(&args.cohort.teachers)?;

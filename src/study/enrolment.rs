@@ -109,9 +109,9 @@ impl Enrolment {
             }
             validate_id(id).map_err(|_| {
                 format!(
-                    "line {}: {:?} is not a participant ID (letters, digits, '-' and '_', at most {MAX_ID_LEN})",
+                    "line {}: {} is not a participant ID (letters, digits, '-' and '_', at most {MAX_ID_LEN})",
                     i + 1,
-                    crate::text::printable(id)
+                    crate::text::quoted(id)
                 )
             })?;
             if ids.len() == MAX_IDS {

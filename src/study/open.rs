@@ -61,13 +61,16 @@ pub enum OpenError {
     Finished(String),
     /// It began with another protocol.
     #[error(
-        "participant {id} started with protocol `{protocol}`, not the one given; resume without --protocol, or use another ID"
+        "participant {id} started with {}; resume without --protocol (the record holds the protocol it runs), or use another ID",
+        other_protocol(.protocol, .asked)
     )]
     OtherProtocol {
         /// The participant.
         id: String,
         /// The protocol it began with (escaped for printing).
         protocol: String,
+        /// The protocol given (escaped for printing).
+        asked: String,
     },
     /// It is in the other group.
     #[error("participant {id} is in the {was} group, not {asked}; resume without --group")]
@@ -150,6 +153,18 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
     })
 }
 
+/// Which protocol a record ran, said against the one asked for: two files may share a name and
+/// differ in their contents (an edited copy, another version's built-in protocol).
+pub fn other_protocol(theirs: &str, asked: &str) -> String {
+    if theirs == asked {
+        format!(
+            "another version of protocol `{theirs}` than the one given (the same name, other contents)"
+        )
+    } else {
+        format!("protocol `{theirs}`, not `{asked}`")
+    }
+}
+
 /// A recorded session may go on: not finished, and run with the protocol and group asked for.
 fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> {
     let id = req.id.to_string();
@@ -160,6 +175,7 @@ fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> 
         return Err(OpenError::OtherProtocol {
             id,
             protocol: printable(&record.protocol.name).into_owned(),
+            asked: printable(&req.protocol.file.name).into_owned(),
         });
     }
     if let Some(g) = req.group.filter(|&g| g != record.group) {
@@ -251,6 +267,24 @@ mod tests {
             matches!(e, OpenError::OtherGroup { was: "control", .. }),
             "{e}"
         );
+        // Another protocol given, and another version of the same one: each said as it is.
+        let mut edited = p.file.clone();
+        edited.description = "edited".into();
+        let edited = Protocol::build(edited).unwrap();
+        let mut renamed = p.file.clone();
+        renamed.name = "pilot".into();
+        let renamed = Protocol::build(renamed).unwrap();
+        let given = |protocol| OpenRequest {
+            protocol_given: true,
+            ..request("G1", protocol, None)
+        };
+        let e = open(&store, given(&edited)).unwrap_err().to_string();
+        assert!(
+            e.contains("another version of protocol `rewards` than the one given"),
+            "{e}"
+        );
+        let e = open(&store, given(&renamed)).unwrap_err().to_string();
+        assert!(e.contains("protocol `rewards`, not `pilot`"), "{e}");
     }
 
     #[test]

@@ -200,6 +200,29 @@ pub struct ProtocolError {
     pub message: String,
 }
 
+/// Longest name of a protocol, a skill or a phase.
+pub const MAX_IDENTIFIER_LEN: usize = 40;
+
+/// A protocol's, a skill's or a phase's name: 1 to [`MAX_IDENTIFIER_LEN`] ASCII letters, digits,
+/// `-` or `_`. Names become parts of file names (`box_h1_S1_ade.svg`), CSV cells and terminal
+/// lines, so nothing else may be in one: no `/`, no `..`, no control character.
+fn check_identifier(field: &str, name: &str) -> Result<(), ProtocolError> {
+    let ok = (1..=MAX_IDENTIFIER_LEN).contains(&name.len())
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_');
+    if ok {
+        return Ok(());
+    }
+    Err(bad(
+        field,
+        format!(
+            "{} is not a name: use 1 to {MAX_IDENTIFIER_LEN} letters, digits, '-' or '_' (names become parts of file names)",
+            crate::text::quoted(name)
+        ),
+    ))
+}
+
 fn bad(field: impl Into<String>, message: impl Into<String>) -> ProtocolError {
     ProtocolError {
         field: field.into(),
@@ -229,8 +252,10 @@ impl Protocol {
 
     /// Validates a protocol and builds its pairs.
     pub fn build(file: ProtocolFile) -> Result<Protocol, ProtocolError> {
+        check_identifier("name", &file.name)?;
         let mut skills = BTreeMap::new();
         for (name, params) in &file.skills {
+            check_identifier("skills", name)?;
             let skill = params
                 .validate()
                 .map_err(|e| bad(format!("skills.{name}"), e.to_string()))?;
@@ -267,6 +292,7 @@ impl Protocol {
         let mut phases: Vec<Phase> = Vec::with_capacity(file.phases.len());
         for (i, spec) in file.phases.iter().enumerate() {
             let at = |f: &str| format!("phases[{i}].{f}");
+            check_identifier(&at("id"), &spec.id)?;
             if phases.iter().any(|p| p.spec.id == spec.id) {
                 return Err(bad(
                     at("id"),

@@ -206,3 +206,32 @@ fn counts_and_sizes_beyond_any_study_are_field_errors_not_crashes() {
     let ok = edited(|v| v["evaluation"]["starts"] = json!(MAX_STARTS));
     assert!(ok.is_ok(), "the bound itself is allowed");
 }
+
+#[test]
+fn names_that_become_file_names_are_identifiers() {
+    let rename_skill = |v: &mut serde_json::Value, new: &str| {
+        let s1 = v["skills"]["S1"].take();
+        v["skills"].as_object_mut().unwrap().remove("S1");
+        v["skills"][new] = s1;
+        for ph in v["phases"].as_array_mut().unwrap() {
+            if ph["skill"] == "S1" {
+                ph["skill"] = new.into();
+            }
+        }
+    };
+    let e = with(|v| rename_skill(v, "a/../../ESCAPED")).unwrap_err();
+    assert_eq!(e.field, "skills");
+    assert!(e.message.contains("not a name"), "{e}");
+    let e = with(|v| rename_skill(v, "S2\u{1b}]0;PWNED\u{7}")).unwrap_err();
+    assert!(!e.message.contains('\u{1b}'), "escaped: {e}");
+    let e = with(|v| v["phases"][4]["id"] = "P 5".into()).unwrap_err();
+    assert_eq!(e.field, "phases[4].id");
+    let e = with(|v| v["name"] = "x".repeat(41).into()).unwrap_err();
+    assert_eq!(e.field, "name");
+    assert!(e.message.chars().count() < 200, "not echoed whole: {e}");
+    let e = with(|v| v["name"] = "".into()).unwrap_err();
+    assert_eq!(e.field, "name");
+    // Names of letters, digits, '-' and '_' up to 40 stay valid.
+    assert!(with(|v| rename_skill(v, "reach-2_b")).is_ok());
+    assert!(with(|v| v["name"] = "y".repeat(40).into()).is_ok());
+}
