@@ -118,9 +118,15 @@ pub(crate) fn read_limited(file: File, limit: u64) -> Result<Vec<u8>, ReadError>
     Ok(bytes)
 }
 
-/// UTF-8 text, or the byte where it stops being UTF-8.
+/// UTF-8 text, or the byte where it stops being UTF-8. A byte-order mark at the start (which
+/// Windows editors write) is dropped: it is no part of any protocol, key script or list.
 pub(crate) fn utf8(bytes: Vec<u8>) -> Result<String, ReadError> {
-    String::from_utf8(bytes).map_err(|e| ReadError::NotUtf8(e.utf8_error().valid_up_to()))
+    let mut text =
+        String::from_utf8(bytes).map_err(|e| ReadError::NotUtf8(e.utf8_error().valid_up_to()))?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 /// The flags of a read that never blocks on a FIFO (it is then refused by its type).
@@ -164,6 +170,12 @@ mod tests {
         let file = dir.path().join("a.json");
         std::fs::write(&file, "{}").unwrap();
         assert_eq!(read_text(&file, 10).unwrap(), "{}");
+        std::fs::write(&file, "\u{feff}Enter Enter").unwrap();
+        assert_eq!(
+            read_text(&file, 20).unwrap(),
+            "Enter Enter",
+            "a BOM is dropped"
+        );
         assert!(matches!(
             read_text(&file, 1),
             Err(ReadError::TooLarge { limit: 1 })

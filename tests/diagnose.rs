@@ -107,6 +107,27 @@ fn the_diagnose_command_writes_a_line_per_participant_and_phase() {
     assert!(p4["w_s"].is_null() && p4["b"].is_null());
     // P4's design: the progress column, and three columns that are one constant.
     assert_eq!(p4["rank"], 2);
+    // The folder named twice, and one of its records besides: each record is read once.
+    let json2 = dir.join("d2.jsonl");
+    let first = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "json"))
+        .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .arg("diagnose")
+        .arg(&dir)
+        .arg(dir.join("."))
+        .arg(&first)
+        .arg("--json")
+        .arg(&json2)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(
+        std::fs::read_to_string(&json2).unwrap().lines().count(),
+        2 * 9
+    );
     let missing = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
         .args(["diagnose", "/no/such.json"])
         .output()

@@ -175,3 +175,17 @@ fn take_over_asks_the_kernel_who_holds_the_lock_not_the_lock_files_text() {
     let _ = Command::new("kill").arg(b.to_string()).status();
     let _ = pty.child.wait();
 }
+
+#[test]
+fn a_lock_that_is_a_folder_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    std::fs::create_dir(dir.path().join(".f1.lock")).unwrap();
+    let e = store.lock("F1").unwrap_err();
+    assert!(matches!(e, StoreError::BadLockFile { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains(".f1.lock") && msg.contains("a folder") && !msg.contains("cannot be written"),
+        "{msg}"
+    );
+}

@@ -25,6 +25,9 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     let mut rows = Vec::new();
     let mut bad = 0;
+    // A record named twice (`d d`, `d d/P1.json`) is read once: files are known by device and
+    // inode, whatever path reached them.
+    let mut seen = std::collections::HashSet::new();
     for path in &args.records {
         let records = if path.is_dir() {
             let folder = rewardlab::folder::Folder::open(path)
@@ -34,6 +37,11 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
             vec![(path.clone(), read_file(path))]
         };
         for (p, r) in records {
+            use std::os::unix::fs::MetadataExt as _;
+            let file = std::fs::symlink_metadata(&p).map(|m| (m.dev(), m.ino()));
+            if file.is_ok_and(|f| !seen.insert(f)) {
+                continue;
+            }
             match r
                 .map_err(|e| e.to_string())
                 .and_then(|r| diagnosis::diagnose_record(&r))

@@ -34,6 +34,22 @@ impl Default for Calibration {
     }
 }
 
+/// Farthest any workspace centre may lie from the arm's base axis, mm.
+const MAX_REACH: f64 = 400.0;
+/// Lowest working height, mm (the base stands on the table at about −100).
+const MIN_Z: f64 = -150.0;
+/// Highest working height, mm.
+const MAX_Z: f64 = 250.0;
+
+/// A number as a message shows it: never hundreds of digits.
+fn short(v: f64) -> String {
+    if v.is_finite() && v.abs() < 1e6 {
+        format!("{v}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 impl Calibration {
     /// Checks the values: finite, unit and perpendicular axes, a positive speed.
     pub fn validate(&self) -> Result<(), String> {
@@ -61,8 +77,24 @@ impl Calibration {
                     .into(),
             );
         }
+        // The Swift Pro reaches no farther than about 360 mm from its base, never behind it
+        // (docs/uarm.md): a centre or height outside this box is a typing error, not a setting.
+        if !((0.0..=MAX_REACH).contains(&self.centre[0])
+            && self.centre[1].abs() <= MAX_REACH
+            && (MIN_Z..=MAX_Z).contains(&self.z))
+        {
+            return Err(format!(
+                "`centre` must lie in front of the arm within {MAX_REACH} mm (X 0 to {MAX_REACH}, Y ±{MAX_REACH}) and `z` from {MIN_Z} to {MAX_Z} mm (got centre {}, {} and z {})",
+                short(self.centre[0]),
+                short(self.centre[1]),
+                short(self.z)
+            ));
+        }
         if !(self.speed > 0.0 && self.speed <= 250.0) {
-            return Err(format!("`speed` must be in (0, 250] (got {})", self.speed));
+            return Err(format!(
+                "`speed` must be in (0, 250] (got {})",
+                short(self.speed)
+            ));
         }
         Ok(())
     }
@@ -137,5 +169,28 @@ mod tests {
             ..Calibration::default()
         };
         assert!(c.validate().is_err());
+    }
+
+    #[test]
+    fn a_centre_or_height_beyond_the_arms_reach_is_refused_briefly() {
+        for (centre, z) in [
+            ([1e308, 0.0], 100.0),
+            ([-10.0, 0.0], 100.0),
+            ([200.0, 0.0], 900.0),
+        ] {
+            let c = Calibration {
+                centre,
+                z,
+                ..Calibration::default()
+            };
+            let e = c.validate().unwrap_err();
+            assert!(e.contains("`centre`") && e.len() < 200, "{e}");
+        }
+        let c = Calibration {
+            centre: [350.0, -120.0],
+            z: -50.0,
+            ..Calibration::default()
+        };
+        assert!(c.validate().is_ok());
     }
 }

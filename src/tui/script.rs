@@ -29,7 +29,7 @@ pub const NAMED: [(&str, KeyCode); 14] = [
 
 /// A token that is not a key.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("line {line}: unknown key `{token}` (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", NAMED.map(|(n, _)| n).join(" "))]
+#[error("line {line}: unknown key {} (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", crate::text::quoted(.token), NAMED.map(|(n, _)| n).join(" "))]
 pub struct ScriptError {
     /// 1-based line.
     pub line: usize,
@@ -119,5 +119,8 @@ mod tests {
         assert_eq!((e.line, e.token.as_str()), (2, "Entr"));
         assert!(e.to_string().contains("PageDown"));
         assert!(parse("Click@x,1").is_err());
+        // An invisible character in a token is shown, not printed as it is.
+        let e = parse("\u{200b}Enter").unwrap_err().to_string();
+        assert!(e.contains("\"\\u{200b}Enter\""), "{e}");
     }
 }

@@ -13,9 +13,10 @@ pub const EARLY_WINDOW: usize = 10;
 /// (docs/learner.md, "When LSPI does not settle").
 pub const SETTLED_BY: usize = 30;
 
-/// The reward learners.
+/// The reward learners. Read from a string only, so that `null` or a number is refused with
+/// what is expected (serde's enum reader would say only "expected value").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "kebab-case", try_from = "String")]
 pub enum RewardLearner {
     /// The paper's: plain LSPI to its iteration cap ([`learn`]).
     #[default]
@@ -23,6 +24,22 @@ pub enum RewardLearner {
     /// Plain LSPI where it settles within [`SETTLED_BY`] iterations; elsewhere the early, most
     /// self-consistent iterate ([`learn_early`]).
     LspiEarly,
+}
+
+impl TryFrom<String> for RewardLearner {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<RewardLearner, String> {
+        [RewardLearner::Lspi, RewardLearner::LspiEarly]
+            .into_iter()
+            .find(|l| l.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "{} is not a learner: `lspi` or `lspi-early`",
+                    crate::text::quoted(&name)
+                )
+            })
+    }
 }
 
 impl RewardLearner {

@@ -116,6 +116,9 @@ impl Targets {
     }
 
     fn validate(&self) -> Result<(), String> {
+        // The study a calibration simulates is the built-in one: its comparisons and skills.
+        let comparisons =
+            crate::analysis::cohort::comparisons(&crate::study::Protocol::default_protocol().file);
         if !(1..=1000).contains(&self.per_group) {
             return Err("`per_group` must be 1 to 1000".into());
         }
@@ -146,8 +149,34 @@ impl Targets {
             {
                 return Err(format!("{}: a number within ±10⁶", at("change_pct")));
             }
+            if c.p.is_some_and(|p| !(0.0..=1.0).contains(&p)) {
+                return Err(format!("{}: a probability, from 0 to 1", at("p")));
+            }
+            if !comparisons.iter().any(|k| k.name == c.comparison) {
+                return Err(format!(
+                    "{}: {} is not a comparison of the study (its comparisons: {})",
+                    at("comparison"),
+                    crate::text::quoted(&c.comparison),
+                    comparisons
+                        .iter()
+                        .map(|k| k.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
         }
         for (i, c) in self.crossovers.iter().enumerate() {
+            if !comparisons.iter().any(|k| k.skill == c.skill) {
+                return Err(format!(
+                    "`crossovers[{i}].skill`: {} is not a tested skill of the study (its skills: {})",
+                    crate::text::quoted(&c.skill),
+                    comparisons
+                        .iter()
+                        .map(|k| k.skill.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
             if !(1..=crate::analysis::horizon::MAX_HORIZON).contains(&c.t) {
                 return Err(format!(
                     "`crossovers[{i}].t`: a horizon from 1 to {}",
@@ -197,5 +226,25 @@ mod tests {
                 .unwrap_err()
                 .contains("crossovers[1].t")
         );
+        v["crossovers"][1]["t"] = 69.into();
+        v["crossovers"][1]["skill"] = "S9".into();
+        let e = Targets::parse(&v.to_string()).unwrap_err();
+        assert!(
+            e.contains("crossovers[1].skill") && e.contains("S1, S2"),
+            "{e}"
+        );
+        v["crossovers"][1]["skill"] = "S2".into();
+        v["changes"][2]["p"] = (-5).into();
+        let e = Targets::parse(&v.to_string()).unwrap_err();
+        assert!(e.contains("changes[2].p"), "{e}");
+        v["changes"][2]["p"] = 0.01.into();
+        v["changes"][2]["comparison"] = "h7".into();
+        let e = Targets::parse(&v.to_string()).unwrap_err();
+        assert!(
+            e.contains("changes[2].comparison") && e.contains("h1, h2"),
+            "{e}"
+        );
+        v["changes"][2]["comparison"] = "h1".into();
+        assert!(Targets::parse(&v.to_string()).is_ok());
     }
 }

@@ -144,6 +144,14 @@ fn bad_protocols_are_refused_naming_the_field() {
     let e = with(|v| v["phases"][3]["id"] = "P1".into()).unwrap_err();
     assert_eq!(e.field, "phases[3].id");
 
+    for wrong in [serde_json::Value::Null, 5.into()] {
+        let e = with(|v| v["learner"] = wrong).unwrap_err();
+        assert_eq!(e.field, "learner");
+        assert!(e.message.contains("expected a string"), "{e}");
+    }
+    let e = with(|v| v["learner"] = "nope".into()).unwrap_err();
+    assert!(e.message.contains("`lspi` or `lspi-early`"), "{e}");
+
     let e = Protocol::load("/no/such/protocol.json").unwrap_err();
     assert!(matches!(e, LoadError::Unreadable { .. }), "{e}");
     assert!(
