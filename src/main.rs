@@ -64,7 +64,32 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A file grown past `ulimit -f` raises SIGXFSZ, whose default kills the process without a
+    // word: with a handler instead, the write fails with EFBIG and is reported like any failed
+    // save (the handler only sets a flag nobody reads).
+    let _ = signal_hook::flag::register(
+        signal_hook::consts::SIGXFSZ,
+        std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+    );
     let cli = Cli::parse();
+    // A command whose results go to standard output refuses to start with it closed (`>&-`):
+    // its results would go nowhere while it said it had succeeded.
+    let prints_results = matches!(
+        cli.command,
+        Some(
+            Command::Eval { .. }
+                | Command::Analyze(_)
+                | Command::Diagnose(_)
+                | Command::Design(_)
+                | Command::Power(_)
+                | Command::Calibrate(_)
+                | Command::Bench
+                | Command::Robot(_)
+        )
+    );
+    if prints_results && let Err(e) = cli::check_stdout() {
+        return exit_code(Err(e));
+    }
     let result = match cli.command {
         Some(Command::Eval { input, learner }) => eval(&input, learner.into()),
         Some(Command::Bench) => bench(),

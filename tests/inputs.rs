@@ -138,6 +138,22 @@ fn closed_or_full_output_streams_end_with_a_message_not_a_panic() {
     let (code, err) = sh(&format!("echo '{GOOD}' | \"$RL\" eval - >&-"));
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("standard output is closed"), "{err}");
+    // Every command whose results go to standard output, likewise.
+    for command in [
+        "analyze /nonexistent",
+        "diagnose /nonexistent",
+        "power --per-group 4 --cohorts 1",
+        "design --skill S1",
+        "robot list",
+        "calibrate --out /tmp/never-written.json",
+    ] {
+        let (code, err) = sh(&format!("\"$RL\" {command} >&-"));
+        assert_eq!(code, Some(2), "{command}: {err}");
+        assert!(
+            err.contains("standard output is closed"),
+            "{command}: {err}"
+        );
+    }
     let (code, err) = sh(&format!("echo '{GOOD}' | \"$RL\" eval - > /dev/full"));
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("cannot write the results"), "{err}");
@@ -306,4 +322,21 @@ fn a_sessions_folder_error_says_its_cause_once() {
     assert_eq!(out.status.code(), Some(2));
     let err = text(&out.stderr);
     assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
+}
+
+#[test]
+fn an_endless_line_on_standard_input_ends_the_run_with_a_message() {
+    // `eval - < /dev/zero`: no newline ever comes; the input is refused once a line has run on
+    // past its bound, not at its end.
+    let child = rewardlab()
+        .args(["eval", "-"])
+        .stdin(Stdio::from(std::fs::File::open("/dev/zero").unwrap()))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let out = wait_with_deadline(child);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("line 1 runs on"), "{err}");
 }

@@ -106,9 +106,10 @@ fn a_fifo_as_a_results_file_is_refused_at_once() {
 fn an_enrolment_list_is_written_whole_or_not_at_all() {
     let dir = tempfile::tempdir().unwrap();
     let list = dir.path().join("ids.txt");
-    // No file may grow past 1 KiB: the list of 1,000 IDs cannot be written.
+    // No file may grow past 1 KiB: the list of 1,000 IDs cannot be written. (SIGXFSZ is not
+    // ignored here: the program must not die of it.)
     let script = format!(
-        "trap '' XFSZ; ulimit -f 1; exec {} enroll --count 1000 --out {}",
+        "ulimit -f 1; exec {} enroll --count 1000 --out {}",
         env!("CARGO_BIN_EXE_rewardlab"),
         list.display()
     );

@@ -68,6 +68,22 @@ fn a_folder_without_room_for_a_whole_record_is_found_before_the_session() {
     assert!(!sessions.join("R1.json").exists());
     let left: Vec<_> = std::fs::read_dir(&sessions).unwrap().collect();
     assert!(left.is_empty(), "the probe is removed: {left:?}");
+    // Without the shell ignoring SIGXFSZ, the program is not killed by it (exit 153, no word):
+    // the write fails, and that is said.
+    let unsignalled = script.replacen("trap '' XFSZ; ", "", 1);
+    let out = Command::new("sh")
+        .args(["-c", &unsignalled])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("cannot be written"),
+        "{}",
+        stderr(&out)
+    );
+    let left: Vec<_> = std::fs::read_dir(&sessions).unwrap().collect();
+    assert!(left.is_empty(), "the probe is removed: {left:?}");
 }
 
 #[test]
@@ -141,8 +157,9 @@ fn simulate_validates_its_ids_and_keeps_out_of_participants_folders() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    // Refused as the protocol is read: a protocol's name is an identifier.
     assert!(
-        stderr(&out).contains("rename the protocol"),
+        stderr(&out).contains("field `name`") && stderr(&out).contains("is not a name"),
         "{}",
         stderr(&out)
     );

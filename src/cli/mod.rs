@@ -146,3 +146,46 @@ pub mod eval;
 pub mod robot;
 pub mod run;
 pub mod simulate;
+
+/// Standard output must be open before an hour of computation goes to it (`eval >&-` would
+/// otherwise lose every result).
+pub(crate) fn check_stdout() -> anyhow::Result<()> {
+    if stdout_was_closed() {
+        anyhow::bail!("standard output is closed: give it a file or a pipe (`> results.txt`)");
+    }
+    Ok(())
+}
+
+/// Whether the program was started with standard output closed. Rust's runtime puts
+/// `/dev/null` in place of a closed standard stream, opened read-write; a shell's `> /dev/null`
+/// opens it write-only. So `/dev/null` read-write on descriptor 1 means it was closed.
+#[cfg(target_os = "linux")]
+fn stdout_was_closed() -> bool {
+    use std::os::fd::AsFd;
+    use std::os::unix::fs::MetadataExt;
+    let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() else {
+        return true;
+    };
+    let (Ok(out), Ok(null)) = (
+        std::fs::File::from(fd).metadata(),
+        std::fs::metadata("/dev/null"),
+    ) else {
+        return false;
+    };
+    if out.rdev() != null.rdev() || out.dev() != null.dev() || out.ino() != null.ino() {
+        return false;
+    }
+    // fdinfo's flags are octal; the access mode is the low two bits (2 = read-write).
+    std::fs::read_to_string("/proc/self/fdinfo/1")
+        .ok()
+        .and_then(|info| {
+            let flags = info.lines().find_map(|l| l.strip_prefix("flags:"))?;
+            u32::from_str_radix(flags.trim(), 8).ok()
+        })
+        .is_some_and(|flags| flags & 3 == 2)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn stdout_was_closed() -> bool {
+    false
+}

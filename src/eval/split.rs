@@ -4,6 +4,8 @@
 //! column always begins a new dataset, so a broken line cannot swallow the ones after it (nested
 //! lines of a pretty-printed object are indented by every JSON printer). A line that is not
 //! UTF-8, or a dataset over [`MAX_DATASET_BYTES`], is an error of its own line; the rest go on.
+//! A line that runs on for [`MAX_DATASET_BYTES`] more without ending (`eval - < /dev/zero`) ends
+//! the input with an error: every read is bounded, the end of such a line may never come.
 
 use std::io::{self, BufRead};
 
@@ -57,6 +59,41 @@ pub struct Datasets<R> {
     line: usize,
     /// A line read but not yet used: it began the next dataset.
     pending: Option<Vec<u8>>,
+    /// A line that ran on without ending: the input stops with an error about it, then ends.
+    runaway: Runaway,
+}
+
+/// Whether the input stopped at a line that did not end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Runaway {
+    /// No such line yet.
+    No,
+    /// This line did not end: say so next.
+    At(usize),
+    /// Said: nothing more is read.
+    Said,
+}
+
+/// Skips to just past the end of the line, reading at most `limit` bytes: whether the line (or
+/// the input) ended within them.
+fn skip_line(reader: &mut impl BufRead, limit: usize) -> io::Result<bool> {
+    let mut left = limit;
+    loop {
+        let buf = reader.fill_buf()?;
+        if buf.is_empty() {
+            return Ok(true);
+        }
+        let n = buf.len().min(left);
+        if let Some(i) = buf[..n].iter().position(|&b| b == b'\n') {
+            reader.consume(i + 1);
+            return Ok(true);
+        }
+        reader.consume(n);
+        left -= n;
+        if left == 0 {
+            return Ok(false);
+        }
+    }
 }
 
 impl<R: BufRead> Datasets<R> {
@@ -66,6 +103,7 @@ impl<R: BufRead> Datasets<R> {
             reader,
             line: 0,
             pending: None,
+            runaway: Runaway::No,
         }
     }
 
@@ -80,7 +118,9 @@ impl<R: BufRead> Datasets<R> {
         }
         self.line += 1;
         if line.len() as u64 == limit && line.last() != Some(&b'\n') {
-            self.reader.skip_until(b'\n')?;
+            if !skip_line(&mut self.reader, MAX_DATASET_BYTES)? {
+                self.runaway = Runaway::At(self.line);
+            }
             return Ok(Some(Err(self.line)));
         }
         if self.line == 1 && line.starts_with(b"\xEF\xBB\xBF") {
@@ -117,6 +157,20 @@ impl<R: BufRead> Iterator for Datasets<R> {
     type Item = io::Result<Chunk>;
 
     fn next(&mut self) -> Option<io::Result<Chunk>> {
+        match self.runaway {
+            Runaway::No => {}
+            Runaway::At(line) => {
+                self.runaway = Runaway::Said;
+                return Some(Err(io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!(
+                        "line {line} runs on past {} bytes without ending, so nothing after it is read; give datasets one per line (or pretty-printed), each under {MAX_DATASET_BYTES} bytes",
+                        2 * MAX_DATASET_BYTES
+                    ),
+                )));
+            }
+            Runaway::Said => return None,
+        }
         let mut text: Vec<u8> = Vec::new();
         let mut start = 0;
         let mut depth = Depth::default();

@@ -63,3 +63,19 @@ fn a_dataset_over_the_limit_is_refused_and_skipped() {
     assert!(got[0].1.as_ref().unwrap_err().contains("longer than"));
     assert_eq!(got[1], (2, Ok("{\"b\": 2}".into())));
 }
+
+#[test]
+fn a_line_that_never_ends_stops_the_input_with_an_error() {
+    let mut input = b"{\"a\": \"".to_vec();
+    input.extend(std::iter::repeat_n(b'x', 2 * MAX_DATASET_BYTES + 10));
+    input.extend(b"\"}\n{\"b\": 2}\n");
+    let mut datasets = Datasets::new(&input[..]);
+    let first = datasets.next().unwrap().unwrap();
+    assert!(first.text.unwrap_err().contains("longer than"));
+    let stop = datasets.next().unwrap().unwrap_err().to_string();
+    assert!(
+        stop.contains("line 1 runs on") && stop.contains("nothing after it"),
+        "{stop}"
+    );
+    assert!(datasets.next().is_none(), "nothing after it is read");
+}

@@ -34,10 +34,10 @@ impl TryFrom<String> for RewardLearner {
             .into_iter()
             .find(|l| l.name() == name)
             .ok_or_else(|| {
-                format!(
-                    "{} is not a learner: `lspi` or `lspi-early`",
-                    crate::text::quoted(&name)
-                )
+                // Debug quoting escapes control characters; a long value is cut (the core
+                // uses no other module, so not crate::text::quoted).
+                let shown: String = name.chars().take(48).collect();
+                format!("{shown:?} is not a learner: `lspi` or `lspi-early`")
             })
     }
 }
