@@ -340,3 +340,20 @@ fn an_endless_line_on_standard_input_ends_the_run_with_a_message() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("line 1 runs on"), "{err}");
 }
+
+#[test]
+fn a_power_analysis_larger_than_a_lab_machine_holds_is_refused_before_it_starts() {
+    let out = rewardlab()
+        .args(["power", "--per-group", "10,100000", "--cohorts", "1"])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("1..=10000"),
+        "{}",
+        text(&out.stderr)
+    );
+    let help = rewardlab().args(["power", "--help"]).output().unwrap();
+    assert!(text(&help.stdout).contains("126 MB at 10,000"));
+}

@@ -288,14 +288,20 @@ pub fn participant(
 /// The participants of records made in this process (simulations, power analysis), taking the
 /// learner's results as the engine recorded them rather than recomputing them: the engine
 /// computed them with the same function on the same pairs and start states a moment ago.
-pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
+pub fn from_records<R: std::borrow::Borrow<Record>>(
+    records: impl IntoIterator<Item = R>,
+    protocol: &Protocol,
+) -> Cohort {
     let comparisons = comparisons(&protocol.file);
     let mut cohort = Cohort {
         participants: Vec::new(),
         excluded: Vec::new(),
         comparisons,
     };
+    // One record at a time, reduced to its measures and dropped: a caller that makes records
+    // lazily holds one at a time, however large the cohort.
     for r in records {
+        let r: &Record = r.borrow();
         let mut phases = BTreeMap::new();
         for id in cohort
             .comparisons
@@ -308,7 +314,6 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
             let Some(result) = ph.result.as_ref() else {
                 continue;
             };
-            let run = result.robot.as_ref();
             let (pairs, demos) = answers(ph);
             let i = r.phases.iter().position(|p| &p.id == id).unwrap_or(0);
             phases.insert(
@@ -321,8 +326,10 @@ pub fn from_records(records: &[Record], protocol: &Protocol) -> Cohort {
                     errors: outcome::errors(r, i),
                     demos,
                     policy: outcome::policy(protocol, i, result),
-                    trajectory: run.map(|r| r.planned.clone()).unwrap_or_default(),
-                    ideal: run.map(|r| r.ideal.clone()).unwrap_or_default(),
+                    // Paths are for figures, which no caller of this draws: left out, they
+                    // are most of a participant's measures (power at 800 per group: 36 → 13 MB).
+                    trajectory: Vec::new(),
+                    ideal: Vec::new(),
                 },
             );
         }

@@ -42,10 +42,15 @@ pub(crate) struct SimulateArgs {
     pub(crate) force: bool,
 }
 
+/// Largest cohort per group a power analysis simulates: one that fits a lab machine's memory.
+const MAX_POWER_PER_GROUP: i64 = 10_000;
+
 #[derive(Debug, Args)]
 pub(crate) struct PowerArgs {
-    /// Cohort sizes per group, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    /// Cohort sizes per group, comma-separated, 1 to 10,000 each. Memory grows with the largest
+    /// (measured: 44 MB at 3,200 per group, 126 MB at 10,000, where one simulated study takes
+    /// about 40 s of a core).
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,30", value_parser = clap::value_parser!(u32).range(1..=MAX_POWER_PER_GROUP))]
     pub(crate) per_group: Vec<u32>,
     /// Simulated studies per cohort size.
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]

@@ -65,7 +65,7 @@ pub fn cohort_figures(
     seed: u64,
 ) -> CohortFigures {
     let rewards = cohort::from_records(
-        &super::cohort_serially(&study.rewards, population, targets.per_group, seed),
+        super::cohort_serially(&study.rewards, population, targets.per_group, seed),
         &study.rewards,
     );
     let lines = table::table(&rewards);
@@ -86,7 +86,7 @@ pub fn cohort_figures(
         Vec::new()
     } else {
         let actions = cohort::from_records(
-            &super::cohort_serially(&study.actions, population, targets.per_group, seed),
+            super::cohort_serially(&study.actions, population, targets.per_group, seed),
             &study.actions,
         );
         let theirs = horizon::curves(&actions, &study.actions);

@@ -83,17 +83,17 @@ pub fn simulate_each<E: Send>(
     Ok(people.len())
 }
 
-/// One cohort of `per_group` per group, serially (for callers that spread whole cohorts over
-/// the cores: power analysis, calibration).
+/// One cohort of `per_group` per group, serially and lazily (for callers that spread whole
+/// cohorts over the cores and reduce each record as it comes: power analysis, calibration).
 pub fn cohort_serially(
     protocol: &Protocol,
     population: Population,
     per_group: usize,
     seed: u64,
-) -> Vec<Record> {
+) -> impl Iterator<Item = Record> + '_ {
     teachers(population, per_group, seed, &protocol.file.name)
         .into_iter()
-        .map(|(id, group, mut t)| {
+        .map(move |(id, group, mut t)| {
             run_session(
                 protocol,
                 &id,
@@ -103,7 +103,6 @@ pub fn cohort_serially(
                 SIMULATED_EPOCH_MS,
             )
         })
-        .collect()
 }
 
 /// The clock simulated sessions start from (2024-01-01T00:00:00Z), so that records are

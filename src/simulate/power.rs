@@ -49,7 +49,7 @@ fn study(
     alpha: f64,
 ) -> Vec<(Key, bool)> {
     let records = super::cohort_serially(protocol, population, per_group, seed);
-    let c = cohort::from_records(&records, protocol);
+    let c = cohort::from_records(records, protocol);
     table::table(&c)
         .into_iter()
         .map(|l| {
