@@ -178,7 +178,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
         &|| bar.inc(1),
     );
     bar.finish_and_clear();
-    out!("{}", power::plain(&table));
+    out!("{}", printable(&power::plain(&table)));
     if let Some(json) = json_out {
         json.write(|file| power::json_lines(&table, file))?;
     }
