@@ -71,3 +71,38 @@ fn no_terminal_at_all_is_told_to_connect_with_ssh_t() {
         "{err}"
     );
 }
+
+/// The resident memory of a process, kB.
+fn resident_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .unwrap()
+}
+
+#[test]
+fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
+    for (cols, rows) in [(10_000, 10_000), (65_535, 65_535)] {
+        let dir = tempfile::tempdir().unwrap();
+        let sessions = dir.path().join("s");
+        let command = format!(
+            "exec {} run --participant W1 --group control --sessions {}",
+            env!("CARGO_BIN_EXE_rewardlab"),
+            sessions.display()
+        );
+        let mut pty = pty::Pty::spawn_sized(&command, &[("TERM", "xterm-256color")], cols, rows);
+        pty.wait_text("Welcome");
+        let pid = pty::sessions_running(&sessions.display().to_string())[0];
+        // Two buffers of 65535² cells would be hundreds of GB; the bounded area is a few MB.
+        let kb = resident_kb(pid);
+        assert!(kb < 100_000, "{cols}×{rows}: {kb} kB resident");
+        // It still answers: Enter leaves the welcome screen.
+        use std::io::Write as _;
+        pty.master.write_all(b"\r").unwrap();
+        pty.wait_text("Press Enter to start.");
+        let _ = Command::new("kill").arg(pid.to_string()).status();
+        let _ = pty.child.wait();
+    }
+}

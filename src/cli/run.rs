@@ -9,7 +9,7 @@ use std::sync::atomic::AtomicBool;
 use anyhow::{Context as _, bail};
 use clap::{Args, ValueEnum};
 use ratatui::Terminal;
-use ratatui::backend::TestBackend;
+use ratatui::backend::{CrosstermBackend, TestBackend};
 use ratatui::crossterm::{event, execute};
 use rewardlab::robot::Robot;
 use rewardlab::robot::sim::SimRobot;
@@ -17,6 +17,7 @@ use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
 use rewardlab::tui::app::{self, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
+use rewardlab::tui::bounded::Bounded;
 use rewardlab::tui::update::{Model, Screen};
 
 use super::robot::CalibrationArgs;
@@ -160,10 +161,10 @@ pub(crate) fn interactive(
     participant: Option<&str>,
 ) -> anyhow::Result<Exit> {
     watchdog(Arc::clone(&ctx.stop));
-    let mut terminal = ratatui::try_init().context(
+    quiet_panic_hook();
+    let mut terminal = open_terminal().context(
         "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",
     )?;
-    quiet_panic_hook();
     if let Some(id) = participant
         && let Err(e) = app::open_given(ctx, id, model)
     {
@@ -181,6 +182,21 @@ pub(crate) fn interactive(
         Err(_) if ratatui::crossterm::terminal::window_size().is_err() => Ok(Exit::TerminalGone),
         other => Ok(other?),
     }
+}
+
+/// The participant's terminal: raw mode, the alternate screen, and a drawing area bounded
+/// whatever size the terminal claims (`tui::bounded`). `restore` undoes it.
+fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>> {
+    ratatui::crossterm::terminal::enable_raw_mode()?;
+    let opened = execute!(
+        io::stdout(),
+        ratatui::crossterm::terminal::EnterAlternateScreen
+    )
+    .and_then(|()| Terminal::new(Bounded(CrosstermBackend::new(io::stdout()))));
+    if opened.is_err() {
+        restore();
+    }
+    opened
 }
 
 /// Restores the terminal if it can. ratatui's own `restore` reports a failure with `eprintln!`,

@@ -2,6 +2,7 @@
 //! the loop that ties them to a terminal (or to a key script, headless).
 
 pub mod app;
+pub mod bounded;
 pub mod command;
 pub mod drive;
 pub mod hints;

@@ -23,12 +23,18 @@ pub struct Pty {
 impl Pty {
     /// Runs `command` (bash) on a fresh 80×24 pseudo-terminal with `env` added.
     pub fn spawn(command: &str, env: &[(&str, &str)]) -> Pty {
+        Pty::spawn_sized(command, env, 80, 24)
+    }
+
+    /// Runs `command` (bash) on a fresh pseudo-terminal of `cols`×`rows` with `env` added.
+    pub fn spawn_sized(command: &str, env: &[(&str, &str)], cols: u16, rows: u16) -> Pty {
         let (mut master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
         master.set_timeout(Duration::from_millis(20)).unwrap();
         let path = slave.name().unwrap();
         // A new pseudo-terminal is 0×0.
+        let (cols, rows) = (cols.to_string(), rows.to_string());
         let size = Command::new("stty")
-            .args(["-F", &path, "cols", "80", "rows", "24"])
+            .args(["-F", &path, "cols", &cols, "rows", &rows])
             .status();
         assert!(
             size.unwrap().success(),
