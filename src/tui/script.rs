@@ -27,14 +27,30 @@ pub const NAMED: [(&str, KeyCode); 14] = [
     ("Delete", KeyCode::Delete),
 ];
 
-/// A token that is not a key.
+/// Most keys a script may hold. A whole session of the default protocol takes a few thousand at
+/// most (72 pairs; forty slider keys on each would be 2,952); each key drawn costs about 150 µs,
+/// so this bound keeps any script to seconds.
+pub const MAX_SCRIPT_KEYS: usize = 100_000;
+
+/// A script that cannot be played.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("line {line}: unknown key {} (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", crate::text::quoted(.token), NAMED.map(|(n, _)| n).join(" "))]
-pub struct ScriptError {
-    /// 1-based line.
-    pub line: usize,
-    /// The token.
-    pub token: String,
+pub enum ScriptError {
+    /// A token that is not a key.
+    #[error("line {line}: unknown key {} (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", crate::text::quoted(.token), NAMED.map(|(n, _)| n).join(" "))]
+    UnknownKey {
+        /// 1-based line.
+        line: usize,
+        /// The token.
+        token: String,
+    },
+    /// More keys than any session needs.
+    #[error(
+        "line {line}: more than {MAX_SCRIPT_KEYS} keys, where a whole session takes a few thousand at most; split the script or leave out repeats"
+    )]
+    TooManyKeys {
+        /// 1-based line of the first key over the bound.
+        line: usize,
+    },
 }
 
 /// Parses a key script into terminal events.
@@ -43,7 +59,10 @@ pub fn parse(text: &str) -> Result<Vec<Event>, ScriptError> {
     for (n, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("");
         for token in line.split_whitespace() {
-            let err = || ScriptError {
+            if events.len() == MAX_SCRIPT_KEYS {
+                return Err(ScriptError::TooManyKeys { line: n + 1 });
+            }
+            let err = || ScriptError::UnknownKey {
                 line: n + 1,
                 token: token.to_string(),
             };
@@ -116,11 +135,30 @@ mod tests {
     #[test]
     fn unknown_tokens_are_refused_with_their_line() {
         let e = parse("Enter\nEnter Entr").unwrap_err();
-        assert_eq!((e.line, e.token.as_str()), (2, "Entr"));
+        assert_eq!(
+            e,
+            ScriptError::UnknownKey {
+                line: 2,
+                token: "Entr".into()
+            }
+        );
         assert!(e.to_string().contains("PageDown"));
         assert!(parse("Click@x,1").is_err());
         // An invisible character in a token is shown, not printed as it is.
         let e = parse("\u{200b}Enter").unwrap_err().to_string();
         assert!(e.contains("\"\\u{200b}Enter\""), "{e}");
+    }
+
+    #[test]
+    fn a_script_is_bounded_by_its_number_of_keys() {
+        let at_bound = "p\n".repeat(MAX_SCRIPT_KEYS);
+        assert_eq!(parse(&at_bound).unwrap().len(), MAX_SCRIPT_KEYS);
+        let over = at_bound + "p";
+        assert_eq!(
+            parse(&over).unwrap_err(),
+            ScriptError::TooManyKeys {
+                line: MAX_SCRIPT_KEYS + 1
+            }
+        );
     }
 }
