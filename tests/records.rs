@@ -134,7 +134,8 @@ fn links_planted_in_the_sessions_folder_are_not_followed_by_a_session() {
 /// Confirms the first pair, then changes it again and again: a save at every Enter.
 fn saving_forever() -> String {
     let mut keys = String::from("Enter Enter Enter\n");
-    keys += &"Backspace Left Enter\n".repeat(100_000);
+    // 99,003 keys: just under the bound a key script may hold.
+    keys += &"Backspace Left Enter\n".repeat(33_000);
     keys
 }
 

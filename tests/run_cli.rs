@@ -193,7 +193,8 @@ fn an_unknown_protocol_or_robot_is_refused() {
 /// lands in the middle of saving as often as not.
 fn saving_forever() -> String {
     let mut keys = String::from("Enter Enter Enter\n");
-    keys += &"Backspace Left Enter\n".repeat(200_000);
+    // 99,003 keys: just under the bound a key script may hold.
+    keys += &"Backspace Left Enter\n".repeat(33_000);
     keys
 }
 

@@ -10,6 +10,8 @@ use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, Record, Status};
 use super::store::validate_id;
 use crate::math::{ACTION_LIMIT, State, in_workspace};
 
+mod consistency;
+
 /// What is wrong with a record.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RecordError {
@@ -88,6 +90,9 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             ),
         ));
     }
+    consistency::assignment(record, &protocol)?;
+    consistency::sittings(record)?;
+    let person = !record.sittings.iter().any(|s| s.simulated);
     let slider = protocol.file.slider;
     for (i, (got, want)) in record.phases.iter().zip(&expected.phases).enumerate() {
         let at = format!("phases[{i}] ({})", want.id);
@@ -115,6 +120,7 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
         }
         for (k, (p, w)) in got.pairs.iter().zip(&want.pairs).enumerate() {
             check_pair(p, w, got.teach, &slider)
+                .and_then(|()| consistency::answer(p, got.teach, &slider, person))
                 .map_err(|what| invalid(format!("{at} pair {}", k + 1), what))?;
         }
         let all_answered = got.pairs.iter().all(PairRecord::answered);
@@ -158,6 +164,15 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             "outside the workspace (±70 mm)",
         ));
     }
+    // Drawn from the protocol's seed: every one can be drawn again.
+    let drawn = &expected.evaluation_starts;
+    let redrawn = |(a, b): (&[f64; 2], &[f64; 2])| close(a[0], b[0]) && close(a[1], b[1]);
+    if let Some(k) = starts.iter().zip(drawn).position(|p| !redrawn(p)) {
+        return Err(invalid(
+            format!("evaluation_starts[{k}]"),
+            "not the start state its protocol's seed draws",
+        ));
+    }
     Ok(protocol)
 }
 
@@ -185,8 +200,11 @@ fn check_pair(
     if !ideal_action_ok {
         return Err("its ideal action is not the skill's ideal action for the state".into());
     }
-    if !on_scale(p.slider_start, slider) {
-        return Err(format!("slider start {} is off the scale", p.slider_start));
+    if !close(p.slider_start, want.slider_start) {
+        return Err(format!(
+            "slider start {} is not where its protocol starts the slider ({})",
+            p.slider_start, want.slider_start
+        ));
     }
     let scale = format!("the slider's scale ({} … {})", slider.min, slider.max);
     let rewards = p

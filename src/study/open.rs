@@ -260,7 +260,7 @@ mod tests {
         // An unfinished session in the other group.
         let fresh = Session::new(p.clone(), "G1", Group::Control, Assignment::Given, "sim", 0);
         let mut r = fresh.record().clone();
-        r.phases[0].pairs[0].reward = Some(-10.0);
+        r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
         store.save(&store.lock("G1").unwrap(), &r).unwrap();
         let e = open(&store, request("G1", &p, Some(Group::Target))).unwrap_err();
         assert!(
@@ -295,7 +295,7 @@ mod tests {
         // U0 answered once (position 0); U1 opened and left without an answer.
         let first = open(&store, request("U0", &p, None)).unwrap();
         let mut r = first.session.record().clone();
-        r.phases[0].pairs[0].reward = Some(-10.0);
+        r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
         store.save(&first.lock, &r).unwrap();
         drop(first);
         drop(open(&store, request("U1", &p, None)).unwrap());
@@ -315,7 +315,7 @@ mod tests {
         // U2 takes position 1, since U1 holds none; U1, back, is drawn again: position 2.
         let u2 = open(&store, request("U2", &p, None)).unwrap();
         let mut r = u2.session.record().clone();
-        r.phases[0].pairs[0].reward = Some(-10.0);
+        r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
         store.save(&u2.lock, &r).unwrap();
         let position = |o: &Opened| match o.session.record().assignment {
             Assignment::Balanced { position, .. } => position,

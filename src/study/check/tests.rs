@@ -137,3 +137,132 @@ fn a_result_of_the_wrong_learner_is_refused() {
         "a misspelt learner is refused: {e}"
     );
 }
+
+#[test]
+fn evaluation_starts_that_the_seed_does_not_draw_are_refused() {
+    // Inside the workspace, the right count, but not the protocol's draw (the edit).
+    refused(
+        |r| r.evaluation_starts.iter_mut().for_each(|s| *s = [0.0, 0.0]),
+        "evaluation_starts[0]: not the start state its protocol's seed draws",
+    );
+    refused(
+        |r| r.evaluation_starts[42][1] += 1.0,
+        "evaluation_starts[42]",
+    );
+}
+
+/// `complete()` as a balanced allocation at `position` would have made it.
+fn balanced(position: usize) -> Record {
+    let protocol = Protocol::default_protocol();
+    let spec = protocol.file.assignment;
+    let group = crate::study::store::block_group(position, spec.block_size, spec.seed);
+    let mut teacher = |s: &Session, phase: usize, pair: usize| {
+        s.record().phases[phase].pairs[pair].ideal_reward.round()
+    };
+    let assignment = Assignment::Balanced {
+        position,
+        block_size: spec.block_size,
+        seed: spec.seed,
+    };
+    crate::study::drive::run_session(&protocol, "B1", group, assignment, &mut teacher, 1_000)
+}
+
+#[test]
+fn a_group_or_allocation_edited_against_each_other_is_refused() {
+    for position in 0..8 {
+        let r = balanced(position);
+        assert!(check(&r).is_ok(), "position {position}");
+        // The other group at the same position (guidance edited to match, as an editor would).
+        let mut other = r.clone();
+        other.group = match r.group {
+            Group::Target => Group::Control,
+            Group::Control => Group::Target,
+        };
+        let guided = Session::new(
+            Protocol::default_protocol(),
+            "B1",
+            other.group,
+            Assignment::Given,
+            "",
+            0,
+        );
+        for (p, q) in other.phases.iter_mut().zip(&guided.record().phases) {
+            p.guided = q.guided;
+            p.show_ideal = q.show_ideal;
+        }
+        let e = check(&other).unwrap_err().to_string();
+        assert!(e.contains("allocation position"), "{e}");
+    }
+    let mut r = balanced(1);
+    if let Assignment::Balanced { block_size, .. } = &mut r.assignment {
+        *block_size = 3;
+    }
+    let e = check(&r).unwrap_err().to_string();
+    assert!(e.contains("block size 3"), "{e}");
+}
+
+#[test]
+fn a_record_without_sittings_or_with_times_out_of_order_is_refused() {
+    refused(|r| r.sittings.clear(), "sittings: none");
+    refused(
+        |r| {
+            let second = r.sittings[0].clone();
+            r.sittings[0].started_ms += 3_600_000;
+            r.sittings.push(second);
+        },
+        "sittings[1]: started before",
+    );
+    refused(
+        |r| {
+            let p = &mut r.phases[2].pairs[3];
+            p.shown_ms = Some(p.confirmed_ms.unwrap() + 3_600_000);
+        },
+        "confirmed before it was shown",
+    );
+    refused(
+        |r| {
+            let history = &mut r.phases[2].pairs[3].slider;
+            let mut late = *history.last().unwrap();
+            late.t_ms += 3_600_000;
+            history.insert(0, late);
+        },
+        "slider history is out of time order",
+    );
+    // A clock stepped back a few seconds is a clock, not an edit.
+    let mut r = complete();
+    let p = &mut r.phases[2].pairs[3];
+    p.shown_ms = Some(p.confirmed_ms.unwrap() + 5_000);
+    assert!(check(&r).is_ok());
+}
+
+#[test]
+fn a_reward_that_is_not_where_the_slider_stood_or_between_steps_is_refused() {
+    refused(
+        |r| {
+            let p = &mut r.phases[1].pairs[2];
+            p.reward = Some(p.reward.unwrap() - 1.0);
+        },
+        "is not where the slider last stood",
+    );
+    refused(
+        |r| r.phases[0].pairs[0].slider_start = -40.0,
+        "slider start -40 is not where its protocol starts the slider (-50)",
+    );
+    // A person's answer between the steps, moved there with the slider's history to match.
+    let between = |r: &mut Record| {
+        let p = &mut r.phases[4].pairs[1];
+        let last = p.slider.last_mut().unwrap();
+        last.value -= 0.25;
+        p.reward = Some(last.value);
+    };
+    let mut r = complete();
+    r.sittings.iter_mut().for_each(|s| s.simulated = false);
+    between(&mut r);
+    let e = check(&r).unwrap_err().to_string();
+    assert!(e.contains("between the slider's steps"), "{e}");
+    // A simulated teacher may answer between them.
+    let mut r = complete();
+    r.sittings.iter_mut().for_each(|s| s.simulated = true);
+    between(&mut r);
+    assert!(check(&r).is_ok());
+}

@@ -135,13 +135,13 @@ fn every_resume_point_is_where_the_record_stopped() {
     assert_eq!(resume(&|_| {}), (Stage::Welcome, vec![]));
     // Part of P1 answered: its next pair.
     assert_eq!(
-        resume(&|r| r.phases[0].pairs[0].reward = Some(-5.0)),
+        resume(&|r| r.phases[0].pairs[0].reward = Some(-50.0)),
         (Stage::Rating { phase: 0, pair: 1 }, vec![])
     );
     // All of P1 answered, no learner yet: it runs now.
     let all_p1 = |r: &mut Record| {
         for p in &mut r.phases[0].pairs {
-            p.reward = Some(-5.0);
+            p.reward = Some(-50.0);
         }
     };
     assert_eq!(

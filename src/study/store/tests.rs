@@ -17,7 +17,7 @@ fn fresh(id: &str) -> Record {
 /// A record with its first pair answered.
 fn answered_record(id: &str) -> Record {
     let mut r = fresh(id);
-    r.phases[0].pairs[0].reward = Some(-40.0);
+    r.phases[0].pairs[0].reward = Some(-50.0); // confirmed where the slider starts
     r
 }
 
@@ -129,7 +129,7 @@ fn ids_that_differ_only_in_case_are_one_participant() {
     assert!(e.to_string().contains("\"LLM1\""), "{e}");
     // Two such records in a folder (copied in by hand): both refused, each naming the other.
     let mut twin = answered_record("llm1");
-    twin.phases[0].pairs[0].reward = Some(-10.0);
+    twin.phases[0].pairs[0].reward = Some(-50.0);
     fs::write(
         dir.path().join("llm1.json"),
         serde_json::to_vec(&twin).unwrap(),

@@ -1,0 +1,169 @@
+//! What a record must hold that its protocol alone does not say: the group its allocation
+//! position draws, at least one sitting and times in order, and each answer as the engine leaves
+//! it (the confirmed reward is where the slider last stood, a person's reward on the slider's
+//! steps). A record edited against these is refused as the others are (`docs/records.md`).
+
+use super::{RecordError, close, invalid};
+use crate::study::protocol::{Protocol, SliderSpec, TeachMode};
+use crate::study::record::{Assignment, PairRecord, Record};
+use crate::study::store::block_group;
+
+/// How far a wall clock may step back between two events of one record (an NTP correction, a
+/// laptop's clock set by hand) before their order counts as edited, ms.
+pub const CLOCK_STEP_MS: u64 = 60_000;
+
+/// Whether `later` is not before `earlier`, but for a clock stepping back [`CLOCK_STEP_MS`].
+fn in_order(earlier: u64, later: u64) -> bool {
+    later.saturating_add(CLOCK_STEP_MS) >= earlier
+}
+
+/// The group follows from a balanced allocation, which follows the protocol's own.
+pub(super) fn assignment(record: &Record, protocol: &Protocol) -> Result<(), RecordError> {
+    let Assignment::Balanced {
+        position,
+        block_size,
+        seed,
+    } = record.assignment
+    else {
+        return Ok(());
+    };
+    let spec = protocol.file.assignment;
+    if (block_size, seed) != (spec.block_size, spec.seed) {
+        return Err(invalid(
+            "assignment",
+            format!(
+                "block size {block_size} and seed {seed}, but its protocol allocates in blocks of {} with seed {}",
+                spec.block_size, spec.seed
+            ),
+        ));
+    }
+    let drawn = block_group(position, block_size, seed);
+    if drawn != record.group {
+        return Err(invalid(
+            "group",
+            format!(
+                "{}, but allocation position {position} draws {}",
+                record.group.name(),
+                drawn.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// At least one sitting, started in order, and the record's own times around them.
+pub(super) fn sittings(record: &Record) -> Result<(), RecordError> {
+    let Some(first) = record.sittings.first() else {
+        return Err(invalid(
+            "sittings",
+            "none: every record is made by a sitting",
+        ));
+    };
+    if let Some(k) = record
+        .sittings
+        .windows(2)
+        .position(|w| !in_order(w[0].started_ms, w[1].started_ms))
+    {
+        return Err(invalid(
+            format!("sittings[{}]", k + 1),
+            "started before the sitting it follows",
+        ));
+    }
+    if !in_order(record.created_ms, first.started_ms)
+        || !in_order(first.started_ms, record.created_ms)
+    {
+        return Err(invalid("created_ms", "not when its first sitting started"));
+    }
+    if !in_order(record.created_ms, record.updated_ms) {
+        return Err(invalid("updated_ms", "before the record was created"));
+    }
+    Ok(())
+}
+
+/// An answer as the engine leaves it: confirmed where the slider (or the arrow) last stood, a
+/// person's reward on the slider's steps, and its times in order.
+pub(super) fn answer(
+    p: &PairRecord,
+    teach: TeachMode,
+    slider: &SliderSpec,
+    person: bool,
+) -> Result<(), String> {
+    match teach {
+        TeachMode::Rewards => {
+            let stood = p.slider.last().map_or(p.slider_start, |m| m.value);
+            if let Some(r) = p.reward
+                && !close(r, stood)
+            {
+                return Err(format!(
+                    "reward {r} is not where the slider last stood ({stood})"
+                ));
+            }
+        }
+        TeachMode::Actions => {
+            let stood = p.arrow.last().map_or([0.0, 0.0], |m| m.action);
+            if let Some(u) = p.demo
+                && !(close(u[0], stood[0]) && close(u[1], stood[1]))
+            {
+                return Err(format!(
+                    "demonstrated action ({}, {}) is not where the arrow last stood",
+                    u[0], u[1]
+                ));
+            }
+        }
+    }
+    if person && regular(slider) {
+        // The keys move by steps from the middle, Home and End go to the ends and a click lands
+        // on a step: only a simulated teacher answers between them.
+        let values = p
+            .reward
+            .iter()
+            .chain(p.revisions.iter().filter_map(|r| r.reward.as_ref()))
+            .chain(p.slider.iter().map(|m| &m.value));
+        if let Some(v) = values.into_iter().find(|&&v| !on_step(v, slider)) {
+            return Err(format!(
+                "reward {v} is between the slider's steps of {} (a person's answer is always on one)",
+                slider.fine
+            ));
+        }
+    }
+    if let (Some(shown), Some(confirmed)) = (p.shown_ms, p.confirmed_ms)
+        && !in_order(shown, confirmed)
+    {
+        return Err("confirmed before it was shown".into());
+    }
+    let times: Vec<u64> = p.slider.iter().map(|m| m.t_ms).collect();
+    let arrows: Vec<u64> = p.arrow.iter().map(|m| m.t_ms).collect();
+    let revised: Vec<u64> = p.revisions.iter().map(|r| r.confirmed_ms).collect();
+    for (what, t) in [("slider", times), ("arrow", arrows), ("revision", revised)] {
+        if t.windows(2).any(|w| !in_order(w[0], w[1])) {
+            return Err(format!("its {what} history is out of time order"));
+        }
+        let first_before_shown = p
+            .shown_ms
+            .zip(t.first())
+            .is_some_and(|(s, &f)| !in_order(s, f));
+        if first_before_shown {
+            return Err(format!(
+                "its {what} history starts before the pair was shown"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Whether `v` is a whole number of fine steps from the slider's lowest value.
+fn on_step(v: f64, s: &SliderSpec) -> bool {
+    whole((v - s.min) / s.fine)
+}
+
+fn whole(x: f64) -> bool {
+    close(x, x.round())
+}
+
+/// Whether every value the keys and clicks reach is on one grid of fine steps: the scale is a
+/// whole number of them, the coarse step too, and the middle (where the slider starts) is on one.
+/// On other scales, a person's answers can fall between steps, and they are not checked.
+fn regular(s: &SliderSpec) -> bool {
+    let span = (s.max - s.min) / s.fine;
+    whole(span) && whole(s.coarse / s.fine) && whole(span / 2.0)
+}
