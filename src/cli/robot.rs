@@ -61,7 +61,10 @@ impl CalibrationArgs {
                 .ok()
                 .filter(|v: &Vec<f64>| v.len() == 2)
                 .with_context(|| {
-                    format!("--uarm-centre {centre:?}: give two numbers, X,Y in mm (e.g. 200,0)")
+                    format!(
+                        "--uarm-centre {}: give two numbers, X,Y in mm (e.g. 200,0)",
+                        rewardlab::text::quoted(centre)
+                    )
                 })?;
             c.centre = [parts[0], parts[1]];
         }

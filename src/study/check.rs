@@ -24,7 +24,7 @@ pub enum RecordError {
         found: u32,
     },
     /// The participant field is not a valid ID.
-    #[error("its participant {0:?} is not a valid participant ID")]
+    #[error("its participant {} is not a valid participant ID", crate::text::quoted(.0))]
     BadId(String),
     /// Its own protocol copy does not validate.
     #[error("its protocol is not valid: {0}")]

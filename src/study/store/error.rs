@@ -12,7 +12,8 @@ use crate::study::check::RecordError;
 pub enum StoreError {
     /// The participant ID is not acceptable.
     #[error(
-        "participant ID {0:?} is not allowed: use 1 to 32 letters, digits, '-' or '_', not starting with '-' (no spaces, dots or slashes)"
+        "participant ID {} is not allowed: use 1 to 32 letters, digits, '-' or '_', not starting with '-' (no spaces, dots or slashes)",
+        crate::text::quoted(.0)
     )]
     BadId(String),
     /// The folder cannot be created or written.
@@ -81,7 +82,8 @@ pub enum StoreError {
     },
     /// A record whose participant is not its file's name (a copy, or an edit).
     #[error(
-        "the record {path} belongs to participant {inside:?}, not to its file's name; it is left untouched (restore the original file name, or move it out of the folder)"
+        "the record {path} belongs to participant {}, not to its file's name; it is left untouched (restore the original file name, or move it out of the folder)",
+        crate::text::quoted(.inside)
     )]
     WrongParticipant {
         /// The file.

@@ -212,4 +212,8 @@ fn ids_are_validated() {
     for good in ["P01", "x-1", "A_b", &"x".repeat(32)] {
         assert!(validate_id(good).is_ok(), "{good:?}");
     }
+    // A refused ID is quoted briefly, never echoed whole (a pasted megabyte, 150 digits).
+    let long = "1".repeat(150);
+    let msg = validate_id(&long).unwrap_err().to_string();
+    assert!(msg.len() < 250 && msg.contains("…"), "{msg}");
 }
