@@ -56,6 +56,15 @@ fn in_box(u: [f64; 2]) -> bool {
     u.iter().all(|v| v.abs() <= ACTION_LIMIT)
 }
 
+/// Every value a pair's slider held: the reward, the earlier answers, the slider's history.
+fn slider_values(p: &PairRecord) -> impl Iterator<Item = f64> + '_ {
+    p.reward
+        .iter()
+        .chain(p.revisions.iter().filter_map(|r| r.reward.as_ref()))
+        .chain(p.slider.iter().map(|m| &m.value))
+        .copied()
+}
+
 fn on_scale(v: f64, s: &SliderSpec) -> bool {
     (s.min..=s.max).contains(&v)
 }
@@ -207,12 +216,7 @@ fn check_pair(
         ));
     }
     let scale = format!("the slider's scale ({} … {})", slider.min, slider.max);
-    let rewards = p
-        .reward
-        .iter()
-        .chain(p.revisions.iter().filter_map(|r| r.reward.as_ref()))
-        .chain(p.slider.iter().map(|m| &m.value));
-    if let Some(r) = rewards.into_iter().find(|&&r| !on_scale(r, slider)) {
+    if let Some(r) = slider_values(p).find(|&r| !on_scale(r, slider)) {
         return Err(format!("reward {r} is off {scale}"));
     }
     let demos = p

@@ -114,12 +114,7 @@ pub(super) fn answer(
     if person && regular(slider) {
         // The keys move by steps from the middle, Home and End go to the ends and a click lands
         // on a step: only a simulated teacher answers between them.
-        let values = p
-            .reward
-            .iter()
-            .chain(p.revisions.iter().filter_map(|r| r.reward.as_ref()))
-            .chain(p.slider.iter().map(|m| &m.value));
-        if let Some(v) = values.into_iter().find(|&&v| !on_step(v, slider)) {
+        if let Some(v) = super::slider_values(p).find(|&v| !on_step(v, slider)) {
             return Err(format!(
                 "reward {v} is between the slider's steps of {} (a person's answer is always on one)",
                 slider.fine
