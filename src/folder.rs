@@ -232,6 +232,13 @@ impl Pending {
             .expect("a pending file until it is committed")
     }
 
+    /// Makes the file readable and writable by its owner only (a list of credentials).
+    pub fn owner_only(&mut self) -> io::Result<()> {
+        use std::os::unix::fs::PermissionsExt as _;
+        self.file()
+            .set_permissions(std::fs::Permissions::from_mode(0o600))
+    }
+
     /// Syncs the file, renames it over the name and syncs the folder.
     pub fn commit(mut self) -> Result<(), ReadError> {
         let file = self.file.take().expect("committed once");

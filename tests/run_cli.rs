@@ -333,6 +333,11 @@ fn enrolled_ids_are_the_only_ones_a_study_accepts() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&list).unwrap();
+    // The IDs are credentials: the list is its owner's only, and its header names no path.
+    use std::os::unix::fs::PermissionsExt as _;
+    let mode = std::fs::metadata(&list).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600);
+    assert!(!text.contains(list.to_str().unwrap()), "{text}");
     let ids: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(ids.len(), 3);
     assert!(

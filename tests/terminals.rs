@@ -106,3 +106,34 @@ fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
         let _ = pty.child.wait();
     }
 }
+
+#[test]
+fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let command = format!(
+        "{} run --participant G7 --group control --sessions {}; echo EXITED",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display()
+    );
+    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    pty.wait_text("Welcome");
+    use std::io::Write as _;
+    pty.master.write_all(b"q").unwrap();
+    pty.wait_text("y");
+    pty.master.write_all(b"y").unwrap();
+    pty.wait_text("EXITED");
+    let seen = String::from_utf8_lossy(&pty.seen).into_owned();
+    assert!(seen.contains("your answers are saved"), "{seen}");
+    for told in ["control", "target", "sessions", "G7.json"] {
+        assert!(
+            !seen.contains(told),
+            "the participant is told {told:?}: {seen}"
+        );
+    }
+    assert!(
+        sessions.join("G7.json").exists(),
+        "the record is there all the same"
+    );
+    let _ = pty.child.wait();
+}

@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use rewardlab::folder::{Existing, write_output};
+use std::io::Write as _;
+
+use rewardlab::folder::{Existing, output_place, temporary_name};
 use rewardlab::safe_file::ReadError;
 
 use super::Status;
@@ -28,10 +30,11 @@ pub(crate) fn enroll(args: &EnrollArgs) -> anyhow::Result<Status> {
             .map_err(|e| {
                 anyhow::anyhow!("--prefix {}: {e}", rewardlab::text::quoted(&args.prefix))
             })?;
-    let text = rewardlab::study::enrolment::list_text(&ids, &args.out.display().to_string());
-    // Written whole and renamed into place only if nothing has the name: a full disk leaves no
-    // partial list, and a list handed out is never overwritten.
-    write_output(&args.out, Existing::Keep, text.as_bytes()).map_err(|e| {
+    let text = rewardlab::study::enrolment::list_text(&ids);
+    // Written whole, owner-only (the IDs are the participants' credentials on a shared account),
+    // and renamed into place only if nothing has the name: a full disk leaves no partial list,
+    // and a list handed out is never overwritten.
+    let cannot = |e: ReadError| {
         let why = match e {
             ReadError::Exists => "an existing list is never overwritten: give a new file".into(),
             ReadError::Io(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -40,7 +43,15 @@ pub(crate) fn enroll(args: &EnrollArgs) -> anyhow::Result<Status> {
             e => e.to_string(),
         };
         anyhow::anyhow!("cannot create {}: {why}", super::printable_path(&args.out))
-    })?;
+    };
+    let (folder, name) = output_place(&args.out).map_err(cannot)?;
+    let mut list = folder
+        .begin(&name, &temporary_name(&name), Existing::Keep)
+        .map_err(cannot)?;
+    list.owner_only()
+        .and_then(|()| list.file().write_all(text.as_bytes()))
+        .map_err(|e| cannot(ReadError::Io(e)))?;
+    list.commit().map_err(cannot)?;
     note!(
         "rewardlab enroll: {} IDs in {} (from {} to {})",
         ids.len(),

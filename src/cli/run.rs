@@ -143,7 +143,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
             args.participant.as_deref(),
         )?
     };
-    report(&ctx, &model, &exit);
+    report(&ctx, &model, &exit, !args.headless);
     Ok(if ctx.save_error.is_some() {
         Status::SaveFailed
     } else {
@@ -267,8 +267,11 @@ const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
 /// How long the loop has to leave by itself after a signal.
 const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);
 
-/// The last lines: what failed, if a save did, and then what is on disk, read back from it.
-pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
+/// The last lines: what failed, if a save did, and then what is on disk, read back from it. On
+/// the participant's own terminal (`participant_facing`) the record's details (group, path,
+/// counts) are not shown, since nothing may tell a participant their group: they are thanked and
+/// told their answers are saved, as read back from the disk.
+pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_facing: bool) {
     let Some(session) = model.session() else {
         return;
     };
@@ -279,6 +282,15 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit) {
             "rewardlab: saving failed: {}; the session stopped there and nothing after it was kept",
             printable(e)
         );
+    }
+    if participant_facing {
+        let saved = ctx.save_error.is_none() && matches!(ctx.store.load(id), Ok(Some(_)));
+        if saved {
+            note!("rewardlab: thank you; your answers are saved");
+        } else {
+            note!("rewardlab: not every answer could be saved; please tell the experimenter");
+        }
+        return;
     }
     let why = match exit {
         Exit::Signal => " (stopped by a signal)",

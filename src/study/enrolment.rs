@@ -51,12 +51,12 @@ const HEADER: &str = "# rewardlab participant IDs: ";
 /// The last line of a list `enroll` writes, up to its count: a list cut short has none.
 const CLOSING: &str = "# end of the list: ";
 
-/// The text of a list of `ids` for the file `path`: a header with the count, an ID a line, and
-/// a closing line with the count again, so that a list cut short (a full disk, a copy
-/// interrupted) is refused when it is read.
-pub fn list_text(ids: &[String], path: &str) -> String {
+/// The text of a list of `ids`: a header with the count, an ID a line, and a closing line with
+/// the count again, so that a list cut short (a full disk, a copy interrupted) is refused when it
+/// is read. The header names no path: the list is often installed elsewhere (README, step 4).
+pub fn list_text(ids: &[String]) -> String {
     let mut text = format!(
-        "{HEADER}{} issued; give each participant one, and run the study with\n# rewardlab run --enrolled {path}\n",
+        "{HEADER}{} issued; give each participant one, and run the study with\n# rewardlab run --enrolled <the path of this list, or of its installed copy>\n",
         ids.len()
     );
     for id in ids {
@@ -190,7 +190,7 @@ mod tests {
     #[test]
     fn a_list_enroll_wrote_is_read_only_whole() {
         let ids = issue("P", 12, &mut ChaCha8Rng::seed_from_u64(2)).unwrap();
-        let text = list_text(&ids, "ids.txt");
+        let text = list_text(&ids);
         let e = Enrolment::parse(&text).unwrap();
         assert_eq!(e.len(), 12);
         assert!(ids.iter().all(|id| e.contains(id)));
