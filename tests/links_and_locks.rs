@@ -189,3 +189,41 @@ fn a_lock_that_is_a_folder_is_named_as_such() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
+    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::update::{Model, Screen};
+    let dir = tempfile::tempdir().unwrap();
+    let mut ctx = common::context(dir.path(), Some(Group::Target));
+    ctx.exit_when_done = false;
+    let id_entry = Screen::IdEntry {
+        text: String::new(),
+        error: None,
+    };
+    let mut model = Model::new(id_entry, false, true);
+    app::open_given(&mut ctx, "L2", &mut model).unwrap();
+    let kept = std::fs::read(dir.path().join("L2.json")).unwrap();
+    // Deleted by hand, then a second login's lock in its place.
+    std::fs::remove_file(dir.path().join(".l2.lock")).unwrap();
+    let second = Store::open(dir.path()).unwrap().lock("L2").unwrap();
+    let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+    let keys = "Enter Enter Left Enter Left Enter q y";
+    let mut events = ScriptEvents::new(rewardlab::tui::script::parse(keys).unwrap());
+    let exit = app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    assert_eq!(
+        exit,
+        app::Exit::ScriptEnded,
+        "no key acts after the refusal"
+    );
+    let screen = common::text(terminal.backend().buffer());
+    assert!(screen.contains("could not be saved"), "{screen}");
+    let why = ctx.save_error.clone().unwrap();
+    assert!(why.contains("removed or replaced"), "{why}");
+    assert_eq!(
+        std::fs::read(dir.path().join("L2.json")).unwrap(),
+        kept,
+        "the record the other login holds is untouched"
+    );
+    drop(second);
+}
