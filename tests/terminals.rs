@@ -4,6 +4,7 @@
 
 #![cfg(target_os = "linux")]
 
+mod common;
 mod pty;
 
 use std::process::Command;
@@ -135,5 +136,32 @@ fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
         sessions.join("G7.json").exists(),
         "the record is there all the same"
     );
+    let _ = pty.child.wait();
+}
+
+#[test]
+fn ctrl_l_repaints_the_whole_screen() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let command = format!(
+        "exec {} run --participant R9 --group control --sessions {}",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display()
+    );
+    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    pty.wait_text("Press Enter to begin.");
+    // Whatever ssh wrote over the screen (`~#`, "Broken pipe") is cleared and every cell drawn
+    // again, not only the ones that changed (none did).
+    let before = pty.seen.len();
+    use std::io::Write as _;
+    pty.master.write_all(b"\x0c").unwrap();
+    common::wait_for("a repaint", || {
+        pty.pump(true);
+        let after = &pty.seen[before..];
+        let has = |t: &[u8]| after.windows(t.len()).any(|w| w == t);
+        has(b"\x1b[2J") && has(b"Press Enter to begin.")
+    });
+    let pid = pty::sessions_running(&sessions.display().to_string())[0];
+    let _ = Command::new("kill").arg(pid.to_string()).status();
     let _ = pty.child.wait();
 }

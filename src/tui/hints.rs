@@ -195,6 +195,13 @@ pub const HINTS: &[Hint] = &[
         when: &Situation::ALL,
         commands: &[Command::Interrupt],
     },
+    Hint {
+        keys: "Ctrl+L",
+        what: "redraw the whole screen",
+        short: None,
+        when: &Situation::ALL,
+        commands: &[Command::Redraw],
+    },
 ];
 
 /// The hints that apply in a situation.
@@ -215,7 +222,11 @@ mod tests {
 
     #[test]
     fn every_hint_names_commands_the_session_keys_send() {
-        let bound: Vec<Command> = bindings(Mode::Session).iter().map(|b| b.1).collect();
+        let bound: Vec<Command> = bindings(Mode::Session)
+            .iter()
+            .chain(crate::tui::keymap::EVERY_MODE)
+            .map(|b| b.1)
+            .collect();
         for h in HINTS {
             for c in h.commands {
                 assert!(

@@ -241,6 +241,11 @@ const TOO_SMALL: &[Binding] = &[(
     "quit at once (answers are saved)",
 )];
 
+/// Keys that mean the same in every mode: Ctrl+L repaints the whole screen, the terminal
+/// convention, for text that something else wrote over it (ssh's own `~#` or "Broken pipe"),
+/// which the diffed redraws would otherwise leave there.
+pub const EVERY_MODE: &[Binding] = &[(ctrl('l'), Command::Redraw, "Ctrl+L", "redraw the screen")];
+
 /// The table of a mode.
 pub fn bindings(mode: Mode) -> &'static [Binding] {
     match mode {
@@ -266,6 +271,7 @@ pub fn command_for(mode: Mode, key: KeyEvent) -> Option<Command> {
         key.modifiers & (KeyModifiers::SHIFT | KeyModifiers::CONTROL | KeyModifiers::ALT);
     let found = bindings(mode)
         .iter()
+        .chain(EVERY_MODE)
         .find(|(k, ..)| k.code == key.code && k.modifiers == modifiers)
         .map(|&(_, a, ..)| a);
     if found.is_some() || mode != Mode::IdEntry {
@@ -285,6 +291,27 @@ mod tests {
 
     fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
         KeyEvent::new(code, modifiers)
+    }
+
+    #[test]
+    fn ctrl_l_redraws_in_every_mode() {
+        let modes = [
+            Mode::IdEntry,
+            Mode::Session,
+            Mode::QuitQuestion,
+            Mode::TakeOverQuestion,
+            Mode::Help,
+            Mode::RobotFault,
+            Mode::SaveFailed,
+            Mode::TooSmall,
+        ];
+        for mode in modes {
+            let k = key(KeyCode::Char('l'), KeyModifiers::CONTROL);
+            assert_eq!(command_for(mode, k), Some(Command::Redraw), "{mode:?}");
+        }
+        // A plain l is still typed into the ID.
+        let l = key(KeyCode::Char('l'), KeyModifiers::NONE);
+        assert_eq!(command_for(Mode::IdEntry, l), Some(Command::Type('l')));
     }
 
     #[test]
