@@ -165,3 +165,41 @@ fn ctrl_l_repaints_the_whole_screen() {
     let _ = Command::new("kill").arg(pid.to_string()).status();
     let _ = pty.child.wait();
 }
+
+#[test]
+fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let command = format!(
+        "exec {} run --group control --sessions {}",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display()
+    );
+    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    pty.wait_text("ID");
+    // The ID pasted from a message (with its line end), then Enter.
+    pty.master.write_all(b"\x1b[200~P5\n\x1b[201~").unwrap();
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_text("Press Enter to begin.");
+    pty.master.write_all(b"\r").unwrap();
+    // Only what changed is sent: the instructions' title, then the rating's question.
+    pty.wait_text("P1 · Test");
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_text("How good");
+    // Three lines pasted: without bracketed paste they would be three Enters, three answers.
+    pty.master
+        .write_all(b"\x1b[200~first\rsecond\rthird\r\x1b[201~")
+        .unwrap();
+    pty.wait_text("Pasted text is ignored");
+    assert!(
+        pty.has(b"\x1b[?2004h"),
+        "the terminal was asked for bracketed paste"
+    );
+    let record: rewardlab::study::Record =
+        serde_json::from_slice(&std::fs::read(sessions.join("P5.json")).unwrap()).unwrap();
+    assert_eq!(record.answers().0, 0, "a paste is no answer");
+    let pid = pty::sessions_running(&sessions.display().to_string())[0];
+    let _ = Command::new("kill").arg(pid.to_string()).status();
+    let _ = pty.child.wait();
+}

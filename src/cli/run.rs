@@ -171,10 +171,20 @@ pub(crate) fn interactive(
         restore();
         return Err(e.into());
     }
-    // Mouse reporting is optional: a terminal without it still works with the keys.
-    let _ = execute!(io::stdout(), event::EnableMouseCapture);
+    // Mouse reporting is optional: a terminal without it still works with the keys. Bracketed
+    // paste keeps a paste's lines from reaching the keys as Enters (a paste is never an answer);
+    // a terminal without it sends a paste as keys, as before.
+    let _ = execute!(
+        io::stdout(),
+        event::EnableMouseCapture,
+        event::EnableBracketedPaste
+    );
     let result = app::run(&mut terminal, events, ctx, model);
-    let _ = execute!(io::stdout(), event::DisableMouseCapture);
+    let _ = execute!(
+        io::stdout(),
+        event::DisableMouseCapture,
+        event::DisableBracketedPaste
+    );
     restore();
     match result {
         // A draw or a read that fails because the terminal hung up is the participant's
@@ -250,7 +260,11 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
             std::thread::sleep(WATCH_PERIOD);
             terminal_gone = gone();
         }
-        let _ = execute!(io::stdout(), event::DisableMouseCapture);
+        let _ = execute!(
+            io::stdout(),
+            event::DisableMouseCapture,
+            event::DisableBracketedPaste
+        );
         restore();
         if terminal_gone {
             note!("rewardlab: the terminal went away; every confirmed reward is saved");

@@ -224,6 +224,22 @@ where
             Duration::from_millis(500)
         };
         let command = match events.next(timeout)? {
+            // An ID pasted from a message is typed, as its keys would be; a paste anywhere else
+            // is no answer (bracketed paste: its lines never reach the keys).
+            Some(Event::Paste(text)) if model.mode() == keymap::Mode::IdEntry => {
+                let typed = pasted_id(&text).map(Command::Type).collect::<Vec<_>>();
+                let now = now_ms();
+                let effects: Vec<AppEffect> = typed
+                    .into_iter()
+                    .flat_map(|c| update(model, c, now))
+                    .collect();
+                dirty = true;
+                if perform(ctx, model, effects) {
+                    draw(terminal, model)?;
+                    return Ok(Exit::Quit);
+                }
+                continue;
+            }
             Some(ev) => translate(model, ev),
             // A script that has ended still waits for the robot's run under way.
             None if events.exhausted() && ctx.arm.busy() => {
@@ -243,6 +259,18 @@ where
             return Ok(Exit::Quit);
         }
     }
+}
+
+/// The characters of a pasted ID: the first line, without spaces or control characters, cut at
+/// twice the longest ID (so that the ID screen refuses it as it would the typed text).
+fn pasted_id(text: &str) -> impl Iterator<Item = char> + '_ {
+    text.trim()
+        .lines()
+        .next()
+        .unwrap_or("")
+        .chars()
+        .filter(|c| !c.is_control() && !c.is_whitespace())
+        .take(2 * crate::study::store::MAX_ID_LEN)
 }
 
 /// Draws one frame; ratatui sends only the cells that changed since the last one.
@@ -274,6 +302,7 @@ fn translate(model: &Model, ev: Event) -> Option<Command> {
             _ => None,
         },
         Event::Resize(..) => Some(Command::Redraw),
+        Event::Paste(_) => Some(Command::Pasted),
         _ => None,
     }
 }

@@ -41,8 +41,10 @@ pub enum Command {
     UseSimulation,
     /// After a robot fault: end the session here (everything is saved).
     StopSession,
-    /// The terminal changed size: redraw.
+    /// The terminal changed size, or Ctrl+L: redraw.
     Redraw,
+    /// Text was pasted (bracketed paste): it is never an answer.
+    Pasted,
     /// Time passed: advance an animation.
     Tick,
 }

@@ -282,6 +282,10 @@ fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
             m.overlay = Some(Overlay::Help);
             vec![]
         }
+        Command::Pasted => {
+            m.notice = Some("Pasted text is ignored: answer with the keys.".into());
+            vec![]
+        }
         Command::TogglePolar => {
             m.polar = !m.polar;
             vec![]
