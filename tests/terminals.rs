@@ -10,12 +10,33 @@ mod pty;
 use std::process::Command;
 
 fn session(term: &str, dir: &std::path::Path) -> pty::Pty {
+    run_on_pty("--participant T1 --group control", dir, term, (80, 24), "")
+}
+
+/// `rewardlab run ARGS --sessions DIR` on a pseudo-terminal of `size` with `TERM`, then the
+/// shell text `after` (`; echo EXITED`, or nothing to `exec` the program itself).
+fn run_on_pty(
+    args: &str,
+    sessions: &std::path::Path,
+    term: &str,
+    (cols, rows): (u16, u16),
+    after: &str,
+) -> pty::Pty {
+    let exec = if after.is_empty() { "exec " } else { "" };
     let command = format!(
-        "{} run --participant T1 --group control --sessions {}",
+        "{exec}{} run {args} --sessions {}{after}",
         env!("CARGO_BIN_EXE_rewardlab"),
-        dir.display()
+        sessions.display()
     );
-    pty::Pty::spawn(&command, &[("TERM", term)])
+    pty::Pty::spawn_sized(&command, &[("TERM", term)], cols, rows)
+}
+
+/// Ends the session running for `sessions` on `pty`.
+fn end(mut pty: pty::Pty, sessions: &std::path::Path) {
+    for pid in pty::sessions_running(&sessions.display().to_string()) {
+        let _ = Command::new("kill").arg(pid.to_string()).status();
+    }
+    let _ = pty.child.wait();
 }
 
 #[test]
@@ -25,8 +46,7 @@ fn a_vt100_gets_the_monochrome_screen_and_a_256_colour_terminal_colour() {
         let mut pty = session(term, dir.path());
         pty.wait_text("Welcome");
         assert_eq!(pty.has(b"\x1b[38;5;"), colour, "TERM={term}");
-        pty.child.kill().unwrap();
-        pty.child.wait().unwrap();
+        end(pty, dir.path());
     }
 }
 
@@ -88,12 +108,8 @@ fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
     for (cols, rows) in [(10_000, 10_000), (65_535, 65_535)] {
         let dir = tempfile::tempdir().unwrap();
         let sessions = dir.path().join("s");
-        let command = format!(
-            "exec {} run --participant W1 --group control --sessions {}",
-            env!("CARGO_BIN_EXE_rewardlab"),
-            sessions.display()
-        );
-        let mut pty = pty::Pty::spawn_sized(&command, &[("TERM", "xterm-256color")], cols, rows);
+        let args = "--participant W1 --group control";
+        let mut pty = run_on_pty(args, &sessions, "xterm-256color", (cols, rows), "");
         pty.wait_text("Welcome");
         let pid = pty::sessions_running(&sessions.display().to_string())[0];
         // Two buffers of 65535² cells would be hundreds of GB; the bounded area is a few MB.
@@ -103,8 +119,7 @@ fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
         use std::io::Write as _;
         pty.master.write_all(b"\r").unwrap();
         pty.wait_text("Press Enter to start.");
-        let _ = Command::new("kill").arg(pid.to_string()).status();
-        let _ = pty.child.wait();
+        end(pty, &sessions);
     }
 }
 
@@ -112,12 +127,8 @@ fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
 fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("sessions");
-    let command = format!(
-        "{} run --participant G7 --group control --sessions {}; echo EXITED",
-        env!("CARGO_BIN_EXE_rewardlab"),
-        sessions.display()
-    );
-    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    let args = "--participant G7 --group control";
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "; echo EXITED");
     pty.wait_text("Welcome");
     use std::io::Write as _;
     pty.master.write_all(b"q").unwrap();
@@ -143,12 +154,8 @@ fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
 fn ctrl_l_repaints_the_whole_screen() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
-    let command = format!(
-        "exec {} run --participant R9 --group control --sessions {}",
-        env!("CARGO_BIN_EXE_rewardlab"),
-        sessions.display()
-    );
-    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    let args = "--participant R9 --group control";
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "");
     pty.wait_text("Press Enter to begin.");
     // Whatever ssh wrote over the screen (`~#`, "Broken pipe") is cleared and every cell drawn
     // again, not only the ones that changed (none did).
@@ -161,9 +168,7 @@ fn ctrl_l_repaints_the_whole_screen() {
         let has = |t: &[u8]| after.windows(t.len()).any(|w| w == t);
         has(b"\x1b[2J") && has(b"Press Enter to begin.")
     });
-    let pid = pty::sessions_running(&sessions.display().to_string())[0];
-    let _ = Command::new("kill").arg(pid.to_string()).status();
-    let _ = pty.child.wait();
+    end(pty, &sessions);
 }
 
 #[test]
@@ -171,12 +176,7 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
     use std::io::Write as _;
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
-    let command = format!(
-        "exec {} run --group control --sessions {}",
-        env!("CARGO_BIN_EXE_rewardlab"),
-        sessions.display()
-    );
-    let mut pty = pty::Pty::spawn(&command, &[("TERM", "xterm-256color")]);
+    let mut pty = run_on_pty("--group control", &sessions, "xterm-256color", (80, 24), "");
     pty.wait_text("ID");
     // The ID pasted from a message (with its line end), then Enter.
     pty.master.write_all(b"\x1b[200~P5\n\x1b[201~").unwrap();
@@ -199,7 +199,5 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
     let record: rewardlab::study::Record =
         serde_json::from_slice(&std::fs::read(sessions.join("P5.json")).unwrap()).unwrap();
     assert_eq!(record.answers().0, 0, "a paste is no answer");
-    let pid = pty::sessions_running(&sessions.display().to_string())[0];
-    let _ = Command::new("kill").arg(pid.to_string()).status();
-    let _ = pty.child.wait();
+    end(pty, &sessions);
 }
