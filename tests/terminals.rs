@@ -128,13 +128,17 @@ fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("sessions");
     let args = "--participant G7 --group control";
-    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "; echo EXITED");
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "");
     pty.wait_text("Welcome");
     use std::io::Write as _;
     pty.master.write_all(b"q").unwrap();
     pty.wait_text("y");
     pty.master.write_all(b"y").unwrap();
-    pty.wait_text("EXITED");
+    // The last line the program prints; then it is gone.
+    pty.wait_text("your answers are saved\n");
+    common::wait_for("the session to end", || {
+        pty::sessions_running(&sessions.display().to_string()).is_empty()
+    });
     let seen = String::from_utf8_lossy(&pty.seen).into_owned();
     assert!(seen.contains("your answers are saved"), "{seen}");
     for told in ["control", "target", "sessions", "G7.json"] {
