@@ -30,9 +30,7 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
     let mut seen = std::collections::HashSet::new();
     for path in &args.records {
         let records = if path.is_dir() {
-            let folder = rewardlab::folder::Folder::open(path)
-                .map_err(|e| anyhow::anyhow!("cannot read the folder {}: {e}", path.display()))?;
-            Store::from_folder(folder).records()
+            Store::reader(path)?.records()
         } else {
             vec![(path.clone(), read_file(path))]
         };

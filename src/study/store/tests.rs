@@ -2,6 +2,9 @@ use super::*;
 use crate::study::engine::Session;
 use std::fs;
 
+use crate::study::protocol::{Group, Protocol};
+use crate::study::record::Assignment;
+
 fn fresh(id: &str) -> Record {
     let s = Session::new(
         Protocol::default_protocol(),
