@@ -10,21 +10,19 @@ mod pty;
 use std::process::Command;
 
 fn session(term: &str, dir: &std::path::Path) -> pty::Pty {
-    run_on_pty("--participant T1 --group control", dir, term, (80, 24), "")
+    run_on_pty("--participant T1 --group control", dir, term, (80, 24))
 }
 
-/// `rewardlab run ARGS --sessions DIR` on a pseudo-terminal of `size` with `TERM`, then the
-/// shell text `after` (`; echo EXITED`, or nothing to `exec` the program itself).
+/// `rewardlab run ARGS --sessions DIR` on a pseudo-terminal of `size` with `TERM` (the shell
+/// `exec`s it, so the program itself is the terminal's process).
 fn run_on_pty(
     args: &str,
     sessions: &std::path::Path,
     term: &str,
     (cols, rows): (u16, u16),
-    after: &str,
 ) -> pty::Pty {
-    let exec = if after.is_empty() { "exec " } else { "" };
     let command = format!(
-        "{exec}{} run {args} --sessions {}{after}",
+        "exec {} run {args} --sessions {}",
         env!("CARGO_BIN_EXE_rewardlab"),
         sessions.display()
     );
@@ -109,7 +107,7 @@ fn a_terminal_of_any_size_is_drawn_in_bounded_memory() {
         let dir = tempfile::tempdir().unwrap();
         let sessions = dir.path().join("s");
         let args = "--participant W1 --group control";
-        let mut pty = run_on_pty(args, &sessions, "xterm-256color", (cols, rows), "");
+        let mut pty = run_on_pty(args, &sessions, "xterm-256color", (cols, rows));
         pty.wait_text("Welcome");
         let pid = pty::sessions_running(&sessions.display().to_string())[0];
         // Two buffers of 65535² cells would be hundreds of GB; the bounded area is a few MB.
@@ -128,7 +126,7 @@ fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("sessions");
     let args = "--participant G7 --group control";
-    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "");
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24));
     pty.wait_text("Welcome");
     use std::io::Write as _;
     pty.master.write_all(b"q").unwrap();
@@ -159,7 +157,7 @@ fn ctrl_l_repaints_the_whole_screen() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
     let args = "--participant R9 --group control";
-    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24), "");
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24));
     pty.wait_text("Press Enter to begin.");
     // Whatever ssh wrote over the screen (`~#`, "Broken pipe") is cleared and every cell drawn
     // again, not only the ones that changed (none did).
@@ -180,7 +178,7 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
     use std::io::Write as _;
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
-    let mut pty = run_on_pty("--group control", &sessions, "xterm-256color", (80, 24), "");
+    let mut pty = run_on_pty("--group control", &sessions, "xterm-256color", (80, 24));
     pty.wait_text("ID");
     // The ID pasted from a message (with its line end), then Enter.
     pty.master.write_all(b"\x1b[200~P5\n\x1b[201~").unwrap();
