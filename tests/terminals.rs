@@ -203,3 +203,49 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
     assert_eq!(record.answers().0, 0, "a paste is no answer");
     end(pty, &sessions);
 }
+
+/// The reward the screen's slider row shows (`reward  ███··· -50`), if it shows one.
+fn reward_on_screen(pty: &pty::Pty) -> Option<i32> {
+    (0..24)
+        .map(|r| pty.row(r))
+        .find(|row| row.starts_with("reward "))
+        .and_then(|row| row.split_whitespace().last()?.parse().ok())
+}
+
+#[test]
+fn a_burst_of_keys_is_all_on_screen_before_the_answer_is_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let args = "--participant K4 --group control";
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24));
+    pty.wait_text("Press Enter to begin.");
+    pty.send_burst(b"\r");
+    pty.wait_text("P1 · Test");
+    pty.send_burst(b"\r");
+    pty.wait_text("How good");
+    pty.wait_screen("the slider at its start", |p| {
+        reward_on_screen(p) == Some(-50)
+    });
+    // 6,090 bytes at once (a drag replayed after a stall): 1,000 × (Left, Right), then 30 × Left.
+    // The slider starts at -50 and one arrow is one step, so everything read leaves -80.
+    let mut burst = b"\x1b[D\x1b[C".repeat(1000);
+    burst.extend(b"\x1b[D".repeat(30));
+    pty.send_burst(&burst);
+    pty.wait_screen("every key of the burst on screen", |p| {
+        reward_on_screen(p) == Some(-80)
+    });
+    let shown = reward_on_screen(&pty).unwrap();
+    pty.send_burst(b"\r");
+    pty.wait_screen("the next pair", |p| {
+        (0..24).any(|r| p.row(r).contains("move 2 of 8"))
+    });
+    let record: rewardlab::study::Record =
+        serde_json::from_slice(&std::fs::read(sessions.join("K4.json")).unwrap()).unwrap();
+    let first = &record.phases[0].pairs[0];
+    assert_eq!(
+        first.reward,
+        Some(f64::from(shown)),
+        "recorded what was shown"
+    );
+    end(pty, &sessions);
+}

@@ -4,7 +4,7 @@
 use std::io;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::Backend;
@@ -223,41 +223,68 @@ where
         } else {
             Duration::from_millis(500)
         };
-        let command = match events.next(timeout)? {
-            // An ID pasted from a message is typed, as its keys would be; a paste anywhere else
-            // is no answer (bracketed paste: its lines never reach the keys).
-            Some(Event::Paste(text)) if model.mode() == keymap::Mode::IdEntry => {
-                let typed = pasted_id(&text).map(Command::Type).collect::<Vec<_>>();
-                let now = now_ms();
-                let effects: Vec<AppEffect> = typed
-                    .into_iter()
-                    .flat_map(|c| update(model, c, now))
-                    .collect();
+        let Some(first) = events.next(timeout)? else {
+            let command = if events.exhausted() && ctx.arm.busy() {
+                // A script that has ended still waits for the robot's run under way.
+                std::thread::sleep(Duration::from_millis(5));
+                None
+            } else if events.exhausted() {
+                return Ok(Exit::ScriptEnded);
+            } else if model.animating() {
+                Some(Command::Tick)
+            } else {
+                None
+            };
+            if let Some(command) = command {
                 dirty = true;
+                let effects = update(model, command, now_ms());
                 if perform(ctx, model, effects) {
                     draw(terminal, model)?;
                     return Ok(Exit::Quit);
                 }
-                continue;
             }
-            Some(ev) => translate(model, ev),
-            // A script that has ended still waits for the robot's run under way.
-            None if events.exhausted() && ctx.arm.busy() => {
-                std::thread::sleep(Duration::from_millis(5));
-                None
-            }
-            None if events.exhausted() => return Ok(Exit::ScriptEnded),
-            None if model.animating() => Some(Command::Tick),
-            None => None,
+            continue;
         };
-        let Some(command) = command else { continue };
-        dirty = true;
-        repaint = command == Command::Redraw;
-        let effects = update(model, command, now_ms());
-        if perform(ctx, model, effects) {
-            draw(terminal, model)?;
-            return Ok(Exit::Quit);
+        // Everything already typed is applied before the next frame (a burst of input is never
+        // left unread behind the screen), but a confirm is applied only once the screen shows
+        // what it confirms.
+        let burst = Instant::now();
+        let mut next = Some(first);
+        while let Some(event) = next {
+            for command in commands(model, event) {
+                if command == Command::Confirm && dirty {
+                    draw(terminal, model)?;
+                }
+                dirty = true;
+                repaint |= command == Command::Redraw;
+                let effects = update(model, command, now_ms());
+                if perform(ctx, model, effects) {
+                    draw(terminal, model)?;
+                    return Ok(Exit::Quit);
+                }
+            }
+            let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
+            let stopping = ctx.stop.load(Ordering::Relaxed) || ctx.save_error.is_some();
+            if stopping || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
+                break;
+            }
+            next = events.next(Duration::from_millis(1))?;
         }
+    }
+}
+
+/// The longest the loop goes on applying input already typed before it draws a frame.
+const BURST_BUDGET: Duration = Duration::from_millis(50);
+
+/// The commands of a terminal event in the model's current mode. An ID pasted from a message is
+/// typed, as its keys would be; a paste anywhere else is no answer (bracketed paste: its lines
+/// never reach the keys).
+fn commands(model: &Model, event: Event) -> Vec<Command> {
+    match event {
+        Event::Paste(text) if model.mode() == keymap::Mode::IdEntry => {
+            pasted_id(&text).map(Command::Type).collect()
+        }
+        event => translate(model, event).into_iter().collect(),
     }
 }
 

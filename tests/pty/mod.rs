@@ -18,6 +18,9 @@ pub struct Pty {
     pub child: Child,
     /// Everything the command wrote, so far.
     pub seen: Vec<u8>,
+    /// The screen a terminal emulator would show after `seen` (for terminals small enough to
+    /// hold in memory).
+    pub screen: Option<vt100::Parser>,
 }
 
 impl Pty {
@@ -32,9 +35,9 @@ impl Pty {
         master.set_timeout(Duration::from_millis(20)).unwrap();
         let path = slave.name().unwrap();
         // A new pseudo-terminal is 0×0.
-        let (cols, rows) = (cols.to_string(), rows.to_string());
+        let (col_text, row_text) = (cols.to_string(), rows.to_string());
         let size = Command::new("stty")
-            .args(["-F", &path, "cols", &cols, "rows", &rows])
+            .args(["-F", &path, "cols", &col_text, "rows", &row_text])
             .status();
         assert!(
             size.unwrap().success(),
@@ -57,10 +60,13 @@ impl Pty {
             .spawn()
             .expect("util-linux setsid");
         drop(slave);
+        let small = u32::from(cols) * u32::from(rows) <= 100_000;
+        let nonzero = |n| std::num::NonZeroU16::new(n).expect("a terminal of at least 1×1");
         Pty {
             master,
             child,
             seen: Vec::new(),
+            screen: small.then(|| vt100::Parser::new(nonzero(rows), nonzero(cols), 0)),
         }
     }
 
@@ -70,6 +76,9 @@ impl Pty {
         if let Ok(n) = self.master.read(&mut buf) {
             let from = self.seen.len().saturating_sub(3);
             self.seen.extend_from_slice(&buf[..n]);
+            if let Some(screen) = &mut self.screen {
+                screen.process(&buf[..n]);
+            }
             if answer_cursor && self.seen[from..].windows(4).any(|w| w == b"\x1b[6n") {
                 self.master.write_all(b"\x1b[1;1R").unwrap();
             }
@@ -83,6 +92,55 @@ impl Pty {
 }
 
 impl Pty {
+    /// Row `row` of the screen as a terminal emulator shows it now.
+    pub fn row(&self, row: u16) -> String {
+        let screen = self
+            .screen
+            .as_ref()
+            .expect("a terminal small enough to emulate");
+        let (_, cols) = screen.screen().size();
+        screen
+            .screen()
+            .rows(0, cols.get())
+            .nth(usize::from(row))
+            .unwrap_or_default()
+    }
+
+    /// Sends `bytes` as one burst, reading the program's output meanwhile (a program blocked
+    /// writing its screen reads no more keys).
+    pub fn send_burst(&mut self, mut bytes: &[u8]) {
+        let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        while !bytes.is_empty() {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "the program stopped reading keys"
+            );
+            match self.master.write(bytes) {
+                Ok(n) => bytes = &bytes[n..],
+                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => {}
+                Err(e) => panic!("writing to the terminal: {e}"),
+            }
+            self.pump(true);
+        }
+    }
+
+    /// Waits until `ready` holds of the terminal, reading and answering cursor queries, for at
+    /// most a minute; a timeout fails with the screen shown.
+    pub fn wait_screen(&mut self, what: &str, ready: impl Fn(&Pty) -> bool) {
+        let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        while !ready(self) {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "timed out waiting for {what}; the screen shows:\n{}",
+                self.screen
+                    .as_ref()
+                    .map(|s| s.screen().contents())
+                    .unwrap_or_default()
+            );
+            self.pump(true);
+        }
+    }
+
     /// Waits until the output holds `text`, reading and answering cursor queries, for at most a
     /// minute; a timeout fails with what the terminal was sent.
     pub fn wait_text(&mut self, text: &str) {
