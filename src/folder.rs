@@ -118,6 +118,14 @@ impl Folder {
         regular(self.openat(name, flags, NEW_FILE_MODE)?, true)
     }
 
+    /// Opens or creates a file for appending (`O_APPEND`: every write goes to its end, so that
+    /// lines written by several processes never overwrite each other; reads are positioned): a
+    /// regular file with one name only, never through a symbolic link, never a FIFO.
+    pub fn open_append(&self, name: &str) -> Result<File, ReadError> {
+        let flags = OFlags::RDWR | OFlags::APPEND | OFlags::CREATE | OFlags::NONBLOCK;
+        regular(self.openat(name, flags, NEW_FILE_MODE)?, true)
+    }
+
     /// Whether the name is, right now, the very file `file` is (not removed, not replaced).
     pub fn names_file(&self, name: &str, file: &File) -> bool {
         let (Ok(at), Ok(open)) = (

@@ -60,5 +60,21 @@ fn a_second_login_takes_over_a_stopped_session() {
         2,
         "the second login resumed the same record"
     );
+    // The audit log tells the story: started by the first, found in use by the second, taken over.
+    use rewardlab::study::audit::{Action, Outcome};
+    let log = std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap();
+    let (entries, _) = rewardlab::study::audit::parse(&log);
+    let story: Vec<_> = entries
+        .iter()
+        .map(|e| (e.id.as_str(), e.action, e.outcome, e.origin.pid == pid))
+        .collect();
+    assert_eq!(
+        story,
+        [
+            ("K1", Action::Open, Outcome::Started, true),
+            ("K1", Action::Open, Outcome::InUse, false),
+            ("K1", Action::TakeOver, Outcome::TakenOver, false),
+        ]
+    );
     let _ = pty.child.wait();
 }

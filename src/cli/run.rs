@@ -104,6 +104,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         group,
         headless: args.headless,
         enrolled,
+        origin: origin(),
     };
     let mut ctx = Context::new(store, options, robot, stop);
     let env = |k: &str| std::env::var(k).ok();
@@ -149,6 +150,18 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     } else {
         Status::Done
     })
+}
+
+/// Who runs this program, for the audit log: the account and remote address sshd set (sshd sets
+/// `SSH_CONNECTION` after any variable the client sent, and takes only those `AcceptEnv` names;
+/// the user ID comes from the kernel whatever `USER` says).
+fn origin() -> rewardlab::study::audit::Origin {
+    rewardlab::study::audit::Origin::new(
+        std::env::var("USER").ok().as_deref(),
+        std::env::var("SSH_CONNECTION").ok().as_deref(),
+        rustix::process::getuid().as_raw(),
+        std::process::id(),
+    )
 }
 
 /// Runs on the real terminal, which is restored on every way out: return, error, or panic
@@ -286,6 +299,9 @@ const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500)
 /// counts) are not shown, since nothing may tell a participant their group: they are thanked and
 /// told their answers are saved, as read back from the disk.
 pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_facing: bool) {
+    if let Some(e) = ctx.audit_error.as_ref().filter(|_| !participant_facing) {
+        note!("rewardlab: {}", printable(e));
+    }
     let Some(session) = model.session() else {
         return;
     };

@@ -3,7 +3,7 @@
 //! continue another participant's session by guessing its ID; and the list `run --enrolled`
 //! accepts (README, "Running the study over SSH").
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 
 use rand::Rng;
 
@@ -19,8 +19,8 @@ pub const MAX_IDS: usize = 100_000;
 /// The IDs of a study.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Enrolment {
-    /// Upper-cased, as IDs compare without case.
-    ids: BTreeSet<String>,
+    /// Each ID as issued, by its upper-case spelling (IDs compare without case).
+    ids: BTreeMap<String, String>,
 }
 
 /// `count` new IDs `<prefix><n>-<code>` (`P07-K3M9-XT4Q`), numbered from 1, codes from `rng`.
@@ -100,7 +100,7 @@ impl Enrolment {
     /// skipped. A list `enroll` wrote must be whole (its header's count, its closing line). The
     /// error names the line.
     pub fn parse(text: &str) -> Result<Enrolment, String> {
-        let mut ids = BTreeSet::new();
+        let mut ids = BTreeMap::new();
         let mut found = 0;
         for (i, line) in text.lines().enumerate() {
             let id = line.trim();
@@ -117,7 +117,8 @@ impl Enrolment {
             if ids.len() == MAX_IDS {
                 return Err(format!("line {}: more than {MAX_IDS} IDs", i + 1));
             }
-            ids.insert(id.to_ascii_uppercase());
+            ids.entry(id.to_ascii_uppercase())
+                .or_insert_with(|| id.to_string());
             found += 1;
         }
         check_whole(text, found)?;
@@ -129,7 +130,13 @@ impl Enrolment {
 
     /// Whether `id` is on the list (without regard to case, as IDs are).
     pub fn contains(&self, id: &str) -> bool {
-        self.ids.contains(&id.to_ascii_uppercase())
+        self.issued(id).is_some()
+    }
+
+    /// The spelling `id` was issued with, if it is on the list in any case: a session is
+    /// stored under the ID as issued, however the participant typed it.
+    pub fn issued(&self, id: &str) -> Option<&str> {
+        self.ids.get(&id.to_ascii_uppercase()).map(String::as_str)
     }
 
     /// How many IDs the list holds.
@@ -148,6 +155,7 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use std::collections::BTreeSet;
 
     #[test]
     fn issued_ids_are_numbered_coded_distinct_and_valid() {
@@ -182,6 +190,8 @@ mod tests {
         assert_eq!(e.len(), 2);
         assert!(e.contains("p01-abcd-efgh") && e.contains("P02-JKMN-PQRS"));
         assert!(!e.contains("P01") && !e.contains("P03-ABCD-EFGH"));
+        assert_eq!(e.issued("p01-abcd-EFGH"), Some("P01-ABCD-EFGH"));
+        assert_eq!(e.issued("P03-ABCD-EFGH"), None);
         let bad = Enrolment::parse("P01-ABCD-EFGH\nnot an id\n").unwrap_err();
         assert!(bad.starts_with("line 2:"), "{bad}");
         assert!(Enrolment::parse("# nothing\n").is_err());

@@ -1,6 +1,7 @@
 //! The study: protocols as data, the participant's session as a state machine, its record, and
 //! where records are stored. Knows nothing of screens or hardware.
 
+pub mod audit;
 pub mod check;
 pub mod drive;
 pub mod engine;

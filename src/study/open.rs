@@ -95,11 +95,14 @@ pub enum OpenError {
 /// Creates or resumes a participant's session. The session is on disk before it is returned:
 /// its first save (or, resumed, its new sitting's) is part of opening it.
 pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
-    let id = req.id;
-    store::validate_id(id)?;
-    if req.enrolled.is_some_and(|e| !e.contains(id)) {
-        return Err(OpenError::NotEnrolled(id.to_string()));
-    }
+    store::validate_id(req.id)?;
+    // An issued ID is the participant's however it is typed: its record has the issued spelling.
+    let id = match req.enrolled {
+        Some(list) => list
+            .issued(req.id)
+            .ok_or_else(|| OpenError::NotEnrolled(req.id.to_string()))?,
+        None => req.id,
+    };
     let lock = if req.take_over {
         store.take_over(id)?
     } else {
@@ -167,7 +170,7 @@ pub fn other_protocol(theirs: &str, asked: &str) -> String {
 
 /// A recorded session may go on: not finished, and run with the protocol and group asked for.
 fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> {
-    let id = req.id.to_string();
+    let id = record.participant.clone();
     if record.status == Status::Complete {
         return Err(OpenError::Finished(id));
     }
@@ -221,7 +224,16 @@ mod tests {
             store.load("P01").unwrap().is_none(),
             "no record for a refused ID"
         );
-        assert!(open(&store, with_list("p01-abcd-efgh")).is_ok());
+        // Typed in lower case, the record has the ID as it was issued.
+        let opened = open(&store, with_list("p01-abcd-efgh")).unwrap();
+        assert_eq!(opened.session.record().participant, "P01-ABCD-EFGH");
+        assert!(store.path("P01-ABCD-EFGH").exists());
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| n.ends_with(".json"))
+            .collect();
+        assert_eq!(names, ["P01-ABCD-EFGH.json"]);
     }
 
     #[test]

@@ -341,11 +341,13 @@ fn record_name(id: &str) -> String {
 }
 
 mod allocation;
+mod audit;
 mod error;
 mod read;
 mod takeover;
 
 pub use allocation::{answered, block_group};
+pub use audit::AuditError;
 pub use takeover::TAKE_OVER_WAIT;
 
 pub use error::{StoreError, validate_id};

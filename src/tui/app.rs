@@ -95,6 +95,10 @@ pub struct Context {
     pub save_error: Option<String>,
     /// The IDs the study issued, when it accepts only those.
     pub enrolled: Option<crate::study::enrolment::Enrolment>,
+    /// Who runs this program, for the audit log.
+    pub origin: crate::study::audit::Origin,
+    /// The last failure to write the audit log, kept to report at exit.
+    pub audit_error: Option<String>,
 }
 
 /// How a run was asked for on the command line.
@@ -110,6 +114,8 @@ pub struct RunOptions {
     pub headless: bool,
     /// The IDs the study issued, when it accepts only those (`--enrolled`).
     pub enrolled: Option<crate::study::enrolment::Enrolment>,
+    /// Who runs this program (account, remote address), for the audit log.
+    pub origin: crate::study::audit::Origin,
 }
 
 impl RunOptions {
@@ -121,6 +127,7 @@ impl RunOptions {
             group: None,
             headless: false,
             enrolled: None,
+            origin: crate::study::audit::Origin::default(),
         }
     }
 }
@@ -139,6 +146,7 @@ impl Context {
             group,
             headless,
             enrolled,
+            origin,
         } = options;
         Context {
             store,
@@ -151,6 +159,8 @@ impl Context {
             lock: None,
             save_error: None,
             enrolled,
+            origin,
+            audit_error: None,
         }
     }
 }

@@ -6,7 +6,8 @@ use std::collections::VecDeque;
 
 use super::{Context, describe_robot, perform};
 use crate::study::Session;
-use crate::study::open::{OpenError, OpenRequest};
+use crate::study::audit::{Action, Entry, Outcome};
+use crate::study::open::{OpenError, OpenRequest, Opened};
 use crate::study::store::StoreError;
 use crate::tui::now_ms;
 use crate::tui::update::{AppEffect, Model, Overlay, Screen};
@@ -32,9 +33,36 @@ pub fn open(
         enrolled: ctx.enrolled.as_ref(),
         take_over,
     };
-    let opened = crate::study::open::open(&ctx.store, request)?;
+    let opened = crate::study::open::open(&ctx.store, request);
+    log(ctx, id, take_over, &opened);
+    let opened = opened?;
     ctx.lock = Some(opened.lock);
     Ok((opened.session, opened.effects))
+}
+
+/// Puts an opening and how it ended in the folder's audit log. A log that cannot be written
+/// never stops a session; the failure is reported to the experimenter at exit.
+fn log(ctx: &mut Context, id: &str, take_over: bool, opened: &Result<Opened, OpenError>) {
+    let action = if take_over {
+        Action::TakeOver
+    } else {
+        Action::Open
+    };
+    let now = now_ms();
+    let entry = match opened {
+        Ok(o) => {
+            let outcome = match (take_over, o.session.record().sittings.len()) {
+                (true, _) => Outcome::TakenOver,
+                (false, 1) => Outcome::Started,
+                (false, _) => Outcome::Resumed,
+            };
+            Entry::new(&ctx.origin, now, id, action, outcome)
+        }
+        Err(e) => Entry::refused(&ctx.origin, now, id, action, e),
+    };
+    if let Err(e) = ctx.store.log(&entry) {
+        ctx.audit_error = Some(e.to_string());
+    }
 }
 
 /// Opens the session of a participant given on the command line, before any drawing, so that

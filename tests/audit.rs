@@ -1,0 +1,161 @@
+//! The sessions folder's audit log: refused IDs, sessions opened and take-overs, with who asked
+//! and from where, appended through the same link-refusing opens as the records.
+
+#![cfg(target_os = "linux")]
+
+mod common;
+
+use std::process::Command;
+
+use rewardlab::study::audit::{Action, Entry, Outcome, parse};
+
+/// The keys that type `text` on the ID screen, then Enter.
+fn typed(text: &str) -> String {
+    let keys: Vec<String> = text.chars().map(String::from).collect();
+    format!("{} Enter", keys.join(" "))
+}
+
+/// A headless run in `sessions` with `keys`, as the participant account over SSH.
+fn run(sessions: &std::path::Path, keys: &str, extra: &[&str]) -> std::process::Output {
+    let dir = sessions.parent().unwrap();
+    let file = dir.join("keys.txt");
+    std::fs::write(&file, keys).unwrap();
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["run", "--group", "control", "--headless", "--keys"])
+        .arg(&file)
+        .arg("--sessions")
+        .arg(sessions)
+        .args(extra)
+        .env("USER", "participant")
+        .env("SSH_CONNECTION", "198.51.100.7 40022 192.0.2.1 22")
+        .output()
+        .unwrap()
+}
+
+fn log(sessions: &std::path::Path) -> Vec<Entry> {
+    let (entries, skipped) = parse(&std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap());
+    assert_eq!(skipped, 0, "every line is an entry");
+    entries
+}
+
+#[test]
+fn refused_ids_and_opened_sessions_are_logged_with_who_and_where_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let list = dir.path().join("ids.txt");
+    std::fs::write(&list, "P01-ABCD-EFGH\n").unwrap();
+    // A guess, an ID with a character no ID has, then the issued ID typed in lower case.
+    let keys = format!(
+        "{} {} {}",
+        typed("P02-ABCD-EFGH"),
+        typed("a.b"),
+        typed("p01-abcd-efgh")
+    );
+    let out = run(&sessions, &keys, &["--enrolled", list.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let entries = log(&sessions);
+    let seen: Vec<_> = entries
+        .iter()
+        .map(|e| (e.id.as_str(), e.outcome, e.reason.as_deref()))
+        .collect();
+    assert_eq!(
+        seen,
+        [
+            ("P02-ABCD-EFGH", Outcome::Refused, Some("not-enrolled")),
+            ("a.b", Outcome::Refused, Some("invalid-id")),
+            ("p01-abcd-efgh", Outcome::Started, None),
+        ]
+    );
+    for e in &entries {
+        assert_eq!(e.action, Action::Open);
+        assert_eq!(e.origin.account.as_deref(), Some("participant"));
+        assert_eq!(e.origin.from.as_deref(), Some("198.51.100.7:40022"));
+        assert_eq!(e.origin.uid, rustix_uid());
+        assert!(e.time.ends_with('Z') && e.time.len() == 24, "{}", e.time);
+    }
+    // The lower-case spelling opened the record of the ID as it was issued.
+    assert!(sessions.join("P01-ABCD-EFGH.json").exists());
+    assert!(!sessions.join("p01-abcd-efgh.json").exists());
+}
+
+/// This process's user ID, as the kernel says (the run is this user too).
+fn rustix_uid() -> u32 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let line = status.lines().find(|l| l.starts_with("Uid:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn a_link_at_the_logs_name_is_refused_the_session_goes_on_and_the_experimenter_is_told() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    std::fs::create_dir(&sessions).unwrap();
+    let elsewhere = dir.path().join("elsewhere.txt");
+    std::fs::write(&elsewhere, "untouched\n").unwrap();
+    std::os::unix::fs::symlink(&elsewhere, sessions.join("audit.jsonl")).unwrap();
+    let out = run(&sessions, &typed("L1"), &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(std::fs::read_to_string(&elsewhere).unwrap(), "untouched\n");
+    assert!(sessions.join("L1.json").exists(), "the session went on");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("audit log") && stderr.contains("link"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_full_log_says_so_once_and_takes_no_more() {
+    use rewardlab::study::audit::{MAX_AUDIT_BYTES, Origin};
+    use rewardlab::study::store::AuditError;
+    let dir = tempfile::tempdir().unwrap();
+    let store = rewardlab::study::Store::open(dir.path()).unwrap();
+    let origin = Origin::new(Some("participant"), None, 1000, 1);
+    let entry = |id: &str| Entry::new(&origin, 0, id, Action::Open, Outcome::Refused);
+    store.log(&entry("A1")).unwrap();
+    // Grown to a few bytes short of the limit (sparse: nothing is really written).
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .open(dir.path().join("audit.jsonl"))
+        .unwrap();
+    let first = file.metadata().unwrap().len();
+    file.set_len(MAX_AUDIT_BYTES - 10).unwrap();
+    drop(file);
+    for id in ["B1", "B2", "B3"] {
+        assert!(matches!(
+            store.log(&entry(id)),
+            Err(AuditError::Full { .. })
+        ));
+    }
+    let (tail, _) = store.audit_tail(5).unwrap();
+    let outcomes: Vec<_> = tail.iter().map(|e| e.outcome).collect();
+    assert_eq!(outcomes, [Outcome::LogFull], "one line says it is full");
+    let size = std::fs::metadata(dir.path().join("audit.jsonl"))
+        .unwrap()
+        .len();
+    assert!(size > MAX_AUDIT_BYTES - 10 && size < MAX_AUDIT_BYTES + 1024 && first < 1024);
+}
+
+#[test]
+fn the_tail_is_the_last_entries_read_from_the_end() {
+    use rewardlab::study::audit::Origin;
+    let dir = tempfile::tempdir().unwrap();
+    let store = rewardlab::study::Store::open(dir.path()).unwrap();
+    assert_eq!(store.audit_tail(3).unwrap(), (Vec::new(), 0), "no log yet");
+    let origin = Origin::new(None, None, 1000, 1);
+    for n in 0..300 {
+        let e = Entry::new(&origin, n, &format!("N{n}"), Action::Open, Outcome::Refused);
+        store.log(&e).unwrap();
+    }
+    let (tail, skipped) = store.audit_tail(3).unwrap();
+    let ids: Vec<_> = tail.iter().map(|e| e.id.as_str()).collect();
+    assert_eq!((ids, skipped), (vec!["N297", "N298", "N299"], 0));
+}
