@@ -12,7 +12,6 @@ use ratatui::layout::{Position, Size};
 use rewardlab::study::Group;
 use rewardlab::tui::app::{self, ScriptEvents};
 use rewardlab::tui::script;
-use rewardlab::tui::update::{Model, Screen};
 
 /// A TestBackend that keeps, for every frame sent, the reward its slider row showed.
 struct Frames {
@@ -72,15 +71,7 @@ impl Backend for Frames {
 fn a_confirm_typed_ahead_records_a_value_a_frame_has_shown() {
     let dir = common::Temp::new();
     let mut ctx = common::context(&dir, Some(Group::Control));
-    let mut model = Model::new(
-        Screen::IdEntry {
-            text: String::new(),
-            error: None,
-        },
-        false,
-        true,
-    );
-    app::open_given(&mut ctx, "B1", &mut model).unwrap();
+    let mut model = common::opened(&mut ctx, "B1", true);
     // A key script is one burst: every key is already there when the loop asks for the next.
     // The slider starts at -50; three Lefts then Enter confirm -53.
     let keys = "Enter Enter Left Left Left Enter";

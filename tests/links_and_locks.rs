@@ -193,16 +193,10 @@ fn a_lock_that_is_a_folder_is_named_as_such() {
 #[test]
 fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
     use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::update::{Model, Screen};
     let dir = tempfile::tempdir().unwrap();
     let mut ctx = common::context(dir.path(), Some(Group::Target));
     ctx.exit_when_done = false;
-    let id_entry = Screen::IdEntry {
-        text: String::new(),
-        error: None,
-    };
-    let mut model = Model::new(id_entry, false, true);
-    app::open_given(&mut ctx, "L2", &mut model).unwrap();
+    let mut model = common::opened(&mut ctx, "L2", true);
     let kept = std::fs::read(dir.path().join("L2.json")).unwrap();
     // Deleted by hand, then a second login's lock in its place.
     std::fs::remove_file(dir.path().join(".l2.lock")).unwrap();

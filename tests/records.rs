@@ -179,17 +179,11 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
 #[test]
 fn after_a_failed_save_the_screen_says_so_and_takes_no_answer() {
     use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::update::{Model, Screen};
     let dir = tempfile::tempdir().unwrap();
     // As on a terminal: the session stays on screen after the failure instead of exiting.
     let mut ctx = context(dir.path(), Some(Group::Control));
     ctx.exit_when_done = false;
-    let id_entry = Screen::IdEntry {
-        text: String::new(),
-        error: None,
-    };
-    let mut model = Model::new(id_entry, false, true);
-    app::open_given(&mut ctx, "G3", &mut model).unwrap();
+    let mut model = common::opened(&mut ctx, "G3", true);
     // The record's name becomes a folder in the way: the rename of the next save fails.
     let record = dir.path().join("G3.json");
     std::fs::remove_file(&record).unwrap();

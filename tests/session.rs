@@ -428,21 +428,12 @@ fn the_first_frame_paints_over_whatever_the_terminal_held() {
     use ratatui::backend::TestBackend;
     use rewardlab::tui::app::{self, ScriptEvents};
     use rewardlab::tui::script;
-    use rewardlab::tui::update::{Model, Screen};
     let dir = temp("stale");
     let mut ctx = context(&dir, Some(Group::Control));
     // As after `kill -9` or `yes STALE | head -30`: the old text is still in every cell.
     let stale = vec!["STALE ".repeat(14)[..80].to_string(); 24];
     let mut terminal = Terminal::new(TestBackend::with_lines(stale)).unwrap();
-    let mut model = Model::new(
-        Screen::IdEntry {
-            text: String::new(),
-            error: None,
-        },
-        false,
-        true,
-    );
-    app::open_given(&mut ctx, "ST1", &mut model).unwrap();
+    let mut model = common::opened(&mut ctx, "ST1", true);
     let mut events = ScriptEvents::new(script::parse("Enter").unwrap());
     app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     let screen = common::text(terminal.backend().buffer());
@@ -456,20 +447,11 @@ fn space_stops_the_simulated_robot_and_the_record_says_so() {
     use ratatui::backend::TestBackend;
     use rewardlab::tui::app::{self, ScriptEvents};
     use rewardlab::tui::script;
-    use rewardlab::tui::update::{Model, Screen};
     let dir = temp("sim-stop");
     let mut ctx = context(&dir, Some(Group::Control));
     // Animated as on a terminal (not headless): the robot's path is drawn step by step, and
     // Space comes before the first step is drawn.
-    let mut model = Model::new(
-        Screen::IdEntry {
-            text: String::new(),
-            error: None,
-        },
-        false,
-        false,
-    );
-    app::open_given(&mut ctx, "SP1", &mut model).unwrap();
+    let mut model = common::opened(&mut ctx, "SP1", false);
     let keys = format!(
         "Enter {} Space",
         phase_keys(false, "Left")

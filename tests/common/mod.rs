@@ -36,6 +36,23 @@ pub fn context(dir: &Path, group: Option<Group>) -> Context {
     )
 }
 
+/// The model of a run that starts on the empty ID screen, monochrome; `headless` finishes
+/// animations at once.
+pub fn id_screen(headless: bool) -> Model {
+    let screen = Screen::IdEntry {
+        text: String::new(),
+        error: None,
+    };
+    Model::new(screen, false, headless)
+}
+
+/// The model of a run with participant `id` opened as `--participant` does.
+pub fn opened(ctx: &mut Context, id: &str, headless: bool) -> Model {
+    let mut model = id_screen(headless);
+    app::open_given(ctx, id, &mut model).unwrap();
+    model
+}
+
 /// Plays `keys` through the app loop at `size`, as `--headless` does.
 pub fn play(
     ctx: &mut Context,
@@ -43,14 +60,7 @@ pub fn play(
     keys: &str,
     size: (u16, u16),
 ) -> Result<Run, String> {
-    let mut model = Model::new(
-        Screen::IdEntry {
-            text: String::new(),
-            error: None,
-        },
-        false,
-        true,
-    );
+    let mut model = id_screen(true);
     if let Some(id) = participant {
         app::open_given(ctx, id, &mut model).map_err(|e| e.to_string())?;
     }
