@@ -76,11 +76,10 @@ fn a_hang_up_then_a_dropped_terminal_costs_no_spinning() {
         times.display()
     );
     let mut pty = pty::Pty::spawn(&command, &[]);
-    // The screen asks the terminal where its cursor is before the first frame, and waits for
-    // the answer: the connection drops right then.
-    wait_for("the screen's cursor query", || {
+    // The connection drops as soon as the first frame is there.
+    wait_for("the first frame", || {
         pty.pump(false);
-        pty.has(b"\x1b[6n")
+        pty.has(b"Welcome")
     });
     // sshd, losing the connection, sends SIGHUP and closes the terminal.
     let pid = pty::sessions_running(&sessions.display().to_string())[0];

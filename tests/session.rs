@@ -459,7 +459,7 @@ fn space_stops_the_simulated_robot_and_the_record_says_so() {
             .trim_end_matches("Enter")
     );
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    let mut events = ScriptEvents::new(script::parse(&keys).unwrap());
+    let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
     app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     let record = model.session().unwrap().record().clone();
     let run = record.phases[0]

@@ -78,7 +78,7 @@ fn space_stops_the_arm_at_once() {
     });
     let dir = temp("stop");
     let mut ctx = context_with_arm(&dir, &emu, true);
-    let run = play(
+    let run = common::play_typed_ahead(
         &mut ctx,
         Some("U2"),
         &format!("{ONE_PHASE} Space"),

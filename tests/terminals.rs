@@ -249,3 +249,76 @@ fn a_burst_of_keys_is_all_on_screen_before_the_answer_is_recorded() {
     );
     end(pty, &sessions);
 }
+
+/// A whole session's keys for the control group, each pair's reward its own (a key that went
+/// astray would move every later answer to another pair).
+fn whole_session_keys() -> String {
+    let mut keys = String::from("Enter\n");
+    for phase in 0..9 {
+        keys += "Enter ";
+        for pair in 0..8 {
+            keys += &"Left ".repeat(1 + (phase * 8 + pair) % 37);
+            keys += "Enter ";
+        }
+        keys += "Enter\n";
+    }
+    keys
+}
+
+/// One phase's rewards and what the robot learnt from them.
+type PhaseAnswers = (String, Vec<Option<f64>>, Option<[f64; 8]>);
+
+/// What a record says the participant answered and the robot learnt, without the clock.
+fn answers(record: &rewardlab::study::Record) -> Vec<PhaseAnswers> {
+    record
+        .phases
+        .iter()
+        .map(|p| {
+            let rewards = p.pairs.iter().map(|pair| pair.reward).collect();
+            (p.id.clone(), rewards, p.result.as_ref().map(|r| r.omega))
+        })
+        .collect()
+}
+
+#[test]
+fn a_key_script_drawn_on_a_terminal_that_answers_no_queries_gives_the_headless_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let keys = dir.path().join("keys.txt");
+    std::fs::write(&keys, whole_session_keys()).unwrap();
+    let (headless, drawn) = (dir.path().join("headless"), dir.path().join("drawn"));
+    let args = format!("--participant D1 --group control --keys {}", keys.display());
+    let out = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .arg("run")
+        .args(args.split(' '))
+        .args(["--headless", "--sessions"])
+        .arg(&headless)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Drawn, the robot's runs take their time on screen; the terminal answers nothing it is
+    // asked (no cursor position), as a serial console or a bare harness.
+    let mut pty = run_on_pty(&args, &drawn, "xterm-256color", (80, 24));
+    common::wait_for("the drawn session to end", || {
+        pty.pump(false);
+        pty.child.try_wait().unwrap().is_some()
+    });
+    let read = |dir: &std::path::Path| -> rewardlab::study::Record {
+        serde_json::from_slice(&std::fs::read(dir.join("D1.json")).unwrap()).unwrap()
+    };
+    let (h, d) = (read(&headless), read(&drawn));
+    assert_eq!(
+        h.answers(),
+        (72, 72),
+        "the headless run answered everything"
+    );
+    assert_eq!(answers(&d), answers(&h), "the same keys, the same record");
+    assert_eq!(d.status, rewardlab::study::record::Status::Complete);
+    assert!(
+        !pty.has(b"\x1b[6n"),
+        "the terminal was asked for its cursor"
+    );
+}

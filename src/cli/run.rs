@@ -215,7 +215,7 @@ fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>
         io::stdout(),
         ratatui::crossterm::terminal::EnterAlternateScreen
     )
-    .and_then(|()| Terminal::new(Bounded(CrosstermBackend::new(io::stdout()))));
+    .and_then(|()| Terminal::new(Bounded::new(CrosstermBackend::new(io::stdout()))));
     if opened.is_err() {
         restore();
     }

@@ -29,6 +29,12 @@ pub trait Events {
     fn exhausted(&self) -> bool {
         false
     }
+    /// Whether each event waits until the screen is ready for it: no drawing of the robot's
+    /// run, no run under way. A key script is paced so that it means one thing drawn or
+    /// headless (where runs are drawn at once); a keyboard is not (Space stops a run).
+    fn paced(&self) -> bool {
+        false
+    }
 }
 
 /// The keyboard and mouse of the real terminal.
@@ -50,14 +56,26 @@ impl Events for TerminalEvents {
 pub struct ScriptEvents {
     events: std::vec::IntoIter<Event>,
     done: bool,
+    paced: bool,
 }
 
 impl ScriptEvents {
-    /// Plays `events` in order.
+    /// Plays `events` in order, each once the screen is ready for it ([`Events::paced`]): what
+    /// `--keys` plays.
     pub fn new(events: Vec<Event>) -> Self {
         ScriptEvents {
             events: events.into_iter(),
             done: false,
+            paced: true,
+        }
+    }
+
+    /// Plays `events` as fast as they are asked for, as keys typed ahead arrive, even while the
+    /// robot's run is drawn (for tests of keys during a run).
+    pub fn typed_ahead(events: Vec<Event>) -> Self {
+        ScriptEvents {
+            paced: false,
+            ..ScriptEvents::new(events)
         }
     }
 }
@@ -70,6 +88,9 @@ impl Events for ScriptEvents {
     }
     fn exhausted(&self) -> bool {
         self.done
+    }
+    fn paced(&self) -> bool {
+        self.paced
     }
 }
 
@@ -233,7 +254,15 @@ where
         } else {
             Duration::from_millis(500)
         };
-        let Some(first) = events.next(timeout)? else {
+        // A paced script's next key waits for the screen (the drawing ticks on meanwhile).
+        let waiting = events.paced() && (model.drawing_run() || ctx.arm.busy());
+        let next = if waiting {
+            std::thread::sleep(timeout.min(Duration::from_millis(40)));
+            None
+        } else {
+            events.next(timeout)?
+        };
+        let Some(first) = next else {
             let command = if events.exhausted() && ctx.arm.busy() {
                 // A script that has ended still waits for the robot's run under way.
                 std::thread::sleep(Duration::from_millis(5));
@@ -275,7 +304,8 @@ where
             }
             let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
             let stopping = ctx.stop.load(Ordering::Relaxed) || ctx.save_error.is_some();
-            if stopping || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
+            let busy = events.paced() && (model.drawing_run() || ctx.arm.busy());
+            if stopping || busy || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
                 break;
             }
             next = events.next(Duration::from_millis(1))?;

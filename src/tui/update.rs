@@ -141,6 +141,12 @@ impl Model {
             .is_some_and(|a| a.shown < a.waypoints.len())
     }
 
+    /// Whether the robot's run is being drawn by the clock (the simulated robot's, on a screen
+    /// large enough to show it): a paced key script waits for it to end.
+    pub fn drawing_run(&self) -> bool {
+        !self.live_robot && self.animating() && self.mode() != Mode::TooSmall
+    }
+
     /// Feeds an engine input and translates its effects.
     pub fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
         let Screen::Session(session) = &mut self.screen else {

@@ -60,12 +60,33 @@ pub fn play(
     keys: &str,
     size: (u16, u16),
 ) -> Result<Run, String> {
+    let events = ScriptEvents::new(script::parse(keys).map_err(|e| e.to_string())?);
+    play_events(ctx, participant, events, size)
+}
+
+/// Plays `keys` as keys typed ahead arrive: each as soon as the loop asks, even while the
+/// robot runs (Space to stop it).
+pub fn play_typed_ahead(
+    ctx: &mut Context,
+    participant: Option<&str>,
+    keys: &str,
+    size: (u16, u16),
+) -> Result<Run, String> {
+    let events = ScriptEvents::typed_ahead(script::parse(keys).map_err(|e| e.to_string())?);
+    play_events(ctx, participant, events, size)
+}
+
+fn play_events(
+    ctx: &mut Context,
+    participant: Option<&str>,
+    mut events: ScriptEvents,
+    size: (u16, u16),
+) -> Result<Run, String> {
     let mut model = id_screen(true);
     if let Some(id) = participant {
         app::open_given(ctx, id, &mut model).map_err(|e| e.to_string())?;
     }
     let mut terminal = Terminal::new(TestBackend::new(size.0, size.1)).unwrap();
-    let mut events = ScriptEvents::new(script::parse(keys).map_err(|e| e.to_string())?);
     let exit = app::run(&mut terminal, &mut events, ctx, &mut model).map_err(|e| e.to_string())?;
     let screen = text(terminal.backend().buffer());
     let record = model.session().map(|s| s.record().clone());
