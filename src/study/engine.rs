@@ -106,6 +106,8 @@ pub struct Session {
     slider: f64,
     arrow: Action,
     robot: String,
+    /// When the pair on screen was shown this time (its answer's response time starts here).
+    showing_since: u64,
 }
 
 /// Why a record cannot be resumed.
@@ -236,7 +238,11 @@ impl Session {
     /// Shows pair `pair` of `phase`: the slider at its confirmed reward, or at its start.
     fn show(&mut self, phase: usize, pair: usize, now_ms: u64) {
         let answer = &mut self.record.phases[phase].pairs[pair];
-        answer.shown_ms.get_or_insert(now_ms);
+        answer.first_shown_ms.get_or_insert(now_ms);
+        if !answer.answered() {
+            answer.shown_ms = Some(now_ms);
+        }
+        self.showing_since = now_ms;
         self.slider = answer.reward.unwrap_or(answer.slider_start);
         self.arrow = answer.demo.map_or(Action::zeros(), Action::from);
         self.stage = Stage::Rating { phase, pair };
@@ -246,24 +252,31 @@ impl Session {
         let guided = self.record.phases[phase].guided;
         let actions = self.record.phases[phase].teach == TeachMode::Actions;
         let answer = &mut self.record.phases[phase].pairs[pair];
-        if let (true, Some(confirmed_ms)) = (answer.answered(), answer.confirmed_ms) {
-            let earlier = Revision {
-                reward: answer.reward,
-                demo: answer.demo,
-                confirmed_ms,
-            };
-            push_bounded(
-                &mut answer.revisions,
-                &mut answer.revisions_dropped,
-                earlier,
-            );
-        }
-        if actions {
-            answer.demo = Some(self.arrow.into());
+        let (demo, reward) = if actions {
+            (Some(self.arrow.into()), answer.reward)
         } else {
-            answer.reward = Some(self.slider);
+            (answer.demo, Some(self.slider))
+        };
+        // An answer confirmed again unchanged stands as it was: no revision, the same times.
+        let changed = !answer.answered() || (demo, reward) != (answer.demo, answer.reward);
+        if changed {
+            if let (true, Some(confirmed_ms)) = (answer.answered(), answer.confirmed_ms) {
+                let earlier = Revision {
+                    reward: answer.reward,
+                    demo: answer.demo,
+                    confirmed_ms,
+                    shown_ms: answer.shown_ms,
+                };
+                push_bounded(
+                    &mut answer.revisions,
+                    &mut answer.revisions_dropped,
+                    earlier,
+                );
+            }
+            (answer.demo, answer.reward) = (demo, reward);
+            answer.confirmed_ms = Some(now_ms);
+            answer.shown_ms = Some(self.showing_since);
         }
-        answer.confirmed_ms = Some(now_ms);
         if guided {
             self.stage = Stage::Feedback { phase, pair };
             return vec![Effect::Save];

@@ -94,6 +94,10 @@ pub struct Revision {
     pub demo: Option<[f64; 2]>,
     /// When that reward was confirmed.
     pub confirmed_ms: u64,
+    /// When the showing in which it was confirmed began (absent in records of earlier
+    /// versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shown_ms: Option<u64>,
 }
 
 /// One pair shown to the participant.
@@ -109,8 +113,14 @@ pub struct PairRecord {
     pub slider_start: f64,
     /// The confirmed reward (absent until confirmed).
     pub reward: Option<f64>,
-    /// When it was first shown.
+    /// When the showing began in which the current answer was confirmed (unanswered: the
+    /// latest showing, in this sitting or the last), so that `confirmed_ms − shown_ms` is that
+    /// answer's response time and never counts time the program was not running.
     pub shown_ms: Option<u64>,
+    /// When it was first shown, in any sitting (absent in records of earlier versions, where
+    /// `shown_ms` was the first showing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_shown_ms: Option<u64>,
     /// When the current reward was confirmed.
     pub confirmed_ms: Option<u64>,
     /// Every slider position, in order (at most [`MAX_HISTORY`]: see [`push_bounded`]).

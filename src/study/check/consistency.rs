@@ -126,6 +126,19 @@ pub(super) fn answer(
     {
         return Err("confirmed before it was shown".into());
     }
+    if p.revisions
+        .iter()
+        .any(|r| r.shown_ms.is_some_and(|s| !in_order(s, r.confirmed_ms)))
+    {
+        return Err("an earlier answer was confirmed before it was shown".into());
+    }
+    // Every showing, and so all of the history, comes after the first.
+    let first_shown = p.first_shown_ms.or(p.shown_ms);
+    if let (Some(first), Some(shown)) = (p.first_shown_ms, p.shown_ms)
+        && !in_order(first, shown)
+    {
+        return Err("shown before it was first shown".into());
+    }
     let times: Vec<u64> = p.slider.iter().map(|m| m.t_ms).collect();
     let arrows: Vec<u64> = p.arrow.iter().map(|m| m.t_ms).collect();
     let revised: Vec<u64> = p.revisions.iter().map(|r| r.confirmed_ms).collect();
@@ -133,8 +146,7 @@ pub(super) fn answer(
         if t.windows(2).any(|w| !in_order(w[0], w[1])) {
             return Err(format!("its {what} history is out of time order"));
         }
-        let first_before_shown = p
-            .shown_ms
+        let first_before_shown = first_shown
             .zip(t.first())
             .is_some_and(|(s, &f)| !in_order(s, f));
         if first_before_shown {

@@ -47,6 +47,7 @@ impl Session {
                                 slider_start: middle,
                                 reward: None,
                                 shown_ms: None,
+                                first_shown_ms: None,
                                 confirmed_ms: None,
                                 slider: Vec::new(),
                                 slider_dropped: 0,
@@ -83,6 +84,7 @@ impl Session {
             stage: Stage::Welcome,
             slider: middle,
             arrow: Action::zeros(),
+            showing_since: now_ms,
             robot: robot.to_string(),
         }
     }
@@ -106,6 +108,7 @@ impl Session {
             stage: Stage::Welcome,
             slider: middle,
             arrow: Action::zeros(),
+            showing_since: now_ms,
             robot: robot.to_string(),
         };
         let effects = session.resume_point(now_ms);

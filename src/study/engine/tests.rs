@@ -149,3 +149,50 @@ fn every_resume_point_is_where_the_record_stopped() {
         (Stage::Learnt { phase: 0 }, vec![Kind::Save, Kind::RunRobot])
     );
 }
+
+#[test]
+fn a_response_time_counts_only_the_showing_it_was_given_in() {
+    let mut s = session(Group::Control);
+    s.apply(Input::Confirm, 1_000); // welcome
+    s.apply(Input::Confirm, 2_000); // P1's instructions: pair 0 shown at 2 s
+    s.apply(Input::Slide(Slide::Fine(-3)), 3_000);
+    s.apply(Input::Confirm, 4_000); // pair 0: -53, pair 1 shown at 4 s
+    // The program is killed on pair 1 and started again a minute later.
+    let mut s = Session::resume(s.record().clone(), "sim", 64_000)
+        .unwrap()
+        .0;
+    assert_eq!(s.stage(), Stage::Rating { phase: 0, pair: 1 });
+    s.apply(Input::Confirm, 66_500);
+    let p1 = &s.record().phases[0].pairs[1];
+    assert_eq!(
+        (p1.first_shown_ms, p1.shown_ms),
+        (Some(4_000), Some(64_000))
+    );
+    assert_eq!(
+        p1.confirmed_ms.unwrap() - p1.shown_ms.unwrap(),
+        2_500,
+        "not the minute away"
+    );
+    // Back to pair 1 and confirmed again unchanged: it stands as it was, no revision.
+    s.apply(Input::Back, 70_000);
+    s.apply(Input::Confirm, 71_000);
+    let p1 = &s.record().phases[0].pairs[1];
+    assert!(p1.revisions.is_empty(), "{:?}", p1.revisions);
+    assert_eq!((p1.shown_ms, p1.confirmed_ms), (Some(64_000), Some(66_500)));
+    // Back again and changed: the earlier answer is a revision with its own times, and the new
+    // one's time runs from this showing.
+    s.apply(Input::Back, 80_000);
+    s.apply(Input::Slide(Slide::Fine(1)), 81_000);
+    s.apply(Input::Confirm, 82_000);
+    let p1 = &s.record().phases[0].pairs[1];
+    let earlier = p1.revisions[0];
+    assert_eq!(
+        (earlier.reward, earlier.shown_ms),
+        (Some(-50.0), Some(64_000))
+    );
+    assert_eq!(earlier.confirmed_ms, 66_500);
+    assert_eq!(p1.reward, Some(-49.0));
+    assert_eq!((p1.shown_ms, p1.confirmed_ms), (Some(80_000), Some(82_000)));
+    assert_eq!(p1.first_shown_ms, Some(4_000));
+    assert!(crate::study::check::check(s.record()).is_ok());
+}

@@ -32,16 +32,19 @@ fn a_runaway_slider_leaves_a_bounded_record() {
         let step = if k % 2 == 0 { 1 } else { -1 };
         s.apply(Input::Slide(Slide::Fine(step)), 10 + k);
     }
+    // Each answer confirmed differs from the one before (an unchanged one is no revision).
     for k in 0..3_000u64 {
-        s.apply(Input::Confirm, 30_000 + 2 * k);
-        s.apply(Input::Back, 30_001 + 2 * k);
+        let step = if k % 2 == 0 { 1 } else { -1 };
+        s.apply(Input::Slide(Slide::Fine(step)), 30_000 + 3 * k);
+        s.apply(Input::Confirm, 30_001 + 3 * k);
+        s.apply(Input::Back, 30_002 + 3 * k);
     }
     let pair = &s.record().phases[0].pairs[0];
     assert_eq!(pair.slider.len(), MAX_HISTORY);
-    assert_eq!(pair.slider_dropped, 20_000 - MAX_HISTORY as u64);
+    assert_eq!(pair.slider_dropped, 23_000 - MAX_HISTORY as u64);
     assert_eq!(
         pair.slider.last().unwrap().t_ms,
-        10 + 19_999,
+        30_000 + 3 * 2_999,
         "the latest move kept"
     );
     assert_eq!(pair.slider[0].t_ms, 10, "the first move kept");
