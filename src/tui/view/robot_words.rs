@@ -1,39 +1,105 @@
-//! What the robot did, in plain words: whether it reached the target, how far away it ended,
-//! whether it slid along the target line, and which wall it ran into.
+//! What the robot did, in plain words, decided from its whole path: whether it reached the
+//! target, got closer but stopped short, moved away, kept swinging without settling, or was
+//! still moving when its steps ran out; whether it slid along the target line; and which wall
+//! it ran into.
 
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
 use crate::study::record::RobotOutcome;
 
 /// Nearer than this to the target (mm) counts as reaching it: a few dots on the screen.
 const REACHED_MM: f64 = 5.0;
+/// The last steps of a run that tell whether it settled.
+const TAIL_STEPS: usize = 10;
+/// A run whose last steps stay this close to where it ended (mm) has settled.
+const SETTLED_MM: f64 = 1.0;
+/// Steps shorter than this (mm) are no movement when counting turns back.
+const STEP_MM: f64 = 0.5;
+/// Turns back among the last steps that make a run a swing rather than a path.
+const SWING_TURNS: usize = 3;
 
-/// The sentence for a run that went `path` (the waypoints the robot reached, in order).
+/// The sentence for a run that went `path` (the waypoints the robot reached, in order, from
+/// where it started).
 pub fn describe(skill: &Skill, path: &[State], planned: usize, outcome: &RobotOutcome) -> String {
     let Some(&end) = path.last() else {
         return "The robot did not move.".into();
     };
     let line = matches!(skill.params(), SkillParams::Line { .. });
     let target = if line { "the line" } else { "the target" };
-    let away = (end - skill.nearest_target(end)).norm();
+    let away = |x: State| (x - skill.nearest_target(x)).norm();
+    let (from, to) = (away(path[0]), away(end));
+    let closest = path.iter().map(|&x| away(x)).fold(f64::INFINITY, f64::min);
+    let tail = &path[path.len().saturating_sub(TAIL_STEPS)..];
+    let settled = tail.iter().all(|x| (x - end).norm() <= SETTLED_MM);
     let mut words = match outcome {
         RobotOutcome::Fault(_) => format!(
-            "The robot stopped with a fault after {} of {planned} steps, {away:.0} mm from {target}.",
+            "The robot stopped with a fault after {} of {planned} steps, {to:.0} mm from {target}.",
             path.len()
         ),
         RobotOutcome::Stopped => format!(
-            "You stopped the robot after {} of {planned} steps, {away:.0} mm from {target}.",
+            "You stopped the robot after {} of {planned} steps, {to:.0} mm from {target}.",
             path.len()
         ),
-        RobotOutcome::Completed if away < REACHED_MM && line && slid(skill, path) => {
+        RobotOutcome::Completed if !settled && turns(tail) >= SWING_TURNS => {
+            let (near, far) = tail
+                .iter()
+                .map(|&x| away(x))
+                .fold((f64::INFINITY, 0.0_f64), |(n, f), d| (n.min(d), f.max(d)));
+            if far - near < 1.0 {
+                format!(
+                    "The robot kept swinging back and forth, about {near:.0} mm from {target}, and never settled."
+                )
+            } else {
+                format!(
+                    "The robot kept swinging back and forth, between {near:.0} and {far:.0} mm from {target}, and never settled."
+                )
+            }
+        }
+        RobotOutcome::Completed if to < REACHED_MM && line && slid(skill, path) => {
             "The robot reached the line and slid along it.".into()
         }
-        RobotOutcome::Completed if away < REACHED_MM => format!("The robot reached {target}."),
-        RobotOutcome::Completed => format!("The robot stopped short, {away:.0} mm from {target}."),
+        RobotOutcome::Completed if to < REACHED_MM => format!("The robot reached {target}."),
+        RobotOutcome::Completed if to > from + REACHED_MM => {
+            let mut w = format!(
+                "The robot moved away from {target}: it started {from:.0} mm from it and ended {to:.0} mm away."
+            );
+            if closest < from - REACHED_MM {
+                w += &format!(" At its closest it was {closest:.0} mm away.");
+            }
+            w
+        }
+        RobotOutcome::Completed if to < from - REACHED_MM => format!(
+            "The robot got closer to {target} but stopped short: from {from:.0} mm to {to:.0} mm."
+        ),
+        RobotOutcome::Completed => {
+            let mut w =
+                format!("The robot ended about as far from {target} as it started, {to:.0} mm.");
+            if closest < to - REACHED_MM {
+                w += &format!(" At its closest it was {closest:.0} mm away.");
+            }
+            w
+        }
     };
+    if *outcome == RobotOutcome::Completed
+        && !settled
+        && turns(tail) < SWING_TURNS
+        && to >= REACHED_MM
+    {
+        words += " It was still moving when its steps ran out.";
+    }
     if let Some(wall) = wall(path) {
         words += &format!(" On the way it ran into {wall}.");
     }
     words
+}
+
+/// How often the path turns back (a step against the one before it).
+fn turns(path: &[State]) -> usize {
+    let steps: Vec<State> = path
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| d.norm() >= STEP_MM)
+        .collect();
+    steps.windows(2).filter(|w| w[0].dot(&w[1]) < 0.0).count()
 }
 
 /// Whether, once at the line, the robot went on along it (more than the reach tolerance).
@@ -84,6 +150,13 @@ mod tests {
         points.iter().map(|&p| State::from(p)).collect()
     }
 
+    /// `points`, then ten steps resting where they end (a run that settled).
+    fn settled(points: &[[f64; 2]]) -> Vec<State> {
+        let mut p = path(points);
+        p.extend(std::iter::repeat_n(*p.last().unwrap(), 10));
+        p
+    }
+
     #[test]
     fn a_run_that_ends_at_the_target_reached_it() {
         let p = path(&[[40.0, 30.0], [10.0, 5.0], [1.0, 2.0]]);
@@ -94,12 +167,77 @@ mod tests {
     }
 
     #[test]
-    fn a_run_that_ends_away_says_how_far_and_where_it_hit_the_wall() {
-        // Ends at (70, 70): √(70² + 70²) ≈ 99 mm from S1's target at the centre.
-        let p = path(&[[40.0, 30.0], [70.0, 60.0], [70.0, 70.0]]);
+    fn a_run_that_moves_away_says_from_where_to_where_and_the_wall() {
+        // From (40, 30), 50 mm from S1's target at the centre, to (70, 70): √(70² + 70²) ≈ 99.
+        let p = settled(&[[40.0, 30.0], [70.0, 60.0], [70.0, 70.0]]);
         assert_eq!(
-            describe(&s1(), &p, 3, &RobotOutcome::Completed),
-            "The robot stopped short, 99 mm from the target. On the way it ran into the wall at the top right."
+            describe(&s1(), &p, 13, &RobotOutcome::Completed),
+            "The robot moved away from the target: it started 50 mm from it and ended 99 mm away. On the way it ran into the wall at the top right."
+        );
+        // Closer first (to (3, 4), 5 mm away), then away to (60, 60): 60·√2 ≈ 84.9 mm.
+        let p = settled(&[[30.0, 40.0], [3.0, 4.0], [60.0, 60.0]]);
+        assert_eq!(
+            describe(&s1(), &p, 13, &RobotOutcome::Completed),
+            "The robot moved away from the target: it started 50 mm from it and ended 85 mm away. At its closest it was 5 mm away."
+        );
+    }
+
+    #[test]
+    fn a_run_that_swings_without_settling_says_between_which_distances() {
+        // As the P9: alternating between (2.1, -40) and (5.8, 10) to the last step:
+        // √(2.1² + 40²) ≈ 40.06 and √(5.8² + 10²) ≈ 11.56 mm from the centre.
+        let mut points = vec![[40.0, 30.0]];
+        for k in 0..100 {
+            points.push(if k % 2 == 0 {
+                [2.1, -40.0]
+            } else {
+                [5.8, 10.0]
+            });
+        }
+        assert_eq!(
+            describe(&s1(), &path(&points), 101, &RobotOutcome::Completed),
+            "The robot kept swinging back and forth, between 12 and 40 mm from the target, and never settled."
+        );
+        // Swinging through the target, the same distance either side: (±10, 0).
+        let mut points = vec![[40.0, 30.0]];
+        for k in 0..20 {
+            points.push([if k % 2 == 0 { 10.0 } else { -10.0 }, 0.0]);
+        }
+        assert_eq!(
+            describe(&s1(), &path(&points), 21, &RobotOutcome::Completed),
+            "The robot kept swinging back and forth, about 10 mm from the target, and never settled."
+        );
+    }
+
+    #[test]
+    fn a_run_that_gets_closer_but_not_there_says_so() {
+        // From (30, 40), 50 mm, settling at (12, 16), 20 mm.
+        let mut points = vec![[30.0, 40.0], [20.0, 25.0]];
+        points.extend([[12.0, 16.0]; 10]);
+        assert_eq!(
+            describe(&s1(), &path(&points), 12, &RobotOutcome::Completed),
+            "The robot got closer to the target but stopped short: from 50 mm to 20 mm."
+        );
+    }
+
+    #[test]
+    fn a_run_still_going_when_its_steps_end_says_so() {
+        // Straight in from (60, 0) at 2 mm a step, 40 mm away when it ends.
+        let points: Vec<[f64; 2]> = (0..11).map(|k| [60.0 - 2.0 * f64::from(k), 0.0]).collect();
+        assert_eq!(
+            describe(&s1(), &path(&points), 11, &RobotOutcome::Completed),
+            "The robot got closer to the target but stopped short: from 60 mm to 40 mm. It was still moving when its steps ran out."
+        );
+        // Round the target at 30 mm (a quarter circle): neither closer nor farther.
+        let points: Vec<[f64; 2]> = (0..11)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::FRAC_PI_2 / 10.0;
+                [30.0 * a.cos(), 30.0 * a.sin()]
+            })
+            .collect();
+        assert_eq!(
+            describe(&s1(), &path(&points), 11, &RobotOutcome::Completed),
+            "The robot ended about as far from the target as it started, 30 mm. It was still moving when its steps ran out."
         );
     }
 
@@ -125,10 +263,11 @@ mod tests {
             describe(&s2(), &still, 3, &RobotOutcome::Completed),
             "The robot reached the line."
         );
-        let short = path(&[[50.0, 40.0], [-70.0, 40.0]]);
+        // From 50 mm right of the line to 70 mm left of it, against the left wall.
+        let across = settled(&[[50.0, 40.0], [-70.0, 40.0]]);
         assert_eq!(
-            describe(&s2(), &short, 2, &RobotOutcome::Completed),
-            "The robot stopped short, 70 mm from the line. On the way it ran into the wall at the left."
+            describe(&s2(), &across, 12, &RobotOutcome::Completed),
+            "The robot moved away from the line: it started 50 mm from it and ended 70 mm away. On the way it ran into the wall at the left."
         );
     }
 }
