@@ -548,3 +548,71 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
     };
     assert_eq!(text(&plain), text(&coloured));
 }
+
+/// No key for `left` turns of the loop (the clock alone), then the end.
+struct Idle {
+    left: usize,
+}
+
+impl rewardlab::tui::app::Events for Idle {
+    fn next(
+        &mut self,
+        _timeout: std::time::Duration,
+    ) -> std::io::Result<Option<ratatui::crossterm::event::Event>> {
+        self.left = self.left.saturating_sub(1);
+        Ok(None)
+    }
+    fn exhausted(&self) -> bool {
+        self.left == 0
+    }
+}
+
+#[test]
+fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::script;
+    let dir = temp("small-run");
+    let mut ctx = context(&dir, Some(Group::Control));
+    ctx.arm.set_background(true);
+    // Drawn as on a terminal: the run is drawn step by step.
+    let mut model = common::opened(&mut ctx, "W4", false);
+    let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
+    let keys = format!(
+        "Enter {}",
+        phase_keys(false, "Left")
+            .trim_end()
+            .trim_end_matches("Enter")
+    );
+    let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
+    app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    assert!(model.animating(), "the run is being drawn");
+    let shown = model.animation.as_ref().unwrap().shown;
+    // The window shrinks to 60×20 at once, and time passes: nothing moves.
+    terminal.backend_mut().resize(60, 20);
+    app::run(&mut terminal, &mut Idle { left: 200 }, &mut ctx, &mut model).unwrap();
+    assert!(common::text(terminal.backend().buffer()).contains("too small"));
+    assert_eq!(
+        model.animation.as_ref().unwrap().shown,
+        shown,
+        "the run went on unseen"
+    );
+    let result = model.session().unwrap().record().phases[0].result.clone();
+    assert!(
+        result.unwrap().robot.is_none(),
+        "the run was recorded as done unseen"
+    );
+    // Back to 80×24: the run goes on from where it was, and ends.
+    terminal.backend_mut().resize(80, 24);
+    app::run(&mut terminal, &mut Idle { left: 200 }, &mut ctx, &mut model).unwrap();
+    let record = model.session().unwrap().record().clone();
+    let run = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert_eq!(run.outcome, RobotOutcome::Completed);
+}

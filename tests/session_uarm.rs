@@ -175,3 +175,75 @@ fn after_a_fault_the_experimenter_may_stop_the_session() {
         robot.outcome
     );
 }
+
+/// A key script, then the window shrinking to `small` (as the participant drags it), then
+/// nothing.
+struct ThenShrink {
+    keys: std::vec::IntoIter<ratatui::crossterm::event::Event>,
+    watch: std::rc::Rc<std::cell::RefCell<common::backend::Watch>>,
+    small: (u16, u16),
+    shrunk: bool,
+}
+
+impl rewardlab::tui::app::Events for ThenShrink {
+    fn next(
+        &mut self,
+        _timeout: Duration,
+    ) -> std::io::Result<Option<ratatui::crossterm::event::Event>> {
+        if let Some(key) = self.keys.next() {
+            return Ok(Some(key));
+        }
+        if self.shrunk {
+            return Ok(None);
+        }
+        self.shrunk = true;
+        self.watch.borrow_mut().size = self.small;
+        let (w, h) = self.small;
+        Ok(Some(ratatui::crossterm::event::Event::Resize(w, h)))
+    }
+    fn exhausted(&self) -> bool {
+        self.shrunk
+    }
+}
+
+#[test]
+fn the_arm_halts_when_the_window_becomes_too_small_to_watch_it() {
+    let emu = start(Options {
+        move_time: Duration::from_millis(20),
+        ..Options::default()
+    });
+    let dir = temp("small");
+    let mut ctx = context_with_arm(&dir, &emu, true);
+    let mut model = common::opened(&mut ctx, "U5", true);
+    let (backend, watch) = common::backend::Watched::new(80, 24);
+    let mut terminal = ratatui::Terminal::new(backend).unwrap();
+    let keys = rewardlab::tui::script::parse(ONE_PHASE).unwrap();
+    let mut events = ThenShrink {
+        keys: keys.into_iter(),
+        watch: std::rc::Rc::clone(&watch),
+        small: (60, 20),
+        shrunk: false,
+    };
+    rewardlab::tui::app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    let record = model.session().unwrap().record().clone();
+    let robot = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    assert_eq!(robot.outcome, RobotOutcome::Stopped, "{robot:?}");
+    assert!(robot.reached < 100, "reached {}", robot.reached);
+    assert!(
+        emu.commands().iter().any(|c| c == "RESET"),
+        "halted as by Space"
+    );
+    // Large again, the screen says why it stopped.
+    watch.borrow_mut().size = (80, 24);
+    let mut nothing = rewardlab::tui::app::ScriptEvents::new(Vec::new());
+    rewardlab::tui::app::run(&mut terminal, &mut nothing, &mut ctx, &mut model).unwrap();
+    let screen = terminal.backend().text().replace('│', " ");
+    let words: String = screen.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(words.contains("too small to watch it"), "{screen}");
+}

@@ -229,6 +229,7 @@ where
             draw(terminal, model)?;
             dirty = false;
         }
+        halt_unseen_run(ctx, model);
         let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
         if done && ctx.exit_when_done {
             return Ok(Exit::Quit);
@@ -310,6 +311,16 @@ where
             }
             next = events.next(Duration::from_millis(1))?;
         }
+    }
+}
+
+/// An arm's run nobody can watch does not go on: when the window becomes too small, the arm is
+/// halted as by Space (the record says `stopped`, the screen says why). The simulated robot's
+/// run is its drawing, which waits with the rest of the screen until the window is large again.
+fn halt_unseen_run(ctx: &mut Context, model: &mut Model) {
+    if ctx.arm.busy() && model.mode() == keymap::Mode::TooSmall && !model.halted_for_window {
+        ctx.arm.abort(model);
+        model.halted_for_window = true;
     }
 }
 

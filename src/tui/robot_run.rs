@@ -161,8 +161,10 @@ impl Arm {
 
 /// Hands a robot's report to the engine; a fault opens the experimenter's choice.
 fn robot_done(model: &mut Model, report: Report) -> Vec<AppEffect> {
+    // The arm's path drawn ends where the arm did: a run that ended early is over, not drawing.
     if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
-        a.shown = report.reached.max(1).min(a.waypoints.len());
+        a.waypoints.truncate(report.reached.max(1));
+        a.shown = a.waypoints.len();
     }
     if let Outcome::Fault(why) = &report.outcome {
         model.overlay = Some(Overlay::RobotFault(why.clone()));

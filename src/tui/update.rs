@@ -64,6 +64,8 @@ pub struct Model {
     pub animation: Option<Animation>,
     /// The robot moves in real time: the animation follows its progress, not the clock.
     pub live_robot: bool,
+    /// The arm's run under way was halted because the window became too small to watch it.
+    pub halted_for_window: bool,
     /// Complete animations at once (headless runs).
     pub instant: bool,
     /// Colour allowed (not under `NO_COLOR`).
@@ -102,6 +104,7 @@ impl Model {
             polar: false,
             animation: None,
             live_robot: false,
+            halted_for_window: false,
             instant,
             color,
             notice: None,
@@ -168,6 +171,7 @@ impl Model {
                     } else {
                         1
                     };
+                    self.halted_for_window = false;
                     self.animation = Some(Animation {
                         waypoints: waypoints.clone(),
                         ideal,

@@ -165,7 +165,15 @@ pub fn session(m: &Model, s: &Session) -> SessionView {
     let magnified = workspace.inset.is_some();
     SessionView {
         header: header(s),
-        panel: panel::rows(s, m.animating(), m.live_robot, magnified),
+        panel: panel::rows(
+            s,
+            panel::Run {
+                drawing: m.animating(),
+                live: m.live_robot,
+                halted_for_window: m.halted_for_window,
+            },
+            magnified,
+        ),
         workspace,
         answer: answer(s),
         notice: m.notice.clone(),

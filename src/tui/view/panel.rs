@@ -6,9 +6,19 @@ use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage};
 
-/// The panel's rows for the session's current stage; `robot_running` while the robot's path is
-/// still being drawn, `live` when a real arm is moving it.
-pub(super) fn rows(s: &Session, robot_running: bool, live: bool, magnified: bool) -> Vec<Row> {
+/// The robot's run as the panel tells it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Run {
+    /// The path is still being drawn.
+    pub drawing: bool,
+    /// A real arm is moving it.
+    pub live: bool,
+    /// The arm was halted because the window became too small to watch it.
+    pub halted_for_window: bool,
+}
+
+/// The panel's rows for the session's current stage.
+pub(super) fn rows(s: &Session, run: Run, magnified: bool) -> Vec<Row> {
     let mut p = Rows::default();
     match s.stage() {
         Stage::Welcome => welcome(&mut p, s),
@@ -21,7 +31,7 @@ pub(super) fn rows(s: &Session, robot_running: bool, live: bool, magnified: bool
             move_feedback(&mut p, s, phase, pair)
         }
         Stage::Feedback { phase, pair } => reward_feedback(&mut p, s, phase, pair),
-        Stage::Learnt { phase } => learnt(&mut p, s, phase, robot_running, live),
+        Stage::Learnt { phase } => learnt(&mut p, s, phase, run),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
             p.line(Role::Strong, "Thank you!");
@@ -215,7 +225,8 @@ fn ideal_shown(ideal: f64) -> String {
     format!("{ideal:.1}")
 }
 
-fn learnt(p: &mut Rows, s: &Session, phase: usize, running: bool, live: bool) {
+fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Run) {
+    let (running, live) = (run_view.drawing, run_view.live);
     let rec = &s.record().phases[phase];
     let result = rec.result.as_ref();
     p.heading("The robot learnt from your rewards");
@@ -235,6 +246,7 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, running: bool, live: bool) {
             &path,
             run.planned.len(),
             &run.outcome,
+            run_view.halted_for_window,
         ));
     }
     if result.is_some_and(|r| r.determined && !r.converged) {
