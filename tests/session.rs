@@ -198,11 +198,15 @@ fn backspace_re_rates_the_previous_pair_and_keeps_the_old_reward() {
 }
 
 #[test]
-fn backspace_on_the_first_pair_says_so_and_changes_nothing() {
+fn backspace_on_the_first_move_says_so_in_the_screens_words_and_changes_nothing() {
     let dir = temp("back-first");
     let mut ctx = context(&dir, Some(Group::Control));
     let run = play(&mut ctx, Some("B2"), "Enter Enter Backspace", (80, 24)).unwrap();
-    assert!(run.screen.contains("first pair"), "{}", run.screen);
+    assert!(
+        run.screen.contains("first move of this part"),
+        "{}",
+        run.screen
+    );
     assert!(run.screen.contains("move 1 of 8"));
 }
 
@@ -615,4 +619,49 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
         .clone()
         .unwrap();
     assert_eq!(run.outcome, RobotOutcome::Completed);
+}
+
+#[test]
+fn a_session_resumed_during_the_robots_run_draws_the_run_before_offering_to_go_on() {
+    use ratatui::Terminal;
+    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::script;
+    let dir = temp("resume-run");
+    // The first sitting ends (killed) while the robot's run of P1 is drawn: the learner's
+    // result is saved, the run is not.
+    {
+        let mut ctx = context(&dir, Some(Group::Control));
+        ctx.arm.set_background(true);
+        let mut model = common::opened(&mut ctx, "RR1", false);
+        let keys = format!(
+            "Enter {}",
+            phase_keys(false, "Left")
+                .trim_end()
+                .trim_end_matches("Enter")
+        );
+        let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
+        let mut terminal = Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+        app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+        assert!(model.animating());
+    }
+    // Resumed on a terminal: the first frames show the run being drawn, and only its end offers
+    // to go on.
+    let mut ctx = context(&dir, Some(Group::Control));
+    ctx.arm.set_background(true);
+    let mut model = common::opened(&mut ctx, "RR1", false);
+    let (backend, watch) = common::backend::Watched::new(80, 24);
+    let mut terminal = Terminal::new(backend).unwrap();
+    let mut events = ScriptEvents::new(Vec::new());
+    app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    let frames = watch.borrow().frames.clone();
+    let first = &frames[0];
+    assert!(first.contains("The robot is moving"), "{first}");
+    assert!(
+        !first.contains("Press Enter to continue") && !first.contains("Enter continue"),
+        "{first}"
+    );
+    assert!(
+        frames.last().unwrap().contains("Press Enter to continue"),
+        "the run ends"
+    );
 }

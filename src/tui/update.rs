@@ -325,7 +325,7 @@ fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
         Command::Back => {
             if matches!(stage, Stage::Rating { pair: 0, .. }) {
                 m.notice =
-                    Some("This is the first pair of this part; there is none before it.".into());
+                    Some("This is the first move of this part; there is none before it.".into());
             }
             m.input(Input::Back, now_ms)
         }

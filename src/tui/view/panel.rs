@@ -101,10 +101,7 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
     p.heading(spec.title.clone());
     p.para(spec.instructions.clone());
     let rec = &s.record().phases[phase];
-    let (ideal, mark) = match rec.teach {
-        TeachMode::Rewards => ("reward", format!("a second bar ({IDEAL_FILL}) under yours")),
-        TeachMode::Actions => ("move", "a dashed arrow (╍▶) beside yours".to_string()),
-    };
+    let (ideal, mark) = ideal_mark(rec.teach);
     if rec.ideal_while_answering() {
         p.para(format!(
             "In this part the ideal {ideal} is shown as {mark} while you answer: a worked example."
@@ -115,6 +112,15 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
         ));
     }
     p.line(Role::Strong, "Press Enter to start.");
+}
+
+/// What the ideal answer is called and how it is shown: in the instructions and on the screen
+/// where it will appear, in the same words.
+fn ideal_mark(teach: TeachMode) -> (&'static str, String) {
+    match teach {
+        TeachMode::Rewards => ("reward", format!("a second bar ({IDEAL_FILL}) under yours")),
+        TeachMode::Actions => ("move", "a dashed arrow (╍▶) beside yours".to_string()),
+    }
 }
 
 /// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots every 7 mm).
@@ -137,9 +143,29 @@ fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str
     p.marked(Role::You, "□ ", "the biggest moves allowed");
     match s.protocol().phases[phase].skill.params() {
         SkillParams::Point { .. } => p.marked(Role::Target, "+ ", "the target point"),
-        SkillParams::Line { .. } => p.marked(Role::Target, "── ", "the target line"),
+        SkillParams::Line { alpha, .. } => {
+            p.marked(Role::Target, line_glyph(alpha), "the target line")
+        }
     }
     p.blank();
+}
+
+/// The legend's mark for a target line whose normal points at `alpha` (radians): drawn as the
+/// line runs on the screen, up and down (│), across (──), or slanting (╱ ╲).
+fn line_glyph(alpha: f64) -> &'static str {
+    // The line runs along (−sin α, cos α); the screen's y points up, as the workspace's.
+    let (dx, dy) = (-alpha.sin(), alpha.cos());
+    // Within 22.5° of upright or of level it is drawn as such.
+    let slant = std::f64::consts::FRAC_PI_8.tan();
+    if dx.abs() <= slant * dy.abs() {
+        "│ "
+    } else if dy.abs() <= slant * dx.abs() {
+        "── "
+    } else if dx * dy > 0.0 {
+        "╱ "
+    } else {
+        "╲ "
+    }
 }
 
 fn show_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
@@ -154,7 +180,8 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
     if rec.ideal_while_answering() {
         p.marked(Role::Ideal, "╍▶ ", "the ideal move from here");
     } else if rec.guided {
-        p.para("After Enter you see the ideal move beside yours.");
+        let (ideal, mark) = ideal_mark(TeachMode::Actions);
+        p.para(format!("After Enter you see the ideal {ideal} as {mark}."));
     }
 }
 
@@ -174,7 +201,8 @@ fn rate_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
             " the ideal reward for this move",
         );
     } else if rec.guided {
-        p.para("After Enter you see the ideal reward beside yours.");
+        let (ideal, mark) = ideal_mark(TeachMode::Rewards);
+        p.para(format!("After Enter you see the ideal {ideal} as {mark}."));
     }
 }
 
@@ -293,5 +321,23 @@ pub(super) fn verdict(given: f64, ideal: f64) -> String {
         format!("You were {:.1} too high.", tenths / 10.0)
     } else {
         format!("You were {:.1} too low.", -tenths / 10.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::line_glyph;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    #[test]
+    fn the_target_lines_mark_runs_as_the_line_does() {
+        // S2's line r1 = 0 (normal along −r1): upright, as the instructions' "marked |".
+        assert_eq!(line_glyph(PI), "│ ");
+        assert_eq!(line_glyph(0.0), "│ ");
+        // Normal straight up: the line r2 = const runs across.
+        assert_eq!(line_glyph(FRAC_PI_2), "── ");
+        // Normal at 45°: the line runs along (−1, 1), from the bottom right to the top left.
+        assert_eq!(line_glyph(FRAC_PI_4), "╲ ");
+        assert_eq!(line_glyph(-FRAC_PI_4), "╱ ");
     }
 }

@@ -252,7 +252,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
     let v = super::session(&m, session(&m));
     assert!(
-        text(&v.panel).iter().any(|l| l == "── the target line"),
+        text(&v.panel).iter().any(|l| l == "│ the target line"),
         "{:?}",
         text(&v.panel)
     );
