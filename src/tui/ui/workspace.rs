@@ -39,8 +39,13 @@ impl Widget for Drawn<'_> {
             centre: State::zeros(),
             half: State::new(H, H),
         };
-        for (at, glyph, style) in glyphs(self.view, self.theme) {
-            put(buf, inner, &bounds, at, glyph, style);
+        let mut placed: Vec<Placed> = glyphs(self.view, self.theme)
+            .into_iter()
+            .filter_map(|(at, glyph, style)| Some((cell_of(inner, &bounds, at)?, glyph, style)))
+            .collect();
+        make_room(&mut placed, inner);
+        for ((x, y), glyph, style) in placed {
+            buf[(x, y)].set_symbol(glyph).set_style(style);
         }
         if let Some(inset) = &self.view.inset {
             super::inset::draw(buf, inner, self.view, inset, self.theme);
@@ -66,6 +71,34 @@ pub(super) fn cell_of(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
     let dx = ((rel.x + b.half.x) * dots(inner.width, 2.0) / (2.0 * b.half.x)).round();
     let dy = ((b.half.y - rel.y) * dots(inner.height, 4.0) / (2.0 * b.half.y)).round();
     Some((inner.x + (dx as u16) / 2, inner.y + (dy as u16) / 4))
+}
+
+/// A glyph on its cell.
+type Placed = ((u16, u16), &'static str, Style);
+
+/// The legend promises both "● now" and "◆ its end": where the ideal path's end falls on the
+/// cell of a ● (the robot's end, the hand), the ◆ moves to the nearest free cell beside it
+/// rather than hide it or be hidden.
+fn make_room(placed: &mut [Placed], inner: Rect) {
+    for i in 0..placed.len() {
+        let (cell, glyph, _) = placed[i];
+        let covered = |p: &[Placed], c: (u16, u16)| p.iter().any(|q| q.0 == c && q.1 == "●");
+        if glyph != "◆" || !covered(placed, cell) {
+            continue;
+        }
+        let (x, y) = (i32::from(cell.0), i32::from(cell.1));
+        let free = [(x + 1, y), (x - 1, y), (x, y - 1), (x, y + 1)]
+            .into_iter()
+            .filter_map(|(cx, cy)| Some((u16::try_from(cx).ok()?, u16::try_from(cy).ok()?)))
+            .filter(|&(cx, cy)| {
+                (inner.left()..inner.right()).contains(&cx)
+                    && (inner.top()..inner.bottom()).contains(&cy)
+            })
+            .find(|&c| !placed.iter().any(|q| q.0 == c));
+        if let Some(c) = free {
+            placed[i].0 = c;
+        }
+    }
 }
 
 /// Writes a glyph on the cell of its point.
@@ -288,6 +321,51 @@ mod tests {
             assert_eq!(dots, vec![cell_of(area, &b, p).unwrap()], "{p:?}");
         }
         assert_eq!(cell_of(area, &b, State::new(71.0, 0.0)), None);
+    }
+
+    #[test]
+    fn the_ideal_end_never_hides_the_robots_end_nor_is_hidden_by_it() {
+        // Both paths end at the target: the robot's ● and the ideal ◆ on one cell.
+        let path = |ideal| Trace {
+            points: vec![
+                State::new(40.0, 30.0),
+                State::new(10.0, 5.0),
+                State::zeros(),
+            ],
+            shown: 3,
+            ideal,
+        };
+        let view = Workspace {
+            skill: SkillParams::S1,
+            polar: false,
+            pair: None,
+            ideal_arrow: None,
+            paths: vec![path(false), path(true)],
+            title: "",
+            inset: None,
+        };
+        let area = Rect::new(0, 0, 38, 18);
+        let mut buf = Buffer::empty(area);
+        Drawn {
+            view: &view,
+            theme: Theme { color: false },
+        }
+        .render(area, &mut buf);
+        let find = |glyph: &str| {
+            (0..area.height)
+                .flat_map(|y| (0..area.width).map(move |x| (x, y)))
+                .filter(|&c| buf[c].symbol() == glyph)
+                .collect::<Vec<_>>()
+        };
+        let (robot, ideal) = (find("●"), find("◆"));
+        assert_eq!(robot.len(), 1, "the robot's end shows: {robot:?}");
+        assert_eq!(ideal.len(), 1, "the ideal end shows: {ideal:?}");
+        let (r, i) = (robot[0], ideal[0]);
+        assert_eq!(
+            (r.0.abs_diff(i.0) + r.1.abs_diff(i.1)),
+            1,
+            "side by side: {r:?} {i:?}"
+        );
     }
 
     #[test]

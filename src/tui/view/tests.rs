@@ -304,9 +304,12 @@ fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
             "{p:?} in {inset:?}"
         );
     }
-    // The state is up and to the right of the target at the centre: the inset goes top left.
-    assert!(x.x > 0.0 && x.y > 0.0, "{x:?}");
-    assert_eq!(inset.corner, Corner::TopLeft);
+    // The hand at (6.25, 6.25), its move to the target at the centre. At 80×24 an inset fills
+    // x < 0 or x > 0 and |y| > 8.75 mm: none holds a mark, and the left ones keep a cell
+    // (3.9 mm across) from the hand. Of the box of biggest moves, [-43.75, 56.25]², the top left
+    // one would hide 47.5 + 43.75 = 91.25 mm of outline, the bottom left 35 + 43.75 = 78.75.
+    assert_eq!(x, State::new(6.25, 6.25));
+    assert_eq!(inset.corner, Corner::BottomLeft);
     let words = text(&v.panel).join(" ");
     assert!(
         words.contains(&format!("This move is {:.1} mm long (magnified", u.norm())),
