@@ -315,6 +315,7 @@ fn keys_that_mean_nothing_are_ignored() {
 
 #[test]
 fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
+    use rewardlab::tui::update::Screen;
     let dir = temp("ids");
     let mut ctx = context(&dir, Some(Group::Control));
     for bad in ["../etc", "a/b", "with space", "x.json"] {
@@ -337,6 +338,11 @@ fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
         .unwrap();
         assert!(run.screen.contains("not allowed"), "{bad}: {}", run.screen);
         assert!(run.model.session().is_none());
+        // What was typed stays, to be corrected rather than typed again.
+        let Screen::IdEntry { text, .. } = &run.model.screen else {
+            panic!("the ID screen")
+        };
+        assert_eq!(text, bad);
     }
     assert!(std::fs::read_dir(&dir).unwrap().all(|e| {
         let name = e.unwrap().file_name();

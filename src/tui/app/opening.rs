@@ -96,7 +96,7 @@ pub(super) fn open_or_offer(
         }
         Err(message) => {
             model.screen = Screen::IdEntry {
-                text: String::new(),
+                text: id,
                 error: Some(message.to_string()),
             };
         }

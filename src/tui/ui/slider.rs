@@ -73,15 +73,46 @@ impl Widget for Slider {
     }
 }
 
-/// Cells from the scale's bottom up to the value filled, the rest dotted.
+/// The track's share of the value filled from the scale's bottom, the rest dotted: none at the
+/// bottom of the scale, all of it at the top.
 fn bar(buf: &mut Buffer, track: Rect, scale: &SliderSpec, value: f64, fill: &str, style: Style) {
-    let upto = cell_of(track, scale, value);
+    let frac = ((value - scale.min) / (scale.max - scale.min)).clamp(0.0, 1.0);
+    let filled = (frac * f64::from(track.width)).round() as u16;
     for i in 0..track.width {
-        let (glyph, st) = if i <= upto {
+        let (glyph, st) = if i < filled {
             (fill, style)
         } else {
             (EMPTY, Style::new())
         };
         buf.set_string(track.x + i, track.y, glyph, st);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn filled_cells(value: f64) -> usize {
+        let scale = SliderSpec {
+            min: -100.0,
+            max: 0.0,
+            fine: 1.0,
+            coarse: 10.0,
+        };
+        let track = Rect::new(0, 0, 63, 1);
+        let mut buf = Buffer::empty(track);
+        bar(&mut buf, track, &scale, value, YOU_FILL, Style::new());
+        (0..63)
+            .filter(|&x| buf[(x, 0)].symbol() == YOU_FILL)
+            .count()
+    }
+
+    #[test]
+    fn the_bar_is_empty_at_the_worst_full_at_the_best_and_half_at_the_middle() {
+        assert_eq!(filled_cells(-100.0), 0);
+        assert_eq!(filled_cells(0.0), 63);
+        // 63 × 0.5 = 31.5, rounded to 32; one step up from the bottom shows: 0.63 → 1.
+        assert_eq!(filled_cells(-50.0), 32);
+        assert_eq!(filled_cells(-99.0), 1);
     }
 }
