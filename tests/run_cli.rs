@@ -102,14 +102,10 @@ fn ids_that_could_escape_the_folder_are_refused() {
         assert!(stderr.contains("not allowed"), "{bad:?}: {stderr}");
     }
     assert!(!dir.join("escape.json").exists());
-    let files: Vec<_> = std::fs::read_dir(dir.join("sessions")).unwrap().collect();
-    assert!(files.iter().all(|f| {
-        !f.as_ref()
-            .unwrap()
-            .file_name()
-            .to_string_lossy()
-            .ends_with(".json")
-    }));
+    assert!(
+        !dir.join("sessions").exists(),
+        "a refused ID leaves no sessions folder"
+    );
 }
 
 #[test]

@@ -73,8 +73,23 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
                 .map_err(|e| anyhow::anyhow!("list of IDs {}: {e}", path.display()))
         })
         .transpose()?;
+    // What the command line alone refuses is refused before the sessions folder is made: a bad
+    // ID or terminal leaves nothing behind. (An ID refused by the study's rules, not on its
+    // list, say, is refused once the folder is open, and its audit log says so.)
+    if let Some(id) = &args.participant {
+        rewardlab::study::store::validate_id(id)?;
+    }
+    let env = |k: &str| std::env::var(k).ok();
+    if !args.headless
+        && let Some(why) = rewardlab::tui::terminal_caps::refusal(env("TERM").as_deref())
+    {
+        bail!("{why}");
+    }
+    let made_folder = !args.sessions.exists();
     let store = Store::open(&args.sessions)?;
-    let robot = make_robot(&args.robot, &args.calibration)?;
+    let robot = make_robot(&args.robot, &args.calibration).inspect_err(|_| {
+        remove_if_empty(made_folder, &args.sessions);
+    })?;
     let events: Box<dyn Events> = match &args.keys {
         Some(path) => {
             let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
@@ -107,14 +122,10 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         origin: origin(),
     };
     let mut ctx = Context::new(store, options, robot, stop);
-    let env = |k: &str| std::env::var(k).ok();
     let color = if args.headless {
         // No terminal to ask: colour unless NO_COLOR (key scripts check both themes).
         env("NO_COLOR").is_none_or(|v| v.is_empty())
     } else {
-        if let Some(why) = rewardlab::tui::terminal_caps::refusal(env("TERM").as_deref()) {
-            bail!("{why}");
-        }
         rewardlab::tui::terminal_caps::colour(
             env("TERM").as_deref(),
             env("COLORTERM").as_deref(),
@@ -131,8 +142,11 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     );
     let mut events = events;
     let exit = if args.headless {
-        if let Some(id) = &args.participant {
-            app::open_given(&mut ctx, id, &mut model)?;
+        if let Some(id) = &args.participant
+            && let Err(e) = app::open_given(&mut ctx, id, &mut model)
+        {
+            remove_if_empty(made_folder, &args.sessions);
+            return Err(e.into());
         }
         let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
         app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?
@@ -142,7 +156,8 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
             &mut ctx,
             &mut model,
             args.participant.as_deref(),
-        )?
+        )
+        .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?
     };
     report(&ctx, &model, &exit, !args.headless);
     Ok(if ctx.save_error.is_some() {
@@ -150,6 +165,15 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     } else {
         Status::Done
     })
+}
+
+/// Removes the sessions folder this run made, if nothing is in it: a run refused before any
+/// session (no terminal, a refused ID) leaves no empty folder behind. A folder with anything in
+/// it (an audit log line, another run's record) stays.
+fn remove_if_empty(made: bool, folder: &std::path::Path) {
+    if made {
+        let _ = std::fs::remove_dir(folder);
+    }
 }
 
 /// Who runs this program, for the audit log: the account and remote address sshd set (sshd sets
