@@ -254,3 +254,17 @@ fn the_readme_shows_the_rating_and_feedback_screens_as_they_are() {
         );
     }
 }
+
+#[test]
+fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
+    let mut m = model(Protocol::default_protocol(), Group::Control, true);
+    m.input(rewardlab::study::Input::Confirm, 1);
+    m.input(rewardlab::study::Input::Confirm, 2);
+    m.color = false;
+    let mut terminal = Terminal::new(TestBackend::new(120, 40)).unwrap();
+    app::draw(&mut terminal, &mut m).unwrap();
+    let screen = dump(terminal.backend().buffer());
+    // The dots are 3.5 mm apart at this size, and the panel says so.
+    assert!(screen.contains("their dots 3.5 mm"), "{screen}");
+    insta::assert_snapshot!("rating_p1_120x40_mono", screen);
+}

@@ -69,7 +69,10 @@ fn a_dumb_terminal_is_refused_before_any_record() {
         err.contains("TERM=dumb") && err.contains("xterm-256color"),
         "{err}"
     );
-    assert!(!sessions.exists(), "no sessions folder is made for a refused run");
+    assert!(
+        !sessions.exists(),
+        "no sessions folder is made for a refused run"
+    );
 }
 
 #[test]
@@ -89,7 +92,10 @@ fn no_terminal_at_all_is_told_to_connect_with_ssh_t() {
         err.contains("ssh -t") && err.contains("80×24") && err.contains("UTF-8"),
         "{err}"
     );
-    assert!(!dir.path().join("s").exists(), "no sessions folder is left behind");
+    assert!(
+        !dir.path().join("s").exists(),
+        "no sessions folder is left behind"
+    );
 }
 
 /// The resident memory of a process, kB.

@@ -36,6 +36,22 @@ pub fn fits(area: Rect) -> bool {
     area.width >= MIN_WIDTH && area.height >= MIN_HEIGHT
 }
 
+/// The spacing of the grid's dots, mm: 7 mm, halved while that would leave more than four
+/// Braille dots between them on the workspace drawn in `area` (at 120×40 a 7 mm grid is a
+/// scatter of lone dots, not lines). The grid's lines stay 35 mm apart.
+pub fn grid_dot_mm(area: Rect) -> f64 {
+    let canvas = areas(area).canvas;
+    // Inside the frame: two dots across and four down per cell, over 140 mm.
+    let dots = f64::from(canvas.width.saturating_sub(2) * 2)
+        .max(f64::from(canvas.height.saturating_sub(2) * 4));
+    let per_mm = dots / (2.0 * crate::math::WORKSPACE_HALF);
+    let mut spacing = 7.0;
+    while spacing * per_mm > 4.0 && spacing > 0.5 {
+        spacing /= 2.0;
+    }
+    spacing
+}
+
 /// The session screen's parts in `area` (at least 80×24).
 pub fn areas(area: Rect) -> Areas {
     let row = |y: u16, h: u16| Rect::new(area.x, y, area.width, h);
@@ -108,4 +124,20 @@ pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::math::State
     let fx = (f64::from(col - inner.x) + 0.5) / f64::from(inner.width);
     let fy = (f64::from(row - inner.y) + 0.5) / f64::from(inner.height);
     Some(crate::math::State::new(-h + 2.0 * h * fx, h - 2.0 * h * fy))
+}
+
+#[cfg(test)]
+mod grid_tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_keeps_its_dots_a_few_braille_dots_apart_at_any_size() {
+        // 80×24: a canvas of 38×18 cells, 36×16 inside: 72 dots across 140 mm, 3.6 per 7 mm.
+        assert_eq!(grid_dot_mm(Rect::new(0, 0, 80, 24)), 7.0);
+        // 120×40: 70×34 cells, 68×32 inside: 136 dots across, 6.8 per 7 mm, 3.4 per 3.5 mm.
+        assert_eq!(grid_dot_mm(Rect::new(0, 0, 120, 40)), 3.5);
+        // 400×200 (the bound): 240×194 cells, 238×192 inside: 768 dots down 140 mm, 4.8 per
+        // 0.875 mm, 2.4 per 0.4375 mm.
+        assert_eq!(grid_dot_mm(Rect::new(0, 0, 400, 200)), 0.4375);
+    }
 }

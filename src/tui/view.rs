@@ -90,6 +90,8 @@ pub struct Workspace {
     pub title: &'static str,
     /// A magnified view round the state, when the move is too short to read at full scale.
     pub inset: Option<Inset>,
+    /// The spacing of the grid's dots, mm ([`layout::grid_dot_mm`]).
+    pub grid_dot_mm: f64,
 }
 
 /// The inset's width over its height, in mm (16 cells across, 5 down).
@@ -167,12 +169,13 @@ pub fn session(m: &Model, s: &Session) -> SessionView {
         header: header(s),
         panel: panel::rows(
             s,
-            panel::Run {
+            panel::Shown {
                 drawing: m.animating(),
                 live: m.live_robot,
                 halted_for_window: m.halted_for_window,
+                magnified,
+                grid_dot_mm: workspace.grid_dot_mm,
             },
-            magnified,
         ),
         workspace,
         answer: answer(s),
@@ -248,6 +251,9 @@ fn workspace(m: &Model, s: &Session) -> Workspace {
         paths: Vec::new(),
         title: " workspace ",
         inset: None,
+        grid_dot_mm: crate::tui::layout::grid_dot_mm(ratatui::layout::Rect::new(
+            0, 0, m.size.0, m.size.1,
+        )),
     };
     match stage {
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {

@@ -133,10 +133,13 @@ fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
     // A dotted grid: light enough not to compete with the pair drawn over it.
     let grid = t.canvas(Color::DarkGray);
     let mut dots: Vec<(f64, f64)> = Vec::new();
-    let ticks = (0..=20).map(|k| -H + 7.0 * f64::from(k));
+    let step = v.grid_dot_mm;
+    let count = (2.0 * H / step).round() as u32;
+    let ticks = (0..=count).map(|k| -H + step * f64::from(k));
     if v.polar {
         for r in [35.0, 70.0] {
-            let n = (r * 0.6) as u32;
+            // Denser round the circle as the lines' dots are (0.6 a mm at 7 mm).
+            let n = (r * 0.6 * 7.0 / step) as u32;
             dots.extend((0..n).map(|k| {
                 let a = std::f64::consts::TAU * f64::from(k) / f64::from(n);
                 (r * a.cos(), r * a.sin())
@@ -343,6 +346,7 @@ mod tests {
             paths: vec![path(false), path(true)],
             title: "",
             inset: None,
+            grid_dot_mm: 7.0,
         };
         let area = Rect::new(0, 0, 38, 18);
         let mut buf = Buffer::empty(area);
@@ -379,6 +383,7 @@ mod tests {
             paths: Vec::new(),
             title: "",
             inset: None,
+            grid_dot_mm: 7.0,
         };
         let area = Rect::new(0, 0, 34, 16);
         let b = Bounds {

@@ -6,32 +6,34 @@ use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage};
 
-/// The robot's run as the panel tells it.
+/// What the screen shows beside the panel, which its words describe.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Run {
-    /// The path is still being drawn.
+pub(super) struct Shown {
+    /// The robot's path is still being drawn.
     pub drawing: bool,
     /// A real arm is moving it.
     pub live: bool,
     /// The arm was halted because the window became too small to watch it.
     pub halted_for_window: bool,
+    /// The move is magnified in an inset.
+    pub magnified: bool,
+    /// The spacing of the grid's dots, mm.
+    pub grid_dot_mm: f64,
 }
 
 /// The panel's rows for the session's current stage.
-pub(super) fn rows(s: &Session, run: Run, magnified: bool) -> Vec<Row> {
+pub(super) fn rows(s: &Session, shown: Shown) -> Vec<Row> {
     let mut p = Rows::default();
     match s.stage() {
         Stage::Welcome => welcome(&mut p, s),
         Stage::Instructions { phase } => instructions(&mut p, s, phase),
-        Stage::Rating { phase, .. } if s.demonstrating(phase) => {
-            show_move(&mut p, s, phase, magnified)
-        }
-        Stage::Rating { phase, .. } => rate_move(&mut p, s, phase, magnified),
+        Stage::Rating { phase, .. } if s.demonstrating(phase) => show_move(&mut p, s, phase, shown),
+        Stage::Rating { phase, .. } => rate_move(&mut p, s, phase, shown),
         Stage::Feedback { phase, pair } if s.demonstrating(phase) => {
             move_feedback(&mut p, s, phase, pair)
         }
         Stage::Feedback { phase, pair } => reward_feedback(&mut p, s, phase, pair),
-        Stage::Learnt { phase } => learnt(&mut p, s, phase, run),
+        Stage::Learnt { phase } => learnt(&mut p, s, phase, shown),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
             p.line(Role::Strong, "Thank you!");
@@ -123,8 +125,10 @@ fn ideal_mark(teach: TeachMode) -> (&'static str, String) {
     }
 }
 
-/// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots every 7 mm).
-const GRID_WORDS: &str = "Grid lines are 35 mm apart, their dots 7 mm.";
+/// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots `dot_mm` apart).
+fn grid_words(dot_mm: f64) -> String {
+    format!("Grid lines are 35 mm apart, their dots {dot_mm} mm.")
+}
 
 /// The move's length in words; a short one is also shown magnified in a corner.
 fn move_length(u: crate::math::Action, magnified: bool) -> String {
@@ -168,12 +172,13 @@ fn line_glyph(alpha: f64) -> &'static str {
     }
 }
 
-fn show_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
+fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     p.heading("Where should the hand move?");
     legend(p, s, phase, "━▶ ", "the move you show");
     p.para(format!(
-        "{} {GRID_WORDS}",
-        move_length(s.arrow(), magnified)
+        "{} {}",
+        move_length(s.arrow(), shown.magnified),
+        grid_words(shown.grid_dot_mm)
     ));
     p.para("Set the arrow to the move the robot should make from here, then press Enter.");
     let rec = &s.record().phases[phase];
@@ -185,12 +190,16 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
     }
 }
 
-fn rate_move(p: &mut Rows, s: &Session, phase: usize, magnified: bool) {
+fn rate_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     p.heading("How good is this move?");
     legend(p, s, phase, "→ ", "the move it makes");
     if let Stage::Rating { pair, .. } = s.stage() {
         let (_, u) = s.protocol().phases[phase].pairs[pair];
-        p.para(format!("{} {GRID_WORDS}", move_length(u, magnified)));
+        p.para(format!(
+            "{} {}",
+            move_length(u, shown.magnified),
+            grid_words(shown.grid_dot_mm)
+        ));
     }
     p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
     let rec = &s.record().phases[phase];
@@ -253,7 +262,7 @@ fn ideal_shown(ideal: f64) -> String {
     format!("{ideal:.1}")
 }
 
-fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Run) {
+fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
     let (running, live) = (run_view.drawing, run_view.live);
     let rec = &s.record().phases[phase];
     let result = rec.result.as_ref();
