@@ -4,7 +4,7 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
-use ratatui::style::Style;
+use ratatui::style::{Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::widgets::canvas::{Canvas, Context, Line, Points, Rectangle};
 use ratatui::widgets::{Block, Widget};
@@ -35,6 +35,9 @@ impl Widget for Drawn<'_> {
             .y_bounds([-H, H])
             .paint(|ctx| paint(self.view, self.theme, ctx))
             .render(area, buf);
+        if !self.theme.color {
+            emphasise(buf, inner, self.view, self.theme);
+        }
         let bounds = Bounds {
             centre: State::zeros(),
             half: State::new(H, H),
@@ -45,7 +48,13 @@ impl Widget for Drawn<'_> {
             .collect();
         make_room(&mut placed, inner);
         for ((x, y), glyph, style) in placed {
-            buf[(x, y)].set_symbol(glyph).set_style(style);
+            let cell = &mut buf[(x, y)];
+            // A glyph is a mark, never the grid under it: bold without colour (see `emphasise`).
+            cell.modifier.remove(Modifier::DIM);
+            cell.set_symbol(glyph).set_style(style);
+            if !self.theme.color {
+                cell.modifier.insert(Modifier::BOLD);
+            }
         }
         if let Some(inset) = &self.view.inset {
             super::inset::draw(buf, inner, self.view, inset, self.theme);
@@ -71,6 +80,37 @@ pub(super) fn cell_of(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
     let dx = ((rel.x + b.half.x) * dots(inner.width, 2.0) / (2.0 * b.half.x)).round();
     let dy = ((b.half.y - rel.y) * dots(inner.height, 4.0) / (2.0 * b.half.y)).round();
     Some((inner.x + (dx as u16) / 2, inner.y + (dy as u16) / 4))
+}
+
+/// Without colour, intensity tells the drawing's parts apart: the grid's cells dim, the cells of
+/// the target line, the paths, the box and the arrows bold, so the move and the state stand out.
+fn emphasise(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
+    let cells = |paint: &dyn Fn(&mut Context)| {
+        let mut scratch = Buffer::empty(inner);
+        Canvas::default()
+            .marker(Marker::Braille)
+            .x_bounds([-H, H])
+            .y_bounds([-H, H])
+            .paint(|ctx| paint(ctx))
+            .render(inner, &mut scratch);
+        let mut filled = std::collections::HashSet::new();
+        for y in inner.top()..inner.bottom() {
+            for x in inner.left()..inner.right() {
+                let s = scratch[(x, y)].symbol();
+                if s != " " && s != "\u{2800}" {
+                    filled.insert((x, y));
+                }
+            }
+        }
+        filled
+    };
+    let marks = cells(&|ctx| paint_marks(v, t, ctx));
+    for c in cells(&|ctx| paint_grid(v, t, ctx)).difference(&marks) {
+        buf[*c].modifier.insert(Modifier::DIM);
+    }
+    for c in marks {
+        buf[c].modifier.insert(Modifier::BOLD);
+    }
 }
 
 /// A glyph on its cell.
@@ -130,6 +170,13 @@ pub(super) fn glyphs(v: &Workspace, t: Theme) -> Vec<(State, &'static str, Style
 }
 
 fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
+    paint_grid(v, t, ctx);
+    ctx.layer();
+    paint_marks(v, t, ctx);
+}
+
+/// The grid: dotted lines 35 mm apart (or the polar rings and rays).
+fn paint_grid(v: &Workspace, t: Theme, ctx: &mut Context) {
     // A dotted grid: light enough not to compete with the pair drawn over it.
     let grid = t.canvas(Color::DarkGray);
     let mut dots: Vec<(f64, f64)> = Vec::new();
@@ -156,7 +203,10 @@ fn paint(v: &Workspace, t: Theme, ctx: &mut Context) {
         }
     }
     ctx.draw(&Points::new(&dots, grid));
-    ctx.layer();
+}
+
+/// Everything drawn over the grid: the target line, the paths, the box and the arrows.
+fn paint_marks(v: &Workspace, t: Theme, ctx: &mut Context) {
     draw_target(v, t, ctx);
     for p in &v.paths {
         let shown = p.shown.min(p.points.len());
@@ -370,6 +420,43 @@ mod tests {
             1,
             "side by side: {r:?} {i:?}"
         );
+    }
+
+    #[test]
+    fn without_colour_the_grid_is_dim_and_the_move_and_the_hand_bold() {
+        let view = Workspace {
+            skill: SkillParams::S1,
+            polar: false,
+            pair: Some((State::new(35.0, 35.0), State::new(-20.0, -20.0))),
+            ideal_arrow: None,
+            paths: Vec::new(),
+            title: "",
+            inset: None,
+            grid_dot_mm: 7.0,
+        };
+        let area = Rect::new(0, 0, 38, 18);
+        let mut buf = Buffer::empty(area);
+        Drawn {
+            view: &view,
+            theme: Theme { color: false },
+        }
+        .render(area, &mut buf);
+        let inner = Rect::new(1, 1, 36, 16);
+        let b = Bounds {
+            centre: State::zeros(),
+            half: State::new(H, H),
+        };
+        let at = |p: [f64; 2]| buf[cell_of(inner, &b, State::from(p)).unwrap()].clone();
+        // A grid dot far from everything else: (-63, -35), on the line r2 = -35.
+        let grid = at([-63.0, -35.0]);
+        assert!(grid.modifier.contains(Modifier::DIM), "{grid:?}");
+        assert!(!grid.modifier.contains(Modifier::BOLD), "{grid:?}");
+        // The arrow's middle, (25, 25), and the hand's ● at (35, 35).
+        let arrow = at([25.0, 25.0]);
+        assert!(arrow.modifier.contains(Modifier::BOLD), "{arrow:?}");
+        let hand = at([35.0, 35.0]);
+        assert_eq!(hand.symbol(), "●");
+        assert!(hand.modifier.contains(Modifier::BOLD) && !hand.modifier.contains(Modifier::DIM));
     }
 
     #[test]
