@@ -268,3 +268,73 @@ fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
     assert!(screen.contains("their dots 3.5 mm"), "{screen}");
     insta::assert_snapshot!("rating_p1_120x40_mono", screen);
 }
+
+/// The frame of `m` at 80×24 in ASCII, after asserting that every cell is ASCII.
+fn ascii_frame(m: &mut Model) -> String {
+    m.ascii = true;
+    let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
+    app::draw(&mut terminal, m).unwrap();
+    let buf = terminal.backend().buffer();
+    for (i, cell) in buf.content.iter().enumerate() {
+        assert!(cell.symbol().is_ascii(), "cell {i}: {:?}", cell.symbol());
+    }
+    dump(buf)
+}
+
+#[test]
+fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_marks() {
+    for guided in [false, true] {
+        let group = if guided {
+            Group::Target
+        } else {
+            Group::Control
+        };
+        let mut m = default_model(group);
+        m.color = false;
+        // Every stage of the whole study, drawn: nothing outside ASCII, ever.
+        for t in 1..2_000 {
+            ascii_frame(&mut m);
+            let stage = session(&m).stage();
+            if stage == Stage::Done {
+                break;
+            }
+            walk(&mut m, |s| s != stage);
+            let _ = t;
+        }
+    }
+    let mut m = default_model(Group::Target);
+    m.color = false;
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+    let p1 = ascii_frame(&mut m);
+    insta::assert_snapshot!("ascii_rating_p1", p1);
+    // The legend's glyphs are the marks' characters: the box `#`, the target `+`, the hand `@`.
+    for legend in [
+        "@ where the hand is",
+        "> the move it makes",
+        "# the biggest moves allowed",
+    ] {
+        assert!(p1.contains(legend), "{legend}: {p1}");
+    }
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
+    let p2 = ascii_frame(&mut m);
+    assert!(p2.contains("| the target line"), "{p2}");
+    insta::assert_snapshot!("ascii_rating_p2_line", p2);
+    walk(&mut m, |s| matches!(s, Stage::Feedback { phase: 2, .. }));
+    insta::assert_snapshot!("ascii_feedback_guided", ascii_frame(&mut m));
+    walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
+    robot_done(&mut m, RobotOutcome::Completed, 100);
+    let run = ascii_frame(&mut m);
+    assert!(
+        run.contains("** the robot's path") && run.contains(":: the ideal path"),
+        "{run}"
+    );
+    insta::assert_snapshot!("ascii_robot_run", run);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 3, .. }));
+    m.overlay = Some(Overlay::Help);
+    let help = ascii_frame(&mut m);
+    assert!(
+        help.contains("Left / Right") || help.contains("Left/Right"),
+        "{help}"
+    );
+    insta::assert_snapshot!("ascii_help", help);
+}

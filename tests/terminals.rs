@@ -329,3 +329,22 @@ fn a_key_script_drawn_on_a_terminal_that_answers_no_queries_gives_the_headless_r
         "the terminal was asked for its cursor"
     );
 }
+
+#[test]
+fn a_vt100_is_sent_nothing_but_ascii_unless_unicode_is_asked_for() {
+    use std::io::Write as _;
+    for (args, ascii) in [("", true), (" --unicode", false)] {
+        let dir = tempfile::tempdir().unwrap();
+        let sessions = dir.path().join("s");
+        let run = format!("--participant V1 --group control{args}");
+        let mut pty = run_on_pty(&run, &sessions, "vt100", (80, 24));
+        pty.wait_text("Press Enter to begin.");
+        pty.master.write_all(b"\r").unwrap();
+        pty.wait_text("P1 ");
+        pty.master.write_all(b"\r").unwrap();
+        pty.wait_text("How good");
+        pty.wait_screen("the slider", |p| reward_on_screen(p) == Some(-50));
+        assert_eq!(pty.seen.is_ascii(), ascii, "{args:?}");
+        end(pty, &sessions);
+    }
+}

@@ -53,6 +53,14 @@ pub(crate) struct RunArgs {
     /// Draw nothing: render into memory, finish animations at once, exit when the script ends.
     #[arg(long, requires = "keys")]
     pub(crate) headless: bool,
+    /// Draw the screen in ASCII only (no Braille, no box drawing); chosen by itself on a VT100
+    /// or the Linux console (TERM=vt100, vt220, linux).
+    #[arg(long, conflicts_with = "unicode")]
+    pub(crate) ascii: bool,
+    /// Draw the screen in Unicode even where TERM suggests ASCII (a Linux console with a full
+    /// font).
+    #[arg(long)]
+    pub(crate) unicode: bool,
     /// Accept only the participant IDs in this file (one a line, as `rewardlab enroll` writes).
     #[arg(long, value_name = "FILE")]
     pub(crate) enrolled: Option<PathBuf>,
@@ -140,6 +148,10 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         color,
         args.headless,
     );
+    model.ascii = args.ascii
+        || (!args.unicode
+            && !args.headless
+            && rewardlab::tui::terminal_caps::ascii_only(env("TERM").as_deref()));
     let mut events = events;
     let exit = if args.headless {
         if let Some(id) = &args.participant

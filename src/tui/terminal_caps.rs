@@ -37,9 +37,48 @@ pub fn colour(term: Option<&str>, colorterm: Option<&str>, no_color: Option<&str
         || colorterm.is_some_and(|c| matches!(c, "truecolor" | "24bit"))
 }
 
+/// Whether the terminal shows ASCII only, by its `TERM`: the DEC terminals and their
+/// emulations (`vt100`, `vt220`, …), `ansi`, and the Linux console (`linux`), whose fonts carry
+/// no Braille and often no box drawing. Everything else is taken to show Unicode (UTF-8).
+pub fn ascii_only(term: Option<&str>) -> bool {
+    let t = term.unwrap_or("").trim();
+    let family = t.split('-').next().unwrap_or("");
+    let dec = family.len() > 2
+        && family.starts_with("vt")
+        && family[2..].chars().all(|c| c.is_ascii_digit());
+    dec || matches!(family, "ansi" | "linux" | "pcansi")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_vt100_or_the_linux_console_gets_ascii_and_an_emulator_unicode() {
+        for t in [
+            "vt100",
+            "vt220",
+            "vt102-am",
+            "linux",
+            "linux-16color",
+            "ansi",
+        ] {
+            assert!(ascii_only(Some(t)), "{t}");
+        }
+        for t in [
+            "xterm-256color",
+            "xterm",
+            "screen-256color",
+            "tmux-256color",
+            "vte",
+        ] {
+            assert!(!ascii_only(Some(t)), "{t}");
+        }
+        assert!(
+            !ascii_only(None),
+            "an unset TERM is not a reason to give up Unicode"
+        );
+    }
 
     #[test]
     fn a_terminal_that_cannot_place_the_cursor_is_refused_with_what_to_do() {

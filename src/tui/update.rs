@@ -70,6 +70,8 @@ pub struct Model {
     pub instant: bool,
     /// Colour allowed (not under `NO_COLOR`).
     pub color: bool,
+    /// The terminal shows ASCII only (`--ascii`, or a VT100 or the Linux console).
+    pub ascii: bool,
     /// A one-line notice for the participant.
     pub notice: Option<String>,
     /// The terminal's size at the last draw (for mapping mouse clicks).
@@ -107,6 +109,7 @@ impl Model {
             halted_for_window: false,
             instant,
             color,
+            ascii: false,
             notice: None,
             size: (80, 24),
         }

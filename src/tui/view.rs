@@ -285,6 +285,24 @@ fn workspace(m: &Model, s: &Session) -> Workspace {
     view
 }
 
+/// The legend's mark for a target line whose normal points at `alpha` (radians): drawn as the
+/// line runs on the screen, up and down (│), across (──), or slanting (╱ ╲).
+pub fn line_glyph(alpha: f64) -> &'static str {
+    // The line runs along (−sin α, cos α); the screen's y points up, as the workspace's.
+    let (dx, dy) = (-alpha.sin(), alpha.cos());
+    // Within 22.5° of upright or of level it is drawn as such.
+    let slant = std::f64::consts::FRAC_PI_8.tan();
+    if dx.abs() <= slant * dy.abs() {
+        "│ "
+    } else if dy.abs() <= slant * dx.abs() {
+        "── "
+    } else if dx * dy > 0.0 {
+        "╱ "
+    } else {
+        "╲ "
+    }
+}
+
 /// The inset a short move needs: centred on the state, tall enough for every arrow drawn from
 /// it, in the first corner (top left, top right, bottom left, bottom right) that covers none
 /// of the state, the arrowheads and the target.

@@ -1,6 +1,7 @@
 //! Drawing only: each screen and region from what `view` decided and the model holds; nothing
 //! here decides what to show.
 
+pub mod ascii;
 mod inset;
 pub mod panel;
 pub mod slider;
@@ -23,13 +24,22 @@ use theme::Theme;
 /// Draws the model.
 pub fn render(m: &Model, frame: &mut Frame) {
     let area = frame.area();
-    let theme = Theme { color: m.color };
+    let theme = Theme {
+        color: m.color,
+        ascii: m.ascii,
+    };
     if !fits(area) {
         let msg = format!(
             "This window is too small ({}×{}). Please make it at least {MIN_WIDTH}×{MIN_HEIGHT}: the session waits here as it was, and no key does anything until then (Ctrl+C quits at once; your answers are saved).",
             area.width, area.height
         );
-        frame.render_widget(Paragraph::new(msg).wrap(Wrap { trim: true }), area);
+        frame.render_widget(
+            Paragraph::new(theme.words(&msg).into_owned()).wrap(Wrap { trim: true }),
+            area,
+        );
+        if m.ascii {
+            ascii::frame(frame.buffer_mut());
+        }
         return;
     }
     match &m.screen {
@@ -47,6 +57,9 @@ pub fn render(m: &Model, frame: &mut Frame) {
         Some(Overlay::SaveFailed(why)) => save_failed(frame, theme, why),
         Some(Overlay::TakeOver(id)) => take_over_question(frame, theme, id),
         None => {}
+    }
+    if m.ascii {
+        ascii::frame(frame.buffer_mut());
     }
 }
 
@@ -76,7 +89,10 @@ fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
 fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     let a = areas(frame.area());
     let v = view::session(m, s);
-    frame.render_widget(Line::styled(v.header, t.strong()), a.header);
+    frame.render_widget(
+        Line::styled(t.words(&v.header).into_owned(), t.strong()),
+        a.header,
+    );
     frame.render_widget(
         workspace::Drawn {
             view: &v.workspace,
@@ -87,9 +103,14 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     panel::draw(frame, a.panel, &v.panel, t);
     answer(frame, a.slider, v.answer, t);
     if let Some(n) = v.notice {
-        frame.render_widget(Line::styled(n, t.you()), a.status);
+        frame.render_widget(Line::styled(t.words(&n).into_owned(), t.you()), a.status);
     }
-    frame.render_widget(Line::styled(v.keys, t.dim()), a.keys);
+    let keys = if t.ascii {
+        ascii::keys(&v.keys)
+    } else {
+        v.keys.as_str().into()
+    };
+    frame.render_widget(Line::styled(keys.into_owned(), t.dim()), a.keys);
 }
 
 /// The answer's line: the slider, or the demonstrated move written out.
@@ -119,6 +140,7 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
                 ),
                 t.you(),
             )];
+            let words = |s: &'static str| t.words(s).into_owned();
             if let Some(ideal) = ideal {
                 lines.push(Line::styled(
                     format!(
@@ -129,7 +151,7 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
                 ));
             }
             lines.push(Line::styled(
-                "arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it",
+                words("arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it"),
                 t.dim(),
             ));
             frame.render_widget(Paragraph::new(lines), area);
@@ -141,7 +163,8 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
 fn help(frame: &mut Frame, t: Theme, situation: Situation) {
     let mut lines = vec![Line::styled("Keys", t.strong()), Line::from("")];
     for h in hints::hints(situation) {
-        lines.push(Line::from(format!("{:<18} {}", h.keys, h.what)));
+        let line = format!("{:<18} {}", t.words(h.keys), h.what);
+        lines.push(Line::from(t.words(&line).into_owned()));
     }
     lines.push(Line::from(""));
     let pointer = match situation {

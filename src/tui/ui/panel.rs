@@ -15,7 +15,7 @@ pub fn draw(frame: &mut Frame, area: Rect, rows: &[Row], t: Theme) {
         .map(|row| {
             Line::from(
                 row.iter()
-                    .map(|p| Span::styled(p.text.clone(), t.style(p.role)))
+                    .map(|p| Span::styled(t.words(&p.text).into_owned(), t.style(p.role)))
                     .collect::<Vec<_>>(),
             )
         })

@@ -11,9 +11,19 @@ use crate::tui::view::Role;
 pub struct Theme {
     /// Whether colour is allowed.
     pub color: bool,
+    /// Whether the terminal shows ASCII only (no Braille, no box drawing): see `ui::ascii`.
+    pub ascii: bool,
 }
 
 impl Theme {
+    /// Text as this terminal can show it.
+    pub fn words(self, s: &str) -> std::borrow::Cow<'_, str> {
+        if self.ascii {
+            super::ascii::words(s)
+        } else {
+            std::borrow::Cow::Borrowed(s)
+        }
+    }
     fn fg(self, c: Color) -> Style {
         if self.color {
             Style::new().fg(c)

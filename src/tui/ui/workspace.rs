@@ -38,6 +38,9 @@ impl Widget for Drawn<'_> {
         if !self.theme.color {
             emphasise(buf, inner, self.view, self.theme);
         }
+        if self.theme.ascii {
+            ascii_marks(buf, inner, self.view, self.theme);
+        }
         let bounds = Bounds {
             centre: State::zeros(),
             half: State::new(H, H),
@@ -85,31 +88,63 @@ pub(super) fn cell_of(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
 /// Without colour, intensity tells the drawing's parts apart: the grid's cells dim, the cells of
 /// the target line, the paths, the box and the arrows bold, so the move and the state stand out.
 fn emphasise(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
-    let cells = |paint: &dyn Fn(&mut Context)| {
-        let mut scratch = Buffer::empty(inner);
-        Canvas::default()
-            .marker(Marker::Braille)
-            .x_bounds([-H, H])
-            .y_bounds([-H, H])
-            .paint(|ctx| paint(ctx))
-            .render(inner, &mut scratch);
-        let mut filled = std::collections::HashSet::new();
-        for y in inner.top()..inner.bottom() {
-            for x in inner.left()..inner.right() {
-                let s = scratch[(x, y)].symbol();
-                if s != " " && s != "\u{2800}" {
-                    filled.insert((x, y));
-                }
-            }
-        }
-        filled
-    };
-    let marks = cells(&|ctx| paint_marks(v, t, ctx));
-    for c in cells(&|ctx| paint_grid(v, t, ctx)).difference(&marks) {
+    let marks = cells(inner, &|ctx| paint_marks(v, t, ctx));
+    for c in cells(inner, &|ctx| paint_grid(v, t, ctx)).difference(&marks) {
         buf[*c].modifier.insert(Modifier::DIM);
     }
     for c in marks {
         buf[c].modifier.insert(Modifier::BOLD);
+    }
+}
+
+/// The cells of `inner` that `paint` draws on.
+fn cells(inner: Rect, paint: &dyn Fn(&mut Context)) -> std::collections::HashSet<(u16, u16)> {
+    let mut scratch = Buffer::empty(inner);
+    Canvas::default()
+        .marker(Marker::Braille)
+        .x_bounds([-H, H])
+        .y_bounds([-H, H])
+        .paint(|ctx| paint(ctx))
+        .render(inner, &mut scratch);
+    let mut filled = std::collections::HashSet::new();
+    for y in inner.top()..inner.bottom() {
+        for x in inner.left()..inner.right() {
+            let s = scratch[(x, y)].symbol();
+            if s != " " && s != "\u{2800}" {
+                filled.insert((x, y));
+            }
+        }
+    }
+    filled
+}
+
+/// Something that paints on the workspace's canvas.
+type Painter<'a> = dyn Fn(&mut Context) + 'a;
+
+/// In ASCII, each kind of mark is drawn with the character its legend shows (through
+/// [`super::ascii::cell`]): the grid `.`, the box of biggest moves `#` (□), the paths and the
+/// move `*` (━) or, the ideal ones, `:` (╍), the target line as it runs (`|`, `-`, `/`, `\`).
+/// Later kinds win a shared cell.
+fn ascii_marks(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
+    let line = match v.skill {
+        SkillParams::Line { alpha, .. } => crate::tui::view::line_glyph(alpha),
+        SkillParams::Point { .. } => " ",
+    };
+    let you = super::ascii::cell("━");
+    let ideal = super::ascii::cell("╍");
+    let kinds: [(&Painter, &str); 7] = [
+        (&|ctx| paint_grid(v, t, ctx), "."),
+        (&|ctx| paint_box(v, t, ctx), super::ascii::cell("□")),
+        (&|ctx| draw_target(v, t, ctx), super::ascii::cell(line)),
+        (&|ctx| paint_paths(v, t, ctx, true), ideal),
+        (&|ctx| paint_paths(v, t, ctx, false), you),
+        (&|ctx| paint_arrow(v, t, ctx, true), ideal),
+        (&|ctx| paint_arrow(v, t, ctx, false), you),
+    ];
+    for (paint, glyph) in kinds {
+        for c in cells(inner, paint) {
+            buf[c].set_symbol(glyph);
+        }
     }
 }
 
@@ -208,7 +243,17 @@ fn paint_grid(v: &Workspace, t: Theme, ctx: &mut Context) {
 /// Everything drawn over the grid: the target line, the paths, the box and the arrows.
 fn paint_marks(v: &Workspace, t: Theme, ctx: &mut Context) {
     draw_target(v, t, ctx);
-    for p in &v.paths {
+    paint_paths(v, t, ctx, true);
+    paint_paths(v, t, ctx, false);
+    paint_box(v, t, ctx);
+    ctx.layer();
+    paint_arrow(v, t, ctx, true);
+    paint_arrow(v, t, ctx, false);
+}
+
+/// The robot's paths (`ideal`: the ideal policy's, dotted).
+fn paint_paths(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
+    for p in v.paths.iter().filter(|p| p.ideal == ideal) {
         let shown = p.shown.min(p.points.len());
         for (k, w) in p.points[..shown].windows(2).enumerate() {
             // The ideal path dotted (every other segment): paths differ without colour too.
@@ -217,8 +262,11 @@ fn paint_marks(v: &Workspace, t: Theme, ctx: &mut Context) {
             }
         }
     }
-    if let Some((x, u)) = v.pair {
-        // The admissible actions: the square of side 2·50 around the state, cut at the walls.
+}
+
+/// The admissible actions: the square of side 2·50 around the state, cut at the walls.
+fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
+    if let Some((x, _)) = v.pair {
         let (lo, hi) = (x.add_scalar(-ACTION_LIMIT), x.add_scalar(ACTION_LIMIT));
         let (lo, hi) = (lo.map(|c| c.max(-H)), hi.map(|c| c.min(H)));
         ctx.draw(&Rectangle::new(
@@ -228,12 +276,17 @@ fn paint_marks(v: &Workspace, t: Theme, ctx: &mut Context) {
             hi.y - lo.y,
             t.canvas(Color::Red),
         ));
-        ctx.layer();
-        if let Some(ideal) = v.ideal_arrow {
-            // Every other stretch only, so that the two arrows differ without colour too.
-            dashed_arrow(ctx, x, x + ideal, t.canvas(Color::Blue));
-        }
-        arrow(ctx, x, x + u, t.canvas(Color::Red));
+    }
+}
+
+/// The move's arrow from the state (`ideal`: the ideal move's, dashed).
+fn paint_arrow(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
+    let Some((x, u)) = v.pair else { return };
+    match (ideal, v.ideal_arrow) {
+        // Every other stretch only, so that the two arrows differ without colour too.
+        (true, Some(a)) => dashed_arrow(ctx, x, x + a, t.canvas(Color::Blue)),
+        (true, None) => {}
+        (false, _) => arrow(ctx, x, x + u, t.canvas(Color::Red)),
     }
 }
 
@@ -402,7 +455,10 @@ mod tests {
         let mut buf = Buffer::empty(area);
         Drawn {
             view: &view,
-            theme: Theme { color: false },
+            theme: Theme {
+                color: false,
+                ascii: false,
+            },
         }
         .render(area, &mut buf);
         let find = |glyph: &str| {
@@ -438,7 +494,10 @@ mod tests {
         let mut buf = Buffer::empty(area);
         Drawn {
             view: &view,
-            theme: Theme { color: false },
+            theme: Theme {
+                color: false,
+                ascii: false,
+            },
         }
         .render(area, &mut buf);
         let inner = Rect::new(1, 1, 36, 16);
@@ -477,7 +536,10 @@ mod tests {
             centre: State::zeros(),
             half: State::new(H, H),
         };
-        let theme = Theme { color: true };
+        let theme = Theme {
+            color: true,
+            ascii: false,
+        };
         let cells = filled(area, &b, |ctx| draw_target(&view, theme, ctx));
         let columns: std::collections::BTreeSet<u16> = cells.iter().map(|c| c.0).collect();
         assert_eq!(columns.len(), 1, "one column, top to bottom: {cells:?}");

@@ -148,28 +148,10 @@ fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str
     match s.protocol().phases[phase].skill.params() {
         SkillParams::Point { .. } => p.marked(Role::Target, "+ ", "the target point"),
         SkillParams::Line { alpha, .. } => {
-            p.marked(Role::Target, line_glyph(alpha), "the target line")
+            p.marked(Role::Target, super::line_glyph(alpha), "the target line")
         }
     }
     p.blank();
-}
-
-/// The legend's mark for a target line whose normal points at `alpha` (radians): drawn as the
-/// line runs on the screen, up and down (│), across (──), or slanting (╱ ╲).
-fn line_glyph(alpha: f64) -> &'static str {
-    // The line runs along (−sin α, cos α); the screen's y points up, as the workspace's.
-    let (dx, dy) = (-alpha.sin(), alpha.cos());
-    // Within 22.5° of upright or of level it is drawn as such.
-    let slant = std::f64::consts::FRAC_PI_8.tan();
-    if dx.abs() <= slant * dy.abs() {
-        "│ "
-    } else if dy.abs() <= slant * dx.abs() {
-        "── "
-    } else if dx * dy > 0.0 {
-        "╱ "
-    } else {
-        "╲ "
-    }
 }
 
 fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
@@ -335,7 +317,7 @@ pub(super) fn verdict(given: f64, ideal: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::line_glyph;
+    use super::super::line_glyph;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
     #[test]
