@@ -15,6 +15,16 @@ fn typed(text: &str) -> String {
     format!("{} Enter", keys.join(" "))
 }
 
+/// The keys that type `text` after a refusal of `before`, which stays on the screen to be
+/// corrected: Backspace over it first.
+fn retyped(before: &str, text: &str) -> String {
+    format!(
+        "{} {}",
+        "Backspace ".repeat(before.chars().count()),
+        typed(text)
+    )
+}
+
 /// A headless run in `sessions` with `keys`, as the participant account over SSH.
 fn run(sessions: &std::path::Path, keys: &str, extra: &[&str]) -> std::process::Output {
     let dir = sessions.parent().unwrap();
@@ -48,8 +58,8 @@ fn refused_ids_and_opened_sessions_are_logged_with_who_and_where_from() {
     let keys = format!(
         "{} {} {}",
         typed("P02-ABCD-EFGH"),
-        typed("a.b"),
-        typed("p01-abcd-efgh")
+        retyped("P02-ABCD-EFGH", "a.b"),
+        retyped("a.b", "p01-abcd-efgh")
     );
     let out = run(&sessions, &keys, &["--enrolled", list.to_str().unwrap()]);
     assert!(

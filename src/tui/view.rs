@@ -108,7 +108,7 @@ pub struct Inset {
     pub centre: State,
     /// Half its height, mm (its width follows from its cells).
     pub half_height: f64,
-    /// Where it sits.
+    /// Where it sits when no place hides none of the marks (the drawing looks for one first).
     pub corner: Corner,
 }
 

@@ -98,7 +98,10 @@ fn emphasise(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
 }
 
 /// The cells of `inner` that `paint` draws on.
-fn cells(inner: Rect, paint: &dyn Fn(&mut Context)) -> std::collections::HashSet<(u16, u16)> {
+pub(super) fn cells(
+    inner: Rect,
+    paint: &dyn Fn(&mut Context),
+) -> std::collections::HashSet<(u16, u16)> {
     let mut scratch = Buffer::empty(inner);
     Canvas::default()
         .marker(Marker::Braille)
@@ -265,7 +268,7 @@ fn paint_paths(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
 }
 
 /// The admissible actions: the square of side 2·50 around the state, cut at the walls.
-fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
+pub(super) fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
     if let Some((x, _)) = v.pair {
         let (lo, hi) = (x.add_scalar(-ACTION_LIMIT), x.add_scalar(ACTION_LIMIT));
         let (lo, hi) = (lo.map(|c| c.max(-H)), hi.map(|c| c.min(H)));
@@ -280,7 +283,7 @@ fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
 }
 
 /// The move's arrow from the state (`ideal`: the ideal move's, dashed).
-fn paint_arrow(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
+pub(super) fn paint_arrow(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
     let Some((x, u)) = v.pair else { return };
     match (ideal, v.ideal_arrow) {
         // Every other stretch only, so that the two arrows differ without colour too.
