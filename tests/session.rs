@@ -577,27 +577,37 @@ impl rewardlab::tui::app::Events for Idle {
     }
 }
 
-#[test]
-fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
-    use ratatui::Terminal;
-    use ratatui::backend::TestBackend;
+/// Participant `id` opened on an 80×24 terminal (drawn, not headless), P1 answered, and its
+/// robot's run being drawn when the keys end.
+fn drawing_the_first_run(
+    ctx: &mut rewardlab::tui::app::Context,
+    id: &str,
+) -> (
+    rewardlab::tui::update::Model,
+    ratatui::Terminal<ratatui::backend::TestBackend>,
+) {
     use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::script;
-    let dir = temp("small-run");
-    let mut ctx = context(&dir, Some(Group::Control));
     ctx.arm.set_background(true);
-    // Drawn as on a terminal: the run is drawn step by step.
-    let mut model = common::opened(&mut ctx, "W4", false);
-    let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
+    let mut model = common::opened(ctx, id, false);
+    let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
     let keys = format!(
         "Enter {}",
         phase_keys(false, "Left")
             .trim_end()
             .trim_end_matches("Enter")
     );
-    let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
-    app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    let mut events = ScriptEvents::typed_ahead(rewardlab::tui::script::parse(&keys).unwrap());
+    app::run(&mut terminal, &mut events, ctx, &mut model).unwrap();
     assert!(model.animating(), "the run is being drawn");
+    (model, terminal)
+}
+
+#[test]
+fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
+    use rewardlab::tui::app;
+    let dir = temp("small-run");
+    let mut ctx = context(&dir, Some(Group::Control));
+    let (mut model, mut terminal) = drawing_the_first_run(&mut ctx, "W4");
     let shown = model.animation.as_ref().unwrap().shown;
     // The window shrinks to 60×20 at once, and time passes: nothing moves.
     terminal.backend_mut().resize(60, 20);
@@ -631,24 +641,12 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
 fn a_session_resumed_during_the_robots_run_draws_the_run_before_offering_to_go_on() {
     use ratatui::Terminal;
     use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::script;
     let dir = temp("resume-run");
     // The first sitting ends (killed) while the robot's run of P1 is drawn: the learner's
     // result is saved, the run is not.
     {
         let mut ctx = context(&dir, Some(Group::Control));
-        ctx.arm.set_background(true);
-        let mut model = common::opened(&mut ctx, "RR1", false);
-        let keys = format!(
-            "Enter {}",
-            phase_keys(false, "Left")
-                .trim_end()
-                .trim_end_matches("Enter")
-        );
-        let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
-        let mut terminal = Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
-        app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
-        assert!(model.animating());
+        drawing_the_first_run(&mut ctx, "RR1");
     }
     // Resumed on a terminal: the first frames show the run being drawn, and only its end offers
     // to go on.

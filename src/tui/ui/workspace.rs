@@ -432,6 +432,17 @@ mod tests {
         assert_eq!(cell_of(area, &b, State::new(71.0, 0.0)), None);
     }
 
+    /// `view` drawn without colour in `area`.
+    fn drawn_mono(view: &Workspace, area: Rect) -> Buffer {
+        let mut buf = Buffer::empty(area);
+        let theme = Theme {
+            color: false,
+            ascii: false,
+        };
+        Drawn { view, theme }.render(area, &mut buf);
+        buf
+    }
+
     #[test]
     fn the_ideal_end_never_hides_the_robots_end_nor_is_hidden_by_it() {
         // Both paths end at the target: the robot's ● and the ideal ◆ on one cell.
@@ -455,15 +466,7 @@ mod tests {
             grid_dot_mm: 7.0,
         };
         let area = Rect::new(0, 0, 38, 18);
-        let mut buf = Buffer::empty(area);
-        Drawn {
-            view: &view,
-            theme: Theme {
-                color: false,
-                ascii: false,
-            },
-        }
-        .render(area, &mut buf);
+        let buf = drawn_mono(&view, area);
         let find = |glyph: &str| {
             (0..area.height)
                 .flat_map(|y| (0..area.width).map(move |x| (x, y)))
@@ -494,15 +497,7 @@ mod tests {
             grid_dot_mm: 7.0,
         };
         let area = Rect::new(0, 0, 38, 18);
-        let mut buf = Buffer::empty(area);
-        Drawn {
-            view: &view,
-            theme: Theme {
-                color: false,
-                ascii: false,
-            },
-        }
-        .render(area, &mut buf);
+        let buf = drawn_mono(&view, area);
         let inner = Rect::new(1, 1, 36, 16);
         let b = Bounds {
             centre: State::zeros(),
