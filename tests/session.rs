@@ -669,3 +669,57 @@ fn a_session_resumed_during_the_robots_run_draws_the_run_before_offering_to_go_o
         "the run ends"
     );
 }
+
+/// A live robot whose driver panics on its first move.
+struct PanickingDriver;
+
+impl rewardlab::robot::Robot for PanickingDriver {
+    fn name(&self) -> String {
+        "uarm:/dev/test".into()
+    }
+    fn follow(
+        &mut self,
+        _waypoints: &[rewardlab::math::State],
+        progress: &mut dyn FnMut(usize) -> bool,
+    ) -> rewardlab::robot::Report {
+        progress(3);
+        panic!("a bug in the driver");
+    }
+    fn live(&self) -> bool {
+        true
+    }
+}
+
+#[test]
+fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
+    let dir = temp("panic");
+    let mut ctx = context(&dir, Some(Group::Control));
+    ctx.arm.replace(Box::new(PanickingDriver));
+    ctx.arm.set_background(true);
+    ctx.exit_when_done = false;
+    let keys = format!("Enter {}", phase_keys(false, "Left"));
+    let run = play(&mut ctx, Some("PD1"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("fault"), "{}", run.screen);
+    let record = run.record.unwrap();
+    let robot = record.phases[0]
+        .result
+        .as_ref()
+        .unwrap()
+        .robot
+        .clone()
+        .unwrap();
+    let RobotOutcome::Fault(why) = &robot.outcome else {
+        panic!("{:?}", robot.outcome)
+    };
+    assert!(
+        why.contains("internal error") && why.contains("a bug in the driver"),
+        "{why}"
+    );
+    assert_eq!(robot.reached, 3, "as far as it got");
+    assert_eq!(robot.robot, "uarm:/dev/test", "the arm's name, not sim");
+    // The loop drew on: the panic ended nothing, and the experimenter's choice is open.
+    assert_eq!(
+        run.model.overlay,
+        Some(rewardlab::tui::update::Overlay::RobotFault(why.clone()))
+    );
+}

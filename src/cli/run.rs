@@ -269,6 +269,11 @@ fn restore() {
 /// the terminal and reports the panic without ever panicking itself.
 fn quiet_panic_hook() {
     std::panic::set_hook(Box::new(|info| {
+        // Only the main thread's panic ends the program. Another thread's (the robot's
+        // driver) becomes a fault on the screen and in the record, and the screen stays.
+        if std::thread::current().name() != Some("main") {
+            return;
+        }
         restore();
         use std::io::Write as _;
         let _ = writeln!(io::stderr(), "rewardlab: internal error: {info}");

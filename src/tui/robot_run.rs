@@ -17,6 +17,42 @@ struct RobotJob {
     handle: std::thread::JoinHandle<(Box<dyn Robot>, Report)>,
     reached: Arc<AtomicUsize>,
     abort: Arc<AtomicBool>,
+    /// The robot's name, kept here: a driver that panics takes the robot down with its thread.
+    name: String,
+}
+
+/// In place of a robot whose driver panicked: it keeps the robot's name for the record and
+/// answers every run with a fault, so that the experimenter's choice after the fault (the
+/// simulated robot, or stopping) is the only way on.
+struct Lost {
+    name: String,
+}
+
+impl Robot for Lost {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+    fn follow(&mut self, _: &[State], _: &mut dyn FnMut(usize) -> bool) -> Report {
+        Report {
+            reached: 0,
+            outcome: Outcome::Fault(
+                "the robot's driver failed earlier in this session; go on with the simulated robot or stop the session".into(),
+            ),
+        }
+    }
+    fn live(&self) -> bool {
+        true
+    }
+}
+
+/// The words of a panic's payload.
+fn panic_words(payload: &(dyn std::any::Any + Send)) -> String {
+    let words = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "no message".into());
+    crate::text::printable(&words).chars().take(200).collect()
 }
 
 /// The robot the loop drives: idle here, or away in its thread while a run is under way.
@@ -119,17 +155,34 @@ impl Arm {
             Arc::clone(&reached),
             Arc::clone(&self.stop),
         );
-        let handle = std::thread::spawn(move || {
-            let report = robot.follow(&waypoints, &mut |k| {
-                r.store(k, Ordering::Relaxed);
-                !a.load(Ordering::Relaxed) && !stop.load(Ordering::Relaxed)
+        let name = robot.name();
+        // A thread that cannot start (the account's process limit reached) takes the robot down
+        // with it: a fault, as a driver's panic is.
+        let spawned = std::thread::Builder::new()
+            .name("robot".into())
+            .spawn(move || {
+                let report = robot.follow(&waypoints, &mut |k| {
+                    r.store(k, Ordering::Relaxed);
+                    !a.load(Ordering::Relaxed) && !stop.load(Ordering::Relaxed)
+                });
+                (robot, report)
             });
-            (robot, report)
-        });
+        let handle = match spawned {
+            Ok(handle) => handle,
+            Err(e) => {
+                self.robot = Some(Box::new(Lost { name }));
+                let report = Report {
+                    reached: 0,
+                    outcome: Outcome::Fault(format!("cannot start the robot's thread ({e})")),
+                };
+                return Some(robot_done(model, report));
+            }
+        };
         self.job = Some(RobotJob {
             handle,
             reached,
             abort,
+            name,
         });
         None
     }
@@ -153,7 +206,21 @@ impl Arm {
             return changed.then(Vec::new);
         }
         let job = self.job.take()?;
-        let (robot, report) = job.handle.join().ok()?;
+        let reached = job.reached.load(Ordering::Relaxed);
+        // A driver that panicked is a fault like any other: the participant sees it, the record
+        // keeps it, and the experimenter chooses how to go on.
+        let (robot, report) = job.handle.join().unwrap_or_else(|payload| {
+            let lost: Box<dyn Robot> = Box::new(Lost { name: job.name });
+            let why = format!(
+                "the robot's driver stopped with an internal error ({}) after {reached} steps",
+                panic_words(payload.as_ref())
+            );
+            let report = Report {
+                reached,
+                outcome: Outcome::Fault(why),
+            };
+            (lost, report)
+        });
         self.robot = Some(robot);
         Some(robot_done(model, report))
     }
