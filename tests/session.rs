@@ -42,7 +42,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
         let mut ctx = context(&dir, Some(group));
         let keys = full_run_keys(group == Group::Target);
         let run = play(&mut ctx, Some("P01"), &keys, (80, 24)).unwrap();
-        assert_eq!(run.exit, Exit::Quit, "exits when complete");
+        assert_eq!(run.exit, Exit::Finished, "exits when complete");
         assert!(run.screen.contains("Thank you"), "{}", run.screen);
         let record = run.record.unwrap();
         assert_eq!(record.status, Status::Complete);

@@ -189,8 +189,11 @@ impl Context {
 /// How the loop ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Exit {
-    /// The participant quit, or the session finished.
+    /// The participant (or the experimenter, after a fault) quit before the end.
     Quit,
+    /// The session is complete, and the participant left its last screen (or, headless, it
+    /// ended there).
+    Finished,
     /// A signal asked the program to stop.
     Signal,
     /// The key script ran out.
@@ -232,7 +235,7 @@ where
         halt_unseen_run(ctx, model);
         let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
         if done && ctx.exit_when_done {
-            return Ok(Exit::Quit);
+            return Ok(left(model));
         }
         if ctx.save_error.is_some() && ctx.exit_when_done {
             return Ok(Exit::SaveFailed);
@@ -246,7 +249,7 @@ where
             dirty = true;
             if perform(ctx, model, effects) {
                 draw(terminal, model)?;
-                return Ok(Exit::Quit);
+                return Ok(left(model));
             }
         }
         // Idle: wake rarely (only to notice a signal) and draw nothing.
@@ -280,7 +283,7 @@ where
                 let effects = update(model, command, now_ms());
                 if perform(ctx, model, effects) {
                     draw(terminal, model)?;
-                    return Ok(Exit::Quit);
+                    return Ok(left(model));
                 }
             }
             continue;
@@ -300,7 +303,7 @@ where
                 let effects = update(model, command, now_ms());
                 if perform(ctx, model, effects) {
                     draw(terminal, model)?;
-                    return Ok(Exit::Quit);
+                    return Ok(left(model));
                 }
             }
             let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
@@ -321,6 +324,14 @@ fn halt_unseen_run(ctx: &mut Context, model: &mut Model) {
     if ctx.arm.busy() && model.mode() == keymap::Mode::TooSmall && !model.halted_for_window {
         ctx.arm.abort(model);
         model.halted_for_window = true;
+    }
+}
+
+/// How a session that is leaving the loop ended: finished, or quit before the end.
+fn left(model: &Model) -> Exit {
+    match model.session().map(|s| s.stage()) {
+        Some(Stage::Done) => Exit::Finished,
+        _ => Exit::Quit,
     }
 }
 
