@@ -111,7 +111,7 @@ fn main() -> ExitCode {
         }
         None => run(RunArgs {
             sessions: PathBuf::from("sessions"),
-            robot: "sim".into(),
+            robot: rewardlab::robot::sim::NAME.into(),
             ..RunArgs::default()
         }),
     };

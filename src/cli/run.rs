@@ -43,7 +43,7 @@ pub(crate) struct RunArgs {
     #[arg(long, default_value = "sessions")]
     pub(crate) sessions: PathBuf,
     /// The robot: `sim` (simulated) or `uarm:PORT` (a uArm Swift Pro, e.g. uarm:/dev/ttyACM0).
-    #[arg(long, default_value = "sim")]
+    #[arg(long, default_value = rewardlab::robot::sim::NAME)]
     pub(crate) robot: String,
     #[command(flatten)]
     pub(crate) calibration: CalibrationArgs,
@@ -395,7 +395,7 @@ pub(crate) fn make_robot(
     spec: &str,
     calibration: &CalibrationArgs,
 ) -> anyhow::Result<Box<dyn Robot>> {
-    if spec == "sim" {
+    if spec == rewardlab::robot::sim::NAME {
         return Ok(Box::new(SimRobot));
     }
     let Some(port) = spec.strip_prefix("uarm:").filter(|p| !p.is_empty()) else {

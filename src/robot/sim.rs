@@ -3,13 +3,16 @@
 use super::{Outcome, Report, Robot};
 use crate::math::{State, in_workspace};
 
+/// The simulated robot's name, in records and on the command line (`--robot sim`).
+pub const NAME: &str = "sim";
+
 /// A robot that is where it is told, inside the workspace.
 #[derive(Debug, Clone, Default)]
 pub struct SimRobot;
 
 impl Robot for SimRobot {
     fn name(&self) -> String {
-        "sim".into()
+        NAME.into()
     }
 
     fn follow(&mut self, waypoints: &[State], progress: &mut dyn FnMut(usize) -> bool) -> Report {

@@ -420,7 +420,7 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
                 ctx.arm.replace(Box::new(SimRobot));
                 model.live_robot = false;
                 if let Screen::Session(s) = &mut model.screen {
-                    let effects = s.switch_robot("sim", &why, now_ms());
+                    let effects = s.switch_robot(crate::robot::sim::NAME, &why, now_ms());
                     queue.extend(model.engine_effects(effects));
                 }
             }

@@ -58,6 +58,8 @@ fn panic_words(payload: &(dyn std::any::Any + Send)) -> String {
 /// The robot the loop drives: idle here, or away in its thread while a run is under way.
 pub struct Arm {
     robot: Option<Box<dyn Robot>>,
+    /// The robot's name, known while it is away in its thread too.
+    name: String,
     job: Option<RobotJob>,
     /// A simulated robot's report, held back while its run is drawn: the drawing is its run,
     /// so it ends when the drawing does, or where the participant stopped it.
@@ -72,6 +74,7 @@ impl Arm {
     /// An idle arm.
     pub fn new(robot: Box<dyn Robot>, background: bool, stop: Arc<AtomicBool>) -> Arm {
         Arm {
+            name: robot.name(),
             robot: Some(robot),
             job: None,
             pending: None,
@@ -82,6 +85,7 @@ impl Arm {
 
     /// Puts another robot in place of the idle one (the simulation after a fault; a test's arm).
     pub fn replace(&mut self, robot: Box<dyn Robot>) {
+        self.name = robot.name();
         self.robot = Some(robot);
     }
 
@@ -117,11 +121,9 @@ impl Arm {
         self.robot.as_deref()
     }
 
-    /// The robot's name for the record (`sim` while it is away).
+    /// The robot's name for the record, also while a run is under way.
     pub fn name(&self) -> String {
-        self.robot
-            .as_ref()
-            .map_or_else(|| "sim".into(), |r| r.name())
+        self.name.clone()
     }
 
     /// Starts the robot on the waypoints: in a thread (the effects come later, from
