@@ -43,7 +43,9 @@ fn rewardlab(args: &[&str]) -> std::process::Output {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    common::wait_with_deadline(child)
+    // A whole session on the simulated board takes tens of seconds idle and several times that
+    // with the cores busy: only five minutes without an end is a hang.
+    common::wait_at_most(child, 300)
 }
 
 /// `rewardlab run --headless` on the board: `script` as the key script, the record in `dir`.

@@ -140,7 +140,7 @@ fn the_participants_terminal_is_thanked_and_never_told_the_group_or_the_path() {
     pty.wait_text("y");
     pty.master.write_all(b"y").unwrap();
     // The last line the program prints; then it is gone.
-    pty.wait_text("your answers are saved\n");
+    pty.wait_text("your answers are saved\r\n");
     common::wait_for("the session to end", || {
         pty::sessions_running(&sessions.display().to_string()).is_empty()
     });

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context as _, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use ratatui::Terminal;
 use ratatui::backend::{CrosstermBackend, TestBackend};
 use ratatui::crossterm::{event, execute};
@@ -22,12 +22,6 @@ use rewardlab::tui::update::{Model, Screen};
 
 use super::robot::CalibrationArgs;
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub(crate) enum GroupArg {
-    Target,
-    Control,
-}
-
 #[derive(Debug, Args, Default)]
 pub(crate) struct RunArgs {
     /// The participant's ID (letters, digits, '-', '_'; at most 32). Asked on screen if absent.
@@ -35,7 +29,7 @@ pub(crate) struct RunArgs {
     pub(crate) participant: Option<String>,
     /// The group; balanced automatically (block randomisation) if absent.
     #[arg(long, value_enum)]
-    pub(crate) group: Option<GroupArg>,
+    pub(crate) group: Option<Group>,
     /// A built-in protocol (`rewards`) or a protocol file.
     #[arg(long)]
     pub(crate) protocol: Option<String>,
@@ -117,10 +111,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         signal_hook::flag::register(signal, Arc::clone(&stop))
             .context("cannot watch for signals")?;
     }
-    let group = args.group.map(|g| match g {
-        GroupArg::Target => Group::Target,
-        GroupArg::Control => Group::Control,
-    });
+    let group = args.group;
     let options = RunOptions {
         protocol,
         protocol_given: args.protocol.is_some(),

@@ -215,12 +215,18 @@ pub fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
 
 /// Waits for a process's end and output, killing it after a minute so that a hang fails the
 /// test instead of blocking it.
-pub fn wait_with_deadline(mut child: std::process::Child) -> std::process::Output {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+pub fn wait_with_deadline(child: std::process::Child) -> std::process::Output {
+    wait_at_most(child, 60)
+}
+
+/// [`wait_with_deadline`] for a process that is slow by nature (a session on the simulated
+/// board, simulated instruction by instruction): a hang is `secs` without an end.
+pub fn wait_at_most(mut child: std::process::Child, secs: u64) -> std::process::Output {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
     while child.try_wait().unwrap().is_none() {
         if std::time::Instant::now() > deadline {
             let _ = child.kill();
-            panic!("the process did not end within a minute: a hang");
+            panic!("the process did not end within {secs} s: a hang");
         }
         std::thread::sleep(std::time::Duration::from_millis(10));
     }

@@ -8,12 +8,53 @@ use std::io::{Read, Write};
 use std::process::{Child, Command};
 use std::time::Duration;
 
-use serialport::{SerialPort, TTYPort};
+use rustix::event::{PollFd, PollFlags, Timespec};
+use rustix::pty::OpenptFlags;
+
+/// A pseudo-terminal's master side: reads and writes wait at most 20 ms (a write that cannot go
+/// now is `TimedOut`). Unlike a serial port's read, a read here still returns what the program
+/// wrote after it has closed the terminal (its last line, written just before it ended).
+pub struct Master {
+    file: std::fs::File,
+}
+
+impl Master {
+    /// Waits up to 20 ms for `flags`; whether the terminal is ready (or hung up).
+    fn ready(&self, flags: PollFlags) -> bool {
+        let mut fds = [PollFd::new(&self.file, flags)];
+        let wait = Timespec {
+            tv_sec: 0,
+            tv_nsec: 20_000_000,
+        };
+        matches!(rustix::event::poll(&mut fds, Some(&wait)), Ok(n) if n > 0)
+    }
+}
+
+impl Read for Master {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if !self.ready(PollFlags::IN) {
+            return Err(std::io::ErrorKind::TimedOut.into());
+        }
+        self.file.read(buf)
+    }
+}
+
+impl Write for Master {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if !self.ready(PollFlags::OUT) {
+            return Err(std::io::ErrorKind::TimedOut.into());
+        }
+        self.file.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
 
 /// The terminal and what runs on it.
 pub struct Pty {
     /// The master side: what the participant's terminal emulator would hold.
-    pub master: TTYPort,
+    pub master: Master,
     /// The shell running the command.
     pub child: Child,
     /// Everything the command wrote, so far.
@@ -31,9 +72,15 @@ impl Pty {
 
     /// Runs `command` (bash) on a fresh pseudo-terminal of `cols`×`rows` with `env` added.
     pub fn spawn_sized(command: &str, env: &[(&str, &str)], cols: u16, rows: u16) -> Pty {
-        let (mut master, slave) = TTYPort::pair().expect("a pseudo-terminal pair");
-        master.set_timeout(Duration::from_millis(20)).unwrap();
-        let path = slave.name().unwrap();
+        let flags = OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC;
+        let fd = rustix::pty::openpt(flags).expect("a pseudo-terminal");
+        rustix::pty::grantpt(&fd).unwrap();
+        rustix::pty::unlockpt(&fd).unwrap();
+        let path = rustix::pty::ptsname(&fd, Vec::new()).unwrap();
+        let path = path.to_str().unwrap().to_string();
+        let master = Master {
+            file: std::fs::File::from(fd),
+        };
         // A new pseudo-terminal is 0×0.
         let (col_text, row_text) = (cols.to_string(), rows.to_string());
         let size = Command::new("stty")
@@ -48,8 +95,8 @@ impl Pty {
             .write(true)
             .open(&path)
             .unwrap();
-        // The master is inherited (it is not close-on-exec): the shell closes every descriptor
-        // but the standard three, or the terminal could never go away.
+        // Every descriptor but the standard three is closed in the shell (the master is
+        // close-on-exec already), or the terminal could never go away.
         let inner = format!("for fd in $(seq 3 255); do eval \"exec $fd>&-\"; done; {command}");
         let child = Command::new("setsid")
             .args(["-c", "bash", "-c", &inner])
@@ -59,7 +106,6 @@ impl Pty {
             .stderr(tty)
             .spawn()
             .expect("util-linux setsid");
-        drop(slave);
         let small = u32::from(cols) * u32::from(rows) <= 100_000;
         let nonzero = |n| std::num::NonZeroU16::new(n).expect("a terminal of at least 1×1");
         Pty {

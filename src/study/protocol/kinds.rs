@@ -14,8 +14,20 @@ pub enum TeachMode {
     Actions,
 }
 
-/// The two groups of the between-subjects design.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+/// The two groups of the between-subjects design (also `run --group`'s values).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Group {
     /// Guided: sees the ideal reward in training phases.
