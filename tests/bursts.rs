@@ -8,12 +8,6 @@ use rewardlab::study::Group;
 use rewardlab::tui::app::{self, ScriptEvents};
 use rewardlab::tui::script;
 
-/// The reward a screen's slider row shows (`reward  ███··· -50`), if it shows one.
-fn reward_shown(screen: &str) -> Option<i32> {
-    let row = screen.lines().find(|l| l.starts_with("reward "))?;
-    row.split_whitespace().last()?.parse().ok()
-}
-
 #[test]
 fn a_confirm_typed_ahead_records_a_value_a_frame_has_shown() {
     let dir = common::Temp::new();
@@ -32,7 +26,7 @@ fn a_confirm_typed_ahead_records_a_value_a_frame_has_shown() {
         .borrow()
         .frames
         .iter()
-        .map(|f| reward_shown(f))
+        .map(|f| common::reward_in(f.lines()))
         .collect();
     assert!(
         frames.contains(&Some(-53)),

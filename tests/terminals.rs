@@ -213,10 +213,8 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
 
 /// The reward the screen's slider row shows (`reward  ███··· -50`), if it shows one.
 fn reward_on_screen(pty: &pty::Pty) -> Option<i32> {
-    (0..24)
-        .map(|r| pty.row(r))
-        .find(|row| row.starts_with("reward "))
-        .and_then(|row| row.split_whitespace().last()?.parse().ok())
+    let rows: Vec<String> = (0..24).map(|r| pty.row(r)).collect();
+    common::reward_in(rows.iter().map(String::as_str))
 }
 
 #[test]

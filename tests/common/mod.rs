@@ -100,6 +100,12 @@ fn play_events(
     })
 }
 
+/// The reward a screen's slider row shows (`reward  ███··· -50`), if its rows show one.
+pub fn reward_in<'a>(rows: impl IntoIterator<Item = &'a str>) -> Option<i32> {
+    let row = rows.into_iter().find(|l| l.starts_with("reward "))?;
+    row.split_whitespace().last()?.parse().ok()
+}
+
 pub fn text(buf: &ratatui::buffer::Buffer) -> String {
     let mut out = String::new();
     for y in 0..buf.area.height {

@@ -44,6 +44,9 @@ pub fn describe(
     let closest = path.iter().map(|&x| away(x)).fold(f64::INFINITY, f64::min);
     let tail = &path[path.len().saturating_sub(TAIL_STEPS)..];
     let settled = tail.iter().all(|x| (x - end).norm() <= SETTLED_MM);
+    // Not settled: swinging back and forth, or still on its way.
+    let swinging = !settled && turns(tail) >= SWING_TURNS;
+    let still_moving = !settled && !swinging;
     let mut words = match outcome {
         RobotOutcome::Fault(_) => format!(
             "The robot stopped with a fault after {} of {planned} steps, {to:.0} mm from {target}.",
@@ -57,7 +60,7 @@ pub fn describe(
             "You stopped the robot after {} of {planned} steps, {to:.0} mm from {target}.",
             path.len()
         ),
-        RobotOutcome::Completed if !settled && turns(tail) >= SWING_TURNS => {
+        RobotOutcome::Completed if swinging => {
             let (near, far) = tail
                 .iter()
                 .map(|&x| away(x))
@@ -97,11 +100,7 @@ pub fn describe(
             w
         }
     };
-    if *outcome == RobotOutcome::Completed
-        && !settled
-        && turns(tail) < SWING_TURNS
-        && to >= REACHED_MM
-    {
+    if *outcome == RobotOutcome::Completed && still_moving && to >= REACHED_MM {
         words += " It was still moving when its steps ran out.";
     }
     if let Some(wall) = wall(path) {
