@@ -170,3 +170,36 @@ fn the_modules_inside_tui_form_no_cycle() {
     assert!(g.contains_key("app") && g.contains_key("view"), "{g:?}");
     assert_eq!(cycle(&g), None, "{g:?}");
 }
+
+/// The source of the `update` module (`src/tui/update.rs` and the files under `update/`)?
+fn in_update(src: &Path, file: &Path) -> bool {
+    let own = module_path(src, file);
+    own.len() >= 2 && own[0] == "tui" && own[1] == "update"
+}
+
+#[test]
+fn only_update_writes_the_model() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    // Its fields are private to `update`: everything else reads them through methods.
+    let text = std::fs::read_to_string(src.join("tui/update.rs")).unwrap();
+    let start = text
+        .find("pub struct Model {")
+        .expect("the model is in update.rs");
+    let body = &text[start..start + text[start..].find("\n}").unwrap()];
+    let public: Vec<&str> = body
+        .lines()
+        .skip(1)
+        .map(str::trim)
+        .filter(|l| l.starts_with("pub"))
+        .collect();
+    assert!(public.is_empty(), "public fields of Model: {public:?}");
+    // And no method that could write them is added anywhere else.
+    for file in sources(&src) {
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(
+            in_update(&src, &file) || !text.contains("impl Model"),
+            "{} adds methods to Model",
+            file.display()
+        );
+    }
+}

@@ -156,10 +156,7 @@ fn a_whole_headless_session_runs_on_the_board() {
     for phase in &record.phases {
         let run = phase.result.as_ref().unwrap().robot.as_ref().unwrap();
         assert!(board::is_port(&run.robot, &board.port), "{}", run.robot);
-        assert_eq!(
-            run.outcome,
-            rewardlab::study::record::RobotOutcome::Completed
-        );
+        assert_eq!(run.outcome, rewardlab::robot::Outcome::Completed);
         assert_eq!(run.reached, run.planned.len());
         // What the arm was sent is clamped to the workspace the calibration places.
         assert!(

@@ -212,7 +212,7 @@ fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
     );
     let screen = common::text(terminal.backend().buffer());
     assert!(screen.contains("could not be saved"), "{screen}");
-    let why = ctx.save_error.clone().unwrap();
+    let why = model.save_failure().unwrap().to_string();
     assert!(why.contains("removed or replaced"), "{why}");
     assert_eq!(
         std::fs::read(dir.path().join("L2.json")).unwrap(),

@@ -202,7 +202,7 @@ fn after_a_failed_save_the_screen_says_so_and_takes_no_answer() {
     assert!(screen.contains("Ctrl+C"), "{screen}");
     let r = model.session().unwrap().record();
     assert_eq!(r.answers().0, 1, "no answer taken after the failure");
-    assert!(ctx.save_error.is_some());
+    assert!(model.save_failure().is_some());
     assert!(
         !dir.path().join(".G3.json.tmp").exists(),
         "no temporary file left"

@@ -9,12 +9,20 @@ use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
 use ratatui::style::{Color, Modifier};
 use rewardlab::math::Action;
+use rewardlab::robot::{Outcome, Report};
 use rewardlab::study::protocol::{Group, Protocol};
-use rewardlab::study::record::{Assignment, RobotOutcome};
+use rewardlab::study::record::Assignment;
 use rewardlab::study::{Input, Session, Slide, Stage};
 use rewardlab::tui::app;
+use rewardlab::tui::command::Command;
 use rewardlab::tui::drive::walk;
-use rewardlab::tui::update::{Model, Overlay, Screen};
+use rewardlab::tui::ui::theme::Theme;
+use rewardlab::tui::update::{Message, Model, Overlay, RobotTurn, Screen, update};
+
+const MONO: Theme = Theme {
+    color: false,
+    ascii: false,
+};
 
 /// The screen as text, then its styled runs.
 fn dump(buf: &Buffer) -> String {
@@ -47,9 +55,12 @@ fn dump(buf: &Buffer) -> String {
 /// Snapshots of the model's screen in colour and without.
 fn snap(name: &str, m: &mut Model) {
     for (color, suffix) in [(true, "colour"), (false, "mono")] {
-        m.color = color;
+        let theme = Theme {
+            color,
+            ascii: false,
+        };
         let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        app::draw(&mut terminal, m).unwrap();
+        app::draw(&mut terminal, m, theme).unwrap();
         insta::assert_snapshot!(
             format!("{name}_{suffix}"),
             dump(terminal.backend().buffer())
@@ -59,31 +70,26 @@ fn snap(name: &str, m: &mut Model) {
 
 fn model(protocol: Protocol, group: Group, instant: bool) -> Model {
     let s = Session::new(protocol, "SNAP1", group, Assignment::Given, "sim", 0);
-    Model::new(Screen::Session(Box::new(s)), true, instant)
+    Model::new(Screen::Session(Box::new(s)), instant)
 }
 
 fn session(m: &Model) -> &Session {
     m.session().unwrap()
 }
 
-/// The robot's report, as the loop hands it over.
-fn robot_done(m: &mut Model, outcome: RobotOutcome, reached: usize) {
-    let Stage::Learnt { phase } = session(m).stage() else {
-        panic!("not at a robot's run")
-    };
-    let n = session(m).record().phases[phase]
-        .result
-        .as_ref()
-        .and_then(|r| r.robot.as_ref())
-        .map_or(100, |r| r.planned.len());
-    m.input(
-        Input::RobotDone {
-            reached: reached.min(n),
-            outcome,
-        },
-        1,
-    );
-    m.animation = None;
+/// The robot's report, as the loop hands it over: for a run asked for, the driver's report;
+/// for a run being drawn, the Enter that shows it whole (the simulated robot's report).
+fn robot_done(m: &mut Model, outcome: Outcome, reached: usize) {
+    match m.turn() {
+        RobotTurn::Starting(run) => {
+            let reached = reached.min(run.waypoints.len());
+            update(m, Message::RobotFinished(Report { reached, outcome }), 1);
+        }
+        RobotTurn::Drawing { .. } => {
+            update(m, Command::Confirm, 1);
+        }
+        turn => panic!("not at a robot's run: {turn:?}"),
+    }
 }
 
 fn default_model(group: Group) -> Model {
@@ -101,7 +107,7 @@ fn the_id_screen_with_each_message() {
     ];
     for (name, keys) in cases {
         let mut run = common::play(&mut ctx, None, keys, (80, 24)).unwrap();
-        run.model.overlay = None;
+        assert_eq!(run.model.overlay(), None);
         snap(name, &mut run.model);
     }
     // A participant who has finished, typed again.
@@ -118,7 +124,7 @@ fn the_id_screen_with_each_message() {
     // A participant whose session is open elsewhere (here: this test holds the lock).
     let held = store.lock("L1").unwrap();
     let mut run = common::play(&mut ctx, None, "L 1 Enter", (80, 24)).unwrap();
-    assert_eq!(run.model.overlay, Some(Overlay::TakeOver("L1".into())));
+    assert_eq!(run.model.overlay(), Some(&Overlay::TakeOver("L1".into())));
     snap("id_take_over", &mut run.model);
     let mut run = common::play(&mut ctx, None, "L 1 Enter n", (80, 24)).unwrap();
     snap("id_take_over_declined", &mut run.model);
@@ -179,28 +185,30 @@ fn the_robots_run_while_it_moves_and_for_each_outcome() {
     m.input(Input::Slide(Slide::To(-31.0)), 1);
     m.input(Input::Confirm, 2);
     m.input(Input::Confirm, 3);
-    if let Some(a) = m.animation.as_mut() {
-        a.shown = 3;
-    }
+    // The simulated robot's run, one tick of its drawing in.
+    let n = m.turn().run().unwrap().waypoints.len();
+    let planned = Report {
+        reached: n,
+        outcome: Outcome::Completed,
+    };
+    update(&mut m, Message::RobotPlanned(planned), 3);
+    update(&mut m, Command::Tick, 4);
     snap("robot_moving", &mut m);
     // P3 learns from P3 alone: too few kinds of example, which the screen says.
-    robot_done(&mut m, RobotOutcome::Completed, usize::MAX);
+    robot_done(&mut m, Outcome::Completed, usize::MAX);
     snap("robot_completed_rank_deficient", &mut m);
     for (name, outcome, reached) in [
-        ("robot_completed", RobotOutcome::Completed, usize::MAX),
-        ("robot_stopped", RobotOutcome::Stopped, 4),
+        ("robot_completed", Outcome::Completed, usize::MAX),
+        ("robot_stopped", Outcome::Stopped, 4),
         (
             "robot_fault",
-            RobotOutcome::Fault("the arm stopped answering".into()),
+            Outcome::Fault("the arm stopped answering".into()),
             6,
         ),
     ] {
         let mut m = default_model(Group::Control);
         walk(&mut m, |s| s == Stage::Learnt { phase: 0 });
-        robot_done(&mut m, outcome.clone(), reached);
-        if let RobotOutcome::Fault(why) = outcome {
-            m.overlay = Some(Overlay::RobotFault(why));
-        }
+        robot_done(&mut m, outcome, reached);
         snap(name, &mut m);
     }
 }
@@ -209,19 +217,19 @@ fn the_robots_run_while_it_moves_and_for_each_outcome() {
 fn overlays_too_small_and_finished() {
     let mut m = default_model(Group::Control);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
-    m.overlay = Some(Overlay::QuitQuestion);
+    update(&mut m, Command::Quit, 1);
     snap("quit_question", &mut m);
-    m.overlay = Some(Overlay::Help);
+    update(&mut m, Command::No, 1);
+    update(&mut m, Command::Help, 1);
     snap("help_rating", &mut m);
-    m.overlay = Some(Overlay::SaveFailed(
-        "could not save sessions/SNAP1.json: No space left on device (os error 28)".into(),
-    ));
-    snap("save_failed", &mut m);
-    m.overlay = None;
+    update(&mut m, Command::Help, 1);
     for color in [true, false] {
-        m.color = color;
+        let theme = Theme {
+            color,
+            ascii: false,
+        };
         let mut terminal = Terminal::new(TestBackend::new(60, 20)).unwrap();
-        app::draw(&mut terminal, &mut m).unwrap();
+        app::draw(&mut terminal, &m, theme).unwrap();
         let suffix = if color { "colour" } else { "mono" };
         insta::assert_snapshot!(
             format!("too_small_{suffix}"),
@@ -230,6 +238,11 @@ fn overlays_too_small_and_finished() {
     }
     walk(&mut m, |s| s == Stage::Done);
     snap("finished", &mut m);
+    let mut m = default_model(Group::Control);
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
+    let failed = "could not save sessions/SNAP1.json: No space left on device (os error 28)";
+    update(&mut m, Message::SaveFailed(failed.into()), 1);
+    snap("save_failed", &mut m);
 }
 
 #[test]
@@ -260,9 +273,8 @@ fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
     let mut m = model(Protocol::default_protocol(), Group::Control, true);
     m.input(rewardlab::study::Input::Confirm, 1);
     m.input(rewardlab::study::Input::Confirm, 2);
-    m.color = false;
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).unwrap();
-    app::draw(&mut terminal, &mut m).unwrap();
+    app::draw(&mut terminal, &m, MONO).unwrap();
     let screen = dump(terminal.backend().buffer());
     // The dots are 3.5 mm apart at this size, and the panel says so.
     assert!(screen.contains("their dots 3.5 mm"), "{screen}");
@@ -271,9 +283,12 @@ fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
 
 /// The frame of `m` at 80×24 in ASCII, after asserting that every cell is ASCII.
 fn ascii_frame(m: &mut Model) -> String {
-    m.ascii = true;
+    let ascii = Theme {
+        color: false,
+        ascii: true,
+    };
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    app::draw(&mut terminal, m).unwrap();
+    app::draw(&mut terminal, m, ascii).unwrap();
     let buf = terminal.backend().buffer();
     for (i, cell) in buf.content.iter().enumerate() {
         assert!(cell.symbol().is_ascii(), "cell {i}: {:?}", cell.symbol());
@@ -290,7 +305,6 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
             Group::Control
         };
         let mut m = default_model(group);
-        m.color = false;
         // Every stage of the whole study, drawn: nothing outside ASCII, ever.
         for t in 1..2_000 {
             ascii_frame(&mut m);
@@ -303,7 +317,6 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
         }
     }
     let mut m = default_model(Group::Target);
-    m.color = false;
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
     let p1 = ascii_frame(&mut m);
     insta::assert_snapshot!("ascii_rating_p1", p1);
@@ -322,7 +335,7 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
     walk(&mut m, |s| matches!(s, Stage::Feedback { phase: 2, .. }));
     insta::assert_snapshot!("ascii_feedback_guided", ascii_frame(&mut m));
     walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
-    robot_done(&mut m, RobotOutcome::Completed, 100);
+    robot_done(&mut m, Outcome::Completed, 100);
     let run = ascii_frame(&mut m);
     assert!(
         run.contains("** the robot's path") && run.contains(":: the ideal path"),
@@ -330,7 +343,7 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
     );
     insta::assert_snapshot!("ascii_robot_run", run);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 3, .. }));
-    m.overlay = Some(Overlay::Help);
+    update(&mut m, Command::Help, 1);
     let help = ascii_frame(&mut m);
     assert!(
         help.contains("Left / Right") || help.contains("Left/Right"),

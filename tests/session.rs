@@ -4,7 +4,7 @@
 
 mod common;
 
-use rewardlab::study::record::RobotOutcome;
+use rewardlab::robot::Outcome;
 
 use common::{context, phase_keys, play};
 use rewardlab::study::record::Status;
@@ -74,7 +74,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
                 .sum();
             assert!((result.scores.ade - ade).abs() < 1e-9, "{}", phase.id);
             let robot = result.robot.as_ref().expect("the robot ran");
-            assert_eq!(robot.outcome, RobotOutcome::Completed);
+            assert_eq!(robot.outcome, Outcome::Completed);
             assert_eq!(robot.planned.len(), 100);
             assert_eq!(robot.planned[0], result.robot_start);
         }
@@ -339,7 +339,7 @@ fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
         assert!(run.screen.contains("not allowed"), "{bad}: {}", run.screen);
         assert!(run.model.session().is_none());
         // What was typed stays, to be corrected rather than typed again.
-        let Screen::IdEntry { text, .. } = &run.model.screen else {
+        let Screen::IdEntry { text, .. } = run.model.screen() else {
             panic!("the ID screen")
         };
         assert_eq!(text, bad);
@@ -421,7 +421,7 @@ fn keys_do_nothing_while_the_window_is_too_small_but_ctrl_c() {
             .all(|p| p.reward.is_none()),
         "nothing unseen is recorded"
     );
-    assert_eq!(run.model.overlay, None, "q opened no question unseen");
+    assert_eq!(run.model.overlay(), None, "q opened no question unseen");
     assert_eq!(run.model.session().unwrap().stage(), Stage::Welcome);
     // The same keys once the window is big enough: the session goes on from where it was.
     let run = play(&mut ctx, Some("S2"), "Enter Enter Home Enter", (80, 24)).unwrap();
@@ -479,7 +479,7 @@ fn space_stops_the_simulated_robot_and_the_record_says_so() {
         .robot
         .as_ref()
         .unwrap();
-    assert_eq!(run.outcome, RobotOutcome::Stopped, "{run:?}");
+    assert_eq!(run.outcome, Outcome::Stopped, "{run:?}");
     assert!(run.reached < run.planned.len(), "{run:?}");
     assert!(!model.animating(), "the drawing stops where the robot did");
 }
@@ -532,12 +532,17 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
             "sim",
             0,
         );
-        let mut m = Model::new(Screen::Session(Box::new(session)), color, true);
+        let mut m = Model::new(Screen::Session(Box::new(session)), true);
         for _ in 0..2 {
             rewardlab::tui::update::update(&mut m, rewardlab::tui::command::Command::Confirm, 0);
         }
         let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        t.draw(|f| rewardlab::tui::ui::render(&m, f)).unwrap();
+        let theme = rewardlab::tui::ui::theme::Theme {
+            color,
+            ascii: false,
+        };
+        t.draw(|f| rewardlab::tui::ui::render(&m, theme, f))
+            .unwrap();
         t.backend().buffer().clone()
     };
     let (plain, coloured) = (draw(false), draw(true));
@@ -608,13 +613,13 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
     let dir = temp("small-run");
     let mut ctx = context(&dir, Some(Group::Control));
     let (mut model, mut terminal) = drawing_the_first_run(&mut ctx, "W4");
-    let shown = model.animation.as_ref().unwrap().shown;
+    let shown = model.turn().run().unwrap().shown;
     // The window shrinks to 60×20 at once, and time passes: nothing moves.
     terminal.backend_mut().resize(60, 20);
     app::run(&mut terminal, &mut Idle { left: 200 }, &mut ctx, &mut model).unwrap();
     assert!(common::text(terminal.backend().buffer()).contains("too small"));
     assert_eq!(
-        model.animation.as_ref().unwrap().shown,
+        model.turn().run().unwrap().shown,
         shown,
         "the run went on unseen"
     );
@@ -634,7 +639,7 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
         .robot
         .clone()
         .unwrap();
-    assert_eq!(run.outcome, RobotOutcome::Completed);
+    assert_eq!(run.outcome, Outcome::Completed);
 }
 
 #[test]
@@ -708,7 +713,7 @@ fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
         .robot
         .clone()
         .unwrap();
-    let RobotOutcome::Fault(why) = &robot.outcome else {
+    let Outcome::Fault(why) = &robot.outcome else {
         panic!("{:?}", robot.outcome)
     };
     assert!(
@@ -718,8 +723,6 @@ fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
     assert_eq!(robot.reached, 3, "as far as it got");
     assert_eq!(robot.robot, "uarm:/dev/test", "the arm's name, not sim");
     // The loop drew on: the panic ended nothing, and the experimenter's choice is open.
-    assert_eq!(
-        run.model.overlay,
-        Some(rewardlab::tui::update::Overlay::RobotFault(why.clone()))
-    );
+    assert_eq!(run.model.turn().fault(), Some(why.as_str()));
+    assert_eq!(run.model.mode(), rewardlab::tui::keymap::Mode::RobotFault);
 }

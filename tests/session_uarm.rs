@@ -3,7 +3,7 @@
 
 mod common;
 
-use rewardlab::study::record::RobotOutcome;
+use rewardlab::robot::Outcome;
 mod emulator;
 
 use std::time::Duration;
@@ -61,7 +61,7 @@ fn the_arm_runs_the_learnt_policy_and_the_record_keeps_its_settings() {
         .robot
         .as_ref()
         .unwrap();
-    assert_eq!(robot.outcome, RobotOutcome::Completed);
+    assert_eq!(robot.outcome, Outcome::Completed);
     assert_eq!(robot.reached, 100);
     assert!(robot.robot.starts_with("uarm:"));
     assert_eq!(emu.moves().len(), 100);
@@ -92,7 +92,7 @@ fn space_stops_the_arm_at_once() {
         .robot
         .clone()
         .unwrap();
-    assert_eq!(robot.outcome, RobotOutcome::Stopped);
+    assert_eq!(robot.outcome, Outcome::Stopped);
     assert!(robot.reached < 100, "reached {}", robot.reached);
     assert!(emu.commands().iter().any(|c| c == "RESET"));
 }
@@ -233,7 +233,7 @@ fn the_arm_halts_when_the_window_becomes_too_small_to_watch_it() {
         .robot
         .clone()
         .unwrap();
-    assert_eq!(robot.outcome, RobotOutcome::Stopped, "{robot:?}");
+    assert_eq!(robot.outcome, Outcome::Stopped, "{robot:?}");
     assert!(robot.reached < 100, "reached {}", robot.reached);
     assert!(
         emu.commands().iter().any(|c| c == "RESET"),

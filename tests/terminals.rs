@@ -231,15 +231,22 @@ fn a_burst_of_keys_is_all_on_screen_before_the_answer_is_recorded() {
     pty.wait_screen("the slider at its start", |p| {
         reward_on_screen(p) == Some(-50)
     });
-    // 6,090 bytes at once (a drag replayed after a stall): 1,000 × (Left, Right), then 30 × Left.
-    // The slider starts at -50 and one arrow is one step, so everything read leaves -80.
+    // 6,090 bytes at once (a drag replayed after a stall): 1,000 × (Left, Right), then 30 × Left,
+    // then `?`, which opens the help only once every key before it has been read.
     let mut burst = b"\x1b[D\x1b[C".repeat(1000);
     burst.extend(b"\x1b[D".repeat(30));
+    burst.push(b'?');
     pty.send_burst(&burst);
-    pty.wait_screen("every key of the burst on screen", |p| {
-        reward_on_screen(p) == Some(-80)
-    });
+    let help = |p: &pty::Pty| (0..24).any(|r| p.row(r).contains("closes this help"));
+    pty.wait_screen("the help, after every key of the burst", help);
+    pty.send_burst(b"?");
+    pty.wait_screen("the help closed", |p| !help(p));
+    // The slider starts at -50 and one arrow is one step, so everything read leaves -80. (The
+    // kernel may cut the burst inside an arrow's escape sequence when the reader falls behind;
+    // the terminal library then reads a lone Esc, and that one arrow is lost. Input left unread
+    // would leave the slider far from -80, as at -50 before.)
     let shown = reward_on_screen(&pty).unwrap();
+    assert!((-82..=-78).contains(&shown), "the slider shows {shown}");
     pty.send_burst(b"\r");
     pty.wait_screen("the next pair", |p| {
         (0..24).any(|r| p.row(r).contains("move 2 of 8"))

@@ -17,6 +17,7 @@ use crate::study::record::Assignment;
 use crate::study::{Group, Protocol, Session, Store};
 use crate::tui::app::{self, Context, Events, RunOptions, ScriptEvents};
 use crate::tui::command::Command;
+use crate::tui::ui::theme::Theme;
 use crate::tui::update::{Model, Screen, update};
 
 /// Counts the bytes a backend sends to the terminal.
@@ -40,6 +41,12 @@ fn terminal(counter: &Counting) -> Terminal<CrosstermBackend<Counting>> {
     Terminal::with_options(CrosstermBackend::new(counter.clone()), options).expect("no tty needed")
 }
 
+/// The benches draw in colour, the costlier theme.
+const COLOUR: Theme = Theme {
+    color: true,
+    ascii: false,
+};
+
 /// A model showing the first pair of P1.
 fn rating_model() -> Model {
     let session = Session::new(
@@ -50,7 +57,7 @@ fn rating_model() -> Model {
         "sim",
         0,
     );
-    let mut m = Model::new(Screen::Session(Box::new(session)), true, true);
+    let mut m = Model::new(Screen::Session(Box::new(session)), true);
     update(&mut m, Command::Confirm, 0);
     update(&mut m, Command::Confirm, 0);
     m
@@ -116,7 +123,6 @@ pub fn memory_figure() -> Option<Figure> {
             error: None,
         },
         true,
-        true,
     );
     app::open_given(&mut ctx, "RSS", &mut model).ok()?;
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).ok()?;
@@ -142,7 +148,7 @@ pub fn tui_figures() -> Vec<Figure> {
     let counter = Counting::default();
     let mut term = terminal(&counter);
     let mut m = rating_model();
-    app::draw(&mut term, &mut m).expect("draw");
+    app::draw(&mut term, &m, COLOUR).expect("draw");
     let mut bytes = Vec::new();
     let mut step = 0;
     let redraw = median_of(2001, || {
@@ -151,7 +157,7 @@ pub fn tui_figures() -> Vec<Figure> {
         step += 1;
         let before = counter.0.load(Ordering::Relaxed);
         update(&mut m, Command::SlideFine(dir), 0);
-        app::draw(&mut term, &mut m).expect("draw");
+        app::draw(&mut term, &m, COLOUR).expect("draw");
         bytes.push(counter.0.load(Ordering::Relaxed) - before);
     });
     bytes.sort();
@@ -176,8 +182,8 @@ pub fn tui_figures() -> Vec<Figure> {
     let first = median_of(51, || {
         let counter = Counting::default();
         let mut term = terminal(&counter);
-        let mut m = rating_model();
-        app::draw(&mut term, &mut m).expect("draw");
+        let m = rating_model();
+        app::draw(&mut term, &m, COLOUR).expect("draw");
     });
     figures.push(Figure {
         name: "first frame: protocol built, session made, full 80×24 frame drawn",

@@ -18,6 +18,7 @@ use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
 use rewardlab::tui::app::{self, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
 use rewardlab::tui::bounded::Bounded;
+use rewardlab::tui::ui::theme::Theme;
 use rewardlab::tui::update::{Model, Screen};
 
 use super::robot::CalibrationArgs;
@@ -136,13 +137,15 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
             text: String::new(),
             error: None,
         },
-        color,
         args.headless,
     );
-    model.ascii = args.ascii
-        || (!args.unicode
-            && !args.headless
-            && rewardlab::tui::terminal_caps::ascii_only(env("TERM").as_deref()));
+    ctx.theme = Theme {
+        color,
+        ascii: args.ascii
+            || (!args.unicode
+                && !args.headless
+                && rewardlab::tui::terminal_caps::ascii_only(env("TERM").as_deref())),
+    };
     let mut events = events;
     let exit = if args.headless {
         if let Some(id) = &args.participant
@@ -163,7 +166,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?
     };
     report(&ctx, &model, &exit, !args.headless);
-    Ok(if ctx.save_error.is_some() {
+    Ok(if model.save_failure().is_some() {
         Status::SaveFailed
     } else {
         Status::Done
@@ -339,14 +342,14 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
     };
     let id = &session.record().participant;
     let path = ctx.store.path(id);
-    if let Some(e) = &ctx.save_error {
+    if let Some(e) = model.save_failure() {
         note!(
             "rewardlab: saving failed: {}; the session stopped there and nothing after it was kept",
             printable(e)
         );
     }
     if participant_facing {
-        let saved = ctx.save_error.is_none() && matches!(ctx.store.load(id), Ok(Some(_)));
+        let saved = model.save_failure().is_none() && matches!(ctx.store.load(id), Ok(Some(_)));
         if saved {
             note!("rewardlab: thank you; your answers are saved");
         } else {

@@ -9,8 +9,10 @@ pub mod uarm;
 
 use crate::math::State;
 
-/// How a run ended.
-#[derive(Debug, Clone, PartialEq)]
+/// How a run ended, as the driver reports it and the record keeps it (`completed`, `stopped`
+/// or `fault: …`).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Outcome {
     /// Every waypoint reached.
     Completed,
@@ -18,6 +20,36 @@ pub enum Outcome {
     Stopped,
     /// The robot failed; what happened and what to do.
     Fault(String),
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => f.write_str("completed"),
+            Outcome::Stopped => f.write_str("stopped"),
+            Outcome::Fault(why) => write!(f, "fault: {why}"),
+        }
+    }
+}
+
+impl From<Outcome> for String {
+    fn from(o: Outcome) -> String {
+        o.to_string()
+    }
+}
+
+impl TryFrom<String> for Outcome {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        match s.as_str() {
+            "completed" => Ok(Outcome::Completed),
+            "stopped" => Ok(Outcome::Stopped),
+            _ => s
+                .strip_prefix("fault: ")
+                .map(|why| Outcome::Fault(why.to_string()))
+                .ok_or_else(|| format!("`{s}` is not `completed`, `stopped` or `fault: …`")),
+        }
+    }
 }
 
 /// What a robot reports after a run.

@@ -2,10 +2,11 @@
 //! (slider to a value, Enter), through the same engine, with the simulated robot. Simulated
 //! participants and the tests use it.
 
-use super::record::{Assignment, RobotOutcome};
+use super::record::Assignment;
 use super::{Group, Input, Protocol, Record, Session, Slide, Stage};
 use crate::math::Action;
 use crate::math::metrics::HORIZON;
+use crate::robot::Outcome;
 
 /// Who is rewarding: the reward a teacher gives to pair `pair` of phase `phase`, seeing the
 /// session as it stands (the ideal reward only matters where the phase shows it).
@@ -54,7 +55,7 @@ pub fn run_session(
             Stage::Learnt { .. } => {
                 let done = Input::RobotDone {
                     reached: HORIZON,
-                    outcome: RobotOutcome::Completed,
+                    outcome: Outcome::Completed,
                 };
                 s.apply(done, t);
                 s.apply(Input::Confirm, t);

@@ -5,8 +5,9 @@
 use super::protocol::TeachMode;
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
-use super::record::{Record, Revision, RobotOutcome, SliderMove, push_bounded};
+use super::record::{Record, Revision, SliderMove, push_bounded};
 use crate::math::{Action, State, clamp_action};
+use crate::robot::Outcome;
 
 /// Where the participant is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,7 +80,7 @@ pub enum Input {
         /// Waypoints reached.
         reached: usize,
         /// `completed`, `stopped` or `fault: …`.
-        outcome: RobotOutcome,
+        outcome: Outcome,
     },
 }
 

@@ -2,6 +2,7 @@
 //! without the program — who, which group and why, the protocol itself, every pair with its
 //! ideal and given reward, times and slider movements, and what the robot learnt and did.
 
+use crate::robot::Outcome;
 use serde::{Deserialize, Serialize};
 
 use super::protocol::{Group, ProtocolFile, ShowIdeal, TeachMode};
@@ -187,49 +188,7 @@ pub struct RobotRun {
     /// How many waypoints it reached.
     pub reached: usize,
     /// How the run ended.
-    pub outcome: RobotOutcome,
-}
-
-/// How a robot's run ended, written `completed`, `stopped` or `fault: …` in the record.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(into = "String", try_from = "String")]
-pub enum RobotOutcome {
-    /// Every waypoint reached.
-    Completed,
-    /// Stopped by the participant or the experimenter.
-    Stopped,
-    /// The robot failed; what happened.
-    Fault(String),
-}
-
-impl std::fmt::Display for RobotOutcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match self {
-            RobotOutcome::Completed => f.write_str("completed"),
-            RobotOutcome::Stopped => f.write_str("stopped"),
-            RobotOutcome::Fault(why) => write!(f, "fault: {why}"),
-        }
-    }
-}
-
-impl From<RobotOutcome> for String {
-    fn from(o: RobotOutcome) -> String {
-        o.to_string()
-    }
-}
-
-impl TryFrom<String> for RobotOutcome {
-    type Error = String;
-    fn try_from(s: String) -> Result<Self, String> {
-        match s.as_str() {
-            "completed" => Ok(RobotOutcome::Completed),
-            "stopped" => Ok(RobotOutcome::Stopped),
-            _ => s
-                .strip_prefix("fault: ")
-                .map(|why| RobotOutcome::Fault(why.to_string()))
-                .ok_or_else(|| format!("`{s}` is not `completed`, `stopped` or `fault: …`")),
-        }
-    }
+    pub outcome: Outcome,
 }
 
 /// What the learner learnt at the end of a phase, and how well.

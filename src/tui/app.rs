@@ -8,14 +8,14 @@ use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::Backend;
-use ratatui::crossterm::event::{self, Event, MouseButton, MouseEventKind};
+use ratatui::crossterm::event::{self, Event};
 
 use super::command::Command;
-use super::keymap;
 use super::now_ms;
 use super::robot_run::Arm;
 use super::ui;
-use super::update::{AppEffect, Model, Overlay, Screen, update};
+use super::ui::theme::Theme;
+use super::update::{AppEffect, Message, Model, update};
 use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
 use crate::study::store::Lock;
@@ -112,8 +112,8 @@ pub struct Context {
     pub stop: Arc<AtomicBool>,
     /// The lock on the open participant's record.
     pub lock: Option<Lock>,
-    /// The last save error, kept to report at exit.
-    pub save_error: Option<String>,
+    /// How the terminal shows things (colour, ASCII only).
+    pub theme: Theme,
     /// The IDs the study issued, when it accepts only those.
     pub enrolled: Option<crate::study::enrolment::Enrolment>,
     /// Who runs this program, for the audit log.
@@ -178,7 +178,10 @@ impl Context {
             exit_when_done: headless,
             stop,
             lock: None,
-            save_error: None,
+            theme: Theme {
+                color: false,
+                ascii: false,
+            },
             enrolled,
             origin,
             audit_error: None,
@@ -229,26 +232,22 @@ where
             dirty = true;
         }
         if dirty {
-            draw(terminal, model)?;
             dirty = false;
+            if let Some(quit) = draw_and_follow(terminal, ctx, model, &mut dirty)? {
+                return Ok(quit);
+            }
         }
-        halt_unseen_run(ctx, model);
         let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
         if done && ctx.exit_when_done {
             return Ok(left(model));
         }
-        if ctx.save_error.is_some() && ctx.exit_when_done {
+        if model.save_failure().is_some() && ctx.exit_when_done {
             return Ok(Exit::SaveFailed);
         }
-        let polled = if ctx.save_error.is_some() {
-            None
-        } else {
-            ctx.arm.poll(model)
-        };
-        if let Some(effects) = polled {
+        if let Some(message) = ctx.arm.poll() {
             dirty = true;
-            if perform(ctx, model, effects) {
-                draw(terminal, model)?;
+            if apply(ctx, model, message) {
+                draw(terminal, model, ctx.theme)?;
                 return Ok(left(model));
             }
         }
@@ -280,9 +279,8 @@ where
             };
             if let Some(command) = command {
                 dirty = true;
-                let effects = update(model, command, now_ms());
-                if perform(ctx, model, effects) {
-                    draw(terminal, model)?;
+                if apply(ctx, model, command.into()) {
+                    draw(terminal, model, ctx.theme)?;
                     return Ok(left(model));
                 }
             }
@@ -294,20 +292,22 @@ where
         let burst = Instant::now();
         let mut next = Some(first);
         while let Some(event) = next {
-            for command in commands(model, event) {
+            for command in input::commands(model, event) {
                 if command == Command::Confirm && dirty {
-                    draw(terminal, model)?;
+                    dirty = false;
+                    if let Some(quit) = draw_and_follow(terminal, ctx, model, &mut dirty)? {
+                        return Ok(quit);
+                    }
                 }
                 dirty = true;
                 repaint |= command == Command::Redraw;
-                let effects = update(model, command, now_ms());
-                if perform(ctx, model, effects) {
-                    draw(terminal, model)?;
+                if apply(ctx, model, command.into()) {
+                    draw(terminal, model, ctx.theme)?;
                     return Ok(left(model));
                 }
             }
             let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
-            let stopping = ctx.stop.load(Ordering::Relaxed) || ctx.save_error.is_some();
+            let stopping = ctx.stop.load(Ordering::Relaxed) || model.save_failure().is_some();
             let busy = events.paced() && (model.drawing_run() || ctx.arm.busy());
             if stopping || busy || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
                 break;
@@ -317,14 +317,25 @@ where
     }
 }
 
-/// An arm's run nobody can watch does not go on: when the window becomes too small, the arm is
-/// halted as by Space (the record says `stopped`, the screen says why). The simulated robot's
-/// run is its drawing, which waits with the rest of the screen until the window is large again.
-fn halt_unseen_run(ctx: &mut Context, model: &mut Model) {
-    if ctx.arm.busy() && model.mode() == keymap::Mode::TooSmall && !model.halted_for_window {
-        ctx.arm.abort(model);
-        model.halted_for_window = true;
+/// Draws a frame and tells `update` the size it found, if that changed (the too-small rule
+/// and mouse clicks follow the window; an arm nobody can watch is halted), which makes the
+/// model `dirty` again. Returns how the loop ends, if an effect of the new size ends it.
+fn draw_and_follow<B: Backend>(
+    terminal: &mut Terminal<B>,
+    ctx: &mut Context,
+    model: &mut Model,
+    dirty: &mut bool,
+) -> io::Result<Option<Exit>>
+where
+    B::Error: Send + Sync + 'static,
+{
+    let size = draw(terminal, model, ctx.theme)?;
+    if size == model.size() {
+        return Ok(None);
     }
+    *dirty = true;
+    let quit = apply(ctx, model, Message::Resized(size.0, size.1));
+    Ok(quit.then(|| left(model)))
 }
 
 /// How a session that is leaving the loop ended: finished, or quit before the end.
@@ -338,133 +349,79 @@ fn left(model: &Model) -> Exit {
 /// The longest the loop goes on applying input already typed before it draws a frame.
 const BURST_BUDGET: Duration = Duration::from_millis(50);
 
-/// The commands of a terminal event in the model's current mode. An ID pasted from a message is
-/// typed, as its keys would be; a paste anywhere else is no answer (bracketed paste: its lines
-/// never reach the keys).
-fn commands(model: &Model, event: Event) -> Vec<Command> {
-    match event {
-        Event::Paste(text) if model.mode() == keymap::Mode::IdEntry => {
-            pasted_id(&text).map(Command::Type).collect()
-        }
-        event => translate(model, event).into_iter().collect(),
-    }
-}
-
-/// The characters of a pasted ID: the first line, without spaces or control characters, cut at
-/// twice the longest ID (so that the ID screen refuses it as it would the typed text).
-fn pasted_id(text: &str) -> impl Iterator<Item = char> + '_ {
-    text.trim()
-        .lines()
-        .next()
-        .unwrap_or("")
-        .chars()
-        .filter(|c| !c.is_control() && !c.is_whitespace())
-        .take(2 * crate::study::store::MAX_ID_LEN)
-}
-
-/// Draws one frame; ratatui sends only the cells that changed since the last one.
-pub fn draw<B: Backend>(terminal: &mut Terminal<B>, model: &mut Model) -> io::Result<()>
+/// Draws one frame (ratatui sends only the cells that changed since the last one) and returns
+/// the size it was drawn at: the size ratatui has just read and resized to. (Asking the
+/// backend again would cost a second query of the terminal, and without a terminal crossterm
+/// answers it by running `tput`.) Drawing only reads the model.
+pub fn draw<B: Backend>(
+    terminal: &mut Terminal<B>,
+    model: &Model,
+    theme: Theme,
+) -> io::Result<(u16, u16)>
 where
     B::Error: Send + Sync + 'static,
 {
-    terminal
-        .draw(|f| {
-            // The frame's area is the size ratatui has just read (and resized to), kept for
-            // mapping mouse clicks and for the too-small rule; drawing itself only reads the
-            // model. (Asking the backend again would cost a second query of the terminal, and
-            // without a terminal crossterm answers it by running `tput`.)
-            model.size = (f.area().width, f.area().height);
-            ui::render(model, f)
-        })
-        .map(|_| ())
-        .map_err(io::Error::other)
+    let frame = terminal
+        .draw(|f| ui::render(model, theme, f))
+        .map_err(io::Error::other)?;
+    Ok((frame.area.width, frame.area.height))
 }
 
-/// The command of a terminal event in the model's current mode.
-fn translate(model: &Model, ev: Event) -> Option<Command> {
-    match ev {
-        Event::Key(k) => keymap::command_for(model.mode(), k),
-        Event::Mouse(m) => match m.kind {
-            MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
-                Some(Command::Pointer(m.column, m.row))
-            }
-            _ => None,
-        },
-        Event::Resize(..) => Some(Command::Redraw),
-        Event::Paste(_) => Some(Command::Pasted),
-        _ => None,
-    }
+/// Applies a message and carries out its effects; returns whether to quit.
+fn apply(ctx: &mut Context, model: &mut Model, message: Message) -> bool {
+    let effects = update(model, message, now_ms());
+    perform(ctx, model, effects)
 }
 
-/// Carries out effects (and those they lead to). Returns whether to quit.
+/// Carries out effects, each result going back to `update` as a message (and the effects of
+/// that carried out in turn). Returns whether to quit.
 fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> bool {
     let mut queue = std::collections::VecDeque::from(effects);
     while let Some(effect) = queue.pop_front() {
-        match effect {
+        let message = match effect {
             AppEffect::Quit => return true,
-            AppEffect::Save => {
-                if !save(ctx, model) {
+            AppEffect::Save => match save(ctx, model) {
+                None => continue,
+                Some(why) => {
                     // Nothing after a failed save may happen: no robot run, no next phase.
-                    return false;
+                    queue.clear();
+                    Message::SaveFailed(why)
                 }
-            }
-            AppEffect::RunRobot(waypoints) => {
-                if let Some(effects) = ctx.arm.start(model, waypoints) {
-                    queue.extend(effects);
-                }
-            }
+            },
+            AppEffect::RunRobot(waypoints) => ctx.arm.start(waypoints),
             AppEffect::StopRobot => {
-                ctx.arm.abort(model);
+                ctx.arm.abort();
+                continue;
             }
             AppEffect::UseSimulation(why) => {
                 ctx.arm.replace(Box::new(SimRobot));
-                model.live_robot = false;
-                if let Screen::Session(s) = &mut model.screen {
-                    let effects = s.switch_robot(crate::robot::sim::NAME, &why, now_ms());
-                    queue.extend(model.engine_effects(effects));
+                Message::RobotReplaced {
+                    name: ctx.arm.name(),
+                    why,
                 }
             }
-            AppEffect::Open(id) => open_or_offer(ctx, model, &mut queue, id, false),
-            AppEffect::TakeOver(id) => open_or_offer(ctx, model, &mut queue, id, true),
-        }
+            AppEffect::Open(id) => opening::opened(ctx, id, false),
+            AppEffect::TakeOver(id) => opening::opened(ctx, id, true),
+        };
+        queue.extend(update(model, message, now_ms()));
     }
     false
 }
 
-/// Saves the open session. After a failed save nothing more is saved or answered: the session
-/// stops taking input and the screen says what failed (the record on disk is the one before).
-fn save(ctx: &mut Context, model: &mut Model) -> bool {
-    if ctx.save_error.is_some() {
-        return false;
+/// Saves the open session's record, returning what failed, if anything. After a failed save
+/// nothing more is saved (the record on disk is the one before).
+fn save(ctx: &Context, model: &Model) -> Option<String> {
+    if let Some(why) = model.save_failure() {
+        return Some(why.to_string());
     }
-    let (Some(session), Some(lock)) = (model.session(), ctx.lock.as_ref()) else {
-        return false;
-    };
-    match ctx.store.save(lock, session.record()) {
-        Ok(()) => true,
-        Err(e) => {
-            let message = e.to_string();
-            model.overlay = Some(Overlay::SaveFailed(message.clone()));
-            model.animation = None;
-            ctx.arm.abort(model);
-            ctx.save_error = Some(message);
-            false
-        }
-    }
+    let (session, lock) = (model.session()?, ctx.lock.as_ref()?);
+    ctx.store
+        .save(lock, session.record())
+        .err()
+        .map(|e| e.to_string())
 }
 
-/// Tells the session and the screen what the robot is.
-fn describe_robot(ctx: &Context, model: &mut Model) {
-    let Some(robot) = ctx.arm.idle() else {
-        return;
-    };
-    model.live_robot = robot.live();
-    if let Screen::Session(s) = &mut model.screen {
-        s.describe_robot(robot.settings());
-    }
-}
-
+mod input;
 mod opening;
 
-use opening::open_or_offer;
 pub use opening::{open, open_given};

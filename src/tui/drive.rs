@@ -1,10 +1,12 @@
 //! A model driven by a careful participant, for tests and benches: the ideal reward (rounded to
 //! the slider's steps) or the ideal move for every pair, Enter everywhere, the robot's runs
-//! completed. Each input goes through the model, as keys would.
+//! completed. Answers go to the engine through the model; the robot's turn goes through
+//! `update`, as the loop's messages would.
 
-use super::update::Model;
+use super::command::Command;
+use super::update::{Message, Model, RobotTurn, update};
 use crate::math::Action;
-use crate::study::record::RobotOutcome;
+use crate::robot::{Outcome, Report};
 use crate::study::{Input, Session, Slide, Stage};
 
 /// Answers until `until` holds of the stage. Panics if the session ends first (a test's
@@ -28,15 +30,15 @@ pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
                 m.input(Input::Slide(Slide::To(r)), t);
             }
             Stage::Learnt { .. } => {
-                let reached = m.animation.as_ref().map_or(0, |a| a.waypoints.len());
-                let done = Input::RobotDone {
-                    reached,
-                    outcome: RobotOutcome::Completed,
-                };
-                m.input(done, t);
-                // Leaving the robot's screen ends its drawing, as Enter does on a terminal.
-                m.input(Input::Confirm, t);
-                m.animation = None;
+                // The simulated robot's run, its report, then Enter until the screen is left.
+                if let RobotTurn::Starting(run) = m.turn() {
+                    let report = Report {
+                        reached: run.waypoints.len(),
+                        outcome: Outcome::Completed,
+                    };
+                    update(m, Message::RobotPlanned(report), t);
+                }
+                update(m, Command::Confirm, t);
                 continue;
             }
             Stage::Done => panic!("the session ended before the stage asked for"),

@@ -1,21 +1,20 @@
-//! The robot's turn in the loop: a run started in its own thread (so the screen stays live and
-//! the stop key works) or at once (headless), followed as it goes, and its report handed to the
-//! engine, a fault opening the experimenter's choice.
+//! The robot's side of the loop: a run started in its own thread (so the screen stays live and
+//! the stop key works) or at once (headless), followed as it goes. Everything it learns goes
+//! back to `update` as a message (started, progress, report); it never touches the model.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use super::now_ms;
-use super::update::{AppEffect, Model, Overlay};
+use super::update::Message;
 use crate::math::State;
 use crate::robot::{Outcome, Report, Robot};
-use crate::study::Input;
-use crate::study::record::RobotOutcome;
 
 /// A robot run in its own thread.
 struct RobotJob {
     handle: std::thread::JoinHandle<(Box<dyn Robot>, Report)>,
     reached: Arc<AtomicUsize>,
+    /// The progress last reported.
+    told: usize,
     abort: Arc<AtomicBool>,
     /// The robot's name, kept here: a driver that panics takes the robot down with its thread.
     name: String,
@@ -61,9 +60,6 @@ pub struct Arm {
     /// The robot's name, known while it is away in its thread too.
     name: String,
     job: Option<RobotJob>,
-    /// A simulated robot's report, held back while its run is drawn: the drawing is its run,
-    /// so it ends when the drawing does, or where the participant stopped it.
-    pending: Option<Report>,
     /// Run in a thread so the screen stays live (interactive); headless runs wait.
     background: bool,
     /// Set by a signal handler: a run under way stops at its next waypoint.
@@ -77,7 +73,6 @@ impl Arm {
             name: robot.name(),
             robot: Some(robot),
             job: None,
-            pending: None,
             background,
             stop,
         }
@@ -99,20 +94,10 @@ impl Arm {
         self.job.is_some()
     }
 
-    /// Asks a run under way to stop at its next waypoint (an arm), or where its drawing is now
-    /// (the simulated robot): the record then says `stopped`, as it does for the arm.
-    pub fn abort(&mut self, model: &mut Model) {
+    /// Asks a run under way to stop at its next waypoint: its report then says `stopped`.
+    pub fn abort(&mut self) {
         if let Some(job) = &self.job {
             job.abort.store(true, Ordering::Relaxed);
-        }
-        if let (Some(report), Some(a)) = (self.pending.as_mut(), model.animation.as_mut()) {
-            let reached = a.shown.min(report.reached);
-            a.waypoints.truncate(reached.max(1));
-            a.shown = a.waypoints.len();
-            *report = Report {
-                reached,
-                outcome: Outcome::Stopped,
-            };
         }
     }
 
@@ -126,32 +111,29 @@ impl Arm {
         self.name.clone()
     }
 
-    /// Starts the robot on the waypoints: in a thread (the effects come later, from
-    /// [`Arm::poll`]), or at once, returning the effects of its report.
-    pub(super) fn start(
-        &mut self,
-        model: &mut Model,
-        waypoints: Vec<State>,
-    ) -> Option<Vec<AppEffect>> {
-        let mut robot = self.robot.take()?;
-        let abort = Arc::new(AtomicBool::new(false));
-        let reached = Arc::new(AtomicUsize::new(0));
+    /// Starts the robot on the waypoints: the simulated robot's run at once (its drawing is the
+    /// run), an arm in a thread (progress and report come from [`Arm::poll`]) or, headless, at
+    /// once.
+    pub(super) fn start(&mut self, waypoints: Vec<State>) -> Message {
+        let Some(mut robot) = self.robot.take() else {
+            return Message::RobotFinished(Report {
+                reached: 0,
+                outcome: Outcome::Fault("the robot is still busy with its last run".into()),
+            });
+        };
         if !robot.live() {
-            // At once; its report waits for the drawing (unless that is already complete).
             let report = robot.follow(&waypoints, &mut |_| true);
             self.robot = Some(robot);
-            if model.animating() {
-                self.pending = Some(report);
-                return None;
-            }
-            return Some(robot_done(model, report));
+            return Message::RobotPlanned(report);
         }
         if !self.background {
             let stop = Arc::clone(&self.stop);
             let report = robot.follow(&waypoints, &mut |_| !stop.load(Ordering::Relaxed));
             self.robot = Some(robot);
-            return Some(robot_done(model, report));
+            return Message::RobotFinished(report);
         }
+        let abort = Arc::new(AtomicBool::new(false));
+        let reached = Arc::new(AtomicUsize::new(0));
         let (a, r, stop) = (
             Arc::clone(&abort),
             Arc::clone(&reached),
@@ -169,43 +151,38 @@ impl Arm {
                 });
                 (robot, report)
             });
-        let handle = match spawned {
-            Ok(handle) => handle,
+        match spawned {
+            Ok(handle) => {
+                self.job = Some(RobotJob {
+                    handle,
+                    reached,
+                    told: 0,
+                    abort,
+                    name,
+                });
+                Message::RobotMoving
+            }
             Err(e) => {
                 self.robot = Some(Box::new(Lost { name }));
-                let report = Report {
+                Message::RobotFinished(Report {
                     reached: 0,
                     outcome: Outcome::Fault(format!("cannot start the robot's thread ({e})")),
-                };
-                return Some(robot_done(model, report));
+                })
             }
-        };
-        self.job = Some(RobotJob {
-            handle,
-            reached,
-            abort,
-            name,
-        });
-        None
+        }
     }
 
-    /// Follows a background run: the drawn path keeps up with a live robot, and a finished
-    /// run's report goes to the engine. `None` when nothing changed.
-    pub(super) fn poll(&mut self, model: &mut Model) -> Option<Vec<AppEffect>> {
-        if self.pending.is_some() && !model.animating() {
-            let report = self.pending.take()?;
-            return Some(robot_done(model, report));
-        }
-        let job = self.job.as_ref()?;
-        let reached = job.reached.load(Ordering::Relaxed);
-        let mut changed = false;
-        if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
-            let shown = reached.max(1).min(a.waypoints.len());
-            changed = shown != a.shown;
-            a.shown = shown;
-        }
+    /// What a background run has done since the last poll: its progress, or its report once
+    /// it has ended (a driver that panicked reports a fault). `None` when nothing changed.
+    pub(super) fn poll(&mut self) -> Option<Message> {
+        let job = self.job.as_mut()?;
         if !job.handle.is_finished() {
-            return changed.then(Vec::new);
+            let reached = job.reached.load(Ordering::Relaxed);
+            if reached == job.told {
+                return None;
+            }
+            job.told = reached;
+            return Some(Message::RobotProgress(reached));
         }
         let job = self.job.take()?;
         let reached = job.reached.load(Ordering::Relaxed);
@@ -224,27 +201,6 @@ impl Arm {
             (lost, report)
         });
         self.robot = Some(robot);
-        Some(robot_done(model, report))
+        Some(Message::RobotFinished(report))
     }
-}
-
-/// Hands a robot's report to the engine; a fault opens the experimenter's choice.
-fn robot_done(model: &mut Model, report: Report) -> Vec<AppEffect> {
-    // The arm's path drawn ends where the arm did: a run that ended early is over, not drawing.
-    if let Some(a) = model.animation.as_mut().filter(|_| model.live_robot) {
-        a.waypoints.truncate(report.reached.max(1));
-        a.shown = a.waypoints.len();
-    }
-    if let Outcome::Fault(why) = &report.outcome {
-        model.overlay = Some(Overlay::RobotFault(why.clone()));
-    }
-    let done = Input::RobotDone {
-        reached: report.reached,
-        outcome: match &report.outcome {
-            Outcome::Completed => RobotOutcome::Completed,
-            Outcome::Stopped => RobotOutcome::Stopped,
-            Outcome::Fault(why) => RobotOutcome::Fault(why.clone()),
-        },
-    };
-    model.input(done, now_ms())
 }

@@ -1,12 +1,19 @@
-//! The screen's state around the study engine (which screen, overlays, grid style, animation)
-//! and `update`, which turns an command into engine inputs and effects for the loop. No I/O.
+//! The screen's state around the study engine (which screen, overlays, grid style, the robot's
+//! turn) and `update`, the one place that changes it: every key, tick and result of the loop's
+//! effects (a save that failed, the robot's progress and report, an opened session, the
+//! window's new size) arrives here as a [`Message`]. No I/O.
+
+mod session_keys;
+pub mod turn;
 
 use super::command::Command;
 use super::keymap::Mode;
 use super::layout;
-use crate::math::State;
-use crate::study::store::MAX_ID_LEN;
-use crate::study::{Effect, Input, Session, Slide, Stage};
+use crate::robot::Report;
+use crate::study::open::OpenError;
+use crate::study::store::{MAX_ID_LEN, StoreError};
+use crate::study::{Effect, Input, Session};
+pub use turn::{RobotTurn, Run};
 
 /// States of a trajectory drawn per animation tick.
 pub const STEPS_PER_TICK: usize = 4;
@@ -25,57 +32,73 @@ pub enum Screen {
     Session(Box<Session>),
 }
 
-/// A window over the screen.
+/// A window over the screen. (The robot's fault is not one of them: it is a state of the
+/// robot's turn, [`RobotTurn::Faulted`], and the screen shows its choice from there.)
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Overlay {
     /// The key help.
     Help,
     /// "Quit now?"
     QuitQuestion,
-    /// The robot failed with this message: simulate, or stop?
-    RobotFault(String),
     /// Saving failed with this message: the session takes no more answers.
     SaveFailed(String),
     /// This participant's session is open elsewhere: take it over?
     TakeOver(String),
 }
 
-/// The robot's trajectory being drawn.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Animation {
-    /// The waypoints.
-    pub waypoints: Vec<State>,
-    /// The ideal policy's trajectory from the same start (drawn beside it when guided).
-    pub ideal: Vec<State>,
-    /// How many are drawn so far.
-    pub shown: usize,
+/// A session the loop opened, with what it needs next.
+#[derive(Debug)]
+pub struct Opening {
+    /// The session.
+    pub session: Session,
+    /// What must happen next (a phase whose learner had not run yet runs now).
+    pub effects: Vec<Effect>,
+    /// The robot's settings, for the record's sitting.
+    pub robot_settings: Option<serde_json::Value>,
 }
 
-/// Everything the screen shows.
+/// Everything that changes the model: a command (from a key, a click or the clock), or the
+/// result of an effect the loop carried out.
 #[derive(Debug)]
-pub struct Model {
-    /// The current screen.
-    pub screen: Screen,
-    /// An overlay, if open.
-    pub overlay: Option<Overlay>,
-    /// Polar grid instead of Cartesian.
-    pub polar: bool,
-    /// The robot's run, while it is drawn.
-    pub animation: Option<Animation>,
-    /// The robot moves in real time: the animation follows its progress, not the clock.
-    pub live_robot: bool,
-    /// The arm's run under way was halted because the window became too small to watch it.
-    pub halted_for_window: bool,
-    /// Complete animations at once (headless runs).
-    pub instant: bool,
-    /// Colour allowed (not under `NO_COLOR`).
-    pub color: bool,
-    /// The terminal shows ASCII only (`--ascii`, or a VT100 or the Linux console).
-    pub ascii: bool,
-    /// A one-line notice for the participant.
-    pub notice: Option<String>,
-    /// The terminal's size at the last draw (for mapping mouse clicks).
-    pub size: (u16, u16),
+pub enum Message {
+    /// A key, a click or the clock.
+    Command(Command),
+    /// The terminal is this size (columns, rows), as the last frame found it.
+    Resized(u16, u16),
+    /// The participant's session was opened (or refused), as [`AppEffect::Open`] or
+    /// [`AppEffect::TakeOver`] asked.
+    Opened {
+        /// The ID asked for.
+        id: String,
+        /// Whether it was a take-over.
+        take_over: bool,
+        /// The session, or why not.
+        result: Result<Box<Opening>, OpenError>,
+    },
+    /// Saving the record failed with this message.
+    SaveFailed(String),
+    /// The simulated robot's run, known at once: its drawing is the run, and its report is
+    /// held until the drawing ends.
+    RobotPlanned(Report),
+    /// The arm has started in its own thread; progress and a report follow.
+    RobotMoving,
+    /// The arm has reached this many waypoints.
+    RobotProgress(usize),
+    /// The robot's run ended with this report (a driver that panicked reports a fault).
+    RobotFinished(Report),
+    /// The robot was replaced by this one (the simulation, after a fault), for this reason.
+    RobotReplaced {
+        /// The new robot's name.
+        name: String,
+        /// Why.
+        why: String,
+    },
+}
+
+impl From<Command> for Message {
+    fn from(c: Command) -> Message {
+        Message::Command(c)
+    }
 }
 
 /// What the loop must do after an update.
@@ -83,8 +106,8 @@ pub struct Model {
 pub enum AppEffect {
     /// Save the session's record.
     Save,
-    /// Have the robot follow the waypoints, then report with `Input::RobotDone`.
-    RunRobot(Vec<State>),
+    /// Have the robot follow the waypoints, reporting back with the robot's messages.
+    RunRobot(Vec<crate::math::State>),
     /// Stop the robot's run at once.
     StopRobot,
     /// Replace the faulty robot with the simulation, for this reason.
@@ -97,21 +120,71 @@ pub enum AppEffect {
     Quit,
 }
 
+/// Everything the screen shows. Only `update` (this module) writes it; the rest reads.
+#[derive(Debug)]
+pub struct Model {
+    screen: Screen,
+    overlay: Option<Overlay>,
+    /// Polar grid instead of Cartesian.
+    polar: bool,
+    turn: RobotTurn,
+    /// Complete animations at once (headless runs).
+    instant: bool,
+    /// A one-line notice for the participant.
+    notice: Option<String>,
+    /// The terminal's size at the last draw (for mapping mouse clicks, and the too-small rule).
+    size: (u16, u16),
+}
+
 impl Model {
-    /// A model showing `screen`.
-    pub fn new(screen: Screen, color: bool, instant: bool) -> Model {
+    /// A model showing `screen`; `instant` completes the robot's drawings at once (headless).
+    pub fn new(screen: Screen, instant: bool) -> Model {
         Model {
             screen,
             overlay: None,
             polar: false,
-            animation: None,
-            live_robot: false,
-            halted_for_window: false,
+            turn: RobotTurn::Idle,
             instant,
-            color,
-            ascii: false,
             notice: None,
             size: (80, 24),
+        }
+    }
+
+    /// The current screen.
+    pub fn screen(&self) -> &Screen {
+        &self.screen
+    }
+
+    /// The overlay open, if any.
+    pub fn overlay(&self) -> Option<&Overlay> {
+        self.overlay.as_ref()
+    }
+
+    /// Whether the grid is polar.
+    pub fn polar(&self) -> bool {
+        self.polar
+    }
+
+    /// The robot's turn.
+    pub fn turn(&self) -> &RobotTurn {
+        &self.turn
+    }
+
+    /// The notice for the participant, if any.
+    pub fn notice(&self) -> Option<&str> {
+        self.notice.as_deref()
+    }
+
+    /// The terminal's size at the last frame.
+    pub fn size(&self) -> (u16, u16) {
+        self.size
+    }
+
+    /// Why saving failed, once it has: the session then takes no more answers.
+    pub fn save_failure(&self) -> Option<&str> {
+        match &self.overlay {
+            Some(Overlay::SaveFailed(why)) => Some(why),
+            _ => None,
         }
     }
 
@@ -129,10 +202,15 @@ impl Model {
         if !layout::fits(ratatui::layout::Rect::new(0, 0, width, height)) {
             return Mode::TooSmall;
         }
+        if self.save_failure().is_some() {
+            return Mode::SaveFailed;
+        }
+        if self.turn.fault().is_some() {
+            return Mode::RobotFault;
+        }
         match (&self.overlay, &self.screen) {
             (Some(Overlay::Help), _) => Mode::Help,
             (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
-            (Some(Overlay::RobotFault(_)), _) => Mode::RobotFault,
             (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
             (Some(Overlay::TakeOver(_)), _) => Mode::TakeOverQuestion,
             (None, Screen::IdEntry { .. }) => Mode::IdEntry,
@@ -140,20 +218,18 @@ impl Model {
         }
     }
 
-    /// Whether an animation is still running (the loop then ticks).
+    /// Whether the robot's run is under way on the screen (the loop then ticks).
     pub fn animating(&self) -> bool {
-        self.animation
-            .as_ref()
-            .is_some_and(|a| a.shown < a.waypoints.len())
+        self.turn.under_way()
     }
 
     /// Whether the robot's run is being drawn by the clock (the simulated robot's, on a screen
     /// large enough to show it): a paced key script waits for it to end.
     pub fn drawing_run(&self) -> bool {
-        !self.live_robot && self.animating() && self.mode() != Mode::TooSmall
+        matches!(self.turn, RobotTurn::Drawing { .. }) && self.mode() != Mode::TooSmall
     }
 
-    /// Feeds an engine input and translates its effects.
+    /// Feeds an engine input and translates its effects (for tests that answer without keys).
     pub fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
         let Screen::Session(session) = &mut self.screen else {
             return vec![];
@@ -162,24 +238,14 @@ impl Model {
         self.engine_effects(effects)
     }
 
-    /// Translates engine effects, starting the animation of a robot run.
-    pub fn engine_effects(&mut self, effects: Vec<Effect>) -> Vec<AppEffect> {
+    /// Translates engine effects; a robot run starts the robot's turn.
+    fn engine_effects(&mut self, effects: Vec<Effect>) -> Vec<AppEffect> {
         effects
             .into_iter()
             .map(|e| match e {
                 Effect::Save => AppEffect::Save,
                 Effect::RunRobot { waypoints, ideal } => {
-                    let shown = if self.instant && !self.live_robot {
-                        waypoints.len()
-                    } else {
-                        1
-                    };
-                    self.halted_for_window = false;
-                    self.animation = Some(Animation {
-                        waypoints: waypoints.clone(),
-                        ideal,
-                        shown,
-                    });
+                    self.turn = RobotTurn::Starting(Run::new(waypoints.clone(), ideal));
                     AppEffect::RunRobot(waypoints)
                 }
             })
@@ -187,8 +253,72 @@ impl Model {
     }
 }
 
-/// Applies one command at time `now_ms`.
-pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
+/// Applies one message at time `now_ms`: a command, or the result of an effect.
+pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<AppEffect> {
+    match message.into() {
+        Message::Command(command) => command_update(m, command, now_ms),
+        Message::Resized(width, height) => m.resized(width, height),
+        Message::Opened {
+            id,
+            take_over,
+            result,
+        } => opened(m, id, take_over, result),
+        Message::SaveFailed(why) => {
+            // Nothing after a failed save may happen: no robot run, no next phase.
+            m.overlay = Some(Overlay::SaveFailed(why));
+            m.turn = RobotTurn::Idle;
+            vec![AppEffect::StopRobot]
+        }
+        Message::RobotPlanned(report) => m.robot_planned(report, now_ms),
+        Message::RobotMoving => m.robot_moving(),
+        Message::RobotProgress(reached) => m.robot_progress(reached),
+        Message::RobotFinished(report) => m.robot_finished(report, now_ms),
+        Message::RobotReplaced { name, why } => match &mut m.screen {
+            Screen::Session(s) => {
+                let effects = s.switch_robot(&name, &why, now_ms);
+                m.engine_effects(effects)
+            }
+            Screen::IdEntry { .. } => vec![],
+        },
+    }
+}
+
+/// A session opened shows; a record open elsewhere (a connection that dropped, perhaps) is
+/// offered for taking over; any other refusal is said on the ID screen.
+fn opened(
+    m: &mut Model,
+    id: String,
+    take_over: bool,
+    result: Result<Box<Opening>, OpenError>,
+) -> Vec<AppEffect> {
+    match result {
+        Ok(opening) => {
+            let Opening {
+                mut session,
+                effects,
+                robot_settings,
+            } = *opening;
+            session.describe_robot(robot_settings);
+            m.screen = Screen::Session(Box::new(session));
+            m.overlay = None;
+            m.turn = RobotTurn::Idle;
+            m.engine_effects(effects)
+        }
+        Err(OpenError::Store(StoreError::Locked(_))) if !take_over => {
+            m.overlay = Some(Overlay::TakeOver(id));
+            vec![]
+        }
+        Err(why) => {
+            m.screen = Screen::IdEntry {
+                text: id,
+                error: Some(why.to_string()),
+            };
+            vec![]
+        }
+    }
+}
+
+fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     if command == Command::Interrupt {
         return vec![AppEffect::Quit];
     }
@@ -198,62 +328,10 @@ pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
         return vec![];
     }
     if command == Command::Tick {
-        if let Some(a) = m.animation.as_mut().filter(|_| !m.live_robot) {
-            a.shown = (a.shown + STEPS_PER_TICK).min(a.waypoints.len());
-        }
-        return vec![];
+        return m.tick(now_ms);
     }
-    match &m.overlay {
-        // Nothing is answered after a failed save: only ending the program (above) works.
-        Some(Overlay::SaveFailed(_)) => return vec![],
-        Some(Overlay::RobotFault(why)) => {
-            return match command {
-                Command::UseSimulation => {
-                    let why = why.clone();
-                    m.overlay = None;
-                    vec![AppEffect::UseSimulation(why)]
-                }
-                Command::StopSession => vec![AppEffect::Quit],
-                _ => vec![],
-            };
-        }
-        Some(Overlay::Help) => {
-            if matches!(command, Command::No | Command::Help) {
-                m.overlay = None;
-            }
-            return vec![];
-        }
-        Some(Overlay::TakeOver(id)) => {
-            let id = id.clone();
-            return match command {
-                Command::Yes => {
-                    m.overlay = None;
-                    vec![AppEffect::TakeOver(id)]
-                }
-                Command::No => {
-                    m.overlay = None;
-                    m.screen = Screen::IdEntry {
-                        text: String::new(),
-                        error: Some(format!(
-                            "The session of {id} stays where it is open. Type another ID, or ask the experimenter."
-                        )),
-                    };
-                    vec![]
-                }
-                _ => vec![],
-            };
-        }
-        Some(Overlay::QuitQuestion) => {
-            return match command {
-                Command::Yes => vec![AppEffect::Quit],
-                Command::No => {
-                    m.overlay = None;
-                    vec![]
-                }
-                _ => vec![],
-            };
-        }
-        None => {}
+    if let Some(effects) = overlay_command(m, command) {
+        return effects;
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
         return match command {
@@ -281,107 +359,65 @@ pub fn update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
             _ => vec![],
         };
     }
-    session_command(m, command, now_ms)
+    session_keys::session_command(m, command, now_ms)
 }
 
-fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
-    let Some(stage) = m.session().map(Session::stage) else {
-        return vec![];
-    };
-    m.notice = None;
-    let slide = |m: &mut Model, s: Slide| m.input(Input::Slide(s), now_ms);
-    match command {
-        Command::Help => {
-            m.overlay = Some(Overlay::Help);
-            vec![]
-        }
-        Command::Pasted => {
-            m.notice = Some("Pasted text is ignored: answer with the keys.".into());
-            vec![]
-        }
-        Command::TogglePolar => {
-            m.polar = !m.polar;
-            vec![]
-        }
-        Command::StopRobot if m.animating() => vec![AppEffect::StopRobot],
-        Command::Quit if stage == Stage::Done => vec![AppEffect::Quit],
-        Command::Quit => {
-            m.overlay = Some(Overlay::QuitQuestion);
-            vec![]
-        }
-        Command::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
-        Command::Confirm if m.animating() && m.live_robot => vec![],
-        Command::Confirm if m.animating() => {
-            // The first Enter during the robot's run shows all of it; the next one goes on.
-            if let Some(a) = m.animation.as_mut() {
-                a.shown = a.waypoints.len();
-            }
-            vec![]
-        }
-        Command::Confirm => {
-            let effects = m.input(Input::Confirm, now_ms);
-            if !matches!(m.session().map(Session::stage), Some(Stage::Learnt { .. })) {
-                m.animation = None;
-            }
-            effects
-        }
-        Command::Back => {
-            if matches!(stage, Stage::Rating { pair: 0, .. }) {
-                m.notice =
-                    Some("This is the first move of this part; there is none before it.".into());
-            }
-            m.input(Input::Back, now_ms)
-        }
-        command if demonstrating(m) => demonstration(m, command, now_ms),
-        Command::SlideFine(n) => slide(m, Slide::Fine(n)),
-        Command::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
-        Command::SlideMin => slide(m, Slide::Min),
-        Command::SlideMax => slide(m, Slide::Max),
-        Command::Pointer(col, row) => {
-            let Some(session) = m.session() else {
-                return vec![];
-            };
-            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
-            match layout::slider_value_at(area, &session.scale(), col, row) {
-                Some(v) => slide(m, Slide::To(v)),
-                None => vec![],
-            }
-        }
-        _ => vec![],
+/// A command while an overlay (or the robot's fault) is open: its effects, or `None` when none
+/// is open.
+fn overlay_command(m: &mut Model, command: Command) -> Option<Vec<AppEffect>> {
+    // Nothing is answered after a failed save: only ending the program works.
+    if m.save_failure().is_some() {
+        return Some(vec![]);
     }
-}
-
-/// Whether the pair on screen asks for a demonstrated command.
-fn demonstrating(m: &Model) -> bool {
-    match m.session().map(|s| (s, s.stage())) {
-        Some((s, Stage::Rating { phase, .. })) => s.demonstrating(phase),
-        _ => false,
+    if let Some(why) = m.turn.fault() {
+        return Some(match command {
+            Command::UseSimulation => {
+                let why = why.to_string();
+                m.turn.accept_fault();
+                vec![AppEffect::UseSimulation(why)]
+            }
+            Command::StopSession => vec![AppEffect::Quit],
+            _ => vec![],
+        });
     }
-}
-
-/// The arrow keys and a click on the canvas move the arrowhead: ±1 mm, ±10 mm with Shift.
-fn demonstration(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
-    let nudge =
-        |dx: i32, dy: i32| Input::Nudge(crate::math::Action::new(f64::from(dx), f64::from(dy)));
-    let input = match command {
-        Command::SlideFine(n) => nudge(n, 0),
-        Command::SlideCoarse(n) => nudge(10 * n, 0),
-        Command::RaiseFine(n) => nudge(0, n),
-        Command::RaiseCoarse(n) => nudge(0, 10 * n),
-        Command::Pointer(col, row) => {
-            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
-            let (Some(at), Some(s)) = (layout::canvas_point(area, col, row), m.session()) else {
-                return vec![];
-            };
-            let Stage::Rating { phase, pair } = s.stage() else {
-                return vec![];
-            };
-            let x = s.protocol().phases[phase].pairs[pair].0;
-            Input::Point((at - x).map(f64::round))
+    let effects = match m.overlay.as_ref()? {
+        Overlay::SaveFailed(_) => vec![],
+        Overlay::Help => {
+            if matches!(command, Command::No | Command::Help) {
+                m.overlay = None;
+            }
+            vec![]
         }
-        _ => return vec![],
+        Overlay::TakeOver(id) => {
+            let id = id.clone();
+            match command {
+                Command::Yes => {
+                    m.overlay = None;
+                    vec![AppEffect::TakeOver(id)]
+                }
+                Command::No => {
+                    m.overlay = None;
+                    m.screen = Screen::IdEntry {
+                        text: String::new(),
+                        error: Some(format!(
+                            "The session of {id} stays where it is open. Type another ID, or ask the experimenter."
+                        )),
+                    };
+                    vec![]
+                }
+                _ => vec![],
+            }
+        }
+        Overlay::QuitQuestion => match command {
+            Command::Yes => vec![AppEffect::Quit],
+            Command::No => {
+                m.overlay = None;
+                vec![]
+            }
+            _ => vec![],
+        },
     };
-    m.input(input, now_ms)
+    Some(effects)
 }
 
 #[cfg(test)]

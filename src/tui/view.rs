@@ -161,9 +161,9 @@ pub enum Answer {
     },
 }
 
-/// The session screen for the model's current state.
-pub fn session(m: &Model, s: &Session) -> SessionView {
-    let workspace = workspace(m, s);
+/// The session screen for the model's current state, in a frame of `area`.
+pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionView {
+    let workspace = workspace(m, s, area);
     let magnified = workspace.inset.is_some();
     SessionView {
         header: header(s),
@@ -171,15 +171,15 @@ pub fn session(m: &Model, s: &Session) -> SessionView {
             s,
             panel::Shown {
                 drawing: m.animating(),
-                live: m.live_robot,
-                halted_for_window: m.halted_for_window,
+                live: m.turn().moving(),
+                halted_for_window: m.turn().halted_for_window(),
                 magnified,
                 grid_dot_mm: workspace.grid_dot_mm,
             },
         ),
         workspace,
         answer: answer(s),
-        notice: m.notice.clone(),
+        notice: m.notice().map(str::to_string),
         keys: hints::footer(situation(m, s)),
     }
 }
@@ -190,7 +190,7 @@ pub fn situation(m: &Model, s: &Session) -> Situation {
         Stage::Rating { phase, .. } if s.demonstrating(phase) => Situation::Demonstrating,
         Stage::Rating { .. } => Situation::Rewarding,
         Stage::Feedback { .. } => Situation::Feedback,
-        Stage::Learnt { .. } if m.animating() && m.live_robot => Situation::ArmMoving,
+        Stage::Learnt { .. } if m.turn().moving() => Situation::ArmMoving,
         Stage::Learnt { .. } if m.animating() => Situation::RobotDrawn,
         Stage::Done => Situation::Done,
         Stage::Welcome
@@ -240,20 +240,18 @@ fn header(s: &Session) -> String {
     }
 }
 
-fn workspace(m: &Model, s: &Session) -> Workspace {
+fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
     let stage = s.stage();
     let phases = &s.protocol().phases;
     let mut view = Workspace {
         skill: phases[phase_of(stage).unwrap_or(0)].skill.params(),
-        polar: m.polar,
+        polar: m.polar(),
         pair: None,
         ideal_arrow: None,
         paths: Vec::new(),
         title: " workspace ",
         inset: None,
-        grid_dot_mm: crate::tui::layout::grid_dot_mm(ratatui::layout::Rect::new(
-            0, 0, m.size.0, m.size.1,
-        )),
+        grid_dot_mm: crate::tui::layout::grid_dot_mm(area),
     };
     match stage {
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
@@ -425,12 +423,21 @@ fn robot_paths(m: &Model, s: &Session, phase: usize) -> Vec<Trace> {
     let rec = &s.record().phases[phase];
     let run = rec.result.as_ref().and_then(|r| r.robot.as_ref());
     let states = |v: &[[f64; 2]]| v.iter().map(|&p| State::from(p)).collect::<Vec<_>>();
-    let (planned, ideal) = match (&m.animation, run) {
+    let (planned, ideal) = match (m.turn().run(), run) {
         (Some(a), _) => (a.waypoints.clone(), a.ideal.clone()),
-        (None, Some(r)) => (states(&r.planned), states(&r.ideal)),
+        // The path as far as the robot went, as the run under way is cut where it stopped.
+        (None, Some(r)) => (
+            states(
+                &r.planned[..r
+                    .reached
+                    .clamp(1, r.planned.len().max(1))
+                    .min(r.planned.len())],
+            ),
+            states(&r.ideal),
+        ),
         (None, None) => (Vec::new(), Vec::new()),
     };
-    let shown = m.animation.as_ref().map_or(planned.len(), |a| a.shown);
+    let shown = m.turn().run().map_or(planned.len(), |a| a.shown);
     let mut paths = vec![Trace {
         points: planned,
         shown,

@@ -45,7 +45,7 @@ pub fn id_screen(headless: bool) -> Model {
         text: String::new(),
         error: None,
     };
-    Model::new(screen, false, headless)
+    Model::new(screen, headless)
 }
 
 /// The model of a run with participant `id` opened as `--participant` does.

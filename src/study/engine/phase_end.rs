@@ -4,9 +4,10 @@
 use super::{Effect, Session, Stage};
 use crate::math::State;
 use crate::math::diagnose::{self, Rated};
+use crate::robot::Outcome;
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
-use crate::study::record::{Advice, RobotChange, RobotOutcome, RobotRun, Status};
+use crate::study::record::{Advice, RobotChange, RobotRun, Status};
 
 impl Session {
     /// Runs the learner on the phase's data, records the result and asks for the robot.
@@ -72,7 +73,7 @@ impl Session {
         &mut self,
         phase: usize,
         reached: usize,
-        outcome: RobotOutcome,
+        outcome: Outcome,
     ) -> Vec<Effect> {
         let robot = self.robot.clone();
         let Some(result) = self.record.phases[phase].result.as_mut() else {

@@ -2,8 +2,9 @@
 //! effects. The loop and the simulated teachers rely on nothing else.
 
 use super::*;
+use crate::robot::Outcome;
 use crate::study::protocol::Group;
-use crate::study::record::{Assignment, RobotOutcome};
+use crate::study::record::Assignment;
 
 /// What an effect is, without its payload.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,7 +37,7 @@ fn session(group: Group) -> Session {
 fn done(reached: usize) -> Input {
     Input::RobotDone {
         reached,
-        outcome: RobotOutcome::Completed,
+        outcome: Outcome::Completed,
     }
 }
 

@@ -2,15 +2,12 @@
 //! ([`crate::study::open`]) with the record locked for this process, and, for a record open
 //! elsewhere, the offer to take it over.
 
-use std::collections::VecDeque;
-
-use super::{Context, describe_robot, perform};
+use super::{Context, perform};
 use crate::study::Session;
 use crate::study::audit::{Action, Entry, Outcome};
 use crate::study::open::{OpenError, OpenRequest, Opened};
-use crate::study::store::StoreError;
 use crate::tui::now_ms;
-use crate::tui::update::{AppEffect, Model, Overlay, Screen};
+use crate::tui::update::{Message, Model, Opening, update};
 
 /// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
 /// holding its lock from then on; with `take_over`, taking the record over from the process of
@@ -68,37 +65,33 @@ fn log(ctx: &mut Context, id: &str, take_over: bool, opened: &Result<Opened, Ope
 /// Opens the session of a participant given on the command line, before any drawing, so that
 /// a refused ID or a locked record is reported as an error of the command.
 pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), OpenError> {
-    let (session, effects) = open(ctx, id, false)?;
-    model.screen = Screen::Session(Box::new(session));
-    describe_robot(ctx, model);
-    let effects = model.engine_effects(effects);
+    let opening = opening(ctx, id, false)?;
+    let opened = Message::Opened {
+        id: id.to_string(),
+        take_over: false,
+        result: Ok(opening),
+    };
+    let effects = update(model, opened, now_ms());
     perform(ctx, model, effects);
     Ok(())
 }
 
-/// Opens a participant typed on the ID screen; a record open elsewhere (a connection that
-/// dropped, perhaps) is offered for taking over, any other refusal said on the ID screen.
-pub(super) fn open_or_offer(
-    ctx: &mut Context,
-    model: &mut Model,
-    queue: &mut VecDeque<AppEffect>,
-    id: String,
-    take_over: bool,
-) {
-    match open(ctx, &id, take_over) {
-        Ok((session, effects)) => {
-            model.screen = Screen::Session(Box::new(session));
-            describe_robot(ctx, model);
-            queue.extend(model.engine_effects(effects));
-        }
-        Err(OpenError::Store(StoreError::Locked(_))) if !take_over => {
-            model.overlay = Some(Overlay::TakeOver(id));
-        }
-        Err(message) => {
-            model.screen = Screen::IdEntry {
-                text: id,
-                error: Some(message.to_string()),
-            };
-        }
+/// Opens a participant typed on the ID screen (or taken over), as the message for `update`.
+pub(super) fn opened(ctx: &mut Context, id: String, take_over: bool) -> Message {
+    let result = opening(ctx, &id, take_over);
+    Message::Opened {
+        id,
+        take_over,
+        result,
     }
+}
+
+/// The session opened, with what it needs next and the robot's settings for its record.
+fn opening(ctx: &mut Context, id: &str, take_over: bool) -> Result<Box<Opening>, OpenError> {
+    let (session, effects) = open(ctx, id, take_over)?;
+    Ok(Box::new(Opening {
+        session,
+        effects,
+        robot_settings: ctx.arm.idle().and_then(|r| r.settings()),
+    }))
 }

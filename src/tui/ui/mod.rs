@@ -21,13 +21,9 @@ use crate::study::Session;
 use slider::Slider;
 use theme::Theme;
 
-/// Draws the model.
-pub fn render(m: &Model, frame: &mut Frame) {
+/// Draws the model in the terminal's theme.
+pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
     let area = frame.area();
-    let theme = Theme {
-        color: m.color,
-        ascii: m.ascii,
-    };
     if !fits(area) {
         let msg = format!(
             "This window is too small ({}×{}). Please make it at least {MIN_WIDTH}×{MIN_HEIGHT}: the session waits here as it was, and no key does anything until then (Ctrl+C quits at once; your answers are saved).",
@@ -37,28 +33,30 @@ pub fn render(m: &Model, frame: &mut Frame) {
             Paragraph::new(theme.words(&msg).into_owned()).wrap(Wrap { trim: true }),
             area,
         );
-        if m.ascii {
+        if theme.ascii {
             ascii::frame(frame.buffer_mut());
         }
         return;
     }
-    match &m.screen {
+    match m.screen() {
         Screen::IdEntry { text, error } => id_entry(frame, theme, text, error.as_deref()),
         Screen::Session(s) => session(frame, m, theme, s),
     }
-    match &m.overlay {
-        Some(Overlay::Help) => {
+    // The robot's fault is the robot's turn's own state; its choice shows unless a failed
+    // save (which ends everything) covers it.
+    match (m.overlay(), m.turn().fault()) {
+        (Some(Overlay::SaveFailed(why)), _) => save_failed(frame, theme, why),
+        (_, Some(why)) => robot_fault(frame, theme, why),
+        (Some(Overlay::Help), None) => {
             if let Some(s) = m.session() {
                 help(frame, theme, view::situation(m, s));
             }
         }
-        Some(Overlay::QuitQuestion) => quit_question(frame, theme),
-        Some(Overlay::RobotFault(why)) => robot_fault(frame, theme, why),
-        Some(Overlay::SaveFailed(why)) => save_failed(frame, theme, why),
-        Some(Overlay::TakeOver(id)) => take_over_question(frame, theme, id),
-        None => {}
+        (Some(Overlay::QuitQuestion), None) => quit_question(frame, theme),
+        (Some(Overlay::TakeOver(id)), None) => take_over_question(frame, theme, id),
+        (None, None) => {}
     }
-    if m.ascii {
+    if theme.ascii {
         ascii::frame(frame.buffer_mut());
     }
 }
@@ -88,7 +86,7 @@ fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
 /// Draws the session screen, region by region, from what [`view::session`] decided.
 fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     let a = areas(frame.area());
-    let v = view::session(m, s);
+    let v = view::session(m, s, frame.area());
     frame.render_widget(
         Line::styled(t.words(&v.header).into_owned(), t.strong()),
         a.header,

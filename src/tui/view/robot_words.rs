@@ -4,7 +4,7 @@
 //! it ran into.
 
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
-use crate::study::record::RobotOutcome;
+use crate::robot::Outcome;
 
 /// Nearer than this to the target (mm) counts as reaching it: a few dots on the screen.
 const REACHED_MM: f64 = 5.0;
@@ -23,17 +23,17 @@ pub fn describe(
     skill: &Skill,
     path: &[State],
     planned: usize,
-    outcome: &RobotOutcome,
+    outcome: &Outcome,
     halted_for_window: bool,
 ) -> String {
     let Some(&end) = path.last() else {
         return match outcome {
-            RobotOutcome::Stopped if halted_for_window => {
+            Outcome::Stopped if halted_for_window => {
                 "The robot was stopped before it moved: the window became too small to watch it."
             }
-            RobotOutcome::Stopped => "You stopped the robot before it moved.",
-            RobotOutcome::Fault(_) => "The robot stopped with a fault before it moved.",
-            RobotOutcome::Completed => "The robot did not move.",
+            Outcome::Stopped => "You stopped the robot before it moved.",
+            Outcome::Fault(_) => "The robot stopped with a fault before it moved.",
+            Outcome::Completed => "The robot did not move.",
         }
         .into();
     };
@@ -48,19 +48,19 @@ pub fn describe(
     let swinging = !settled && turns(tail) >= SWING_TURNS;
     let still_moving = !settled && !swinging;
     let mut words = match outcome {
-        RobotOutcome::Fault(_) => format!(
+        Outcome::Fault(_) => format!(
             "The robot stopped with a fault after {} of {planned} steps, {to:.0} mm from {target}.",
             path.len()
         ),
-        RobotOutcome::Stopped if halted_for_window => format!(
+        Outcome::Stopped if halted_for_window => format!(
             "The robot was stopped after {} of {planned} steps, {to:.0} mm from {target}: the window became too small to watch it.",
             path.len()
         ),
-        RobotOutcome::Stopped => format!(
+        Outcome::Stopped => format!(
             "You stopped the robot after {} of {planned} steps, {to:.0} mm from {target}.",
             path.len()
         ),
-        RobotOutcome::Completed if swinging => {
+        Outcome::Completed if swinging => {
             let (near, far) = tail
                 .iter()
                 .map(|&x| away(x))
@@ -75,11 +75,11 @@ pub fn describe(
                 )
             }
         }
-        RobotOutcome::Completed if to < REACHED_MM && line && slid(skill, path) => {
+        Outcome::Completed if to < REACHED_MM && line && slid(skill, path) => {
             "The robot reached the line and slid along it.".into()
         }
-        RobotOutcome::Completed if to < REACHED_MM => format!("The robot reached {target}."),
-        RobotOutcome::Completed if to > from + REACHED_MM => {
+        Outcome::Completed if to < REACHED_MM => format!("The robot reached {target}."),
+        Outcome::Completed if to > from + REACHED_MM => {
             let mut w = format!(
                 "The robot moved away from {target}: it started {from:.0} mm from it and ended {to:.0} mm away."
             );
@@ -88,10 +88,10 @@ pub fn describe(
             }
             w
         }
-        RobotOutcome::Completed if to < from - REACHED_MM => format!(
+        Outcome::Completed if to < from - REACHED_MM => format!(
             "The robot got closer to {target} but stopped short: from {from:.0} mm to {to:.0} mm."
         ),
-        RobotOutcome::Completed => {
+        Outcome::Completed => {
             let mut w =
                 format!("The robot ended about as far from {target} as it started, {to:.0} mm.");
             if closest < to - REACHED_MM {
@@ -100,7 +100,7 @@ pub fn describe(
             w
         }
     };
-    if *outcome == RobotOutcome::Completed && still_moving && to >= REACHED_MM {
+    if *outcome == Outcome::Completed && still_moving && to >= REACHED_MM {
         words += " It was still moving when its steps ran out.";
     }
     if let Some(wall) = wall(path) {
@@ -178,7 +178,7 @@ mod tests {
     fn a_run_that_ends_at_the_target_reached_it() {
         let p = path(&[[40.0, 30.0], [10.0, 5.0], [1.0, 2.0]]);
         assert_eq!(
-            describe(&s1(), &p, 3, &RobotOutcome::Completed, false),
+            describe(&s1(), &p, 3, &Outcome::Completed, false),
             "The robot reached the target."
         );
     }
@@ -188,13 +188,13 @@ mod tests {
         // From (40, 30), 50 mm from S1's target at the centre, to (70, 70): √(70² + 70²) ≈ 99.
         let p = settled(&[[40.0, 30.0], [70.0, 60.0], [70.0, 70.0]]);
         assert_eq!(
-            describe(&s1(), &p, 13, &RobotOutcome::Completed, false),
+            describe(&s1(), &p, 13, &Outcome::Completed, false),
             "The robot moved away from the target: it started 50 mm from it and ended 99 mm away. On the way it ran into the wall at the top right."
         );
         // Closer first (to (3, 4), 5 mm away), then away to (60, 60): 60·√2 ≈ 84.9 mm.
         let p = settled(&[[30.0, 40.0], [3.0, 4.0], [60.0, 60.0]]);
         assert_eq!(
-            describe(&s1(), &p, 13, &RobotOutcome::Completed, false),
+            describe(&s1(), &p, 13, &Outcome::Completed, false),
             "The robot moved away from the target: it started 50 mm from it and ended 85 mm away. At its closest it was 5 mm away."
         );
     }
@@ -212,7 +212,7 @@ mod tests {
             });
         }
         assert_eq!(
-            describe(&s1(), &path(&points), 101, &RobotOutcome::Completed, false),
+            describe(&s1(), &path(&points), 101, &Outcome::Completed, false),
             "The robot kept swinging back and forth, between 12 and 40 mm from the target, and never settled."
         );
         // Swinging through the target, the same distance either side: (±10, 0).
@@ -221,7 +221,7 @@ mod tests {
             points.push([if k % 2 == 0 { 10.0 } else { -10.0 }, 0.0]);
         }
         assert_eq!(
-            describe(&s1(), &path(&points), 21, &RobotOutcome::Completed, false),
+            describe(&s1(), &path(&points), 21, &Outcome::Completed, false),
             "The robot kept swinging back and forth, about 10 mm from the target, and never settled."
         );
     }
@@ -232,7 +232,7 @@ mod tests {
         let mut points = vec![[30.0, 40.0], [20.0, 25.0]];
         points.extend([[12.0, 16.0]; 10]);
         assert_eq!(
-            describe(&s1(), &path(&points), 12, &RobotOutcome::Completed, false),
+            describe(&s1(), &path(&points), 12, &Outcome::Completed, false),
             "The robot got closer to the target but stopped short: from 50 mm to 20 mm."
         );
     }
@@ -242,7 +242,7 @@ mod tests {
         // Straight in from (60, 0) at 2 mm a step, 40 mm away when it ends.
         let points: Vec<[f64; 2]> = (0..11).map(|k| [60.0 - 2.0 * f64::from(k), 0.0]).collect();
         assert_eq!(
-            describe(&s1(), &path(&points), 11, &RobotOutcome::Completed, false),
+            describe(&s1(), &path(&points), 11, &Outcome::Completed, false),
             "The robot got closer to the target but stopped short: from 60 mm to 40 mm. It was still moving when its steps ran out."
         );
         // Round the target at 30 mm (a quarter circle): neither closer nor farther.
@@ -253,7 +253,7 @@ mod tests {
             })
             .collect();
         assert_eq!(
-            describe(&s1(), &path(&points), 11, &RobotOutcome::Completed, false),
+            describe(&s1(), &path(&points), 11, &Outcome::Completed, false),
             "The robot ended about as far from the target as it started, 30 mm. It was still moving when its steps ran out."
         );
     }
@@ -262,15 +262,15 @@ mod tests {
     fn a_run_halted_for_the_window_says_so_even_before_its_first_step() {
         let p = path(&[[30.0, 40.0], [30.0, 40.0]]);
         assert_eq!(
-            describe(&s1(), &p, 100, &RobotOutcome::Stopped, true),
+            describe(&s1(), &p, 100, &Outcome::Stopped, true),
             "The robot was stopped after 2 of 100 steps, 50 mm from the target: the window became too small to watch it."
         );
         assert_eq!(
-            describe(&s1(), &[], 100, &RobotOutcome::Stopped, true),
+            describe(&s1(), &[], 100, &Outcome::Stopped, true),
             "The robot was stopped before it moved: the window became too small to watch it."
         );
         assert_eq!(
-            describe(&s1(), &[], 100, &RobotOutcome::Stopped, false),
+            describe(&s1(), &[], 100, &Outcome::Stopped, false),
             "You stopped the robot before it moved."
         );
     }
@@ -279,7 +279,7 @@ mod tests {
     fn a_stopped_run_says_after_how_many_steps() {
         let p = path(&[[30.0, 40.0], [30.0, 40.0]]);
         assert_eq!(
-            describe(&s1(), &p, 100, &RobotOutcome::Stopped, false),
+            describe(&s1(), &p, 100, &Outcome::Stopped, false),
             "You stopped the robot after 2 of 100 steps, 50 mm from the target."
         );
     }
@@ -289,18 +289,18 @@ mod tests {
         // S2's line is r1 = 0: reached at (0, 40), then 30 mm along it.
         let p = path(&[[50.0, 40.0], [0.0, 40.0], [0.0, 10.0]]);
         assert_eq!(
-            describe(&s2(), &p, 3, &RobotOutcome::Completed, false),
+            describe(&s2(), &p, 3, &Outcome::Completed, false),
             "The robot reached the line and slid along it."
         );
         let still = path(&[[50.0, 40.0], [0.0, 40.0], [1.0, 40.0]]);
         assert_eq!(
-            describe(&s2(), &still, 3, &RobotOutcome::Completed, false),
+            describe(&s2(), &still, 3, &Outcome::Completed, false),
             "The robot reached the line."
         );
         // From 50 mm right of the line to 70 mm left of it, against the left wall.
         let across = settled(&[[50.0, 40.0], [-70.0, 40.0]]);
         assert_eq!(
-            describe(&s2(), &across, 12, &RobotOutcome::Completed, false),
+            describe(&s2(), &across, 12, &Outcome::Completed, false),
             "The robot moved away from the line: it started 50 mm from it and ended 70 mm away. On the way it ran into the wall at the left."
         );
     }

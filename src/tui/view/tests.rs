@@ -6,11 +6,14 @@ use crate::study::protocol::{Group, Protocol};
 use crate::study::record::Assignment;
 use crate::study::{Input, Slide};
 use crate::tui::drive::walk;
-use crate::tui::update::Screen;
+use crate::tui::update::{Message, Screen, update};
+
+/// The participant's terminal.
+const SCREEN: ratatui::layout::Rect = ratatui::layout::Rect::new(0, 0, 80, 24);
 
 fn model(protocol: Protocol, group: Group) -> Model {
     let s = Session::new(protocol, "V1", group, Assignment::Given, "sim", 0);
-    Model::new(Screen::Session(Box::new(s)), false, false)
+    Model::new(Screen::Session(Box::new(s)), false)
 }
 
 fn session(m: &Model) -> &Session {
@@ -33,7 +36,7 @@ fn the_first_pair_shows_the_protocols_pair_and_an_active_slider_without_the_idea
     let (n, first) = (p.phases.len(), p.phases[0].clone());
     let mut m = model(p, Group::Target);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     assert_eq!(
         v.header,
         format!(
@@ -79,7 +82,7 @@ fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
     assert_eq!(showing("after"), Protocol::default_protocol());
     let mut m = model(Protocol::default_protocol(), Group::Target);
     let (phase, pair) = first_guided_pair(&mut m);
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
     };
@@ -94,7 +97,7 @@ fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
     );
     m.input(Input::Confirm, 1);
     assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     let want = session(&m).record().phases[phase].pairs[pair].ideal_reward;
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
@@ -111,7 +114,7 @@ fn a_worked_example_shows_the_ideal_while_answering_and_the_record_says_so() {
         s.record().phases[phase].show_ideal,
         Some(crate::study::protocol::ShowIdeal::Before)
     );
-    let v = super::session(&m, s);
+    let v = super::session(&m, s, SCREEN);
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
     };
@@ -151,7 +154,7 @@ fn feedback_says_how_far_and_which_way_the_reward_was_off() {
     m.input(Input::Slide(Slide::To(given)), 1);
     m.input(Input::Confirm, 2);
     assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     let words = text(&v.panel);
     let off = given - ideal;
     assert!(off > 0.5, "the test needs a reward above the ideal: {off}");
@@ -173,10 +176,21 @@ fn the_robots_run_is_drawn_as_far_as_the_animation_and_the_ideal_only_when_guide
         let mut m = model(Protocol::default_protocol(), group);
         // The end of the first training phase (P3).
         walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
-        let a = m.animation.as_ref().expect("the run is animated");
+        let n = m
+            .turn()
+            .run()
+            .expect("the run is asked for")
+            .waypoints
+            .len();
+        let report = crate::robot::Report {
+            reached: n,
+            outcome: crate::robot::Outcome::Completed,
+        };
+        update(&mut m, Message::RobotPlanned(report), 9);
+        let a = m.turn().run().expect("the run is on the screen");
         assert_eq!(a.shown, 1, "an animation starts at the first waypoint");
         let want = a.waypoints.clone();
-        let v = super::session(&m, session(&m));
+        let v = super::session(&m, session(&m), SCREEN);
         assert_eq!(v.workspace.title, " the robot's run ");
         assert_eq!(v.workspace.paths.len(), guided_paths, "{group:?}");
         assert_eq!(v.workspace.paths[0].points, want);
@@ -200,7 +214,7 @@ fn a_demonstration_writes_the_move_out_and_draws_the_arrow_where_it_is() {
     let mut m = model(p, Group::Target);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
     m.input(Input::Nudge(Action::new(3.0, -4.0)), 1);
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     assert_eq!(
         v.answer,
         Answer::Move {
@@ -241,7 +255,7 @@ fn the_verdict_agrees_with_the_numbers_shown() {
 fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     let mut m = model(Protocol::default_protocol(), Group::Control);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     assert!(v.keys.contains("←→ ±1"), "{}", v.keys);
     // P2's legend names its target as a line, P1's as a point.
     assert!(
@@ -250,7 +264,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         text(&v.panel)
     );
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     assert!(
         text(&v.panel).iter().any(|l| l == "│ the target line"),
         "{:?}",
@@ -259,7 +273,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     // The robot's run being drawn: stop and whole-path keys, no slider keys.
     walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));
     assert!(m.animating());
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     assert!(v.keys.contains("Space/Esc stop the robot"), "{}", v.keys);
     assert!(!v.keys.contains("±1"), "{}", v.keys);
     // The last two parts: "1 part after this", then "the last part".
@@ -269,7 +283,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 2),
     );
     assert!(
-        super::session(&m, session(&m))
+        super::session(&m, session(&m), SCREEN)
             .header
             .ends_with("· 1 part after this")
     );
@@ -278,12 +292,15 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 1),
     );
     assert!(
-        super::session(&m, session(&m))
+        super::session(&m, session(&m), SCREEN)
             .header
             .ends_with("· the last part")
     );
     walk(&mut m, |s| s == Stage::Done);
-    assert_eq!(super::session(&m, session(&m)).keys, " Enter or q leave");
+    assert_eq!(
+        super::session(&m, session(&m), SCREEN).keys,
+        " Enter or q leave"
+    );
 }
 
 #[test]
@@ -291,7 +308,7 @@ fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
     let mut m = model(Protocol::default_protocol(), Group::Control);
     // P5's moves cover an eighth of the way back from (50, 50): about 8.8 mm.
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 4, .. }));
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     let (x, u) = v.workspace.pair.unwrap();
     assert!(u.norm() < SHORT_MOVE_MM, "{}", u.norm());
     let inset = v.workspace.inset.expect("a short move is magnified");
@@ -317,7 +334,7 @@ fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
     );
     // A long move: no inset.
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 8, .. }));
-    let v = super::session(&m, session(&m));
+    let v = super::session(&m, session(&m), SCREEN);
     if v.workspace.pair.unwrap().1.norm() >= SHORT_MOVE_MM {
         assert_eq!(v.workspace.inset, None);
     }
@@ -345,8 +362,12 @@ fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
         if result.converged || !result.determined {
             continue;
         }
-        m.animation = None;
-        let words = text(&super::session(&m, session(&m)).panel).join(" ");
+        let report = crate::robot::Report {
+            reached: m.turn().run().map_or(0, |r| r.waypoints.len()),
+            outcome: crate::robot::Outcome::Completed,
+        };
+        update(&mut m, Message::RobotFinished(report), 9);
+        let words = text(&super::session(&m, session(&m), SCREEN).panel).join(" ");
         assert!(words.contains("did not settle"), "{words}");
         return;
     }

@@ -1,0 +1,106 @@
+//! What a command does in the participant's session (no overlay open): the slider, the
+//! demonstrated arrow, confirming and going back, and the keys of the robot's turn.
+
+use super::{AppEffect, Model, Overlay, RobotTurn};
+use crate::study::{Input, Session, Slide, Stage};
+use crate::tui::command::Command;
+use crate::tui::layout;
+
+pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
+    let Some(stage) = m.session().map(Session::stage) else {
+        return vec![];
+    };
+    m.notice = None;
+    let slide = |m: &mut Model, s: Slide| m.input(Input::Slide(s), now_ms);
+    match command {
+        Command::Help => {
+            m.overlay = Some(Overlay::Help);
+            vec![]
+        }
+        Command::Pasted => {
+            m.notice = Some("Pasted text is ignored: answer with the keys.".into());
+            vec![]
+        }
+        Command::TogglePolar => {
+            m.polar = !m.polar;
+            vec![]
+        }
+        Command::StopRobot => m.stop_robot(now_ms),
+        Command::Quit if stage == Stage::Done => vec![AppEffect::Quit],
+        Command::Quit => {
+            m.overlay = Some(Overlay::QuitQuestion);
+            vec![]
+        }
+        Command::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
+        // The arm's run ends when the arm does; Enter waits for it.
+        Command::Confirm if matches!(m.turn, RobotTurn::Starting(_) | RobotTurn::Moving { .. }) => {
+            vec![]
+        }
+        // The first Enter during the simulated robot's drawing shows all of it (its report
+        // then goes to the engine); the next one goes on.
+        Command::Confirm if matches!(m.turn, RobotTurn::Drawing { .. }) => m.finish_drawing(now_ms),
+        Command::Confirm => {
+            let effects = m.input(Input::Confirm, now_ms);
+            if !matches!(m.session().map(Session::stage), Some(Stage::Learnt { .. })) {
+                m.turn = RobotTurn::Idle;
+            }
+            effects
+        }
+        Command::Back => {
+            if matches!(stage, Stage::Rating { pair: 0, .. }) {
+                m.notice =
+                    Some("This is the first move of this part; there is none before it.".into());
+            }
+            m.input(Input::Back, now_ms)
+        }
+        command if demonstrating(m) => demonstration(m, command, now_ms),
+        Command::SlideFine(n) => slide(m, Slide::Fine(n)),
+        Command::SlideCoarse(n) => slide(m, Slide::Coarse(n)),
+        Command::SlideMin => slide(m, Slide::Min),
+        Command::SlideMax => slide(m, Slide::Max),
+        Command::Pointer(col, row) => {
+            let Some(session) = m.session() else {
+                return vec![];
+            };
+            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
+            match layout::slider_value_at(area, &session.scale(), col, row) {
+                Some(v) => slide(m, Slide::To(v)),
+                None => vec![],
+            }
+        }
+        _ => vec![],
+    }
+}
+
+/// Whether the pair on screen asks for a demonstrated command.
+fn demonstrating(m: &Model) -> bool {
+    match m.session().map(|s| (s, s.stage())) {
+        Some((s, Stage::Rating { phase, .. })) => s.demonstrating(phase),
+        _ => false,
+    }
+}
+
+/// The arrow keys and a click on the canvas move the arrowhead: ±1 mm, ±10 mm with Shift.
+fn demonstration(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
+    let nudge =
+        |dx: i32, dy: i32| Input::Nudge(crate::math::Action::new(f64::from(dx), f64::from(dy)));
+    let input = match command {
+        Command::SlideFine(n) => nudge(n, 0),
+        Command::SlideCoarse(n) => nudge(10 * n, 0),
+        Command::RaiseFine(n) => nudge(0, n),
+        Command::RaiseCoarse(n) => nudge(0, 10 * n),
+        Command::Pointer(col, row) => {
+            let area = ratatui::layout::Rect::new(0, 0, m.size.0, m.size.1);
+            let (Some(at), Some(s)) = (layout::canvas_point(area, col, row), m.session()) else {
+                return vec![];
+            };
+            let Stage::Rating { phase, pair } = s.stage() else {
+                return vec![];
+            };
+            let x = s.protocol().phases[phase].pairs[pair].0;
+            Input::Point((at - x).map(f64::round))
+        }
+        _ => return vec![],
+    };
+    m.input(input, now_ms)
+}
