@@ -23,10 +23,18 @@ use cli::simulate::{PowerArgs, SimulateArgs, power, simulate};
 /// Runs the "Training People to Reward Robots" study and its analysis. Without a subcommand it
 /// runs a participant's session on the defaults (`rewardlab run`).
 #[derive(Debug, Parser)]
-#[command(name = "rewardlab", version, about)]
+#[command(
+    name = "rewardlab",
+    version,
+    about,
+    args_conflicts_with_subcommands = true
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Without a subcommand: `run`'s options, on their defaults unless given.
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 #[derive(Debug, Subcommand)]
@@ -40,7 +48,7 @@ enum Command {
         input: PathBuf,
         /// The reward learner.
         #[arg(long, value_enum, default_value = "lspi")]
-        learner: cli::LearnerArg,
+        learner: rewardlab::math::RewardLearner,
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
@@ -91,7 +99,7 @@ fn main() -> ExitCode {
         return exit_code(Err(e));
     }
     let result = match cli.command {
-        Some(Command::Eval { input, learner }) => eval(&input, learner.into()),
+        Some(Command::Eval { input, learner }) => eval(&input, learner),
         Some(Command::Bench) => bench(),
         Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Simulate(args)) => simulate(&args),
@@ -109,11 +117,7 @@ fn main() -> ExitCode {
         Some(Command::Robot(RobotCommand::Check { port, calibration })) => {
             robot_check(&port, &calibration)
         }
-        None => run(RunArgs {
-            sessions: PathBuf::from("sessions"),
-            robot: rewardlab::robot::sim::NAME.into(),
-            ..RunArgs::default()
-        }),
+        None => run(cli.run),
     };
     exit_code(result)
 }

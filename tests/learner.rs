@@ -79,7 +79,7 @@ fn lspi_from_ideal_rewards_recovers_the_lqr_gain_on_random_pairs() {
                 let pairs = random_pairs(&skill, &mut rng, 8);
                 let learnt = math::learn(&skill, &pairs);
                 assert_eq!(learnt.rank, 8);
-                assert!(learnt.converged);
+                assert!(learnt.converged());
                 let gain = learnt
                     .policy
                     .gain()

@@ -10,7 +10,7 @@ use rewardlab::simulate::calibrate::targets::Targets;
 use rewardlab::simulate::calibrate::{self, Study};
 use std::io::Write as _;
 
-use super::{LearnerArg, OutputFile, Status, json_line};
+use super::{OutputFile, Status, json_line};
 
 #[derive(Debug, Args)]
 pub(crate) struct CalibrateArgs {
@@ -20,7 +20,7 @@ pub(crate) struct CalibrateArgs {
     pub(crate) targets: Option<PathBuf>,
     /// The reward learner the simulated sessions run.
     #[arg(long, value_enum, default_value = "lspi")]
-    pub(crate) learner: LearnerArg,
+    pub(crate) learner: rewardlab::math::RewardLearner,
     /// Simulated cohorts (of the targets' size) behind each population's score.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub(crate) cohorts: u32,
@@ -73,7 +73,7 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
     // Both files are created before the work, so that a bad path is found at once.
     let out = OutputFile::create(&args.out)?;
     let json = args.json.as_deref().map(OutputFile::create).transpose()?;
-    let learner: rewardlab::math::RewardLearner = args.learner.into();
+    let learner = args.learner;
     let study = Study::built_in(learner);
     let bar = super::progress(u64::from(args.evaluations), "populations evaluated");
     let fit = calibrate::fit(

@@ -5,38 +5,30 @@ use super::Status;
 use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use rewardlab::folder::{Existing, write_output};
 use rewardlab::math::design::{self, DesignReport, Objective, Request, StateBox};
-use rewardlab::math::{self, SkillParams};
+use rewardlab::math::{self, Skill, SkillParams};
 use rewardlab::study::Protocol;
 use rewardlab::study::protocol::{PairSource, PairSpec, PhaseKind};
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub(crate) enum ObjectiveArg {
-    /// S: amplification into the Q-function's parameters.
-    Omega,
-    /// S_K: amplification into the learnt gain.
-    Gain,
-}
 
 #[derive(Debug, Args)]
 pub(crate) struct DesignArgs {
     /// The skill: S1, S2, a JSON skill file, or the JSON itself (`{"kind": "point", "beta": 1}`).
-    #[arg(long, default_value = "S1")]
-    pub(crate) skill: String,
+    #[arg(long, default_value = "S1", value_parser = skill_arg)]
+    pub(crate) skill: SkillArg,
     /// Pairs per set.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(8..=64))]
     pub(crate) pairs: u32,
     /// What to minimise.
     #[arg(long, value_enum, default_value = "omega")]
-    pub(crate) objective: ObjectiveArg,
+    pub(crate) objective: Objective,
     /// Seed of the search.
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
     /// The box the states are searched in: X_MIN,X_MAX,Y_MIN,Y_MAX (default the workspace).
-    #[arg(long, value_name = "BOX", allow_hyphen_values = true)]
-    pub(crate) states: Option<String>,
+    #[arg(long, value_name = "BOX", allow_hyphen_values = true, value_parser = state_box)]
+    pub(crate) states: Option<StateBox>,
     /// Write the result as JSON.
     #[arg(long, value_name = "FILE")]
     pub(crate) json: Option<PathBuf>,
@@ -45,38 +37,57 @@ pub(crate) struct DesignArgs {
     pub(crate) protocol_out: Option<PathBuf>,
 }
 
+/// A skill as given on the command line, and what it names.
+#[derive(Debug, Clone)]
+pub(crate) struct SkillArg {
+    /// As given: `S1`, a file, or the JSON itself.
+    pub(crate) given: String,
+    /// The skill.
+    pub(crate) skill: Skill,
+}
+
+impl std::fmt::Display for SkillArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(&self.given)
+    }
+}
+
+/// `--skill`: a preset, the JSON itself, or a JSON file, valid.
+fn skill_arg(s: &str) -> Result<SkillArg, String> {
+    let params = skill_params(s).map_err(|e| format!("{e:#}"))?;
+    let skill = params.validate().map_err(|e| e.to_string())?;
+    Ok(SkillArg {
+        given: s.to_string(),
+        skill,
+    })
+}
+
 fn skill_params(s: &str) -> anyhow::Result<SkillParams> {
     if let Ok(p) = SkillParams::preset(s) {
         return Ok(p);
     }
     if s.trim_start().starts_with('{') {
-        return serde_json::from_str(s).with_context(|| format!("--skill {s}"));
+        return serde_json::from_str(s).context("not a skill's JSON");
     }
     let path = std::path::Path::new(s);
     let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
-        .with_context(|| format!("--skill {s}: not S1 or S2, and no such file"))?;
-    serde_json::from_str(&text).with_context(|| format!("skill file {s}"))
+        .context("not S1 or S2, and no such file")?;
+    serde_json::from_str(&text).context("not a skill file")
 }
 
-fn state_box(s: &Option<String>) -> anyhow::Result<StateBox> {
+/// `--states X_MIN,X_MAX,Y_MIN,Y_MAX`, inside the workspace, each min below its max.
+fn state_box(s: &str) -> Result<StateBox, String> {
     let h = math::WORKSPACE_HALF;
-    let Some(s) = s else {
-        return Ok([-h, h, -h, h]);
-    };
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|p| p.trim().parse())
-        .collect::<Result<_, _>>()
-        .ok()
-        .unwrap_or_default();
-    if v.len() != 4
-        || v.iter().any(|x| !x.is_finite() || x.abs() > h)
-        || v[0] >= v[1]
-        || v[2] >= v[3]
-    {
-        bail!("--states {s:?}: give X_MIN,X_MAX,Y_MIN,Y_MAX inside ±{h} mm with min < max");
+    match super::numbers(s).as_deref() {
+        Some(&[x0, x1, y0, y1])
+            if [x0, x1, y0, y1].iter().all(|v| v.abs() <= h) && x0 < x1 && y0 < y1 =>
+        {
+            Ok([x0, x1, y0, y1])
+        }
+        _ => Err(format!(
+            "give X_MIN,X_MAX,Y_MIN,Y_MAX inside ±{h} mm with min < max"
+        )),
     }
-    Ok([v[0], v[1], v[2], v[3]])
 }
 
 /// The report as written with `--json`: the skill as it was given, then the report.
@@ -88,17 +99,12 @@ struct Written<'a> {
 }
 
 pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
-    let params = skill_params(&args.skill)?;
-    let skill = params
-        .validate()
-        .map_err(|e| anyhow::anyhow!("--skill {}: {e}", args.skill))?;
-    let states = state_box(&args.states)?;
-    let objective = match args.objective {
-        ObjectiveArg::Omega => Objective::Omega,
-        ObjectiveArg::Gain => Objective::Gain,
-    };
+    let skill = &args.skill.skill;
+    let h = math::WORKSPACE_HALF;
+    let states = args.states.unwrap_or([-h, h, -h, h]);
+    let objective = args.objective;
     let report = design::report(Request {
-        skill: &skill,
+        skill,
         pairs: args.pairs as usize,
         objective,
         states: &states,
@@ -108,7 +114,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
     print(args, &report)?;
     if let Some(path) = &args.json {
         let written = Written {
-            skill: &args.skill,
+            skill: &args.skill.given,
             report: &report,
         };
         let text = serde_json::to_string_pretty(&written)? + "\n";
@@ -120,7 +126,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
         let Some(name) = file
             .skills
             .iter()
-            .find(|(_, p)| **p == params)
+            .find(|(_, p)| **p == args.skill.skill.params())
             .map(|(n, _)| n.clone())
         else {
             bail!("--protocol-out: the skill is not one of the default protocol's (S1, S2)");

@@ -38,24 +38,11 @@ pub(crate) enum Status {
     SaveFailed,
 }
 
-/// The reward learner, as chosen on the command line.
-#[derive(Debug, Clone, Copy, Default, clap::ValueEnum)]
-pub(crate) enum LearnerArg {
-    /// The paper's: plain LSPI to its iteration cap.
-    #[default]
-    Lspi,
-    /// Plain LSPI where it settles within 30 iterations; elsewhere its early, most
-    /// self-consistent iterate, a far steadier function of the rewards (docs/learner.md).
-    LspiEarly,
-}
-
-impl From<LearnerArg> for rewardlab::math::RewardLearner {
-    fn from(a: LearnerArg) -> Self {
-        match a {
-            LearnerArg::Lspi => rewardlab::math::RewardLearner::Lspi,
-            LearnerArg::LspiEarly => rewardlab::math::RewardLearner::LspiEarly,
-        }
-    }
+/// Comma-separated finite numbers (`200,0`), or `None` if any is not one.
+pub(crate) fn numbers(s: &str) -> Option<Vec<f64>> {
+    s.split(',')
+        .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect()
 }
 
 /// The error of a failed write to standard output.

@@ -29,14 +29,22 @@ pub(crate) struct CalibrationArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) uarm_calibration: Option<PathBuf>,
     /// Robot X,Y of the workspace centre, mm (default 200,0).
-    #[arg(long, value_name = "X,Y")]
-    pub(crate) uarm_centre: Option<String>,
+    #[arg(long, value_name = "X,Y", value_parser = centre)]
+    pub(crate) uarm_centre: Option<[f64; 2]>,
     /// Working height Z, mm (default 100).
     #[arg(long, value_name = "MM")]
     pub(crate) uarm_z: Option<f64>,
     /// Feed rate F of the moves (default 200).
     #[arg(long, value_name = "F")]
     pub(crate) uarm_speed: Option<f64>,
+}
+
+/// `--uarm-centre X,Y`: two finite numbers, mm.
+fn centre(s: &str) -> Result<[f64; 2], String> {
+    match super::numbers(s).as_deref() {
+        Some(&[x, y]) => Ok([x, y]),
+        _ => Err("give two numbers, X,Y in mm (e.g. 200,0)".into()),
+    }
 }
 
 impl CalibrationArgs {
@@ -53,21 +61,7 @@ impl CalibrationArgs {
             }
             None => Calibration::default(),
         };
-        if let Some(centre) = &self.uarm_centre {
-            let parts: Vec<f64> = centre
-                .split(',')
-                .map(|v| v.trim().parse())
-                .collect::<Result<_, _>>()
-                .ok()
-                .filter(|v: &Vec<f64>| v.len() == 2)
-                .with_context(|| {
-                    format!(
-                        "--uarm-centre {}: give two numbers, X,Y in mm (e.g. 200,0)",
-                        rewardlab::text::quoted(centre)
-                    )
-                })?;
-            c.centre = [parts[0], parts[1]];
-        }
+        c.centre = self.uarm_centre.unwrap_or(c.centre);
         c.z = self.uarm_z.unwrap_or(c.z);
         c.speed = self.uarm_speed.unwrap_or(c.speed);
         c.validate()

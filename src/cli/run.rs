@@ -11,9 +11,9 @@ use clap::Args;
 use ratatui::Terminal;
 use ratatui::backend::{CrosstermBackend, TestBackend};
 use ratatui::crossterm::{event, execute};
-use rewardlab::robot::Robot;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
 use rewardlab::tui::app::{self, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
@@ -23,7 +23,7 @@ use rewardlab::tui::update::{Model, Screen};
 
 use super::robot::CalibrationArgs;
 
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args)]
 pub(crate) struct RunArgs {
     /// The participant's ID (letters, digits, '-', '_'; at most 32). Asked on screen if absent.
     #[arg(long)]
@@ -39,7 +39,7 @@ pub(crate) struct RunArgs {
     pub(crate) sessions: PathBuf,
     /// The robot: `sim` (simulated) or `uarm:PORT` (a uArm Swift Pro, e.g. uarm:/dev/ttyACM0).
     #[arg(long, default_value = rewardlab::robot::sim::NAME)]
-    pub(crate) robot: String,
+    pub(crate) robot: RobotChoice,
     #[command(flatten)]
     pub(crate) calibration: CalibrationArgs,
     /// Play keys from this file instead of the keyboard (see README, "Scripted input").
@@ -384,18 +384,14 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
     }
 }
 
-/// `sim`, or `uarm:PORT`: connected, powered and checked for reach before anyone starts.
+/// The simulated robot, or the arm connected, powered and checked for reach before anyone
+/// starts.
 pub(crate) fn make_robot(
-    spec: &str,
+    choice: &RobotChoice,
     calibration: &CalibrationArgs,
 ) -> anyhow::Result<Box<dyn Robot>> {
-    if spec == rewardlab::robot::sim::NAME {
+    let RobotChoice::Uarm(port) = choice else {
         return Ok(Box::new(SimRobot));
-    }
-    let Some(port) = spec.strip_prefix("uarm:").filter(|p| !p.is_empty()) else {
-        bail!(
-            "unknown robot `{spec}`: use `sim` or `uarm:PORT` (e.g. uarm:/dev/ttyACM0; `rewardlab robot list` shows the ports)"
-        );
     };
     let calibration = calibration.build()?;
     let link = open_port(port)?;

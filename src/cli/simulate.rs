@@ -69,7 +69,7 @@ pub(crate) struct PowerArgs {
     /// The reward learner of the simulated studies: `lspi` (the paper's, as `analyze` recomputes
     /// by default and as the `paper` teachers were fitted) or `lspi-early`.
     #[arg(long, value_enum, default_value = "lspi")]
-    pub(crate) learner: super::LearnerArg,
+    pub(crate) learner: rewardlab::math::RewardLearner,
 }
 
 pub(crate) fn population(name_or_file: &str) -> anyhow::Result<Population> {
@@ -158,7 +158,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
         bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
     }
     let mut protocol = Protocol::load(&args.cohort.protocol)?;
-    protocol.file.learner = args.learner.into();
+    protocol.file.learner = args.learner;
     let population = population(&args.cohort.teachers)?;
     let json_out = args
         .json

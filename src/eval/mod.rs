@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex, mpsc};
 
 use serde::Serialize;
 
-use crate::math::{self, Evaluation, LspiResult, RewardLearner};
+use crate::math::{self, Evaluation, LspiResult, RewardLearner, Termination};
 pub use input::{Dataset, InputError, parse};
 pub use split::{Chunk, Datasets};
 
@@ -27,6 +27,8 @@ pub struct Output {
     pub iterations: usize,
     /// Whether LSPI converged before its cap.
     pub converged: bool,
+    /// Why it stopped: `converged`, `iteration-cap`, or `early-iterate` (`lspi-early` only).
+    pub termination: Termination,
     /// Rank of the last LSTDQ matrix.
     pub rank: usize,
     /// Whether the learnt Q has a maximum in the action on both axes.
@@ -64,7 +66,8 @@ pub fn evaluate_with(data: &Dataset, learner: RewardLearner) -> Output {
         learner,
         omega: learnt.omega.into(),
         iterations: learnt.iterations,
-        converged: learnt.converged,
+        converged: learnt.converged(),
+        termination: learnt.termination,
         rank: learnt.rank,
         concave: learnt.policy.concave(),
         gain: learnt.policy.gain().map(rows),

@@ -24,12 +24,14 @@ type V8 = SVector<f64, 8>;
 pub type StateBox = [f64; 4];
 
 /// What the search minimises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Objective {
     /// `S`, on the parameters.
+    #[value(help = "S: amplification into the Q-function's parameters")]
     Omega,
     /// `S_K`, on the gain.
+    #[value(help = "S_K: amplification into the learnt gain")]
     Gain,
 }
 

@@ -128,19 +128,39 @@ pub(crate) fn sign(v: f64) -> f64 {
     }
 }
 
+/// Why a learner stopped where it did (argmin's `TerminationReason`, for LSPI).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Termination {
+    /// The parameters settled: an iterate's change fell within the convergence tolerance.
+    Converged,
+    /// The iteration cap came first; the answer is the iterate at the cap.
+    IterationCap,
+    /// `lspi-early` chose an early, most self-consistent iterate, because plain LSPI settled
+    /// too late or not at all (docs/learner.md, "When LSPI does not settle").
+    EarlyIterate,
+}
+
 /// What LSPI learnt from a set of pairs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LspiResult {
     /// The Q-function parameters.
     pub omega: Omega,
-    /// The number of policy evaluations performed.
+    /// The number of policy evaluations performed (for an early iterate, its index).
     pub iterations: usize,
-    /// Whether the parameters settled before the iteration cap.
-    pub converged: bool,
+    /// Why it stopped there.
+    pub termination: Termination,
     /// The numerical rank of the last LSTDQ matrix (8 when the pairs determine the learner).
     pub rank: usize,
     /// The greedy policy of `omega`.
     pub policy: Policy,
+}
+
+impl LspiResult {
+    /// Whether the parameters settled before the iteration cap.
+    pub fn converged(&self) -> bool {
+        self.termination == Termination::Converged
+    }
 }
 
 /// `ψ(r, u) = (r1², r2², u1², u2², r1u1, r1u2, r2u1, r2u2)`.
@@ -223,10 +243,13 @@ fn learn_with(
             // `iterations − i − 1` and the cap lands on a known member of the cycle.
             let period = iterations - (i + 1);
             let at_cap = seen[i + (MAX_ITERATIONS - iterations) % period];
-            return finish(centre, at_cap, MAX_ITERATIONS, false);
+            return finish(centre, at_cap, MAX_ITERATIONS, Termination::IterationCap);
         }
-        if converged || iterations == MAX_ITERATIONS {
-            return finish(centre, now, iterations, converged);
+        if converged {
+            return finish(centre, now, iterations, Termination::Converged);
+        }
+        if iterations == MAX_ITERATIONS {
+            return finish(centre, now, iterations, Termination::IterationCap);
         }
         seen_actions.extend_from_slice(&actions);
         seen.push(now);
@@ -283,11 +306,16 @@ impl Lstdq {
     }
 }
 
-fn finish(centre: Vector2<f64>, it: Iterate, iterations: usize, converged: bool) -> LspiResult {
+fn finish(
+    centre: Vector2<f64>,
+    it: Iterate,
+    iterations: usize,
+    termination: Termination,
+) -> LspiResult {
     LspiResult {
         omega: it.omega,
         iterations,
-        converged,
+        termination,
         rank: it.rank,
         policy: Policy::greedy(centre, &it.omega),
     }

@@ -15,7 +15,7 @@ pub mod stability;
 use nalgebra::Vector2;
 
 pub use lqr::ideal_gain;
-pub use lspi::{LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, learn};
+pub use lspi::{LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, Termination, learn};
 pub use metrics::{Evaluation, Scores, evaluate};
 pub use rollout::Rollout;
 pub use skill::{Skill, SkillError, SkillParams};

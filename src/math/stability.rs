@@ -82,7 +82,7 @@ pub fn nudge(
             f.moved += 1;
         }
         let plain = learn(skill, &pairs);
-        if !plain.converged {
+        if !plain.converged() {
             f.unconverged += 1;
             let trace = lspi::iterates(skill, &pairs);
             if curvature_flips(&trace[trace.len() / 2..]) {
@@ -144,14 +144,14 @@ pub fn settling(skill: &Skill, sigma: f64, sets: usize, seed: u64) -> Vec<Settli
         let a = learn(skill, &pairs);
         let Some(bucket) = buckets
             .iter_mut()
-            .find(|b| a.converged && (b.first..=b.last).contains(&a.iterations))
+            .find(|b| a.converged() && (b.first..=b.last).contains(&a.iterations))
         else {
             continue;
         };
         let b = learn(skill, &nudged(&pairs));
         let armse = |r: &lspi::LspiResult| evaluate(skill, &[], &r.policy, &starts).scores.armse;
         bucket.settled += 1;
-        if b.converged && (armse(&a) - armse(&b)).abs() <= MOVED_MM {
+        if b.converged() && (armse(&a) - armse(&b)).abs() <= MOVED_MM {
             bucket.same += 1;
         }
     }
@@ -205,7 +205,7 @@ mod tests {
 #[cfg(test)]
 mod learners {
     use super::*;
-    use crate::math::{RewardLearner, SETTLED_BY, SkillParams, ideal_gain};
+    use crate::math::{RewardLearner, SETTLED_BY, SkillParams, Termination, ideal_gain};
 
     fn skill(name: &str) -> Skill {
         SkillParams::preset(name).unwrap().validate().unwrap()
@@ -221,13 +221,27 @@ mod learners {
                 let pairs = noisy_set(&s, sigma, &mut rng);
                 let plain = learn(&s, &pairs);
                 let ours = RewardLearner::LspiEarly.learn(&s, &pairs);
-                if plain.converged && plain.iterations <= SETTLED_BY {
+                if plain.converged() && plain.iterations <= SETTLED_BY {
                     early += 1;
                     assert_eq!(ours, plain);
                 } else {
-                    // The early iterate: one of the first ten, never called settled.
+                    // The early iterate: one of the first ten, never called settled, and said
+                    // to be an early iterate, not a cap reached.
                     late += 1;
-                    assert!(!ours.converged && ours.iterations <= 10, "{ours:?}");
+                    assert!(!ours.converged() && ours.iterations <= 10, "{ours:?}");
+                    assert_eq!(ours.termination, Termination::EarlyIterate);
+                    // Plain LSPI stopped either late or at its cap, and says which.
+                    let plain_says = if plain.converged() {
+                        Termination::Converged
+                    } else {
+                        Termination::IterationCap
+                    };
+                    assert_eq!(plain.termination, plain_says);
+                    assert_eq!(
+                        plain.iterations == lspi::MAX_ITERATIONS,
+                        plain.termination == Termination::IterationCap,
+                        "{plain:?}"
+                    );
                     let trace = lspi::iterates(&s, &pairs);
                     assert_eq!(ours.omega, trace[ours.iterations - 1]);
                 }
@@ -250,7 +264,7 @@ mod learners {
             for _ in 0..300 {
                 let pairs = noisy_set(&s, 0.0, &mut rng);
                 let r = RewardLearner::LspiEarly.learn(&s, &pairs);
-                assert!(r.converged && r.iterations <= SETTLED_BY, "{name}: {r:?}");
+                assert!(r.converged() && r.iterations <= SETTLED_BY, "{name}: {r:?}");
                 let k = r.policy.gain().expect("a linear policy");
                 assert!((k - want).amax() < 1e-5, "{name}: {k} vs {want}");
             }

@@ -3,9 +3,12 @@
 
 pub mod calibration;
 pub mod check;
+mod choice;
 pub mod gcode;
 pub mod sim;
 pub mod uarm;
+
+pub use choice::RobotChoice;
 
 use crate::math::State;
 

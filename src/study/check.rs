@@ -140,7 +140,7 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             ));
         }
         let learner = match got.teach {
-            TeachMode::Rewards => Learner::from(protocol.file.learner),
+            TeachMode::Rewards => Learner::Reward(protocol.file.learner),
             TeachMode::Actions => Learner::Ridge,
         };
         if got.result.as_ref().is_some_and(|r| r.learner != learner) {

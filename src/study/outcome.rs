@@ -6,7 +6,8 @@ use super::protocol::{LearnFrom, PhaseKind, Protocol, TeachMode};
 use super::record::{Learner, PhaseResult, Record};
 use crate::math::ridge::{self, Demo};
 use crate::math::{
-    self, Pair, Policy, RewardLearner, Rollout, Scores, State, lspi::Omega, metrics::HORIZON,
+    self, Pair, Policy, RewardLearner, Rollout, Scores, State, Termination, lspi::Omega,
+    metrics::HORIZON,
 };
 
 /// The learner's features: a set of pairs determines it when the LSTDQ matrix has this rank.
@@ -36,6 +37,7 @@ struct Learnt {
     omega: [f64; 8],
     iterations: usize,
     converged: bool,
+    termination: Option<Termination>,
     rank: usize,
     determined: bool,
 }
@@ -108,10 +110,11 @@ pub fn learn_phase_with(
             let l = reward_learner.learn(&ph.skill, &pairs);
             Learnt {
                 policy: l.policy,
-                learner: reward_learner.into(),
+                learner: Learner::Reward(reward_learner),
                 omega: l.omega.into(),
                 iterations: l.iterations,
-                converged: l.converged,
+                converged: l.converged(),
+                termination: Some(l.termination),
                 rank: l.rank,
                 determined: l.rank == FEATURES,
             }
@@ -126,6 +129,7 @@ pub fn learn_phase_with(
                 omega: [0.0; 8],
                 iterations: 1,
                 converged: true,
+                termination: None,
                 rank: fit.rank,
                 determined: fit.rank == STATE_DIMENSIONS,
             }
@@ -137,6 +141,7 @@ pub fn learn_phase_with(
         omega,
         iterations,
         converged,
+        termination,
         rank,
         determined,
     } = learnt;
@@ -157,6 +162,7 @@ pub fn learn_phase_with(
         omega,
         iterations,
         converged,
+        termination,
         rank,
         determined,
         concave: policy.concave(),

@@ -6,33 +6,48 @@ use crate::robot::Outcome;
 use serde::{Deserialize, Serialize};
 
 use super::protocol::{Group, ProtocolFile, ShowIdeal, TeachMode};
-use crate::math::Scores;
+use crate::math::{RewardLearner, Scores, Termination};
 
 fn is_rewards(m: &TeachMode) -> bool {
     *m == TeachMode::Rewards
 }
 
-/// Which learner made a phase's result.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+/// Which learner made a phase's result: one of the reward learners (`lspi`, `lspi-early`), or
+/// ridge regression on demonstrated actions (`ridge`), as the record writes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Learner {
-    /// LSPI on rewards (`docs/learner.md`), the paper's learner.
-    #[default]
-    Lspi,
+    /// A reward learner (`docs/learner.md`); records before the field was kept used `lspi`.
+    Reward(RewardLearner),
     /// Ridge regression on demonstrated actions.
     Ridge,
-    /// LSPI where it settles early, elsewhere its early, most self-consistent iterate
-    /// (`docs/learner.md`, "When LSPI does not settle").
-    #[serde(rename = "lspi-early")]
-    LspiEarly,
 }
 
-impl From<crate::math::RewardLearner> for Learner {
-    fn from(l: crate::math::RewardLearner) -> Self {
+impl Default for Learner {
+    fn default() -> Learner {
+        Learner::Reward(RewardLearner::Lspi)
+    }
+}
+
+impl From<Learner> for String {
+    fn from(l: Learner) -> String {
         match l {
-            crate::math::RewardLearner::Lspi => Learner::Lspi,
-            crate::math::RewardLearner::LspiEarly => Learner::LspiEarly,
+            Learner::Reward(r) => r.name().to_string(),
+            Learner::Ridge => "ridge".to_string(),
         }
+    }
+}
+
+impl TryFrom<String> for Learner {
+    type Error = String;
+    fn try_from(name: String) -> Result<Learner, String> {
+        if name == "ridge" {
+            return Ok(Learner::Ridge);
+        }
+        let shown: String = name.chars().take(48).collect();
+        RewardLearner::try_from(name)
+            .map(Learner::Reward)
+            .map_err(|_| format!("{shown:?} is not a learner: `lspi`, `lspi-early` or `ridge`"))
     }
 }
 
@@ -205,6 +220,10 @@ pub struct PhaseResult {
     pub iterations: usize,
     /// Whether LSPI converged.
     pub converged: bool,
+    /// Why LSPI stopped (`converged`, `iteration-cap`, `early-iterate`); absent for ridge and in
+    /// records made before the field existed, which said only `converged`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub termination: Option<Termination>,
     /// Rank of the last LSTDQ matrix.
     pub rank: usize,
     /// Whether the pairs determine the learner (rank 8).

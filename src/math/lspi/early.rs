@@ -2,7 +2,7 @@
 //! plain LSPI's answer wherever it settles early and elsewhere takes its early, most
 //! self-consistent iterate (docs/learner.md, "When LSPI does not settle").
 
-use super::{Iterate, LspiResult, MAX_ITERATIONS, Pair, finish, learn, learn_with};
+use super::{Iterate, LspiResult, MAX_ITERATIONS, Pair, Termination, finish, learn, learn_with};
 use crate::math::Skill;
 
 /// How many of the first iterates [`learn_early`] chooses among.
@@ -15,14 +15,28 @@ pub const SETTLED_BY: usize = 30;
 
 /// The reward learners. Read from a string only, so that `null` or a number is refused with
 /// what is expected (serde's enum reader would say only "expected value").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case", try_from = "String")]
 pub enum RewardLearner {
     /// The paper's: plain LSPI to its iteration cap ([`learn`]).
     #[default]
+    #[value(help = "The paper's: plain LSPI to its iteration cap")]
     Lspi,
     /// Plain LSPI where it settles within [`SETTLED_BY`] iterations; elsewhere the early, most
     /// self-consistent iterate ([`learn_early`]).
+    #[value(
+        help = "Plain LSPI where it settles within 30 iterations; elsewhere its early, most self-consistent iterate, a far steadier function of the rewards (docs/learner.md)"
+    )]
     LspiEarly,
 }
 
@@ -63,7 +77,7 @@ impl RewardLearner {
 /// Plain LSPI's answer where it settles within [`SETTLED_BY`] iterations (so the ideal gain for
 /// ideal rewards, which settle within 15); elsewhere, of the first [`EARLY_WINDOW`] iterates the
 /// one whose greedy policy's evaluation is nearest to itself (the smallest `‖ω_{k+1} − ω_k‖ /
-/// max(1, ‖ω_{k+1}‖)`, ties to the earlier), reported as not converged.
+/// max(1, ‖ω_{k+1}‖)`, ties to the earlier), reported as [`Termination::EarlyIterate`].
 ///
 /// Why not plain LSPI's answer wherever it settles: a 10⁻⁹ change of the rewards grows to 10⁻³
 /// of ω within 15–60 iterations on these orbits, so whether, and where, an orbit settles after
@@ -74,7 +88,7 @@ pub fn learn_early(skill: &Skill, pairs: &[Pair]) -> LspiResult {
     // One pass: plain LSPI's answer (the same as `learn`'s) and its iterates as it goes.
     let mut trace = Vec::with_capacity(MAX_ITERATIONS);
     let plain = learn_with(skill, pairs, true, Some(&mut trace));
-    if plain.converged && plain.iterations <= SETTLED_BY {
+    if plain.converged() && plain.iterations <= SETTLED_BY {
         return plain;
     }
     let last = EARLY_WINDOW.min(trace.len().saturating_sub(1));
@@ -89,6 +103,6 @@ pub fn learn_early(skill: &Skill, pairs: &[Pair]) -> LspiResult {
             rank: plain.rank,
         },
         k + 1,
-        false,
+        Termination::EarlyIterate,
     )
 }

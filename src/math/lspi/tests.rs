@@ -54,7 +54,7 @@ fn skipping_a_cycle_gives_exactly_what_iterating_to_the_cap_gives() {
         let fast = learn_with(&skill, &pairs, true, None);
         let full = learn_with(&skill, &pairs, false, None);
         assert_eq!(fast, full);
-        skipped += usize::from(!fast.converged);
+        skipped += usize::from(!fast.converged());
     }
     assert!(
         skipped > 10,

@@ -124,7 +124,10 @@ fn a_result_of_the_wrong_learner_is_refused() {
     // The built-in protocol runs lspi-early: a result of plain LSPI is another protocol's.
     assert_eq!(complete().protocol.learner, RewardLearner::LspiEarly);
     refused(
-        |r| r.phases[0].result.as_mut().unwrap().learner = crate::study::record::Learner::Lspi,
+        |r| {
+            r.phases[0].result.as_mut().unwrap().learner =
+                crate::study::record::Learner::Reward(crate::math::RewardLearner::Lspi)
+        },
         "this one runs lspi-early on rewards",
     );
     let mut json = serde_json::to_value(complete()).unwrap();
@@ -133,7 +136,7 @@ fn a_result_of_the_wrong_learner_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("unknown variant"),
+        e.contains("\"Ridge\" is not a learner"),
         "a misspelt learner is refused: {e}"
     );
 }
