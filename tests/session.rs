@@ -724,5 +724,5 @@ fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
     assert_eq!(robot.robot, "uarm:/dev/test", "the arm's name, not sim");
     // The loop drew on: the panic ended nothing, and the experimenter's choice is open.
     assert_eq!(run.model.turn().fault(), Some(why.as_str()));
-    assert_eq!(run.model.mode(), rewardlab::tui::keymap::Mode::RobotFault);
+    assert_eq!(run.model.mode(), rewardlab::tui::update::Mode::RobotFault);
 }

@@ -36,7 +36,14 @@ pub fn run_session(
     teacher: &mut dyn Teacher,
     start_ms: u64,
 ) -> Record {
-    let mut s = Session::new(protocol.clone(), id, group, assignment, "sim", start_ms);
+    let mut s = Session::new(
+        protocol.clone(),
+        id,
+        group,
+        assignment,
+        crate::robot::sim::NAME,
+        start_ms,
+    );
     s.mark_simulated();
     let mut t = start_ms;
     loop {

@@ -114,6 +114,8 @@ pub struct Context {
     pub lock: Option<Lock>,
     /// How the terminal shows things (colour, ASCII only).
     pub theme: Theme,
+    /// The next frame repaints the whole terminal (asked for by [`AppEffect::Repaint`]).
+    repaint: bool,
     /// The IDs the study issued, when it accepts only those.
     pub enrolled: Option<crate::study::enrolment::Enrolment>,
     /// Who runs this program, for the audit log.
@@ -178,6 +180,7 @@ impl Context {
             exit_when_done: headless,
             stop,
             lock: None,
+            repaint: false,
             theme: Theme {
                 color: false,
                 ascii: false,
@@ -221,14 +224,13 @@ where
     let mut dirty = true;
     // Whatever the terminal held before (a shell's text, a killed session's screen) must not
     // show through the blank cells: the first frame, and the first after a resize, repaint all.
-    let mut repaint = true;
+    ctx.repaint = true;
     loop {
         if ctx.stop.load(Ordering::Relaxed) {
             return Ok(Exit::Signal);
         }
-        if repaint {
+        if std::mem::take(&mut ctx.repaint) {
             terminal.clear().map_err(io::Error::other)?;
-            repaint = false;
             dirty = true;
         }
         if dirty {
@@ -300,7 +302,6 @@ where
                     }
                 }
                 dirty = true;
-                repaint |= command == Command::Redraw;
                 if apply(ctx, model, command.into()) {
                     draw(terminal, model, ctx.theme)?;
                     return Ok(left(model));
@@ -391,6 +392,10 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
             AppEffect::RunRobot(waypoints) => ctx.arm.start(waypoints),
             AppEffect::StopRobot => {
                 ctx.arm.abort();
+                continue;
+            }
+            AppEffect::Repaint => {
+                ctx.repaint = true;
                 continue;
             }
             AppEffect::UseSimulation(why) => {

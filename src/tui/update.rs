@@ -7,13 +7,33 @@ mod session_keys;
 pub mod turn;
 
 use super::command::Command;
-use super::keymap::Mode;
 use super::layout;
 use crate::robot::Report;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session};
 pub use turn::{RobotTurn, Run};
+
+/// Which of the model's layers takes the keys: an overlay, the robot's fault, the screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Typing the participant ID.
+    IdEntry,
+    /// The session (every stage of it).
+    Session,
+    /// The quit question is open.
+    QuitQuestion,
+    /// The question whether to take over a session open elsewhere.
+    TakeOverQuestion,
+    /// The help overlay is open.
+    Help,
+    /// The robot failed: the experimenter chooses how to go on.
+    RobotFault,
+    /// A save failed: the session takes no more answers.
+    SaveFailed,
+    /// The window is too small to show the session: nothing but quitting works.
+    TooSmall,
+}
 
 /// States of a trajectory drawn per animation tick.
 pub const STEPS_PER_TICK: usize = 4;
@@ -110,6 +130,8 @@ pub enum AppEffect {
     RunRobot(Vec<crate::math::State>),
     /// Stop the robot's run at once.
     StopRobot,
+    /// Clear the terminal and draw the whole screen again (Ctrl+L, a resize).
+    Repaint,
     /// Replace the faulty robot with the simulation, for this reason.
     UseSimulation(String),
     /// Open (create or resume) this participant's session.
@@ -321,6 +343,9 @@ fn opened(
 fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     if command == Command::Interrupt {
         return vec![AppEffect::Quit];
+    }
+    if command == Command::Redraw {
+        return vec![AppEffect::Repaint];
     }
     // Nothing the participant cannot see may happen: while the window is too small only
     // Ctrl+C (above) works, and the session waits as it was.

@@ -4,7 +4,7 @@
 mod panel;
 mod robot_words;
 
-use super::hints::{self, Situation};
+use super::keys;
 use super::update::Model;
 use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::SliderSpec;
@@ -180,23 +180,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
         workspace,
         answer: answer(s),
         notice: m.notice().map(str::to_string),
-        keys: hints::footer(situation(m, s)),
-    }
-}
-
-/// Where the participant is, as far as the keys are concerned.
-pub fn situation(m: &Model, s: &Session) -> Situation {
-    match s.stage() {
-        Stage::Rating { phase, .. } if s.demonstrating(phase) => Situation::Demonstrating,
-        Stage::Rating { .. } => Situation::Rewarding,
-        Stage::Feedback { .. } => Situation::Feedback,
-        Stage::Learnt { .. } if m.turn().moving() => Situation::ArmMoving,
-        Stage::Learnt { .. } if m.animating() => Situation::RobotDrawn,
-        Stage::Done => Situation::Done,
-        Stage::Welcome
-        | Stage::Instructions { .. }
-        | Stage::Learnt { .. }
-        | Stage::Advice { .. } => Situation::Reading,
+        keys: keys::footer(keys::on_screen(m, s)),
     }
 }
 

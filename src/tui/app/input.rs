@@ -4,15 +4,15 @@
 use ratatui::crossterm::event::{Event, MouseButton, MouseEventKind};
 
 use crate::tui::command::Command;
-use crate::tui::keymap;
-use crate::tui::update::Model;
+use crate::tui::keys;
+use crate::tui::update::{Mode, Model};
 
 /// The commands of a terminal event in the model's current mode. An ID pasted from a message is
 /// typed, as its keys would be; a paste anywhere else is no answer (bracketed paste: its lines
 /// never reach the keys).
 pub(super) fn commands(model: &Model, event: Event) -> Vec<Command> {
     match event {
-        Event::Paste(text) if model.mode() == keymap::Mode::IdEntry => {
+        Event::Paste(text) if model.mode() == Mode::IdEntry => {
             pasted_id(&text).map(Command::Type).collect()
         }
         event => translate(model, event).into_iter().collect(),
@@ -34,7 +34,7 @@ fn pasted_id(text: &str) -> impl Iterator<Item = char> + '_ {
 /// The command of a terminal event in the model's current mode.
 fn translate(model: &Model, ev: Event) -> Option<Command> {
     match ev {
-        Event::Key(k) => keymap::command_for(model.mode(), k),
+        Event::Key(k) => keys::command_for(model, k),
         Event::Mouse(m) => match m.kind {
             MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
                 Some(Command::Pointer(m.column, m.row))

@@ -13,7 +13,7 @@ use ratatui::layout::Rect;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
-use super::hints::{self, Situation};
+use super::keys::{self, Situation};
 use super::layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
 use super::update::{Model, Overlay, Screen};
 use super::view::{self, Answer};
@@ -49,7 +49,7 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
         (_, Some(why)) => robot_fault(frame, theme, why),
         (Some(Overlay::Help), None) => {
             if let Some(s) = m.session() {
-                help(frame, theme, view::situation(m, s));
+                help(frame, theme, keys::on_screen(m, s));
             }
         }
         (Some(Overlay::QuitQuestion), None) => quit_question(frame, theme),
@@ -160,8 +160,8 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
 /// The keys that do something where the participant is (the same table as the footer).
 fn help(frame: &mut Frame, t: Theme, situation: Situation) {
     let mut lines = vec![Line::styled("Keys", t.strong()), Line::from("")];
-    for h in hints::hints(situation) {
-        let line = format!("{:<18} {}", t.words(h.keys), h.what);
+    for e in keys::entries(situation) {
+        let line = format!("{:<18} {}", t.words(e.label), e.what);
         lines.push(Line::from(t.words(&line).into_owned()));
     }
     lines.push(Line::from(""));
@@ -173,7 +173,7 @@ fn help(frame: &mut Frame, t: Theme, situation: Situation) {
     if !pointer.is_empty() {
         lines.push(Line::from(pointer));
     }
-    lines.push(Line::styled("Esc or ? closes this help.", t.dim()));
+    lines.push(Line::styled(keys::shorts(Situation::Help, " "), t.dim()));
     let area = centered(frame.area(), 72, lines.len() as u16 + 2);
     frame.render_widget(Clear, area);
     frame.render_widget(
@@ -182,13 +182,16 @@ fn help(frame: &mut Frame, t: Theme, situation: Situation) {
     );
 }
 
+/// Between the keys of a question's key line.
+const GAP: &str = "    ";
+
 fn quit_question(frame: &mut Frame, t: Theme) {
     let lines = vec![
         Line::styled("Quit now?", t.strong()),
         Line::from(""),
         Line::from("Every reward you confirmed is saved; you can go on later with the same ID."),
         Line::from(""),
-        Line::from("y = quit    n = stay"),
+        Line::from(keys::shorts(Situation::QuitQuestion, GAP)),
     ];
     let area = centered(frame.area(), 50, 8);
     frame.render_widget(Clear, area);
@@ -207,7 +210,7 @@ fn take_over_question(frame: &mut Frame, t: Theme, id: &str) {
         Line::from("Perhaps a connection that dropped, or another window."),
         Line::from("Take it over? It saves every answer and closes there, and you go on here."),
         Line::from(""),
-        Line::from("y = take it over    n = leave it"),
+        Line::from(keys::shorts(Situation::TakeOverQuestion, GAP)),
     ];
     let area = centered(frame.area(), 64, 9);
     frame.render_widget(Clear, area);
@@ -226,7 +229,7 @@ fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
         Line::from(why.to_string()),
         Line::from(""),
         Line::from("For the experimenter: every answer is saved."),
-        Line::from("s = go on with the simulated robot    q = stop the session"),
+        Line::from(keys::shorts(Situation::RobotFault, GAP)),
     ];
     let area = centered(frame.area(), 64, 12);
     frame.render_widget(Clear, area);

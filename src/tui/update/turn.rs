@@ -3,11 +3,10 @@
 //! message through `update`: the driver's start, progress and report, the clock, the stop key,
 //! the window's size.
 
-use super::{AppEffect, Model, Overlay, STEPS_PER_TICK};
+use super::{AppEffect, Mode, Model, Overlay, STEPS_PER_TICK};
 use crate::math::State;
 use crate::robot::{Outcome, Report};
 use crate::study::Input;
-use crate::tui::keymap::Mode;
 
 /// A run's path on the screen.
 #[derive(Debug, Clone, PartialEq)]

@@ -272,9 +272,15 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     );
     // The robot's run being drawn: stop and whole-path keys, no slider keys.
     walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));
+    let report = crate::robot::Report {
+        reached: 80,
+        outcome: crate::robot::Outcome::Completed,
+    };
+    update(&mut m, Message::RobotPlanned(report), 9);
     assert!(m.animating());
     let v = super::session(&m, session(&m), SCREEN);
     assert!(v.keys.contains("Space/Esc stop the robot"), "{}", v.keys);
+    assert!(v.keys.contains("Enter whole path"), "{}", v.keys);
     assert!(!v.keys.contains("±1"), "{}", v.keys);
     // The last two parts: "1 part after this", then "the last part".
     let n = Protocol::default_protocol().phases.len();

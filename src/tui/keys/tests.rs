@@ -1,0 +1,225 @@
+//! The list held to what the keys do: in every situation, each key shown (in the footer, the
+//! help or a question) is bound there and changes something when pressed; keys not listed do
+//! nothing; every footer and help fits the participant's 80×24 terminal.
+
+use super::*;
+use crate::robot::{Outcome, Report};
+use crate::study::open::OpenError;
+use crate::study::protocol::{Group, Protocol};
+use crate::study::record::Assignment;
+use crate::study::store::StoreError;
+use crate::tui::drive::walk;
+use crate::tui::update::{Message, Screen, update};
+
+fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
+    KeyEvent::new(code, modifiers)
+}
+
+fn session(protocol: Protocol, group: Group, instant: bool) -> Model {
+    let s = Session::new(protocol, "K1", group, Assignment::Given, "sim", 0);
+    Model::new(Screen::Session(Box::new(s)), instant)
+}
+
+fn rewarding() -> Model {
+    let mut m = session(Protocol::default_protocol(), Group::Target, true);
+    walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
+    m
+}
+
+/// At the end of P1, its robot's run asked for and the driver's first answer given.
+fn at_the_run(answer: Message) -> Model {
+    let mut m = session(Protocol::default_protocol(), Group::Target, false);
+    walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));
+    update(&mut m, answer, 1);
+    m
+}
+
+fn planned() -> Message {
+    Message::RobotPlanned(Report {
+        reached: 80,
+        outcome: Outcome::Completed,
+    })
+}
+
+fn id_screen() -> Model {
+    let screen = Screen::IdEntry {
+        text: "P".into(),
+        error: None,
+    };
+    Model::new(screen, true)
+}
+
+/// A model in each situation, reached through `update` alone.
+fn model_in(situation: Situation) -> Model {
+    let with = |mut m: Model, message: Message| {
+        update(&mut m, message, 2);
+        m
+    };
+    match situation {
+        Reading => session(Protocol::default_protocol(), Group::Target, true),
+        Rewarding => rewarding(),
+        Demonstrating => {
+            let mut m = session(Protocol::load("actions").unwrap(), Group::Target, true);
+            walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
+            m
+        }
+        Feedback => {
+            let mut m = session(Protocol::default_protocol(), Group::Target, true);
+            walk(&mut m, |s| matches!(s, Stage::Feedback { .. }));
+            m
+        }
+        RobotDrawn => at_the_run(planned()),
+        ArmMoving => at_the_run(Message::RobotMoving),
+        Done => {
+            let mut m = session(Protocol::default_protocol(), Group::Control, true);
+            walk(&mut m, |s| s == Stage::Done);
+            m
+        }
+        IdEntry => id_screen(),
+        QuitQuestion => with(rewarding(), Command::Quit.into()),
+        TakeOverQuestion => {
+            let locked = OpenError::Store(StoreError::Locked("held".into()));
+            let opened = Message::Opened {
+                id: "P".into(),
+                take_over: false,
+                result: Err(locked),
+            };
+            with(id_screen(), opened)
+        }
+        Help => with(rewarding(), Command::Help.into()),
+        RobotFault => {
+            let fault = Report {
+                reached: 2,
+                outcome: Outcome::Fault("unplugged".into()),
+            };
+            with(
+                at_the_run(Message::RobotMoving),
+                Message::RobotFinished(fault),
+            )
+        }
+        SaveFailed => with(rewarding(), Message::SaveFailed("disk full".into())),
+        TooSmall => with(rewarding(), Message::Resized(60, 20)),
+    }
+}
+
+#[test]
+fn the_models_of_the_test_are_in_their_situations() {
+    for s in Situation::ALL {
+        assert_eq!(situation(&model_in(s)), s);
+    }
+}
+
+#[test]
+fn every_key_shown_works_where_it_is_shown() {
+    for s in Situation::ALL {
+        for e in entries(s) {
+            for &(k, command) in e.keys {
+                let event = key(k.code, k.modifiers);
+                let mut m = model_in(s);
+                assert_eq!(command_for(&m, event), Some(command), "{s:?}: {}", e.label);
+                let before = format!("{m:?}");
+                let effects = update(&mut m, command, 3);
+                assert!(
+                    !effects.is_empty() || format!("{m:?}") != before,
+                    "{s:?}: {} ({command:?}) changed nothing",
+                    e.label
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn keys_not_listed_do_nothing() {
+    for s in Situation::ALL {
+        for code in [KeyCode::Char('x'), KeyCode::F(5), KeyCode::Tab] {
+            let got = command_in(s, key(code, KeyModifiers::NONE));
+            let typed = s == IdEntry && matches!(code, KeyCode::Char(_));
+            assert_eq!(got.is_some(), typed, "{s:?}: {code:?}");
+        }
+    }
+    let mut release = key(KeyCode::Enter, KeyModifiers::NONE);
+    release.kind = KeyEventKind::Release;
+    assert_eq!(command_in(Rewarding, release), None);
+    // No slider keys while reading, and no arrowhead keys in a reward phase.
+    assert_eq!(
+        command_in(Reading, key(KeyCode::Left, KeyModifiers::NONE)),
+        None
+    );
+    assert_eq!(
+        command_in(Rewarding, key(KeyCode::Up, KeyModifiers::NONE)),
+        None
+    );
+}
+
+#[test]
+fn the_documented_keys_do_what_the_readme_says() {
+    let r = |c, m| command_in(Rewarding, key(c, m));
+    assert_eq!(
+        r(KeyCode::Left, KeyModifiers::NONE),
+        Some(Command::SlideFine(-1))
+    );
+    assert_eq!(
+        r(KeyCode::Right, KeyModifiers::SHIFT),
+        Some(Command::SlideCoarse(1))
+    );
+    assert_eq!(
+        r(KeyCode::PageDown, KeyModifiers::NONE),
+        Some(Command::SlideCoarse(-1))
+    );
+    assert_eq!(
+        r(KeyCode::Home, KeyModifiers::NONE),
+        Some(Command::SlideMin)
+    );
+    assert_eq!(
+        r(KeyCode::Enter, KeyModifiers::NONE),
+        Some(Command::Confirm)
+    );
+    assert_eq!(
+        r(KeyCode::Char('q'), KeyModifiers::NONE),
+        Some(Command::Quit)
+    );
+    for s in Situation::ALL {
+        let c = command_in(s, key(KeyCode::Char('c'), KeyModifiers::CONTROL));
+        assert_eq!(c, Some(Command::Interrupt), "Ctrl+C in {s:?}");
+        let l = command_in(s, key(KeyCode::Char('l'), KeyModifiers::CONTROL));
+        assert_eq!(l, Some(Command::Redraw), "Ctrl+L in {s:?}");
+    }
+    // Typing an ID takes characters, a plain l among them.
+    let typed = |c, m| command_in(IdEntry, key(KeyCode::Char(c), m));
+    assert_eq!(typed('A', KeyModifiers::SHIFT), Some(Command::Type('A')));
+    assert_eq!(typed('l', KeyModifiers::NONE), Some(Command::Type('l')));
+}
+
+#[test]
+fn every_footer_fits_80_columns_and_names_only_what_works_there() {
+    for s in Situation::SESSION {
+        let f = footer(s);
+        assert!(f.chars().count() <= 80, "{s:?}: {f}");
+    }
+    assert!(
+        !footer(Reading).contains("±1"),
+        "no slider keys while reading"
+    );
+    assert!(!footer(Done).contains("±1"));
+    assert!(footer(RobotDrawn).contains("Space/Esc stop"));
+    assert!(footer(ArmMoving).contains("Space/Esc stop"));
+    assert!(
+        !footer(ArmMoving).contains("whole path"),
+        "Enter does nothing while the arm moves"
+    );
+    assert!(!footer(Rewarding).contains("1 mm"));
+    assert!(!footer(Demonstrating).contains("Home/End"));
+    assert_eq!(shorts(QuitQuestion, "    "), "y = quit    n = stay");
+}
+
+#[test]
+fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
+    // The help box: a title line, a blank, a line per entry, a blank, the pointer line, the
+    // closing line, and its two borders (ui::help).
+    for s in Situation::SESSION {
+        let rows = 2 + entries(s).count() + 1 + 1 + 1 + 2;
+        assert!(rows <= 24, "{s:?}: {rows} rows");
+    }
+    assert_eq!(shorts(Help, " "), "Esc or ? closes this help.");
+}
