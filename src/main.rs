@@ -64,7 +64,7 @@ enum Command {
     Calibrate(CalibrateArgs),
     /// Issue participant IDs that cannot be guessed, for `run --enrolled`.
     Enroll(EnrollArgs),
-    /// Measure the speed figures quoted in the README (medians; build with --release).
+    /// Measure the speed figures of docs/measured-figures.md (medians; build with --release).
     Bench,
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
     #[command(subcommand)]

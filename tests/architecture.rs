@@ -1,5 +1,5 @@
 //! The shape of the house: no import cycles between the crate's top-level modules, and none
-//! between the modules inside `tui/` (the layering the README's layout section describes).
+//! between the modules inside `tui/` (the layering docs/architecture.md describes).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

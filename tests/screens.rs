@@ -246,9 +246,9 @@ fn overlays_too_small_and_finished() {
 }
 
 #[test]
-fn the_readme_shows_the_rating_and_feedback_screens_as_they_are() {
+fn the_docs_show_the_rating_and_feedback_screens_as_they_are() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root.join("docs/running-a-study.md")).unwrap();
     for name in ["rating_guided_after", "feedback_after"] {
         let snap = std::fs::read_to_string(
             root.join(format!("tests/snapshots/screens__{name}_mono.snap")),
@@ -263,7 +263,7 @@ fn the_readme_shows_the_rating_and_feedback_screens_as_they_are() {
             .collect();
         assert!(
             readme.contains(&trimmed.join("\n")),
-            "README.md's screen section no longer shows {name} as the snapshot holds it"
+            "docs/running-a-study.md's screen section no longer shows {name} as the snapshot holds it"
         );
     }
 }

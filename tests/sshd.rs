@@ -1,6 +1,6 @@
 //! The study over real SSH, end to end: an sshd of the test's own on loopback (its own config,
 //! host key and port, logging in as the user running the test) whose forced command is
-//! `rewardlab run --enrolled`, as README's "Running the study over SSH" sets it up. A
+//! `rewardlab run --enrolled`, as docs/ssh.md sets it up. A
 //! participant logs in with a terminal, answers a pair, loses the connection without a word
 //! (the client stopped), logs in again and takes the session over, and then the connection is
 //! killed; the record keeps every answer. Without sshd (openssh-server) the test says so in one
@@ -44,14 +44,14 @@ fn user() -> String {
     String::from_utf8(out.stdout).unwrap().trim().to_string()
 }
 
-/// The README's section "Running the study over SSH".
-const README: &str = include_str!("../README.md");
+/// The page "Running the study over SSH" (docs/ssh.md).
+const GUIDE: &str = include_str!("../docs/ssh.md");
 
-/// The lines of the README's code block that follows the line holding `after`, without the
+/// The lines of the guide's code block that follows the line holding `after`, without the
 /// list item's indent.
 fn readme_block(after: &str) -> Vec<&'static str> {
-    let from = README.find(after).expect("the README has the step");
-    let mut lines = README[from..]
+    let from = GUIDE.find(after).expect("docs/ssh.md has the step");
+    let mut lines = GUIDE[from..]
         .lines()
         .skip_while(|l| !l.trim_start().starts_with("```"));
     lines.next();
@@ -61,7 +61,7 @@ fn readme_block(after: &str) -> Vec<&'static str> {
         .collect()
 }
 
-/// The README's paths made this test's: the program built, and the test's own folder.
+/// The guide's paths made this test's: the program built, and the test's own folder.
 fn test_paths(line: &str, dir: &Path, sessions: &Path, ids: &Path) -> String {
     line.replace("/opt/rewardlab/rewardlab", env!("CARGO_BIN_EXE_rewardlab"))
         .replace(
@@ -72,7 +72,7 @@ fn test_paths(line: &str, dir: &Path, sessions: &Path, ids: &Path) -> String {
         .replace("/srv/rewardlab/ids.txt", &ids.display().to_string())
 }
 
-/// The README's study shell (step 1), written into `dir` with the test's paths.
+/// The guide's study shell (step 1), written into `dir` with the test's paths.
 fn install_study_shell(dir: &Path, sessions: &Path, ids: &Path) {
     let step = readme_block("**The program**");
     let from = step.iter().position(|l| l.contains("<<'EOF'")).unwrap() + 1;
@@ -83,7 +83,7 @@ fn install_study_shell(dir: &Path, sessions: &Path, ids: &Path) {
         .collect();
     assert_eq!(
         script[0], "#!/bin/sh",
-        "the README's study shell: {script:?}"
+        "the guide's study shell: {script:?}"
     );
     let path = dir.join("study-shell");
     std::fs::write(&path, script.join("\n") + "\n").unwrap();
@@ -91,19 +91,19 @@ fn install_study_shell(dir: &Path, sessions: &Path, ids: &Path) {
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
 }
 
-/// A number the README's configuration gives `setting` (`ClientAliveInterval 5`,
+/// A number the guide's configuration gives `setting` (`ClientAliveInterval 5`,
 /// `-o ServerAliveInterval=5`).
 fn readme_setting(setting: &str) -> u64 {
-    let at = README
+    let at = GUIDE
         .find(&format!("{setting} "))
-        .or_else(|| README.find(&format!("{setting}=")));
-    let rest = &README[at.expect(setting) + setting.len() + 1..];
+        .or_else(|| GUIDE.find(&format!("{setting}=")));
+    let rest = &GUIDE[at.expect(setting) + setting.len() + 1..];
     let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
     digits.parse().expect(setting)
 }
 
-/// Starts sshd on a free loopback port with the README's settings (step 5) for this test's
-/// user: its forced command the README's study shell, running `rewardlab run` on `sessions`
+/// Starts sshd on a free loopback port with the guide's settings (step 5) for this test's
+/// user: its forced command the guide's study shell, running `rewardlab run` on `sessions`
 /// with the IDs of `ids`.
 fn start_sshd(dir: &Path, sessions: &Path, ids: &Path) -> (Sshd, u16) {
     let host_key = dir.join("host_key");
@@ -116,7 +116,7 @@ fn start_sshd(dir: &Path, sessions: &Path, ids: &Path) -> (Sshd, u16) {
         .port();
     let config = dir.join("sshd_config");
     let mut c = std::fs::File::create(&config).unwrap();
-    // The test's own sshd first (first values win), then the README's lines as they are.
+    // The test's own sshd first (first values win), then the guide's lines as they are.
     write!(
         c,
         "Port {port}\nListenAddress 127.0.0.1\nHostKey {}\nPidFile {}\nAuthorizedKeysFile {}\n\
@@ -206,7 +206,7 @@ fn have_ssh() -> bool {
     if !have {
         let _ = writeln!(
             std::io::stderr(),
-            "sshd test skipped: install openssh-server (sshd) and openssh-client to run it; .ci/run does (README, \"Running the study over SSH\")"
+            "sshd test skipped: install openssh-server (sshd) and openssh-client to run it; .ci/run does (docs/ssh.md)"
         );
     }
     have

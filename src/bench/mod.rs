@@ -1,4 +1,4 @@
-//! `rewardlab bench`: the speed and footprint figures quoted in the README, measured as medians
+//! `rewardlab bench`: the speed and footprint figures quoted in docs/measured-figures.md, measured as medians
 //! of repeated runs (the machine is shared and noisy: a median, never one timing or a timed test).
 
 pub mod analysis;

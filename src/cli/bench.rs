@@ -1,4 +1,4 @@
-//! `rewardlab bench`: the figures quoted in the README.
+//! `rewardlab bench`: the figures quoted in docs/measured-figures.md.
 
 use super::Status;
 

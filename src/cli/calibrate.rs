@@ -1,5 +1,5 @@
 //! `rewardlab calibrate`: fits the simulated teachers to published results and reports how
-//! close they come (README, "Calibrating the teachers").
+//! close they come (docs/simulation.md, "Calibrating the teachers").
 
 use std::path::PathBuf;
 
@@ -14,7 +14,7 @@ use super::{OutputFile, Status, json_line};
 
 #[derive(Debug, Args)]
 pub(crate) struct CalibrateArgs {
-    /// Results to fit (JSON, the format of the built-in paper's; see README). Default: the
+    /// Results to fit (JSON, the format of the built-in paper's; see docs/simulation.md). Default: the
     /// paper's table.
     #[arg(long, value_name = "FILE")]
     pub(crate) targets: Option<PathBuf>,
@@ -102,7 +102,7 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
     out!("{}", rewardlab::text::printable(&report.text()));
     let unmatched = report.unmatched();
     if !unmatched.is_empty() {
-        outln!("\nnot matched by the fitted population (README, \"Calibrating the teachers\"):");
+        outln!("\nnot matched by the fitted population (docs/simulation.md):");
         for u in &unmatched {
             outln!("  {}", rewardlab::text::printable(u));
         }

@@ -1,5 +1,5 @@
-//! `rewardlab enroll`: participant IDs that cannot be guessed, for `run --enrolled` (README,
-//! "Running the study over SSH").
+//! `rewardlab enroll`: participant IDs that cannot be guessed, for `run --enrolled`
+//! (docs/ssh.md).
 
 use std::path::PathBuf;
 

@@ -42,7 +42,7 @@ pub(crate) struct RunArgs {
     pub(crate) robot: RobotChoice,
     #[command(flatten)]
     pub(crate) calibration: CalibrationArgs,
-    /// Play keys from this file instead of the keyboard (see README, "Scripted input").
+    /// Play keys from this file instead of the keyboard (docs/running-a-study.md, "Scripted input").
     #[arg(long)]
     pub(crate) keys: Option<PathBuf>,
     /// Draw nothing: render into memory, finish animations at once, exit when the script ends.

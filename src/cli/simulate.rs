@@ -21,7 +21,7 @@ pub(crate) struct CohortArgs {
     pub(crate) protocol: String,
     /// The teacher population: `paper` (the default: fitted by `rewardlab calibrate` to the
     /// paper's table), `hand` (the earlier hand-tuned one), or a population file (JSON; see
-    /// README, "Simulated teachers").
+    /// docs/simulation.md).
     #[arg(long, value_name = "paper|hand|FILE", default_value = "paper")]
     pub(crate) teachers: String,
 }

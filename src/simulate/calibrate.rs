@@ -3,7 +3,7 @@
 //! same cohort seeds for every population: common random numbers) through the engine and the
 //! analysis, and scored by how far the cohorts' median changes, their share of significant tests
 //! and Fig. 7's crossovers are from the targets; argmin's Nelder–Mead moves the population's
-//! [`knobs`] to lower the score (README, "Calibrating the teachers").
+//! [`knobs`] to lower the score (docs/simulation.md, "Calibrating the teachers").
 
 pub mod knobs;
 pub mod report;

@@ -115,7 +115,7 @@ pub struct Population {
 }
 
 impl Default for Population {
-    /// Set so that a simulated cohort shows effects of the size the paper reports (README).
+    /// Set so that a simulated cohort shows effects of the size the paper reports (docs/simulation.md).
     fn default() -> Self {
         Population {
             w_s: Range { min: 0.3, max: 3.0 },

@@ -1,6 +1,6 @@
 //! The audit trail of a sessions folder: every ID refused, every session opened and every
 //! take-over with how it ended, who asked (account, remote address) and when, one JSON object a
-//! line in `audit.jsonl`, appended and never rewritten (README, "Running the study over SSH";
+//! line in `audit.jsonl`, appended and never rewritten (docs/ssh.md;
 //! `docs/records.md`). This module is the entries; the store appends and reads them.
 
 use serde::{Deserialize, Serialize};

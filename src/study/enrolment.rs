@@ -1,7 +1,7 @@
 //! Participant IDs an experimenter issues (`rewardlab enroll`): a running number and a code
 //! drawn from the operating system's randomness, so that on a shared study account nobody can
 //! continue another participant's session by guessing its ID; and the list `run --enrolled`
-//! accepts (README, "Running the study over SSH").
+//! accepts (docs/ssh.md).
 
 use std::collections::BTreeMap;
 
@@ -53,7 +53,7 @@ const CLOSING: &str = "# end of the list: ";
 
 /// The text of a list of `ids`: a header with the count, an ID a line, and a closing line with
 /// the count again, so that a list cut short (a full disk, a copy interrupted) is refused when it
-/// is read. The header names no path: the list is often installed elsewhere (README, step 4).
+/// is read. The header names no path: the list is often installed elsewhere (docs/ssh.md, step 4).
 pub fn list_text(ids: &[String]) -> String {
     let mut text = format!(
         "{HEADER}{} issued; give each participant one, and run the study with\n# rewardlab run --enrolled <the path of this list, or of its installed copy>\n",

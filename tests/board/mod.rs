@@ -38,7 +38,7 @@ fn say_skipped() {
     SAID.call_once(|| {
         let _ = writeln!(
             std::io::stderr(),
-            "board tests skipped: set SWIFTPRO_SIM (the simulated Swift Pro board) and SWIFTPRO_HEX (its firmware image) to run them; .ci/run does (README, \"Testing without an arm\")"
+            "board tests skipped: set SWIFTPRO_SIM (the simulated Swift Pro board) and SWIFTPRO_HEX (its firmware image) to run them; .ci/run does (docs/arm.md, \"Testing without an arm\")"
         );
     });
 }

@@ -1,6 +1,6 @@
 //! What a calibrated population gives against each target, over fresh cohorts: the paper's
-//! value beside the simulated median and 90 % interval, and whether it is matched (README,
-//! "Calibrating the teachers").
+//! value beside the simulated median and 90 % interval, and whether it is matched
+//! (docs/simulation.md, "Calibrating the teachers").
 
 use serde::Serialize;
 

@@ -1,5 +1,5 @@
 //! What a teacher population is fitted to: published results as data (the paper's are built
-//! in), in the format `rewardlab calibrate --targets FILE` reads (README, "Calibrating the
+//! in), in the format `rewardlab calibrate --targets FILE` reads (docs/simulation.md, "Calibrating the
 //! teachers").
 
 use serde::{Deserialize, Serialize};

@@ -3,7 +3,7 @@
 use super::Population;
 
 /// The population `rewardlab calibrate` fitted to the paper's table (`teacher/paper.json`,
-/// README, "Calibrating the teachers").
+/// docs/simulation.md, "Calibrating the teachers").
 const PAPER_POPULATION: &str = include_str!("paper.json");
 
 impl Population {

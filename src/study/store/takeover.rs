@@ -3,7 +3,7 @@
 //! kernel is asked which process holds the lock (`/proc/locks`, never the lock file's text, which
 //! anyone who can write the folder could change), that process is asked to save and end
 //! (SIGTERM, then SIGCONT in case it was stopped), and the lock is taken once it lets go. Never
-//! two live writers: the lock is the file lock itself (README, "Running the study over SSH").
+//! two live writers: the lock is the file lock itself (docs/ssh.md).
 
 use std::fs::File;
 use std::path::Path;
