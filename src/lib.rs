@@ -1,8 +1,11 @@
 //! rewardlab: runs the study of "Training People to Reward Robots" — participants reward a
 //! robot arm's state–action pairs, the robot learns with LSPI, machine teaching guides them.
 
+// The library names itself as its users do, so that a test helper kept under `tests/` (the
+// careful participant of `tests/common/drive.rs`) serves its unit tests too.
+extern crate self as rewardlab;
+
 pub mod analysis;
-pub mod bench;
 pub mod eval;
 pub mod folder;
 pub mod math;

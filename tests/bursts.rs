@@ -5,8 +5,7 @@ mod common;
 
 use ratatui::Terminal;
 use rewardlab::study::Group;
-use rewardlab::tui::app::{self, ScriptEvents};
-use rewardlab::tui::script;
+use rewardlab::tui::{self as app, ScriptEvents};
 
 #[test]
 fn a_confirm_typed_ahead_records_a_value_a_frame_has_shown() {
@@ -16,7 +15,7 @@ fn a_confirm_typed_ahead_records_a_value_a_frame_has_shown() {
     // A key script is one burst: every key is already there when the loop asks for the next.
     // The slider starts at -50; three Lefts then Enter confirm -53.
     let keys = "Enter Enter Left Left Left Enter";
-    let mut events = ScriptEvents::new(script::parse(keys).unwrap());
+    let mut events = ScriptEvents::new(rewardlab::tui::parse_keys(keys).unwrap());
     let (backend, watch) = common::backend::Watched::new(80, 24);
     let mut terminal = Terminal::new(backend).unwrap();
     app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();

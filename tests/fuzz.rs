@@ -243,7 +243,7 @@ fn key_script() {
     let seed = "# welcome\nEnter\nEnter Left S-Left C-c Click@10,20 PageUp ? q y\n";
     fuzz("keys", seed, 5000, |input| {
         if let Some(text) = utf8(input) {
-            let _ = rewardlab::tui::script::parse(text);
+            let _ = rewardlab::tui::parse_keys(text);
         }
     });
 }

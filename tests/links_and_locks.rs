@@ -192,7 +192,7 @@ fn a_lock_that_is_a_folder_is_named_as_such() {
 
 #[test]
 fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
-    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::{self as app, ScriptEvents};
     let dir = tempfile::tempdir().unwrap();
     let mut ctx = common::context(dir.path(), Some(Group::Target));
     ctx.exit_when_done = false;
@@ -203,7 +203,7 @@ fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
     let second = Store::open(dir.path()).unwrap().lock("L2").unwrap();
     let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
     let keys = "Enter Enter Left Enter Left Enter q y";
-    let mut events = ScriptEvents::new(rewardlab::tui::script::parse(keys).unwrap());
+    let mut events = ScriptEvents::new(rewardlab::tui::parse_keys(keys).unwrap());
     let exit = app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     assert_eq!(
         exit,

@@ -178,7 +178,7 @@ fn a_failed_save_stops_the_session_and_the_last_line_says_what_is_on_disk() {
 
 #[test]
 fn after_a_failed_save_the_screen_says_so_and_takes_no_answer() {
-    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::{self as app, ScriptEvents};
     let dir = tempfile::tempdir().unwrap();
     // As on a terminal: the session stays on screen after the failure instead of exiting.
     let mut ctx = context(dir.path(), Some(Group::Control));
@@ -190,7 +190,7 @@ fn after_a_failed_save_the_screen_says_so_and_takes_no_answer() {
     std::fs::create_dir_all(record.join("x")).unwrap();
     let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
     let keys = "Enter Enter Left Enter Left Enter Left Enter q y";
-    let mut events = ScriptEvents::new(rewardlab::tui::script::parse(keys).unwrap());
+    let mut events = ScriptEvents::new(rewardlab::tui::parse_keys(keys).unwrap());
     let exit = app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     assert_eq!(
         exit,

@@ -13,11 +13,11 @@ use rewardlab::robot::{Outcome, Report};
 use rewardlab::study::protocol::{Group, Protocol};
 use rewardlab::study::record::Assignment;
 use rewardlab::study::{Input, Session, Slide, Stage};
-use rewardlab::tui::app;
-use rewardlab::tui::command::Command;
-use rewardlab::tui::drive::walk;
-use rewardlab::tui::ui::theme::Theme;
-use rewardlab::tui::update::{Message, Model, Overlay, RobotTurn, Screen, update};
+use rewardlab::tui as app;
+use rewardlab::tui::Command;
+use common::drive::walk;
+use rewardlab::tui::Theme;
+use rewardlab::tui::{Message, Model, Overlay, RobotTurn, Screen, update};
 
 const MONO: Theme = Theme {
     color: false,

@@ -9,7 +9,7 @@ use rewardlab::robot::Outcome;
 use common::{context, phase_keys, play};
 use rewardlab::study::record::Status;
 use rewardlab::study::{Group, Stage};
-use rewardlab::tui::app::Exit;
+use rewardlab::tui::Exit;
 
 /// A fresh temporary folder, removed when the test ends.
 fn temp(_name: &str) -> common::Temp {
@@ -315,7 +315,7 @@ fn keys_that_mean_nothing_are_ignored() {
 
 #[test]
 fn the_id_screen_refuses_bad_ids_and_opens_good_ones() {
-    use rewardlab::tui::update::Screen;
+    use rewardlab::tui::Screen;
     let dir = temp("ids");
     let mut ctx = context(&dir, Some(Group::Control));
     for bad in ["../etc", "a/b", "with space", "x.json"] {
@@ -436,15 +436,14 @@ fn keys_do_nothing_while_the_window_is_too_small_but_ctrl_c() {
 fn the_first_frame_paints_over_whatever_the_terminal_held() {
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
-    use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::script;
+    use rewardlab::tui::{self as app, ScriptEvents};
     let dir = temp("stale");
     let mut ctx = context(&dir, Some(Group::Control));
     // As after `kill -9` or `yes STALE | head -30`: the old text is still in every cell.
     let stale = vec!["STALE ".repeat(14)[..80].to_string(); 24];
     let mut terminal = Terminal::new(TestBackend::with_lines(stale)).unwrap();
     let mut model = common::opened(&mut ctx, "ST1", true);
-    let mut events = ScriptEvents::new(script::parse("Enter").unwrap());
+    let mut events = ScriptEvents::new(rewardlab::tui::parse_keys("Enter").unwrap());
     app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     let screen = common::text(terminal.backend().buffer());
     assert!(!screen.contains("STALE"), "{screen}");
@@ -455,8 +454,7 @@ fn the_first_frame_paints_over_whatever_the_terminal_held() {
 fn space_stops_the_simulated_robot_and_the_record_says_so() {
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
-    use rewardlab::tui::app::{self, ScriptEvents};
-    use rewardlab::tui::script;
+    use rewardlab::tui::{self as app, ScriptEvents};
     let dir = temp("sim-stop");
     let mut ctx = context(&dir, Some(Group::Control));
     // Animated as on a terminal (not headless): the robot's path is drawn step by step, and
@@ -469,7 +467,7 @@ fn space_stops_the_simulated_robot_and_the_record_says_so() {
             .trim_end_matches("Enter")
     );
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
-    let mut events = ScriptEvents::typed_ahead(script::parse(&keys).unwrap());
+    let mut events = ScriptEvents::typed_ahead(rewardlab::tui::parse_keys(&keys).unwrap());
     app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     let record = model.session().unwrap().record().clone();
     let run = record.phases[0]
@@ -521,7 +519,7 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
     use ratatui::style::Color;
-    use rewardlab::tui::update::{Model, Screen};
+    use rewardlab::tui::{Model, Screen};
     let protocol = rewardlab::study::Protocol::default_protocol();
     let draw = |color: bool| {
         let session = rewardlab::study::Session::new(
@@ -534,14 +532,14 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
         );
         let mut m = Model::new(Screen::Session(Box::new(session)), true);
         for _ in 0..2 {
-            rewardlab::tui::update::update(&mut m, rewardlab::tui::command::Command::Confirm, 0);
+            rewardlab::tui::update(&mut m, rewardlab::tui::Command::Confirm, 0);
         }
         let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        let theme = rewardlab::tui::ui::theme::Theme {
+        let theme = rewardlab::tui::Theme {
             color,
             ascii: false,
         };
-        t.draw(|f| rewardlab::tui::ui::render(&m, theme, f))
+        t.draw(|f| rewardlab::tui::render(&m, theme, f))
             .unwrap();
         t.backend().buffer().clone()
     };
@@ -569,7 +567,7 @@ struct Idle {
     left: usize,
 }
 
-impl rewardlab::tui::app::Events for Idle {
+impl rewardlab::tui::Events for Idle {
     fn next(
         &mut self,
         _timeout: std::time::Duration,
@@ -585,13 +583,13 @@ impl rewardlab::tui::app::Events for Idle {
 /// Participant `id` opened on an 80×24 terminal (drawn, not headless), P1 answered, and its
 /// robot's run being drawn when the keys end.
 fn drawing_the_first_run(
-    ctx: &mut rewardlab::tui::app::Context,
+    ctx: &mut rewardlab::tui::Context,
     id: &str,
 ) -> (
-    rewardlab::tui::update::Model,
+    rewardlab::tui::Model,
     ratatui::Terminal<ratatui::backend::TestBackend>,
 ) {
-    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::{self as app, ScriptEvents};
     ctx.arm.set_background(true);
     let mut model = common::opened(ctx, id, false);
     let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
@@ -601,7 +599,7 @@ fn drawing_the_first_run(
             .trim_end()
             .trim_end_matches("Enter")
     );
-    let mut events = ScriptEvents::typed_ahead(rewardlab::tui::script::parse(&keys).unwrap());
+    let mut events = ScriptEvents::typed_ahead(rewardlab::tui::parse_keys(&keys).unwrap());
     app::run(&mut terminal, &mut events, ctx, &mut model).unwrap();
     assert!(model.animating(), "the run is being drawn");
     (model, terminal)
@@ -609,7 +607,7 @@ fn drawing_the_first_run(
 
 #[test]
 fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
-    use rewardlab::tui::app;
+    use rewardlab::tui as app;
     let dir = temp("small-run");
     let mut ctx = context(&dir, Some(Group::Control));
     let (mut model, mut terminal) = drawing_the_first_run(&mut ctx, "W4");
@@ -645,7 +643,7 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
 #[test]
 fn a_session_resumed_during_the_robots_run_draws_the_run_before_offering_to_go_on() {
     use ratatui::Terminal;
-    use rewardlab::tui::app::{self, ScriptEvents};
+    use rewardlab::tui::{self as app, ScriptEvents};
     let dir = temp("resume-run");
     // The first sitting ends (killed) while the robot's run of P1 is drawn: the learner's
     // result is saved, the run is not.
@@ -724,5 +722,5 @@ fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
     assert_eq!(robot.robot, "uarm:/dev/test", "the arm's name, not sim");
     // The loop drew on: the panic ended nothing, and the experimenter's choice is open.
     assert_eq!(run.model.turn().fault(), Some(why.as_str()));
-    assert_eq!(run.model.mode(), rewardlab::tui::update::Mode::RobotFault);
+    assert_eq!(run.model.mode(), rewardlab::tui::Mode::RobotFault);
 }

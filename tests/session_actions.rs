@@ -11,7 +11,7 @@ fn temp(_name: &str) -> common::Temp {
     common::Temp::new()
 }
 
-fn context(dir: &std::path::Path, group: Group) -> rewardlab::tui::app::Context {
+fn context(dir: &std::path::Path, group: Group) -> rewardlab::tui::Context {
     let mut ctx = common::context(dir, Some(group));
     ctx.protocol = Protocol::load("actions").unwrap();
     ctx

@@ -13,7 +13,7 @@ use emulator::{Options, start};
 use rewardlab::robot::calibration::Calibration;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::study::Group;
-use rewardlab::tui::app::Exit;
+use rewardlab::tui::Exit;
 
 /// A fresh temporary folder, removed when the test ends.
 fn temp(_name: &str) -> common::Temp {
@@ -24,7 +24,7 @@ fn context_with_arm(
     dir: &std::path::Path,
     emu: &emulator::Emulator,
     background: bool,
-) -> rewardlab::tui::app::Context {
+) -> rewardlab::tui::Context {
     // Generous: an answer ends each wait at once, and a busy machine delays the emulator.
     let timeouts = Timeouts {
         command: Duration::from_secs(10),
@@ -185,7 +185,7 @@ struct ThenShrink {
     shrunk: bool,
 }
 
-impl rewardlab::tui::app::Events for ThenShrink {
+impl rewardlab::tui::Events for ThenShrink {
     fn next(
         &mut self,
         _timeout: Duration,
@@ -217,14 +217,14 @@ fn the_arm_halts_when_the_window_becomes_too_small_to_watch_it() {
     let mut model = common::opened(&mut ctx, "U5", true);
     let (backend, watch) = common::backend::Watched::new(80, 24);
     let mut terminal = ratatui::Terminal::new(backend).unwrap();
-    let keys = rewardlab::tui::script::parse(ONE_PHASE).unwrap();
+    let keys = rewardlab::tui::parse_keys(ONE_PHASE).unwrap();
     let mut events = ThenShrink {
         keys: keys.into_iter(),
         watch: std::rc::Rc::clone(&watch),
         small: (60, 20),
         shrunk: false,
     };
-    rewardlab::tui::app::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
+    rewardlab::tui::run(&mut terminal, &mut events, &mut ctx, &mut model).unwrap();
     let record = model.session().unwrap().record().clone();
     let robot = record.phases[0]
         .result
@@ -241,8 +241,8 @@ fn the_arm_halts_when_the_window_becomes_too_small_to_watch_it() {
     );
     // Large again, the screen says why it stopped.
     watch.borrow_mut().size = (80, 24);
-    let mut nothing = rewardlab::tui::app::ScriptEvents::new(Vec::new());
-    rewardlab::tui::app::run(&mut terminal, &mut nothing, &mut ctx, &mut model).unwrap();
+    let mut nothing = rewardlab::tui::ScriptEvents::new(Vec::new());
+    rewardlab::tui::run(&mut terminal, &mut nothing, &mut ctx, &mut model).unwrap();
     let screen = terminal.backend().text().replace('│', " ");
     let words: String = screen.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(words.contains("too small to watch it"), "{screen}");

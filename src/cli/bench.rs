@@ -1,5 +1,7 @@
 //! `rewardlab bench`: the figures quoted in docs/measured-figures.md.
 
+mod figures;
+
 use super::Status;
 
 pub(crate) fn bench() -> anyhow::Result<Status> {
@@ -7,13 +9,13 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
         note!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
     }
     // Memory first: the figure is this process's peak so far.
-    let figures = rewardlab::bench::tui::memory_figure()
+    let figures = figures::tui::memory_figure()
         .into_iter()
-        .chain(rewardlab::bench::core::core_figures())
-        .chain(rewardlab::bench::tui::tui_figures())
-        .chain(rewardlab::bench::analysis::analysis_figures())
-        .chain(rewardlab::bench::simulate::simulate_figures())
-        .chain(std::iter::once(rewardlab::bench::simulate::design_figure()));
+        .chain(figures::core::core_figures())
+        .chain(figures::tui::tui_figures())
+        .chain(figures::analysis::analysis_figures())
+        .chain(figures::simulate::simulate_figures())
+        .chain(std::iter::once(figures::simulate::design_figure()));
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         outln!(
@@ -26,9 +28,9 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
     }
     outln!(
         "\nthe learner's answer under a 1e-9 nudge of every reward ({} random 8-pair sets each):",
-        rewardlab::bench::stability::SETS
+        figures::stability::SETS
     );
-    for r in rewardlab::bench::stability::stability_rows() {
+    for r in figures::stability::stability_rows() {
         let f = r.figures;
         outln!(
             "{:<10} {} sigma {:>3}: ARMSE moved > 0.1 mm in {:5.1} % of sets; LSPI unsettled in {:5.1} % (of those: curvature sign flips {}, saturated at the cap {})",
@@ -43,9 +45,9 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
     }
     outln!(
         "\nplain LSPI's settled sets by the iteration they settled at: settled the same nudged / settled ({} sets each):",
-        rewardlab::bench::stability::SETS
+        figures::stability::SETS
     );
-    for (skill, sigma, buckets) in rewardlab::bench::stability::settling_rows() {
+    for (skill, sigma, buckets) in figures::stability::settling_rows() {
         let cells: Vec<String> = buckets
             .iter()
             .map(|b| format!("{}-{}: {}/{}", b.first, b.last, b.same, b.settled))
@@ -54,9 +56,9 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
     }
     outln!(
         "\nsimulated cohorts ({} per group, default teachers), test phases whose ARMSE a 1e-9 nudge moves by > 0.1 mm:",
-        rewardlab::bench::stability::COHORT_PER_GROUP
+        figures::stability::COHORT_PER_GROUP
     );
-    for row in rewardlab::bench::stability::cohort_rows() {
+    for row in figures::stability::cohort_rows() {
         let cells: Vec<String> = row
             .moved
             .iter()
@@ -71,7 +73,7 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
         );
     }
     outln!("\nhow time and peak memory grow with the work (one run each, as a child process):");
-    for s in rewardlab::bench::scale::scale_figures() {
+    for s in figures::scale::scale_figures() {
         let rss = s
             .peak_rss
             .map_or("?".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));

@@ -16,10 +16,10 @@ use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
-use rewardlab::tui::app::{self, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
-use rewardlab::tui::bounded::Bounded;
-use rewardlab::tui::ui::theme::Theme;
-use rewardlab::tui::update::{Model, Screen};
+use rewardlab::tui::{self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
+use rewardlab::tui::Bounded;
+use rewardlab::tui::Theme;
+use rewardlab::tui::{Model, Screen};
 
 use super::robot::CalibrationArgs;
 
@@ -84,7 +84,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     }
     let env = |k: &str| std::env::var(k).ok();
     if !args.headless
-        && let Some(why) = rewardlab::tui::terminal_caps::refusal(env("TERM").as_deref())
+        && let Some(why) = rewardlab::tui::refusal(env("TERM").as_deref())
     {
         bail!("{why}");
     }
@@ -97,7 +97,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         Some(path) => {
             let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the keys file {}", path.display()))?;
-            let events = rewardlab::tui::script::parse(&text)
+            let events = rewardlab::tui::parse_keys(&text)
                 .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
             Box::new(ScriptEvents::new(events))
         }
@@ -126,7 +126,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         // No terminal to ask: colour unless NO_COLOR (key scripts check both themes).
         env("NO_COLOR").is_none_or(|v| v.is_empty())
     } else {
-        rewardlab::tui::terminal_caps::colour(
+        rewardlab::tui::colour(
             env("TERM").as_deref(),
             env("COLORTERM").as_deref(),
             env("NO_COLOR").as_deref(),
@@ -144,7 +144,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         ascii: args.ascii
             || (!args.unicode
                 && !args.headless
-                && rewardlab::tui::terminal_caps::ascii_only(env("TERM").as_deref())),
+                && rewardlab::tui::ascii_only(env("TERM").as_deref())),
     };
     let mut events = events;
     let exit = if args.headless {

@@ -1,18 +1,38 @@
 //! The participant's terminal: key bindings, the model around the study engine, drawing, and
-//! the loop that ties them to a terminal (or to a key script, headless).
+//! the loop that ties them to a terminal (or to a key script, headless). Its modules are its
+//! own; what the program and the tests use is the list below.
 
-pub mod app;
-pub mod bounded;
-pub mod command;
-pub mod drive;
-pub mod keys;
-pub mod layout;
-pub mod robot_run;
-pub mod script;
-pub mod terminal_caps;
-pub mod ui;
-pub mod update;
-pub mod view;
+mod app;
+mod bounded;
+mod command;
+/// The careful participant of the integration tests, for the unit tests too.
+#[cfg(test)]
+#[path = "../../tests/common/drive.rs"]
+pub(crate) mod drive;
+mod keys;
+mod layout;
+mod robot_run;
+mod script;
+mod terminal_caps;
+mod ui;
+mod update;
+mod view;
+
+pub use app::{
+    Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents, draw, open, open_given, run,
+};
+pub use bounded::Bounded;
+pub use command::Command;
+pub use keys::{Situation, command_for, situation};
+pub use robot_run::Arm;
+pub use script::{ScriptError, parse as parse_keys};
+pub use terminal_caps::{ascii_only, colour, refusal};
+pub use ui::render;
+pub use ui::theme::Theme;
+pub use update::{
+    AppEffect, Message, Mode, Model, Opening, Overlay, RobotTurn, Run, STEPS_PER_TICK, Screen,
+    update,
+};
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.
 pub fn now_ms() -> u64 {

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod backend;
+pub mod drive;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -12,9 +13,8 @@ use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::study::{Group, Protocol, Record, Store};
-use rewardlab::tui::app::{self, Context, Exit, RunOptions, ScriptEvents};
-use rewardlab::tui::script;
-use rewardlab::tui::update::{Model, Screen};
+use rewardlab::tui::{self as app, Context, Exit, RunOptions, ScriptEvents};
+use rewardlab::tui::{Model, Screen};
 
 /// What a scripted run left behind.
 pub struct Run {
@@ -62,7 +62,7 @@ pub fn play(
     keys: &str,
     size: (u16, u16),
 ) -> Result<Run, String> {
-    let events = ScriptEvents::new(script::parse(keys).map_err(|e| e.to_string())?);
+    let events = ScriptEvents::new(rewardlab::tui::parse_keys(keys).map_err(|e| e.to_string())?);
     play_events(ctx, participant, events, size)
 }
 
@@ -74,7 +74,7 @@ pub fn play_typed_ahead(
     keys: &str,
     size: (u16, u16),
 ) -> Result<Run, String> {
-    let events = ScriptEvents::typed_ahead(script::parse(keys).map_err(|e| e.to_string())?);
+    let events = ScriptEvents::typed_ahead(rewardlab::tui::parse_keys(keys).map_err(|e| e.to_string())?);
     play_events(ctx, participant, events, size)
 }
 

@@ -3,9 +3,9 @@
 use std::time::Duration;
 
 use super::{Figure, Measure, median_of};
-use crate::simulate::teacher::Population;
-use crate::simulate::{power, save_all, simulate_cohort};
-use crate::study::{Protocol, Store};
+use rewardlab::simulate::teacher::Population;
+use rewardlab::simulate::{power, save_all, simulate_cohort};
+use rewardlab::study::{Protocol, Store};
 
 /// `simulate` of 1,000 participants with records written, and `power --per-group 10,20
 /// --cohorts 250`.
@@ -54,9 +54,9 @@ pub fn simulate_figures() -> Vec<Figure> {
 
 /// `design` for one skill: the search, as the command runs it.
 pub fn design_figure() -> Figure {
-    use crate::math::design::{Effort, Objective, search};
-    let skill = crate::math::SkillParams::S1.validate().expect("S1");
-    let h = crate::math::WORKSPACE_HALF;
+    use rewardlab::math::design::{Effort, Objective, search};
+    let skill = rewardlab::math::SkillParams::S1.validate().expect("S1");
+    let h = rewardlab::math::WORKSPACE_HALF;
     let mut seed = 0;
     let time = median_of(5, || {
         seed += 1;

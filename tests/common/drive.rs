@@ -1,13 +1,15 @@
-//! A model driven by a careful participant, for tests and benches: the ideal reward (rounded to
+//! A model driven by a careful participant, for tests: the ideal reward (rounded to
 //! the slider's steps) or the ideal move for every pair, Enter everywhere, the robot's runs
 //! completed. Answers go to the engine through the model; the robot's turn goes through
 //! `update`, as the loop's messages would.
 
-use super::command::Command;
-use super::update::{Message, Model, RobotTurn, update};
-use crate::math::Action;
-use crate::robot::{Outcome, Report};
-use crate::study::{Input, Session, Slide, Stage};
+// Every path through `rewardlab::`, so that the library's own unit tests can include this file
+// too (`src/tui/mod.rs`; the library names itself `rewardlab`).
+use rewardlab::math::Action;
+use rewardlab::robot::{Outcome, Report};
+use rewardlab::study::{Input, Session, Slide, Stage};
+use rewardlab::tui::Command;
+use rewardlab::tui::{Message, Model, RobotTurn, update};
 
 /// Answers until `until` holds of the stage. Panics if the session ends first (a test's
 /// mistake), or after 10,000 inputs.

@@ -12,13 +12,13 @@ use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 
 use super::{Figure, Measure, median_of};
-use crate::robot::sim::SimRobot;
-use crate::study::record::Assignment;
-use crate::study::{Group, Protocol, Session, Store};
-use crate::tui::app::{self, Context, Events, RunOptions, ScriptEvents};
-use crate::tui::command::Command;
-use crate::tui::ui::theme::Theme;
-use crate::tui::update::{Model, Screen, update};
+use rewardlab::robot::sim::SimRobot;
+use rewardlab::study::record::Assignment;
+use rewardlab::study::{Group, Protocol, Session, Store};
+use rewardlab::tui::{self as app, Context, Events, RunOptions, ScriptEvents};
+use rewardlab::tui::Command;
+use rewardlab::tui::Theme;
+use rewardlab::tui::{Model, Screen, update};
 
 /// Counts the bytes a backend sends to the terminal.
 #[derive(Debug, Clone, Default)]
@@ -116,7 +116,7 @@ pub fn memory_figure() -> Option<Figure> {
         };
         keys += &format!("Enter {} Enter ", per.repeat(8));
     }
-    let events = crate::tui::script::parse(&keys).expect("valid keys");
+    let events = rewardlab::tui::parse_keys(&keys).expect("valid keys");
     let mut model = Model::new(
         Screen::IdEntry {
             text: String::new(),

@@ -7,8 +7,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Figure, Measure, median_of};
-use crate::eval;
-use crate::math::RewardLearner;
+use rewardlab::eval;
+use rewardlab::math::RewardLearner;
 
 /// A P1-style dataset with noisy rewards, as one `eval` JSON line.
 pub(super) fn dataset_line(rng: &mut ChaCha8Rng) -> String {

@@ -1,9 +1,9 @@
 //! The nudge experiment as a bench figure: how often the learner's answer (its ARMSE) moves by
 //! more than 0.1 mm when every reward of a random 8-pair set moves by 1e−9.
 
-use crate::math::Pair;
-use crate::math::stability::{MOVED_MM, NudgeFigures, SettlingBucket, nudge, nudged, settling};
-use crate::math::{RewardLearner, SkillParams};
+use rewardlab::math::Pair;
+use rewardlab::math::stability::{MOVED_MM, NudgeFigures, SettlingBucket, nudge, nudged, settling};
+use rewardlab::math::{RewardLearner, SkillParams};
 
 /// Sets per condition.
 pub const SETS: usize = 1000;
@@ -37,7 +37,7 @@ pub fn stability_rows() -> Vec<StabilityRow> {
                     let params = SkillParams::preset(name).expect("a preset");
                     let skill = params.validate().expect("the presets are valid");
                     let learn =
-                        |s: &crate::math::Skill, p: &[crate::math::Pair]| learner.learn(s, p);
+                        |s: &rewardlab::math::Skill, p: &[rewardlab::math::Pair]| learner.learn(s, p);
                     StabilityRow {
                         skill: name,
                         sigma,
@@ -96,10 +96,10 @@ pub fn cohort_rows() -> Vec<CohortRow> {
 
 /// [`cohort_rows`] for one seed.
 pub fn cohort_row(seed: u64) -> CohortRow {
-    use crate::study::{Protocol, outcome, protocol::PhaseKind};
+    use rewardlab::study::{Protocol, outcome, protocol::PhaseKind};
     let protocol = Protocol::default_protocol();
     let records =
-        crate::simulate::simulate_cohort(&protocol, Default::default(), COHORT_PER_GROUP, seed);
+        rewardlab::simulate::simulate_cohort(&protocol, Default::default(), COHORT_PER_GROUP, seed);
     let mut row = CohortRow {
         seed,
         phases: 0,
@@ -124,7 +124,7 @@ pub fn cohort_row(seed: u64) -> CohortRow {
             let skill = &phase.skill;
             let armse = |pairs: &[Pair], l: RewardLearner| {
                 let policy = l.learn(skill, pairs).policy;
-                crate::math::evaluate(skill, &[], &policy, &protocol.starts)
+                rewardlab::math::evaluate(skill, &[], &policy, &protocol.starts)
                     .scores
                     .armse
             };

@@ -6,11 +6,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Figure, Measure, median_of};
-use crate::analysis::{cohort, table};
-use crate::simulate::run_session;
-use crate::study::record::Assignment;
-use crate::study::store::StoreError;
-use crate::study::{Group, Protocol, Session, Store};
+use rewardlab::analysis::{cohort, table};
+use rewardlab::simulate::run_session;
+use rewardlab::study::record::Assignment;
+use rewardlab::study::store::StoreError;
+use rewardlab::study::{Group, Protocol, Session, Store};
 
 /// Writes `n` complete records (noisy teachers) into `dir`.
 pub fn write_records(dir: &std::path::Path, n: usize, seed: u64) -> Result<(), StoreError> {
