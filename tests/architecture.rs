@@ -203,3 +203,42 @@ fn only_update_writes_the_model() {
         );
     }
 }
+
+/// The `pub mod` lines of a module file.
+fn public_modules(file: &str) -> Vec<String> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    std::fs::read_to_string(src.join(file))
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.strip_prefix("pub mod "))
+        .map(|l| l.trim_end_matches(';').to_string())
+        .collect()
+}
+
+#[test]
+fn the_library_exports_a_curated_list() {
+    // The library's parts, and no bench or test helper among them (those are the binary's and
+    // the tests' own).
+    assert_eq!(
+        public_modules("lib.rs"),
+        [
+            "analysis",
+            "eval",
+            "folder",
+            "math",
+            "parallel",
+            "robot",
+            "safe_file",
+            "simulate",
+            "study",
+            "text",
+            "tui"
+        ]
+    );
+    // The terminal's modules are its own: what is used outside is re-exported by name.
+    assert_eq!(public_modules("tui/mod.rs"), Vec::<String>::new());
+    let study = public_modules("study/mod.rs");
+    for private in ["check", "drive", "engine"] {
+        assert!(!study.contains(&private.to_string()), "study::{private}");
+    }
+}

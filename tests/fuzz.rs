@@ -229,7 +229,7 @@ fn session_record() {
     let seed = serde_json::to_string(&record).unwrap();
     fuzz("record", &seed, 600, |input| {
         if let Ok(r) = serde_json::from_slice::<rewardlab::study::Record>(input)
-            && rewardlab::study::check::check(&r).is_ok()
+            && rewardlab::study::check(&r).is_ok()
         {
             // A record that passes its check must resume and analyse.
             let _ = rewardlab::study::Session::resume(r.clone(), "sim", 0);

@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::drive::walk;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
@@ -15,7 +16,6 @@ use rewardlab::study::record::Assignment;
 use rewardlab::study::{Input, Session, Slide, Stage};
 use rewardlab::tui as app;
 use rewardlab::tui::Command;
-use common::drive::walk;
 use rewardlab::tui::Theme;
 use rewardlab::tui::{Message, Model, Overlay, RobotTurn, Screen, update};
 

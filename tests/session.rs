@@ -539,8 +539,7 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
             color,
             ascii: false,
         };
-        t.draw(|f| rewardlab::tui::render(&m, theme, f))
-            .unwrap();
+        t.draw(|f| rewardlab::tui::render(&m, theme, f)).unwrap();
         t.backend().buffer().clone()
     };
     let (plain, coloured) = (draw(false), draw(true));

@@ -16,9 +16,11 @@ use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
-use rewardlab::tui::{self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents};
 use rewardlab::tui::Bounded;
 use rewardlab::tui::Theme;
+use rewardlab::tui::{
+    self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
+};
 use rewardlab::tui::{Model, Screen};
 
 use super::robot::CalibrationArgs;

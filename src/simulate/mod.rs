@@ -5,7 +5,7 @@
 use crate::study::record::Assignment;
 use crate::study::{Group, Protocol, Record};
 
-pub use crate::study::drive::{Teacher, run_session};
+pub use crate::study::{Teacher, run_session};
 
 pub mod calibrate;
 pub mod power;

@@ -2,9 +2,9 @@
 //! where records are stored. Knows nothing of screens or hardware.
 
 pub mod audit;
-pub mod check;
-pub mod drive;
-pub mod engine;
+mod check;
+mod drive;
+mod engine;
 pub mod enrolment;
 pub mod open;
 pub mod outcome;
@@ -12,6 +12,8 @@ pub mod protocol;
 pub mod record;
 pub mod store;
 
+pub use check::{RecordError, check};
+pub use drive::{Teacher, run_session};
 pub use engine::{Effect, Input, Session, Slide, Stage};
 pub use protocol::{Group, Protocol};
 pub use record::Record;

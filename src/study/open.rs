@@ -255,14 +255,8 @@ mod tests {
         let mut teacher = |s: &Session, phase: usize, pair: usize| {
             s.record().phases[phase].pairs[pair].ideal_reward.round()
         };
-        let done = crate::study::drive::run_session(
-            &p,
-            "F1",
-            Group::Control,
-            Assignment::Given,
-            &mut teacher,
-            0,
-        );
+        let done =
+            crate::study::run_session(&p, "F1", Group::Control, Assignment::Given, &mut teacher, 0);
         store.save(&store.lock("F1").unwrap(), &done).unwrap();
         let before = std::fs::read(store.path("F1")).unwrap();
         // Finished is said first, even when the group asked for is wrong too.

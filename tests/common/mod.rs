@@ -74,7 +74,8 @@ pub fn play_typed_ahead(
     keys: &str,
     size: (u16, u16),
 ) -> Result<Run, String> {
-    let events = ScriptEvents::typed_ahead(rewardlab::tui::parse_keys(keys).map_err(|e| e.to_string())?);
+    let events =
+        ScriptEvents::typed_ahead(rewardlab::tui::parse_keys(keys).map_err(|e| e.to_string())?);
     play_events(ctx, participant, events, size)
 }
 

@@ -10,7 +10,7 @@ fn complete() -> Record {
     let mut teacher = |s: &Session, phase: usize, pair: usize| {
         s.record().phases[phase].pairs[pair].ideal_reward.round()
     };
-    crate::study::drive::run_session(
+    crate::study::run_session(
         &protocol,
         "C1",
         Group::Target,
@@ -167,7 +167,7 @@ fn balanced(position: usize) -> Record {
         block_size: spec.block_size,
         seed: spec.seed,
     };
-    crate::study::drive::run_session(&protocol, "B1", group, assignment, &mut teacher, 1_000)
+    crate::study::run_session(&protocol, "B1", group, assignment, &mut teacher, 1_000)
 }
 
 #[test]

@@ -36,8 +36,9 @@ pub fn stability_rows() -> Vec<StabilityRow> {
                 .map(move |(k, (name, sigma))| {
                     let params = SkillParams::preset(name).expect("a preset");
                     let skill = params.validate().expect("the presets are valid");
-                    let learn =
-                        |s: &rewardlab::math::Skill, p: &[rewardlab::math::Pair]| learner.learn(s, p);
+                    let learn = |s: &rewardlab::math::Skill, p: &[rewardlab::math::Pair]| {
+                        learner.learn(s, p)
+                    };
                     StabilityRow {
                         skill: name,
                         sigma,

@@ -15,9 +15,9 @@ use super::{Figure, Measure, median_of};
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::study::record::Assignment;
 use rewardlab::study::{Group, Protocol, Session, Store};
-use rewardlab::tui::{self as app, Context, Events, RunOptions, ScriptEvents};
 use rewardlab::tui::Command;
 use rewardlab::tui::Theme;
+use rewardlab::tui::{self as app, Context, Events, RunOptions, ScriptEvents};
 use rewardlab::tui::{Model, Screen, update};
 
 /// Counts the bytes a backend sends to the terminal.
