@@ -92,58 +92,92 @@ pub enum OpenError {
     },
 }
 
-/// Creates or resumes a participant's session. The session is on disk before it is returned:
-/// its first save (or, resumed, its new sitting's) is part of opening it.
-pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
+/// What the rules decide for a participant whose record (if any) has been read.
+#[derive(Debug)]
+pub enum Plan {
+    /// Resume the record: the session, and the effects of getting to where it resumes.
+    Resume(Box<Session>, Vec<Effect>),
+    /// Start a new session with this protocol, in the group given or, if none, the one the
+    /// folder's balance draws. (A record with no answer whose group was drawn is not started
+    /// yet: it is drawn again with the others, so that it never holds a block position nobody
+    /// uses.)
+    Start {
+        /// The protocol: the record's own, or the one asked for.
+        protocol: Box<Protocol>,
+        /// The group given, if any.
+        group: Option<Group>,
+    },
+}
+
+/// The ID the record has: checked, and for an enrolled study the spelling it was issued with
+/// (an issued ID is the participant's however it is typed).
+pub fn participant<'a>(req: &OpenRequest<'a>) -> Result<&'a str, OpenError> {
     store::validate_id(req.id)?;
-    // An issued ID is the participant's however it is typed: its record has the issued spelling.
-    let id = match req.enrolled {
+    match req.enrolled {
         Some(list) => list
             .issued(req.id)
-            .ok_or_else(|| OpenError::NotEnrolled(req.id.to_string()))?,
-        None => req.id,
+            .ok_or_else(|| OpenError::NotEnrolled(req.id.to_string())),
+        None => Ok(req.id),
+    }
+}
+
+/// The study's rules, without the folder: a finished session is never reopened, an unfinished
+/// one resumes only with the protocol and group asked for, and one not started yet starts.
+pub fn decide(req: &OpenRequest, id: &str, existing: Option<Record>) -> Result<Plan, OpenError> {
+    if let Some(record) = &existing {
+        check_resumable(req, record)?;
+    }
+    let invalid = |cause| OpenError::Resume {
+        id: id.to_string(),
+        cause,
     };
+    match existing {
+        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
+            let (s, effects) = Session::resume(record, req.robot, req.now_ms).map_err(invalid)?;
+            Ok(Plan::Resume(Box::new(s), effects))
+        }
+        // Its own copy of the protocol passed the record's check when it was loaded.
+        Some(record) => {
+            let protocol = Protocol::build(record.protocol).map_err(|e| {
+                invalid(ResumeError::Invalid(super::check::RecordError::Protocol(
+                    e.to_string(),
+                )))
+            })?;
+            Ok(Plan::Start {
+                protocol: Box::new(protocol),
+                group: req.group,
+            })
+        }
+        None => Ok(Plan::Start {
+            protocol: Box::new(req.protocol.clone()),
+            group: req.group,
+        }),
+    }
+}
+
+/// Creates or resumes a participant's session by the rules ([`decide`]), with the record
+/// locked. The session is on disk before it is returned: its first save (or, resumed, its new
+/// sitting's) is part of opening it.
+pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
+    let id = participant(&req)?;
     let lock = if req.take_over {
         store.take_over(id)?
     } else {
         store.lock(id)?
     };
-    let existing = store.load(id)?;
-    if let Some(record) = &existing {
-        check_resumable(&req, record)?;
-    }
-    let (session, effects) = match existing {
-        // A record with no answer whose group was drawn is not started yet: it is drawn again
-        // with the others, so that it never holds a block position nobody uses.
-        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
-            let (s, effects) = Session::resume(record, req.robot, req.now_ms).map_err(|cause| {
-                OpenError::Resume {
-                    id: id.to_string(),
-                    cause,
-                }
-            })?;
+    let (session, effects) = match decide(&req, id, store.load(id)?)? {
+        Plan::Resume(s, effects) => {
             store.save(&lock, s.record())?;
-            (s, effects)
+            (*s, effects)
         }
-        unstarted => {
-            let protocol = match unstarted {
-                // Its own copy passed the record's check when it was loaded.
-                Some(record) => {
-                    Protocol::build(record.protocol).map_err(|e| OpenError::Resume {
-                        id: id.to_string(),
-                        cause: ResumeError::Invalid(super::check::RecordError::Protocol(
-                            e.to_string(),
-                        )),
-                    })?
-                }
-                None => req.protocol.clone(),
-            };
+        Plan::Start { protocol, group } => {
+            // The balance counts the folder's records: under its lock, until this one is saved.
             let folder = store.lock_folder()?;
-            let (group, assignment) = match req.group {
+            let (group, assignment) = match group {
                 Some(g) => (g, Assignment::Given),
                 None => store.balanced_group(&protocol, id),
             };
-            let s = Session::new(protocol, id, group, assignment, req.robot, req.now_ms);
+            let s = Session::new(*protocol, id, group, assignment, req.robot, req.now_ms);
             store.save(&lock, s.record())?;
             drop(folder);
             (s, vec![])
@@ -206,6 +240,91 @@ mod tests {
             enrolled: None,
             take_over: false,
         }
+    }
+
+    /// A record of `p` in `group`, with its first pair answered (or none).
+    fn record(p: &Protocol, group: Group, assignment: Assignment, answered: bool) -> Record {
+        let s = Session::new(p.clone(), "R1", group, assignment, "sim", 0);
+        let mut r = s.record().clone();
+        if answered {
+            r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
+        }
+        r
+    }
+
+    fn drawn(p: &Protocol) -> Assignment {
+        Assignment::Balanced {
+            position: 3,
+            block_size: p.file.assignment.block_size,
+            seed: p.file.assignment.seed,
+        }
+    }
+
+    #[test]
+    fn the_rules_decide_without_a_folder() {
+        let p = Protocol::default_protocol();
+        let req = request("R1", &p, None);
+        // No record: a new session, its group left to the balance.
+        let plan = decide(&req, "R1", None).unwrap();
+        assert!(matches!(plan, Plan::Start { group: None, .. }), "{plan:?}");
+        // Answered: resumed, in its own group.
+        let r = record(&p, Group::Target, Assignment::Given, true);
+        let Plan::Resume(s, _) = decide(&req, "R1", Some(r)).unwrap() else {
+            panic!("an answered record resumes")
+        };
+        assert_eq!(s.record().group, Group::Target);
+        assert_eq!(s.record().sittings.len(), 2, "a new sitting");
+        // Unanswered with a given group: resumed; with a drawn one: drawn again.
+        let given = record(&p, Group::Control, Assignment::Given, false);
+        assert!(matches!(
+            decide(&req, "R1", Some(given)).unwrap(),
+            Plan::Resume(..)
+        ));
+        let unstarted = record(&p, Group::Control, drawn(&p), false);
+        assert!(matches!(
+            decide(&req, "R1", Some(unstarted)).unwrap(),
+            Plan::Start { group: None, .. }
+        ));
+        // The other group asked for, or another protocol: refused.
+        let answered = record(&p, Group::Control, Assignment::Given, true);
+        let other = request("R1", &p, Some(Group::Target));
+        let e = decide(&other, "R1", Some(answered.clone())).unwrap_err();
+        assert!(
+            matches!(e, OpenError::OtherGroup { was: "control", .. }),
+            "{e}"
+        );
+        let mut renamed = p.file.clone();
+        renamed.name = "pilot".into();
+        let renamed = Protocol::build(renamed).unwrap();
+        let given = OpenRequest {
+            protocol_given: true,
+            ..request("R1", &renamed, None)
+        };
+        let e = decide(&given, "R1", Some(answered.clone())).unwrap_err();
+        assert!(matches!(e, OpenError::OtherProtocol { .. }), "{e}");
+        // Finished is said first, even when the group asked for is wrong too.
+        let mut done = answered;
+        done.status = Status::Complete;
+        let e = decide(&other, "R1", Some(done)).unwrap_err();
+        assert!(matches!(e, OpenError::Finished(_)), "{e}");
+    }
+
+    #[test]
+    fn an_enrolled_study_takes_its_ids_in_any_case_and_no_other() {
+        let p = Protocol::default_protocol();
+        let list = Enrolment::parse("P01-ABCD-EFGH\n").unwrap();
+        let with_list = |id| OpenRequest {
+            enrolled: Some(&list),
+            ..request(id, &p, None)
+        };
+        assert_eq!(
+            participant(&with_list("p01-abcd-efgh")).unwrap(),
+            "P01-ABCD-EFGH"
+        );
+        let e = participant(&with_list("P01")).unwrap_err();
+        assert!(matches!(e, OpenError::NotEnrolled(_)), "{e}");
+        let e = participant(&request("../x", &p, None)).unwrap_err();
+        assert!(matches!(e, OpenError::Store(_)), "{e}");
     }
 
     #[test]
