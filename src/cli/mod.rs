@@ -133,6 +133,7 @@ pub mod eval;
 pub mod robot;
 pub mod run;
 pub mod simulate;
+pub mod terminal;
 
 /// Standard output must be open before an hour of computation goes to it (`eval >&-` would
 /// otherwise lose every result).

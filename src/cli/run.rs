@@ -1,7 +1,6 @@
 //! `rewardlab run`: a participant's session on the terminal, or headless from a key script.
 
 use super::Status;
-use std::io;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -9,14 +8,12 @@ use std::sync::atomic::AtomicBool;
 use anyhow::{Context as _, bail};
 use clap::Args;
 use ratatui::Terminal;
-use ratatui::backend::{CrosstermBackend, TestBackend};
-use ratatui::crossterm::{event, execute};
+use ratatui::backend::TestBackend;
 use rewardlab::robot::sim::SimRobot;
 use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
 use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::study::{Group, Protocol, Store};
 use rewardlab::text::printable;
-use rewardlab::tui::Bounded;
 use rewardlab::tui::Theme;
 use rewardlab::tui::{
     self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
@@ -159,7 +156,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         let mut terminal = Terminal::new(TestBackend::new(80, 24))?;
         app::run(&mut terminal, events.as_mut(), &mut ctx, &mut model)?
     } else {
-        interactive(
+        super::terminal::interactive(
             events.as_mut(),
             &mut ctx,
             &mut model,
@@ -195,141 +192,6 @@ fn origin() -> rewardlab::study::audit::Origin {
         std::process::id(),
     )
 }
-
-/// Runs on the real terminal, which is restored on every way out: return, error, or panic
-/// (ratatui's panic hook). The terminal is opened before the participant, so that a run without
-/// one creates no record.
-pub(crate) fn interactive(
-    events: &mut dyn Events,
-    ctx: &mut Context,
-    model: &mut Model,
-    participant: Option<&str>,
-) -> anyhow::Result<Exit> {
-    watchdog(Arc::clone(&ctx.stop));
-    quiet_panic_hook();
-    let mut terminal = open_terminal().context(
-        "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",
-    )?;
-    if let Some(id) = participant
-        && let Err(e) = app::open_given(ctx, id, model)
-    {
-        restore();
-        return Err(e.into());
-    }
-    // Mouse reporting is optional: a terminal without it still works with the keys. Bracketed
-    // paste keeps a paste's lines from reaching the keys as Enters (a paste is never an answer);
-    // a terminal without it sends a paste as keys, as before.
-    let _ = execute!(
-        io::stdout(),
-        event::EnableMouseCapture,
-        event::EnableBracketedPaste
-    );
-    let result = app::run(&mut terminal, events, ctx, model);
-    let _ = execute!(
-        io::stdout(),
-        event::DisableMouseCapture,
-        event::DisableBracketedPaste
-    );
-    restore();
-    match result {
-        // A draw or a read that fails because the terminal hung up is the participant's
-        // connection ending, not an error of the program: every confirmed answer is saved.
-        Err(_) if ratatui::crossterm::terminal::window_size().is_err() => Ok(Exit::TerminalGone),
-        other => Ok(other?),
-    }
-}
-
-/// The participant's terminal: raw mode, the alternate screen, and a drawing area bounded
-/// whatever size the terminal claims (`tui::bounded`). `restore` undoes it.
-fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>> {
-    ratatui::crossterm::terminal::enable_raw_mode()?;
-    let opened = execute!(
-        io::stdout(),
-        ratatui::crossterm::terminal::EnterAlternateScreen
-    )
-    .and_then(|()| Terminal::new(Bounded::new(CrosstermBackend::new(io::stdout()))));
-    if opened.is_err() {
-        restore();
-    }
-    opened
-}
-
-/// Restores the terminal if it can. ratatui's own `restore` reports a failure with `eprintln!`,
-/// which panics when stderr is the terminal that went away (a dropped SSH connection), and a
-/// panic there, inside the panic hook, aborts the program.
-fn restore() {
-    let _ = ratatui::try_restore();
-}
-
-/// Replaces ratatui's panic hook (which calls its panicking `restore`) with one that restores
-/// the terminal and reports the panic without ever panicking itself.
-fn quiet_panic_hook() {
-    std::panic::set_hook(Box::new(|info| {
-        // Only the main thread's panic ends the program. Another thread's (the robot's
-        // driver) becomes a fault on the screen and in the record, and the screen stays.
-        if std::thread::current().name() != Some("main") {
-            return;
-        }
-        restore();
-        use std::io::Write as _;
-        let _ = writeln!(io::stderr(), "rewardlab: internal error: {info}");
-    }));
-}
-
-/// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
-/// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
-/// crossterm's reader spins on end-of-file inside its own loop and never returns to ours, a full
-/// core spent. So this thread asks the terminal every [`WATCH_PERIOD`] whether it is still there
-/// and ends the program the first time it is not: before a signal, and during the grace after
-/// one (sshd sends SIGHUP just before it closes the terminal). After a signal with the terminal
-/// still there, the loop gets [`SIGNAL_GRACE`] to leave by itself. Every confirmed reward is
-/// already on disk, and a save cut short leaves the previous whole record (the store's rename
-/// protocol).
-pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
-    // Asked here, before the session opens, while the terminal is surely there.
-    let mut answered = ratatui::crossterm::terminal::window_size().is_ok();
-    std::thread::spawn(move || {
-        // A hung-up terminal answers every query with an error (after answering before: a
-        // terminal that never tells its size is not taken for a dropped one).
-        let mut gone = move || {
-            let ok = ratatui::crossterm::terminal::window_size().is_ok();
-            let dropped = answered && !ok;
-            answered |= ok;
-            dropped
-        };
-        let mut terminal_gone = false;
-        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
-            std::thread::sleep(WATCH_PERIOD);
-            if gone() {
-                terminal_gone = true;
-                stop.store(true, std::sync::atomic::Ordering::Relaxed);
-            }
-        }
-        let grace_ends = std::time::Instant::now() + SIGNAL_GRACE;
-        while !terminal_gone && std::time::Instant::now() < grace_ends {
-            std::thread::sleep(WATCH_PERIOD);
-            terminal_gone = gone();
-        }
-        let _ = execute!(
-            io::stdout(),
-            event::DisableMouseCapture,
-            event::DisableBracketedPaste
-        );
-        restore();
-        if terminal_gone {
-            note!("rewardlab: the terminal went away; every confirmed reward is saved");
-        } else {
-            note!("rewardlab: stopped by a signal; every confirmed reward is saved");
-        }
-        std::process::exit(0);
-    });
-}
-
-/// How often the watchdog asks whether the terminal is still there: the longest crossterm can
-/// spin after a hang-up.
-const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
-/// How long the loop has to leave by itself after a signal.
-const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);
 
 /// The last lines: what failed, if a save did, and then what is on disk, read back from it. On
 /// the participant's own terminal (`participant_facing`) the record's details (group, path,

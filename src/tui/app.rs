@@ -8,7 +8,6 @@ use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::Backend;
-use ratatui::crossterm::event::{self, Event};
 
 use super::command::Command;
 use super::now_ms;
@@ -20,79 +19,6 @@ use crate::robot::Robot;
 use crate::robot::sim::SimRobot;
 use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Stage, Store};
-
-/// Where events come from.
-pub trait Events {
-    /// The next event, waiting at most `timeout`; `None` when none came.
-    fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>>;
-    /// A script that has run out of events (the loop then ends).
-    fn exhausted(&self) -> bool {
-        false
-    }
-    /// Whether each event waits until the screen is ready for it: no drawing of the robot's
-    /// run, no run under way. A key script is paced so that it means one thing drawn or
-    /// headless (where runs are drawn at once); a keyboard is not (Space stops a run).
-    fn paced(&self) -> bool {
-        false
-    }
-}
-
-/// The keyboard and mouse of the real terminal.
-#[derive(Debug, Default)]
-pub struct TerminalEvents;
-
-impl Events for TerminalEvents {
-    fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>> {
-        if event::poll(timeout)? {
-            event::read().map(Some)
-        } else {
-            Ok(None)
-        }
-    }
-}
-
-/// Events from a key script, then nothing.
-#[derive(Debug)]
-pub struct ScriptEvents {
-    events: std::vec::IntoIter<Event>,
-    done: bool,
-    paced: bool,
-}
-
-impl ScriptEvents {
-    /// Plays `events` in order, each once the screen is ready for it ([`Events::paced`]): what
-    /// `--keys` plays.
-    pub fn new(events: Vec<Event>) -> Self {
-        ScriptEvents {
-            events: events.into_iter(),
-            done: false,
-            paced: true,
-        }
-    }
-
-    /// Plays `events` as fast as they are asked for, as keys typed ahead arrive, even while the
-    /// robot's run is drawn (for tests of keys during a run).
-    pub fn typed_ahead(events: Vec<Event>) -> Self {
-        ScriptEvents {
-            paced: false,
-            ..ScriptEvents::new(events)
-        }
-    }
-}
-
-impl Events for ScriptEvents {
-    fn next(&mut self, _timeout: Duration) -> io::Result<Option<Event>> {
-        let e = self.events.next();
-        self.done = e.is_none();
-        Ok(e)
-    }
-    fn exhausted(&self) -> bool {
-        self.done
-    }
-    fn paced(&self) -> bool {
-        self.paced
-    }
-}
 
 /// What the loop needs besides the model.
 pub struct Context {
@@ -426,7 +352,10 @@ fn save(ctx: &Context, model: &Model) -> Option<String> {
         .map(|e| e.to_string())
 }
 
+mod events;
 mod input;
 mod opening;
+
+pub use events::{Events, ScriptEvents, TerminalEvents};
 
 pub use opening::{open, open_given};

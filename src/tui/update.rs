@@ -3,15 +3,16 @@
 //! effects (a save that failed, the robot's progress and report, an opened session, the
 //! window's new size) arrives here as a [`Message`]. No I/O.
 
+mod message;
 mod session_keys;
 pub mod turn;
 
 use super::command::Command;
 use super::layout;
-use crate::robot::Report;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session};
+pub use message::{AppEffect, Message, Opening};
 pub use turn::{RobotTurn, Run};
 
 /// Which of the model's layers takes the keys: an overlay, the robot's fault, the screen.
@@ -64,82 +65,6 @@ pub enum Overlay {
     SaveFailed(String),
     /// This participant's session is open elsewhere: take it over?
     TakeOver(String),
-}
-
-/// A session the loop opened, with what it needs next.
-#[derive(Debug)]
-pub struct Opening {
-    /// The session.
-    pub session: Session,
-    /// What must happen next (a phase whose learner had not run yet runs now).
-    pub effects: Vec<Effect>,
-    /// The robot's settings, for the record's sitting.
-    pub robot_settings: Option<serde_json::Value>,
-}
-
-/// Everything that changes the model: a command (from a key, a click or the clock), or the
-/// result of an effect the loop carried out.
-#[derive(Debug)]
-pub enum Message {
-    /// A key, a click or the clock.
-    Command(Command),
-    /// The terminal is this size (columns, rows), as the last frame found it.
-    Resized(u16, u16),
-    /// The participant's session was opened (or refused), as [`AppEffect::Open`] or
-    /// [`AppEffect::TakeOver`] asked.
-    Opened {
-        /// The ID asked for.
-        id: String,
-        /// Whether it was a take-over.
-        take_over: bool,
-        /// The session, or why not.
-        result: Result<Box<Opening>, OpenError>,
-    },
-    /// Saving the record failed with this message.
-    SaveFailed(String),
-    /// The simulated robot's run, known at once: its drawing is the run, and its report is
-    /// held until the drawing ends.
-    RobotPlanned(Report),
-    /// The arm has started in its own thread; progress and a report follow.
-    RobotMoving,
-    /// The arm has reached this many waypoints.
-    RobotProgress(usize),
-    /// The robot's run ended with this report (a driver that panicked reports a fault).
-    RobotFinished(Report),
-    /// The robot was replaced by this one (the simulation, after a fault), for this reason.
-    RobotReplaced {
-        /// The new robot's name.
-        name: String,
-        /// Why.
-        why: String,
-    },
-}
-
-impl From<Command> for Message {
-    fn from(c: Command) -> Message {
-        Message::Command(c)
-    }
-}
-
-/// What the loop must do after an update.
-#[derive(Debug, Clone, PartialEq)]
-pub enum AppEffect {
-    /// Save the session's record.
-    Save,
-    /// Have the robot follow the waypoints, reporting back with the robot's messages.
-    RunRobot(Vec<crate::math::State>),
-    /// Stop the robot's run at once.
-    StopRobot,
-    /// Clear the terminal and draw the whole screen again (Ctrl+L, a resize).
-    Repaint,
-    /// Replace the faulty robot with the simulation, for this reason.
-    UseSimulation(String),
-    /// Open (create or resume) this participant's session.
-    Open(String),
-    /// Open it, taking its record over from the process of this program that holds it.
-    TakeOver(String),
-    /// Leave the program.
-    Quit,
 }
 
 /// Everything the screen shows. Only `update` (this module) writes it; the rest reads.

@@ -1,0 +1,228 @@
+//! Opening a participant: the rules alone, then with a folder (the lock, the record on disk,
+//! the balance).
+
+use super::*;
+
+fn request<'a>(id: &'a str, protocol: &'a Protocol, group: Option<Group>) -> OpenRequest<'a> {
+    OpenRequest {
+        id,
+        protocol,
+        protocol_given: false,
+        group,
+        robot: "sim",
+        now_ms: 5,
+        enrolled: None,
+        take_over: false,
+    }
+}
+
+/// A record of `p` in `group`, with its first pair answered (or none).
+fn record(p: &Protocol, group: Group, assignment: Assignment, answered: bool) -> Record {
+    let s = Session::new(p.clone(), "R1", group, assignment, "sim", 0);
+    let mut r = s.record().clone();
+    if answered {
+        r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
+    }
+    r
+}
+
+fn drawn(p: &Protocol) -> Assignment {
+    Assignment::Balanced {
+        position: 3,
+        block_size: p.file.assignment.block_size,
+        seed: p.file.assignment.seed,
+    }
+}
+
+#[test]
+fn the_rules_decide_without_a_folder() {
+    let p = Protocol::default_protocol();
+    let req = request("R1", &p, None);
+    // No record: a new session, its group left to the balance.
+    let plan = decide(&req, "R1", None).unwrap();
+    assert!(matches!(plan, Plan::Start { group: None, .. }), "{plan:?}");
+    // Answered: resumed, in its own group.
+    let r = record(&p, Group::Target, Assignment::Given, true);
+    let Plan::Resume(s, _) = decide(&req, "R1", Some(r)).unwrap() else {
+        panic!("an answered record resumes")
+    };
+    assert_eq!(s.record().group, Group::Target);
+    assert_eq!(s.record().sittings.len(), 2, "a new sitting");
+    // Unanswered with a given group: resumed; with a drawn one: drawn again.
+    let given = record(&p, Group::Control, Assignment::Given, false);
+    assert!(matches!(
+        decide(&req, "R1", Some(given)).unwrap(),
+        Plan::Resume(..)
+    ));
+    let unstarted = record(&p, Group::Control, drawn(&p), false);
+    assert!(matches!(
+        decide(&req, "R1", Some(unstarted)).unwrap(),
+        Plan::Start { group: None, .. }
+    ));
+    // The other group asked for, or another protocol: refused.
+    let answered = record(&p, Group::Control, Assignment::Given, true);
+    let other = request("R1", &p, Some(Group::Target));
+    let e = decide(&other, "R1", Some(answered.clone())).unwrap_err();
+    assert!(
+        matches!(e, OpenError::OtherGroup { was: "control", .. }),
+        "{e}"
+    );
+    let mut renamed = p.file.clone();
+    renamed.name = "pilot".into();
+    let renamed = Protocol::build(renamed).unwrap();
+    let given = OpenRequest {
+        protocol_given: true,
+        ..request("R1", &renamed, None)
+    };
+    let e = decide(&given, "R1", Some(answered.clone())).unwrap_err();
+    assert!(matches!(e, OpenError::OtherProtocol { .. }), "{e}");
+    // Finished is said first, even when the group asked for is wrong too.
+    let mut done = answered;
+    done.status = Status::Complete;
+    let e = decide(&other, "R1", Some(done)).unwrap_err();
+    assert!(matches!(e, OpenError::Finished(_)), "{e}");
+}
+
+#[test]
+fn an_enrolled_study_takes_its_ids_in_any_case_and_no_other() {
+    let p = Protocol::default_protocol();
+    let list = Enrolment::parse("P01-ABCD-EFGH\n").unwrap();
+    let with_list = |id| OpenRequest {
+        enrolled: Some(&list),
+        ..request(id, &p, None)
+    };
+    assert_eq!(
+        participant(&with_list("p01-abcd-efgh")).unwrap(),
+        "P01-ABCD-EFGH"
+    );
+    let e = participant(&with_list("P01")).unwrap_err();
+    assert!(matches!(e, OpenError::NotEnrolled(_)), "{e}");
+    let e = participant(&request("../x", &p, None)).unwrap_err();
+    assert!(matches!(e, OpenError::Store(_)), "{e}");
+}
+
+#[test]
+fn with_a_list_only_its_ids_open_and_nothing_is_made_for_another() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::default_protocol();
+    let list = Enrolment::parse("P01-ABCD-EFGH\n").unwrap();
+    let with_list = |id| OpenRequest {
+        enrolled: Some(&list),
+        ..request(id, &p, Some(Group::Control))
+    };
+    let e = open(&store, with_list("P01")).unwrap_err();
+    assert!(matches!(e, OpenError::NotEnrolled(_)), "{e}");
+    assert!(
+        store.load("P01").unwrap().is_none(),
+        "no record for a refused ID"
+    );
+    // Typed in lower case, the record has the ID as it was issued.
+    let opened = open(&store, with_list("p01-abcd-efgh")).unwrap();
+    assert_eq!(opened.session.record().participant, "P01-ABCD-EFGH");
+    assert!(store.path("P01-ABCD-EFGH").exists());
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    assert_eq!(names, ["P01-ABCD-EFGH.json"]);
+}
+
+#[test]
+fn a_new_participant_is_on_disk_and_locked_when_opened() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::default_protocol();
+    let opened = open(&store, request("N1", &p, Some(Group::Target))).unwrap();
+    assert_eq!(opened.lock.participant(), Some("N1"));
+    assert_eq!(store.load("N1").unwrap().unwrap(), *opened.session.record());
+    assert!(matches!(store.lock("N1"), Err(StoreError::Locked(_))));
+}
+
+#[test]
+fn a_finished_or_mismatched_session_is_refused_and_left_as_it_is() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::default_protocol();
+    let mut teacher = |s: &Session, phase: usize, pair: usize| {
+        s.record().phases[phase].pairs[pair].ideal_reward.round()
+    };
+    let done =
+        crate::study::run_session(&p, "F1", Group::Control, Assignment::Given, &mut teacher, 0);
+    store.save(&store.lock("F1").unwrap(), &done).unwrap();
+    let before = std::fs::read(store.path("F1")).unwrap();
+    // Finished is said first, even when the group asked for is wrong too.
+    let e = open(&store, request("F1", &p, Some(Group::Target))).unwrap_err();
+    assert!(matches!(e, OpenError::Finished(_)), "{e}");
+    assert_eq!(std::fs::read(store.path("F1")).unwrap(), before);
+    // An unfinished session in the other group.
+    let fresh = Session::new(p.clone(), "G1", Group::Control, Assignment::Given, "sim", 0);
+    let mut r = fresh.record().clone();
+    r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
+    store.save(&store.lock("G1").unwrap(), &r).unwrap();
+    let e = open(&store, request("G1", &p, Some(Group::Target))).unwrap_err();
+    assert!(
+        matches!(e, OpenError::OtherGroup { was: "control", .. }),
+        "{e}"
+    );
+    // Another protocol given, and another version of the same one: each said as it is.
+    let mut edited = p.file.clone();
+    edited.description = "edited".into();
+    let edited = Protocol::build(edited).unwrap();
+    let mut renamed = p.file.clone();
+    renamed.name = "pilot".into();
+    let renamed = Protocol::build(renamed).unwrap();
+    let given = |protocol| OpenRequest {
+        protocol_given: true,
+        ..request("G1", protocol, None)
+    };
+    let e = open(&store, given(&edited)).unwrap_err().to_string();
+    assert!(
+        e.contains("another version of protocol `rewards` than the one given"),
+        "{e}"
+    );
+    let e = open(&store, given(&renamed)).unwrap_err().to_string();
+    assert!(e.contains("protocol `rewards`, not `pilot`"), "{e}");
+}
+
+#[test]
+fn an_unstarted_balanced_record_is_drawn_again_with_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::default_protocol();
+    // U0 answered once (position 0); U1 opened and left without an answer.
+    let first = open(&store, request("U0", &p, None)).unwrap();
+    let mut r = first.session.record().clone();
+    r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
+    store.save(&first.lock, &r).unwrap();
+    drop(first);
+    drop(open(&store, request("U1", &p, None)).unwrap());
+    // Another test of this binary spawning a process holds a copy of every descriptor, the
+    // dropped locks' too, until the child's exec: wait until U1 no longer looks open.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while store.balanced_group(&p, "U2").1
+        != (Assignment::Balanced {
+            position: 1,
+            block_size: p.file.assignment.block_size,
+            seed: p.file.assignment.seed,
+        })
+    {
+        assert!(std::time::Instant::now() < deadline, "U1 still looks open");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    // U2 takes position 1, since U1 holds none; U1, back, is drawn again: position 2.
+    let u2 = open(&store, request("U2", &p, None)).unwrap();
+    let mut r = u2.session.record().clone();
+    r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
+    store.save(&u2.lock, &r).unwrap();
+    let position = |o: &Opened| match o.session.record().assignment {
+        Assignment::Balanced { position, .. } => position,
+        Assignment::Given => usize::MAX,
+    };
+    assert_eq!(position(&u2), 1);
+    drop(u2);
+    let u1 = open(&store, request("U1", &p, None)).unwrap();
+    assert_eq!(position(&u1), 2);
+    assert_eq!(u1.session.record().sittings.len(), 1, "a fresh record");
+}

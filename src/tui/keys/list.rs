@@ -1,0 +1,351 @@
+//! The list of key entries itself: every key the participant or the experimenter can press,
+//! what it sends, how the screen names it and where it works.
+
+use ratatui::crossterm::event::{KeyCode, KeyModifiers};
+
+use super::Situation::{self, *};
+use crate::tui::command::Command;
+
+/// A key with its modifiers, as bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key {
+    /// The key.
+    pub code: KeyCode,
+    /// Shift, Ctrl, …
+    pub modifiers: KeyModifiers,
+}
+
+const fn plain(code: KeyCode) -> Key {
+    Key {
+        code,
+        modifiers: KeyModifiers::NONE,
+    }
+}
+const fn shift(code: KeyCode) -> Key {
+    Key {
+        code,
+        modifiers: KeyModifiers::SHIFT,
+    }
+}
+const fn ctrl(c: char) -> Key {
+    Key {
+        code: KeyCode::Char(c),
+        modifiers: KeyModifiers::CONTROL,
+    }
+}
+const fn char(c: char) -> Key {
+    plain(KeyCode::Char(c))
+}
+
+/// One entry of the list: keys that do one thing, and how the screen names them.
+#[derive(Debug, Clone, Copy)]
+pub struct Entry {
+    /// The keys, each with the command it sends (terminals differ in whether Shift comes with
+    /// `?`, so both are listed).
+    pub keys: &'static [(Key, Command)],
+    /// The keys, as the help writes them.
+    pub label: &'static str,
+    /// What they do, in the help.
+    pub what: &'static str,
+    /// The short form, in the footer or a question's key line; `None` to leave it to the help.
+    pub short: Option<&'static str>,
+    /// Where they work.
+    pub when: &'static [Situation],
+}
+
+const ANSWERING: &[Situation] = &[Rewarding, Demonstrating];
+const ALL_BUT_DONE: &[Situation] = &[
+    Reading,
+    Rewarding,
+    Demonstrating,
+    Feedback,
+    RobotDrawn,
+    ArmMoving,
+];
+const QUESTIONS: &[Situation] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
+
+/// Builds an entry (the list below reads as a table).
+const fn entry(
+    keys: &'static [(Key, Command)],
+    label: &'static str,
+    what: &'static str,
+    short: Option<&'static str>,
+    when: &'static [Situation],
+) -> Entry {
+    Entry {
+        keys,
+        label,
+        what,
+        short,
+        when,
+    }
+}
+
+/// The list, in the order the help and the footer show it.
+pub const ENTRIES: &[Entry] = &[
+    entry(
+        &[
+            (plain(KeyCode::Left), Command::SlideFine(-1)),
+            (plain(KeyCode::Right), Command::SlideFine(1)),
+        ],
+        "Left / Right",
+        "slider −1 / +1",
+        Some("←→ ±1"),
+        &[Rewarding],
+    ),
+    entry(
+        &[
+            (plain(KeyCode::PageDown), Command::SlideCoarse(-1)),
+            (plain(KeyCode::PageUp), Command::SlideCoarse(1)),
+            (shift(KeyCode::Left), Command::SlideCoarse(-1)),
+            (shift(KeyCode::Right), Command::SlideCoarse(1)),
+        ],
+        "PageDown / PageUp",
+        "slider −10 / +10 (also Shift+Left / Shift+Right)",
+        Some("PgDn/PgUp ±10"),
+        &[Rewarding],
+    ),
+    entry(
+        &[
+            (plain(KeyCode::Home), Command::SlideMin),
+            (plain(KeyCode::End), Command::SlideMax),
+        ],
+        "Home / End",
+        "slider to the lowest / highest reward",
+        Some("Home/End"),
+        &[Rewarding],
+    ),
+    entry(
+        &[
+            (plain(KeyCode::Left), Command::SlideFine(-1)),
+            (plain(KeyCode::Right), Command::SlideFine(1)),
+            (plain(KeyCode::Up), Command::RaiseFine(1)),
+            (plain(KeyCode::Down), Command::RaiseFine(-1)),
+        ],
+        "Arrow keys",
+        "move the arrowhead 1 mm",
+        Some("←→↑↓ 1 mm"),
+        &[Demonstrating],
+    ),
+    entry(
+        &[
+            (shift(KeyCode::Left), Command::SlideCoarse(-1)),
+            (shift(KeyCode::Right), Command::SlideCoarse(1)),
+            (shift(KeyCode::Up), Command::RaiseCoarse(1)),
+            (shift(KeyCode::Down), Command::RaiseCoarse(-1)),
+        ],
+        "Shift+arrows",
+        "move the arrowhead 10 mm",
+        Some("Shift ×10"),
+        &[Demonstrating],
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "confirm this answer",
+        Some("Enter confirm"),
+        ANSWERING,
+    ),
+    entry(
+        &[(plain(KeyCode::Backspace), Command::Back)],
+        "Backspace",
+        "back to the previous move of this part",
+        Some("Backspace back"),
+        ANSWERING,
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "the next move",
+        Some("Enter next"),
+        &[Feedback],
+    ),
+    entry(
+        &[(plain(KeyCode::Backspace), Command::Back)],
+        "Backspace",
+        "change this answer",
+        Some("Backspace change it"),
+        &[Feedback],
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "continue",
+        Some("Enter continue"),
+        &[Reading],
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "show the robot's whole path",
+        Some("Enter whole path"),
+        &[RobotDrawn],
+    ),
+    entry(
+        &[
+            (char(' '), Command::StopRobot),
+            (plain(KeyCode::Esc), Command::StopRobot),
+        ],
+        "Space / Esc",
+        "stop the robot at once",
+        Some("Space/Esc stop the robot"),
+        &[RobotDrawn, ArmMoving],
+    ),
+    entry(
+        &[(char('p'), Command::TogglePolar)],
+        "p",
+        "polar / Cartesian grid",
+        None,
+        ALL_BUT_DONE,
+    ),
+    entry(
+        &[
+            (char('?'), Command::Help),
+            (shift(KeyCode::Char('?')), Command::Help),
+        ],
+        "?",
+        "this help",
+        Some("? help"),
+        ALL_BUT_DONE,
+    ),
+    entry(
+        &[(char('q'), Command::Quit)],
+        "q",
+        "quit (asks first; your answers are saved)",
+        Some("q quit"),
+        ALL_BUT_DONE,
+    ),
+    entry(
+        &[
+            (plain(KeyCode::Enter), Command::Confirm),
+            (char('q'), Command::Quit),
+        ],
+        "Enter or q",
+        "leave",
+        Some("Enter or q leave"),
+        &[Done],
+    ),
+    entry(
+        &[(ctrl('c'), Command::Interrupt)],
+        "Ctrl+C",
+        "quit at once (your answers are saved)",
+        None,
+        &[
+            Reading,
+            Rewarding,
+            Demonstrating,
+            Feedback,
+            RobotDrawn,
+            ArmMoving,
+            Done,
+            TooSmall,
+        ],
+    ),
+    // Typing an ID (characters are typed; see `command_for`).
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "start",
+        Some("Enter start"),
+        &[IdEntry],
+    ),
+    entry(
+        &[(plain(KeyCode::Backspace), Command::Back)],
+        "Backspace",
+        "delete",
+        Some("Backspace delete"),
+        &[IdEntry],
+    ),
+    entry(
+        &[(plain(KeyCode::Esc), Command::Quit)],
+        "Esc",
+        "leave",
+        Some("Esc leave"),
+        &[IdEntry],
+    ),
+    entry(
+        &[(ctrl('c'), Command::Interrupt)],
+        "Ctrl+C",
+        "leave at once",
+        None,
+        &[IdEntry],
+    ),
+    // The questions, each answered by its own keys.
+    entry(
+        &[(char('y'), Command::Yes)],
+        "y",
+        "quit",
+        Some("y = quit"),
+        &[QuitQuestion],
+    ),
+    entry(
+        &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
+        "n / Esc",
+        "stay",
+        Some("n = stay"),
+        &[QuitQuestion],
+    ),
+    entry(
+        &[(char('y'), Command::Yes)],
+        "y",
+        "take it over",
+        Some("y = take it over"),
+        &[TakeOverQuestion],
+    ),
+    entry(
+        &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
+        "n / Esc",
+        "leave it",
+        Some("n = leave it"),
+        &[TakeOverQuestion],
+    ),
+    entry(
+        &[
+            (plain(KeyCode::Esc), Command::No),
+            (char('?'), Command::Help),
+            (shift(KeyCode::Char('?')), Command::Help),
+            (plain(KeyCode::Enter), Command::No),
+        ],
+        "Esc or ?",
+        "close",
+        Some("Esc or ? closes this help."),
+        &[Help],
+    ),
+    entry(
+        &[(char('s'), Command::UseSimulation)],
+        "s",
+        "go on with the simulated robot",
+        Some("s = go on with the simulated robot"),
+        &[RobotFault],
+    ),
+    entry(
+        &[(char('q'), Command::StopSession)],
+        "q",
+        "stop the session (everything is saved)",
+        Some("q = stop the session"),
+        &[RobotFault],
+    ),
+    entry(
+        &[(ctrl('c'), Command::Interrupt)],
+        "Ctrl+C",
+        "quit at once",
+        None,
+        QUESTIONS,
+    ),
+    entry(
+        &[(ctrl('c'), Command::Interrupt)],
+        "Ctrl+C",
+        "end the program (the experimenter)",
+        None,
+        &[SaveFailed],
+    ),
+    // Ctrl+L repaints the whole screen, the terminal convention, for text that something else
+    // wrote over it (ssh's own `~#` or "Broken pipe"), which the diffed redraws would leave.
+    entry(
+        &[(ctrl('l'), Command::Redraw)],
+        "Ctrl+L",
+        "redraw the whole screen",
+        None,
+        &Situation::ALL,
+    ),
+];
