@@ -50,9 +50,34 @@ fn short(v: f64) -> String {
     }
 }
 
+/// Why a calibration's values cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CalibrationError {
+    /// A value is not a number.
+    #[error("every calibration value must be a finite number")]
+    NotFinite,
+    /// The axes are not perpendicular unit vectors.
+    #[error("`up` and `right` must be perpendicular unit vectors, e.g. [1, 0] and [0, -1]")]
+    Axes,
+    /// The centre or the height is out of the arm's reach.
+    #[error(
+        "`centre` must lie in front of the arm within {MAX_REACH} mm (X 0 to {MAX_REACH}, Y ±{MAX_REACH}) and `z` from {MIN_Z} to {MAX_Z} mm (got centre {}, {} and z {})",
+        short(.centre[0]), short(.centre[1]), short(*.z)
+    )]
+    OutOfReach {
+        /// The centre given.
+        centre: [f64; 2],
+        /// The height given.
+        z: f64,
+    },
+    /// The feed rate is out of range.
+    #[error("`speed` must be in (0, 250] (got {})", short(*.0))]
+    Speed(f64),
+}
+
 impl Calibration {
     /// Checks the values: finite, unit and perpendicular axes, a positive speed.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), CalibrationError> {
         let all = [
             self.centre[0],
             self.centre[1],
@@ -64,7 +89,7 @@ impl Calibration {
             self.speed,
         ];
         if all.iter().any(|v| !v.is_finite()) {
-            return Err("every calibration value must be a finite number".into());
+            return Err(CalibrationError::NotFinite);
         }
         let norm = |a: [f64; 2]| (a[0] * a[0] + a[1] * a[1]).sqrt();
         let dot = self.up[0] * self.right[0] + self.up[1] * self.right[1];
@@ -72,10 +97,7 @@ impl Calibration {
             || (norm(self.right) - 1.0).abs() > 1e-6
             || dot.abs() > 1e-6
         {
-            return Err(
-                "`up` and `right` must be perpendicular unit vectors, e.g. [1, 0] and [0, -1]"
-                    .into(),
-            );
+            return Err(CalibrationError::Axes);
         }
         // The Swift Pro reaches no farther than about 360 mm from its base, never behind it
         // (docs/uarm.md): a centre or height outside this box is a typing error, not a setting.
@@ -83,18 +105,13 @@ impl Calibration {
             && self.centre[1].abs() <= MAX_REACH
             && (MIN_Z..=MAX_Z).contains(&self.z))
         {
-            return Err(format!(
-                "`centre` must lie in front of the arm within {MAX_REACH} mm (X 0 to {MAX_REACH}, Y ±{MAX_REACH}) and `z` from {MIN_Z} to {MAX_Z} mm (got centre {}, {} and z {})",
-                short(self.centre[0]),
-                short(self.centre[1]),
-                short(self.z)
-            ));
+            return Err(CalibrationError::OutOfReach {
+                centre: self.centre,
+                z: self.z,
+            });
         }
         if !(self.speed > 0.0 && self.speed <= 250.0) {
-            return Err(format!(
-                "`speed` must be in (0, 250] (got {})",
-                short(self.speed)
-            ));
+            return Err(CalibrationError::Speed(self.speed));
         }
         Ok(())
     }
@@ -184,6 +201,8 @@ mod tests {
                 ..Calibration::default()
             };
             let e = c.validate().unwrap_err();
+            assert!(matches!(e, CalibrationError::OutOfReach { .. }), "{e}");
+            let e = e.to_string();
             assert!(e.contains("`centre`") && e.len() < 200, "{e}");
         }
         let c = Calibration {

@@ -7,6 +7,9 @@ use crate::study::{Group, Protocol, Record};
 
 pub use crate::study::{Teacher, run_session};
 
+mod field_error;
+pub use field_error::FieldError;
+
 pub mod calibrate;
 pub mod power;
 pub mod teacher;

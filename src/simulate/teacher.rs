@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
-use super::Teacher;
+use super::{FieldError, Teacher};
 use crate::math::{Action, Skill, State};
 use crate::study::Session;
 use crate::study::protocol::{PairSource, Phase};
@@ -152,7 +152,7 @@ pub const MAX_OFFSET: f64 = 1e4;
 
 impl Population {
     /// Checks the values.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         let d = self.demonstrator;
         // Bounds far beyond any teacher a study could model, so that draws and rewards stay
         // finite numbers (a range of ±1e308 would overflow the draw itself).
@@ -169,15 +169,18 @@ impl Population {
         for (name, r, limit) in ranges {
             let inside = |v: f64| v.is_finite() && v.abs() <= limit;
             if !(inside(r.min) && inside(r.max) && r.min <= r.max) {
-                return Err(format!(
-                    "`{name}`: `min` and `max` must be numbers within ±{limit}, with min ≤ max (got {} … {})",
-                    r.min, r.max
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "`min` and `max` must be numbers within ±{limit}, with min ≤ max (got {} … {})",
+                        r.min, r.max
+                    ),
                 ));
             }
         }
         for (name, r) in [("noise", self.noise), ("demonstrator.noise", d.noise)] {
             if r.min < 0.0 {
-                return Err(format!("`{name}` must not be negative"));
+                return Err(FieldError::new(name, "must not be negative"));
             }
         }
         let l = self.lessons;
@@ -194,12 +197,16 @@ impl Population {
         ];
         for (name, v) in fractions {
             if !(0.0..=1.0).contains(&v) {
-                return Err(format!("`{name}` must be between 0 and 1 (got {v})"));
+                return Err(FieldError::new(
+                    name,
+                    format!("must be between 0 and 1 (got {v})"),
+                ));
             }
         }
         if !(0.0..=MAX_OFFSET).contains(&self.resolution) {
-            return Err(format!(
-                "`resolution` must be 0 (none) or a positive step of at most {MAX_OFFSET}"
+            return Err(FieldError::new(
+                "resolution",
+                format!("must be 0 (none) or a positive step of at most {MAX_OFFSET}"),
             ));
         }
         Ok(())

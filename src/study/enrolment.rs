@@ -24,9 +24,13 @@ pub struct Enrolment {
 }
 
 /// `count` new IDs `<prefix><n>-<code>` (`P07-K3M9-XT4Q`), numbered from 1, codes from `rng`.
-pub fn issue(prefix: &str, count: usize, rng: &mut impl Rng) -> Result<Vec<String>, String> {
+pub fn issue(
+    prefix: &str,
+    count: usize,
+    rng: &mut impl Rng,
+) -> Result<Vec<String>, EnrolmentError> {
     if !(1..=MAX_IDS).contains(&count) {
-        return Err(format!("the count must be 1 to {MAX_IDS}"));
+        return Err(EnrolmentError::Count);
     }
     let digits = count.to_string().len().max(2);
     let ids: Vec<String> = (1..=count)
@@ -39,9 +43,7 @@ pub fn issue(prefix: &str, count: usize, rng: &mut impl Rng) -> Result<Vec<Strin
         .collect();
     let longest = ids.last().map_or(0, String::len);
     if longest > MAX_ID_LEN || validate_id(&ids[0]).is_err() {
-        return Err(format!(
-            "the prefix must be letters, digits, '-' or '_', not starting with '-', and short enough for IDs of at most {MAX_ID_LEN} characters (these would be {longest})"
-        ));
+        return Err(EnrolmentError::Prefix(longest));
     }
     Ok(ids)
 }
@@ -72,8 +74,55 @@ fn counted(line: &str, prefix: &str) -> Option<usize> {
     rest.split(' ').next()?.parse().ok()
 }
 
+/// Why a list of participant IDs cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EnrolmentError {
+    /// A line is not an ID.
+    #[error("line {line}: {} is not a participant ID (letters, digits, '-' and '_', at most {MAX_ID_LEN})", crate::text::quoted(.id))]
+    NotAnId {
+        /// The line, from 1.
+        line: usize,
+        /// What it holds.
+        id: String,
+    },
+    /// More IDs than a list may hold.
+    #[error("line {0}: more than {MAX_IDS} IDs")]
+    TooMany(usize),
+    /// A list `enroll` wrote holds another count than it says.
+    #[error(
+        "it was written by `rewardlab enroll` for {issued} IDs but holds {found}: it was edited or damaged; use the list as it was written"
+    )]
+    Edited {
+        /// The count its header says.
+        issued: usize,
+        /// The IDs it holds.
+        found: usize,
+    },
+    /// A list `enroll` wrote ends before its closing line.
+    #[error(
+        "it was written by `rewardlab enroll` for {issued} IDs but ends after {found} without its closing line (`{CLOSING}{issued} IDs`): it was cut short (a full disk, or a copy interrupted); make a new list"
+    )]
+    CutShort {
+        /// The count its header says.
+        issued: usize,
+        /// The IDs before the end.
+        found: usize,
+    },
+    /// No ID at all.
+    #[error("it holds no IDs")]
+    Empty,
+    /// IDs to issue: too few or too many.
+    #[error("the count must be 1 to {MAX_IDS}")]
+    Count,
+    /// A prefix that makes no valid ID, or IDs too long.
+    #[error(
+        "the prefix must be letters, digits, '-' or '_', not starting with '-', and short enough for IDs of at most {MAX_ID_LEN} characters (these would be {0})"
+    )]
+    Prefix(usize),
+}
+
 /// A list `enroll` wrote must hold the count of IDs its header and closing line say.
-fn check_whole(text: &str, found: usize) -> Result<(), String> {
+fn check_whole(text: &str, found: usize) -> Result<(), EnrolmentError> {
     let Some(issued) = text.lines().next().and_then(|l| counted(l, HEADER)) else {
         return Ok(());
     };
@@ -86,12 +135,8 @@ fn check_whole(text: &str, found: usize) -> Result<(), String> {
     let closing = counted(last, CLOSING).filter(|n| last.trim() == format!("{CLOSING}{n} IDs"));
     match closing {
         Some(closing) if closing == issued && issued == found => Ok(()),
-        Some(_) => Err(format!(
-            "it was written by `rewardlab enroll` for {issued} IDs but holds {found}: it was edited or damaged; use the list as it was written"
-        )),
-        None => Err(format!(
-            "it was written by `rewardlab enroll` for {issued} IDs but ends after {found} without its closing line (`{CLOSING}{issued} IDs`): it was cut short (a full disk, or a copy interrupted); make a new list"
-        )),
+        Some(_) => Err(EnrolmentError::Edited { issued, found }),
+        None => Err(EnrolmentError::CutShort { issued, found }),
     }
 }
 
@@ -99,7 +144,7 @@ impl Enrolment {
     /// The list in a file's text: one ID a line; blank lines and lines starting with `#` are
     /// skipped. A list `enroll` wrote must be whole (its header's count, its closing line). The
     /// error names the line.
-    pub fn parse(text: &str) -> Result<Enrolment, String> {
+    pub fn parse(text: &str) -> Result<Enrolment, EnrolmentError> {
         let mut ids = BTreeMap::new();
         let mut found = 0;
         for (i, line) in text.lines().enumerate() {
@@ -107,15 +152,12 @@ impl Enrolment {
             if id.is_empty() || id.starts_with('#') {
                 continue;
             }
-            validate_id(id).map_err(|_| {
-                format!(
-                    "line {}: {} is not a participant ID (letters, digits, '-' and '_', at most {MAX_ID_LEN})",
-                    i + 1,
-                    crate::text::quoted(id)
-                )
+            validate_id(id).map_err(|_| EnrolmentError::NotAnId {
+                line: i + 1,
+                id: id.to_string(),
             })?;
             if ids.len() == MAX_IDS {
-                return Err(format!("line {}: more than {MAX_IDS} IDs", i + 1));
+                return Err(EnrolmentError::TooMany(i + 1));
             }
             ids.entry(id.to_ascii_uppercase())
                 .or_insert_with(|| id.to_string());
@@ -123,7 +165,7 @@ impl Enrolment {
         }
         check_whole(text, found)?;
         if ids.is_empty() {
-            return Err("it holds no IDs".into());
+            return Err(EnrolmentError::Empty);
         }
         Ok(Enrolment { ids })
     }
@@ -193,7 +235,11 @@ mod tests {
         assert_eq!(e.issued("p01-abcd-EFGH"), Some("P01-ABCD-EFGH"));
         assert_eq!(e.issued("P03-ABCD-EFGH"), None);
         let bad = Enrolment::parse("P01-ABCD-EFGH\nnot an id\n").unwrap_err();
-        assert!(bad.starts_with("line 2:"), "{bad}");
+        assert!(
+            matches!(bad, EnrolmentError::NotAnId { line: 2, .. }),
+            "{bad}"
+        );
+        assert!(bad.to_string().starts_with("line 2:"), "{bad}");
         assert!(Enrolment::parse("# nothing\n").is_err());
     }
 
@@ -214,12 +260,23 @@ mod tests {
         ] {
             let err = Enrolment::parse(&text[..cut]).unwrap_err();
             assert!(
-                err.contains("cut short") || err.contains("no IDs"),
+                matches!(
+                    err,
+                    EnrolmentError::CutShort { issued: 12, .. } | EnrolmentError::Empty
+                ),
                 "{cut}: {err}"
             );
         }
         // An ID removed or added: the counts disagree.
         let fewer = text.replacen(&format!("{}\n", ids[3]), "", 1);
-        assert!(Enrolment::parse(&fewer).unwrap_err().contains("holds 11"));
+        let err = Enrolment::parse(&fewer).unwrap_err();
+        assert_eq!(
+            err,
+            EnrolmentError::Edited {
+                issued: 12,
+                found: 11
+            }
+        );
+        assert!(err.to_string().contains("holds 11"), "{err}");
     }
 }

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::table::Test;
+use crate::simulate::FieldError;
 
 /// The paper's results (`paper.json`).
 pub const PAPER: &str = include_str!("paper.json");
@@ -106,81 +107,93 @@ impl Targets {
     }
 
     /// Parses and checks a targets file's text; the error names the field.
-    pub fn parse(text: &str) -> Result<Targets, String> {
+    pub fn parse(text: &str) -> Result<Targets, FieldError> {
         let mut json = serde_json::Deserializer::from_str(text);
         let t: Targets = serde_path_to_error::deserialize(&mut json)
-            .map_err(|e| format!("field `{}`: {}", e.path(), e.inner()))?;
-        json.end().map_err(|e| e.to_string())?;
+            .map_err(|e| FieldError::new(e.path().to_string(), e.inner().to_string()))?;
+        json.end().map_err(|e| FieldError::new("", e.to_string()))?;
         t.validate()?;
         Ok(t)
     }
 
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), FieldError> {
         // The study a calibration simulates is the built-in one: its comparisons and skills.
         let comparisons =
             crate::analysis::cohort::comparisons(&crate::study::Protocol::default_protocol().file);
         if !(1..=1000).contains(&self.per_group) {
-            return Err("`per_group` must be 1 to 1000".into());
+            return Err(FieldError::new("per_group", "must be 1 to 1000"));
         }
         if !(self.alpha > 0.0 && self.alpha < 1.0) {
-            return Err("`alpha` must be between 0 and 1".into());
+            return Err(FieldError::new("alpha", "must be between 0 and 1"));
         }
         if self.changes.is_empty() && self.crossovers.is_empty() {
-            return Err("there is nothing to fit: `changes` and `crossovers` are empty".into());
+            return Err(FieldError::new(
+                "changes",
+                "there is nothing to fit: `changes` and `crossovers` are empty",
+            ));
         }
         if self.changes.len() > MAX_TARGETS || self.crossovers.len() > MAX_TARGETS {
-            return Err(format!(
-                "at most {MAX_TARGETS} changes and {MAX_TARGETS} crossovers"
+            return Err(FieldError::new(
+                "changes",
+                format!("at most {MAX_TARGETS} changes and {MAX_TARGETS} crossovers"),
             ));
         }
         for (i, c) in self.changes.iter().enumerate() {
-            let at = |what: &str| format!("`changes[{i}].{what}`");
+            let at = |what: &str| format!("changes[{i}].{what}");
             if !["target", "control"].contains(&c.group.as_str()) {
-                return Err(format!("{}: `target` or `control`", at("group")));
+                return Err(FieldError::new(at("group"), "`target` or `control`"));
             }
             if !["ade", "armse", "atr", "regret"].contains(&c.metric.as_str()) {
-                return Err(format!(
-                    "{}: `ade`, `armse`, `atr` or `regret`",
-                    at("metric")
+                return Err(FieldError::new(
+                    at("metric"),
+                    "`ade`, `armse`, `atr` or `regret`",
                 ));
             }
             if c.change_pct
                 .is_some_and(|v| !(v.is_finite() && v.abs() <= 1e6))
             {
-                return Err(format!("{}: a number within ±10⁶", at("change_pct")));
+                return Err(FieldError::new(at("change_pct"), "a number within ±10⁶"));
             }
             if c.p.is_some_and(|p| !(0.0..=1.0).contains(&p)) {
-                return Err(format!("{}: a probability, from 0 to 1", at("p")));
+                return Err(FieldError::new(at("p"), "a probability, from 0 to 1"));
             }
             if !comparisons.iter().any(|k| k.name == c.comparison) {
-                return Err(format!(
-                    "{}: {} is not a comparison of the study (its comparisons: {})",
+                return Err(FieldError::new(
                     at("comparison"),
-                    crate::text::quoted(&c.comparison),
-                    comparisons
-                        .iter()
-                        .map(|k| k.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    format!(
+                        "{} is not a comparison of the study (its comparisons: {})",
+                        crate::text::quoted(&c.comparison),
+                        comparisons
+                            .iter()
+                            .map(|k| k.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                 ));
             }
         }
         for (i, c) in self.crossovers.iter().enumerate() {
             if !comparisons.iter().any(|k| k.skill == c.skill) {
-                return Err(format!(
-                    "`crossovers[{i}].skill`: {} is not a tested skill of the study (its skills: {})",
-                    crate::text::quoted(&c.skill),
-                    comparisons
-                        .iter()
-                        .map(|k| k.skill.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                return Err(FieldError::new(
+                    format!("crossovers[{i}].skill"),
+                    format!(
+                        "{} is not a tested skill of the study (its skills: {})",
+                        crate::text::quoted(&c.skill),
+                        comparisons
+                            .iter()
+                            .map(|k| k.skill.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                 ));
             }
             if !(1..=crate::analysis::horizon::MAX_HORIZON).contains(&c.t) {
-                return Err(format!(
-                    "`crossovers[{i}].t`: a horizon from 1 to {}",
-                    crate::analysis::horizon::MAX_HORIZON
+                return Err(FieldError::new(
+                    format!("crossovers[{i}].t"),
+                    format!(
+                        "a horizon from 1 to {}",
+                        crate::analysis::horizon::MAX_HORIZON
+                    ),
                 ));
             }
         }
@@ -213,33 +226,34 @@ mod tests {
     fn a_bad_file_is_refused_naming_the_field() {
         let mut v: serde_json::Value = serde_json::from_str(PAPER).unwrap();
         v["changes"][3]["metric"] = "speed".into();
-        let e = Targets::parse(&v.to_string()).unwrap_err();
+        let e = Targets::parse(&v.to_string()).unwrap_err().to_string();
         assert!(e.contains("changes[3].metric"), "{e}");
         v["changes"][3]["metric"] = "ade".into();
         v["changes"][0]["test"] = "ttest".into();
-        let e = Targets::parse(&v.to_string()).unwrap_err();
+        let e = Targets::parse(&v.to_string()).unwrap_err().to_string();
         assert!(e.contains("changes[0].test"), "{e}");
         v["changes"][0]["test"] = "wilcoxon".into();
         v["crossovers"][1]["t"] = 9999.into();
         assert!(
             Targets::parse(&v.to_string())
                 .unwrap_err()
+                .to_string()
                 .contains("crossovers[1].t")
         );
         v["crossovers"][1]["t"] = 69.into();
         v["crossovers"][1]["skill"] = "S9".into();
-        let e = Targets::parse(&v.to_string()).unwrap_err();
+        let e = Targets::parse(&v.to_string()).unwrap_err().to_string();
         assert!(
             e.contains("crossovers[1].skill") && e.contains("S1, S2"),
             "{e}"
         );
         v["crossovers"][1]["skill"] = "S2".into();
         v["changes"][2]["p"] = (-5).into();
-        let e = Targets::parse(&v.to_string()).unwrap_err();
+        let e = Targets::parse(&v.to_string()).unwrap_err().to_string();
         assert!(e.contains("changes[2].p"), "{e}");
         v["changes"][2]["p"] = 0.01.into();
         v["changes"][2]["comparison"] = "h7".into();
-        let e = Targets::parse(&v.to_string()).unwrap_err();
+        let e = Targets::parse(&v.to_string()).unwrap_err().to_string();
         assert!(
             e.contains("changes[2].comparison") && e.contains("h1, h2"),
             "{e}"

@@ -6,7 +6,8 @@ fn populations_out_of_range_are_refused_with_the_field() {
         let mut p = Population::default();
         edit(&mut p);
         let e = p.validate().expect_err(says);
-        assert!(e.contains(says), "{e:?} should name {says:?}");
+        assert_eq!(format!("`{}`", e.field), says, "{e}");
+        assert!(e.to_string().starts_with(says), "{e} should name {says:?}");
     };
     refused(
         |p| {

@@ -179,6 +179,41 @@ pub fn tui_figures() -> Vec<Figure> {
         samples: 2001,
         goal: Measure::Bytes(300),
     });
+    // Without colour, and in ASCII, the workspace's layers are drawn again to find their cells
+    // (the grid dimmed, the marks bold; each kind of mark its own character).
+    for (theme, name) in [
+        (
+            Theme {
+                color: false,
+                ascii: false,
+            },
+            "redraw after one slider step, 80×24, monochrome",
+        ),
+        (
+            Theme {
+                color: false,
+                ascii: true,
+            },
+            "redraw after one slider step, 80×24, ASCII",
+        ),
+    ] {
+        let mut term = terminal(&counter);
+        let mut m = rating_model();
+        app::draw(&mut term, &m, theme).expect("draw");
+        let mut step = 0;
+        let redraw = median_of(501, || {
+            let dir = if (step / 100) % 2 == 0 { -1 } else { 1 };
+            step += 1;
+            update(&mut m, Command::SlideFine(dir), 0);
+            app::draw(&mut term, &m, theme).expect("draw");
+        });
+        figures.push(Figure {
+            name,
+            value: Measure::Time(redraw),
+            samples: 501,
+            goal: Measure::Time(Duration::from_millis(1)),
+        });
+    }
     let first = median_of(51, || {
         let counter = Counting::default();
         let mut term = terminal(&counter);
