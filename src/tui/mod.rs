@@ -23,15 +23,15 @@ pub use app::{
 };
 pub use bounded::Bounded;
 pub use command::Command;
-pub use keys::{Situation, command_for, situation};
+pub use keys::command_for;
 pub use robot_run::Arm;
 pub use script::{ScriptError, parse as parse_keys};
 pub use terminal_caps::{ascii_only, colour, refusal};
 pub use ui::render;
 pub use ui::theme::Theme;
 pub use update::{
-    AppEffect, Message, Mode, Model, Opening, Overlay, RobotTurn, Run, STEPS_PER_TICK, Screen,
-    update,
+    AppEffect, Message, Mode, Model, OnScreen, Opening, Overlay, RobotTurn, Run, STEPS_PER_TICK,
+    Screen, update,
 };
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.

@@ -4,37 +4,17 @@
 //! window's new size) arrives here as a [`Message`]. No I/O.
 
 mod message;
+mod mode;
 mod session_keys;
 pub mod turn;
 
 use super::command::Command;
-use super::layout;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session};
 pub use message::{AppEffect, Message, Opening};
+pub use mode::{Mode, OnScreen};
 pub use turn::{RobotTurn, Run};
-
-/// Which of the model's layers takes the keys: an overlay, the robot's fault, the screen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    /// Typing the participant ID.
-    IdEntry,
-    /// The session (every stage of it).
-    Session,
-    /// The quit question is open.
-    QuitQuestion,
-    /// The question whether to take over a session open elsewhere.
-    TakeOverQuestion,
-    /// The help overlay is open.
-    Help,
-    /// The robot failed: the experimenter chooses how to go on.
-    RobotFault,
-    /// A save failed: the session takes no more answers.
-    SaveFailed,
-    /// The window is too small to show the session: nothing but quitting works.
-    TooSmall,
-}
 
 /// States of a trajectory drawn per animation tick.
 pub const STEPS_PER_TICK: usize = 4;
@@ -140,28 +120,6 @@ impl Model {
         match &self.screen {
             Screen::Session(s) => Some(s),
             Screen::IdEntry { .. } => None,
-        }
-    }
-
-    /// Which key table applies now.
-    pub fn mode(&self) -> Mode {
-        let (width, height) = self.size;
-        if !layout::fits(ratatui::layout::Rect::new(0, 0, width, height)) {
-            return Mode::TooSmall;
-        }
-        if self.save_failure().is_some() {
-            return Mode::SaveFailed;
-        }
-        if self.turn.fault().is_some() {
-            return Mode::RobotFault;
-        }
-        match (&self.overlay, &self.screen) {
-            (Some(Overlay::Help), _) => Mode::Help,
-            (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
-            (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
-            (Some(Overlay::TakeOver(_)), _) => Mode::TakeOverQuestion,
-            (None, Screen::IdEntry { .. }) => Mode::IdEntry,
-            (None, Screen::Session(_)) => Mode::Session,
         }
     }
 

@@ -183,7 +183,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
         workspace,
         answer: answer(s),
         notice: m.notice().map(str::to_string),
-        keys: keys::footer(keys::on_screen(m, s)),
+        keys: m.on_screen().map(keys::footer).unwrap_or_default(),
     }
 }
 

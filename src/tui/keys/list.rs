@@ -3,8 +3,9 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyModifiers};
 
-use super::Situation::{self, *};
 use crate::tui::command::Command;
+use crate::tui::update::Mode::{self, *};
+use crate::tui::update::OnScreen;
 
 /// A key with its modifiers, as bound.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,19 +51,28 @@ pub struct Entry {
     /// The short form, in the footer or a question's key line; `None` to leave it to the help.
     pub short: Option<&'static str>,
     /// Where they work.
-    pub when: &'static [Situation],
+    pub when: &'static [Mode],
 }
 
-const ANSWERING: &[Situation] = &[Rewarding, Demonstrating];
-const ALL_BUT_DONE: &[Situation] = &[
-    Reading,
-    Rewarding,
-    Demonstrating,
-    Feedback,
-    RobotDrawn,
-    ArmMoving,
+// The session's own screen, by what the participant is doing there.
+const READING: Mode = Mode::Session(OnScreen::Reading);
+const REWARDING: Mode = Mode::Session(OnScreen::Rewarding);
+const DEMONSTRATING: Mode = Mode::Session(OnScreen::Demonstrating);
+const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
+const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
+const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
+const DONE: Mode = Mode::Session(OnScreen::Done);
+
+const ANSWERING: &[Mode] = &[REWARDING, DEMONSTRATING];
+const ALL_BUT_DONE: &[Mode] = &[
+    READING,
+    REWARDING,
+    DEMONSTRATING,
+    FEEDBACK,
+    ROBOT_DRAWN,
+    ARM_MOVING,
 ];
-const QUESTIONS: &[Situation] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
+const QUESTIONS: &[Mode] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
 
 /// Builds an entry (the list below reads as a table).
 const fn entry(
@@ -70,7 +80,7 @@ const fn entry(
     label: &'static str,
     what: &'static str,
     short: Option<&'static str>,
-    when: &'static [Situation],
+    when: &'static [Mode],
 ) -> Entry {
     Entry {
         keys,
@@ -91,7 +101,7 @@ pub const ENTRIES: &[Entry] = &[
         "Left / Right",
         "slider −1 / +1",
         Some("←→ ±1"),
-        &[Rewarding],
+        &[REWARDING],
     ),
     entry(
         &[
@@ -103,7 +113,7 @@ pub const ENTRIES: &[Entry] = &[
         "PageDown / PageUp",
         "slider −10 / +10 (also Shift+Left / Shift+Right)",
         Some("PgDn/PgUp ±10"),
-        &[Rewarding],
+        &[REWARDING],
     ),
     entry(
         &[
@@ -113,7 +123,7 @@ pub const ENTRIES: &[Entry] = &[
         "Home / End",
         "slider to the lowest / highest reward",
         Some("Home/End"),
-        &[Rewarding],
+        &[REWARDING],
     ),
     entry(
         &[
@@ -125,7 +135,7 @@ pub const ENTRIES: &[Entry] = &[
         "Arrow keys",
         "move the arrowhead 1 mm",
         Some("←→↑↓ 1 mm"),
-        &[Demonstrating],
+        &[DEMONSTRATING],
     ),
     entry(
         &[
@@ -137,7 +147,7 @@ pub const ENTRIES: &[Entry] = &[
         "Shift+arrows",
         "move the arrowhead 10 mm",
         Some("Shift ×10"),
-        &[Demonstrating],
+        &[DEMONSTRATING],
     ),
     entry(
         &[(plain(KeyCode::Enter), Command::Confirm)],
@@ -158,28 +168,28 @@ pub const ENTRIES: &[Entry] = &[
         "Enter",
         "the next move",
         Some("Enter next"),
-        &[Feedback],
+        &[FEEDBACK],
     ),
     entry(
         &[(plain(KeyCode::Backspace), Command::Back)],
         "Backspace",
         "change this answer",
         Some("Backspace change it"),
-        &[Feedback],
+        &[FEEDBACK],
     ),
     entry(
         &[(plain(KeyCode::Enter), Command::Confirm)],
         "Enter",
         "continue",
         Some("Enter continue"),
-        &[Reading],
+        &[READING],
     ),
     entry(
         &[(plain(KeyCode::Enter), Command::Confirm)],
         "Enter",
         "show the robot's whole path",
         Some("Enter whole path"),
-        &[RobotDrawn],
+        &[ROBOT_DRAWN],
     ),
     entry(
         &[
@@ -189,7 +199,7 @@ pub const ENTRIES: &[Entry] = &[
         "Space / Esc",
         "stop the robot at once",
         Some("Space/Esc stop the robot"),
-        &[RobotDrawn, ArmMoving],
+        &[ROBOT_DRAWN, ARM_MOVING],
     ),
     entry(
         &[(char('p'), Command::TogglePolar)],
@@ -223,7 +233,7 @@ pub const ENTRIES: &[Entry] = &[
         "Enter or q",
         "leave",
         Some("Enter or q leave"),
-        &[Done],
+        &[DONE],
     ),
     entry(
         &[(ctrl('c'), Command::Interrupt)],
@@ -231,13 +241,13 @@ pub const ENTRIES: &[Entry] = &[
         "quit at once (your answers are saved)",
         None,
         &[
-            Reading,
-            Rewarding,
-            Demonstrating,
-            Feedback,
-            RobotDrawn,
-            ArmMoving,
-            Done,
+            READING,
+            REWARDING,
+            DEMONSTRATING,
+            FEEDBACK,
+            ROBOT_DRAWN,
+            ARM_MOVING,
+            DONE,
             TooSmall,
         ],
     ),
@@ -346,6 +356,6 @@ pub const ENTRIES: &[Entry] = &[
         "Ctrl+L",
         "redraw the whole screen",
         None,
-        &Situation::ALL,
+        &Mode::ALL,
     ),
 ];

@@ -8,8 +8,17 @@ use crate::study::open::OpenError;
 use crate::study::protocol::{Group, Protocol};
 use crate::study::record::Assignment;
 use crate::study::store::StoreError;
+use crate::study::{Session, Stage};
 use crate::tui::drive::walk;
-use crate::tui::update::{Message, Screen, update};
+use crate::tui::update::{Message, Mode, OnScreen, Screen, update};
+
+const READING: Mode = Mode::Session(OnScreen::Reading);
+const REWARDING: Mode = Mode::Session(OnScreen::Rewarding);
+const DEMONSTRATING: Mode = Mode::Session(OnScreen::Demonstrating);
+const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
+const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
+const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
+const DONE: Mode = Mode::Session(OnScreen::Done);
 
 fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
     KeyEvent::new(code, modifiers)
@@ -50,34 +59,34 @@ fn id_screen() -> Model {
 }
 
 /// A model in each situation, reached through `update` alone.
-fn model_in(situation: Situation) -> Model {
+fn model_in(mode: Mode) -> Model {
     let with = |mut m: Model, message: Message| {
         update(&mut m, message, 2);
         m
     };
-    match situation {
-        Reading => session(Protocol::default_protocol(), Group::Target, true),
-        Rewarding => rewarding(),
-        Demonstrating => {
+    match mode {
+        READING => session(Protocol::default_protocol(), Group::Target, true),
+        REWARDING => rewarding(),
+        DEMONSTRATING => {
             let mut m = session(Protocol::load("actions").unwrap(), Group::Target, true);
             walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
             m
         }
-        Feedback => {
+        FEEDBACK => {
             let mut m = session(Protocol::default_protocol(), Group::Target, true);
             walk(&mut m, |s| matches!(s, Stage::Feedback { .. }));
             m
         }
-        RobotDrawn => at_the_run(planned()),
-        ArmMoving => at_the_run(Message::RobotMoving),
-        Done => {
+        ROBOT_DRAWN => at_the_run(planned()),
+        ARM_MOVING => at_the_run(Message::RobotMoving),
+        DONE => {
             let mut m = session(Protocol::default_protocol(), Group::Control, true);
             walk(&mut m, |s| s == Stage::Done);
             m
         }
-        IdEntry => id_screen(),
-        QuitQuestion => with(rewarding(), Command::Quit.into()),
-        TakeOverQuestion => {
+        Mode::IdEntry => id_screen(),
+        Mode::QuitQuestion => with(rewarding(), Command::Quit.into()),
+        Mode::TakeOverQuestion => {
             let locked = OpenError::Store(StoreError::Locked("held".into()));
             let opened = Message::Opened {
                 id: "P".into(),
@@ -86,8 +95,8 @@ fn model_in(situation: Situation) -> Model {
             };
             with(id_screen(), opened)
         }
-        Help => with(rewarding(), Command::Help.into()),
-        RobotFault => {
+        Mode::Help => with(rewarding(), Command::Help.into()),
+        Mode::RobotFault => {
             let fault = Report {
                 reached: 2,
                 outcome: Outcome::Fault("unplugged".into()),
@@ -97,21 +106,21 @@ fn model_in(situation: Situation) -> Model {
                 Message::RobotFinished(fault),
             )
         }
-        SaveFailed => with(rewarding(), Message::SaveFailed("disk full".into())),
-        TooSmall => with(rewarding(), Message::Resized(60, 20)),
+        Mode::SaveFailed => with(rewarding(), Message::SaveFailed("disk full".into())),
+        Mode::TooSmall => with(rewarding(), Message::Resized(60, 20)),
     }
 }
 
 #[test]
 fn the_models_of_the_test_are_in_their_situations() {
-    for s in Situation::ALL {
-        assert_eq!(situation(&model_in(s)), s);
+    for s in Mode::ALL {
+        assert_eq!(model_in(s).mode(), s);
     }
 }
 
 #[test]
 fn every_key_shown_works_where_it_is_shown() {
-    for s in Situation::ALL {
+    for s in Mode::ALL {
         for e in entries(s) {
             for &(k, command) in e.keys {
                 let event = key(k.code, k.modifiers);
@@ -131,30 +140,30 @@ fn every_key_shown_works_where_it_is_shown() {
 
 #[test]
 fn keys_not_listed_do_nothing() {
-    for s in Situation::ALL {
+    for s in Mode::ALL {
         for code in [KeyCode::Char('x'), KeyCode::F(5), KeyCode::Tab] {
             let got = command_in(s, key(code, KeyModifiers::NONE));
-            let typed = s == IdEntry && matches!(code, KeyCode::Char(_));
+            let typed = s == Mode::IdEntry && matches!(code, KeyCode::Char(_));
             assert_eq!(got.is_some(), typed, "{s:?}: {code:?}");
         }
     }
     let mut release = key(KeyCode::Enter, KeyModifiers::NONE);
     release.kind = KeyEventKind::Release;
-    assert_eq!(command_in(Rewarding, release), None);
+    assert_eq!(command_in(REWARDING, release), None);
     // No slider keys while reading, and no arrowhead keys in a reward phase.
     assert_eq!(
-        command_in(Reading, key(KeyCode::Left, KeyModifiers::NONE)),
+        command_in(READING, key(KeyCode::Left, KeyModifiers::NONE)),
         None
     );
     assert_eq!(
-        command_in(Rewarding, key(KeyCode::Up, KeyModifiers::NONE)),
+        command_in(REWARDING, key(KeyCode::Up, KeyModifiers::NONE)),
         None
     );
 }
 
 #[test]
 fn the_documented_keys_do_what_the_readme_says() {
-    let r = |c, m| command_in(Rewarding, key(c, m));
+    let r = |c, m| command_in(REWARDING, key(c, m));
     assert_eq!(
         r(KeyCode::Left, KeyModifiers::NONE),
         Some(Command::SlideFine(-1))
@@ -179,47 +188,47 @@ fn the_documented_keys_do_what_the_readme_says() {
         r(KeyCode::Char('q'), KeyModifiers::NONE),
         Some(Command::Quit)
     );
-    for s in Situation::ALL {
+    for s in Mode::ALL {
         let c = command_in(s, key(KeyCode::Char('c'), KeyModifiers::CONTROL));
         assert_eq!(c, Some(Command::Interrupt), "Ctrl+C in {s:?}");
         let l = command_in(s, key(KeyCode::Char('l'), KeyModifiers::CONTROL));
         assert_eq!(l, Some(Command::Redraw), "Ctrl+L in {s:?}");
     }
     // Typing an ID takes characters, a plain l among them.
-    let typed = |c, m| command_in(IdEntry, key(KeyCode::Char(c), m));
+    let typed = |c, m| command_in(Mode::IdEntry, key(KeyCode::Char(c), m));
     assert_eq!(typed('A', KeyModifiers::SHIFT), Some(Command::Type('A')));
     assert_eq!(typed('l', KeyModifiers::NONE), Some(Command::Type('l')));
 }
 
 #[test]
 fn every_footer_fits_80_columns_and_names_only_what_works_there() {
-    for s in Situation::SESSION {
-        let f = footer(s);
-        assert!(f.chars().count() <= 80, "{s:?}: {f}");
+    for on in OnScreen::ALL {
+        let f = footer(on);
+        assert!(f.chars().count() <= 80, "{on:?}: {f}");
     }
     assert!(
-        !footer(Reading).contains("±1"),
+        !shorts(READING, "  ").contains("±1"),
         "no slider keys while reading"
     );
-    assert!(!footer(Done).contains("±1"));
-    assert!(footer(RobotDrawn).contains("Space/Esc stop"));
-    assert!(footer(ArmMoving).contains("Space/Esc stop"));
+    assert!(!shorts(DONE, "  ").contains("±1"));
+    assert!(shorts(ROBOT_DRAWN, "  ").contains("Space/Esc stop"));
+    assert!(shorts(ARM_MOVING, "  ").contains("Space/Esc stop"));
     assert!(
-        !footer(ArmMoving).contains("whole path"),
+        !shorts(ARM_MOVING, "  ").contains("whole path"),
         "Enter does nothing while the arm moves"
     );
-    assert!(!footer(Rewarding).contains("1 mm"));
-    assert!(!footer(Demonstrating).contains("Home/End"));
-    assert_eq!(shorts(QuitQuestion, "    "), "y = quit    n = stay");
+    assert!(!shorts(REWARDING, "  ").contains("1 mm"));
+    assert!(!shorts(DEMONSTRATING, "  ").contains("Home/End"));
+    assert_eq!(shorts(Mode::QuitQuestion, "    "), "y = quit    n = stay");
 }
 
 #[test]
 fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
     // The help box: a title line, a blank, a line per entry, a blank, the pointer line, the
     // closing line, and its two borders (ui::help).
-    for s in Situation::SESSION {
+    for s in OnScreen::ALL.map(Mode::Session) {
         let rows = 2 + entries(s).count() + 1 + 1 + 1 + 2;
         assert!(rows <= 24, "{s:?}: {rows} rows");
     }
-    assert_eq!(shorts(Help, " "), "Esc or ? closes this help.");
+    assert_eq!(shorts(Mode::Help, " "), "Esc or ? closes this help.");
 }

@@ -141,8 +141,8 @@ mod tests {
 
     #[test]
     fn every_footer_fits_80_columns_in_ascii_too() {
-        use crate::tui::keys::{Situation, footer};
-        for s in Situation::SESSION {
+        use crate::tui::keys::footer;
+        for s in crate::tui::update::OnScreen::ALL {
             let f = keys(&footer(s)).into_owned();
             assert!(
                 f.is_ascii() && f.chars().count() <= 80,

@@ -13,8 +13,9 @@ use ratatui::layout::Rect;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
-use super::keys::{self, Situation};
+use super::keys;
 use super::layout::{MIN_HEIGHT, MIN_WIDTH, areas, fits};
+use super::update::{Mode, OnScreen};
 use super::update::{Model, Overlay, Screen};
 use super::view::{self, Answer};
 use crate::study::Session;
@@ -48,8 +49,8 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
         (Some(Overlay::SaveFailed(why)), _) => save_failed(frame, theme, why),
         (_, Some(why)) => robot_fault(frame, theme, why),
         (Some(Overlay::Help), None) => {
-            if let Some(s) = m.session() {
-                help(frame, theme, keys::on_screen(m, s));
+            if let Some(on) = m.on_screen() {
+                help(frame, theme, on);
             }
         }
         (Some(Overlay::QuitQuestion), None) => quit_question(frame, theme),
@@ -158,22 +159,22 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
 }
 
 /// The keys that do something where the participant is (the same table as the footer).
-fn help(frame: &mut Frame, t: Theme, situation: Situation) {
+fn help(frame: &mut Frame, t: Theme, on: OnScreen) {
     let mut lines = vec![Line::styled("Keys", t.strong()), Line::from("")];
-    for e in keys::entries(situation) {
+    for e in keys::entries(Mode::Session(on)) {
         let line = format!("{:<18} {}", t.words(e.label), e.what);
         lines.push(Line::from(t.words(&line).into_owned()));
     }
     lines.push(Line::from(""));
-    let pointer = match situation {
-        Situation::Rewarding => "A mouse click on the slider also sets it.",
-        Situation::Demonstrating => "A mouse click on the workspace sets the arrowhead.",
+    let pointer = match on {
+        OnScreen::Rewarding => "A mouse click on the slider also sets it.",
+        OnScreen::Demonstrating => "A mouse click on the workspace sets the arrowhead.",
         _ => "",
     };
     if !pointer.is_empty() {
         lines.push(Line::from(pointer));
     }
-    lines.push(Line::styled(keys::shorts(Situation::Help, " "), t.dim()));
+    lines.push(Line::styled(keys::shorts(Mode::Help, " "), t.dim()));
     let area = centered(frame.area(), 72, lines.len() as u16 + 2);
     frame.render_widget(Clear, area);
     frame.render_widget(
@@ -191,7 +192,7 @@ fn quit_question(frame: &mut Frame, t: Theme) {
         Line::from(""),
         Line::from("Every reward you confirmed is saved; you can go on later with the same ID."),
         Line::from(""),
-        Line::from(keys::shorts(Situation::QuitQuestion, GAP)),
+        Line::from(keys::shorts(Mode::QuitQuestion, GAP)),
     ];
     let area = centered(frame.area(), 50, 8);
     frame.render_widget(Clear, area);
@@ -210,7 +211,7 @@ fn take_over_question(frame: &mut Frame, t: Theme, id: &str) {
         Line::from("Perhaps a connection that dropped, or another window."),
         Line::from("Take it over? It saves every answer and closes there, and you go on here."),
         Line::from(""),
-        Line::from(keys::shorts(Situation::TakeOverQuestion, GAP)),
+        Line::from(keys::shorts(Mode::TakeOverQuestion, GAP)),
     ];
     let area = centered(frame.area(), 64, 9);
     frame.render_widget(Clear, area);
@@ -229,7 +230,7 @@ fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
         Line::from(why.to_string()),
         Line::from(""),
         Line::from("For the experimenter: every answer is saved."),
-        Line::from(keys::shorts(Situation::RobotFault, GAP)),
+        Line::from(keys::shorts(Mode::RobotFault, GAP)),
     ];
     let area = centered(frame.area(), 64, 12);
     frame.render_widget(Clear, area);

@@ -243,7 +243,7 @@ fn a_fault_opens_the_experimenters_choice_over_any_question() {
         update(&mut m, Command::UseSimulation, 5),
         vec![AppEffect::UseSimulation("unplugged".into())]
     );
-    assert_eq!(m.mode(), Mode::Session);
+    assert_eq!(m.mode(), Mode::Session(OnScreen::Reading));
     // The simulated robot takes over: the switch is recorded and saved.
     let replaced = Message::RobotReplaced {
         name: "sim".into(),

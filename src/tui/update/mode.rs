@@ -1,0 +1,132 @@
+//! Where the model is, as far as the keys are concerned: which layer takes them (the window too
+//! small, a failed save, the robot's fault, a question, the help, the ID screen) or, on the
+//! session's own screen, what the participant is doing there. The key list (`tui::keys`) is
+//! written against these.
+
+use super::{Model, Overlay, RobotTurn, Screen};
+use crate::study::Stage;
+use crate::tui::layout;
+
+/// Which layer takes the keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Typing the participant ID.
+    IdEntry,
+    /// The session's own screen, doing this.
+    Session(OnScreen),
+    /// The quit question is open.
+    QuitQuestion,
+    /// The question whether to take over a session open elsewhere.
+    TakeOverQuestion,
+    /// The help overlay is open.
+    Help,
+    /// The robot failed: the experimenter chooses how to go on.
+    RobotFault,
+    /// A save failed: the session takes no more answers.
+    SaveFailed,
+    /// The window is too small to show the session: nothing but quitting works.
+    TooSmall,
+}
+
+/// What the participant is doing on the session's own screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnScreen {
+    /// Reading: the welcome, instructions, the robot's finished run, advice.
+    Reading,
+    /// Rating a move with the slider.
+    Rewarding,
+    /// Showing a move with the arrow (action phases).
+    Demonstrating,
+    /// The ideal answer beside the given one, after Enter.
+    Feedback,
+    /// The simulated robot's run being drawn.
+    RobotDrawn,
+    /// The arm moving (or asked to move, before its driver has answered).
+    ArmMoving,
+    /// Every part done.
+    Done,
+}
+
+impl OnScreen {
+    /// Every one.
+    pub const ALL: [OnScreen; 7] = [
+        OnScreen::Reading,
+        OnScreen::Rewarding,
+        OnScreen::Demonstrating,
+        OnScreen::Feedback,
+        OnScreen::RobotDrawn,
+        OnScreen::ArmMoving,
+        OnScreen::Done,
+    ];
+}
+
+impl Mode {
+    /// Every mode.
+    pub const ALL: [Mode; 14] = [
+        Mode::Session(OnScreen::Reading),
+        Mode::Session(OnScreen::Rewarding),
+        Mode::Session(OnScreen::Demonstrating),
+        Mode::Session(OnScreen::Feedback),
+        Mode::Session(OnScreen::RobotDrawn),
+        Mode::Session(OnScreen::ArmMoving),
+        Mode::Session(OnScreen::Done),
+        Mode::IdEntry,
+        Mode::QuitQuestion,
+        Mode::TakeOverQuestion,
+        Mode::Help,
+        Mode::RobotFault,
+        Mode::SaveFailed,
+        Mode::TooSmall,
+    ];
+}
+
+impl Model {
+    /// Which layer takes the keys now.
+    pub fn mode(&self) -> Mode {
+        let (width, height) = self.size;
+        if !layout::fits(ratatui::layout::Rect::new(0, 0, width, height)) {
+            return Mode::TooSmall;
+        }
+        if self.save_failure().is_some() {
+            return Mode::SaveFailed;
+        }
+        if self.turn.fault().is_some() {
+            return Mode::RobotFault;
+        }
+        match (&self.overlay, self.on_screen()) {
+            (Some(Overlay::Help), _) => Mode::Help,
+            (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
+            (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
+            (Some(Overlay::TakeOver(_)), _) => Mode::TakeOverQuestion,
+            (None, None) => Mode::IdEntry,
+            (None, Some(on)) => Mode::Session(on),
+        }
+    }
+
+    /// What the participant is doing on the session's screen (under any overlay); `None` on the
+    /// ID screen.
+    pub fn on_screen(&self) -> Option<OnScreen> {
+        let Screen::Session(s) = &self.screen else {
+            return None;
+        };
+        Some(match s.stage() {
+            Stage::Rating { phase, .. } if s.demonstrating(phase) => OnScreen::Demonstrating,
+            Stage::Rating { .. } => OnScreen::Rewarding,
+            Stage::Feedback { .. } => OnScreen::Feedback,
+            // Asked for and not yet answered, the run is the arm's until the driver says otherwise.
+            Stage::Learnt { .. }
+                if matches!(self.turn, RobotTurn::Starting(_) | RobotTurn::Moving { .. }) =>
+            {
+                OnScreen::ArmMoving
+            }
+            Stage::Learnt { .. } if matches!(self.turn, RobotTurn::Drawing { .. }) => {
+                OnScreen::RobotDrawn
+            }
+            Stage::Done => OnScreen::Done,
+            Stage::Welcome
+            | Stage::Instructions { .. }
+            | Stage::Learnt { .. }
+            | Stage::Advice { .. } => OnScreen::Reading,
+        })
+    }
+}
