@@ -71,6 +71,19 @@ pub fn comparisons(protocol: &ProtocolFile) -> Vec<Comparison> {
     out
 }
 
+/// One pair of a phase as it was shown and answered.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnsweredPair {
+    /// The state, mm.
+    pub state: [f64; 2],
+    /// The action shown (`[0, 0]` in an action phase, where none is).
+    pub action: [f64; 2],
+    /// The ideal reward of the pair.
+    pub ideal_reward: f64,
+    /// The reward given (NaN in an action phase, where none is).
+    pub reward: f64,
+}
+
 /// What one test phase of one participant measures, recomputed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhaseData {
@@ -81,8 +94,8 @@ pub struct PhaseData {
     /// Whether the learner settled (LSPI before its iteration cap; ridge always): where it did
     /// not, ARMSE, ATR and regret describe wherever the iteration stopped.
     pub converged: bool,
-    /// Per pair: state, action, ideal reward, given reward.
-    pub pairs: Vec<([f64; 2], [f64; 2], f64, f64)>,
+    /// Per pair, as shown and answered.
+    pub pairs: Vec<AnsweredPair>,
     /// Per pair, the error of the answer (`|j̃ − j*|`, or `‖ũ − u*‖` for a demonstration).
     pub errors: Vec<f64>,
     /// Action phases: per pair, the demonstrated and the ideal action.
@@ -344,19 +357,17 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
     cohort
 }
 
-/// A phase's answers: per pair (state, shown action, ideal reward, given reward), and for action
-/// phases (demonstrated action, ideal action).
+/// A phase's answers: per pair as shown and answered, and for action phases (demonstrated
+/// action, ideal action).
 fn answers(ph: &crate::study::record::PhaseRecord) -> AnswerRows {
     let pairs = ph
         .pairs
         .iter()
-        .map(|p| {
-            (
-                p.state,
-                p.action,
-                p.ideal_reward,
-                p.reward.unwrap_or(f64::NAN),
-            )
+        .map(|p| AnsweredPair {
+            state: p.state,
+            action: p.action,
+            ideal_reward: p.ideal_reward,
+            reward: p.reward.unwrap_or(f64::NAN),
         })
         .collect();
     let demos = ph
@@ -367,7 +378,4 @@ fn answers(ph: &crate::study::record::PhaseRecord) -> AnswerRows {
     (pairs, demos)
 }
 
-type AnswerRows = (
-    Vec<([f64; 2], [f64; 2], f64, f64)>,
-    Vec<([f64; 2], [f64; 2])>,
-);
+type AnswerRows = (Vec<AnsweredPair>, Vec<([f64; 2], [f64; 2])>);

@@ -91,7 +91,9 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                 if data.converged { "1" } else { "0" },
             ])
             .map_err(&p_fail)?;
-            for (k, (x, u, ideal, given)) in data.pairs.iter().enumerate() {
+            for (k, pair) in data.pairs.iter().enumerate() {
+                let (x, u) = (pair.state, pair.action);
+                let (ideal, given) = (pair.ideal_reward, pair.reward);
                 let row = [
                     who.id.clone(),
                     who.group.name().into(),
