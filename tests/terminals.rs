@@ -287,7 +287,11 @@ fn answers(record: &rewardlab::study::Record) -> Vec<PhaseAnswers> {
         .iter()
         .map(|p| {
             let rewards = p.pairs.iter().map(|pair| pair.reward).collect();
-            (p.id.clone(), rewards, p.result.as_ref().map(|r| r.omega))
+            (
+                p.id.to_string(),
+                rewards,
+                p.result.as_ref().map(|r| r.omega),
+            )
         })
         .collect()
 }

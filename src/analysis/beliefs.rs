@@ -18,7 +18,7 @@ pub fn phases(cohort: &Cohort) -> Vec<String> {
     cohort
         .participants
         .first()
-        .map(|p| p.beliefs.iter().map(|d| d.phase.clone()).collect())
+        .map(|p| p.beliefs.iter().map(|d| d.phase.to_string()).collect())
         .unwrap_or_default()
 }
 

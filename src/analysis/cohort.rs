@@ -10,7 +10,7 @@ use crate::math::State;
 use crate::study::outcome;
 use crate::study::protocol::{PhaseKind, Protocol, ProtocolFile};
 use crate::study::record::Status;
-use crate::study::{Group, Record, Store};
+use crate::study::{Group, PhaseId, Record, Store};
 
 /// A before/after comparison of the study: a skill's first and last test phases.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -20,9 +20,9 @@ pub struct Comparison {
     /// The skill's name.
     pub skill: String,
     /// The phase before training.
-    pub before: String,
+    pub before: PhaseId,
     /// The phase after training.
-    pub after: String,
+    pub after: PhaseId,
 }
 
 impl Comparison {
@@ -63,8 +63,8 @@ pub fn comparisons(protocol: &ProtocolFile) -> Vec<Comparison> {
             out.push(Comparison {
                 name: format!("h{}", out.len() + 1),
                 skill: skill.to_string(),
-                before: first.to_string(),
-                after: last.to_string(),
+                before: first.into(),
+                after: last.into(),
             });
         }
     }
@@ -116,7 +116,7 @@ pub struct Participant {
     /// The group.
     pub group: Group,
     /// The compared phases, by id.
-    pub phases: BTreeMap<String, PhaseData>,
+    pub phases: BTreeMap<PhaseId, PhaseData>,
     /// The teacher model fitted to each reward phase, in phase order.
     pub beliefs: Vec<super::diagnosis::Diagnosis>,
 }

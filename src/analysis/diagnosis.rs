@@ -15,7 +15,7 @@ pub struct Diagnosis {
     /// Their group.
     pub group: String,
     /// The phase.
-    pub phase: String,
+    pub phase: crate::study::PhaseId,
     /// Its skill.
     pub skill: String,
     /// Weight of the state cost (null where the phase cannot identify it).

@@ -85,7 +85,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
             p.write_record([
                 who.id.as_str(),
                 who.group.name(),
-                phase.as_str(),
+                phase,
                 data.skill.as_str(),
                 "converged",
                 if data.converged { "1" } else { "0" },
@@ -97,7 +97,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                 let row = [
                     who.id.clone(),
                     who.group.name().into(),
-                    phase.clone(),
+                    phase.to_string(),
                     data.skill.clone(),
                     (k + 1).to_string(),
                     x[0].to_string(),

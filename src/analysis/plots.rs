@@ -127,7 +127,7 @@ fn trajectories(
         let unsettled: Vec<&str> = [&c.before, &c.after]
             .into_iter()
             .filter(|ph| who.phases.get(*ph).is_some_and(|d| !d.converged))
-            .map(String::as_str)
+            .map(|ph| ph.as_str())
             .collect();
         let note = if unsettled.is_empty() {
             String::new()

@@ -44,7 +44,7 @@ pub const MAX_RIDGE_LAMBDA: f64 = 1e6;
 #[serde(deny_unknown_fields)]
 pub struct PhaseSpec {
     /// Short id such as `P3`.
-    pub id: String,
+    pub id: super::PhaseId,
     /// Title shown to the participant.
     pub title: String,
     /// Test or training.

@@ -213,7 +213,7 @@ pub struct PhaseResult {
     #[serde(default)]
     pub learner: Learner,
     /// The phases whose pairs it learnt from.
-    pub learnt_from: Vec<String>,
+    pub learnt_from: Vec<super::PhaseId>,
     /// The Q-function parameters.
     pub omega: [f64; 8],
     /// Policy evaluations.
@@ -245,7 +245,7 @@ pub struct PhaseResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseRecord {
     /// The phase's id.
-    pub id: String,
+    pub id: super::PhaseId,
     /// Its skill's name.
     pub skill: String,
     /// Whether this participant saw the ideal reward (or action).

@@ -209,7 +209,7 @@ pub(super) fn build_pairs(
             .collect(),
         PairSource::Repeat { phase } => earlier
             .iter()
-            .find(|p| &p.spec.id == phase)
+            .find(|p| p.spec.id == *phase)
             .map(|p| p.pairs.clone())
             .ok_or_else(|| format!("`repeat` names `{phase}`, which is not an earlier phase"))?,
     };
