@@ -237,6 +237,7 @@ fn the_library_exports_a_curated_list() {
     );
     // The terminal's modules are its own: what is used outside is re-exported by name.
     assert_eq!(public_modules("tui/mod.rs"), Vec::<String>::new());
+    assert_eq!(public_modules("eval/mod.rs"), Vec::<String>::new());
     let study = public_modules("study/mod.rs");
     for private in ["check", "drive", "engine"] {
         assert!(!study.contains(&private.to_string()), "study::{private}");

@@ -2,9 +2,9 @@
 //! streamed in, one JSON result per dataset out as soon as it is ready; a bad dataset is reported
 //! by line and field and does not stop the rest.
 
-pub mod input;
+mod input;
 mod locate;
-pub mod split;
+mod split;
 
 use std::collections::BTreeMap;
 use std::io::{self, BufRead, Write};
