@@ -55,13 +55,13 @@ pub struct Entry {
 }
 
 // The session's own screen, by what the participant is doing there.
-const READING: Mode = Mode::Session(OnScreen::Reading);
-const REWARDING: Mode = Mode::Session(OnScreen::Rewarding);
-const DEMONSTRATING: Mode = Mode::Session(OnScreen::Demonstrating);
-const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
-const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
-const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
-const DONE: Mode = Mode::Session(OnScreen::Done);
+pub(super) const READING: Mode = Mode::Session(OnScreen::Reading);
+pub(super) const REWARDING: Mode = Mode::Session(OnScreen::Rewarding);
+pub(super) const DEMONSTRATING: Mode = Mode::Session(OnScreen::Demonstrating);
+pub(super) const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
+pub(super) const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
+pub(super) const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
+pub(super) const DONE: Mode = Mode::Session(OnScreen::Done);
 
 const ANSWERING: &[Mode] = &[REWARDING, DEMONSTRATING];
 const ALL_BUT_DONE: &[Mode] = &[

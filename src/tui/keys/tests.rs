@@ -12,13 +12,7 @@ use crate::study::{Session, Stage};
 use crate::tui::drive::walk;
 use crate::tui::update::{Message, Mode, OnScreen, Screen, update};
 
-const READING: Mode = Mode::Session(OnScreen::Reading);
-const REWARDING: Mode = Mode::Session(OnScreen::Rewarding);
-const DEMONSTRATING: Mode = Mode::Session(OnScreen::Demonstrating);
-const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
-const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
-const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
-const DONE: Mode = Mode::Session(OnScreen::Done);
+use super::list::{ARM_MOVING, DEMONSTRATING, DONE, FEEDBACK, READING, REWARDING, ROBOT_DRAWN};
 
 fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
     KeyEvent::new(code, modifiers)

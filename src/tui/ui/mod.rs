@@ -43,19 +43,22 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
         Screen::IdEntry { text, error } => id_entry(frame, theme, text, error.as_deref()),
         Screen::Session(s) => session(frame, m, theme, s),
     }
-    // The robot's fault is the robot's turn's own state; its choice shows unless a failed
-    // save (which ends everything) covers it.
-    match (m.overlay(), m.turn().fault()) {
-        (Some(Overlay::SaveFailed(why)), _) => save_failed(frame, theme, why),
-        (_, Some(why)) => robot_fault(frame, theme, why),
-        (Some(Overlay::Help), None) => {
+    // The layer that takes the keys is the one drawn over the screen.
+    match m.layer() {
+        Some(Mode::SaveFailed) => save_failed(frame, theme, m.save_failure().unwrap_or_default()),
+        Some(Mode::RobotFault) => robot_fault(frame, theme, m.turn().fault().unwrap_or_default()),
+        Some(Mode::Help) => {
             if let Some(on) = m.on_screen() {
                 help(frame, theme, on);
             }
         }
-        (Some(Overlay::QuitQuestion), None) => quit_question(frame, theme),
-        (Some(Overlay::TakeOver(id)), None) => take_over_question(frame, theme, id),
-        (None, None) => {}
+        Some(Mode::QuitQuestion) => quit_question(frame, theme),
+        Some(Mode::TakeOverQuestion) => {
+            if let Some(Overlay::TakeOver(id)) = m.overlay() {
+                take_over_question(frame, theme, id);
+            }
+        }
+        _ => {}
     }
     if theme.ascii {
         ascii::frame(frame.buffer_mut());

@@ -87,20 +87,28 @@ impl Model {
         if !layout::fits(ratatui::layout::Rect::new(0, 0, width, height)) {
             return Mode::TooSmall;
         }
+        self.layer().unwrap_or(match self.on_screen() {
+            Some(on) => Mode::Session(on),
+            None => Mode::IdEntry,
+        })
+    }
+
+    /// The layer over the screen, if one is open, whatever the window's size: a failed save
+    /// (which ends everything) over the robot's fault, the fault over any question or the help.
+    /// The keys follow it ([`Model::mode`]) and so does the drawing.
+    pub fn layer(&self) -> Option<Mode> {
         if self.save_failure().is_some() {
-            return Mode::SaveFailed;
+            return Some(Mode::SaveFailed);
         }
         if self.turn.fault().is_some() {
-            return Mode::RobotFault;
+            return Some(Mode::RobotFault);
         }
-        match (&self.overlay, self.on_screen()) {
-            (Some(Overlay::Help), _) => Mode::Help,
-            (Some(Overlay::QuitQuestion), _) => Mode::QuitQuestion,
-            (Some(Overlay::SaveFailed(_)), _) => Mode::SaveFailed,
-            (Some(Overlay::TakeOver(_)), _) => Mode::TakeOverQuestion,
-            (None, None) => Mode::IdEntry,
-            (None, Some(on)) => Mode::Session(on),
-        }
+        self.overlay.as_ref().map(|o| match o {
+            Overlay::Help => Mode::Help,
+            Overlay::QuitQuestion => Mode::QuitQuestion,
+            Overlay::SaveFailed(_) => Mode::SaveFailed,
+            Overlay::TakeOver(_) => Mode::TakeOverQuestion,
+        })
     }
 
     /// What the participant is doing on the session's screen (under any overlay); `None` on the

@@ -3,7 +3,7 @@
 //! message through `update`: the driver's start, progress and report, the clock, the stop key,
 //! the window's size.
 
-use super::{AppEffect, Mode, Model, Overlay, STEPS_PER_TICK};
+use super::{AppEffect, Mode, Model, STEPS_PER_TICK};
 use crate::math::State;
 use crate::robot::{Outcome, Report};
 use crate::study::Input;
@@ -127,13 +127,13 @@ impl RobotTurn {
 
     /// The experimenter chose how to go on after the fault: the run stays on the screen, over.
     pub(super) fn accept_fault(&mut self) {
-        if let RobotTurn::Faulted { run, .. } = self {
-            let run = std::mem::replace(run, Run::new(Vec::new(), Vec::new()));
-            *self = RobotTurn::Reported {
+        *self = match self.take() {
+            RobotTurn::Faulted { run, .. } => RobotTurn::Reported {
                 run,
                 halted_for_window: false,
-            };
-        }
+            },
+            other => other,
+        };
     }
 
     fn take(&mut self) -> RobotTurn {
@@ -267,7 +267,7 @@ impl Model {
         self.turn = match &report.outcome {
             Outcome::Fault(why) => {
                 if self.save_failure().is_none() {
-                    self.overlay = None::<Overlay>;
+                    self.overlay = None;
                 }
                 RobotTurn::Faulted {
                     run,
