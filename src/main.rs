@@ -110,7 +110,7 @@ fn main() -> ExitCode {
         Some(Command::Enroll(args)) => enroll(&args),
         Some(Command::Run(args)) => run(args),
         Some(Command::Robot(RobotCommand::List)) => {
-            rewardlab::robot::check::list(&mut io::stdout().lock())
+            rewardlab::robot::list_ports(&mut io::stdout().lock())
                 .map(|_| Status::Done)
                 .map_err(anyhow::Error::from)
         }
@@ -130,10 +130,7 @@ fn exit_code(result: anyhow::Result<Status>) -> ExitCode {
         Ok(Status::SomeRefused) => ExitCode::from(2),
         Err(e) => {
             // Errors quote paths, records and ports: nothing from outside may drive the terminal.
-            note!(
-                "rewardlab: {}",
-                rewardlab::text::printable(&format!("{e:#}"))
-            );
+            note!("rewardlab: {}", rewardlab::printable(&format!("{e:#}")));
             ExitCode::from(2)
         }
     }

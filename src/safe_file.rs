@@ -153,13 +153,6 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
     utf8(read_bytes(path, limit)?)
 }
 
-/// Creates a new file for writing; fails if anything (a file, a link, a FIFO) has the name.
-pub fn create_new(path: &Path) -> io::Result<File> {
-    open_at(rustix::fs::CWD, path, CREATE_NEW, NEW_FILE_MODE).map_err(|e| match e {
-        ReadError::Io(e) => e,
-        other => io::Error::other(other.to_string()),
-    })
-}
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,7 +178,6 @@ mod tests {
             let link = dir.path().join("b.json");
             std::os::unix::fs::symlink(&file, &link).unwrap();
             assert!(matches!(read_text(&link, 10), Err(ReadError::Link)));
-            assert!(create_new(&link).is_err(), "never written through a link");
             assert!(matches!(
                 read_text(Path::new("/dev/zero"), 10),
                 Err(ReadError::NotRegular("a device"))

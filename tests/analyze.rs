@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 use common::complete_session;
-use rewardlab::analysis::{cohort, table};
+use rewardlab::analysis::{Line, load_cohort, table};
 use rewardlab::study::{Group, Protocol, Store};
 
 /// A fresh temporary folder, removed when the test ends.
@@ -49,12 +49,12 @@ fn cohort_dir(name: &str) -> common::Temp {
 }
 
 fn find<'a>(
-    lines: &'a [table::Line],
+    lines: &'a [Line],
     group: &str,
     comparison: &str,
     metric: &str,
     test: &str,
-) -> &'a table::Line {
+) -> &'a Line {
     lines
         .iter()
         .find(|l| {
@@ -70,12 +70,12 @@ fn find<'a>(
 fn the_table_shows_the_improvement_of_the_target_group_only() {
     let dir = cohort_dir("table");
     let protocol = Protocol::default_protocol();
-    let c = cohort::load(&dir, &protocol).unwrap();
+    let c = load_cohort(&dir, &protocol).unwrap();
     assert_eq!(c.participants.len(), 10);
     assert!(c.excluded.is_empty());
     let names: Vec<String> = c.comparisons.iter().map(|c| c.label()).collect();
     assert_eq!(names, ["h1: P1 → P9 (S1)", "h2: P2 → P8 (S2)"]);
-    let lines = table::table(&c);
+    let lines = table(&c);
     // 2 comparisons × (4 metrics × (2 groups + between) + ADE pooled for 2 groups).
     assert_eq!(lines.len(), 2 * (4 * 3 + 2));
 
@@ -120,7 +120,7 @@ fn records_that_do_not_count_are_listed_with_their_reason() {
     let lock = store.lock_folder().unwrap();
     let p = Protocol::default_protocol();
     let mut unfinished = complete_session(&p, "U1", Group::Target, &|_, i| i);
-    unfinished.status = rewardlab::study::record::Status::InProgress;
+    unfinished.status = rewardlab::study::Status::InProgress;
     store.save(&lock, &unfinished).unwrap();
     let mut other = complete_session(&p, "O1", Group::Target, &|_, i| i);
     other.protocol.name = "pilot".into();
@@ -129,7 +129,7 @@ fn records_that_do_not_count_are_listed_with_their_reason() {
     edited.protocol.description = "the same name, edited".into();
     store.save(&lock, &edited).unwrap();
     std::fs::write(dir.join("broken.json"), "{ not json").unwrap();
-    let c = cohort::load(&dir, &p).unwrap();
+    let c = load_cohort(&dir, &p).unwrap();
     assert_eq!(c.participants.len(), 10);
     let reasons: Vec<String> = c
         .excluded

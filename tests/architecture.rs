@@ -217,29 +217,28 @@ fn public_modules(file: &str) -> Vec<String> {
 
 #[test]
 fn the_library_exports_a_curated_list() {
-    // The library's parts, and no bench or test helper among them (those are the binary's and
-    // the tests' own).
+    // The library's areas, and no utility, bench or test helper among them (the utilities the
+    // command line needs are re-exported by name; bench and the test helpers are the binary's
+    // and the tests' own).
     assert_eq!(
         public_modules("lib.rs"),
         [
-            "analysis",
-            "eval",
-            "folder",
-            "math",
-            "parallel",
-            "robot",
-            "safe_file",
-            "simulate",
-            "study",
-            "text",
-            "tui"
+            "analysis", "eval", "math", "robot", "simulate", "study", "tui"
         ]
     );
-    // The terminal's modules are its own: what is used outside is re-exported by name.
-    assert_eq!(public_modules("tui/mod.rs"), Vec::<String>::new());
-    assert_eq!(public_modules("eval/mod.rs"), Vec::<String>::new());
-    let study = public_modules("study/mod.rs");
-    for private in ["check", "drive", "engine"] {
-        assert!(!study.contains(&private.to_string()), "study::{private}");
+    // Each area's modules are its own: what is used outside is re-exported by name, so that the
+    // `pub use` list in its `mod.rs` is the whole of what it offers. The arm's wire format is the
+    // one namespace kept whole (the driver's tests speak it to the vendor firmware).
+    for (area, open) in [
+        ("analysis/mod.rs", &[][..]),
+        ("eval/mod.rs", &[]),
+        ("math/mod.rs", &[]),
+        ("robot/mod.rs", &["gcode"]),
+        ("simulate/mod.rs", &[]),
+        ("simulate/calibrate.rs", &[]),
+        ("study/mod.rs", &[]),
+        ("tui/mod.rs", &[]),
+    ] {
+        assert_eq!(public_modules(area), open, "{area}");
     }
 }

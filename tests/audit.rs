@@ -7,7 +7,9 @@ mod common;
 
 use std::process::Command;
 
-use rewardlab::study::audit::{Action, Entry, Outcome, parse};
+use rewardlab::study::{
+    AuditAction as Action, AuditEntry as Entry, AuditOutcome as Outcome, parse_audit as parse,
+};
 
 /// The keys that type `text` on the ID screen, then Enter.
 fn typed(text: &str) -> String {
@@ -124,8 +126,8 @@ fn a_link_at_the_logs_name_is_refused_the_session_goes_on_and_the_experimenter_i
 
 #[test]
 fn a_full_log_says_so_once_and_takes_no_more() {
-    use rewardlab::study::audit::{MAX_AUDIT_BYTES, Origin};
-    use rewardlab::study::store::AuditError;
+    use rewardlab::study::AuditError;
+    use rewardlab::study::{MAX_AUDIT_BYTES, Origin};
     let dir = tempfile::tempdir().unwrap();
     let store = rewardlab::study::Store::open(dir.path()).unwrap();
     let origin = Origin::new(Some("participant"), None, 1000, 1);
@@ -156,7 +158,7 @@ fn a_full_log_says_so_once_and_takes_no_more() {
 
 #[test]
 fn the_tail_is_the_last_entries_read_from_the_end() {
-    use rewardlab::study::audit::Origin;
+    use rewardlab::study::Origin;
     let dir = tempfile::tempdir().unwrap();
     let store = rewardlab::study::Store::open(dir.path()).unwrap();
     assert_eq!(store.audit_tail(3).unwrap(), (Vec::new(), 0), "no log yet");

@@ -89,7 +89,7 @@ fn a_bad_targets_file_is_refused_naming_the_field() {
     let dir = common::Temp::new();
     let bad = dir.join("targets.json");
     let mut v: serde_json::Value =
-        serde_json::from_str(rewardlab::simulate::calibrate::targets::PAPER).unwrap();
+        serde_json::from_str(rewardlab::simulate::PAPER_TARGETS).unwrap();
     v["changes"][1]["group"] = "everyone".into();
     std::fs::write(&bad, v.to_string()).unwrap();
     let (out, _) = calibrate(&dir, "x", &["--targets", bad.to_str().unwrap()]);

@@ -4,10 +4,10 @@
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rewardlab::math::design::{Effort, Objective, amplification, search};
 use rewardlab::math::{Action, SkillParams, State, ideal_gain};
+use rewardlab::math::{Effort, Objective, amplification, design_search};
 use rewardlab::simulate::simulate_cohort;
-use rewardlab::simulate::teacher::{Population, Range};
+use rewardlab::simulate::{Population, Range};
 use rewardlab::study::Protocol;
 
 fn psi(r: State, u: Action) -> [f64; 8] {
@@ -83,7 +83,7 @@ fn a_designed_set_beats_the_5th_percentile_of_random_sets_on_both_skills() {
             refine: 3,
             steps: 2000,
         };
-        let designed = search(
+        let designed = design_search(
             &skill,
             8,
             Objective::Omega,
@@ -232,7 +232,7 @@ fn a_box_where_no_pair_fits_is_refused_in_bounded_time() {
     .validate()
     .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let e = search(
+    let e = design_search(
         &skill,
         8,
         Objective::Omega,

@@ -3,10 +3,10 @@
 
 mod common;
 
-use rewardlab::analysis::diagnosis;
-use rewardlab::simulate::teacher::{Population, Range};
+use rewardlab::analysis::diagnose_record;
+use rewardlab::simulate::{Population, Range};
 use rewardlab::simulate::{run_session, teachers};
-use rewardlab::study::record::Assignment;
+use rewardlab::study::Assignment;
 use rewardlab::study::{Group, Protocol};
 
 #[test]
@@ -33,7 +33,7 @@ fn simulated_teachers_beliefs_are_recovered_from_their_records() {
             continue; // clipped at the bottom: the fit would be biased, and rightly so
         }
         // P1 is a test: unguided, so the rewards come from the initial belief.
-        let d = &diagnosis::diagnose_record(&record).unwrap()[0];
+        let d = &diagnose_record(&record).unwrap()[0];
         assert_eq!(d.phase, "P1");
         let truth = [belief.w_s, belief.w_a, belief.w_p, belief.b];
         let got = [d.w_s, d.w_a, d.w_p, d.b];
@@ -188,5 +188,5 @@ fn a_full_rewards_targeted_session_runs_from_a_key_script() {
     let run = common::play(&mut ctx, Some("C1"), &keys, (80, 24)).unwrap();
     let record = run.record.unwrap();
     assert!(record.phases.iter().all(|p| p.advice.is_none()));
-    assert_eq!(record.status, rewardlab::study::record::Status::Complete);
+    assert_eq!(record.status, rewardlab::study::Status::Complete);
 }

@@ -12,10 +12,10 @@ use std::time::{Duration, Instant};
 
 use board::Board;
 use rewardlab::math::{State, WORKSPACE_HALF};
-use rewardlab::robot::calibration::Calibration;
+use rewardlab::robot::Calibration;
 use rewardlab::robot::gcode::{self, Body, Line, Report};
-use rewardlab::robot::uarm::{Timeouts, Uarm, UarmError, open_port};
 use rewardlab::robot::{Outcome, Robot};
+use rewardlab::robot::{Timeouts, Uarm, UarmError, open_port};
 
 /// Generous: the board runs on a shared machine.
 fn timeouts() -> Timeouts {
@@ -152,7 +152,7 @@ fn a_whole_headless_session_runs_on_the_board() {
     );
     let record: rewardlab::study::Record =
         serde_json::from_str(&std::fs::read_to_string(dir.join("FW1.json")).unwrap()).unwrap();
-    assert_eq!(record.status, rewardlab::study::record::Status::Complete);
+    assert_eq!(record.status, rewardlab::study::Status::Complete);
     for phase in &record.phases {
         let run = phase.result.as_ref().unwrap().robot.as_ref().unwrap();
         assert!(board::is_port(&run.robot, &board.port), "{}", run.robot);

@@ -187,7 +187,7 @@ fn eval_input() {
 fn protocol_file() {
     fuzz(
         "protocol",
-        rewardlab::study::protocol::DEFAULT_PROTOCOL,
+        rewardlab::study::DEFAULT_PROTOCOL,
         1500,
         |input| {
             if let Some(text) = utf8(input) {
@@ -199,19 +199,19 @@ fn protocol_file() {
 
 #[test]
 fn teachers_file() {
-    let seed = serde_json::to_string(&rewardlab::simulate::teacher::Population::default()).unwrap();
+    let seed = serde_json::to_string(&rewardlab::simulate::Population::default()).unwrap();
     fuzz("teachers", &seed, 3000, |input| {
-        if let Ok(p) = serde_json::from_slice::<rewardlab::simulate::teacher::Population>(input)
+        if let Ok(p) = serde_json::from_slice::<rewardlab::simulate::Population>(input)
             && p.validate().is_ok()
         {
             // A valid population must also simulate: draws and rewards stay finite.
             let protocol = rewardlab::study::Protocol::default_protocol();
-            let mut t = rewardlab::simulate::teacher::SimTeacher::novice(p, 1);
+            let mut t = rewardlab::simulate::SimTeacher::novice(p, 1);
             let _ = rewardlab::simulate::run_session(
                 &protocol,
                 "F1",
                 rewardlab::study::Group::Target,
-                rewardlab::study::record::Assignment::Given,
+                rewardlab::study::Assignment::Given,
                 &mut t,
                 0,
             );
@@ -233,7 +233,7 @@ fn session_record() {
         {
             // A record that passes its check must resume and analyse.
             let _ = rewardlab::study::Session::resume(r.clone(), "sim", 0);
-            let _ = rewardlab::analysis::diagnosis::diagnose_record(&r);
+            let _ = rewardlab::analysis::diagnose_record(&r);
         }
     });
 }
@@ -250,10 +250,9 @@ fn key_script() {
 
 #[test]
 fn calibration_file() {
-    let seed =
-        serde_json::to_string(&rewardlab::robot::calibration::Calibration::default()).unwrap();
+    let seed = serde_json::to_string(&rewardlab::robot::Calibration::default()).unwrap();
     fuzz("calibration", &seed, 5000, |input| {
-        if let Ok(c) = serde_json::from_slice::<rewardlab::robot::calibration::Calibration>(input)
+        if let Ok(c) = serde_json::from_slice::<rewardlab::robot::Calibration>(input)
             && c.validate().is_ok()
         {
             for (_, corner) in c.named_corners() {

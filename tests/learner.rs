@@ -134,7 +134,7 @@ fn rewarding_bigger_actions_gives_a_non_concave_q_and_a_saturated_policy() {
     assert_eq!(learnt.policy.gain(), None);
     let u = learnt.policy.act(State::new(30.0, -20.0));
     let saturated: Vec<usize> = (0..2)
-        .filter(|&i| matches!(learnt.policy.axes()[i], math::lspi::AxisRule::Saturated(_)))
+        .filter(|&i| matches!(learnt.policy.axes()[i], math::AxisRule::Saturated(_)))
         .collect();
     assert!(!saturated.is_empty());
     for i in saturated {

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 use common::complete_session;
-use rewardlab::study::store::StoreError;
+use rewardlab::study::StoreError;
 use rewardlab::study::{Group, Protocol, Store};
 
 fn rewardlab(args: &[&str]) -> Output {

@@ -1,6 +1,6 @@
 //! The rank tests against scipy's answers (tests/data: the shared cases and edge cases).
 
-use rewardlab::analysis::stats::{mann_whitney_u, wilcoxon};
+use rewardlab::analysis::{mann_whitney_u, wilcoxon};
 use serde_json::Value;
 
 fn check(file: &str) {

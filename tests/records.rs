@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use common::{complete_session, context, wait_for, wait_with_deadline};
-use rewardlab::study::record::Status;
+use rewardlab::study::Status;
 use rewardlab::study::{Group, Protocol, Record, Store};
 
 fn rewardlab(args: &[&str]) -> Command {

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use common::complete_session;
-use rewardlab::study::record::Assignment;
+use rewardlab::study::Assignment;
 use rewardlab::study::{Group, Protocol, Record, Store};
 
 fn rewardlab(args: &[&str]) -> Command {
@@ -144,7 +144,7 @@ fn run_without_a_terminal_creates_no_record() {
 fn simulate_validates_its_ids_and_keeps_out_of_participants_folders() {
     let dir = tempfile::tempdir().unwrap();
     let protocol = dir.path().join("p.json");
-    let text = rewardlab::study::protocol::DEFAULT_PROTOCOL.replacen(
+    let text = rewardlab::study::DEFAULT_PROTOCOL.replacen(
         "\"name\": \"rewards\"",
         "\"name\": \"../../ESCAPED\"",
         1,
@@ -239,7 +239,7 @@ fn analyze_counts_one_record_per_participant() {
         "{err}"
     );
     let cohort =
-        rewardlab::analysis::cohort::load(&sessions, &Protocol::default_protocol()).unwrap();
+        rewardlab::analysis::load_cohort(&sessions, &Protocol::default_protocol()).unwrap();
     let controls = cohort
         .participants
         .iter()
@@ -322,7 +322,7 @@ fn text_from_files_never_reaches_the_terminal_as_control_codes() {
     assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{err:?}");
     // A protocol whose name carries escape codes, through analyze's output.
     let protocol = dir.path().join("p.json");
-    let text = rewardlab::study::protocol::DEFAULT_PROTOCOL.replacen(
+    let text = rewardlab::study::DEFAULT_PROTOCOL.replacen(
         "\"name\": \"rewards\"",
         "\"name\": \"x\\u001b[2Jy\"",
         1,

@@ -7,7 +7,7 @@ mod common;
 use rewardlab::robot::Outcome;
 
 use common::{context, phase_keys, play};
-use rewardlab::study::record::Status;
+use rewardlab::study::Status;
 use rewardlab::study::{Group, Stage};
 use rewardlab::tui::Exit;
 
@@ -115,7 +115,7 @@ fn a_scripted_session_and_a_resumed_one_make_records_that_analyze_reads() {
     let resumed = play(&mut ctx, Some("A2"), &rest, (80, 24)).unwrap();
     assert_eq!(resumed.record.unwrap().status, Status::Complete);
     let protocol = rewardlab::study::Protocol::default_protocol();
-    let cohort = rewardlab::analysis::cohort::load(&dir, &protocol).unwrap();
+    let cohort = rewardlab::analysis::load_cohort(&dir, &protocol).unwrap();
     assert_eq!(cohort.participants.len(), 2, "{:?}", cohort.excluded);
     assert!(cohort.excluded.is_empty(), "{:?}", cohort.excluded);
 }
@@ -526,7 +526,7 @@ fn no_color_draws_no_colour_and_colour_only_helps() {
             protocol.clone(),
             "NC",
             Group::Target,
-            rewardlab::study::record::Assignment::Given,
+            rewardlab::study::Assignment::Given,
             "sim",
             0,
         );

@@ -56,7 +56,7 @@ fn a_full_supervised_session_runs_from_a_key_script() {
                 }
             }
             let result = phase.result.as_ref().unwrap();
-            assert_eq!(result.learner, rewardlab::study::record::Learner::Ridge);
+            assert_eq!(result.learner, rewardlab::study::Learner::Ridge);
             let ade: f64 = phase
                 .pairs
                 .iter()

@@ -10,8 +10,8 @@ use std::time::Duration;
 
 use common::play;
 use emulator::{Options, start};
-use rewardlab::robot::calibration::Calibration;
-use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::robot::Calibration;
+use rewardlab::robot::{Timeouts, Uarm, open_port};
 use rewardlab::study::Group;
 use rewardlab::tui::Exit;
 

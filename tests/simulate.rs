@@ -5,11 +5,11 @@ mod common;
 
 use std::process::Command;
 
-use rewardlab::analysis::{cohort, table};
+use rewardlab::analysis::{cohort_from_records, load_cohort, table};
 use rewardlab::math;
-use rewardlab::simulate::teacher::{Belief, Population, SimTeacher};
+use rewardlab::simulate::{Belief, Population, SimTeacher};
 use rewardlab::simulate::{run_session, simulate_cohort};
-use rewardlab::study::record::Assignment;
+use rewardlab::study::Assignment;
 use rewardlab::study::{Group, Protocol};
 
 /// A fresh temporary folder, removed when the test ends.
@@ -129,8 +129,8 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
 fn the_default_population_improves_with_guidance_and_not_without() {
     let protocol = Protocol::default_protocol();
     let records = simulate_cohort(&protocol, Population::default(), 10, 42);
-    let c = cohort::from_records(&records, &protocol);
-    let lines = table::table(&c);
+    let c = cohort_from_records(&records, &protocol);
+    let lines = table(&c);
     let line = |g: &str, h: &str, m: &str| {
         lines
             .iter()
@@ -163,7 +163,7 @@ fn the_default_population_improves_with_guidance_and_not_without() {
     let dir = temp("analyze");
     let store = rewardlab::study::Store::open(&dir).unwrap();
     rewardlab::simulate::save_all(&store, &store.lock_folder().unwrap(), &records).unwrap();
-    let from_disk = table::table(&cohort::load(&dir, &protocol).unwrap());
+    let from_disk = table(&load_cohort(&dir, &protocol).unwrap());
     assert_eq!(from_disk, lines, "a simulated record is a real record");
 }
 
@@ -172,7 +172,7 @@ fn simulated_records_can_be_resumed_like_a_persons() {
     let protocol = Protocol::default_protocol();
     let mut record = simulate_cohort(&protocol, Population::default(), 1, 3).remove(0);
     // Take the last phase's answers away: the session must resume there.
-    record.status = rewardlab::study::record::Status::InProgress;
+    record.status = rewardlab::study::Status::InProgress;
     for p in &mut record.phases[8].pairs {
         p.reward = None;
     }

@@ -61,9 +61,9 @@ fn a_second_login_takes_over_a_stopped_session() {
         "the second login resumed the same record"
     );
     // The audit log tells the story: started by the first, found in use by the second, taken over.
-    use rewardlab::study::audit::{Action, Outcome};
+    use rewardlab::study::{AuditAction as Action, AuditOutcome as Outcome};
     let log = std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap();
-    let (entries, _) = rewardlab::study::audit::parse(&log);
+    let (entries, _) = rewardlab::study::parse_audit(&log);
     let story: Vec<_> = entries
         .iter()
         .map(|e| (e.id.as_str(), e.action, e.outcome, e.origin.pid == pid))

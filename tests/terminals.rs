@@ -332,7 +332,7 @@ fn a_key_script_drawn_on_a_terminal_that_answers_no_queries_gives_the_headless_r
         "the headless run answered everything"
     );
     assert_eq!(answers(&d), answers(&h), "the same keys, the same record");
-    assert_eq!(d.status, rewardlab::study::record::Status::Complete);
+    assert_eq!(d.status, rewardlab::study::Status::Complete);
     assert!(
         !pty.has(b"\x1b[6n"),
         "the terminal was asked for its cursor"

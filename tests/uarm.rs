@@ -7,10 +7,10 @@ use std::time::Duration;
 
 use emulator::{Options, Style, start};
 use rewardlab::math::State;
-use rewardlab::robot::calibration::Calibration;
+use rewardlab::robot::Calibration;
 use rewardlab::robot::gcode::Firmware;
-use rewardlab::robot::uarm::{Timeouts, Uarm, UarmError, open_port};
 use rewardlab::robot::{Outcome, Robot};
+use rewardlab::robot::{Timeouts, Uarm, UarmError, open_port};
 
 /// Timeouts for tests that expect an answer: generous, since an answer ends the wait at once and
 /// a busy machine can delay the emulator's thread by seconds.

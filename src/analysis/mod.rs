@@ -1,16 +1,33 @@
 //! The experimenter's analysis: the paper's results table from the records, its statistics,
 //! and its figures.
 
-pub mod beliefs;
-pub mod cohort;
-pub mod diagnosis;
-pub mod export;
-pub mod horizon;
-pub mod plots;
-pub mod screen;
-pub mod stats;
-pub mod table;
-pub mod table_text;
+pub(crate) mod beliefs;
+pub(crate) mod cohort;
+pub(crate) mod diagnosis;
+pub(crate) mod export;
+pub(crate) mod horizon;
+pub(crate) mod plots;
+pub(crate) mod screen;
+pub(crate) mod stats;
+pub(crate) mod table;
+pub(crate) mod table_text;
 pub(crate) mod write_error;
 
+// What the analysis offers outside it; its modules stay private, so that this list is the whole.
+pub use beliefs::{between_groups, plain as beliefs_text, svg as beliefs_svg};
+pub use cohort::{
+    AnsweredPair, Cohort, Comparison, Exclusion, NotAFolder, Participant, PhaseData,
+    from_records as cohort_from_records, load as load_cohort, load_all as load_cohorts,
+};
+pub use diagnosis::{Diagnosis, diagnose_record, plain as diagnosis_text};
+pub use export::{csv as write_csv, json_lines as write_json_lines};
+pub use horizon::{
+    Crossover, Curve, compare as compare_horizons, curves as horizon_curves,
+    render as horizon_text, svg as horizon_svg,
+};
+pub use plots::svg as box_plots_svg;
+pub use screen::render as table_screen;
+pub use stats::{Method, TestResult, mann_whitney_u, wilcoxon};
+pub use table::{Line, Test, Unconverged, table};
+pub use table_text::{plain as table_text, side_by_side};
 pub use write_error::WriteError;

@@ -8,7 +8,7 @@ use rewardlab::math::RewardLearner;
 use rewardlab::study::Protocol;
 
 use super::{OutputFile, json_line};
-use rewardlab::text::printable;
+use rewardlab::printable;
 
 #[derive(Debug, Args)]
 pub(crate) struct AnalyzeArgs {
@@ -61,7 +61,11 @@ impl AnalyzeLearner {
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
-    use rewardlab::analysis::{beliefs, cohort, export, horizon, plots, screen, table, table_text};
+    use rewardlab::analysis::{
+        Exclusion, beliefs_svg, beliefs_text, between_groups, box_plots_svg, compare_horizons,
+        horizon_curves, horizon_svg, horizon_text, load_cohorts, side_by_side, table, table_screen,
+        table_text, write_csv, write_json_lines,
+    };
     let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison. The folder
@@ -78,14 +82,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             learner.name()
         );
     }
-    let mut cohorts = cohort::load_all(&args.dir, &wanted, learner)?;
+    let mut cohorts = load_cohorts(&args.dir, &wanted, learner)?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {
             (!c.participants.is_empty() && !cohort.participants.is_empty()).then(|| {
-                let mut curves = horizon::curves(&cohort, &protocol);
-                let theirs = horizon::curves(&c, p);
-                let crossings = horizon::compare(&curves, &theirs);
+                let mut curves = horizon_curves(&cohort, &protocol);
+                let theirs = horizon_curves(&c, p);
+                let crossings = compare_horizons(&curves, &theirs);
                 curves.extend(theirs);
                 (curves, crossings)
             })
@@ -96,30 +100,30 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         // Records of the other teaching mode are not left out: they are the comparison.
         let other_mode = matches!(
             (why, &other),
-            (cohort::Exclusion::OtherProtocol { theirs, .. }, Some(p)) if *theirs == p.file.name
+            (Exclusion::OtherProtocol { theirs, .. }, Some(p)) if *theirs == p.file.name
         );
         if !(other_mode && comparison.is_some()) {
             let why = format!("left out {}: {why}", path.display());
             note!("rewardlab analyze: {}", printable(&why));
         }
     }
-    let mut lines = table::table(&cohort);
-    lines.extend(beliefs::between_groups(&cohort));
+    let mut lines = table(&cohort);
+    lines.extend(between_groups(&cohort));
     // The other learner's table, from the same folder read again (records are not kept).
     let beside = beside
         .map(|l| {
-            let c = cohort::load_all(&args.dir, &[&protocol], l)?.remove(0);
-            anyhow::Ok((l, table::table(&c)))
+            let c = load_cohorts(&args.dir, &[&protocol], l)?.remove(0);
+            anyhow::Ok((l, table(&c)))
         })
         .transpose()?;
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
     if args.plain {
-        out!("{}", printable(&table_text::plain(&lines)));
+        out!("{}", printable(&table_text(&lines)));
     } else {
-        out!("{}", printable(&screen::render(&cohort, &lines, width)));
+        out!("{}", printable(&table_screen(&cohort, &lines, width)));
     }
     if !args.plain {
-        let curves = beliefs::plain(&cohort);
+        let curves = beliefs_text(&cohort);
         if !curves.is_empty() {
             outln!("\nwhat the groups believe about the reward, phase by phase:");
             out!("{}", printable(&curves));
@@ -129,7 +133,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         outln!("\nthe learnt policies' lines under each reward learner (docs/learner.md):");
         out!(
             "{}",
-            printable(&table_text::side_by_side(&[
+            printable(&side_by_side(&[
                 (learner.name(), &lines),
                 (other.name(), other_lines)
             ]))
@@ -137,18 +141,18 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     }
     if let Some((curves, crossings)) = &comparison {
         outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
-        out!("{}", printable(&horizon::render(curves, crossings, width)));
+        out!("{}", printable(&horizon_text(curves, crossings, width)));
     }
     if let Some(json) = json_out {
         json.write(|file| {
-            export::json_lines(&lines, learner.name(), file)?;
+            write_json_lines(&lines, learner.name(), file)?;
             if let Some((other, other_lines)) = &beside {
                 let policy_lines: Vec<_> = other_lines
                     .iter()
                     .filter(|l| l.unconverged.is_some())
                     .cloned()
                     .collect();
-                export::json_lines(&policy_lines, other.name(), file)?;
+                write_json_lines(&policy_lines, other.name(), file)?;
             }
             if let Some((curves, crossings)) = &comparison {
                 curves.iter().try_for_each(|c| json_line(file, c))?;
@@ -158,13 +162,13 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         })?;
     }
     if let Some(dir) = &args.csv {
-        export::csv(&cohort, dir)?;
+        write_csv(&cohort, dir)?;
     }
     if let Some(dir) = &args.svg {
-        let mut files = plots::svg(&cohort, &protocol.file.skills, dir)?;
-        files.extend(beliefs::svg(&cohort, dir)?);
+        let mut files = box_plots_svg(&cohort, &protocol.file.skills, dir)?;
+        files.extend(beliefs_svg(&cohort, dir)?);
         if let Some((curves, crossings)) = &comparison {
-            files.extend(horizon::svg(curves, crossings, dir)?);
+            files.extend(horizon_svg(curves, crossings, dir)?);
         }
         note!(
             "rewardlab analyze: {} figures in {}",

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::Args;
-use rewardlab::simulate::calibrate::report::Report;
-use rewardlab::simulate::calibrate::targets::Targets;
-use rewardlab::simulate::calibrate::{self, Study};
+use rewardlab::simulate::{
+    CalibrationReport as Report, Study, Targets, cohort_seeds, fit_population, measure_population,
+};
 use std::io::Write as _;
 
 use super::{OutputFile, Status, json_line};
@@ -54,7 +54,7 @@ struct ReportFile<'a> {
     loss: f64,
     start_loss: f64,
     unmatched: Vec<String>,
-    population: &'a rewardlab::simulate::teacher::Population,
+    population: &'a rewardlab::simulate::Population,
     #[serde(flatten)]
     report: &'a Report,
 }
@@ -63,7 +63,7 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
     let targets = match &args.targets {
         None => Targets::paper(),
         Some(path) => {
-            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+            let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the targets file {}", path.display()))?;
             Targets::parse(&text)
                 .map_err(|e| anyhow::anyhow!("targets file {}: {e}", path.display()))?
@@ -76,7 +76,7 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
     let learner = args.learner;
     let study = Study::built_in(learner);
     let bar = super::progress(u64::from(args.evaluations), "populations evaluated");
-    let fit = calibrate::fit(
+    let fit = fit_population(
         &study,
         &targets,
         start,
@@ -86,10 +86,10 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
         &|| bar.inc(1),
     );
     bar.finish_and_clear();
-    let check = calibrate::cohort_seeds(!args.seed, args.check_cohorts as usize);
+    let check = cohort_seeds(!args.seed, args.check_cohorts as usize);
     let report = Report::new(
         &targets,
-        &calibrate::measure(&study, &targets, fit.population, &check),
+        &measure_population(&study, &targets, fit.population, &check),
     );
     outln!(
         "fitted ({}, {} cohorts, {} populations): loss {:.3}, at the start {:.3}\n",
@@ -99,12 +99,12 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
         fit.loss,
         fit.start_loss
     );
-    out!("{}", rewardlab::text::printable(&report.text()));
+    out!("{}", rewardlab::printable(&report.text()));
     let unmatched = report.unmatched();
     if !unmatched.is_empty() {
         outln!("\nnot matched by the fitted population (docs/simulation.md):");
         for u in &unmatched {
-            outln!("  {}", rewardlab::text::printable(u));
+            outln!("  {}", rewardlab::printable(u));
         }
     }
     out.write(|f| {

@@ -6,11 +6,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
 use clap::Args;
-use rewardlab::folder::{Existing, write_output};
-use rewardlab::math::design::{self, DesignReport, Objective, Request, StateBox};
 use rewardlab::math::{self, Skill, SkillParams};
+use rewardlab::math::{DesignReport, Objective, Request, StateBox, design_report};
 use rewardlab::study::Protocol;
-use rewardlab::study::protocol::{PairSource, PairSpec, PhaseKind};
+use rewardlab::study::{PairSource, PairSpec, PhaseKind};
+use rewardlab::{Existing, write_output};
 
 #[derive(Debug, Args)]
 pub(crate) struct DesignArgs {
@@ -70,7 +70,7 @@ fn skill_params(s: &str) -> anyhow::Result<SkillParams> {
         return serde_json::from_str(s).context("not a skill's JSON");
     }
     let path = std::path::Path::new(s);
-    let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+    let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
         .context("not S1 or S2, and no such file")?;
     serde_json::from_str(&text).context("not a skill file")
 }
@@ -103,7 +103,7 @@ pub(crate) fn design(args: &DesignArgs) -> anyhow::Result<Status> {
     let h = math::WORKSPACE_HALF;
     let states = args.states.unwrap_or([-h, h, -h, h]);
     let objective = args.objective;
-    let report = design::report(Request {
+    let report = design_report(Request {
         skill,
         pairs: args.pairs as usize,
         objective,

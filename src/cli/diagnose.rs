@@ -4,12 +4,12 @@ use super::Status;
 use std::path::PathBuf;
 
 use clap::Args;
-use rewardlab::analysis::diagnosis;
+use rewardlab::analysis::{diagnose_record, diagnosis_text};
 use rewardlab::study::Store;
 
 use super::{OutputFile, json_line};
-use rewardlab::study::store::read_file;
-use rewardlab::text::printable;
+use rewardlab::printable;
+use rewardlab::study::read_file;
 
 #[derive(Debug, Args)]
 pub(crate) struct DiagnoseArgs {
@@ -42,7 +42,7 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
             }
             match r
                 .map_err(|e| e.to_string())
-                .and_then(|r| diagnosis::diagnose_record(&r))
+                .and_then(|r| diagnose_record(&r))
             {
                 Ok(d) => rows.extend(d),
                 Err(e) => {
@@ -53,7 +53,7 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
             }
         }
     }
-    out!("{}", printable(&diagnosis::plain(&rows)));
+    out!("{}", printable(&diagnosis_text(&rows)));
     if let Some(json) = json_out {
         json.write(|file| rows.iter().try_for_each(|r| json_line(file, r)))?;
     }

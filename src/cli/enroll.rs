@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 use std::io::Write as _;
 
-use rewardlab::folder::{Existing, output_place, temporary_name};
-use rewardlab::safe_file::ReadError;
+use rewardlab::ReadError;
+use rewardlab::{Existing, output_place, temporary_name};
 
 use super::Status;
 
@@ -25,12 +25,9 @@ pub(crate) struct EnrollArgs {
 }
 
 pub(crate) fn enroll(args: &EnrollArgs) -> anyhow::Result<Status> {
-    let ids =
-        rewardlab::study::enrolment::issue(&args.prefix, args.count as usize, &mut rand::rng())
-            .map_err(|e| {
-                anyhow::anyhow!("--prefix {}: {e}", rewardlab::text::quoted(&args.prefix))
-            })?;
-    let text = rewardlab::study::enrolment::list_text(&ids);
+    let ids = rewardlab::study::issue_ids(&args.prefix, args.count as usize, &mut rand::rng())
+        .map_err(|e| anyhow::anyhow!("--prefix {}: {e}", rewardlab::quoted(&args.prefix)))?;
+    let text = rewardlab::study::enrolment_list(&ids);
     // Written whole, owner-only (the IDs are the participants' credentials on a shared account),
     // and renamed into place only if nothing has the name: a full disk leaves no partial list,
     // and a list handed out is never overwritten.

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context as _, bail};
 use rewardlab::eval::{LineError, RunError};
 use rewardlab::math::RewardLearner;
-use rewardlab::text::printable;
+use rewardlab::printable;
 
 pub(crate) fn eval(input: &Path, learner: RewardLearner) -> anyhow::Result<Status> {
     let stdout = io::stdout();
@@ -18,7 +18,7 @@ pub(crate) fn eval(input: &Path, learner: RewardLearner) -> anyhow::Result<Statu
     let run = if input.as_os_str() == "-" {
         rewardlab::eval::run_with(BufReader::new(io::stdin()), &mut out, &mut refused, learner)
     } else {
-        let file = rewardlab::safe_file::open_regular(input)
+        let file = rewardlab::open_regular(input)
             .with_context(|| format!("could not read {}", input.display()))?;
         rewardlab::eval::run_with(BufReader::new(file), &mut out, &mut refused, learner)
     };

@@ -56,16 +56,15 @@ pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
 /// failed write reported with its name.
 pub(crate) struct OutputFile {
     path: std::path::PathBuf,
-    pending: rewardlab::folder::Pending,
+    pending: rewardlab::Pending,
 }
 
 impl OutputFile {
     /// Starts the file (a regular file already at the name is replaced when it is written).
     pub(crate) fn create(path: &std::path::Path) -> anyhow::Result<OutputFile> {
-        use rewardlab::folder::{Existing, output_place, temporary_name};
-        let cannot = |e: rewardlab::safe_file::ReadError| {
-            anyhow::anyhow!("cannot write {}: {e}", printable_path(path))
-        };
+        use rewardlab::{Existing, output_place, temporary_name};
+        let cannot =
+            |e: rewardlab::ReadError| anyhow::anyhow!("cannot write {}: {e}", printable_path(path));
         let (folder, name) = output_place(path).map_err(cannot)?;
         let pending = folder
             .begin(&name, &temporary_name(&name), Existing::Replace)
@@ -96,7 +95,7 @@ impl OutputFile {
 
 /// A path from the command line, escaped for printing.
 pub(crate) fn printable_path(path: &std::path::Path) -> String {
-    rewardlab::text::printable(&path.display().to_string()).into_owned()
+    rewardlab::printable(&path.display().to_string()).into_owned()
 }
 
 /// One JSON value per line.

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::{Args, Subcommand};
-use rewardlab::robot::calibration::Calibration;
+use rewardlab::robot::Calibration;
 
 #[derive(Debug, Subcommand)]
 pub(crate) enum RobotCommand {
@@ -52,10 +52,9 @@ impl CalibrationArgs {
         let mut c = match &self.uarm_calibration {
             Some(path) => {
                 let text =
-                    rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
-                        .with_context(|| {
-                            format!("cannot read the calibration file {}", path.display())
-                        })?;
+                    rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES).with_context(|| {
+                        format!("cannot read the calibration file {}", path.display())
+                    })?;
                 serde_json::from_str(&text)
                     .with_context(|| format!("calibration file {}", path.display()))?
             }
@@ -72,6 +71,6 @@ impl CalibrationArgs {
 
 pub(crate) fn robot_check(port: &str, calibration: &CalibrationArgs) -> anyhow::Result<Status> {
     let calibration = calibration.build()?;
-    rewardlab::robot::check::check(port, calibration, &mut io::stdout().lock())?;
+    rewardlab::robot::check_arm(port, calibration, &mut io::stdout().lock())?;
     Ok(Status::Done)
 }

@@ -9,11 +9,11 @@ use anyhow::{Context as _, bail};
 use clap::Args;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use rewardlab::robot::sim::SimRobot;
-use rewardlab::robot::uarm::{Timeouts, Uarm, open_port};
+use rewardlab::printable;
+use rewardlab::robot::SimRobot;
 use rewardlab::robot::{Robot, RobotChoice};
+use rewardlab::robot::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Store};
-use rewardlab::text::printable;
 use rewardlab::tui::Theme;
 use rewardlab::tui::{
     self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
@@ -37,7 +37,7 @@ pub(crate) struct RunArgs {
     #[arg(long, default_value = "sessions")]
     pub(crate) sessions: PathBuf,
     /// The robot: `sim` (simulated) or `uarm:PORT` (a uArm Swift Pro, e.g. uarm:/dev/ttyACM0).
-    #[arg(long, default_value = rewardlab::robot::sim::NAME)]
+    #[arg(long, default_value = rewardlab::robot::SIM_NAME)]
     pub(crate) robot: RobotChoice,
     #[command(flatten)]
     pub(crate) calibration: CalibrationArgs,
@@ -69,9 +69,9 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         .enrolled
         .as_deref()
         .map(|path| {
-            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+            let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the list of IDs {}", path.display()))?;
-            rewardlab::study::enrolment::Enrolment::parse(&text)
+            rewardlab::study::Enrolment::parse(&text)
                 .map_err(|e| anyhow::anyhow!("list of IDs {}: {e}", path.display()))
         })
         .transpose()?;
@@ -79,7 +79,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     // ID or terminal leaves nothing behind. (An ID refused by the study's rules, not on its
     // list, say, is refused once the folder is open, and its audit log says so.)
     if let Some(id) = &args.participant {
-        rewardlab::study::store::validate_id(id)?;
+        rewardlab::study::validate_id(id)?;
     }
     let env = |k: &str| std::env::var(k).ok();
     if !args.headless
@@ -94,7 +94,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     })?;
     let events: Box<dyn Events> = match &args.keys {
         Some(path) => {
-            let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+            let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the keys file {}", path.display()))?;
             let events = rewardlab::tui::parse_keys(&text)
                 .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
@@ -184,8 +184,8 @@ fn remove_if_empty(made: bool, folder: &std::path::Path) {
 /// Who runs this program, for the audit log: the account and remote address sshd set (sshd sets
 /// `SSH_CONNECTION` after any variable the client sent, and takes only those `AcceptEnv` names;
 /// the user ID comes from the kernel whatever `USER` says).
-fn origin() -> rewardlab::study::audit::Origin {
-    rewardlab::study::audit::Origin::new(
+fn origin() -> rewardlab::study::Origin {
+    rewardlab::study::Origin::new(
         std::env::var("USER").ok().as_deref(),
         std::env::var("SSH_CONNECTION").ok().as_deref(),
         rustix::process::getuid().as_raw(),

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
 use clap::Args;
-use rewardlab::simulate::teacher::Population;
-use rewardlab::study::store::validate_id;
+use rewardlab::simulate::Population;
+use rewardlab::study::validate_id;
 use rewardlab::study::{Protocol, Store};
-use rewardlab::text::{printable, quoted};
+use rewardlab::{printable, quoted};
 
 /// What both `simulate` and `power` draw their teachers from.
 #[derive(Debug, Args)]
@@ -79,7 +79,7 @@ pub(crate) fn population(name_or_file: &str) -> anyhow::Result<Population> {
         _ => {}
     }
     let path = std::path::Path::new(name_or_file);
-    let text = rewardlab::safe_file::read_text(path, rewardlab::safe_file::MAX_INPUT_BYTES)
+    let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
         .with_context(|| format!("cannot read the teachers file {}", path.display()))?;
     let mut json = serde_json::Deserializer::from_str(&text);
     let p: Population = serde_path_to_error::deserialize(&mut json).map_err(|e| {
@@ -153,7 +153,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
 }
 
 pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
-    use rewardlab::simulate::power;
+    use rewardlab::simulate::{power_json_lines, power_svg, power_text, power_with_progress};
     if !(args.alpha > 0.0 && args.alpha < 1.0) {
         bail!("--alpha must be between 0 and 1 (got {})", args.alpha);
     }
@@ -168,7 +168,7 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
     let sizes: Vec<usize> = args.per_group.iter().map(|&n| n as usize).collect();
     let studies = (sizes.len() * args.cohorts as usize) as u64;
     let bar = super::progress(studies, "simulated studies");
-    let table = power::power_with_progress(
+    let table = power_with_progress(
         &protocol,
         population,
         &sizes,
@@ -178,12 +178,12 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
         &|| bar.inc(1),
     );
     bar.finish_and_clear();
-    out!("{}", printable(&power::plain(&table)));
+    out!("{}", printable(&power_text(&table)));
     if let Some(json) = json_out {
-        json.write(|file| power::json_lines(&table, file))?;
+        json.write(|file| power_json_lines(&table, file))?;
     }
     if let Some(path) = &args.svg {
-        power::svg(&table, path)?;
+        power_svg(&table, path)?;
     }
     Ok(Status::Done)
 }

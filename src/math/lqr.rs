@@ -26,6 +26,7 @@ pub fn ideal_gain(skill: &Skill) -> Matrix2<f64> {
 }
 
 /// The value matrix `P` (`V(x) = −rᵀPr`) of the skill's ideal policy.
+#[cfg(test)]
 pub fn value_matrix(skill: &Skill) -> Matrix2<f64> {
     let (beta, gamma) = (skill.beta(), skill.gamma());
     skill

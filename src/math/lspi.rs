@@ -372,7 +372,7 @@ fn svd_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
 
 mod early;
 
-pub use early::{EARLY_WINDOW, RewardLearner, SETTLED_BY, learn_early};
+pub use early::{RewardLearner, SETTLED_BY};
 
 #[cfg(test)]
 mod tests;

@@ -1,24 +1,31 @@
 //! The mathematics of the study (docs/learner.md): skills, the ideal policy, the LSPI learner,
 //! rollouts and the metrics. Pure functions over numbers: no I/O, no screen, no files.
 
-pub mod design;
-pub mod diagnose;
-pub mod lqr;
-pub mod lspi;
-pub mod metrics;
-pub mod quantile;
-pub mod ridge;
-pub mod rollout;
-pub mod skill;
-pub mod stability;
+pub(crate) mod design;
+pub(crate) mod diagnose;
+pub(crate) mod lqr;
+pub(crate) mod lspi;
+pub(crate) mod metrics;
+pub(crate) mod quantile;
+pub(crate) mod ridge;
+pub(crate) mod rollout;
+pub(crate) mod skill;
+pub(crate) mod stability;
 
 use nalgebra::Vector2;
 
+// What the numerical core offers outside it; its modules stay private, so that this list is the
+// whole of it.
+pub use design::{
+    DesignReport, Designed, DesignedPair, Effort, NoiseCheck, NothingFits, Objective, RandomSets,
+    Request, StateBox, amplification, report as design_report, search as design_search,
+};
 pub use lqr::ideal_gain;
-pub use lspi::{LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, Termination, learn};
+pub use lspi::{AxisRule, LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, Termination, learn};
 pub use metrics::{Evaluation, Scores, evaluate};
 pub use rollout::Rollout;
-pub use skill::{Skill, SkillError, SkillParams};
+pub use skill::{PrincipalAxis, Skill, SkillError, SkillParams};
+pub use stability::{MOVED_MM, NUDGE, NudgeFigures, SettlingBucket, nudge, nudged, settling};
 
 /// An end-effector position relative to the workspace centre, mm.
 pub type State = Vector2<f64>;

@@ -1,14 +1,20 @@
 //! The robot behind a trait: the study asks it to follow a trajectory of the learnt policy and
 //! hears back how far it got. The simulation is the default; the uArm driver plugs in here.
 
-pub mod calibration;
-pub mod check;
+mod calibration;
+mod check;
 mod choice;
+// The arm's wire format is a namespace of its own (its commands, replies and error codes), which
+// the driver's tests speak to the vendor firmware directly; the rest is behind the list below.
 pub mod gcode;
-pub mod sim;
-pub mod uarm;
+mod sim;
+mod uarm;
 
+pub use calibration::{Calibration, CalibrationError};
+pub use check::{check as check_arm, list as list_ports};
 pub use choice::RobotChoice;
+pub use sim::{NAME as SIM_NAME, SimRobot};
+pub use uarm::{BAUD, Timeouts, USB_PID, USB_VID, Uarm, UarmError, open_port};
 
 use crate::math::State;
 

@@ -5,9 +5,9 @@
 //! and Fig. 7's crossovers are from the targets; argmin's Nelder–Mead moves the population's
 //! [`knobs`] to lower the score (docs/simulation.md, "Calibrating the teachers").
 
-pub mod knobs;
-pub mod report;
-pub mod targets;
+pub(crate) mod knobs;
+pub(crate) mod report;
+pub(crate) mod targets;
 
 use std::sync::Mutex;
 
@@ -31,7 +31,7 @@ pub struct CohortFigures {
     /// and p (`None` where the test could not run).
     pub changes: Vec<(Option<f64>, Option<f64>)>,
     /// Per crossover target: the first horizon from which the reward-taught policies' mean ARMSE
-    /// is below the action-taught ones' ([`rewards_lower_from`]).
+    /// is below the action-taught ones' (`rewards_lower_from`).
     pub crossovers: Vec<Option<usize>>,
 }
 

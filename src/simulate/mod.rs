@@ -10,14 +10,29 @@ pub use crate::study::{Teacher, run_session};
 mod field_error;
 pub use field_error::FieldError;
 
-pub mod calibrate;
-pub mod power;
-pub mod teacher;
+pub(crate) mod calibrate;
+pub(crate) mod power;
+pub(crate) mod teacher;
+
+// What simulation offers outside it; its modules stay private, so that this list is the whole.
+pub use calibrate::report::{ChangeRow, CrossoverRow, Report as CalibrationReport};
+pub use calibrate::targets::{
+    ChangeTarget, CrossoverTarget, PAPER as PAPER_TARGETS, Targets, TestName,
+};
+pub use calibrate::{
+    CohortFigures, Fit, Study, cohort_seeds, fit as fit_population, measure as measure_population,
+};
+pub use power::{
+    PowerLine, json_lines as power_json_lines, plain as power_text, power, power_with_progress,
+    svg as power_svg,
+};
+pub use teacher::{
+    Belief, DemoBelief, Demonstrators, Lessons, MAX_OFFSET, MAX_WEIGHT, Population, Range,
+    SimTeacher,
+};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-use teacher::{Population, SimTeacher};
 
 /// The ID of the `n`th simulated participant of a group: `sim-<protocol>-t0001`. The protocol is
 /// in the ID so that cohorts of both teaching modes share a folder.

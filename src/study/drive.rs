@@ -41,7 +41,7 @@ pub fn run_session(
         id,
         group,
         assignment,
-        crate::robot::sim::NAME,
+        crate::robot::SIM_NAME,
         start_ms,
     );
     s.mark_simulated();

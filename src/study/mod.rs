@@ -1,22 +1,41 @@
 //! The study: protocols as data, the participant's session as a state machine, its record, and
 //! where records are stored. Knows nothing of screens or hardware.
 
-pub mod audit;
+pub(crate) mod audit;
 mod check;
 mod drive;
 mod engine;
-pub mod enrolment;
-pub mod open;
-pub mod outcome;
+pub(crate) mod enrolment;
+pub(crate) mod open;
+pub(crate) mod outcome;
 mod phase_id;
-pub mod protocol;
-pub mod record;
-pub mod store;
+pub(crate) mod protocol;
+pub(crate) mod record;
+pub(crate) mod store;
 
+// What the study offers its users (the binary, the tests); its modules stay private, so that
+// this list is the whole of it.
+pub use audit::{
+    Action as AuditAction, Entry as AuditEntry, MAX_AUDIT_BYTES, Origin, Outcome as AuditOutcome,
+    parse as parse_audit,
+};
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
-pub use engine::{Effect, Input, Session, Slide, Stage};
+pub use engine::{Effect, Input, ResumeError, Session, Slide, Stage};
+pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
+pub use open::OpenError;
+pub use outcome::{rated_pairs, sources};
 pub use phase_id::PhaseId;
-pub use protocol::{Group, Protocol};
-pub use record::Record;
-pub use store::Store;
+pub use protocol::{
+    AssignmentSpec, DEFAULT_PROTOCOL, EvaluationSpec, Group, LearnFrom,
+    LoadError as ProtocolLoadError, PairSource, PairSpec, Phase, PhaseKind, PhaseSpec, Protocol,
+    ProtocolError, ProtocolFile, ShowIdeal, SliderSpec, TeachMode,
+};
+pub use record::{
+    Advice, ArrowMove, Assignment, FORMAT as RECORD_FORMAT, Learner, MAX_HISTORY, PairRecord,
+    PhaseRecord, PhaseResult, Record, Revision, RobotChange, RobotRun, Sitting, SliderMove, Status,
+};
+pub use store::{
+    AuditError, Lock, MAX_ID_LEN, PROBE_BYTES, RecordFile, Store, StoreError, TAKE_OVER_WAIT,
+    read_file, validate_id,
+};

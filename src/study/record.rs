@@ -139,7 +139,7 @@ pub struct PairRecord {
     pub first_shown_ms: Option<u64>,
     /// When the current reward was confirmed.
     pub confirmed_ms: Option<u64>,
-    /// Every slider position, in order (at most [`MAX_HISTORY`]: see [`push_bounded`]).
+    /// Every slider position, in order (at most [`MAX_HISTORY`]: see `push_bounded`).
     pub slider: Vec<SliderMove>,
     /// Slider positions dropped from the middle of `slider` to keep it bounded.
     #[serde(default, skip_serializing_if = "is_zero")]

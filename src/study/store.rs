@@ -346,6 +346,8 @@ mod error;
 mod read;
 mod takeover;
 
+#[cfg(test)]
+pub(crate) use allocation::position;
 pub use allocation::{answered, block_group};
 pub use audit::AuditError;
 pub use takeover::TAKE_OVER_WAIT;

@@ -16,7 +16,7 @@ use super::ui;
 use super::ui::theme::Theme;
 use super::update::{AppEffect, Message, Model, update};
 use crate::robot::Robot;
-use crate::robot::sim::SimRobot;
+use crate::robot::SimRobot;
 use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Stage, Store};
 

@@ -21,7 +21,7 @@ mod view;
 pub use app::{
     Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents, draw, open, open_given, run,
 };
-pub use bounded::Bounded;
+pub use bounded::{Bounded, MAX_COLS, MAX_ROWS};
 pub use command::Command;
 pub use keys::command_for;
 pub use robot_run::Arm;
@@ -33,6 +33,7 @@ pub use update::{
     AppEffect, Message, Mode, Model, OnScreen, Opening, Overlay, RobotTurn, Run, STEPS_PER_TICK,
     Screen, update,
 };
+pub use view::Role;
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.
 pub fn now_ms() -> u64 {

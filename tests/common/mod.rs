@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use rewardlab::robot::sim::SimRobot;
+use rewardlab::robot::SimRobot;
 use rewardlab::study::{Group, Protocol, Record, Store};
 use rewardlab::tui::{self as app, Context, Exit, RunOptions, ScriptEvents};
 use rewardlab::tui::{Model, Screen};
@@ -144,7 +144,7 @@ pub fn complete_session(
         protocol,
         id,
         group,
-        rewardlab::study::record::Assignment::Given,
+        rewardlab::study::Assignment::Given,
         &mut teacher,
         1_000,
     )

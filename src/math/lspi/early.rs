@@ -33,7 +33,7 @@ pub enum RewardLearner {
     #[value(help = "The paper's: plain LSPI to its iteration cap")]
     Lspi,
     /// Plain LSPI where it settles within [`SETTLED_BY`] iterations; elsewhere the early, most
-    /// self-consistent iterate ([`learn_early`]).
+    /// self-consistent iterate (`learn_early`).
     #[value(
         help = "Plain LSPI where it settles within 30 iterations; elsewhere its early, most self-consistent iterate, a far steadier function of the rewards (docs/learner.md)"
     )]

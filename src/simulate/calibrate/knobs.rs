@@ -6,7 +6,8 @@ use crate::simulate::teacher::Population;
 
 /// One fitted parameter.
 pub struct Knob {
-    /// As written in the population file.
+    /// As written in the population file (read by the test that holds each knob to its field).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub name: &'static str,
     /// Lowest value.
     pub lo: f64,

@@ -188,41 +188,35 @@ fn a_finished_or_mismatched_session_is_refused_and_left_as_it_is() {
 
 #[test]
 fn an_unstarted_balanced_record_is_drawn_again_with_the_others() {
-    let dir = tempfile::tempdir().unwrap();
-    let store = Store::open(dir.path()).unwrap();
+    use std::collections::HashSet;
     let p = Protocol::default_protocol();
-    // U0 answered once (position 0); U1 opened and left without an answer.
-    let first = open(&store, request("U0", &p, None)).unwrap();
-    let mut r = first.session.record().clone();
-    r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
-    store.save(&first.lock, &r).unwrap();
-    drop(first);
-    drop(open(&store, request("U1", &p, None)).unwrap());
-    // Another test of this binary spawning a process holds a copy of every descriptor, the
-    // dropped locks' too, until the child's exec: wait until U1 no longer looks open.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
-    while store.balanced_group(&p, "U2").1
-        != (Assignment::Balanced {
-            position: 1,
-            block_size: p.file.assignment.block_size,
-            seed: p.file.assignment.seed,
-        })
-    {
-        assert!(std::time::Instant::now() < deadline, "U1 still looks open");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    // U2 takes position 1, since U1 holds none; U1, back, is drawn again: position 2.
-    let u2 = open(&store, request("U2", &p, None)).unwrap();
-    let mut r = u2.session.record().clone();
-    r.phases[0].pairs[0].reward = Some(-50.0); // where the slider starts
-    store.save(&u2.lock, &r).unwrap();
-    let position = |o: &Opened| match o.session.record().assignment {
-        Assignment::Balanced { position, .. } => position,
-        Assignment::Given => usize::MAX,
+    let named = |id: &str, answered: bool| {
+        let mut r = record(&p, Group::Control, drawn(&p), answered);
+        r.participant = id.to_string();
+        r
     };
-    assert_eq!(position(&u2), 1);
-    drop(u2);
-    let u1 = open(&store, request("U1", &p, None)).unwrap();
-    assert_eq!(position(&u1), 2);
-    assert_eq!(u1.session.record().sittings.len(), 1, "a fresh record");
+    let name = p.file.name.as_str();
+    // U0 answered once; U1 opened and left without an answer; nobody is open now.
+    let folder = [named("U0", true), named("U1", false)];
+    let none = HashSet::new();
+    assert_eq!(
+        store::position(folder.clone(), &none, name, "U2"),
+        1,
+        "U1 holds no position"
+    );
+    // While U1 is still open it holds one, so that two starts never share a position.
+    let u1_open = HashSet::from(["u1".to_string()]);
+    assert_eq!(store::position(folder.clone(), &u1_open, name, "U2"), 2);
+    // U2 has answered since; U1, back, is drawn again after both (its own record not counted,
+    // in whatever case the ID was typed).
+    let folder = [named("U0", true), named("U1", false), named("U2", true)];
+    assert_eq!(store::position(folder.clone(), &none, name, "u1"), 2);
+    // The rules start U1's record afresh rather than resume it, with its own protocol.
+    let req = request("U1", &p, None);
+    let plan = decide(&req, "U1", Some(named("U1", false))).unwrap();
+    assert!(matches!(plan, Plan::Start { group: None, .. }), "{plan:?}");
+    // Another protocol's participants take no position in this one's blocks.
+    let mut other = named("V1", true);
+    other.protocol.name = "other".into();
+    assert_eq!(store::position([other], &none, name, "U2"), 0);
 }

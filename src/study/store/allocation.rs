@@ -22,17 +22,8 @@ impl Store {
         // Locks first, records second: a record read after its lock was seen free is final
         // (its process has gone), so no answer saved in between is missed.
         let open = self.open_participants();
-        let position = self
-            .records()
-            .into_iter()
-            .filter_map(|(_, r)| r.ok())
-            .filter(|r| {
-                let id = r.participant.to_ascii_lowercase();
-                r.protocol.name == protocol.file.name
-                    && id != except.to_ascii_lowercase()
-                    && (answered(r) || open.contains(&id))
-            })
-            .count();
+        let records = self.records().into_iter().filter_map(|(_, r)| r.ok());
+        let position = position(records, &open, &protocol.file.name, except);
         let spec = protocol.file.assignment;
         (
             block_group(position, spec.block_size, spec.seed),
@@ -57,6 +48,25 @@ impl Store {
             })
             .collect()
     }
+}
+
+/// The rule of the balance, without the folder: the position the next participant of
+/// `protocol` takes is the number of the other participants of that protocol who hold one,
+/// those whose record holds an answer or who are open right now (`open`, lower-case IDs).
+pub fn position(
+    records: impl IntoIterator<Item = Record>,
+    open: &std::collections::HashSet<String>,
+    protocol: &str,
+    except: &str,
+) -> usize {
+    let except = except.to_ascii_lowercase();
+    records
+        .into_iter()
+        .filter(|r| {
+            let id = r.participant.to_ascii_lowercase();
+            r.protocol.name == protocol && id != except && (answered(r) || open.contains(&id))
+        })
+        .count()
 }
 
 /// Whether a record holds at least one answer.

@@ -1,5 +1,5 @@
 //! Opening a participant from the screen or the command line: the study's rules
-//! ([`crate::study::open`]) with the record locked for this process, and, for a record open
+//! (`study::open`) with the record locked for this process, and, for a record open
 //! elsewhere, the offer to take it over.
 
 use super::{Context, perform};
@@ -9,7 +9,7 @@ use crate::study::open::{OpenError, OpenRequest, Opened};
 use crate::tui::now_ms;
 use crate::tui::update::{Message, Model, Opening, update};
 
-/// Creates or resumes a participant's session by the study's rules ([`crate::study::open`]),
+/// Creates or resumes a participant's session by the study's rules (`study::open`),
 /// holding its lock from then on; with `take_over`, taking the record over from the process of
 /// this program that holds it.
 pub fn open(

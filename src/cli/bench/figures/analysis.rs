@@ -6,10 +6,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Figure, Measure, median_of};
-use rewardlab::analysis::{cohort, table};
+use rewardlab::analysis::{load_cohort, table};
 use rewardlab::simulate::run_session;
-use rewardlab::study::record::Assignment;
-use rewardlab::study::store::StoreError;
+use rewardlab::study::Assignment;
+use rewardlab::study::StoreError;
 use rewardlab::study::{Group, Protocol, Session, Store};
 
 /// Writes `n` complete records (noisy teachers) into `dir`.
@@ -61,9 +61,9 @@ pub fn analysis_figures() -> Vec<Figure> {
     }
     let protocol = Protocol::default_protocol();
     let time = median_of(5, || {
-        let c = cohort::load(&dir, &protocol).expect("records");
+        let c = load_cohort(&dir, &protocol).expect("records");
         assert_eq!(c.participants.len(), 1000);
-        std::hint::black_box(table::table(&c));
+        std::hint::black_box(table(&c));
     });
     let _ = std::fs::remove_dir_all(&dir);
     vec![Figure {

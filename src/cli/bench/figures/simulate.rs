@@ -3,7 +3,7 @@
 use std::time::Duration;
 
 use super::{Figure, Measure, median_of};
-use rewardlab::simulate::teacher::Population;
+use rewardlab::simulate::Population;
 use rewardlab::simulate::{power, save_all, simulate_cohort};
 use rewardlab::study::{Protocol, Store};
 
@@ -27,7 +27,7 @@ pub fn simulate_figures() -> Vec<Figure> {
     });
     let _ = std::fs::remove_dir_all(&base);
     let power_time = median_of(3, || {
-        std::hint::black_box(power::power(
+        std::hint::black_box(power(
             &protocol,
             Population::default(),
             &[10, 20],
@@ -54,14 +54,14 @@ pub fn simulate_figures() -> Vec<Figure> {
 
 /// `design` for one skill: the search, as the command runs it.
 pub fn design_figure() -> Figure {
-    use rewardlab::math::design::{Effort, Objective, search};
+    use rewardlab::math::{Effort, Objective, design_search};
     let skill = rewardlab::math::SkillParams::S1.validate().expect("S1");
     let h = rewardlab::math::WORKSPACE_HALF;
     let mut seed = 0;
     let time = median_of(5, || {
         seed += 1;
         let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
-        std::hint::black_box(search(
+        std::hint::black_box(design_search(
             &skill,
             8,
             Objective::Omega,

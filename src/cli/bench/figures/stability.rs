@@ -2,7 +2,7 @@
 //! more than 0.1 mm when every reward of a random 8-pair set moves by 1e−9.
 
 use rewardlab::math::Pair;
-use rewardlab::math::stability::{MOVED_MM, NudgeFigures, SettlingBucket, nudge, nudged, settling};
+use rewardlab::math::{MOVED_MM, NudgeFigures, SettlingBucket, nudge, nudged, settling};
 use rewardlab::math::{RewardLearner, SkillParams};
 
 /// Sets per condition.
@@ -97,7 +97,7 @@ pub fn cohort_rows() -> Vec<CohortRow> {
 
 /// [`cohort_rows`] for one seed.
 pub fn cohort_row(seed: u64) -> CohortRow {
-    use rewardlab::study::{Protocol, outcome, protocol::PhaseKind};
+    use rewardlab::study::{PhaseKind, Protocol, rated_pairs, sources};
     let protocol = Protocol::default_protocol();
     let records =
         rewardlab::simulate::simulate_cohort(&protocol, Default::default(), COHORT_PER_GROUP, seed);
@@ -115,9 +115,9 @@ pub fn cohort_row(seed: u64) -> CohortRow {
             if phase.spec.kind != PhaseKind::Test {
                 continue;
             }
-            let pairs: Vec<Pair> = outcome::sources(&protocol, i)
+            let pairs: Vec<Pair> = sources(&protocol, i)
                 .iter()
-                .flat_map(|&j| outcome::rated_pairs(record, j))
+                .flat_map(|&j| rated_pairs(record, j))
                 .collect();
             let all_zero = pairs.iter().all(|p| p.reward == 0.0);
             row.phases += 1;

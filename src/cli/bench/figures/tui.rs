@@ -12,8 +12,8 @@ use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 
 use super::{Figure, Measure, median_of};
-use rewardlab::robot::sim::SimRobot;
-use rewardlab::study::record::Assignment;
+use rewardlab::robot::SimRobot;
+use rewardlab::study::Assignment;
 use rewardlab::study::{Group, Protocol, Session, Store};
 use rewardlab::tui::Command;
 use rewardlab::tui::Theme;
