@@ -204,6 +204,9 @@ pub enum Exclusion {
     /// It could not be read, or failed its check.
     #[error("{0}")]
     Unreadable(String),
+    /// The participant declined consent (not a dropout: they never took part).
+    #[error("declined consent")]
+    Declined,
     /// The participant has not finished.
     #[error("unfinished ({done} of {of} phases)")]
     Unfinished {
@@ -235,6 +238,9 @@ pub fn participant(
     comparisons: &[Comparison],
     learner: RewardLearner,
 ) -> Result<Participant, Exclusion> {
+    if record.status == Status::Declined {
+        return Err(Exclusion::Declined);
+    }
     if record.status != Status::Complete {
         let done = record.phases.iter().filter(|p| p.result.is_some()).count();
         return Err(Exclusion::Unfinished {

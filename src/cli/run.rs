@@ -13,7 +13,7 @@ use rewardlab::printable;
 use rewardlab::robot::SimRobot;
 use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::robot::{Timeouts, Uarm, open_port};
-use rewardlab::study::{Group, Protocol, Store};
+use rewardlab::study::{Group, Protocol, Status as RecordStatus, Store};
 use rewardlab::tui::Theme;
 use rewardlab::tui::{
     self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
@@ -212,10 +212,26 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
             printable(e)
         );
     }
+    let on_disk = ctx.store.load(id).ok().flatten();
+    let declined = on_disk
+        .as_ref()
+        .is_some_and(|r| r.status == RecordStatus::Declined);
+    // The code a panel asks for is printed as the last screen showed it, to copy.
+    let code = on_disk
+        .as_ref()
+        .filter(|r| r.status == RecordStatus::Complete)
+        .and_then(|r| r.completion_code.as_deref());
     if participant_facing {
-        let saved = model.save_failure().is_none() && matches!(ctx.store.load(id), Ok(Some(_)));
-        if saved {
+        let saved = model.save_failure().is_none() && on_disk.is_some();
+        if declined {
+            note!(
+                "rewardlab: thank you; you chose not to take part, and nothing you answered was kept"
+            );
+        } else if saved {
             note!("rewardlab: thank you; your answers are saved");
+            if let Some(code) = code {
+                note!("rewardlab: your completion code is {}", printable(code));
+            }
         } else {
             note!("rewardlab: not every answer could be saved; please tell the experimenter");
         }
@@ -227,7 +243,17 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
         _ => "",
     };
     match ctx.store.load(id) {
+        Ok(Some(r)) if r.status == RecordStatus::Declined => note!(
+            "rewardlab: participant {id} declined consent; the record keeps only that, in {}{why}",
+            path.display()
+        ),
         Ok(Some(r)) => {
+            if let Some(code) = code {
+                note!(
+                    "rewardlab: participant {id}: completion code {}",
+                    printable(code)
+                );
+            }
             let done = r.phases.iter().filter(|p| p.result.is_some()).count();
             let (answered, pairs) = r.answers();
             note!(

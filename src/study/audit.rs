@@ -156,6 +156,7 @@ fn reason(error: &OpenError) -> &'static str {
     match error {
         OpenError::NotEnrolled(_) => "not-enrolled",
         OpenError::Finished(_) => "finished",
+        OpenError::Declined(_) => "declined",
         OpenError::OtherProtocol { .. } => "other-protocol",
         OpenError::OtherGroup { .. } => "other-group",
         OpenError::Resume { .. } => "cannot-resume",

@@ -11,6 +11,7 @@ use super::store::validate_id;
 use crate::math::{ACTION_LIMIT, State, in_workspace};
 
 mod consistency;
+mod steps;
 
 /// What is wrong with a record.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -89,6 +90,11 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
         0,
     );
     let expected = expected.record();
+    steps::steps(record, &protocol)?;
+    if record.status == Status::Declined {
+        consistency::sittings(record)?;
+        return Ok(protocol);
+    }
     if record.phases.len() != expected.phases.len() {
         return Err(invalid(
             "phases",

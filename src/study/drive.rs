@@ -2,8 +2,9 @@
 //! (slider to a value, Enter), through the same engine, with the simulated robot. Simulated
 //! participants and the tests use it.
 
+use super::protocol::{ItemKind, StepKind};
 use super::record::Assignment;
-use super::{Group, Input, Protocol, Record, Session, Slide, Stage};
+use super::{Edit, Group, Input, Protocol, Record, Session, Slide, Stage};
 use crate::math::Action;
 use crate::math::metrics::HORIZON;
 use crate::robot::Outcome;
@@ -67,7 +68,27 @@ pub fn run_session(
                 s.apply(done, t);
                 s.apply(Input::Confirm, t);
             }
-            Stage::Done => return s.record().clone(),
+            Stage::Done | Stage::Declined => return s.record().clone(),
+            // A simulated participant agrees, and answers every question with its first
+            // option, its lowest number or a word: the steps carry no figure of the study.
+            Stage::Step { step, item } => {
+                let spec = &s.protocol().file.steps[step];
+                let edits: Vec<Input> = match spec.items.get(item).map(|i| &i.answer) {
+                    _ if spec.kind == StepKind::Consent => vec![Input::Agree],
+                    Some(ItemKind::Number { min, .. }) => min
+                        .to_string()
+                        .chars()
+                        .map(|c| Input::Edit(Edit::Char(c)))
+                        .collect(),
+                    Some(ItemKind::Text { .. }) => vec![Input::Edit(Edit::Char('x'))],
+                    Some(_) => vec![Input::Edit(Edit::Pick(0))],
+                    None => vec![],
+                };
+                for input in edits {
+                    s.apply(input, t);
+                }
+                s.apply(Input::Confirm, t + 5);
+            }
             _ => {
                 s.apply(Input::Confirm, t);
             }

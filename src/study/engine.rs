@@ -2,7 +2,7 @@
 //! back, the end of a phase (the learner runs) and the robot's turn. It performs no I/O: each
 //! input returns the effects (save, run the robot) its caller must carry out.
 
-use super::protocol::TeachMode;
+use super::protocol::{Place, TeachMode};
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
 use super::record::{Record, Revision, SliderMove, push_bounded};
@@ -43,8 +43,25 @@ pub enum Stage {
         /// Index of the phase.
         phase: usize,
     },
-    /// Every phase done.
+    /// A step around the phases (consent, questionnaire, message, debrief), at item `item`
+    /// of a questionnaire (0 otherwise).
+    Step {
+        /// Index of the step in the protocol's `steps`.
+        step: usize,
+        /// Index of the questionnaire's item on screen.
+        item: usize,
+    },
+    /// Every phase and step done.
     Done,
+    /// The participant declined consent; the session is over and keeps nothing.
+    Declined,
+}
+
+impl Stage {
+    /// Whether the session is over: every part done, or consent declined.
+    pub fn ended(self) -> bool {
+        matches!(self, Stage::Done | Stage::Declined)
+    }
 }
 
 /// How the slider moves.
@@ -75,6 +92,12 @@ pub enum Input {
     Confirm,
     /// Backspace: back to the previous pair of the phase.
     Back,
+    /// Agree to the consent form (read to its end).
+    Agree,
+    /// Decline the consent form.
+    Decline,
+    /// Edit the questionnaire answer being written.
+    Edit(Edit),
     /// The robot finished (or stopped, or failed) the run it was asked for.
     RobotDone {
         /// Waypoints reached.
@@ -109,6 +132,10 @@ pub struct Session {
     robot: String,
     /// When the pair on screen was shown this time (its answer's response time starts here).
     showing_since: u64,
+    /// The questionnaire answer being written.
+    draft: Draft,
+    /// Why the last confirm of a question was refused.
+    problem: Option<AnswerProblem>,
 }
 
 /// Why a record cannot be resumed.
@@ -120,6 +147,11 @@ pub enum ResumeError {
     /// The session is already complete.
     #[error("this participant has already finished; a finished session is never overwritten")]
     Complete,
+    /// The participant declined consent.
+    #[error(
+        "this participant declined to take part; their record keeps nothing else and is never reopened"
+    )]
+    Declined,
 }
 
 impl Session {
@@ -179,10 +211,8 @@ impl Session {
                 vec![]
             }
             (Stage::Feedback { phase, .. }, Input::Confirm) => self.next_in_phase(phase, now_ms),
-            (Stage::Welcome, Input::Confirm) => {
-                self.stage = Stage::Instructions { phase: 0 };
-                vec![]
-            }
+            (Stage::Welcome, Input::Confirm) => self.after(Place::Welcome, now_ms),
+            (Stage::Step { step, item }, input) => self.on_step(step, item, input, now_ms),
             (Stage::Instructions { phase }, Input::Confirm) => self.next_in_phase(phase, now_ms),
             (Stage::Learnt { phase }, Input::RobotDone { reached, outcome }) => {
                 self.robot_done(phase, reached, outcome)
@@ -191,10 +221,10 @@ impl Session {
                 if self.targeted(phase) {
                     self.advise(phase)
                 } else {
-                    self.after_phase(phase)
+                    self.after_phase(phase, now_ms)
                 }
             }
-            (Stage::Advice { phase }, Input::Confirm) => self.after_phase(phase),
+            (Stage::Advice { phase }, Input::Confirm) => self.after_phase(phase, now_ms),
             _ => vec![],
         }
     }
@@ -308,6 +338,9 @@ impl Session {
 
 mod phase_end;
 mod start;
+mod steps;
+
+pub use steps::{AnswerProblem, Draft, Edit};
 
 #[cfg(test)]
 mod tests;

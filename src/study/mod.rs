@@ -21,19 +21,21 @@ pub use audit::{
 };
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
-pub use engine::{Effect, Input, ResumeError, Session, Slide, Stage};
+pub use engine::{AnswerProblem, Draft, Edit, Effect, Input, ResumeError, Session, Slide, Stage};
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
 pub use open::OpenError;
 pub use outcome::{rated_pairs, sources};
 pub use phase_id::PhaseId;
 pub use protocol::{
-    AssignmentSpec, DEFAULT_PROTOCOL, EvaluationSpec, Group, LearnFrom,
-    LoadError as ProtocolLoadError, PairSource, PairSpec, Phase, PhaseKind, PhaseSpec, Protocol,
-    ProtocolError, ProtocolFile, ShowIdeal, SliderSpec, TeachMode,
+    AssignmentSpec, At, CODE_ALPHABET, CompletionSpec, DEFAULT_PROTOCOL, EvaluationSpec, Group,
+    ItemKind, ItemSpec, LearnFrom, LoadError as ProtocolLoadError, MAX_TEXT_ANSWER, PairSource,
+    PairSpec, Phase, PhaseKind, PhaseSpec, Place, Protocol, ProtocolError, ProtocolFile, ShowIdeal,
+    SliderSpec, StepKind, StepSpec, TeachMode,
 };
 pub use record::{
-    Advice, ArrowMove, Assignment, FORMAT as RECORD_FORMAT, Learner, MAX_HISTORY, PairRecord,
-    PhaseRecord, PhaseResult, Record, Revision, RobotChange, RobotRun, Sitting, SliderMove, Status,
+    Advice, AnswerRevision, AnswerValue, ArrowMove, Assignment, Consent, FORMAT as RECORD_FORMAT,
+    ItemAnswer, Learner, MAX_HISTORY, PairRecord, PhaseRecord, PhaseResult, Record, Revision,
+    RobotChange, RobotRun, Sitting, SliderMove, Status, StepRecord, text_sha256,
 };
 pub use store::{
     AuditError, Lock, MAX_ID_LEN, PROBE_BYTES, RecordFile, Store, StoreError, TAKE_OVER_WAIT,

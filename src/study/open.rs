@@ -59,6 +59,11 @@ pub enum OpenError {
         "participant {0} has already finished; a finished session is never reopened or overwritten (use another ID for a new session)"
     )]
     Finished(String),
+    /// The participant declined consent.
+    #[error(
+        "participant {0} declined to take part; that record keeps nothing else and is never reopened (a new sitting needs another ID)"
+    )]
+    Declined(String),
     /// It began with another protocol.
     #[error(
         "participant {id} started with {}; resume without --protocol (the record holds the protocol it runs), or use another ID",
@@ -177,7 +182,10 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
                 Some(g) => (g, Assignment::Given),
                 None => store.balanced_group(&protocol, id),
             };
-            let s = Session::new(*protocol, id, group, assignment, req.robot, req.now_ms);
+            let mut s = Session::new(*protocol, id, group, assignment, req.robot, req.now_ms);
+            // A per-participant completion code comes from the system's randomness, so that
+            // nobody can work out another participant's code from their own.
+            s.draw_completion_code(&mut rand::TryRngCore::unwrap_err(rand::rngs::OsRng));
             store.save(&lock, s.record())?;
             drop(folder);
             (s, vec![])
@@ -205,8 +213,10 @@ pub fn other_protocol(theirs: &str, asked: &str) -> String {
 /// A recorded session may go on: not finished, and run with the protocol and group asked for.
 fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> {
     let id = record.participant.clone();
-    if record.status == Status::Complete {
-        return Err(OpenError::Finished(id));
+    match record.status {
+        Status::Complete => return Err(OpenError::Finished(id)),
+        Status::Declined => return Err(OpenError::Declined(id)),
+        Status::InProgress => {}
     }
     if req.protocol_given && record.protocol != req.protocol.file {
         return Err(OpenError::OtherProtocol {

@@ -157,6 +157,12 @@ pub struct ProtocolFile {
     /// (docs/learner.md, "When LSPI does not settle").
     #[serde(default)]
     pub learner: RewardLearner,
+    /// The steps around the phases: consent, questionnaires, messages, the debrief.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steps: Vec<StepSpec>,
+    /// The completion code shown at the end, if the study gives one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub completion: Option<CompletionSpec>,
 }
 
 /// A phase ready to run: its pairs built.
@@ -188,6 +194,8 @@ pub struct Protocol {
     pub phases: Vec<Phase>,
     /// The start states every learnt policy is measured from.
     pub starts: Vec<State>,
+    /// The order a participant goes through: the welcome, the phases and the steps.
+    pub sequence: Vec<Place>,
 }
 
 /// What is wrong with a protocol, and where.
@@ -238,18 +246,25 @@ impl Protocol {
 
     /// Parses and validates a protocol file's text.
     pub fn parse(text: &str) -> Result<Protocol, ProtocolError> {
-        let mut json = serde_json::Deserializer::from_str(text);
-        let file: ProtocolFile = serde_path_to_error::deserialize(&mut json).map_err(|e| {
-            let field = e.path().to_string();
-            bad(
-                if field == "." { String::new() } else { field },
-                e.into_inner().to_string(),
-            )
-        })?;
-        json.end().map_err(|e| bad("", e.to_string()))?;
-        Protocol::build(file)
+        Protocol::build(parse_file(text)?)
     }
+}
 
+/// Reads a protocol file's text as written, before its validation.
+fn parse_file(text: &str) -> Result<ProtocolFile, ProtocolError> {
+    let mut json = serde_json::Deserializer::from_str(text);
+    let file: ProtocolFile = serde_path_to_error::deserialize(&mut json).map_err(|e| {
+        let field = e.path().to_string();
+        bad(
+            if field == "." { String::new() } else { field },
+            e.into_inner().to_string(),
+        )
+    })?;
+    json.end().map_err(|e| bad("", e.to_string()))?;
+    Ok(file)
+}
+
+impl Protocol {
     /// Validates a protocol and builds its pairs.
     pub fn build(file: ProtocolFile) -> Result<Protocol, ProtocolError> {
         check_identifier("name", &file.name)?;
@@ -338,11 +353,18 @@ impl Protocol {
                 learn_from,
             });
         }
+        let ids: Vec<super::PhaseId> = file.phases.iter().map(|p| p.id.clone()).collect();
+        check_steps(&file.steps, &ids)?;
+        if let Some(c) = &file.completion {
+            check_completion(c)?;
+        }
+        let sequence = sequence(&ids, &file.steps);
         let mut rng = ChaCha8Rng::seed_from_u64(file.evaluation.seed);
         let starts = random_starts(&mut rng, file.evaluation.starts);
         Ok(Protocol {
             file,
             phases,
+            sequence,
             starts,
         })
     }
@@ -368,6 +390,7 @@ fn check_slider(s: &SliderSpec) -> Result<(), ProtocolError> {
 mod kinds;
 mod load;
 mod pairs;
+mod steps;
 
 pub use kinds::{Group, LearnFrom, PhaseKind, ShowIdeal, TeachMode};
 
@@ -375,6 +398,10 @@ pub use load::LoadError;
 
 pub use pairs::{PairSource, PairSpec};
 use pairs::{build_pairs, check_pair};
+pub use steps::{
+    At, CODE_ALPHABET, CompletionSpec, ItemKind, ItemSpec, MAX_TEXT_ANSWER, Place, StepKind,
+    StepSpec, check_completion, check_steps, sequence,
+};
 
 #[cfg(test)]
 mod tests;

@@ -79,6 +79,8 @@ pub enum Status {
     InProgress,
     /// Every phase done.
     Complete,
+    /// The participant declined consent: nothing of theirs is kept but that, and when.
+    Declined,
 }
 
 /// One slider position, as the participant moved it.
@@ -343,6 +345,16 @@ pub struct Record {
     pub evaluation_starts: Vec<[f64; 2]>,
     /// The phases.
     pub phases: Vec<PhaseRecord>,
+    /// The steps around the phases, in the protocol's order of `steps` (absent in records of
+    /// protocols without steps).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steps: Vec<StepRecord>,
+    /// When the participant declined consent (the record then holds no answer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub declined_ms: Option<u64>,
+    /// The completion code shown at the end, when the protocol gives one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub completion_code: Option<String>,
 }
 
 impl Record {
@@ -363,6 +375,10 @@ impl Record {
 pub fn program() -> String {
     format!("rewardlab {}", env!("CARGO_PKG_VERSION"))
 }
+
+mod steps;
+
+pub use steps::{AnswerRevision, AnswerValue, Consent, ItemAnswer, StepRecord, text_sha256};
 
 #[cfg(test)]
 mod tests;

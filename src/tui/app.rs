@@ -18,7 +18,7 @@ use super::update::{AppEffect, Message, Model, update};
 use crate::robot::Robot;
 use crate::robot::SimRobot;
 use crate::study::store::Lock;
-use crate::study::{Group, Protocol, Stage, Store};
+use crate::study::{Group, Protocol, Store};
 
 /// What the loop needs besides the model.
 pub struct Context {
@@ -165,7 +165,7 @@ where
                 return Ok(quit);
             }
         }
-        let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
+        let done = model.session().is_some_and(|s| s.stage().ended());
         if done && ctx.exit_when_done {
             return Ok(left(model));
         }
@@ -233,7 +233,7 @@ where
                     return Ok(left(model));
                 }
             }
-            let done = model.session().is_some_and(|s| s.stage() == Stage::Done);
+            let done = model.session().is_some_and(|s| s.stage().ended());
             let stopping = ctx.stop.load(Ordering::Relaxed) || model.save_failure().is_some();
             let busy = events.paced() && (model.drawing_run() || ctx.arm.busy());
             if stopping || busy || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
@@ -268,7 +268,7 @@ where
 /// How a session that is leaving the loop ended: finished, or quit before the end.
 fn left(model: &Model) -> Exit {
     match model.session().map(|s| s.stage()) {
-        Some(Stage::Done) => Exit::Finished,
+        Some(stage) if stage.ended() => Exit::Finished,
         _ => Exit::Quit,
     }
 }

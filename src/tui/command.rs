@@ -47,4 +47,18 @@ pub enum Command {
     Pasted,
     /// Time passed: advance an animation.
     Tick,
+    /// Scroll a document by lines (negative: up).
+    Scroll(i32),
+    /// Scroll a document by pages.
+    ScrollPage(i32),
+    /// Agree to the consent form.
+    Agree,
+    /// Decline the consent form.
+    Decline,
+    /// The option before (negative) or after (positive) in a question.
+    Move(i32),
+    /// Choose the option at this position (a digit key; 0 = the first).
+    Pick(usize),
+    /// Choose or unchoose the option under the cursor (several options).
+    Toggle,
 }

@@ -35,7 +35,8 @@ pub fn command_in(mode: Mode, key: KeyEvent) -> Option<Command> {
         .flat_map(|e| e.keys)
         .find(|(k, _)| k.code == key.code && k.modifiers == modifiers)
         .map(|&(_, command)| command);
-    if found.is_some() || mode != Mode::IdEntry {
+    let typing = matches!(mode, Mode::IdEntry | Mode::Session(OnScreen::Typing));
+    if found.is_some() || !typing {
         return found;
     }
     match key.code {

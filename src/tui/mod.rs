@@ -5,6 +5,7 @@
 mod app;
 mod bounded;
 mod command;
+mod document;
 /// The careful participant of the integration tests, for the unit tests too.
 #[cfg(test)]
 #[path = "../../tests/common/drive.rs"]
@@ -12,6 +13,7 @@ pub(crate) mod drive;
 mod keys;
 mod layout;
 mod robot_run;
+mod rows;
 mod script;
 mod terminal_caps;
 mod ui;

@@ -6,6 +6,7 @@
 mod message;
 mod mode;
 mod session_keys;
+mod step_keys;
 pub mod turn;
 
 use super::command::Command;
@@ -61,6 +62,8 @@ pub struct Model {
     notice: Option<String>,
     /// The terminal's size at the last draw (for mapping mouse clicks, and the too-small rule).
     size: (u16, u16),
+    /// How far a step's document is scrolled, in rows (0 whenever the stage changes).
+    scroll: u16,
 }
 
 impl Model {
@@ -74,7 +77,13 @@ impl Model {
             instant,
             notice: None,
             size: (80, 24),
+            scroll: 0,
         }
+    }
+
+    /// How far the step on screen is scrolled, in rows.
+    pub fn scroll(&self) -> u16 {
+        self.scroll
     }
 
     /// The current screen.
@@ -139,7 +148,11 @@ impl Model {
         let Screen::Session(session) = &mut self.screen else {
             return vec![];
         };
+        let before = session.stage();
         let effects = session.apply(input, now_ms);
+        if session.stage() != before {
+            self.scroll = 0;
+        }
         self.engine_effects(effects)
     }
 

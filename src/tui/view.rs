@@ -5,6 +5,9 @@ mod inset;
 mod panel;
 mod robot_words;
 
+pub use super::document::{body_size, rows as document_rows};
+pub use super::rows::{Piece, Role, Row, format_value};
+
 use inset::inset;
 
 use super::keys;
@@ -19,45 +22,6 @@ pub const YOU_FILL: &str = "█";
 pub const IDEAL_FILL: &str = "▒";
 /// An empty slider cell.
 pub const EMPTY: &str = "·";
-
-/// `-42`, or `-42.5` off the integers: short, so the value is always readable.
-pub fn format_value(v: f64) -> String {
-    if (v - v.round()).abs() < 1e-9 {
-        format!("{}", v.round() as i64)
-    } else {
-        format!("{v:.1}")
-    }
-}
-
-/// What a piece of text is; the theme decides how that looks (colour only helps: every role
-/// also reads in monochrome).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// Ordinary words.
-    Plain,
-    /// A heading or what to do now.
-    Strong,
-    /// The participant's answer and the robot's move (red in the paper).
-    You,
-    /// The ideal answer (blue in the paper).
-    Ideal,
-    /// The target's mark.
-    Target,
-    /// Secondary words.
-    Dim,
-}
-
-/// A run of text in one role.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Piece {
-    /// What it is.
-    pub role: Role,
-    /// The words.
-    pub text: String,
-}
-
-/// One line of the panel beside the workspace.
-pub type Row = Vec<Piece>;
 
 /// The session screen, region by region.
 #[derive(Debug, Clone, PartialEq)]
@@ -195,8 +159,12 @@ fn phase_of(stage: Stage) -> Option<usize> {
         | Stage::Feedback { phase, .. }
         | Stage::Learnt { phase }
         | Stage::Advice { phase } => Some(phase),
-        Stage::Welcome | Stage::Done => None,
+        Stage::Welcome | Stage::Done | Stage::Declined | Stage::Step { .. } => None,
     }
+}
+
+fn phases_title(s: &Session, step: usize) -> String {
+    s.protocol().file.steps[step].title.clone()
 }
 
 fn header(s: &Session) -> String {
@@ -205,6 +173,8 @@ fn header(s: &Session) -> String {
     match s.stage() {
         Stage::Welcome => " rewardlab".into(),
         Stage::Done => " rewardlab · finished".into(),
+        Stage::Declined => " rewardlab".into(),
+        Stage::Step { step, .. } => format!(" {}", phases_title(s, step)),
         Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
             let spec = &phases[phase].spec;
             format!(" {} · {} · part {} of {n}", spec.id, spec.title, phase + 1)
@@ -264,7 +234,11 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
             view.paths = robot_paths(m, s, phase);
             view.title = " the robot's run ";
         }
-        Stage::Welcome | Stage::Instructions { .. } | Stage::Done => {}
+        Stage::Welcome
+        | Stage::Instructions { .. }
+        | Stage::Done
+        | Stage::Declined
+        | Stage::Step { .. } => {}
     }
     view.inset = inset(&view);
     view

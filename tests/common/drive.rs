@@ -1,13 +1,15 @@
 //! A model driven by a careful participant, for tests: the ideal reward (rounded to
 //! the slider's steps) or the ideal move for every pair, Enter everywhere, the robot's runs
-//! completed. Answers go to the engine through the model; the robot's turn goes through
-//! `update`, as the loop's messages would.
+//! completed; on the steps around the phases, the consent read to its end and agreed to, and
+//! every question answered with its first option, its lowest number or a word. Answers go to
+//! the engine through the model; the robot's turn and the steps go through `update`, as the
+//! loop's messages would.
 
 // Every path through `rewardlab::`, so that the library's own unit tests can include this file
 // too (`src/tui/mod.rs`; the library names itself `rewardlab`).
 use rewardlab::math::Action;
 use rewardlab::robot::{Outcome, Report};
-use rewardlab::study::{Input, Session, Slide, Stage};
+use rewardlab::study::{Input, ItemKind, Session, Slide, Stage, StepKind};
 use rewardlab::tui::Command;
 use rewardlab::tui::{Message, Model, RobotTurn, update};
 
@@ -43,7 +45,30 @@ pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
                 update(m, Command::Confirm, t);
                 continue;
             }
-            Stage::Done => panic!("the session ended before the stage asked for"),
+            Stage::Step { step, item } => {
+                let spec = &s.protocol().file.steps[step];
+                let commands: Vec<Command> = match spec.items.get(item).map(|i| &i.answer) {
+                    _ if spec.kind == StepKind::Consent => {
+                        vec![Command::Scroll(i32::MAX), Command::Agree]
+                    }
+                    Some(ItemKind::Number { min, .. }) => {
+                        let mut typed: Vec<Command> =
+                            min.to_string().chars().map(Command::Type).collect();
+                        typed.push(Command::Confirm);
+                        typed
+                    }
+                    Some(ItemKind::Text { .. }) => vec![Command::Type('x'), Command::Confirm],
+                    Some(_) => vec![Command::Pick(0), Command::Confirm],
+                    None => vec![Command::Confirm],
+                };
+                for c in commands {
+                    update(m, c, t);
+                }
+                continue;
+            }
+            Stage::Done | Stage::Declined => {
+                panic!("the session ended before the stage asked for")
+            }
             _ => {}
         }
         m.input(Input::Confirm, t);

@@ -7,7 +7,7 @@ use crate::math::diagnose::{self, Rated};
 use crate::robot::Outcome;
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
-use crate::study::record::{Advice, RobotChange, RobotRun, Status};
+use crate::study::record::{Advice, RobotChange, RobotRun};
 
 impl Session {
     /// Runs the learner on the phase's data, records the result and asks for the robot.
@@ -21,15 +21,8 @@ impl Session {
     }
 
     /// The next phase's instructions, or the end.
-    pub(super) fn after_phase(&mut self, phase: usize) -> Vec<Effect> {
-        if phase + 1 < self.protocol.phases.len() {
-            self.stage = Stage::Instructions { phase: phase + 1 };
-            vec![]
-        } else {
-            self.stage = Stage::Done;
-            self.record.status = Status::Complete;
-            vec![Effect::Save]
-        }
+    pub(super) fn after_phase(&mut self, phase: usize, now_ms: u64) -> Vec<Effect> {
+        self.after(crate::study::protocol::Place::Phase(phase), now_ms)
     }
 
     /// Whether this participant gets targeted feedback after the phase.

@@ -1,11 +1,14 @@
 //! Starting a session: a new record built from the protocol, or a recorded one resumed at its
 //! next unanswered pair after checking it whole against its own protocol (`study::check`).
 
-use super::{Effect, ResumeError, Session, Stage};
+use super::{Draft, Effect, ResumeError, Session, Stage};
 use crate::math::{Action, Policy, clamp_action, ideal_gain};
-use crate::study::protocol::{Group, Protocol, SliderSpec, TeachMode};
+use crate::study::protocol::{
+    CODE_ALPHABET, Group, Place, Protocol, SliderSpec, StepSpec, TeachMode,
+};
 use crate::study::record::{
-    Assignment, FORMAT, PairRecord, PhaseRecord, Record, Sitting, Status, program,
+    Assignment, FORMAT, ItemAnswer, PairRecord, PhaseRecord, Record, Sitting, Status, StepRecord,
+    program,
 };
 
 impl Session {
@@ -77,8 +80,15 @@ impl Session {
             protocol: protocol.file.clone(),
             evaluation_starts: protocol.starts.iter().map(|&s| s.into()).collect(),
             phases,
+            steps: protocol.file.steps.iter().map(new_step).collect(),
+            declined_ms: None,
+            completion_code: protocol
+                .file
+                .completion
+                .as_ref()
+                .and_then(|c| c.code.clone()),
         };
-        Session {
+        let mut session = Session {
             protocol,
             record,
             stage: Stage::Welcome,
@@ -86,6 +96,31 @@ impl Session {
             arrow: Action::zeros(),
             showing_since: now_ms,
             robot: robot.to_string(),
+            draft: Draft::None,
+            problem: None,
+        };
+        session.begin(now_ms);
+        session
+    }
+
+    /// Draws this participant's completion code, when the protocol draws one per participant
+    /// (the caller gives the randomness: the system's for a person, a seeded one for a
+    /// simulation). A code already drawn stays.
+    pub fn draw_completion_code(&mut self, rng: &mut impl rand::Rng) {
+        let Some(n) = self
+            .protocol
+            .file
+            .completion
+            .as_ref()
+            .and_then(|c| c.random_chars)
+        else {
+            return;
+        };
+        if self.record.completion_code.is_none() {
+            let code = (0..n)
+                .map(|_| char::from(CODE_ALPHABET[rng.random_range(0..CODE_ALPHABET.len())]))
+                .collect();
+            self.record.completion_code = Some(code);
         }
     }
 
@@ -96,8 +131,10 @@ impl Session {
         robot: &str,
         now_ms: u64,
     ) -> Result<(Session, Vec<Effect>), ResumeError> {
-        if record.status == Status::Complete {
-            return Err(ResumeError::Complete);
+        match record.status {
+            Status::Complete => return Err(ResumeError::Complete),
+            Status::Declined => return Err(ResumeError::Declined),
+            Status::InProgress => {}
         }
         let protocol = crate::study::check::check(&record).map_err(ResumeError::Invalid)?;
         record.sittings.push(sitting(robot, now_ms));
@@ -110,6 +147,8 @@ impl Session {
             arrow: Action::zeros(),
             showing_since: now_ms,
             robot: robot.to_string(),
+            draft: Draft::None,
+            problem: None,
         };
         let effects = session.resume_point(now_ms);
         Ok((session, effects))
@@ -122,20 +161,39 @@ impl Session {
         }
     }
 
+    /// Whether anything after place `k` of the order has begun.
+    fn begun_after(&self, k: usize) -> bool {
+        self.protocol.sequence[k + 1..].iter().any(|&p| match p {
+            Place::Welcome => false,
+            Place::Phase(i) => self.record.phases[i].pairs.iter().any(|p| p.answered()),
+            Place::Step(j) => self.record.steps[j].begun(),
+        })
+    }
+
     fn resume_point(&mut self, now_ms: u64) -> Vec<Effect> {
-        for (i, ph) in self.record.phases.iter().enumerate() {
+        for k in 0..self.protocol.sequence.len() {
+            let i = match self.protocol.sequence[k] {
+                Place::Welcome if self.begun_after(k) => continue,
+                Place::Welcome => {
+                    self.stage = Stage::Welcome;
+                    return vec![];
+                }
+                Place::Step(j) if self.record.steps[j].done() => continue,
+                place @ Place::Step(_) => {
+                    self.enter(place, now_ms);
+                    return vec![];
+                }
+                Place::Phase(i) => i,
+            };
+            let ph = &self.record.phases[i];
             let answered = ph.pairs.iter().filter(|p| p.answered()).count();
-            if answered == 0 && i > 0 {
+            if answered == 0 {
                 self.stage = Stage::Instructions { phase: i };
                 return vec![];
             }
             if answered < ph.pairs.len() {
                 let pair = ph.pairs.iter().position(|p| !p.answered()).unwrap_or(0);
-                if answered == 0 {
-                    self.stage = Stage::Welcome;
-                } else {
-                    self.show(i, pair, now_ms);
-                }
+                self.show(i, pair, now_ms);
                 return vec![];
             }
             let robot_ran = ph.result.as_ref().is_some_and(|r| r.robot.is_some());
@@ -160,6 +218,28 @@ pub(super) fn sitting(robot: &str, now_ms: u64) -> Sitting {
         robot_settings: None,
         simulated: false,
         robot_changes: Vec::new(),
+    }
+}
+
+/// A step not begun yet, with a place for each of its items' answers.
+fn new_step(spec: &StepSpec) -> StepRecord {
+    StepRecord {
+        id: spec.id.clone(),
+        kind: spec.kind,
+        shown_ms: None,
+        done_ms: None,
+        consent: None,
+        answers: spec
+            .items
+            .iter()
+            .map(|item| ItemAnswer {
+                item: item.id.clone(),
+                value: None,
+                shown_ms: None,
+                confirmed_ms: None,
+                revisions: Vec::new(),
+            })
+            .collect(),
     }
 }
 

@@ -34,6 +34,25 @@ pub enum LoadError {
     },
 }
 
+/// The words of a step's `text_file`: a plain file name in the protocol's own folder (no path,
+/// no link), read whole as UTF-8, at most four bytes per character of the longest text.
+fn read_beside(folder: &std::path::Path, name: &str) -> Result<String, String> {
+    let plain = !name.is_empty()
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+    if !plain {
+        return Err(format!(
+            "{} is not a file name beside the protocol: use letters, digits, '-', '_' and '.' only (no folders)",
+            crate::text::quoted(name)
+        ));
+    }
+    let limit = 4 * super::steps::MAX_STEP_TEXT as u64;
+    crate::safe_file::read_text(&folder.join(name), limit)
+        .map_err(|e| format!("cannot read {}: {e}", crate::text::quoted(name)))
+}
+
 impl Protocol {
     /// Loads a built-in protocol by name, or else a protocol file.
     pub fn load(name_or_path: &str) -> Result<Protocol, LoadError> {
@@ -52,9 +71,19 @@ impl Protocol {
                     .join(", "),
             },
         )?;
-        Protocol::parse(&text).map_err(|cause| LoadError::Invalid {
+        let invalid = |cause| LoadError::Invalid {
             path: name_or_path.to_string(),
             cause,
-        })
+        };
+        let mut file = super::parse_file(&text).map_err(invalid)?;
+        let folder = path.parent().unwrap_or(std::path::Path::new("."));
+        for (j, step) in file.steps.iter_mut().enumerate() {
+            if let Some(name) = step.text_file.as_ref().filter(|_| step.text.is_empty()) {
+                step.text = read_beside(folder, name).map_err(|message| {
+                    invalid(super::bad(format!("steps[{j}].text_file"), message))
+                })?;
+            }
+        }
+        Protocol::build(file).map_err(invalid)
     }
 }

@@ -62,6 +62,25 @@ pub(super) const FEEDBACK: Mode = Mode::Session(OnScreen::Feedback);
 pub(super) const ROBOT_DRAWN: Mode = Mode::Session(OnScreen::RobotDrawn);
 pub(super) const ARM_MOVING: Mode = Mode::Session(OnScreen::ArmMoving);
 pub(super) const DONE: Mode = Mode::Session(OnScreen::Done);
+pub(super) const CONSENTING: Mode = Mode::Session(OnScreen::Consenting);
+pub(super) const DOCUMENT: Mode = Mode::Session(OnScreen::Document);
+pub(super) const CHOOSING: Mode = Mode::Session(OnScreen::Choosing);
+pub(super) const CHOOSING_SEVERAL: Mode = Mode::Session(OnScreen::ChoosingSeveral);
+pub(super) const TYPING: Mode = Mode::Session(OnScreen::Typing);
+
+const READ_THROUGH: &[Mode] = &[CONSENTING, DOCUMENT];
+const CHOICES: &[Mode] = &[CHOOSING, CHOOSING_SEVERAL];
+const DIGITS: &[(Key, Command)] = &[
+    (char('1'), Command::Pick(0)),
+    (char('2'), Command::Pick(1)),
+    (char('3'), Command::Pick(2)),
+    (char('4'), Command::Pick(3)),
+    (char('5'), Command::Pick(4)),
+    (char('6'), Command::Pick(5)),
+    (char('7'), Command::Pick(6)),
+    (char('8'), Command::Pick(7)),
+    (char('9'), Command::Pick(8)),
+];
 
 const ANSWERING: &[Mode] = &[REWARDING, DEMONSTRATING];
 const ALL_BUT_DONE: &[Mode] = &[
@@ -71,6 +90,20 @@ const ALL_BUT_DONE: &[Mode] = &[
     FEEDBACK,
     ROBOT_DRAWN,
     ARM_MOVING,
+];
+// Where `?` and `q` work: everywhere on the session's screen but its end and a typed answer
+// (where they are typed).
+const WITH_HELP_AND_QUIT: &[Mode] = &[
+    READING,
+    REWARDING,
+    DEMONSTRATING,
+    FEEDBACK,
+    ROBOT_DRAWN,
+    ARM_MOVING,
+    CONSENTING,
+    DOCUMENT,
+    CHOOSING,
+    CHOOSING_SEVERAL,
 ];
 const QUESTIONS: &[Mode] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
 
@@ -93,6 +126,102 @@ const fn entry(
 
 /// The list, in the order the help and the footer show it.
 pub const ENTRIES: &[Entry] = &[
+    entry(
+        &[
+            (plain(KeyCode::Down), Command::Scroll(1)),
+            (plain(KeyCode::Up), Command::Scroll(-1)),
+            (plain(KeyCode::PageDown), Command::ScrollPage(1)),
+            (plain(KeyCode::PageUp), Command::ScrollPage(-1)),
+            (char(' '), Command::ScrollPage(1)),
+        ],
+        "Down / Up, PageDown / PageUp, Space",
+        "read on / back",
+        Some("↓↑ PgDn/PgUp read"),
+        READ_THROUGH,
+    ),
+    entry(
+        &[(char('a'), Command::Agree)],
+        "a",
+        "I agree to take part (once read to the end)",
+        Some("a I agree"),
+        &[CONSENTING],
+    ),
+    entry(
+        &[(char('d'), Command::Decline)],
+        "d",
+        "I do not want to take part",
+        Some("d I decline"),
+        &[CONSENTING],
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "continue",
+        Some("Enter continue"),
+        &[DOCUMENT],
+    ),
+    entry(
+        &[
+            (plain(KeyCode::Up), Command::Move(-1)),
+            (plain(KeyCode::Down), Command::Move(1)),
+            (plain(KeyCode::Left), Command::Move(-1)),
+            (plain(KeyCode::Right), Command::Move(1)),
+        ],
+        "Up / Down (or Left / Right)",
+        "the option before / after",
+        Some("↑↓ choose"),
+        CHOICES,
+    ),
+    entry(
+        DIGITS,
+        "1 … 9",
+        "the option of that number",
+        Some("1-9"),
+        CHOICES,
+    ),
+    entry(
+        &[(char(' '), Command::Toggle)],
+        "Space",
+        "tick or untick the option",
+        Some("Space tick"),
+        &[CHOOSING_SEVERAL],
+    ),
+    entry(
+        &[(plain(KeyCode::Enter), Command::Confirm)],
+        "Enter",
+        "confirm this answer",
+        Some("Enter confirm"),
+        &[CHOOSING, CHOOSING_SEVERAL, TYPING],
+    ),
+    entry(
+        &[(plain(KeyCode::Backspace), Command::Back)],
+        "Backspace",
+        "back to the question before",
+        Some("Backspace back"),
+        CHOICES,
+    ),
+    // Typing an answer (characters are typed; see `command_for`).
+    entry(
+        &[(plain(KeyCode::Backspace), Command::Back)],
+        "Backspace",
+        "delete a character",
+        Some("Backspace delete"),
+        &[TYPING],
+    ),
+    entry(
+        &[(plain(KeyCode::Up), Command::Move(-1))],
+        "Up",
+        "back to the question before",
+        Some("↑ back"),
+        &[TYPING],
+    ),
+    entry(
+        &[(plain(KeyCode::Esc), Command::Quit)],
+        "Esc",
+        "quit (asks first; your answers are saved)",
+        Some("Esc quit"),
+        &[TYPING],
+    ),
     entry(
         &[
             (plain(KeyCode::Left), Command::SlideFine(-1)),
@@ -216,14 +345,14 @@ pub const ENTRIES: &[Entry] = &[
         "?",
         "this help",
         Some("? help"),
-        ALL_BUT_DONE,
+        WITH_HELP_AND_QUIT,
     ),
     entry(
         &[(char('q'), Command::Quit)],
         "q",
         "quit (asks first; your answers are saved)",
         Some("q quit"),
-        ALL_BUT_DONE,
+        WITH_HELP_AND_QUIT,
     ),
     entry(
         &[
@@ -248,6 +377,11 @@ pub const ENTRIES: &[Entry] = &[
             ROBOT_DRAWN,
             ARM_MOVING,
             DONE,
+            CONSENTING,
+            DOCUMENT,
+            CHOOSING,
+            CHOOSING_SEVERAL,
+            TYPING,
             TooSmall,
         ],
     ),

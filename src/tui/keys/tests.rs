@@ -12,7 +12,28 @@ use crate::study::{Session, Stage};
 use crate::tui::drive::walk;
 use crate::tui::update::{Message, Mode, OnScreen, Screen, update};
 
-use super::list::{ARM_MOVING, DEMONSTRATING, DONE, FEEDBACK, READING, REWARDING, ROBOT_DRAWN};
+use super::list::{
+    ARM_MOVING, CHOOSING, CHOOSING_SEVERAL, CONSENTING, DEMONSTRATING, DOCUMENT, DONE, FEEDBACK,
+    READING, REWARDING, ROBOT_DRAWN, TYPING,
+};
+
+/// The example protocol with steps around the phases (docs/examples).
+fn consented() -> Protocol {
+    Protocol::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    ))
+    .expect("the example protocol loads")
+}
+
+/// At item `item` of step `step` of the example protocol.
+fn at_step(step: &str, item: usize) -> Model {
+    let p = consented();
+    let j = p.file.steps.iter().position(|s| s.id == step).unwrap();
+    let mut m = session(p, Group::Target, true);
+    walk(&mut m, |s| s == Stage::Step { step: j, item });
+    m
+}
 
 fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
     KeyEvent::new(code, modifiers)
@@ -78,6 +99,14 @@ fn model_in(mode: Mode) -> Model {
             walk(&mut m, |s| s == Stage::Done);
             m
         }
+        CONSENTING => with(
+            session(consented(), Group::Target, true),
+            Command::Scroll(3).into(),
+        ),
+        DOCUMENT => at_step("debrief", 0),
+        CHOOSING => at_step("demographics", 1),
+        CHOOSING_SEVERAL => with(at_step("demographics", 3), Command::Move(1).into()),
+        TYPING => with(at_step("demographics", 0), Command::Type('2').into()),
         Mode::IdEntry => id_screen(),
         Mode::QuitQuestion => with(rewarding(), Command::Quit.into()),
         Mode::TakeOverQuestion => {
@@ -137,7 +166,8 @@ fn keys_not_listed_do_nothing() {
     for s in Mode::ALL {
         for code in [KeyCode::Char('x'), KeyCode::F(5), KeyCode::Tab] {
             let got = command_in(s, key(code, KeyModifiers::NONE));
-            let typed = s == Mode::IdEntry && matches!(code, KeyCode::Char(_));
+            let typing = matches!(s, Mode::IdEntry | TYPING);
+            let typed = typing && matches!(code, KeyCode::Char(_));
             assert_eq!(got.is_some(), typed, "{s:?}: {code:?}");
         }
     }

@@ -2,6 +2,7 @@
 //! here decides what to show.
 
 pub mod ascii;
+mod document;
 mod inset;
 pub mod panel;
 pub mod slider;
@@ -91,6 +92,15 @@ fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
 fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     let a = areas(frame.area());
     let v = view::session(m, s, frame.area());
+    if matches!(s.stage(), crate::study::Stage::Step { .. }) {
+        let keys = if t.ascii {
+            ascii::keys(&v.keys)
+        } else {
+            v.keys.as_str().into()
+        };
+        document::draw(frame, m, t, s, &v.header, &keys);
+        return;
+    }
     frame.render_widget(
         Line::styled(t.words(&v.header).into_owned(), t.strong()),
         a.header,

@@ -10,8 +10,18 @@ use crate::tui::view::Row;
 
 /// Draws the rows in a bordered box.
 pub fn draw(frame: &mut Frame, area: Rect, rows: &[Row], t: Theme) {
-    let lines: Vec<Line> = rows
-        .iter()
+    let lines = styled(rows, t);
+    frame.render_widget(
+        Paragraph::new(Text::from(lines))
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered()),
+        area,
+    );
+}
+
+/// The rows as lines, each piece in its role's style.
+pub fn styled(rows: &[Row], t: Theme) -> Vec<Line<'static>> {
+    rows.iter()
         .map(|row| {
             Line::from(
                 row.iter()
@@ -19,11 +29,5 @@ pub fn draw(frame: &mut Frame, area: Rect, rows: &[Row], t: Theme) {
                     .collect::<Vec<_>>(),
             )
         })
-        .collect();
-    frame.render_widget(
-        Paragraph::new(Text::from(lines))
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        area,
-    );
+        .collect()
 }

@@ -4,7 +4,7 @@
 //! written against these.
 
 use super::{Model, Overlay, RobotTurn, Screen};
-use crate::study::Stage;
+use crate::study::{ItemKind, Stage, StepKind};
 use crate::tui::layout;
 
 /// Which layer takes the keys.
@@ -43,13 +43,23 @@ pub enum OnScreen {
     RobotDrawn,
     /// The arm moving (or asked to move, before its driver has answered).
     ArmMoving,
-    /// Every part done.
+    /// Every part done (or consent declined).
     Done,
+    /// Reading the consent form, to agree or decline.
+    Consenting,
+    /// Reading a message or the debrief.
+    Document,
+    /// A question answered by choosing one (a Likert point, an option).
+    Choosing,
+    /// A question answered by choosing several options.
+    ChoosingSeveral,
+    /// A question answered by typing (a number, words).
+    Typing,
 }
 
 impl OnScreen {
     /// Every one.
-    pub const ALL: [OnScreen; 7] = [
+    pub const ALL: [OnScreen; 12] = [
         OnScreen::Reading,
         OnScreen::Rewarding,
         OnScreen::Demonstrating,
@@ -57,12 +67,17 @@ impl OnScreen {
         OnScreen::RobotDrawn,
         OnScreen::ArmMoving,
         OnScreen::Done,
+        OnScreen::Consenting,
+        OnScreen::Document,
+        OnScreen::Choosing,
+        OnScreen::ChoosingSeveral,
+        OnScreen::Typing,
     ];
 }
 
 impl Mode {
     /// Every mode.
-    pub const ALL: [Mode; 14] = [
+    pub const ALL: [Mode; 19] = [
         Mode::Session(OnScreen::Reading),
         Mode::Session(OnScreen::Rewarding),
         Mode::Session(OnScreen::Demonstrating),
@@ -70,6 +85,11 @@ impl Mode {
         Mode::Session(OnScreen::RobotDrawn),
         Mode::Session(OnScreen::ArmMoving),
         Mode::Session(OnScreen::Done),
+        Mode::Session(OnScreen::Consenting),
+        Mode::Session(OnScreen::Document),
+        Mode::Session(OnScreen::Choosing),
+        Mode::Session(OnScreen::ChoosingSeveral),
+        Mode::Session(OnScreen::Typing),
         Mode::IdEntry,
         Mode::QuitQuestion,
         Mode::TakeOverQuestion,
@@ -130,7 +150,17 @@ impl Model {
             Stage::Learnt { .. } if matches!(self.turn, RobotTurn::Drawing { .. }) => {
                 OnScreen::RobotDrawn
             }
-            Stage::Done => OnScreen::Done,
+            Stage::Done | Stage::Declined => OnScreen::Done,
+            Stage::Step { step, item } => {
+                let spec = &s.protocol().file.steps[step];
+                match (spec.kind, spec.items.get(item).map(|i| &i.answer)) {
+                    (StepKind::Consent, _) => OnScreen::Consenting,
+                    (_, Some(ItemKind::Number { .. } | ItemKind::Text { .. })) => OnScreen::Typing,
+                    (_, Some(ItemKind::Multi { .. })) => OnScreen::ChoosingSeveral,
+                    (StepKind::Questionnaire, _) => OnScreen::Choosing,
+                    _ => OnScreen::Document,
+                }
+            }
             Stage::Welcome
             | Stage::Instructions { .. }
             | Stage::Learnt { .. }

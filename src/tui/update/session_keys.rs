@@ -26,12 +26,17 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
             vec![]
         }
         Command::StopRobot => m.stop_robot(now_ms),
-        Command::Quit if stage == Stage::Done => vec![AppEffect::Quit],
+        Command::Quit if stage.ended() => vec![AppEffect::Quit],
         Command::Quit => {
             m.overlay = Some(Overlay::QuitQuestion);
             vec![]
         }
-        Command::Confirm if stage == Stage::Done => vec![AppEffect::Quit],
+        Command::Confirm if stage.ended() => {
+            vec![AppEffect::Quit]
+        }
+        command if matches!(stage, Stage::Step { .. }) => {
+            super::step_keys::step(m, command, now_ms)
+        }
         // The arm's run ends when the arm does; Enter waits for it.
         Command::Confirm if matches!(m.turn, RobotTurn::Starting(_) | RobotTurn::Moving { .. }) => {
             vec![]

@@ -39,8 +39,21 @@ pub(super) fn rows(s: &Session, shown: Shown) -> Vec<Row> {
             p.line(Role::Strong, "Thank you!");
             p.blank();
             p.para("You have finished every part. Your answers are saved.");
+            if let Some(code) = &s.record().completion_code {
+                p.line(Role::Plain, "Your completion code:");
+                p.line(Role::You, code.clone());
+                p.blank();
+            }
             p.line(Role::Strong, "Press Enter or q to leave.");
         }
+        Stage::Declined => {
+            p.line(Role::Strong, "Thank you.");
+            p.blank();
+            p.para("You chose not to take part. Nothing you answered has been kept.");
+            p.line(Role::Strong, "Press Enter or q to leave.");
+        }
+        // A step is drawn across the whole window (view::document_rows), not in the panel.
+        Stage::Step { .. } => {}
     }
     p.0
 }

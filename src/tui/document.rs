@@ -1,0 +1,162 @@
+//! What a step around the phases shows (consent, a questionnaire's question, a message, the
+//! debrief, the end screens' words): full-width rows wrapped to the window by display width, so
+//! that wide characters fit, and that the keys' part (how far the consent has been read) and the
+//! drawing see the same lines.
+
+use super::rows::{Piece, Role, Row, format_value};
+use crate::study::protocol::{ItemKind, StepKind};
+use crate::study::{AnswerProblem, Draft, Session, Stage};
+
+/// Where the document's body goes in a window of `width`×`height`: the rows between the header
+/// and the notice line, inside a border.
+pub fn body_size(width: u16, height: u16) -> (u16, u16) {
+    (width.saturating_sub(4), height.saturating_sub(5))
+}
+
+/// The rows of the step on screen, wrapped to `width` columns; empty off a step.
+pub fn rows(s: &Session, width: u16) -> Vec<Row> {
+    let Stage::Step { step, item } = s.stage() else {
+        return Vec::new();
+    };
+    let spec = &s.protocol().file.steps[step];
+    let mut out = Vec::new();
+    let width = usize::from(width.max(10));
+    let para = |out: &mut Vec<Row>, role: Role, text: &str| {
+        for line in text.split('\n') {
+            if line.trim().is_empty() {
+                out.push(Vec::new());
+                continue;
+            }
+            for w in textwrap::wrap(line, width) {
+                out.push(vec![Piece {
+                    role,
+                    text: w.into_owned(),
+                }]);
+            }
+        }
+    };
+    if spec.kind != StepKind::Questionnaire {
+        para(&mut out, Role::Plain, &spec.text);
+        return out;
+    }
+    if item == 0 && !spec.text.trim().is_empty() {
+        para(&mut out, Role::Dim, &spec.text);
+        out.push(Vec::new());
+    }
+    let question = &spec.items[item];
+    let n = spec.items.len();
+    let optional = if question.required { "" } else { " (optional)" };
+    out.push(vec![Piece {
+        role: Role::Dim,
+        text: format!("Question {} of {n}{optional}", item + 1),
+    }]);
+    para(&mut out, Role::Strong, &question.text);
+    out.push(Vec::new());
+    let mark = |on: bool, several: bool| match (on, several) {
+        (true, false) => "(•)",
+        (false, false) => "( )",
+        (true, true) => "[x]",
+        (false, true) => "[ ]",
+    };
+    let option = |out: &mut Vec<Row>, cursor: bool, chosen: bool, several: bool, words: String| {
+        let role = if chosen { Role::You } else { Role::Plain };
+        let text = format!(
+            "{} {} {words}",
+            if cursor { ">" } else { " " },
+            mark(chosen, several)
+        );
+        for (k, w) in textwrap::wrap(&text, width).into_iter().enumerate() {
+            let text = if k == 0 {
+                w.into_owned()
+            } else {
+                format!("      {w}")
+            };
+            out.push(vec![Piece { role, text }]);
+        }
+    };
+    match (&question.answer, s.draft()) {
+        (ItemKind::Likert { points, anchors }, Draft::One(sel)) => {
+            for p in 0..*points {
+                let label = match p {
+                    0 => format!("{}  {}", p + 1, anchors[0]),
+                    p if p + 1 == *points => format!("{}  {}", p + 1, anchors[1]),
+                    p => format!("{}", p + 1),
+                };
+                option(&mut out, *sel == Some(p), *sel == Some(p), false, label);
+            }
+        }
+        (ItemKind::Choice { options }, Draft::One(sel)) => {
+            for (k, o) in options.iter().enumerate() {
+                let label = format!("{}  {o}", k + 1);
+                option(&mut out, *sel == Some(k), *sel == Some(k), false, label);
+            }
+        }
+        (ItemKind::Multi { options }, Draft::Several { cursor, chosen }) => {
+            for (k, o) in options.iter().enumerate() {
+                option(
+                    &mut out,
+                    *cursor == k,
+                    chosen[k],
+                    true,
+                    format!("{}  {o}", k + 1),
+                );
+            }
+        }
+        (ItemKind::Number { min, max, unit, .. }, Draft::Typed(t)) => {
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            let range = format!(
+                "a number from {} to {}",
+                format_value(*min),
+                format_value(*max)
+            );
+            out.push(vec![Piece {
+                role: Role::You,
+                text: format!("Your answer: {t}_{unit}"),
+            }]);
+            out.push(vec![Piece {
+                role: Role::Dim,
+                text: range,
+            }]);
+        }
+        (ItemKind::Text { max_chars }, Draft::Typed(t)) => {
+            let typed = format!("Your answer: {t}_");
+            for w in textwrap::wrap(&typed, width) {
+                out.push(vec![Piece {
+                    role: Role::You,
+                    text: w.into_owned(),
+                }]);
+            }
+            out.push(vec![Piece {
+                role: Role::Dim,
+                text: format!("{} of at most {max_chars} characters", t.chars().count()),
+            }]);
+        }
+        _ => {}
+    }
+    if let Some(p) = s.problem() {
+        out.push(Vec::new());
+        out.push(vec![Piece {
+            role: Role::You,
+            text: problem_words(p),
+        }]);
+    }
+    out
+}
+
+/// What the screen says of a refused answer.
+fn problem_words(p: AnswerProblem) -> String {
+    match p {
+        AnswerProblem::Unanswered => "Please answer this question to go on.".into(),
+        AnswerProblem::NotANumber => "Please type a number (digits, with . for a decimal).".into(),
+        AnswerProblem::OutOfRange { min, max } => format!(
+            "Please give a number from {} to {}.",
+            format_value(min),
+            format_value(max)
+        ),
+        AnswerProblem::NotWhole => "Please give a whole number.".into(),
+    }
+}

@@ -1,0 +1,42 @@
+//! The words of a screen as plain values: runs of text each in a role the theme styles, and
+//! the one way numbers are written. What the screens show (`view`, `document`) is made of them
+//! and the drawing (`ui`) styles them; they depend on nothing.
+
+/// `-42`, or `-42.5` off the integers: short, so the value is always readable.
+pub fn format_value(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{}", v.round() as i64)
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// What a piece of text is; the theme decides how that looks (colour only helps: every role
+/// also reads in monochrome).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Ordinary words.
+    Plain,
+    /// A heading or what to do now.
+    Strong,
+    /// The participant's answer and the robot's move (red in the paper).
+    You,
+    /// The ideal answer (blue in the paper).
+    Ideal,
+    /// The target's mark.
+    Target,
+    /// Secondary words.
+    Dim,
+}
+
+/// A run of text in one role.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Piece {
+    /// What it is.
+    pub role: Role,
+    /// The words.
+    pub text: String,
+}
+
+/// One line of the panel beside the workspace.
+pub type Row = Vec<Piece>;

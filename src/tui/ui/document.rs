@@ -1,0 +1,47 @@
+//! Drawing a step around the phases across the whole window: its title, the document or the
+//! question scrolled as the model says, a mark when more is below, the notice and the keys.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Text};
+use ratatui::widgets::{Block, Padding, Paragraph};
+
+use super::theme::Theme;
+use crate::study::Session;
+use crate::tui::update::Model;
+use crate::tui::view;
+
+/// Draws the step on screen.
+pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, keys: &str) {
+    let area = frame.area();
+    let row = |y: u16, h: u16| Rect::new(area.x, y, area.width, h);
+    let bottom = area.y + area.height;
+    frame.render_widget(
+        Line::styled(t.words(header).into_owned(), t.strong()),
+        row(area.y, 1),
+    );
+    let (width, height) = view::body_size(area.width, area.height);
+    let rows = view::document_rows(s, width);
+    let more = rows.len() > usize::from(m.scroll()) + usize::from(height);
+    let lines = super::panel::styled(&rows, t);
+    let mut block = Block::bordered().padding(Padding::horizontal(1));
+    if more {
+        block = block.title_bottom(Line::styled(
+            t.words(" ↓ more below ").into_owned(),
+            t.strong(),
+        ));
+    }
+    frame.render_widget(
+        Paragraph::new(Text::from(lines))
+            .scroll((m.scroll(), 0))
+            .block(block),
+        row(area.y + 1, area.height.saturating_sub(3)),
+    );
+    if let Some(n) = m.notice() {
+        frame.render_widget(
+            Line::styled(t.words(n).into_owned(), t.you()),
+            row(bottom - 2, 1),
+        );
+    }
+    frame.render_widget(Line::styled(keys.to_string(), t.dim()), row(bottom - 1, 1));
+}

@@ -1,0 +1,230 @@
+//! The steps around the phases, through the real app loop from key scripts: the example
+//! protocol of docs/examples (consent, a demographics questionnaire before P1, a break after P7,
+//! questions after P9, a debrief and a per-participant completion code) run end to end; consent
+//! read to its end before it can be agreed to; declining keeps nothing; a session stopped in a
+//! step resumes there with every confirmed answer kept.
+
+mod common;
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use common::{phase_keys, play};
+use rewardlab::robot::SimRobot;
+use rewardlab::study::{AnswerValue, Group, Protocol, Stage, Status, Store, text_sha256};
+use rewardlab::tui::{Context, Exit, RunOptions};
+
+const EXAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/docs/examples/with-consent.json"
+);
+const CONSENT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
+
+fn example() -> Protocol {
+    Protocol::load(EXAMPLE).unwrap()
+}
+
+fn context(dir: &std::path::Path) -> Context {
+    let options = RunOptions {
+        group: Some(Group::Target),
+        headless: true,
+        ..RunOptions::new(example())
+    };
+    Context::new(
+        Store::open(dir).unwrap(),
+        options,
+        Box::new(SimRobot),
+        Arc::new(AtomicBool::new(false)),
+    )
+}
+
+/// Consent read to its end and agreed to.
+const AGREE: &str = "PageDown PageDown PageDown PageDown a\n";
+/// The demographics: age 25, the second gender option, robot experience 2 of 5, no device.
+const DEMOGRAPHICS: &str = "2 5 Enter 2 Enter Down Down Enter Enter\n";
+
+/// Every key of a whole session of the example protocol, for the target group.
+fn whole_session() -> String {
+    let mut keys = format!("{AGREE}Enter\n{DEMOGRAPHICS}");
+    for phase in 0..9 {
+        keys += &phase_keys((2..=6).contains(&phase), "PageDown Left");
+        if phase == 6 {
+            keys += "Enter\n"; // the break after P7
+        }
+    }
+    // Confidence 5 of 7, a strategy typed, then the debrief.
+    keys += "5 Enter g u e s s Enter\nEnter\n";
+    keys
+}
+
+#[test]
+fn the_example_protocol_runs_end_to_end_and_records_every_step() {
+    let dir = common::Temp::new();
+    let mut ctx = context(&dir);
+    let run = play(&mut ctx, Some("C1"), &whole_session(), (80, 24)).unwrap();
+    assert_eq!(run.exit, Exit::Finished, "{}", run.screen);
+    let r = run.record.unwrap();
+    assert_eq!(r.status, Status::Complete);
+    // Consent: the time, and the hash of the exact words of the file beside the protocol.
+    let words = std::fs::read_to_string(CONSENT).unwrap();
+    let consent = r.steps[0].consent.as_ref().expect("agreed");
+    assert_eq!(consent.text_sha256, text_sha256(&words));
+    assert!(consent.agreed_ms >= r.created_ms);
+    let values = |j: usize| -> Vec<Option<AnswerValue>> {
+        r.steps[j].answers.iter().map(|a| a.value.clone()).collect()
+    };
+    assert_eq!(
+        values(1),
+        [
+            Some(AnswerValue::Number(25.0)),
+            Some(AnswerValue::Choice(1)),
+            Some(AnswerValue::Likert(2)),
+            None, // optional, left out
+        ]
+    );
+    assert_eq!(
+        values(3),
+        [
+            Some(AnswerValue::Likert(5)),
+            Some(AnswerValue::Text("guess".into()))
+        ]
+    );
+    assert!(r.steps.iter().all(|s| s.done()), "every step done");
+    // Every answer's time is within the session, after it was shown.
+    for a in r.steps.iter().flat_map(|s| &s.answers) {
+        assert!(a.shown_ms.unwrap() <= a.confirmed_ms.unwrap());
+    }
+    // The code: 8 characters of the unambiguous alphabet, on the last screen.
+    let code = r.completion_code.clone().unwrap();
+    assert_eq!(code.len(), 8);
+    assert!(
+        code.chars()
+            .all(|c| c.is_ascii_alphanumeric() && !"015OILSZ2".contains(c))
+    );
+    assert!(run.screen.contains(&code), "{}", run.screen);
+    // All nine phases were run as without the steps.
+    assert_eq!(r.phases.len(), 9);
+    assert!(r.phases.iter().all(|p| p.result.is_some()));
+    // The record reads back and passes its check; the analysis counts it.
+    let cohort = rewardlab::analysis::load_cohort(&dir, &example()).unwrap();
+    assert_eq!(cohort.participants.len(), 1, "{:?}", cohort.excluded);
+}
+
+#[test]
+fn consent_must_be_read_to_its_end_before_it_can_be_agreed_to() {
+    let dir = common::Temp::new();
+    let mut ctx = context(&dir);
+    let run = play(&mut ctx, Some("C2"), "a", (80, 24)).unwrap();
+    assert!(
+        run.screen.contains("read the form to its end"),
+        "{}",
+        run.screen
+    );
+    assert!(run.screen.contains("more below"), "{}", run.screen);
+    let r = run.record.unwrap();
+    assert!(r.steps[0].consent.is_none());
+    assert_eq!(
+        run.model.session().unwrap().stage(),
+        Stage::Step { step: 0, item: 0 }
+    );
+    // Any other key does not agree either: only `a`, named on the screen.
+    assert!(run.screen.contains("a I agree"), "{}", run.screen);
+    let run = play(&mut context(&dir), Some("C3"), "Enter y Space", (80, 24)).unwrap();
+    assert!(run.record.unwrap().steps[0].consent.is_none());
+}
+
+#[test]
+fn declining_ends_the_session_politely_and_keeps_nothing_but_that() {
+    let dir = common::Temp::new();
+    let mut ctx = context(&dir);
+    let run = play(&mut ctx, Some("D1"), "Down d", (80, 24)).unwrap();
+    assert_eq!(run.exit, Exit::Finished);
+    assert!(
+        run.screen.contains("chose not to take part"),
+        "{}",
+        run.screen
+    );
+    drop(ctx);
+    let r = Store::open(&dir).unwrap().load("D1").unwrap().unwrap();
+    assert_eq!(r.status, Status::Declined);
+    assert!(r.declined_ms.is_some());
+    assert!(r.phases.is_empty() && r.steps.is_empty() && r.completion_code.is_none());
+    // Never reopened; the analysis names it declined, not unfinished.
+    let Err(again) = play(&mut context(&dir), Some("D1"), "", (80, 24)) else {
+        panic!("a declined record was reopened");
+    };
+    assert!(again.contains("declined to take part"), "{again}");
+    let cohort = rewardlab::analysis::load_cohort(&dir, &example()).unwrap();
+    let why: Vec<String> = cohort.excluded.iter().map(|(_, e)| e.to_string()).collect();
+    assert_eq!(why, ["declined consent"]);
+}
+
+#[test]
+fn a_session_stopped_in_a_step_resumes_there_with_every_confirmed_answer() {
+    let dir = common::Temp::new();
+    // Stopped on the consent form: nothing agreed, the form again.
+    let first = play(&mut context(&dir), Some("S1"), "PageDown", (80, 24)).unwrap();
+    assert_eq!(first.exit, Exit::ScriptEnded);
+    let again = play(&mut context(&dir), Some("S1"), "", (80, 24)).unwrap();
+    assert_eq!(
+        again.model.session().unwrap().stage(),
+        Stage::Step { step: 0, item: 0 }
+    );
+    // Stopped after two of the four questions: the third is shown, the two kept.
+    let keys = format!("{AGREE}Enter 3 0 Enter 1 Enter Down");
+    let first = play(&mut context(&dir), Some("S2"), &keys, (80, 24)).unwrap();
+    assert_eq!(first.exit, Exit::ScriptEnded);
+    let again = play(&mut context(&dir), Some("S2"), "", (80, 24)).unwrap();
+    assert!(again.screen.contains("Question 3 of 4"), "{}", again.screen);
+    let r = again.record.unwrap();
+    assert!(r.steps[0].consent.is_some());
+    let values: Vec<_> = r.steps[1].answers.iter().map(|a| a.value.clone()).collect();
+    assert_eq!(
+        values[..2],
+        [
+            Some(AnswerValue::Number(30.0)),
+            Some(AnswerValue::Choice(0))
+        ]
+    );
+    assert_eq!(values[2], None, "the unconfirmed choice is not an answer");
+    // Going back revises an answer, and the earlier one is kept: back to the age (a typed
+    // field, whose Backspace then deletes), 30 → 34; the choice confirmed again unchanged.
+    let keys = "Backspace Backspace Backspace 4 Enter Enter 1 Enter";
+    let last = play(&mut context(&dir), Some("S2"), keys, (80, 24)).unwrap();
+    let r = last.record.unwrap();
+    let age = &r.steps[1].answers[0];
+    assert_eq!(age.value, Some(AnswerValue::Number(34.0)));
+    let earlier: Vec<_> = age.revisions.iter().map(|v| v.value.clone()).collect();
+    assert_eq!(earlier, [Some(AnswerValue::Number(30.0))]);
+    assert!(
+        r.steps[1].answers[1].revisions.is_empty(),
+        "unchanged: no revision"
+    );
+    assert_eq!(r.steps[1].answers[2].value, Some(AnswerValue::Likert(1)));
+}
+
+#[test]
+fn questions_refuse_what_they_do_not_take_in_the_screens_words() {
+    let dir = common::Temp::new();
+    let keys = format!("{AGREE}Enter Enter");
+    let run = play(&mut context(&dir), Some("Q1"), &keys, (80, 24)).unwrap();
+    assert!(
+        run.screen.contains("Please answer this question"),
+        "{}",
+        run.screen
+    );
+    let keys = format!("{AGREE}Enter 1 2 Enter");
+    let run = play(&mut context(&dir), Some("Q2"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("from 18 to 120"), "{}", run.screen);
+    let keys = format!("{AGREE}Enter 2 5 . 5 Enter");
+    let run = play(&mut context(&dir), Some("Q3"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("whole number"), "{}", run.screen);
+    let keys = format!("{AGREE}Enter 2 5 Enter 9");
+    let run = play(&mut context(&dir), Some("Q4"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("only 4 options"), "{}", run.screen);
+    // Letters are typed into a number field only as far as they can be part of a number.
+    let keys = format!("{AGREE}Enter x 4 q 0 Enter");
+    let run = play(&mut context(&dir), Some("Q5"), &keys, (80, 24)).unwrap();
+    let r = run.record.unwrap();
+    assert_eq!(r.steps[1].answers[0].value, Some(AnswerValue::Number(40.0)));
+}
