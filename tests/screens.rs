@@ -351,3 +351,61 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
     );
     insta::assert_snapshot!("ascii_help", help);
 }
+
+/// The example protocol with steps around the phases (docs/examples).
+fn consented() -> Model {
+    let p = Protocol::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    ))
+    .unwrap();
+    let mut s = Session::new(p, "SNAP1", Group::Target, Assignment::Given, "sim", 0);
+    // A seeded draw, so that the last screen's snapshot holds still.
+    s.draw_completion_code(&mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1));
+    Model::new(Screen::Session(Box::new(s)), true)
+}
+
+#[test]
+fn the_steps_around_the_phases() {
+    let mut m = consented();
+    snap("step_consent_top", &mut m);
+    update(&mut m, Command::Scroll(i32::MAX), 1);
+    snap("step_consent_end", &mut m);
+    let at = |m: &mut Model, step: usize, item: usize| {
+        walk(m, |s| s == Stage::Step { step, item });
+    };
+    at(&mut m, 1, 0);
+    update(&mut m, Command::Type('2'), 1);
+    snap("step_question_number", &mut m);
+    update(&mut m, Command::Back, 1); // erased: the careful participant types its own
+    at(&mut m, 1, 1);
+    update(&mut m, Command::Confirm, 1);
+    snap("step_question_refused", &mut m);
+    at(&mut m, 1, 2);
+    update(&mut m, Command::Pick(2), 1);
+    snap("step_question_likert", &mut m);
+    at(&mut m, 1, 3);
+    for c in [
+        Command::Toggle,
+        Command::Move(1),
+        Command::Move(1),
+        Command::Toggle,
+    ] {
+        update(&mut m, c, 1);
+    }
+    snap("step_question_multi", &mut m);
+    at(&mut m, 2, 0);
+    snap("step_message", &mut m);
+    at(&mut m, 3, 1);
+    for c in "by feel".chars() {
+        update(&mut m, Command::Type(c), 1);
+    }
+    snap("step_question_text", &mut m);
+    at(&mut m, 4, 0);
+    snap("step_debrief", &mut m);
+    walk(&mut m, |s| s == Stage::Done);
+    snap("step_done_with_code", &mut m);
+    let mut declined = consented();
+    update(&mut declined, Command::Decline, 1);
+    snap("step_declined", &mut declined);
+}

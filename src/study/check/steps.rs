@@ -158,3 +158,6 @@ fn fits(v: &AnswerValue, item: &ItemSpec) -> Result<(), String> {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests;

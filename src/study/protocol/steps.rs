@@ -426,3 +426,6 @@ fn bounded_text(field: &str, text: &str, limit: usize, needed: bool) -> Result<(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;
