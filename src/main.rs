@@ -16,6 +16,7 @@ use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::enroll::{EnrollArgs, enroll};
 use cli::eval::eval;
+use cli::protocol::{ProtocolCommand, protocol};
 use cli::robot::{RobotCommand, robot_check};
 use cli::run::{RunArgs, run};
 use cli::simulate::{PowerArgs, SimulateArgs, power, simulate};
@@ -66,6 +67,9 @@ enum Command {
     Enroll(EnrollArgs),
     /// Measure the speed figures of docs/measured-figures.md (medians; build with --release).
     Bench,
+    /// Protocols: print a built-in one to start from, or check a file and list its order.
+    #[command(subcommand)]
+    Protocol(ProtocolCommand),
     /// The uArm Swift Pro: list serial ports, or check an arm before a session.
     #[command(subcommand)]
     Robot(RobotCommand),
@@ -93,6 +97,7 @@ fn main() -> ExitCode {
                 | Command::Calibrate(_)
                 | Command::Bench
                 | Command::Robot(_)
+                | Command::Protocol(_)
         )
     );
     if prints_results && let Err(e) = cli::check_stdout() {
@@ -109,6 +114,7 @@ fn main() -> ExitCode {
         Some(Command::Calibrate(args)) => calibrate(&args),
         Some(Command::Enroll(args)) => enroll(&args),
         Some(Command::Run(args)) => run(args),
+        Some(Command::Protocol(command)) => protocol(&command),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::list_ports(&mut io::stdout().lock())
                 .map(|_| Status::Done)

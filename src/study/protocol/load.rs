@@ -54,6 +54,17 @@ fn read_beside(folder: &std::path::Path, name: &str) -> Result<String, String> {
 }
 
 impl Protocol {
+    /// The built-in protocols' names.
+    pub const BUILT_IN_NAMES: [&str; 3] = [BUILT_IN[0].0, BUILT_IN[1].0, BUILT_IN[2].0];
+
+    /// A built-in protocol's file, as it is compiled in.
+    pub fn built_in_text(name: &str) -> Option<&'static str> {
+        BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| *text)
+    }
+
     /// Loads a built-in protocol by name, or else a protocol file.
     pub fn load(name_or_path: &str) -> Result<Protocol, LoadError> {
         if let Some((name, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
