@@ -228,3 +228,30 @@ fn questions_refuse_what_they_do_not_take_in_the_screens_words() {
     let r = run.record.unwrap();
     assert_eq!(r.steps[1].answers[0].value, Some(AnswerValue::Number(40.0)));
 }
+
+#[test]
+fn the_readmes_steps_are_a_valid_part_of_a_protocol() {
+    // The README's example, put into the default protocol, loads from a folder that holds its
+    // consent file; so the README cannot drift from what the program takes.
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme
+        .find("```json\n\"steps\"")
+        .expect("the README shows steps")
+        + 8;
+    let end = start + readme[start..].find("```").unwrap();
+    let snippet = &readme[start..end];
+    let mut file: serde_json::Value =
+        serde_json::from_str(rewardlab::study::DEFAULT_PROTOCOL).unwrap();
+    let extra: serde_json::Value = serde_json::from_str(&format!("{{{snippet}}}")).unwrap();
+    for (k, v) in extra.as_object().unwrap() {
+        file[k] = v.clone();
+    }
+    let dir = common::Temp::new();
+    std::fs::copy(CONSENT, dir.join("consent.txt")).unwrap();
+    let path = dir.join("p.json");
+    std::fs::write(&path, file.to_string()).unwrap();
+    let p = Protocol::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(p.file.steps.len(), 3);
+    assert_eq!(p.file.completion.unwrap().random_chars, Some(8));
+}

@@ -1,6 +1,6 @@
 //! `rewardlab protocol show|check`: a built-in protocol printed as a file to start a study's own
 //! from, and a protocol file checked, with its order laid out as a participant goes through it
-//! (docs/study-design.md, "Steps around the phases").
+//! (docs/steps.md).
 
 use clap::Subcommand;
 

@@ -1,8 +1,7 @@
 //! The steps of a study around its rating phases, as protocol data: consent, questionnaires,
 //! messages (instructions or a break) and the debrief, each placed before or after a phase or
 //! at the start or end, and the completion code a panel asks for. A protocol without `steps`
-//! runs its phases alone, as protocols always did (docs/study-design.md, "Steps around the
-//! phases").
+//! runs its phases alone, as protocols always did (docs/steps.md).
 
 use serde::{Deserialize, Serialize};
 
