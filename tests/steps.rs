@@ -255,3 +255,89 @@ fn the_readmes_steps_are_a_valid_part_of_a_protocol() {
     assert_eq!(p.file.steps.len(), 3);
     assert_eq!(p.file.completion.unwrap().random_chars, Some(8));
 }
+
+/// Consent, the welcome, then the age answered 25 and 30 in turn for ever: every Enter is a
+/// save, so a kill lands in the middle of one as often as not.
+fn saving_forever() -> String {
+    let mut keys = format!("{AGREE}Enter 2 5 Enter\n");
+    let change =
+        "Backspace Backspace Backspace 3 0 Enter Backspace Backspace Backspace 2 5 Enter\n";
+    keys += &change.repeat(7_000);
+    keys
+}
+
+#[test]
+fn a_kill_in_a_questionnaire_leaves_every_confirmed_answer_and_resumes_there() {
+    use std::process::{Command, Stdio};
+    let dir = common::Temp::new();
+    let keys = dir.join("keys.txt");
+    std::fs::write(&keys, saving_forever()).unwrap();
+    let sessions = dir.join("sessions");
+    let run = |keys: &std::path::Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rewardlab"));
+        c.args([
+            "run",
+            "--participant",
+            "K1",
+            "--group",
+            "target",
+            "--protocol",
+            EXAMPLE,
+        ])
+        .args([
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--headless",
+            "--keys",
+        ])
+        .arg(keys)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+        c
+    };
+    let read = || -> Option<rewardlab::study::Record> {
+        let bytes = std::fs::read(sessions.join("K1.json")).ok()?;
+        serde_json::from_slice(&bytes).ok()
+    };
+    for (round, after_ms) in [0u64, 9, 60].into_iter().enumerate() {
+        let mut child = common::Reaped(Some(run(&keys).spawn().unwrap()));
+        // This sitting has begun (its record saved with it) and the age is on disk.
+        common::wait_for("the age answered in this sitting", || {
+            read().is_some_and(|r| {
+                r.sittings.len() > round && r.steps.get(1).is_some_and(|s| s.answers[0].answered())
+            })
+        });
+        std::thread::sleep(std::time::Duration::from_millis(after_ms));
+        child.child().kill().unwrap(); // SIGKILL
+        child.child().wait().unwrap();
+        let r = read().unwrap_or_else(|| panic!("round {round}: a torn record"));
+        assert!(
+            r.steps[0].consent.is_some(),
+            "round {round}: the consent is kept"
+        );
+        let age = r.steps[1].answers[0].value.clone();
+        assert!(
+            matches!(age, Some(AnswerValue::Number(n)) if n == 25.0 || n == 30.0),
+            "round {round}: {age:?}"
+        );
+    }
+    // Resumed: at the questionnaire, every confirmed answer kept, and it goes on from there.
+    let more = dir.join("more.txt");
+    std::fs::write(&more, "Backspace Backspace Backspace 4 1 Enter 3 Enter").unwrap();
+    let out = run(&more).stderr(Stdio::piped()).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = read().unwrap();
+    assert!(r.steps[0].consent.is_some());
+    assert!(r.sittings.len() >= 4, "every sitting recorded");
+    let demographics = &r.steps[1].answers;
+    assert!(demographics[0].answered() && !demographics[0].revisions.is_empty());
+    assert!(
+        demographics.iter().skip(1).any(|a| a.answered()),
+        "it went on after the resume"
+    );
+}

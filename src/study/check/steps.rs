@@ -78,6 +78,9 @@ pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordEr
             if a.value.is_some() && !a.answered() {
                 return Err(invalid(at, "an answer that was never confirmed"));
             }
+            if a.revisions.len() > crate::study::record::MAX_HISTORY {
+                return Err(invalid(at, "more earlier answers than a record keeps"));
+            }
             if a.answered() && a.value.is_none() && item.required {
                 return Err(invalid(at, "a required question left unanswered"));
             }

@@ -238,6 +238,7 @@ fn new_step(spec: &StepSpec) -> StepRecord {
                 shown_ms: None,
                 confirmed_ms: None,
                 revisions: Vec::new(),
+                revisions_dropped: 0,
             })
             .collect(),
     }

@@ -4,7 +4,9 @@
 
 use super::{Effect, Session, Stage};
 use crate::study::protocol::{ItemKind, ItemSpec, Place, StepKind};
-use crate::study::record::{AnswerRevision, AnswerValue, Consent, Status, text_sha256};
+use crate::study::record::{
+    AnswerRevision, AnswerValue, Consent, Status, push_bounded, text_sha256,
+};
 
 /// A questionnaire answer being written, before it is confirmed: what the screen shows.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,10 +196,15 @@ impl Session {
         // An answer confirmed again unchanged stands as it was: no revision, the same times.
         if !answer.answered() || answer.value != value {
             if let Some(confirmed_ms) = answer.confirmed_ms {
-                answer.revisions.push(AnswerRevision {
+                let earlier = AnswerRevision {
                     value: answer.value.take(),
                     confirmed_ms,
-                });
+                };
+                push_bounded(
+                    &mut answer.revisions,
+                    &mut answer.revisions_dropped,
+                    earlier,
+                );
             }
             answer.value = value;
             answer.confirmed_ms = Some(now_ms);

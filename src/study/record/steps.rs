@@ -46,9 +46,17 @@ pub struct ItemAnswer {
     pub shown_ms: Option<u64>,
     /// When the answer was confirmed (absent until then).
     pub confirmed_ms: Option<u64>,
-    /// Earlier confirmed answers, replaced after going back.
+    /// Earlier confirmed answers, replaced after going back (bounded like a pair's slider
+    /// history: see `push_bounded`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub revisions: Vec<AnswerRevision>,
+    /// Earlier answers dropped from the middle of `revisions` to keep it bounded.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub revisions_dropped: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl ItemAnswer {
