@@ -157,6 +157,14 @@ fn declining_ends_the_session_politely_and_keeps_nothing_but_that() {
     let cohort = rewardlab::analysis::load_cohort(&dir, &example()).unwrap();
     let why: Vec<String> = cohort.excluded.iter().map(|(_, e)| e.to_string()).collect();
     assert_eq!(why, ["declined consent"]);
+    let lines = rewardlab::analysis::table(&cohort);
+    let text = rewardlab::analysis::table_screen(&cohort, &lines, 80);
+    assert!(
+        text.starts_with(
+            "0 participants (0 target, 0 control); 1 declined consent; 0 records left out"
+        ),
+        "{text}"
+    );
 }
 
 #[test]

@@ -53,20 +53,24 @@ impl Widget for BoxRow<'_> {
 pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
     let table = fitted(lines, width);
     let mut text = String::new();
+    let count = |g: Group| cohort.participants.iter().filter(|p| p.group == g).count();
+    // Those who declined consent never took part: counted apart from the records left out.
+    let declined_n = cohort
+        .excluded
+        .iter()
+        .filter(|(_, e)| *e == super::cohort::Exclusion::Declined)
+        .count();
+    let declined = if declined_n > 0 {
+        format!("{declined_n} declined consent; ")
+    } else {
+        String::new()
+    };
     text += &format!(
-        "{} participants ({} target, {} control); {} records left out\n\n",
+        "{} participants ({} target, {} control); {declined}{} records left out\n\n",
         cohort.participants.len(),
-        cohort
-            .participants
-            .iter()
-            .filter(|p| p.group == Group::Target)
-            .count(),
-        cohort
-            .participants
-            .iter()
-            .filter(|p| p.group == Group::Control)
-            .count(),
-        cohort.excluded.len()
+        count(Group::Target),
+        count(Group::Control),
+        cohort.excluded.len() - declined_n
     );
     text += &table;
     let plots = cohort.comparisons.len() * 2;
