@@ -349,3 +349,57 @@ fn a_kill_in_a_questionnaire_leaves_every_confirmed_answer_and_resumes_there() {
         "it went on after the resume"
     );
 }
+
+#[test]
+fn a_question_longer_than_the_window_keeps_its_cursor_and_its_refusal_in_view() {
+    use ratatui::{Terminal, backend::TestBackend};
+    use rewardlab::study::{Assignment, Session};
+    use rewardlab::tui::{Command, Model, Screen, Theme, draw, update};
+    // Twenty options of two lines each: forty rows, at 80×24 a body of nineteen.
+    let options: Vec<String> = (1..=20)
+        .map(|k| {
+            format!(
+                "option {k}: {}",
+                "a long description of this option ".repeat(2)
+            )
+        })
+        .collect();
+    let mut file: serde_json::Value =
+        serde_json::from_str(rewardlab::study::DEFAULT_PROTOCOL).unwrap();
+    file["steps"] = serde_json::json!([{
+        "id": "q", "kind": "questionnaire", "title": "Many", "at": "start",
+        "items": [{"id": "pick", "type": "choice", "text": "Which one?", "options": options}]
+    }]);
+    let p = Protocol::parse(&file.to_string()).unwrap();
+    let s = Session::new(p, "L1", Group::Control, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    let screen = |m: &Model| {
+        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
+        draw(
+            &mut t,
+            m,
+            Theme {
+                color: false,
+                ascii: false,
+            },
+        )
+        .unwrap();
+        common::text(t.backend().buffer())
+    };
+    let first = screen(&m);
+    assert!(
+        first.contains("Which one?") && first.contains("more below"),
+        "{first}"
+    );
+    // Up from none chosen comes round to the last option: it is shown.
+    update(&mut m, Command::Move(-1), 1);
+    let last = screen(&m);
+    assert!(last.contains("> (•) 20  option 20"), "{last}");
+    // A refusal is never out of sight, below the last of the options.
+    let p = Protocol::parse(&file.to_string()).unwrap();
+    let s = Session::new(p, "L2", Group::Control, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    update(&mut m, Command::Confirm, 1);
+    let refused = screen(&m);
+    assert!(refused.contains("Please answer this question"), "{refused}");
+}

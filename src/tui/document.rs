@@ -15,8 +15,19 @@ pub fn body_size(width: u16, height: u16) -> (u16, u16) {
 
 /// The rows of the step on screen, wrapped to `width` columns; empty off a step.
 pub fn rows(s: &Session, width: u16) -> Vec<Row> {
+    page(s, width).0
+}
+
+/// The row a question's page must keep in view: the refusal, if there is one, else the option
+/// under the cursor or the typed answer. (A question longer than the window is scrolled to it;
+/// a document is scrolled by the participant.)
+pub fn focus(s: &Session, width: u16) -> Option<usize> {
+    page(s, width).1
+}
+
+fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
     let Stage::Step { step, item } = s.stage() else {
-        return Vec::new();
+        return (Vec::new(), None);
     };
     let spec = &s.protocol().file.steps[step];
     let mut out = Vec::new();
@@ -37,8 +48,9 @@ pub fn rows(s: &Session, width: u16) -> Vec<Row> {
     };
     if spec.kind != StepKind::Questionnaire {
         para(&mut out, Role::Plain, &spec.text);
-        return out;
+        return (out, None);
     }
+    let mut focus = None;
     if item == 0 && !spec.text.trim().is_empty() {
         para(&mut out, Role::Dim, &spec.text);
         out.push(Vec::new());
@@ -58,22 +70,26 @@ pub fn rows(s: &Session, width: u16) -> Vec<Row> {
         (true, true) => "[x]",
         (false, true) => "[ ]",
     };
-    let option = |out: &mut Vec<Row>, cursor: bool, chosen: bool, several: bool, words: String| {
-        let role = if chosen { Role::You } else { Role::Plain };
-        let text = format!(
-            "{} {} {words}",
-            if cursor { ">" } else { " " },
-            mark(chosen, several)
-        );
-        for (k, w) in textwrap::wrap(&text, width).into_iter().enumerate() {
-            let text = if k == 0 {
-                w.into_owned()
-            } else {
-                format!("      {w}")
-            };
-            out.push(vec![Piece { role, text }]);
-        }
-    };
+    let mut option =
+        |out: &mut Vec<Row>, cursor: bool, chosen: bool, several: bool, words: String| {
+            if cursor {
+                focus = Some(out.len());
+            }
+            let role = if chosen { Role::You } else { Role::Plain };
+            let text = format!(
+                "{} {} {words}",
+                if cursor { ">" } else { " " },
+                mark(chosen, several)
+            );
+            for (k, w) in textwrap::wrap(&text, width).into_iter().enumerate() {
+                let text = if k == 0 {
+                    w.into_owned()
+                } else {
+                    format!("      {w}")
+                };
+                out.push(vec![Piece { role, text }]);
+            }
+        };
     match (&question.answer, s.draft()) {
         (ItemKind::Likert { points, anchors }, Draft::One(sel)) => {
             for p in 0..*points {
@@ -113,6 +129,7 @@ pub fn rows(s: &Session, width: u16) -> Vec<Row> {
                 format_value(*min),
                 format_value(*max)
             );
+            focus = Some(out.len());
             out.push(vec![Piece {
                 role: Role::You,
                 text: format!("Your answer: {t}_{unit}"),
@@ -124,7 +141,10 @@ pub fn rows(s: &Session, width: u16) -> Vec<Row> {
         }
         (ItemKind::Text { max_chars }, Draft::Typed(t)) => {
             let typed = format!("Your answer: {t}_");
-            for w in textwrap::wrap(&typed, width) {
+            let wrapped = textwrap::wrap(&typed, width);
+            // The end of the typed words, where the next character goes.
+            focus = Some(out.len() + wrapped.len() - 1);
+            for w in wrapped {
                 out.push(vec![Piece {
                     role: Role::You,
                     text: w.into_owned(),
@@ -139,12 +159,13 @@ pub fn rows(s: &Session, width: u16) -> Vec<Row> {
     }
     if let Some(p) = s.problem() {
         out.push(Vec::new());
+        focus = Some(out.len());
         out.push(vec![Piece {
             role: Role::You,
             text: problem_words(p),
         }]);
     }
-    out
+    (out, focus)
 }
 
 /// What the screen says of a refused answer.

@@ -22,7 +22,13 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
     );
     let (width, height) = view::body_size(area.width, area.height);
     let rows = view::document_rows(s, width);
-    let more = rows.len() > usize::from(m.scroll()) + usize::from(height);
+    // A question is kept scrolled to its focus; a document where the participant scrolled it.
+    let scroll = match view::document_focus(s, width) {
+        Some(f) => u16::try_from(f.saturating_sub(usize::from(height).saturating_sub(1)))
+            .unwrap_or(u16::MAX),
+        None => m.scroll(),
+    };
+    let more = rows.len() > usize::from(scroll) + usize::from(height);
     let lines = super::panel::styled(&rows, t);
     let mut block = Block::bordered().padding(Padding::horizontal(1));
     if more {
@@ -33,7 +39,7 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
     }
     frame.render_widget(
         Paragraph::new(Text::from(lines))
-            .scroll((m.scroll(), 0))
+            .scroll((scroll, 0))
             .block(block),
         row(area.y + 1, area.height.saturating_sub(3)),
     );
