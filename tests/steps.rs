@@ -403,3 +403,65 @@ fn a_question_longer_than_the_window_keeps_its_cursor_and_its_refusal_in_view() 
     let refused = screen(&m);
     assert!(refused.contains("Please answer this question"), "{refused}");
 }
+
+#[test]
+fn words_in_wide_characters_are_wrapped_by_their_width_and_read_to_their_end() {
+    use ratatui::{Terminal, backend::TestBackend};
+    use rewardlab::study::{Assignment, Session};
+    use rewardlab::tui::{Command, Model, Screen, Theme, draw, update};
+    use unicode_width::UnicodeWidthStr;
+    // Japanese, two columns a character, with no spaces to break at: 600 characters, 1,200
+    // columns, about sixteen rows of 76.
+    let words = "研究への参加は任意です。".repeat(50);
+    let mut file: serde_json::Value =
+        serde_json::from_str(rewardlab::study::DEFAULT_PROTOCOL).unwrap();
+    file["steps"] = serde_json::json!([
+        {"id": "c", "kind": "consent", "title": "同意書", "text": words.repeat(2), "at": "start"}
+    ]);
+    let p = Protocol::parse(&file.to_string()).unwrap();
+    let s = Session::new(p, "W1", Group::Control, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    let frame = |m: &Model| {
+        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
+        let theme = Theme {
+            color: false,
+            ascii: false,
+        };
+        draw(&mut t, m, theme).unwrap();
+        t.backend().buffer().clone()
+    };
+    let screen = |m: &Model| common::text(&frame(m));
+    let first = screen(&m);
+    // Every body row fills its 76 columns and no more, so the border stands where it should and
+    // no character is cut in half by it; each row holds 38 whole characters.
+    let buf = frame(&m);
+    for y in 2..21 {
+        assert_eq!(buf[(79, y)].symbol(), "│", "row {y}: {first}");
+        // (A wide character's second cell holds a blank.)
+        let row: String = (2..78).map(|x| buf[(x, y)].symbol().to_string()).collect();
+        let row = row.replace(' ', "");
+        assert_eq!(
+            (row.chars().count(), row.width()),
+            (38, 76),
+            "row {y}: {row}"
+        );
+    }
+    let body: String = first
+        .lines()
+        .skip(2)
+        .take(19)
+        .collect::<String>()
+        .replace(' ', "");
+    let phrase = "研究への参加は任意です。";
+    assert!(body.contains(&phrase.repeat(3)), "{first}");
+    assert!(first.contains("more below"), "{first}");
+    // Not yet read to the end: not agreed. Read to the end: agreed.
+    update(&mut m, Command::Agree, 1);
+    assert!(m.session().unwrap().record().steps[0].consent.is_none());
+    for _ in 0..10 {
+        update(&mut m, Command::ScrollPage(1), 1);
+    }
+    assert!(!screen(&m).contains("more below"));
+    update(&mut m, Command::Agree, 1);
+    assert!(m.session().unwrap().record().steps[0].consent.is_some());
+}
