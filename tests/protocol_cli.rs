@@ -88,3 +88,76 @@ fn check_lists_the_order_and_names_the_field_of_an_error() {
         "{err}"
     );
 }
+
+#[test]
+fn strings_is_the_table_to_translate_and_check_names_what_is_left_in_english() {
+    let out = rewardlab(&["protocol", "strings"]);
+    assert!(out.status.success());
+    let table: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(table["verdict.high"], "You were {amount} too high.");
+    assert_eq!(table["keys.quit_yes.short"], "y = quit");
+    // A protocol translating two words, from a file beside it: the others are named.
+    let dir = tempfile::tempdir().unwrap();
+    let mut p: serde_json::Value = serde_json::from_str(
+        &String::from_utf8(rewardlab(&["protocol", "show", "rewards"]).stdout).unwrap(),
+    )
+    .unwrap();
+    p["text_file"] = "de.json".into();
+    std::fs::write(dir.path().join("p.json"), p.to_string()).unwrap();
+    let de = r#"{"verdict.high": "Sie lagen {amount} zu hoch.", "done.thanks": "Danke!"}"#;
+    std::fs::write(dir.path().join("de.json"), de).unwrap();
+    let out = rewardlab(&[
+        "protocol",
+        "check",
+        dir.path().join("p.json").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    let n = table.len() - 2;
+    assert!(
+        last.starts_with(&format!(
+            "{n} of the program's {} words left in English: ",
+            table.len()
+        )),
+        "{last}"
+    );
+    assert!(
+        last.contains("verdict.low") && !last.contains("verdict.high,"),
+        "{last}"
+    );
+    // A word the program does not have, or one that drops its mark, is refused by name.
+    std::fs::write(dir.path().join("de.json"), r#"{"verdict.high": "zu hoch"}"#).unwrap();
+    let out = rewardlab(&[
+        "protocol",
+        "check",
+        dir.path().join("p.json").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("text.verdict.high") && err.contains("{amount}"),
+        "{err}"
+    );
+    // And `run` refuses it before any screen.
+    std::fs::write(dir.path().join("keys.txt"), "Enter").unwrap();
+    let out = rewardlab(&[
+        "run",
+        "--protocol",
+        dir.path().join("p.json").to_str().unwrap(),
+        "--participant",
+        "X1",
+        "--headless",
+        "--keys",
+        dir.path().join("keys.txt").to_str().unwrap(),
+        "--sessions",
+        dir.path().join("s").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("text.verdict.high"));
+}

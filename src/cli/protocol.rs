@@ -4,10 +4,12 @@
 
 use clap::Subcommand;
 
+use anyhow::Context as _;
 use rewardlab::printable;
 use rewardlab::study::{
     ItemKind, PhaseKind, Place, Protocol, ShowIdeal, StepKind, TeachMode, text_sha256,
 };
+use rewardlab::tui::{Words, strings_json, untranslated};
 
 use super::Status;
 
@@ -20,11 +22,15 @@ pub(crate) enum ProtocolCommand {
         name: String,
     },
     /// Check a protocol file and list what a participant goes through, in order: each step and
-    /// phase with its kind, title, pairs, and who is shown what.
+    /// phase with its kind, title, pairs, and who is shown what; and, for a translated protocol,
+    /// the program's words it leaves in English.
     Check {
         /// The protocol file (or a built-in name).
         file: String,
     },
+    /// Print the program's own words, by key, as a JSON object to translate: a protocol's
+    /// `text` (or the file its `text_file` names).
+    Strings,
 }
 
 pub(crate) fn protocol(command: &ProtocolCommand) -> anyhow::Result<Status> {
@@ -42,8 +48,23 @@ pub(crate) fn protocol(command: &ProtocolCommand) -> anyhow::Result<Status> {
         }
         ProtocolCommand::Check { file } => {
             let p = Protocol::load(file)?;
+            Words::new(&p.file.text).with_context(|| format!("protocol file {file}"))?;
             out!("{}", printable(&outline(&p)));
+            if !p.file.text.is_empty() {
+                let left = untranslated(&p.file.text);
+                if left.is_empty() {
+                    outln!("every word of the program is translated");
+                } else {
+                    outln!(
+                        "{} of the program's {} words left in English: {}",
+                        left.len(),
+                        rewardlab::tui::ENGLISH.len(),
+                        left.join(", ")
+                    );
+                }
+            }
         }
+        ProtocolCommand::Strings => out!("{}", strings_json()),
     }
     Ok(Status::Done)
 }

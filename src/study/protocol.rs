@@ -163,6 +163,14 @@ pub struct ProtocolFile {
     /// The completion code shown at the end, if the study gives one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub completion: Option<CompletionSpec>,
+    /// The program's own words in the protocol's language, by key, replacing the English whole
+    /// or in part (`rewardlab protocol strings` lists the keys; the terminal checks them).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub text: BTreeMap<String, String>,
+    /// A JSON file beside the protocol holding its `text` table, read when the protocol is
+    /// loaded (the table is then kept in `text`, so that a record holds the words shown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub text_file: Option<String>,
 }
 
 /// A phase ready to run: its pairs built.
@@ -355,6 +363,15 @@ impl Protocol {
         }
         let ids: Vec<super::PhaseId> = file.phases.iter().map(|p| p.id.clone()).collect();
         check_steps(&file.steps, &ids)?;
+        if let Some(name) = file.text_file.as_ref().filter(|_| file.text.is_empty()) {
+            return Err(bad(
+                "text_file",
+                format!(
+                    "{} was not read: a protocol with `text_file` is loaded from its file (`--protocol PATH`), whose folder holds it",
+                    crate::text::quoted(name)
+                ),
+            ));
+        }
         if let Some(c) = &file.completion {
             check_completion(c)?;
         }

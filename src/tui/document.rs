@@ -4,6 +4,7 @@
 //! drawing see the same lines.
 
 use super::rows::{Piece, Role, Row, format_value};
+use super::words::Words;
 use crate::study::protocol::{ItemKind, StepKind};
 use crate::study::{AnswerProblem, Draft, Session, Stage};
 
@@ -14,18 +15,18 @@ pub fn body_size(width: u16, height: u16) -> (u16, u16) {
 }
 
 /// The rows of the step on screen, wrapped to `width` columns; empty off a step.
-pub fn rows(s: &Session, width: u16) -> Vec<Row> {
-    page(s, width).0
+pub fn rows(s: &Session, width: u16, w: &Words) -> Vec<Row> {
+    page(s, width, w).0
 }
 
 /// The row a question's page must keep in view: the refusal, if there is one, else the option
 /// under the cursor or the typed answer. (A question longer than the window is scrolled to it;
 /// a document is scrolled by the participant.)
-pub fn focus(s: &Session, width: u16) -> Option<usize> {
-    page(s, width).1
+pub fn focus(s: &Session, width: u16, w: &Words) -> Option<usize> {
+    page(s, width, w).1
 }
 
-fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
+fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
     let Stage::Step { step, item } = s.stage() else {
         return (Vec::new(), None);
     };
@@ -57,10 +58,15 @@ fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
     }
     let question = &spec.items[item];
     let n = spec.items.len();
-    let optional = if question.required { "" } else { " (optional)" };
+    let key = if question.required {
+        "question.number"
+    } else {
+        "question.number_optional"
+    };
+    let (number, count) = ((item + 1).to_string(), n.to_string());
     out.push(vec![Piece {
         role: Role::Dim,
-        text: format!("Question {} of {n}{optional}", item + 1),
+        text: w.fill(key, &[("number", &number), ("count", &count)]),
     }]);
     para(&mut out, Role::Strong, &question.text);
     out.push(Vec::new());
@@ -124,15 +130,12 @@ fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
             } else {
                 format!(" {unit}")
             };
-            let range = format!(
-                "a number from {} to {}",
-                format_value(*min),
-                format_value(*max)
-            );
+            let (min, max) = (format_value(*min), format_value(*max));
+            let range = w.fill("question.range", &[("min", &min), ("max", &max)]);
             focus = Some(out.len());
             out.push(vec![Piece {
                 role: Role::You,
-                text: format!("Your answer: {t}_{unit}"),
+                text: w.fill("question.answer", &[("typed", t), ("unit", &unit)]),
             }]);
             out.push(vec![Piece {
                 role: Role::Dim,
@@ -140,7 +143,7 @@ fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
             }]);
         }
         (ItemKind::Text { max_chars }, Draft::Typed(t)) => {
-            let typed = format!("Your answer: {t}_");
+            let typed = w.fill("question.answer", &[("typed", t), ("unit", "")]);
             let wrapped = textwrap::wrap(&typed, width);
             // The end of the typed words, where the next character goes.
             focus = Some(out.len() + wrapped.len() - 1);
@@ -152,7 +155,13 @@ fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
             }
             out.push(vec![Piece {
                 role: Role::Dim,
-                text: format!("{} of at most {max_chars} characters", t.chars().count()),
+                text: w.fill(
+                    "question.length",
+                    &[
+                        ("count", &t.chars().count().to_string()),
+                        ("max", &max_chars.to_string()),
+                    ],
+                ),
             }]);
         }
         _ => {}
@@ -162,22 +171,21 @@ fn page(s: &Session, width: u16) -> (Vec<Row>, Option<usize>) {
         focus = Some(out.len());
         out.push(vec![Piece {
             role: Role::You,
-            text: problem_words(p),
+            text: problem_words(p, w),
         }]);
     }
     (out, focus)
 }
 
 /// What the screen says of a refused answer.
-fn problem_words(p: AnswerProblem) -> String {
+fn problem_words(p: AnswerProblem, w: &Words) -> String {
     match p {
-        AnswerProblem::Unanswered => "Please answer this question to go on.".into(),
-        AnswerProblem::NotANumber => "Please type a number (digits, with . for a decimal).".into(),
-        AnswerProblem::OutOfRange { min, max } => format!(
-            "Please give a number from {} to {}.",
-            format_value(min),
-            format_value(max)
-        ),
-        AnswerProblem::NotWhole => "Please give a whole number.".into(),
+        AnswerProblem::Unanswered => w.get("problem.unanswered").into(),
+        AnswerProblem::NotANumber => w.get("problem.not_a_number").into(),
+        AnswerProblem::OutOfRange { min, max } => {
+            let (min, max) = (format_value(min), format_value(max));
+            w.fill("problem.out_of_range", &[("min", &min), ("max", &max)])
+        }
+        AnswerProblem::NotWhole => w.get("problem.not_whole").into(),
     }
 }

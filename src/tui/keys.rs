@@ -8,6 +8,7 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::command::Command;
 use super::update::{Mode, Model, OnScreen};
+use super::words::Words;
 
 mod list;
 
@@ -48,14 +49,14 @@ pub fn command_in(mode: Mode, key: KeyEvent) -> Option<Command> {
 }
 
 /// The short forms of a mode, joined by `gap`: the footer, or a question's key line.
-pub fn shorts(mode: Mode, gap: &str) -> String {
-    let parts: Vec<&str> = entries(mode).filter_map(|e| e.short).collect();
+pub fn shorts(mode: Mode, gap: &str, w: &Words) -> String {
+    let parts: Vec<&str> = entries(mode).filter_map(|e| e.short(w)).collect();
     parts.join(gap)
 }
 
 /// The footer of the session's screen.
-pub fn footer(on: OnScreen) -> String {
-    format!(" {}", shorts(Mode::Session(on), "  "))
+pub fn footer(on: OnScreen, w: &Words) -> String {
+    format!(" {}", shorts(Mode::Session(on), "  ", w))
 }
 
 #[cfg(test)]

@@ -19,6 +19,7 @@ mod terminal_caps;
 mod ui;
 mod update;
 mod view;
+mod words;
 
 pub use app::{
     Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents, draw, open, open_given, run,
@@ -36,6 +37,7 @@ pub use update::{
     Screen, update,
 };
 pub use view::Role;
+pub use words::{ENGLISH, Words, WordsError, strings_json, untranslated};
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.
 pub fn now_ms() -> u64 {

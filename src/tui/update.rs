@@ -10,6 +10,7 @@ mod step_keys;
 pub mod turn;
 
 use super::command::Command;
+use super::words::Words;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session};
@@ -64,6 +65,9 @@ pub struct Model {
     size: (u16, u16),
     /// How far a step's document is scrolled, in rows (0 whenever the stage changes).
     scroll: u16,
+    /// The words the screen is written in: the session's protocol's, or before a session the
+    /// run's.
+    words: Words,
 }
 
 impl Model {
@@ -78,7 +82,29 @@ impl Model {
             notice: None,
             size: (80, 24),
             scroll: 0,
+            words: Words::english(),
         }
+        .with_session_words()
+    }
+
+    /// The model with the words of the run's protocol, for the screens before a session opens.
+    pub fn with_words(mut self, words: Words) -> Model {
+        self.words = words;
+        self.with_session_words()
+    }
+
+    /// The words the screen is written in.
+    pub fn words(&self) -> &Words {
+        &self.words
+    }
+
+    /// A session's screen is written in its own protocol's words (a resumed record's, which may
+    /// not be the run's).
+    fn with_session_words(mut self) -> Model {
+        if let Screen::Session(s) = &self.screen {
+            self.words = Words::lenient(&s.protocol().file.text);
+        }
+        self
     }
 
     /// How far the step on screen is scrolled, in rows.
@@ -217,6 +243,7 @@ fn opened(
                 robot_settings,
             } = *opening;
             session.describe_robot(robot_settings);
+            m.words = Words::lenient(&session.protocol().file.text);
             m.screen = Screen::Session(Box::new(session));
             m.overlay = None;
             m.turn = RobotTurn::Idle;
@@ -227,12 +254,29 @@ fn opened(
             vec![]
         }
         Err(why) => {
-            m.screen = Screen::IdEntry {
-                text: id,
-                error: Some(why.to_string()),
-            };
+            let error = Some(refusal_words(&why, &m.words));
+            m.screen = Screen::IdEntry { text: id, error };
             vec![]
         }
+    }
+}
+
+/// A refusal as the ID screen says it: the participant's own refusals in the screen's words;
+/// the others (a record or folder the experimenter must look at) with the cause after it, as
+/// the program says it.
+fn refusal_words(why: &OpenError, w: &Words) -> String {
+    let id = |id: &str| crate::text::printable(id).into_owned();
+    match why {
+        OpenError::Store(StoreError::BadId(given)) => {
+            w.fill("refused.bad_id", &[("id", &crate::text::quoted(given))])
+        }
+        OpenError::NotEnrolled(given) => w.fill("refused.not_enrolled", &[("id", &id(given))]),
+        OpenError::Finished(given) => w.fill("refused.finished", &[("id", &id(given))]),
+        OpenError::Declined(given) => w.fill("refused.declined", &[("id", &id(given))]),
+        OpenError::Store(StoreError::Locked(given)) => {
+            w.fill("refused.in_use", &[("id", &id(given))])
+        }
+        other => w.fill("refused.other", &[("cause", &other.to_string())]),
     }
 }
 

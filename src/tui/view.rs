@@ -12,6 +12,7 @@ use inset::inset;
 
 use super::keys;
 use super::update::Model;
+use super::words::Words;
 use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::SliderSpec;
 use crate::study::{Session, Stage};
@@ -54,7 +55,7 @@ pub struct Workspace {
     /// Trajectories.
     pub paths: Vec<Trace>,
     /// The frame's title.
-    pub title: &'static str,
+    pub title: String,
     /// A magnified view round the state, when the move is too short to read at full scale.
     pub inset: Option<Inset>,
     /// The spacing of the grid's dots, mm ([`layout::grid_dot_mm`]).
@@ -133,7 +134,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
     let workspace = workspace(m, s, area);
     let magnified = workspace.inset.is_some();
     SessionView {
-        header: header(s),
+        header: header(s, m.words()),
         panel: panel::rows(
             s,
             panel::Shown {
@@ -143,11 +144,15 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
                 magnified,
                 grid_dot_mm: workspace.grid_dot_mm,
             },
+            m.words(),
         ),
         workspace,
         answer: answer(s),
         notice: m.notice().map(str::to_string),
-        keys: m.on_screen().map(keys::footer).unwrap_or_default(),
+        keys: m
+            .on_screen()
+            .map(|on| keys::footer(on, m.words()))
+            .unwrap_or_default(),
     }
 }
 
@@ -167,32 +172,45 @@ fn phases_title(s: &Session, step: usize) -> String {
     s.protocol().file.steps[step].title.clone()
 }
 
-fn header(s: &Session) -> String {
+fn header(s: &Session, w: &Words) -> String {
     let phases = &s.protocol().phases;
-    let n = phases.len();
+    let n = phases.len().to_string();
     match s.stage() {
-        Stage::Welcome => " rewardlab".into(),
-        Stage::Done => " rewardlab · finished".into(),
-        Stage::Declined => " rewardlab".into(),
+        Stage::Welcome | Stage::Declined => w.get("header.start").to_string(),
+        Stage::Done => w.get("header.finished").to_string(),
         Stage::Step { step, .. } => format!(" {}", phases_title(s, step)),
         Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
             let spec = &phases[phase].spec;
-            format!(" {} · {} · part {} of {n}", spec.id, spec.title, phase + 1)
+            let part = (phase + 1).to_string();
+            let values = [
+                ("id", spec.id.as_str()),
+                ("title", &spec.title),
+                ("part", &part),
+                ("parts", &n),
+            ];
+            w.fill("header.phase", &values)
         }
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
             let ph = &phases[phase];
-            let after = match n - phase - 1 {
-                0 => "the last part".to_string(),
-                1 => "1 part after this".to_string(),
-                k => format!("{k} parts after this"),
+            let after = match phases.len() - phase - 1 {
+                0 => w.get("header.last_part").to_string(),
+                1 => w.get("header.one_part_after").to_string(),
+                k => w.fill("header.parts_after", &[("count", &k.to_string())]),
             };
-            format!(
-                " {} · part {} of {n} · move {} of {} · {after}",
-                ph.spec.id,
-                phase + 1,
-                pair + 1,
-                ph.pairs.len(),
-            )
+            let (part, moved, moves) = (
+                (phase + 1).to_string(),
+                (pair + 1).to_string(),
+                ph.pairs.len().to_string(),
+            );
+            let values = [
+                ("id", ph.spec.id.as_str()),
+                ("part", &part),
+                ("parts", &n),
+                ("move", &moved),
+                ("moves", &moves),
+                ("after", &after),
+            ];
+            w.fill("header.move", &values)
         }
     }
 }
@@ -206,7 +224,7 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
         pair: None,
         ideal_arrow: None,
         paths: Vec::new(),
-        title: " workspace ",
+        title: m.words().get("workspace.title").to_string(),
         inset: None,
         grid_dot_mm: crate::tui::layout::grid_dot_mm(area),
     };
@@ -228,11 +246,11 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
             // The example pair the reading points to.
             let advice = s.record().phases[phase].advice.as_ref();
             view.pair = advice.and_then(|a| phases[phase].pairs.get(a.example).copied());
-            view.title = " an example from this part ";
+            view.title = m.words().get("workspace.example").to_string();
         }
         Stage::Learnt { phase } => {
             view.paths = robot_paths(m, s, phase);
-            view.title = " the robot's run ";
+            view.title = m.words().get("workspace.run").to_string();
         }
         Stage::Welcome
         | Stage::Instructions { .. }

@@ -95,6 +95,19 @@ impl Protocol {
                 })?;
             }
         }
+        if let Some(name) = file.text_file.clone().filter(|_| file.text.is_empty()) {
+            let words = read_beside(folder, &name)
+                .and_then(|text| {
+                    serde_json::from_str(&text).map_err(|e| {
+                        format!(
+                            "{} is not a JSON object of words: {e}",
+                            crate::text::quoted(&name)
+                        )
+                    })
+                })
+                .map_err(|message| invalid(super::bad("text_file", message)))?;
+            file.text = words;
+        }
         Protocol::build(file).map_err(invalid)
     }
 }

@@ -6,6 +6,7 @@ use ratatui::crossterm::event::{KeyCode, KeyModifiers};
 use crate::tui::command::Command;
 use crate::tui::update::Mode::{self, *};
 use crate::tui::update::OnScreen;
+use crate::tui::words::Words;
 
 /// A key with its modifiers, as bound.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,20 +39,36 @@ const fn char(c: char) -> Key {
     plain(KeyCode::Char(c))
 }
 
-/// One entry of the list: keys that do one thing, and how the screen names them.
+/// One entry of the list: keys that do one thing, and how the screen names them (in the words
+/// table, under `keys.ID.label`, `.what` and `.short`: `crate::tui::words`).
 #[derive(Debug, Clone, Copy)]
 pub struct Entry {
+    /// Its name in the words table.
+    pub id: &'static str,
     /// The keys, each with the command it sends (terminals differ in whether Shift comes with
     /// `?`, so both are listed).
     pub keys: &'static [(Key, Command)],
-    /// The keys, as the help writes them.
-    pub label: &'static str,
-    /// What they do, in the help.
-    pub what: &'static str,
-    /// The short form, in the footer or a question's key line; `None` to leave it to the help.
-    pub short: Option<&'static str>,
+    /// Whether it has a short form, in the footer or a question's key line (else only the help
+    /// names it).
+    pub short: bool,
     /// Where they work.
     pub when: &'static [Mode],
+}
+
+impl Entry {
+    /// The keys, as the help writes them.
+    pub fn label<'w>(&self, w: &'w Words) -> &'w str {
+        w.get(&format!("keys.{}.label", self.id))
+    }
+    /// What they do, in the help.
+    pub fn what<'w>(&self, w: &'w Words) -> &'w str {
+        w.get(&format!("keys.{}.what", self.id))
+    }
+    /// The short form, if it has one.
+    pub fn short<'w>(&self, w: &'w Words) -> Option<&'w str> {
+        self.short
+            .then(|| w.get(&format!("keys.{}.short", self.id)))
+    }
 }
 
 // The session's own screen, by what the participant is doing there.
@@ -109,16 +126,14 @@ const QUESTIONS: &[Mode] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
 
 /// Builds an entry (the list below reads as a table).
 const fn entry(
+    id: &'static str,
     keys: &'static [(Key, Command)],
-    label: &'static str,
-    what: &'static str,
-    short: Option<&'static str>,
+    short: bool,
     when: &'static [Mode],
 ) -> Entry {
     Entry {
+        id,
         keys,
-        label,
-        what,
         short,
         when,
     }
@@ -127,6 +142,7 @@ const fn entry(
 /// The list, in the order the help and the footer show it.
 pub const ENTRIES: &[Entry] = &[
     entry(
+        "read",
         &[
             (plain(KeyCode::Down), Command::Scroll(1)),
             (plain(KeyCode::Up), Command::Scroll(-1)),
@@ -134,241 +150,201 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::PageUp), Command::ScrollPage(-1)),
             (char(' '), Command::ScrollPage(1)),
         ],
-        "Down / Up, PageDown / PageUp, Space",
-        "read on / back",
-        Some("↓↑ PgDn/PgUp read"),
+        true,
         READ_THROUGH,
     ),
+    entry("agree", &[(char('a'), Command::Agree)], true, &[CONSENTING]),
     entry(
-        &[(char('a'), Command::Agree)],
-        "a",
-        "I agree to take part (once read to the end)",
-        Some("a I agree"),
-        &[CONSENTING],
-    ),
-    entry(
+        "decline",
         &[(char('d'), Command::Decline)],
-        "d",
-        "I do not want to take part",
-        Some("d I decline"),
+        true,
         &[CONSENTING],
     ),
     entry(
+        "doc_continue",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "continue",
-        Some("Enter continue"),
+        true,
         &[DOCUMENT],
     ),
     entry(
+        "choose",
         &[
             (plain(KeyCode::Up), Command::Move(-1)),
             (plain(KeyCode::Down), Command::Move(1)),
             (plain(KeyCode::Left), Command::Move(-1)),
             (plain(KeyCode::Right), Command::Move(1)),
         ],
-        "Up / Down (or Left / Right)",
-        "the option before / after",
-        Some("↑↓ choose"),
+        true,
         CHOICES,
     ),
+    entry("digits", DIGITS, true, CHOICES),
     entry(
-        DIGITS,
-        "1 … 9",
-        "the option of that number",
-        Some("1-9"),
-        CHOICES,
-    ),
-    entry(
+        "tick",
         &[(char(' '), Command::Toggle)],
-        "Space",
-        "tick or untick the option",
-        Some("Space tick"),
+        true,
         &[CHOOSING_SEVERAL],
     ),
     entry(
+        "question_confirm",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "confirm this answer",
-        Some("Enter confirm"),
+        true,
         &[CHOOSING, CHOOSING_SEVERAL, TYPING],
     ),
     entry(
+        "question_back",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        "Backspace",
-        "back to the question before",
-        Some("Backspace back"),
+        true,
         CHOICES,
     ),
     // Typing an answer (characters are typed; see `command_for`).
     entry(
+        "typed_delete",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        "Backspace",
-        "delete a character",
-        Some("Backspace delete"),
+        true,
         &[TYPING],
     ),
     entry(
+        "typed_back",
         &[(plain(KeyCode::Up), Command::Move(-1))],
-        "Up",
-        "back to the question before",
-        Some("↑ back"),
+        true,
         &[TYPING],
     ),
     entry(
+        "typed_quit",
         &[(plain(KeyCode::Esc), Command::Quit)],
-        "Esc",
-        "quit (asks first; your answers are saved)",
-        Some("Esc quit"),
+        true,
         &[TYPING],
     ),
     entry(
+        "slider_fine",
         &[
             (plain(KeyCode::Left), Command::SlideFine(-1)),
             (plain(KeyCode::Right), Command::SlideFine(1)),
         ],
-        "Left / Right",
-        "slider −1 / +1",
-        Some("←→ ±1"),
+        true,
         &[REWARDING],
     ),
     entry(
+        "slider_coarse",
         &[
             (plain(KeyCode::PageDown), Command::SlideCoarse(-1)),
             (plain(KeyCode::PageUp), Command::SlideCoarse(1)),
             (shift(KeyCode::Left), Command::SlideCoarse(-1)),
             (shift(KeyCode::Right), Command::SlideCoarse(1)),
         ],
-        "PageDown / PageUp",
-        "slider −10 / +10 (also Shift+Left / Shift+Right)",
-        Some("PgDn/PgUp ±10"),
+        true,
         &[REWARDING],
     ),
     entry(
+        "slider_ends",
         &[
             (plain(KeyCode::Home), Command::SlideMin),
             (plain(KeyCode::End), Command::SlideMax),
         ],
-        "Home / End",
-        "slider to the lowest / highest reward",
-        Some("Home/End"),
+        true,
         &[REWARDING],
     ),
     entry(
+        "arrow_fine",
         &[
             (plain(KeyCode::Left), Command::SlideFine(-1)),
             (plain(KeyCode::Right), Command::SlideFine(1)),
             (plain(KeyCode::Up), Command::RaiseFine(1)),
             (plain(KeyCode::Down), Command::RaiseFine(-1)),
         ],
-        "Arrow keys",
-        "move the arrowhead 1 mm",
-        Some("←→↑↓ 1 mm"),
+        true,
         &[DEMONSTRATING],
     ),
     entry(
+        "arrow_coarse",
         &[
             (shift(KeyCode::Left), Command::SlideCoarse(-1)),
             (shift(KeyCode::Right), Command::SlideCoarse(1)),
             (shift(KeyCode::Up), Command::RaiseCoarse(1)),
             (shift(KeyCode::Down), Command::RaiseCoarse(-1)),
         ],
-        "Shift+arrows",
-        "move the arrowhead 10 mm",
-        Some("Shift ×10"),
+        true,
         &[DEMONSTRATING],
     ),
     entry(
+        "answer_confirm",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "confirm this answer",
-        Some("Enter confirm"),
+        true,
         ANSWERING,
     ),
     entry(
+        "answer_back",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        "Backspace",
-        "back to the previous move of this part",
-        Some("Backspace back"),
+        true,
         ANSWERING,
     ),
     entry(
+        "feedback_next",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "the next move",
-        Some("Enter next"),
+        true,
         &[FEEDBACK],
     ),
     entry(
+        "feedback_change",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        "Backspace",
-        "change this answer",
-        Some("Backspace change it"),
+        true,
         &[FEEDBACK],
     ),
     entry(
+        "reading_continue",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "continue",
-        Some("Enter continue"),
+        true,
         &[READING],
     ),
     entry(
+        "whole_path",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "show the robot's whole path",
-        Some("Enter whole path"),
+        true,
         &[ROBOT_DRAWN],
     ),
     entry(
+        "stop_robot",
         &[
             (char(' '), Command::StopRobot),
             (plain(KeyCode::Esc), Command::StopRobot),
         ],
-        "Space / Esc",
-        "stop the robot at once",
-        Some("Space/Esc stop the robot"),
+        true,
         &[ROBOT_DRAWN, ARM_MOVING],
     ),
     entry(
+        "polar",
         &[(char('p'), Command::TogglePolar)],
-        "p",
-        "polar / Cartesian grid",
-        None,
+        false,
         ALL_BUT_DONE,
     ),
     entry(
+        "help",
         &[
             (char('?'), Command::Help),
             (shift(KeyCode::Char('?')), Command::Help),
         ],
-        "?",
-        "this help",
-        Some("? help"),
+        true,
         WITH_HELP_AND_QUIT,
     ),
     entry(
+        "quit",
         &[(char('q'), Command::Quit)],
-        "q",
-        "quit (asks first; your answers are saved)",
-        Some("q quit"),
+        true,
         WITH_HELP_AND_QUIT,
     ),
     entry(
+        "done_leave",
         &[
             (plain(KeyCode::Enter), Command::Confirm),
             (char('q'), Command::Quit),
         ],
-        "Enter or q",
-        "leave",
-        Some("Enter or q leave"),
+        true,
         &[DONE],
     ),
     entry(
+        "interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        "Ctrl+C",
-        "quit at once (your answers are saved)",
-        None,
+        false,
         &[
             READING,
             REWARDING,
@@ -387,109 +363,90 @@ pub const ENTRIES: &[Entry] = &[
     ),
     // Typing an ID (characters are typed; see `command_for`).
     entry(
+        "id_start",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        "Enter",
-        "start",
-        Some("Enter start"),
+        true,
         &[IdEntry],
     ),
     entry(
+        "id_delete",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        "Backspace",
-        "delete",
-        Some("Backspace delete"),
+        true,
         &[IdEntry],
     ),
     entry(
+        "id_leave",
         &[(plain(KeyCode::Esc), Command::Quit)],
-        "Esc",
-        "leave",
-        Some("Esc leave"),
+        true,
         &[IdEntry],
     ),
     entry(
+        "id_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        "Ctrl+C",
-        "leave at once",
-        None,
+        false,
         &[IdEntry],
     ),
     // The questions, each answered by its own keys.
     entry(
+        "quit_yes",
         &[(char('y'), Command::Yes)],
-        "y",
-        "quit",
-        Some("y = quit"),
+        true,
         &[QuitQuestion],
     ),
     entry(
+        "quit_no",
         &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
-        "n / Esc",
-        "stay",
-        Some("n = stay"),
+        true,
         &[QuitQuestion],
     ),
     entry(
+        "take_over_yes",
         &[(char('y'), Command::Yes)],
-        "y",
-        "take it over",
-        Some("y = take it over"),
+        true,
         &[TakeOverQuestion],
     ),
     entry(
+        "take_over_no",
         &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
-        "n / Esc",
-        "leave it",
-        Some("n = leave it"),
+        true,
         &[TakeOverQuestion],
     ),
     entry(
+        "help_close",
         &[
             (plain(KeyCode::Esc), Command::No),
             (char('?'), Command::Help),
             (shift(KeyCode::Char('?')), Command::Help),
             (plain(KeyCode::Enter), Command::No),
         ],
-        "Esc or ?",
-        "close",
-        Some("Esc or ? closes this help."),
+        true,
         &[Help],
     ),
     entry(
+        "fault_simulation",
         &[(char('s'), Command::UseSimulation)],
-        "s",
-        "go on with the simulated robot",
-        Some("s = go on with the simulated robot"),
+        true,
         &[RobotFault],
     ),
     entry(
+        "fault_stop",
         &[(char('q'), Command::StopSession)],
-        "q",
-        "stop the session (everything is saved)",
-        Some("q = stop the session"),
+        true,
         &[RobotFault],
     ),
     entry(
+        "question_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        "Ctrl+C",
-        "quit at once",
-        None,
+        false,
         QUESTIONS,
     ),
     entry(
+        "save_failed_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        "Ctrl+C",
-        "end the program (the experimenter)",
-        None,
+        false,
         &[SaveFailed],
     ),
     // Ctrl+L repaints the whole screen, the terminal convention, for text that something else
     // wrote over it (ssh's own `~#` or "Broken pipe"), which the diffed redraws would leave.
-    entry(
-        &[(ctrl('l'), Command::Redraw)],
-        "Ctrl+L",
-        "redraw the whole screen",
-        None,
-        &Mode::ALL,
-    ),
+    entry("redraw", &[(ctrl('l'), Command::Redraw)], false, &Mode::ALL),
 ];

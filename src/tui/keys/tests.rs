@@ -35,6 +35,10 @@ fn at_step(step: &str, item: usize) -> Model {
     m
 }
 
+/// The words the tests read the keys in.
+static EN: std::sync::LazyLock<crate::tui::words::Words> =
+    std::sync::LazyLock::new(crate::tui::words::Words::english);
+
 fn key(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
     KeyEvent::new(code, modifiers)
 }
@@ -148,13 +152,13 @@ fn every_key_shown_works_where_it_is_shown() {
             for &(k, command) in e.keys {
                 let event = key(k.code, k.modifiers);
                 let mut m = model_in(s);
-                assert_eq!(command_for(&m, event), Some(command), "{s:?}: {}", e.label);
+                assert_eq!(command_for(&m, event), Some(command), "{s:?}: {}", e.id);
                 let before = format!("{m:?}");
                 let effects = update(&mut m, command, 3);
                 assert!(
                     !effects.is_empty() || format!("{m:?}") != before,
                     "{s:?}: {} ({command:?}) changed nothing",
-                    e.label
+                    e.id
                 );
             }
         }
@@ -227,23 +231,26 @@ fn the_documented_keys_do_what_the_readme_says() {
 #[test]
 fn every_footer_fits_80_columns_and_names_only_what_works_there() {
     for on in OnScreen::ALL {
-        let f = footer(on);
+        let f = footer(on, &EN);
         assert!(f.chars().count() <= 80, "{on:?}: {f}");
     }
     assert!(
-        !shorts(READING, "  ").contains("±1"),
+        !shorts(READING, "  ", &EN).contains("±1"),
         "no slider keys while reading"
     );
-    assert!(!shorts(DONE, "  ").contains("±1"));
-    assert!(shorts(ROBOT_DRAWN, "  ").contains("Space/Esc stop"));
-    assert!(shorts(ARM_MOVING, "  ").contains("Space/Esc stop"));
+    assert!(!shorts(DONE, "  ", &EN).contains("±1"));
+    assert!(shorts(ROBOT_DRAWN, "  ", &EN).contains("Space/Esc stop"));
+    assert!(shorts(ARM_MOVING, "  ", &EN).contains("Space/Esc stop"));
     assert!(
-        !shorts(ARM_MOVING, "  ").contains("whole path"),
+        !shorts(ARM_MOVING, "  ", &EN).contains("whole path"),
         "Enter does nothing while the arm moves"
     );
-    assert!(!shorts(REWARDING, "  ").contains("1 mm"));
-    assert!(!shorts(DEMONSTRATING, "  ").contains("Home/End"));
-    assert_eq!(shorts(Mode::QuitQuestion, "    "), "y = quit    n = stay");
+    assert!(!shorts(REWARDING, "  ", &EN).contains("1 mm"));
+    assert!(!shorts(DEMONSTRATING, "  ", &EN).contains("Home/End"));
+    assert_eq!(
+        shorts(Mode::QuitQuestion, "    ", &EN),
+        "y = quit    n = stay"
+    );
 }
 
 #[test]
@@ -254,5 +261,17 @@ fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
         let rows = 2 + entries(s).count() + 1 + 1 + 1 + 2;
         assert!(rows <= 24, "{s:?}: {rows} rows");
     }
-    assert_eq!(shorts(Mode::Help, " "), "Esc or ? closes this help.");
+    assert_eq!(shorts(Mode::Help, " ", &EN), "Esc or ? closes this help.");
+}
+
+#[test]
+fn every_entry_has_its_words_in_the_table() {
+    for e in super::ENTRIES {
+        assert!(
+            !e.label(&EN).is_empty() && !e.what(&EN).is_empty(),
+            "{}",
+            e.id
+        );
+        assert_eq!(e.short(&EN).is_some(), e.short, "{}", e.id);
+    }
 }

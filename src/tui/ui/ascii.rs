@@ -143,7 +143,7 @@ mod tests {
     fn every_footer_fits_80_columns_in_ascii_too() {
         use crate::tui::keys::footer;
         for s in crate::tui::update::OnScreen::ALL {
-            let f = keys(&footer(s)).into_owned();
+            let f = keys(&footer(s, &crate::tui::words::Words::english())).into_owned();
             assert!(
                 f.is_ascii() && f.chars().count() <= 80,
                 "{s:?}: {f:?} ({})",

@@ -21,9 +21,10 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
         row(area.y, 1),
     );
     let (width, height) = view::body_size(area.width, area.height);
-    let rows = view::document_rows(s, width);
+    let w = m.words();
+    let rows = view::document_rows(s, width, w);
     // A question is kept scrolled to its focus; a document where the participant scrolled it.
-    let scroll = match view::document_focus(s, width) {
+    let scroll = match view::document_focus(s, width, w) {
         Some(f) => u16::try_from(f.saturating_sub(usize::from(height).saturating_sub(1)))
             .unwrap_or(u16::MAX),
         None => m.scroll(),
@@ -32,10 +33,8 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
     let lines = super::panel::styled(&rows, t);
     let mut block = Block::bordered().padding(Padding::horizontal(1));
     if more {
-        block = block.title_bottom(Line::styled(
-            t.words(" ↓ more below ").into_owned(),
-            t.strong(),
-        ));
+        let more = t.words(w.get("step.more_below")).into_owned();
+        block = block.title_bottom(Line::styled(more, t.strong()));
     }
     frame.render_widget(
         Paragraph::new(Text::from(lines))

@@ -136,7 +136,7 @@ mod tests {
             pair: Some((x, State::new(-5.0, -5.0))),
             ideal_arrow: None,
             paths: Vec::new(),
-            title: "",
+            title: String::new(),
             inset: Some(Inset {
                 centre: x,
                 half_height: 8.0,

@@ -20,16 +20,23 @@ use super::update::{Mode, OnScreen};
 use super::update::{Model, Overlay, Screen};
 use super::view::{self, Answer};
 use crate::study::Session;
+use crate::tui::words::Words;
 use slider::Slider;
 use theme::Theme;
 
 /// Draws the model in the terminal's theme.
 pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
     let area = frame.area();
+    let w = m.words();
     if !fits(area) {
-        let msg = format!(
-            "This window is too small ({}×{}). Please make it at least {MIN_WIDTH}×{MIN_HEIGHT}: the session waits here as it was, and no key does anything until then (Ctrl+C quits at once; your answers are saved).",
-            area.width, area.height
+        let msg = w.fill(
+            "too_small",
+            &[
+                ("width", &area.width.to_string()),
+                ("height", &area.height.to_string()),
+                ("min_width", &MIN_WIDTH.to_string()),
+                ("min_height", &MIN_HEIGHT.to_string()),
+            ],
         );
         frame.render_widget(
             Paragraph::new(theme.words(&msg).into_owned()).wrap(Wrap { trim: true }),
@@ -41,22 +48,26 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
         return;
     }
     match m.screen() {
-        Screen::IdEntry { text, error } => id_entry(frame, theme, text, error.as_deref()),
+        Screen::IdEntry { text, error } => id_entry(frame, theme, w, text, error.as_deref()),
         Screen::Session(s) => session(frame, m, theme, s),
     }
     // The layer that takes the keys is the one drawn over the screen.
     match m.layer() {
-        Some(Mode::SaveFailed) => save_failed(frame, theme, m.save_failure().unwrap_or_default()),
-        Some(Mode::RobotFault) => robot_fault(frame, theme, m.turn().fault().unwrap_or_default()),
+        Some(Mode::SaveFailed) => {
+            save_failed(frame, theme, w, m.save_failure().unwrap_or_default())
+        }
+        Some(Mode::RobotFault) => {
+            robot_fault(frame, theme, w, m.turn().fault().unwrap_or_default())
+        }
         Some(Mode::Help) => {
             if let Some(on) = m.on_screen() {
-                help(frame, theme, on);
+                help(frame, theme, w, on);
             }
         }
-        Some(Mode::QuitQuestion) => quit_question(frame, theme),
+        Some(Mode::QuitQuestion) => quit_question(frame, theme, w),
         Some(Mode::TakeOverQuestion) => {
             if let Some(Overlay::TakeOver(id)) = m.overlay() {
-                take_over_question(frame, theme, id);
+                take_over_question(frame, theme, w, id);
             }
         }
         _ => {}
@@ -66,15 +77,15 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
     }
 }
 
-fn id_entry(frame: &mut Frame, t: Theme, text: &str, error: Option<&str>) {
+fn id_entry(frame: &mut Frame, t: Theme, w: &Words, text: &str, error: Option<&str>) {
     // Tall enough for the longest message to wrap in full (the ID rule is three lines).
     let area = centered(frame.area(), 64, 14);
     let mut lines = vec![
-        Line::styled("rewardlab — teaching a robot by rewards", t.strong()),
+        Line::styled(w.get("id.title").to_string(), t.strong()),
         Line::from(""),
-        Line::from("Please type your participant ID and press Enter."),
+        Line::from(w.get("id.prompt").to_string()),
         Line::from(""),
-        Line::from(format!("ID: {text}_")),
+        Line::from(w.fill("id.field", &[("id", text)])),
         Line::from(""),
     ];
     if let Some(e) = error {
@@ -113,7 +124,7 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         a.canvas,
     );
     panel::draw(frame, a.panel, &v.panel, t);
-    answer(frame, a.slider, v.answer, t);
+    answer(frame, a.slider, v.answer, t, m.words());
     if let Some(n) = v.notice {
         frame.render_widget(Line::styled(t.words(&n).into_owned(), t.you()), a.status);
     }
@@ -126,7 +137,7 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
 }
 
 /// The answer's line: the slider, or the demonstrated move written out.
-fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
+fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme, w: &Words) {
     match answer {
         Answer::None => {}
         Answer::Slider {
@@ -141,29 +152,21 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
                 ideal,
                 active,
                 theme: t,
+                words: w,
             },
             area,
         ),
         Answer::Move { given, ideal } => {
-            let mut lines = vec![Line::styled(
-                format!(
-                    "move    ({:+.0}, {:+.0}) mm   (the arrow ━▶)",
-                    given.x, given.y
-                ),
-                t.you(),
-            )];
-            let words = |s: &'static str| t.words(s).into_owned();
+            let at = |key: &str, u: crate::math::Action| {
+                let (x, y) = (format!("{:+.0}", u.x), format!("{:+.0}", u.y));
+                w.fill(key, &[("x", &x), ("y", &y)])
+            };
+            let mut lines = vec![Line::styled(at("answer.move", given), t.you())];
             if let Some(ideal) = ideal {
-                lines.push(Line::styled(
-                    format!(
-                        "ideal   ({:+.0}, {:+.0}) mm   (the dashed arrow ╍▶)",
-                        ideal.x, ideal.y
-                    ),
-                    t.ideal(),
-                ));
+                lines.push(Line::styled(at("answer.ideal", ideal), t.ideal()));
             }
             lines.push(Line::styled(
-                words("arrows ±1 mm, Shift+arrows ±10 mm, a click on the workspace sets it"),
+                t.words(w.get("answer.keys")).into_owned(),
                 t.dim(),
             ));
             frame.render_widget(Paragraph::new(lines), area);
@@ -172,26 +175,29 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme) {
 }
 
 /// The keys that do something where the participant is (the same table as the footer).
-fn help(frame: &mut Frame, t: Theme, on: OnScreen) {
-    let mut lines = vec![Line::styled("Keys", t.strong()), Line::from("")];
+fn help(frame: &mut Frame, t: Theme, w: &Words, on: OnScreen) {
+    let mut lines = vec![
+        Line::styled(w.get("help.keys").to_string(), t.strong()),
+        Line::from(""),
+    ];
     for e in keys::entries(Mode::Session(on)) {
-        let line = format!("{:<18} {}", t.words(e.label), e.what);
+        let line = format!("{:<18} {}", t.words(e.label(w)), e.what(w));
         lines.push(Line::from(t.words(&line).into_owned()));
     }
     lines.push(Line::from(""));
     let pointer = match on {
-        OnScreen::Rewarding => "A mouse click on the slider also sets it.",
-        OnScreen::Demonstrating => "A mouse click on the workspace sets the arrowhead.",
+        OnScreen::Rewarding => w.get("help.click_slider"),
+        OnScreen::Demonstrating => w.get("help.click_workspace"),
         _ => "",
     };
     if !pointer.is_empty() {
-        lines.push(Line::from(pointer));
+        lines.push(Line::from(pointer.to_string()));
     }
-    lines.push(Line::styled(keys::shorts(Mode::Help, " "), t.dim()));
+    lines.push(Line::styled(keys::shorts(Mode::Help, " ", w), t.dim()));
     let area = centered(frame.area(), 72, lines.len() as u16 + 2);
     frame.render_widget(Clear, area);
     frame.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" help ")),
+        Paragraph::new(lines).block(Block::bordered().title(w.get("help.title").to_string())),
         area,
     );
 }
@@ -199,13 +205,13 @@ fn help(frame: &mut Frame, t: Theme, on: OnScreen) {
 /// Between the keys of a question's key line.
 const GAP: &str = "    ";
 
-fn quit_question(frame: &mut Frame, t: Theme) {
+fn quit_question(frame: &mut Frame, t: Theme, w: &Words) {
     let lines = vec![
-        Line::styled("Quit now?", t.strong()),
+        Line::styled(w.get("quit.title").to_string(), t.strong()),
         Line::from(""),
-        Line::from("Every reward you confirmed is saved; you can go on later with the same ID."),
+        Line::from(w.get("quit.saved").to_string()),
         Line::from(""),
-        Line::from(keys::shorts(Mode::QuitQuestion, GAP)),
+        Line::from(keys::shorts(Mode::QuitQuestion, GAP, w)),
     ];
     let area = centered(frame.area(), 50, 8);
     frame.render_widget(Clear, area);
@@ -217,14 +223,14 @@ fn quit_question(frame: &mut Frame, t: Theme) {
     );
 }
 
-fn take_over_question(frame: &mut Frame, t: Theme, id: &str) {
+fn take_over_question(frame: &mut Frame, t: Theme, w: &Words, id: &str) {
     let lines = vec![
-        Line::styled(format!("The session of {id} is open elsewhere"), t.strong()),
+        Line::styled(w.fill("take_over.title", &[("id", id)]), t.strong()),
         Line::from(""),
-        Line::from("Perhaps a connection that dropped, or another window."),
-        Line::from("Take it over? It saves every answer and closes there, and you go on here."),
+        Line::from(w.get("take_over.why").to_string()),
+        Line::from(w.get("take_over.what").to_string()),
         Line::from(""),
-        Line::from(keys::shorts(Mode::TakeOverQuestion, GAP)),
+        Line::from(keys::shorts(Mode::TakeOverQuestion, GAP, w)),
     ];
     let area = centered(frame.area(), 64, 9);
     frame.render_widget(Clear, area);
@@ -236,14 +242,14 @@ fn take_over_question(frame: &mut Frame, t: Theme, id: &str) {
     );
 }
 
-fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
+fn robot_fault(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
     let lines = vec![
-        Line::styled("The robot stopped with a fault", t.strong()),
+        Line::styled(w.get("fault.title").to_string(), t.strong()),
         Line::from(""),
         Line::from(why.to_string()),
         Line::from(""),
-        Line::from("For the experimenter: every answer is saved."),
-        Line::from(keys::shorts(Mode::RobotFault, GAP)),
+        Line::from(w.get("fault.saved").to_string()),
+        Line::from(keys::shorts(Mode::RobotFault, GAP, w)),
     ];
     let area = centered(frame.area(), 64, 12);
     frame.render_widget(Clear, area);
@@ -256,26 +262,22 @@ fn robot_fault(frame: &mut Frame, t: Theme, why: &str) {
 }
 
 /// Fills the screen: nothing can go on, and the participant must not think it can.
-fn save_failed(frame: &mut Frame, t: Theme, why: &str) {
+fn save_failed(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
     let lines = vec![
-        Line::styled("Your answers could not be saved", t.strong()),
+        Line::styled(w.get("save_failed.title").to_string(), t.strong()),
         Line::from(""),
-        Line::from(
-            "Please stop here and call the experimenter. Nothing you answer now would be kept.",
-        ),
+        Line::from(w.get("save_failed.stop").to_string()),
         Line::from(""),
-        Line::styled("For the experimenter:", t.strong()),
+        Line::styled(w.get("save_failed.experimenter").to_string(), t.strong()),
         Line::from(format!("{why}.")),
-        Line::from(
-            "Nothing after this failure was kept; the record on disk holds every answer confirmed before it. Fix the cause, then press Ctrl+C and start this participant again with the same ID to resume.",
-        ),
+        Line::from(w.get("save_failed.what").to_string()),
     ];
     let area = frame.area();
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: true })
-            .block(Block::bordered().title(" saving failed ")),
+            .block(Block::bordered().title(w.get("save_failed.frame").to_string())),
         area,
     );
 }

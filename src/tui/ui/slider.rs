@@ -10,10 +10,11 @@ use super::theme::Theme;
 use crate::study::protocol::SliderSpec;
 use crate::tui::layout::{cell_of, track};
 use crate::tui::view::{EMPTY, IDEAL_FILL, YOU_FILL, format_value};
+use crate::tui::words::Words;
 
 /// What the slider shows.
 #[derive(Debug, Clone, Copy)]
-pub struct Slider {
+pub struct Slider<'w> {
     /// The scale.
     pub scale: SliderSpec,
     /// The participant's value.
@@ -24,15 +25,17 @@ pub struct Slider {
     pub active: bool,
     /// Colours.
     pub theme: Theme,
+    /// The words of its labels.
+    pub words: &'w Words,
 }
 
-impl Widget for Slider {
+impl Widget for Slider<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let t = self.theme;
         let you = track(area, 0);
         bar(buf, you, &self.scale, self.value, YOU_FILL, t.you());
         let label_style = if self.active { t.strong() } else { t.dim() };
-        buf.set_string(area.x, area.y, "reward ", label_style);
+        buf.set_string(area.x, area.y, self.words.get("slider.reward"), label_style);
         buf.set_string(
             you.right() + 1,
             you.y,
@@ -42,7 +45,7 @@ impl Widget for Slider {
         if let Some(ideal) = self.ideal {
             let row = track(area, 1);
             bar(buf, row, &self.scale, ideal, IDEAL_FILL, t.ideal());
-            buf.set_string(area.x, row.y, "ideal  ", t.ideal());
+            buf.set_string(area.x, row.y, self.words.get("slider.ideal"), t.ideal());
             buf.set_string(
                 row.right() + 1,
                 row.y,
@@ -67,7 +70,10 @@ impl Widget for Slider {
             &hi,
             t.dim(),
         );
-        let (worst, best) = ("worst", "best");
+        let (worst, best) = (
+            self.words.get("slider.worst"),
+            self.words.get("slider.best"),
+        );
         buf.set_string(area.x, scale.y, worst, t.dim());
         buf.set_string(scale.right() + 1, scale.y, format!("{best:>7}"), t.dim());
     }

@@ -26,7 +26,7 @@ pub struct Drawn<'a> {
 
 impl Widget for Drawn<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let block = Block::bordered().title(self.view.title);
+        let block = Block::bordered().title(self.view.title.as_str());
         let inner = block.inner(area);
         Canvas::default()
             .block(block)

@@ -18,7 +18,7 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
             vec![]
         }
         Command::Pasted => {
-            m.notice = Some("Pasted text is ignored: answer with the keys.".into());
+            m.notice = Some(m.words.get("notice.pasted").into());
             vec![]
         }
         Command::TogglePolar => {
@@ -53,8 +53,7 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
         }
         Command::Back => {
             if matches!(stage, Stage::Rating { pair: 0, .. }) {
-                m.notice =
-                    Some("This is the first move of this part; there is none before it.".into());
+                m.notice = Some(m.words.get("notice.first_move").into());
             }
             m.input(Input::Back, now_ms)
         }

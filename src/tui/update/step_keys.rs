@@ -18,10 +18,7 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
             scroll_by(m, i64::from(n) * page)
         }
         Command::Agree if m.scroll < last_scroll(m) => {
-            m.notice = Some(
-                "Please read the form to its end first (Down or PageDown), then press a to agree."
-                    .into(),
-            );
+            m.notice = Some(m.words.get("notice.read_to_end").into());
             vec![]
         }
         Command::Agree => m.input(Input::Agree, now_ms),
@@ -33,7 +30,8 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
         Command::Move(n) if n < 0 => edit(m, Edit::Prev),
         Command::Move(_) => edit(m, Edit::Next),
         Command::Pick(i) if i >= options(m) => {
-            m.notice = Some(format!("There are only {} options here.", options(m)));
+            let count = options(m).to_string();
+            m.notice = Some(m.words.fill("notice.only_options", &[("count", &count)]));
             vec![]
         }
         Command::Pick(i) => edit(m, Edit::Pick(i)),
@@ -46,7 +44,7 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
 /// To the question before, or a word that there is none.
 fn back(m: &mut Model, now_ms: u64) -> Vec<AppEffect> {
     if let Some(Stage::Step { item: 0, .. }) = m.session().map(|s| s.stage()) {
-        m.notice = Some("This is the first question; there is none before it.".into());
+        m.notice = Some(m.words.get("notice.first_question").into());
         return vec![];
     }
     m.input(Input::Back, now_ms)
@@ -63,7 +61,7 @@ pub(super) fn last_scroll(m: &Model) -> u16 {
         return 0;
     };
     let (width, height) = document::body_size(m.size.0, m.size.1);
-    let rows = document::rows(s, width).len();
+    let rows = document::rows(s, width, &m.words).len();
     u16::try_from(rows.saturating_sub(usize::from(height))).unwrap_or(u16::MAX)
 }
 
@@ -72,15 +70,12 @@ fn scroll_by(m: &mut Model, by: i64) -> Vec<AppEffect> {
     let to = u16::try_from(to).unwrap_or(0);
     if to == m.scroll {
         // Nothing moved: say why, and what to do from here.
-        let next = match m.on_screen() {
-            Some(OnScreen::Consenting) => "press a to agree, or d to decline",
-            _ => "press Enter to continue",
+        let key = match (by < 0, m.on_screen()) {
+            (true, _) => "notice.beginning",
+            (false, Some(OnScreen::Consenting)) => "notice.end_consent",
+            (false, _) => "notice.end",
         };
-        m.notice = Some(if by < 0 {
-            "This is the beginning of the text.".into()
-        } else {
-            format!("This is the end of the text: {next}.")
-        });
+        m.notice = Some(m.words.get(key).into());
     }
     m.scroll = to;
     vec![]

@@ -5,6 +5,7 @@ use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
 use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage};
+use crate::tui::words::Words;
 
 /// What the screen shows beside the panel, which its words describe.
 #[derive(Debug, Clone, Copy)]
@@ -22,8 +23,11 @@ pub(super) struct Shown {
 }
 
 /// The panel's rows for the session's current stage.
-pub(super) fn rows(s: &Session, shown: Shown) -> Vec<Row> {
-    let mut p = Rows::default();
+pub(super) fn rows(s: &Session, shown: Shown, w: &Words) -> Vec<Row> {
+    let mut p = Rows {
+        rows: Vec::new(),
+        w,
+    };
     match s.stage() {
         Stage::Welcome => welcome(&mut p, s),
         Stage::Instructions { phase } => instructions(&mut p, s, phase),
@@ -36,41 +40,43 @@ pub(super) fn rows(s: &Session, shown: Shown) -> Vec<Row> {
         Stage::Learnt { phase } => learnt(&mut p, s, phase, shown),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
-            p.line(Role::Strong, "Thank you!");
+            p.line(Role::Strong, w.get("done.thanks"));
             p.blank();
-            p.para("You have finished every part. Your answers are saved.");
+            p.para(w.get("done.saved"));
             if let Some(code) = &s.record().completion_code {
-                p.line(Role::Plain, "Your completion code:");
+                p.line(Role::Plain, w.get("done.code"));
                 p.line(Role::You, code.clone());
                 p.blank();
             }
-            p.line(Role::Strong, "Press Enter or q to leave.");
+            p.line(Role::Strong, w.get("done.leave"));
         }
         Stage::Declined => {
-            p.line(Role::Strong, "Thank you.");
+            p.line(Role::Strong, w.get("declined.thanks"));
             p.blank();
-            p.para("You chose not to take part. Nothing you answered has been kept.");
-            p.line(Role::Strong, "Press Enter or q to leave.");
+            p.para(w.get("declined.nothing_kept"));
+            p.line(Role::Strong, w.get("done.leave"));
         }
         // A step is drawn across the whole window (view::document_rows), not in the panel.
         Stage::Step { .. } => {}
     }
-    p.0
+    p.rows
 }
 
-/// The rows as they are written.
-#[derive(Default)]
-struct Rows(Vec<Row>);
+/// The rows as they are written, and the words they are written in.
+struct Rows<'w> {
+    rows: Vec<Row>,
+    w: &'w Words,
+}
 
-impl Rows {
+impl Rows<'_> {
     fn line(&mut self, role: Role, text: impl Into<String>) {
-        self.0.push(vec![Piece {
+        self.rows.push(vec![Piece {
             role,
             text: text.into(),
         }]);
     }
     fn blank(&mut self) {
-        self.0.push(Vec::new());
+        self.rows.push(Vec::new());
     }
     /// A paragraph and the blank line after it.
     fn para(&mut self, text: impl Into<String>) {
@@ -79,7 +85,7 @@ impl Rows {
     }
     /// A mark in its role, then plain words: a legend's entry.
     fn marked(&mut self, role: Role, mark: impl Into<String>, words: impl Into<String>) {
-        self.0.push(vec![
+        self.rows.push(vec![
             Piece {
                 role,
                 text: mark.into(),
@@ -97,18 +103,18 @@ impl Rows {
 }
 
 fn welcome(p: &mut Rows, s: &Session) {
+    let w = p.w;
     let phases = &s.protocol().phases;
-    p.line(Role::Strong, "Welcome");
-    p.para(if phases.iter().all(|ph| ph.spec.teach == TeachMode::Actions) {
-        "You will teach a robot arm a skill by showing it moves. In each situation you see where the robot's hand is (●). Set the arrow to the move the hand should make, with the arrow keys, then press Enter."
-    } else {
-        "You will teach a robot arm a skill by rewarding its moves. In each situation you see where the robot's hand is (●) and the move it makes (the arrow). Use the slider at the bottom to say how good that move is, then press Enter."
-    });
-    p.para(format!(
-        "There are {} short parts. Your answers are saved as you go.",
-        phases.len()
-    ));
-    p.line(Role::Strong, "Press Enter to begin.");
+    p.line(Role::Strong, w.get("welcome.title"));
+    p.para(
+        if phases.iter().all(|ph| ph.spec.teach == TeachMode::Actions) {
+            w.get("welcome.actions")
+        } else {
+            w.get("welcome.rewards")
+        },
+    );
+    p.para(w.fill("welcome.parts", &[("count", &phases.len().to_string())]));
+    p.line(Role::Strong, w.get("welcome.begin"));
 }
 
 fn instructions(p: &mut Rows, s: &Session, phase: usize) {
@@ -116,97 +122,101 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
     p.heading(spec.title.clone());
     p.para(spec.instructions.clone());
     let rec = &s.record().phases[phase];
-    let (ideal, mark) = ideal_mark(rec.teach);
+    let w = p.w;
+    let (ideal, mark) = ideal_mark(rec.teach, w);
+    let values = [("ideal", ideal), ("mark", mark.as_str())];
     if rec.ideal_while_answering() {
-        p.para(format!(
-            "In this part the ideal {ideal} is shown as {mark} while you answer: a worked example."
-        ));
+        p.para(w.fill("instructions.ideal_before", &values));
     } else if rec.guided {
-        p.para(format!(
-            "In this part, once you press Enter, the ideal {ideal} is shown as {mark}, with the difference in words."
-        ));
+        p.para(w.fill("instructions.ideal_after", &values));
     }
-    p.line(Role::Strong, "Press Enter to start.");
+    p.line(Role::Strong, w.get("instructions.start"));
 }
 
 /// What the ideal answer is called and how it is shown: in the instructions and on the screen
 /// where it will appear, in the same words.
-fn ideal_mark(teach: TeachMode) -> (&'static str, String) {
+fn ideal_mark(teach: TeachMode, w: &Words) -> (&str, String) {
     match teach {
-        TeachMode::Rewards => ("reward", format!("a second bar ({IDEAL_FILL}) under yours")),
-        TeachMode::Actions => ("move", "a dashed arrow (╍▶) beside yours".to_string()),
+        TeachMode::Rewards => (
+            w.get("ideal.reward"),
+            w.fill("ideal.reward_mark", &[("fill", IDEAL_FILL)]),
+        ),
+        TeachMode::Actions => (w.get("ideal.move"), w.get("ideal.move_mark").to_string()),
     }
 }
 
 /// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots `dot_mm` apart).
-fn grid_words(dot_mm: f64) -> String {
-    format!("Grid lines are 35 mm apart, their dots {dot_mm} mm.")
+fn grid_words(dot_mm: f64, w: &Words) -> String {
+    w.fill("grid", &[("dot", &dot_mm.to_string())])
 }
 
 /// The move's length in words; a short one is also shown magnified in a corner.
-fn move_length(u: crate::math::Action, magnified: bool) -> String {
-    let len = u.norm();
-    if magnified {
-        format!("This move is {len:.1} mm long (magnified in the corner).")
+fn move_length(u: crate::math::Action, magnified: bool, w: &Words) -> String {
+    let length = format!("{:.1}", u.norm());
+    let key = if magnified {
+        "move_length.magnified"
     } else {
-        format!("This move is {len:.1} mm long.")
-    }
+        "move_length"
+    };
+    w.fill(key, &[("length", &length)])
 }
 
 /// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
 fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str) {
-    p.marked(Role::You, "● ", "where the hand is");
+    let w = p.w;
+    p.marked(Role::You, "● ", w.get("legend.hand"));
     p.marked(Role::You, arrow, move_words);
-    p.marked(Role::You, "□ ", "the biggest moves allowed");
+    p.marked(Role::You, "□ ", w.get("legend.box"));
     match s.protocol().phases[phase].skill.params() {
-        SkillParams::Point { .. } => p.marked(Role::Target, "+ ", "the target point"),
+        SkillParams::Point { .. } => p.marked(Role::Target, "+ ", w.get("legend.point")),
         SkillParams::Line { alpha, .. } => {
-            p.marked(Role::Target, super::line_glyph(alpha), "the target line")
+            p.marked(Role::Target, super::line_glyph(alpha), w.get("legend.line"))
         }
     }
     p.blank();
 }
 
 fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
-    p.heading("Where should the hand move?");
-    legend(p, s, phase, "━▶ ", "the move you show");
+    let w = p.w;
+    p.heading(w.get("show.heading"));
+    legend(p, s, phase, "━▶ ", w.get("show.arrow"));
     p.para(format!(
         "{} {}",
-        move_length(s.arrow(), shown.magnified),
-        grid_words(shown.grid_dot_mm)
+        move_length(s.arrow(), shown.magnified, w),
+        grid_words(shown.grid_dot_mm, w)
     ));
-    p.para("Set the arrow to the move the robot should make from here, then press Enter.");
+    p.para(w.get("show.what"));
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
-        p.marked(Role::Ideal, "╍▶ ", "the ideal move from here");
+        p.marked(Role::Ideal, "╍▶ ", w.get("show.ideal"));
     } else if rec.guided {
-        let (ideal, mark) = ideal_mark(TeachMode::Actions);
-        p.para(format!("After Enter you see the ideal {ideal} as {mark}."));
+        let (ideal, mark) = ideal_mark(TeachMode::Actions, w);
+        p.para(w.fill("after_enter", &[("ideal", ideal), ("mark", &mark)]));
     }
 }
 
 fn rate_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
-    p.heading("How good is this move?");
-    legend(p, s, phase, "→ ", "the move it makes");
+    let w = p.w;
+    p.heading(w.get("rate.heading"));
+    legend(p, s, phase, "→ ", w.get("rate.arrow"));
     if let Stage::Rating { pair, .. } = s.stage() {
         let (_, u) = s.protocol().phases[phase].pairs[pair];
         p.para(format!(
             "{} {}",
-            move_length(u, shown.magnified),
-            grid_words(shown.grid_dot_mm)
+            move_length(u, shown.magnified, w),
+            grid_words(shown.grid_dot_mm, w)
         ));
     }
-    p.para("Set the reward with the slider (0 is the best, -100 the worst) and press Enter.");
+    // The scale's own ends, as the slider writes them.
+    let scale = s.scale();
+    let (best, worst) = (format_value(scale.max), format_value(scale.min));
+    p.para(w.fill("rate.what", &[("best", &best), ("worst", &worst)]));
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
-        p.marked(
-            Role::Ideal,
-            IDEAL_FILL.repeat(3),
-            " the ideal reward for this move",
-        );
+        p.marked(Role::Ideal, IDEAL_FILL.repeat(3), w.get("rate.ideal"));
     } else if rec.guided {
-        let (ideal, mark) = ideal_mark(TeachMode::Rewards);
-        p.para(format!("After Enter you see the ideal {ideal} as {mark}."));
+        let (ideal, mark) = ideal_mark(TeachMode::Rewards, w);
+        p.para(w.fill("after_enter", &[("ideal", ideal), ("mark", &mark)]));
     }
 }
 
@@ -215,41 +225,45 @@ fn move_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     let given = answer.demo.unwrap_or_default();
     let ideal = answer.ideal_action.unwrap_or_default();
     let off = (given[0] - ideal[0]).hypot(given[1] - ideal[1]);
-    p.heading("Your move and the ideal one");
+    let w = p.w;
+    p.heading(w.get("feedback.move_heading"));
+    let (x, y) = (format!("{:+.0}", given[0]), format!("{:+.0}", given[1]));
     p.line(
         Role::You,
-        format!("━▶ you showed  ({:+.0}, {:+.0}) mm", given[0], given[1]),
+        w.fill("feedback.you_showed", &[("x", &x), ("y", &y)]),
     );
+    let (x, y) = (format!("{:+.1}", ideal[0]), format!("{:+.1}", ideal[1]));
     p.line(
         Role::Ideal,
-        format!("╍▶ ideal       ({:+.1}, {:+.1}) mm", ideal[0], ideal[1]),
+        w.fill("feedback.ideal_move", &[("x", &x), ("y", &y)]),
     );
     p.blank();
     p.para(if off < 1.0 {
-        "Spot on.".to_string()
+        w.get("verdict.spot_on").to_string()
     } else {
-        format!("Your arrow ends {off:.1} mm from the ideal one.")
+        w.fill("feedback.move_off", &[("distance", &format!("{off:.1}"))])
     });
-    p.para("Press Enter for the next one, or Backspace to change this move.");
+    p.para(w.get("feedback.move_next"));
 }
 
 fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     let answer = &s.record().phases[phase].pairs[pair];
     let given = answer.reward.unwrap_or(f64::NAN);
-    p.heading("Your reward and the ideal one");
+    let w = p.w;
+    p.heading(w.get("feedback.reward_heading"));
     p.marked(
         Role::You,
-        format!("{YOU_FILL} you gave   "),
+        w.fill("feedback.you_gave", &[("fill", YOU_FILL)]),
         format_value(given),
     );
     p.marked(
         Role::Ideal,
-        format!("{IDEAL_FILL} ideal      "),
+        w.fill("feedback.ideal_reward", &[("fill", IDEAL_FILL)]),
         ideal_shown(answer.ideal_reward),
     );
     p.blank();
-    p.para(verdict(given, answer.ideal_reward));
-    p.para("Press Enter for the next one, or Backspace to change this reward.");
+    p.para(verdict(given, answer.ideal_reward, w));
+    p.para(w.get("feedback.reward_next"));
 }
 
 /// The ideal reward as the feedback writes it.
@@ -261,10 +275,11 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
     let (running, live) = (run_view.drawing, run_view.live);
     let rec = &s.record().phases[phase];
     let result = rec.result.as_ref();
-    p.heading("The robot learnt from your rewards");
-    p.marked(Role::You, "━━ ", "the robot's path (○ start, ● now)");
+    let w = p.w;
+    p.heading(w.get("learnt.heading"));
+    p.marked(Role::You, "━━ ", w.get("learnt.path"));
     if rec.guided {
-        p.marked(Role::Ideal, "╍╍ ", "the ideal path (◆ its end)");
+        p.marked(Role::Ideal, "╍╍ ", w.get("learnt.ideal_path"));
     }
     p.blank();
     if let Some(run) = result.and_then(|r| r.robot.as_ref()).filter(|_| !running) {
@@ -279,52 +294,53 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
             run.planned.len(),
             &run.outcome,
             run_view.halted_for_window,
+            w,
         ));
     }
     if result.is_some_and(|r| r.determined && !r.converged) {
-        p.para("The robot's learning did not settle on one answer from these rewards: it kept changing its mind, so the path it took is partly chance. Rewards that agree with each other help it settle.");
+        p.para(w.get("learnt.unsettled"));
     }
     if result.is_some_and(|r| !r.determined) {
-        p.para("The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.");
+        p.para(w.get("learnt.undetermined"));
     }
     p.line(
         Role::Strong,
         match (running, live) {
-            (true, true) => "The robot arm is moving… (Space or Esc stops it)",
-            (true, false) => "The robot is moving… (Enter shows the whole path)",
-            _ => "Press Enter to continue.",
+            (true, true) => w.get("learnt.arm_moving"),
+            (true, false) => w.get("learnt.drawing"),
+            _ => w.get("continue"),
         },
     );
 }
 
 fn advice(p: &mut Rows, s: &Session, phase: usize) {
     let rec = &s.record().phases[phase];
-    p.heading("Something to work on");
+    let w = p.w;
+    p.heading(w.get("advice.heading"));
     if let Some(advice) = &rec.advice {
-        p.para(format!("Your rewards in this part: {}.", advice.reading));
+        p.para(w.fill("advice.reading", &[("reading", &advice.reading)]));
         if let Some(answer) = rec.pairs.get(advice.example) {
             let given = answer.reward.map_or("—".into(), format_value);
-            p.para(format!(
-                "For example, the move drawn here: you gave {given}; the ideal reward is {:.1}.",
-                answer.ideal_reward
-            ));
+            let ideal = format!("{:.1}", answer.ideal_reward);
+            p.para(w.fill("advice.example", &[("given", &given), ("ideal", &ideal)]));
         }
     }
-    p.line(Role::Strong, "Press Enter to continue.");
+    p.line(Role::Strong, w.get("continue"));
 }
 
 /// The verdict on a reward, decided from the very numbers the screen shows (the same
 /// formatting, read back), so that the words and the numbers beside them always agree.
-pub(super) fn verdict(given: f64, ideal: f64) -> String {
+pub(super) fn verdict(given: f64, ideal: f64, w: &Words) -> String {
     let read = |shown: String| shown.parse::<f64>().unwrap_or(f64::NAN);
     let (given, ideal) = (read(format_value(given)), read(ideal_shown(ideal)));
     let tenths = ((given - ideal) * 10.0).round();
+    let amount = format!("{:.1}", tenths.abs() / 10.0);
     if tenths == 0.0 {
-        "Spot on.".to_string()
+        w.get("verdict.spot_on").to_string()
     } else if tenths > 0.0 {
-        format!("You were {:.1} too high.", tenths / 10.0)
+        w.fill("verdict.high", &[("amount", &amount)])
     } else {
-        format!("You were {:.1} too low.", -tenths / 10.0)
+        w.fill("verdict.low", &[("amount", &amount)])
     }
 }
 

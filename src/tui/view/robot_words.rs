@@ -5,6 +5,7 @@
 
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
 use crate::robot::Outcome;
+use crate::tui::words::Words;
 
 /// Nearer than this to the target (mm) counts as reaching it: a few dots on the screen.
 const REACHED_MM: f64 = 5.0;
@@ -25,20 +26,24 @@ pub fn describe(
     planned: usize,
     outcome: &Outcome,
     halted_for_window: bool,
+    w: &Words,
 ) -> String {
     let Some(&end) = path.last() else {
-        return match outcome {
-            Outcome::Stopped if halted_for_window => {
-                "The robot was stopped before it moved: the window became too small to watch it."
-            }
-            Outcome::Stopped => "You stopped the robot before it moved.",
-            Outcome::Fault(_) => "The robot stopped with a fault before it moved.",
-            Outcome::Completed => "The robot did not move.",
-        }
-        .into();
+        return w
+            .get(match outcome {
+                Outcome::Stopped if halted_for_window => "robot.halted_unmoved",
+                Outcome::Stopped => "robot.stopped_unmoved",
+                Outcome::Fault(_) => "robot.fault_unmoved",
+                Outcome::Completed => "robot.unmoved",
+            })
+            .to_string();
     };
     let line = matches!(skill.params(), SkillParams::Line { .. });
-    let target = if line { "the line" } else { "the target" };
+    let target = w.get(if line {
+        "robot.the_line"
+    } else {
+        "robot.the_target"
+    });
     let away = |x: State| (x - skill.nearest_target(x)).norm();
     let (from, to) = (away(path[0]), away(end));
     let closest = path.iter().map(|&x| away(x)).fold(f64::INFINITY, f64::min);
@@ -47,64 +52,67 @@ pub fn describe(
     // Not settled: swinging back and forth, or still on its way.
     let swinging = !settled && turns(tail) >= SWING_TURNS;
     let still_moving = !settled && !swinging;
+    let mm = |v: f64| format!("{v:.0}");
+    let (steps, planned) = (path.len().to_string(), planned.to_string());
+    let (from_mm, to_mm, closest_mm) = (mm(from), mm(to), mm(closest));
+    let ran = [
+        ("steps", steps.as_str()),
+        ("planned", planned.as_str()),
+        ("to", to_mm.as_str()),
+        ("target", target),
+    ];
+    let moved = [
+        ("from", from_mm.as_str()),
+        ("to", to_mm.as_str()),
+        ("target", target),
+    ];
+    let closest_words = w.fill("robot.closest", &[("closest", &closest_mm)]);
     let mut words = match outcome {
-        Outcome::Fault(_) => format!(
-            "The robot stopped with a fault after {} of {planned} steps, {to:.0} mm from {target}.",
-            path.len()
-        ),
-        Outcome::Stopped if halted_for_window => format!(
-            "The robot was stopped after {} of {planned} steps, {to:.0} mm from {target}: the window became too small to watch it.",
-            path.len()
-        ),
-        Outcome::Stopped => format!(
-            "You stopped the robot after {} of {planned} steps, {to:.0} mm from {target}.",
-            path.len()
-        ),
+        Outcome::Fault(_) => w.fill("robot.fault", &ran),
+        Outcome::Stopped if halted_for_window => w.fill("robot.halted", &ran),
+        Outcome::Stopped => w.fill("robot.stopped", &ran),
         Outcome::Completed if swinging => {
             let (near, far) = tail
                 .iter()
                 .map(|&x| away(x))
                 .fold((f64::INFINITY, 0.0_f64), |(n, f), d| (n.min(d), f.max(d)));
+            let (near_mm, far_mm) = (mm(near), mm(far));
+            let swing = [
+                ("near", near_mm.as_str()),
+                ("far", far_mm.as_str()),
+                ("target", target),
+            ];
             if far - near < 1.0 {
-                format!(
-                    "The robot kept swinging back and forth, about {near:.0} mm from {target}, and never settled."
-                )
+                w.fill("robot.swinging_at", &swing)
             } else {
-                format!(
-                    "The robot kept swinging back and forth, between {near:.0} and {far:.0} mm from {target}, and never settled."
-                )
+                w.fill("robot.swinging_between", &swing)
             }
         }
         Outcome::Completed if to < REACHED_MM && line && slid(skill, path) => {
-            "The robot reached the line and slid along it.".into()
+            w.get("robot.slid").to_string()
         }
-        Outcome::Completed if to < REACHED_MM => format!("The robot reached {target}."),
+        Outcome::Completed if to < REACHED_MM => w.fill("robot.reached", &[("target", target)]),
         Outcome::Completed if to > from + REACHED_MM => {
-            let mut w = format!(
-                "The robot moved away from {target}: it started {from:.0} mm from it and ended {to:.0} mm away."
-            );
+            let mut words = w.fill("robot.away", &moved);
             if closest < from - REACHED_MM {
-                w += &format!(" At its closest it was {closest:.0} mm away.");
+                words += &closest_words;
             }
-            w
+            words
         }
-        Outcome::Completed if to < from - REACHED_MM => format!(
-            "The robot got closer to {target} but stopped short: from {from:.0} mm to {to:.0} mm."
-        ),
+        Outcome::Completed if to < from - REACHED_MM => w.fill("robot.closer", &moved),
         Outcome::Completed => {
-            let mut w =
-                format!("The robot ended about as far from {target} as it started, {to:.0} mm.");
+            let mut words = w.fill("robot.as_far", &moved);
             if closest < to - REACHED_MM {
-                w += &format!(" At its closest it was {closest:.0} mm away.");
+                words += &closest_words;
             }
-            w
+            words
         }
     };
     if *outcome == Outcome::Completed && still_moving && to >= REACHED_MM {
-        words += " It was still moving when its steps ran out.";
+        words += w.get("robot.still_moving");
     }
-    if let Some(wall) = wall(path) {
-        words += &format!(" On the way it ran into {wall}.");
+    if let Some(wall) = wall(path, w) {
+        words += &w.fill("robot.wall", &[("wall", &wall)]);
     }
     words
 }
@@ -131,22 +139,26 @@ fn slid(skill: &Skill, path: &[State]) -> bool {
 }
 
 /// The wall (or corner) the path touched, named as the participant sees the workspace.
-fn wall(path: &[State]) -> Option<String> {
+fn wall(path: &[State], w: &Words) -> Option<String> {
     let h = WORKSPACE_HALF - 1e-9;
     let touched = |f: &dyn Fn(&State) -> bool| path.iter().any(f);
     let vertical = match (touched(&|x| x.y >= h), touched(&|x| x.y <= -h)) {
-        (true, false) => Some("top"),
-        (false, true) => Some("bottom"),
+        (true, false) => Some(w.get("robot.top")),
+        (false, true) => Some(w.get("robot.bottom")),
         _ => None,
     };
     let horizontal = match (touched(&|x| x.x >= h), touched(&|x| x.x <= -h)) {
-        (true, false) => Some("right"),
-        (false, true) => Some("left"),
+        (true, false) => Some(w.get("robot.right")),
+        (false, true) => Some(w.get("robot.left")),
         _ => None,
     };
     match (vertical, horizontal) {
-        (Some(v), Some(h)) => Some(format!("the wall at the {v} {h}")),
-        (Some(side), None) | (None, Some(side)) => Some(format!("the wall at the {side}")),
+        (Some(v), Some(h)) => {
+            Some(w.fill("robot.wall_corner", &[("vertical", v), ("horizontal", h)]))
+        }
+        (Some(side), None) | (None, Some(side)) => {
+            Some(w.fill("robot.wall_side", &[("side", side)]))
+        }
         (None, None) => None,
     }
 }
@@ -154,6 +166,17 @@ fn wall(path: &[State]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// What the screen says of a run, in English.
+    fn said(
+        skill: &Skill,
+        path: &[State],
+        planned: usize,
+        outcome: &Outcome,
+        halted: bool,
+    ) -> String {
+        describe(skill, path, planned, outcome, halted, &Words::english())
+    }
 
     fn s1() -> Skill {
         SkillParams::S1.validate().unwrap()
@@ -178,7 +201,7 @@ mod tests {
     fn a_run_that_ends_at_the_target_reached_it() {
         let p = path(&[[40.0, 30.0], [10.0, 5.0], [1.0, 2.0]]);
         assert_eq!(
-            describe(&s1(), &p, 3, &Outcome::Completed, false),
+            said(&s1(), &p, 3, &Outcome::Completed, false),
             "The robot reached the target."
         );
     }
@@ -188,13 +211,13 @@ mod tests {
         // From (40, 30), 50 mm from S1's target at the centre, to (70, 70): √(70² + 70²) ≈ 99.
         let p = settled(&[[40.0, 30.0], [70.0, 60.0], [70.0, 70.0]]);
         assert_eq!(
-            describe(&s1(), &p, 13, &Outcome::Completed, false),
+            said(&s1(), &p, 13, &Outcome::Completed, false),
             "The robot moved away from the target: it started 50 mm from it and ended 99 mm away. On the way it ran into the wall at the top right."
         );
         // Closer first (to (3, 4), 5 mm away), then away to (60, 60): 60·√2 ≈ 84.9 mm.
         let p = settled(&[[30.0, 40.0], [3.0, 4.0], [60.0, 60.0]]);
         assert_eq!(
-            describe(&s1(), &p, 13, &Outcome::Completed, false),
+            said(&s1(), &p, 13, &Outcome::Completed, false),
             "The robot moved away from the target: it started 50 mm from it and ended 85 mm away. At its closest it was 5 mm away."
         );
     }
@@ -212,7 +235,7 @@ mod tests {
             });
         }
         assert_eq!(
-            describe(&s1(), &path(&points), 101, &Outcome::Completed, false),
+            said(&s1(), &path(&points), 101, &Outcome::Completed, false),
             "The robot kept swinging back and forth, between 12 and 40 mm from the target, and never settled."
         );
         // Swinging through the target, the same distance either side: (±10, 0).
@@ -221,7 +244,7 @@ mod tests {
             points.push([if k % 2 == 0 { 10.0 } else { -10.0 }, 0.0]);
         }
         assert_eq!(
-            describe(&s1(), &path(&points), 21, &Outcome::Completed, false),
+            said(&s1(), &path(&points), 21, &Outcome::Completed, false),
             "The robot kept swinging back and forth, about 10 mm from the target, and never settled."
         );
     }
@@ -232,7 +255,7 @@ mod tests {
         let mut points = vec![[30.0, 40.0], [20.0, 25.0]];
         points.extend([[12.0, 16.0]; 10]);
         assert_eq!(
-            describe(&s1(), &path(&points), 12, &Outcome::Completed, false),
+            said(&s1(), &path(&points), 12, &Outcome::Completed, false),
             "The robot got closer to the target but stopped short: from 50 mm to 20 mm."
         );
     }
@@ -242,7 +265,7 @@ mod tests {
         // Straight in from (60, 0) at 2 mm a step, 40 mm away when it ends.
         let points: Vec<[f64; 2]> = (0..11).map(|k| [60.0 - 2.0 * f64::from(k), 0.0]).collect();
         assert_eq!(
-            describe(&s1(), &path(&points), 11, &Outcome::Completed, false),
+            said(&s1(), &path(&points), 11, &Outcome::Completed, false),
             "The robot got closer to the target but stopped short: from 60 mm to 40 mm. It was still moving when its steps ran out."
         );
         // Round the target at 30 mm (a quarter circle): neither closer nor farther.
@@ -253,7 +276,7 @@ mod tests {
             })
             .collect();
         assert_eq!(
-            describe(&s1(), &path(&points), 11, &Outcome::Completed, false),
+            said(&s1(), &path(&points), 11, &Outcome::Completed, false),
             "The robot ended about as far from the target as it started, 30 mm. It was still moving when its steps ran out."
         );
     }
@@ -262,15 +285,15 @@ mod tests {
     fn a_run_halted_for_the_window_says_so_even_before_its_first_step() {
         let p = path(&[[30.0, 40.0], [30.0, 40.0]]);
         assert_eq!(
-            describe(&s1(), &p, 100, &Outcome::Stopped, true),
+            said(&s1(), &p, 100, &Outcome::Stopped, true),
             "The robot was stopped after 2 of 100 steps, 50 mm from the target: the window became too small to watch it."
         );
         assert_eq!(
-            describe(&s1(), &[], 100, &Outcome::Stopped, true),
+            said(&s1(), &[], 100, &Outcome::Stopped, true),
             "The robot was stopped before it moved: the window became too small to watch it."
         );
         assert_eq!(
-            describe(&s1(), &[], 100, &Outcome::Stopped, false),
+            said(&s1(), &[], 100, &Outcome::Stopped, false),
             "You stopped the robot before it moved."
         );
     }
@@ -279,7 +302,7 @@ mod tests {
     fn a_stopped_run_says_after_how_many_steps() {
         let p = path(&[[30.0, 40.0], [30.0, 40.0]]);
         assert_eq!(
-            describe(&s1(), &p, 100, &Outcome::Stopped, false),
+            said(&s1(), &p, 100, &Outcome::Stopped, false),
             "You stopped the robot after 2 of 100 steps, 50 mm from the target."
         );
     }
@@ -289,18 +312,18 @@ mod tests {
         // S2's line is r1 = 0: reached at (0, 40), then 30 mm along it.
         let p = path(&[[50.0, 40.0], [0.0, 40.0], [0.0, 10.0]]);
         assert_eq!(
-            describe(&s2(), &p, 3, &Outcome::Completed, false),
+            said(&s2(), &p, 3, &Outcome::Completed, false),
             "The robot reached the line and slid along it."
         );
         let still = path(&[[50.0, 40.0], [0.0, 40.0], [1.0, 40.0]]);
         assert_eq!(
-            describe(&s2(), &still, 3, &Outcome::Completed, false),
+            said(&s2(), &still, 3, &Outcome::Completed, false),
             "The robot reached the line."
         );
         // From 50 mm right of the line to 70 mm left of it, against the left wall.
         let across = settled(&[[50.0, 40.0], [-70.0, 40.0]]);
         assert_eq!(
-            describe(&s2(), &across, 12, &Outcome::Completed, false),
+            said(&s2(), &across, 12, &Outcome::Completed, false),
             "The robot moved away from the line: it started 50 mm from it and ended 70 mm away. On the way it ran into the wall at the left."
         );
     }

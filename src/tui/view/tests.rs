@@ -242,13 +242,28 @@ fn the_verdict_agrees_with_the_numbers_shown() {
     use super::panel::verdict;
     // As measured: −70 against a shown −69.5 said "Spot on", −63 against −62.5 "0.5 too low".
     assert_eq!(format!("{:.1}", -69.54), "-69.5");
-    assert_eq!(verdict(-70.0, -69.54), "You were 0.5 too low.");
-    assert_eq!(verdict(-63.0, -62.46), "You were 0.5 too low.");
-    assert_eq!(verdict(-62.0, -62.46), "You were 0.5 too high.");
-    assert_eq!(verdict(-62.5, -62.46), "Spot on.");
+    assert_eq!(
+        verdict(-70.0, -69.54, &crate::tui::words::Words::english()),
+        "You were 0.5 too low."
+    );
+    assert_eq!(
+        verdict(-63.0, -62.46, &crate::tui::words::Words::english()),
+        "You were 0.5 too low."
+    );
+    assert_eq!(
+        verdict(-62.0, -62.46, &crate::tui::words::Words::english()),
+        "You were 0.5 too high."
+    );
+    assert_eq!(
+        verdict(-62.5, -62.46, &crate::tui::words::Words::english()),
+        "Spot on."
+    );
     // −31.25 is written −31.2 (a tie, rounded to even): the verdict goes by what is written.
     assert_eq!(format!("{:.1}", -31.25), "-31.2");
-    assert_eq!(verdict(-31.0, -31.25), "You were 0.2 too high.");
+    assert_eq!(
+        verdict(-31.0, -31.25, &crate::tui::words::Words::english()),
+        "You were 0.2 too high."
+    );
 }
 
 #[test]

@@ -77,7 +77,7 @@ fn the_ideal_end_never_hides_the_robots_end_nor_is_hidden_by_it() {
         pair: None,
         ideal_arrow: None,
         paths: vec![path(false), path(true)],
-        title: "",
+        title: String::new(),
         inset: None,
         grid_dot_mm: 7.0,
     };
@@ -108,7 +108,7 @@ fn without_colour_the_grid_is_dim_and_the_move_and_the_hand_bold() {
         pair: Some((State::new(35.0, 35.0), State::new(-20.0, -20.0))),
         ideal_arrow: None,
         paths: Vec::new(),
-        title: "",
+        title: String::new(),
         inset: None,
         grid_dot_mm: 7.0,
     };
@@ -141,7 +141,7 @@ fn the_line_target_is_drawn_without_a_jog() {
         pair: None,
         ideal_arrow: None,
         paths: Vec::new(),
-        title: "",
+        title: String::new(),
         inset: None,
         grid_dot_mm: 7.0,
     };

@@ -1,0 +1,253 @@
+//! Every word a participant reads comes from the words table or the protocol: with both
+//! pseudo-translated (every ASCII letter turned into a look-alike that is not ASCII), not one
+//! English word may remain on any screen of a whole session, from the ID screen to the end,
+//! its overlays included.
+
+mod common;
+
+use std::collections::BTreeMap;
+
+use common::drive::walk;
+use ratatui::{Terminal, backend::TestBackend};
+use rewardlab::robot::{Outcome, Report};
+use rewardlab::study::{Assignment, Group, OpenError, Protocol, Session, Stage, StoreError};
+use rewardlab::tui::{
+    Command, ENGLISH, Message, Model, RobotTurn, Screen, Theme, Words, draw, update,
+};
+
+/// A letter's look-alike outside ASCII, one column wide.
+fn pseudo_char(c: char) -> char {
+    const LOWER: &str = "áƀçđéƒğĥíĵķłɱñóƥʠřšŧúʋŵχýž";
+    const UPPER: &str = "ÁƁÇĐÉƑĞĤÍĴĶŁṀÑÓƤǪŘŠŦÚṼŴẊÝŽ";
+    match c {
+        'a'..='z' => LOWER.chars().nth(c as usize - 'a' as usize).unwrap(),
+        'A'..='Z' => UPPER.chars().nth(c as usize - 'A' as usize).unwrap(),
+        c => c,
+    }
+}
+
+/// A text pseudo-translated, its `{marks}` kept as they are.
+fn pseudo(text: &str) -> String {
+    let mut out = String::new();
+    let mut in_mark = false;
+    for c in text.chars() {
+        match c {
+            '{' => in_mark = true,
+            '}' => in_mark = false,
+            _ => {}
+        }
+        out.push(if in_mark { c } else { pseudo_char(c) });
+    }
+    out
+}
+
+/// Every string of a JSON value pseudo-translated, except the fields that are names.
+fn pseudo_json(v: &mut serde_json::Value, key: &str) {
+    const NAMES: [&str; 13] = [
+        "id",
+        "name",
+        "kind",
+        "skill",
+        "type",
+        "at",
+        "before",
+        "after",
+        "learner",
+        "teach",
+        "show_ideal",
+        "guidance",
+        "text_file",
+    ];
+    match v {
+        serde_json::Value::String(s) if !NAMES.contains(&key) => *s = pseudo(s),
+        serde_json::Value::Array(items) => items.iter_mut().for_each(|i| pseudo_json(i, key)),
+        serde_json::Value::Object(map) => {
+            for (k, v) in map.iter_mut() {
+                if k != "skills" && k != "pairs" {
+                    pseudo_json(v, k);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The example protocol with its own words and the program's table pseudo-translated.
+fn pseudo_protocol() -> Protocol {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let mut file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/with-consent.json")).unwrap())
+            .unwrap();
+    let consent = std::fs::read_to_string(format!("{dir}/consent.txt")).unwrap();
+    file["steps"][0]["text"] = consent.into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    pseudo_json(&mut file, "");
+    let table: BTreeMap<String, String> = ENGLISH
+        .iter()
+        .map(|(k, v)| (k.to_string(), pseudo(v)))
+        .collect();
+    file["text"] = serde_json::to_value(table).unwrap();
+    Protocol::parse(&file.to_string()).unwrap()
+}
+
+/// The screen as text at 80×24.
+fn screen(m: &Model) -> String {
+    screen_at(m, 80, 24)
+}
+
+fn screen_at(m: &Model, width: u16, height: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(width, height)).unwrap();
+    let theme = Theme {
+        color: true,
+        ascii: false,
+    };
+    draw(&mut t, m, theme).unwrap();
+    common::text(t.backend().buffer())
+}
+
+/// The English left on a screen: runs of two ASCII letters or more, but for the names that are
+/// data (phase ids, the participant's ID).
+fn english_left(text: &str) -> Vec<String> {
+    let allowed = |w: &str| {
+        (w.len() == 2 && w.starts_with('P') && w[1..].chars().all(|c| c.is_ascii_digit()))
+            || w == "T1"
+    };
+    text.split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|w| w.chars().filter(char::is_ascii_alphabetic).count() >= 2)
+        .filter(|w| !allowed(w))
+        .map(str::to_string)
+        .collect()
+}
+
+fn check(what: &str, m: &Model, seen: &mut Vec<String>) {
+    check_text(what, screen(m), seen);
+}
+
+fn check_text(what: &str, text: String, seen: &mut Vec<String>) {
+    if std::env::var_os("SHOW").is_some() {
+        eprintln!("{what}\n{text}");
+    }
+    let left = english_left(&text);
+    if !left.is_empty() {
+        seen.push(format!("{what}: {left:?}\n{text}"));
+    }
+}
+
+#[test]
+fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
+    let p = pseudo_protocol();
+    let words = Words::new(&p.file.text).unwrap();
+    let mut left = Vec::new();
+    // The ID screen, before a session, in the run's protocol's words.
+    let id_screen = Model::new(
+        Screen::IdEntry {
+            text: String::new(),
+            error: None,
+        },
+        true,
+    )
+    .with_words(words.clone());
+    check("the ID screen", &id_screen, &mut left);
+    check_text(
+        "a window too small",
+        screen_at(&id_screen, 60, 20),
+        &mut left,
+    );
+    // The ID screen's refusals that are the participant's own.
+    for (id, opened) in [
+        (
+            "../x",
+            Err(OpenError::Store(StoreError::BadId("../x".into()))),
+        ),
+        ("F1", Err(OpenError::Finished("F1".into()))),
+        ("D1", Err(OpenError::Declined("D1".into()))),
+        ("N1", Err(OpenError::NotEnrolled("N1".into()))),
+        ("L1", Err(OpenError::Store(StoreError::Locked("L1".into())))),
+    ] {
+        let mut m = Model::new(
+            Screen::IdEntry {
+                text: String::new(),
+                error: None,
+            },
+            true,
+        )
+        .with_words(words.clone());
+        let message = Message::Opened {
+            id: id.into(),
+            take_over: false,
+            result: opened,
+        };
+        update(&mut m, message, 1);
+        check(&format!("refused {id}"), &m, &mut left);
+    }
+    // A whole session, every stage it passes through, and the overlays over it.
+    let s = Session::new(p, "T1", Group::Target, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    let mut last = None;
+    for t in 0..20_000u64 {
+        let stage = m.session().unwrap().stage();
+        if last != Some(stage) {
+            check(&format!("{stage:?}"), &m, &mut left);
+            if matches!(
+                stage,
+                Stage::Rating { pair: 0, .. } | Stage::Step { item: 0, .. }
+            ) {
+                update(&mut m, Command::Help, t);
+                check(&format!("help in {stage:?}"), &m, &mut left);
+                update(&mut m, Command::Help, t);
+                update(&mut m, Command::Quit, t);
+                check(&format!("quitting in {stage:?}"), &m, &mut left);
+                update(&mut m, Command::No, t);
+            }
+            last = Some(stage);
+        }
+        if let Stage::Learnt { .. } = stage {
+            // The robot's run, reported and drawn, and the words for what it did.
+            if let RobotTurn::Starting(run) = m.turn() {
+                let report = Report {
+                    reached: run.waypoints.len(),
+                    outcome: Outcome::Completed,
+                };
+                update(&mut m, Message::RobotPlanned(report), t);
+                check(&format!("the robot's run in {stage:?}"), &m, &mut left);
+            }
+        }
+        if stage == Stage::Done {
+            break;
+        }
+        // One step further: to the next stage the careful participant reaches.
+        walk(&mut m, |s| s != stage);
+    }
+    assert_eq!(m.session().unwrap().stage(), Stage::Done);
+    // The overlays that stop a session, with their causes from outside pseudo-translated too
+    // (a driver's or the system's words are shown as they come).
+    let p = pseudo_protocol();
+    let fresh = || {
+        let s = Session::new(p.clone(), "T1", Group::Target, Assignment::Given, "sim", 0);
+        Model::new(Screen::Session(Box::new(s)), true)
+    };
+    let mut m = fresh();
+    update(&mut m, Message::SaveFailed(pseudo("disk full")), 1);
+    check("a failed save", &m, &mut left);
+    let mut m = fresh();
+    walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));
+    update(&mut m, Message::RobotMoving, 1);
+    let fault = Report {
+        reached: 2,
+        outcome: Outcome::Fault(pseudo("unplugged")),
+    };
+    update(&mut m, Message::RobotFinished(fault), 1);
+    check("a robot fault", &m, &mut left);
+    let mut m = fresh();
+    update(&mut m, Command::Decline, 1);
+    check("declined", &m, &mut left);
+    assert!(
+        left.is_empty(),
+        "English left on {} screens:\n{}",
+        left.len(),
+        left.join("\n\n")
+    );
+}
