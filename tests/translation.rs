@@ -84,6 +84,17 @@ fn pseudo_protocol() -> Protocol {
         .as_object_mut()
         .unwrap()
         .remove("text_file");
+    pseudo_of(file)
+}
+
+/// The built-in protocol of demonstrated moves, pseudo-translated likewise.
+fn pseudo_actions() -> Protocol {
+    let text = Protocol::built_in_text("actions").unwrap();
+    pseudo_of(serde_json::from_str(text).unwrap())
+}
+
+/// A protocol's own words and the program's table pseudo-translated.
+fn pseudo_of(mut file: serde_json::Value) -> Protocol {
     pseudo_json(&mut file, "");
     let table: BTreeMap<String, String> = ENGLISH
         .iter()
@@ -183,45 +194,10 @@ fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
         update(&mut m, message, 1);
         check(&format!("refused {id}"), &m, &mut left);
     }
-    // A whole session, every stage it passes through, and the overlays over it.
-    let s = Session::new(p, "T1", Group::Target, Assignment::Given, "sim", 0);
-    let mut m = Model::new(Screen::Session(Box::new(s)), true);
-    let mut last = None;
-    for t in 0..20_000u64 {
-        let stage = m.session().unwrap().stage();
-        if last != Some(stage) {
-            check(&format!("{stage:?}"), &m, &mut left);
-            if matches!(
-                stage,
-                Stage::Rating { pair: 0, .. } | Stage::Step { item: 0, .. }
-            ) {
-                update(&mut m, Command::Help, t);
-                check(&format!("help in {stage:?}"), &m, &mut left);
-                update(&mut m, Command::Help, t);
-                update(&mut m, Command::Quit, t);
-                check(&format!("quitting in {stage:?}"), &m, &mut left);
-                update(&mut m, Command::No, t);
-            }
-            last = Some(stage);
-        }
-        if let Stage::Learnt { .. } = stage {
-            // The robot's run, reported and drawn, and the words for what it did.
-            if let RobotTurn::Starting(run) = m.turn() {
-                let report = Report {
-                    reached: run.waypoints.len(),
-                    outcome: Outcome::Completed,
-                };
-                update(&mut m, Message::RobotPlanned(report), t);
-                check(&format!("the robot's run in {stage:?}"), &m, &mut left);
-            }
-        }
-        if stage == Stage::Done {
-            break;
-        }
-        // One step further: to the next stage the careful participant reaches.
-        walk(&mut m, |s| s != stage);
-    }
-    assert_eq!(m.session().unwrap().stage(), Stage::Done);
+    // A whole session, every stage it passes through, and the overlays over it; and a session
+    // of demonstrated moves.
+    session_screens(p, &mut left);
+    session_screens(pseudo_actions(), &mut left);
     // The overlays that stop a session, with their causes from outside pseudo-translated too
     // (a driver's or the system's words are shown as they come).
     let p = pseudo_protocol();
@@ -250,4 +226,47 @@ fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
         left.len(),
         left.join("\n\n")
     );
+}
+
+/// Checks every stage of a whole session of `p` (the target group's, so that the guided
+/// phases' feedback is among them), with the help and the quit question at each part's start.
+fn session_screens(p: Protocol, left: &mut Vec<String>) {
+    let s = Session::new(p, "T1", Group::Target, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    let mut last = None;
+    for t in 0..20_000u64 {
+        let stage = m.session().unwrap().stage();
+        if last != Some(stage) {
+            check(&format!("{stage:?}"), &m, left);
+            if matches!(
+                stage,
+                Stage::Rating { pair: 0, .. } | Stage::Step { item: 0, .. }
+            ) {
+                update(&mut m, Command::Help, t);
+                check(&format!("help in {stage:?}"), &m, left);
+                update(&mut m, Command::Help, t);
+                update(&mut m, Command::Quit, t);
+                check(&format!("quitting in {stage:?}"), &m, left);
+                update(&mut m, Command::No, t);
+            }
+            last = Some(stage);
+        }
+        if let Stage::Learnt { .. } = stage {
+            // The robot's run, reported and drawn, and the words for what it did.
+            if let RobotTurn::Starting(run) = m.turn() {
+                let report = Report {
+                    reached: run.waypoints.len(),
+                    outcome: Outcome::Completed,
+                };
+                update(&mut m, Message::RobotPlanned(report), t);
+                check(&format!("the robot's run in {stage:?}"), &m, left);
+            }
+        }
+        if stage == Stage::Done {
+            break;
+        }
+        // One step further: to the next stage the careful participant reaches.
+        walk(&mut m, |s| s != stage);
+    }
+    assert_eq!(m.session().unwrap().stage(), Stage::Done);
 }
