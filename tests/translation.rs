@@ -43,7 +43,7 @@ fn pseudo(text: &str) -> String {
 
 /// Every string of a JSON value pseudo-translated, except the fields that are names.
 fn pseudo_json(v: &mut serde_json::Value, key: &str) {
-    const NAMES: [&str; 13] = [
+    const NAMES: [&str; 14] = [
         "id",
         "name",
         "kind",
@@ -56,6 +56,7 @@ fn pseudo_json(v: &mut serde_json::Value, key: &str) {
         "teach",
         "show_ideal",
         "guidance",
+        "targeted_feedback",
         "text_file",
     ];
     match v {
@@ -198,6 +199,12 @@ fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
     // of demonstrated moves.
     session_screens(p, &mut left);
     session_screens(pseudo_actions(), &mut left);
+    // And with targeted feedback, whose readings of the rewards are the diagnosis's.
+    let targeted = Protocol::built_in_text("rewards-targeted").unwrap();
+    session_screens(
+        pseudo_of(serde_json::from_str(targeted).unwrap()),
+        &mut left,
+    );
     // The overlays that stop a session, with their causes from outside pseudo-translated too
     // (a driver's or the system's words are shown as they come).
     let p = pseudo_protocol();
@@ -269,4 +276,35 @@ fn session_screens(p: Protocol, left: &mut Vec<String>) {
         walk(&mut m, |s| s != stage);
     }
     assert_eq!(m.session().unwrap().stage(), Stage::Done);
+}
+
+#[test]
+fn a_reading_in_english_is_the_one_the_record_keeps() {
+    // The screen words a reading from its name and numbers; in English that is the diagnosis's
+    // own sentence, which the record keeps.
+    let p = Protocol::load("rewards-targeted").unwrap();
+    let s = Session::new(p, "T2", Group::Target, Assignment::Given, "sim", 0);
+    let mut m = Model::new(Screen::Session(Box::new(s)), true);
+    let mut seen = 0;
+    for phase in 2..7 {
+        walk(&mut m, |s| s == Stage::Advice { phase });
+        let advice = m.session().unwrap().record().phases[phase]
+            .advice
+            .clone()
+            .unwrap();
+        assert!(advice.key.is_some());
+        // The panel's column, its rows joined as one text.
+        let text = screen(&m)
+            .lines()
+            .map(|l| l.chars().skip(39).take(40).collect::<String>())
+            .collect::<Vec<_>>()
+            .join(" ")
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        let want = format!("Your rewards in this part: {}.", advice.reading);
+        assert!(text.contains(&want), "{want}\n{text}");
+        seen += 1;
+    }
+    assert_eq!(seen, 5);
 }

@@ -119,8 +119,12 @@ pub fn fit(skill: &Skill, pairs: &[Rated]) -> Fit {
 /// the phase's reward error) and the pair that shows it best.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Reading {
-    /// What the participant does, in plain words.
+    /// What the participant does, in plain words (English).
     pub text: String,
+    /// Its name, by which a screen finds its words in the participant's language.
+    pub key: &'static str,
+    /// The numbers its words hold, by the names its words use.
+    pub values: Vec<(&'static str, String)>,
     /// How much of the reward error it explains, summed over the phase's pairs.
     pub weight: f64,
     /// The pair (index in the phase) that shows it best.
@@ -134,61 +138,90 @@ pub fn readings(skill: &Skill, pairs: &[Rated], fit: &Fit) -> Vec<Reading> {
         .map(|p| row(skill, p.state, p.action))
         .collect();
     let mut out = Vec::new();
-    let mut push = |j: usize, text: String| {
-        let Some(w) = fit.weights[j] else { return };
-        // Only a departure the data support: more than two standard errors from the ideal.
-        if fit.se[j].is_some_and(|se| (w - IDEAL[j]).abs() <= 2.0 * se) {
-            return;
-        }
-        let effects: Vec<f64> = rows.iter().map(|r| ((w - IDEAL[j]) * r[j]).abs()).collect();
-        let (example, _) = effects
-            .iter()
-            .enumerate()
-            .fold((0, f64::MIN), |m, (i, &e)| if e > m.1 { (i, e) } else { m });
-        out.push(Reading {
-            text,
-            weight: effects.iter().sum(),
-            example,
-        });
-    };
-    if let Some(w) = fit.weights[2].filter(|w| w.abs() > 0.2) {
-        let text = if w > 0.0 {
-            "rewards moving toward the target, which the robot's reward does not care about: only where the hand is and how big the move is count"
-        } else {
-            "punishes moving toward the target, which the robot's reward does not care about"
+    let mut push =
+        |j: usize, key: &'static str, values: Vec<(&'static str, String)>, text: String| {
+            let Some(w) = fit.weights[j] else { return };
+            // Only a departure the data support: more than two standard errors from the ideal.
+            if fit.se[j].is_some_and(|se| (w - IDEAL[j]).abs() <= 2.0 * se) {
+                return;
+            }
+            let effects: Vec<f64> = rows.iter().map(|r| ((w - IDEAL[j]) * r[j]).abs()).collect();
+            let (example, _) = effects
+                .iter()
+                .enumerate()
+                .fold((0, f64::MIN), |m, (i, &e)| if e > m.1 { (i, e) } else { m });
+            out.push(Reading {
+                text,
+                key,
+                values,
+                weight: effects.iter().sum(),
+                example,
+            });
         };
-        push(2, text.into());
+    if let Some(w) = fit.weights[2].filter(|w| w.abs() > 0.2) {
+        let (key, text) = if w > 0.0 {
+            (
+                "toward_rewarded",
+                "rewards moving toward the target, which the robot's reward does not care about: only where the hand is and how big the move is count",
+            )
+        } else {
+            (
+                "toward_punished",
+                "punishes moving toward the target, which the robot's reward does not care about",
+            )
+        };
+        push(2, key, vec![], text.into());
     }
     if let (Some(ws), Some(wa)) = (fit.weights[0], fit.weights[1]) {
         if wa < 0.6 * ws.max(1e-9) || wa < 0.6 {
             push(
                 1,
+                "big_moves_too_little",
+                vec![],
                 "penalises big moves too little: a big move should cost as much as being far away"
                     .into(),
             );
         } else if wa > 1.6 * ws.max(1e-9) && wa > 1.6 {
-            push(1, "penalises big moves too much".into());
+            push(
+                1,
+                "big_moves_too_much",
+                vec![],
+                "penalises big moves too much".into(),
+            );
         }
         if ws < 0.6 {
-            push(0, "penalises being far from the target too little".into());
+            push(
+                0,
+                "far_too_little",
+                vec![],
+                "penalises being far from the target too little".into(),
+            );
         } else if ws > 1.6 {
             push(
                 0,
+                "far_too_much",
+                vec![],
                 "penalises being far from the target too much: rewards are on too large a scale"
                     .into(),
             );
         }
     }
     if let Some(b) = fit.weights[3].filter(|b| b.abs() > 3.0) {
-        let dir = if b > 0.0 { "upward" } else { "downward" };
-        push(
-            3,
-            format!("rewards are shifted {dir} by about {:.0}", b.abs()),
-        );
+        let (key, dir) = if b > 0.0 {
+            ("shifted_up", "upward")
+        } else {
+            ("shifted_down", "downward")
+        };
+        let amount = format!("{:.0}", b.abs());
+        let text = format!("rewards are shifted {dir} by about {amount}");
+        push(3, key, vec![("amount", amount)], text);
     }
     if let Some(sd) = fit.residual_sd.filter(|&sd| sd > 4.0) {
+        let spread = format!("{sd:.0}");
         out.push(Reading {
-            text: format!("inconsistent: similar pairs got very different rewards (typically {sd:.0} apart from the pattern)"),
+            text: format!("inconsistent: similar pairs got very different rewards (typically {spread} apart from the pattern)"),
+            key: "inconsistent",
+            values: vec![("spread", spread)],
             weight: sd * pairs.len() as f64 * 0.8,
             example: 0,
         });
@@ -199,23 +232,46 @@ pub fn readings(skill: &Skill, pairs: &[Rated], fit: &Fit) -> Vec<Reading> {
 
 /// The one-line reading of a fit: the largest departure, or praise.
 pub fn summary(skill: &Skill, pairs: &[Rated], fit: &Fit) -> String {
+    summary_reading(skill, pairs, fit).text
+}
+
+/// [`summary`] as a reading, with its name and numbers (its example the phase's first pair
+/// where no departure points to one).
+pub fn summary_reading(skill: &Skill, pairs: &[Rated], fit: &Fit) -> Reading {
+    let plain = |key: &'static str, text: &str| Reading {
+        text: text.to_string(),
+        key,
+        values: vec![],
+        weight: 0.0,
+        example: 0,
+    };
     // NaN compares false with every threshold: without this, it would read as praise.
     let numbers = fit.weights.iter().flatten().chain(fit.residual_sd.iter());
     if numbers.into_iter().any(|v| !v.is_finite()) {
-        return "this phase could not be fitted: its rewards give numbers out of range".into();
+        return plain(
+            "unfitted",
+            "this phase could not be fitted: its rewards give numbers out of range",
+        );
     }
-    match readings(skill, pairs, fit).first() {
-        Some(r) => r.text.clone(),
-        None if fit.identified.is_empty() => {
-            "this phase cannot tell the weights apart: its pairs differ too little".into()
-        }
+    match readings(skill, pairs, fit).into_iter().next() {
+        Some(r) => r,
+        None if fit.identified.is_empty() => plain(
+            "undetermined",
+            "this phase cannot tell the weights apart: its pairs differ too little",
+        ),
         None if fit.identified.len() < 4 => {
-            format!(
-                "no clear departure from the ideal among what this phase can tell ({})",
-                fit.identified.join(", ")
-            )
+            let which = fit.identified.join(", ");
+            Reading {
+                text: format!(
+                    "no clear departure from the ideal among what this phase can tell ({which})"
+                ),
+                key: "no_clear_departure",
+                values: vec![("which", which)],
+                weight: 0.0,
+                example: 0,
+            }
         }
-        None => "rewards close to the ideal".into(),
+        None => plain("close", "rewards close to the ideal"),
     }
 }
 

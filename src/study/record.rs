@@ -279,8 +279,15 @@ impl PhaseRecord {
 /// The one reading of a participant's rewards shown to them after a phase, with an example.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Advice {
-    /// The reading, in plain words.
+    /// The reading, in plain words (English).
     pub reading: String,
+    /// The reading's name, by which the screen shows it in the protocol's words (absent in
+    /// records of earlier versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key: Option<String>,
+    /// The numbers its words hold, by name.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub values: std::collections::BTreeMap<String, String>,
     /// The example pair's index in the phase.
     pub example: usize,
     /// The fitted weights `w_s, w_a, w_p, b` (null where the phase cannot tell them).

@@ -86,6 +86,12 @@ impl Words {
         }
     }
 
+    /// Whether `key` is one of the program's words (a record of another version may name one
+    /// this version does not have).
+    pub fn has(key: &str) -> bool {
+        english(key).is_some()
+    }
+
     /// The words of `key`.
     pub fn get(&self, key: &str) -> &str {
         match self.own.get(key) {

@@ -43,13 +43,16 @@ impl Session {
             .collect();
         let own = rated(phase);
         let fit = diagnose::fit(&ph.skill, &all);
-        let top = diagnose::readings(&ph.skill, &own, &fit).into_iter().next();
+        let top = diagnose::summary_reading(&ph.skill, &own, &fit);
         let advice = Advice {
-            reading: top.as_ref().map_or_else(
-                || diagnose::summary(&ph.skill, &own, &fit),
-                |r| r.text.clone(),
-            ),
-            example: top.map_or(0, |r| r.example),
+            reading: top.text,
+            key: Some(top.key.to_string()),
+            values: top
+                .values
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect(),
+            example: top.example,
             weights: fit.weights,
         };
         self.record.phases[phase].advice = Some(advice);

@@ -318,7 +318,20 @@ fn advice(p: &mut Rows, s: &Session, phase: usize) {
     let w = p.w;
     p.heading(w.get("advice.heading"));
     if let Some(advice) = &rec.advice {
-        p.para(w.fill("advice.reading", &[("reading", &advice.reading)]));
+        // The reading in the protocol's words where it has a name this version knows; else as
+        // the record wrote it.
+        let reading = match advice.key.as_ref().map(|k| format!("reading.{k}")) {
+            Some(key) if Words::has(&key) => {
+                let values: Vec<(&str, &str)> = advice
+                    .values
+                    .iter()
+                    .map(|(k, v)| (k.as_str(), v.as_str()))
+                    .collect();
+                w.fill(&key, &values)
+            }
+            _ => advice.reading.clone(),
+        };
+        p.para(w.fill("advice.reading", &[("reading", &reading)]));
         if let Some(answer) = rec.pairs.get(advice.example) {
             let given = answer.reward.map_or("—".into(), format_value);
             let ideal = format!("{:.1}", answer.ideal_reward);

@@ -168,6 +168,53 @@ pub const ENGLISH: &[(&str, &str)] = &[
     ("continue", "Press Enter to continue."),
     ("advice.heading", "Something to work on"),
     ("advice.reading", "Your rewards in this part: {reading}."),
+    // The readings of a participant's rewards (the diagnosis's, src/math/diagnose.rs).
+    (
+        "reading.toward_rewarded",
+        "rewards moving toward the target, which the robot's reward does not care about: only where the hand is and how big the move is count",
+    ),
+    (
+        "reading.toward_punished",
+        "punishes moving toward the target, which the robot's reward does not care about",
+    ),
+    (
+        "reading.big_moves_too_little",
+        "penalises big moves too little: a big move should cost as much as being far away",
+    ),
+    ("reading.big_moves_too_much", "penalises big moves too much"),
+    (
+        "reading.far_too_little",
+        "penalises being far from the target too little",
+    ),
+    (
+        "reading.far_too_much",
+        "penalises being far from the target too much: rewards are on too large a scale",
+    ),
+    (
+        "reading.shifted_up",
+        "rewards are shifted upward by about {amount}",
+    ),
+    (
+        "reading.shifted_down",
+        "rewards are shifted downward by about {amount}",
+    ),
+    (
+        "reading.inconsistent",
+        "inconsistent: similar pairs got very different rewards (typically {spread} apart from the pattern)",
+    ),
+    (
+        "reading.unfitted",
+        "this phase could not be fitted: its rewards give numbers out of range",
+    ),
+    (
+        "reading.undetermined",
+        "this phase cannot tell the weights apart: its pairs differ too little",
+    ),
+    (
+        "reading.no_clear_departure",
+        "no clear departure from the ideal among what this phase can tell ({which})",
+    ),
+    ("reading.close", "rewards close to the ideal"),
     (
         "advice.example",
         "For example, the move drawn here: you gave {given}; the ideal reward is {ideal}.",
