@@ -465,3 +465,42 @@ fn words_in_wide_characters_are_wrapped_by_their_width_and_read_to_their_end() {
     update(&mut m, Command::Agree, 1);
     assert!(m.session().unwrap().record().steps[0].consent.is_some());
 }
+
+#[test]
+fn the_completion_code_is_printed_when_the_program_ends() {
+    use std::process::{Command, Stdio};
+    let dir = common::Temp::new();
+    let keys = dir.join("keys.txt");
+    std::fs::write(&keys, whole_session()).unwrap();
+    let sessions = dir.join("sessions");
+    let out = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args([
+            "run",
+            "--participant",
+            "E1",
+            "--group",
+            "target",
+            "--protocol",
+            EXAMPLE,
+        ])
+        .args([
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--headless",
+            "--keys",
+        ])
+        .arg(&keys)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: rewardlab::study::Record =
+        serde_json::from_str(&std::fs::read_to_string(sessions.join("E1.json")).unwrap()).unwrap();
+    let code = r.completion_code.unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("completion code {code}")), "{err}");
+}

@@ -357,3 +357,49 @@ fn a_vt100_is_sent_nothing_but_ascii_unless_unicode_is_asked_for() {
         end(pty, &sessions);
     }
 }
+
+#[test]
+fn the_steps_around_the_phases_run_on_a_real_terminal() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    );
+    let args = format!("--participant W1 --group target --protocol {example}");
+    let mut pty = run_on_pty(&args, &sessions, "xterm-256color", (80, 24));
+    pty.wait_text("Information and consent");
+    // Agreeing before the form is read to its end is refused; PageDown reads on.
+    pty.master.write_all(b"a").unwrap();
+    pty.wait_text("read the form to its end");
+    for _ in 0..4 {
+        pty.master.write_all(b"\x1b[6~").unwrap();
+    }
+    pty.wait_screen("the end of the form", |p| {
+        !(0..24).any(|r| p.row(r).contains("more below"))
+    });
+    pty.master.write_all(b"a").unwrap();
+    pty.wait_text("Welcome");
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_text("How old are you?");
+    pty.master.write_all(b"30\r").unwrap();
+    pty.wait_text("What is your gender?");
+    // q asks whether to quit (in a typed answer it would be typed: Esc asks there).
+    pty.master.write_all(b"q").unwrap();
+    pty.wait_screen("the quit question", |p| {
+        (0..24).any(|r| p.row(r).contains("y = quit"))
+    });
+    pty.master.write_all(b"y").unwrap();
+    common::wait_for("the session to end", || {
+        pty::sessions_running(&sessions.display().to_string()).is_empty()
+    });
+    let _ = pty.child.wait();
+    let text = std::fs::read_to_string(sessions.join("W1.json")).unwrap();
+    let r: rewardlab::study::Record = serde_json::from_str(&text).unwrap();
+    assert!(r.steps[0].consent.is_some(), "agreed on the terminal");
+    assert_eq!(
+        r.steps[1].answers[0].value,
+        Some(rewardlab::study::AnswerValue::Number(30.0))
+    );
+}
