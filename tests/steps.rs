@@ -504,3 +504,40 @@ fn the_completion_code_is_printed_when_the_program_ends() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(&format!("completion code {code}")), "{err}");
 }
+
+#[test]
+fn a_session_stopped_at_a_message_or_the_debrief_resumes_there_with_every_answer() {
+    let dir = common::Temp::new();
+    // Up to the break after P7, then the connection drops: the break again, nothing lost.
+    let mut keys = format!("{AGREE}Enter\n{DEMOGRAPHICS}");
+    for phase in 0..7 {
+        keys += &phase_keys((2..=6).contains(&phase), "PageDown Left");
+    }
+    let first = play(&mut context(&dir), Some("M1"), &keys, (80, 24)).unwrap();
+    assert_eq!(first.exit, Exit::ScriptEnded);
+    let again = play(&mut context(&dir), Some("M1"), "", (80, 24)).unwrap();
+    assert!(again.screen.contains("A short break"), "{}", again.screen);
+    let r = again.record.unwrap();
+    assert!(r.steps[1].done() && r.phases[..7].iter().all(|p| p.result.is_some()));
+    assert!(!r.steps[2].done(), "the break is not read yet");
+    // The whole session but the debrief's Enter: the debrief again, the questions kept.
+    let all = whole_session();
+    let keys = all.trim_end().strip_suffix("Enter").unwrap();
+    let first = play(&mut context(&dir), Some("M2"), keys, (80, 24)).unwrap();
+    assert_eq!(first.exit, Exit::ScriptEnded);
+    let again = play(&mut context(&dir), Some("M2"), "", (80, 24)).unwrap();
+    assert!(
+        again.screen.contains("Thank you for taking part"),
+        "{}",
+        again.screen
+    );
+    let r = again.record.unwrap();
+    assert_eq!(r.status, Status::InProgress);
+    assert_eq!(
+        r.steps[3].answers[1].value,
+        Some(AnswerValue::Text("guess".into()))
+    );
+    // Its Enter finishes the session.
+    let last = play(&mut context(&dir), Some("M2"), "Enter", (80, 24)).unwrap();
+    assert_eq!(last.record.unwrap().status, Status::Complete);
+}

@@ -1,6 +1,6 @@
 //! The screen in plain ASCII, for terminals that cannot show Braille or box drawing (a VT100, the
 //! Linux console without a Unicode font; `run --ascii`). Text is written in ASCII words before it
-//! is laid out (`←→ ±1` becomes `Left/Right +/-1`), the workspace's drawing gets one character
+//! is laid out (`←→ ±1` becomes `<- -> +/-1`: arrows as ASCII arrows, never as English words), the workspace's drawing gets one character
 //! for each kind of mark (the same one its legend shows), and whatever is left of the frame is
 //! put into ASCII cell by cell, so nothing outside ASCII ever reaches the terminal. Letters of
 //! other scripts are transliterated by `deunicode`.
@@ -16,8 +16,8 @@ pub fn words(s: &str) -> Cow<'_, str> {
     if s.is_ascii() {
         return Cow::Borrowed(s);
     }
-    const SPELLED: [(&str, &str); 3] =
-        [("←→↑↓", "arrows"), ("←→", "Left/Right"), ("↑↓", "Up/Down")];
+    // Arrows as ASCII arrows, not words: the words of a screen are the protocol's language's.
+    const SPELLED: [(&str, &str); 3] = [("←→↑↓", "<- -> ^ v"), ("←→", "<- ->"), ("↑↓", "^ v")];
     let mut text = s.to_string();
     for (from, to) in SPELLED {
         text = text.replace(from, to);
@@ -40,13 +40,13 @@ pub fn words(s: &str) -> Cow<'_, str> {
 }
 
 /// The keys' footer in ASCII, as short as the Unicode one so that it fits 80 columns:
-/// `←→ ±1` becomes `<- -> 1` (a step of 1 either way), `←→↑↓` `arrows`.
+/// `←→ ±1` becomes `<- -> 1` (a step of 1 either way), `←→↑↓` `<->^v`.
 pub fn keys(s: &str) -> Cow<'_, str> {
     if s.is_ascii() {
         return Cow::Borrowed(s);
     }
     let short = s
-        .replace("←→↑↓", "arrows")
+        .replace("←→↑↓", "<->^v")
         .replace("←→", "<- ->")
         .replace('±', "");
     Cow::Owned(words(&short).into_owned())
@@ -130,11 +130,8 @@ mod tests {
 
     #[test]
     fn text_is_spelled_out_and_ascii_text_is_left_as_it_is() {
-        assert_eq!(
-            words("←→ ±1  PgDn/PgUp ±10"),
-            "Left/Right +/-1  PgDn/PgUp +/-10"
-        );
-        assert_eq!(words("←→↑↓ 1 mm  Shift ×10"), "arrows 1 mm  Shift x10");
+        assert_eq!(words("←→ ±1  PgDn/PgUp ±10"), "<- -> +/-1  PgDn/PgUp +/-10");
+        assert_eq!(words("←→↑↓ 1 mm  Shift ×10"), "<- -> ^ v 1 mm  Shift x10");
         assert_eq!(words(" P1 · part 1 of 9"), " P1 - part 1 of 9");
         assert!(matches!(words("plain"), Cow::Borrowed("plain")));
     }
