@@ -20,6 +20,45 @@ const EXAMPLE: &str = concat!(
 );
 const CONSENT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
 
+/// `rewardlab run` of the example protocol for participant `id` in the target group, headless,
+/// playing `keys`.
+fn run_example(
+    id: &str,
+    sessions: &std::path::Path,
+    keys: &std::path::Path,
+) -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"));
+    c.args([
+        "run",
+        "--participant",
+        id,
+        "--group",
+        "target",
+        "--protocol",
+        EXAMPLE,
+    ])
+    .args([
+        "--sessions",
+        sessions.to_str().unwrap(),
+        "--headless",
+        "--keys",
+    ])
+    .arg(keys)
+    .stdin(std::process::Stdio::null());
+    c
+}
+
+/// The screen at 80×24, monochrome.
+fn frame(m: &rewardlab::tui::Model) -> ratatui::buffer::Buffer {
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+    let theme = rewardlab::tui::Theme {
+        color: false,
+        ascii: false,
+    };
+    rewardlab::tui::draw(&mut t, m, theme).unwrap();
+    t.backend().buffer().clone()
+}
+
 fn example() -> Protocol {
     Protocol::load(EXAMPLE).unwrap()
 }
@@ -276,32 +315,14 @@ fn saving_forever() -> String {
 
 #[test]
 fn a_kill_in_a_questionnaire_leaves_every_confirmed_answer_and_resumes_there() {
-    use std::process::{Command, Stdio};
+    use std::process::Stdio;
     let dir = common::Temp::new();
     let keys = dir.join("keys.txt");
     std::fs::write(&keys, saving_forever()).unwrap();
     let sessions = dir.join("sessions");
     let run = |keys: &std::path::Path| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_rewardlab"));
-        c.args([
-            "run",
-            "--participant",
-            "K1",
-            "--group",
-            "target",
-            "--protocol",
-            EXAMPLE,
-        ])
-        .args([
-            "--sessions",
-            sessions.to_str().unwrap(),
-            "--headless",
-            "--keys",
-        ])
-        .arg(keys)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null());
+        let mut c = run_example("K1", &sessions, keys);
+        c.stdout(Stdio::null()).stderr(Stdio::null());
         c
     };
     let read = || -> Option<rewardlab::study::Record> {
@@ -352,9 +373,8 @@ fn a_kill_in_a_questionnaire_leaves_every_confirmed_answer_and_resumes_there() {
 
 #[test]
 fn a_question_longer_than_the_window_keeps_its_cursor_and_its_refusal_in_view() {
-    use ratatui::{Terminal, backend::TestBackend};
     use rewardlab::study::{Assignment, Session};
-    use rewardlab::tui::{Command, Model, Screen, Theme, draw, update};
+    use rewardlab::tui::{Command, Model, Screen, update};
     // Twenty options of two lines each: forty rows, at 80×24 a body of nineteen.
     let options: Vec<String> = (1..=20)
         .map(|k| {
@@ -373,19 +393,7 @@ fn a_question_longer_than_the_window_keeps_its_cursor_and_its_refusal_in_view() 
     let p = Protocol::parse(&file.to_string()).unwrap();
     let s = Session::new(p, "L1", Group::Control, Assignment::Given, "sim", 0);
     let mut m = Model::new(Screen::Session(Box::new(s)), true);
-    let screen = |m: &Model| {
-        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        draw(
-            &mut t,
-            m,
-            Theme {
-                color: false,
-                ascii: false,
-            },
-        )
-        .unwrap();
-        common::text(t.backend().buffer())
-    };
+    let screen = |m: &Model| common::text(&frame(m));
     let first = screen(&m);
     assert!(
         first.contains("Which one?") && first.contains("more below"),
@@ -406,9 +414,8 @@ fn a_question_longer_than_the_window_keeps_its_cursor_and_its_refusal_in_view() 
 
 #[test]
 fn words_in_wide_characters_are_wrapped_by_their_width_and_read_to_their_end() {
-    use ratatui::{Terminal, backend::TestBackend};
     use rewardlab::study::{Assignment, Session};
-    use rewardlab::tui::{Command, Model, Screen, Theme, draw, update};
+    use rewardlab::tui::{Command, Model, Screen, update};
     use unicode_width::UnicodeWidthStr;
     // Japanese, two columns a character, with no spaces to break at: 600 characters, 1,200
     // columns, about sixteen rows of 76.
@@ -421,15 +428,6 @@ fn words_in_wide_characters_are_wrapped_by_their_width_and_read_to_their_end() {
     let p = Protocol::parse(&file.to_string()).unwrap();
     let s = Session::new(p, "W1", Group::Control, Assignment::Given, "sim", 0);
     let mut m = Model::new(Screen::Session(Box::new(s)), true);
-    let frame = |m: &Model| {
-        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        let theme = Theme {
-            color: false,
-            ascii: false,
-        };
-        draw(&mut t, m, theme).unwrap();
-        t.backend().buffer().clone()
-    };
     let screen = |m: &Model| common::text(&frame(m));
     let first = screen(&m);
     // Every body row fills its 76 columns and no more, so the border stands where it should and
@@ -468,31 +466,11 @@ fn words_in_wide_characters_are_wrapped_by_their_width_and_read_to_their_end() {
 
 #[test]
 fn the_completion_code_is_printed_when_the_program_ends() {
-    use std::process::{Command, Stdio};
     let dir = common::Temp::new();
     let keys = dir.join("keys.txt");
     std::fs::write(&keys, whole_session()).unwrap();
     let sessions = dir.join("sessions");
-    let out = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
-        .args([
-            "run",
-            "--participant",
-            "E1",
-            "--group",
-            "target",
-            "--protocol",
-            EXAMPLE,
-        ])
-        .args([
-            "--sessions",
-            sessions.to_str().unwrap(),
-            "--headless",
-            "--keys",
-        ])
-        .arg(&keys)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
+    let out = run_example("E1", &sessions, &keys).output().unwrap();
     assert!(
         out.status.success(),
         "{}",

@@ -19,14 +19,10 @@ pub fn rows(s: &Session, width: u16, w: &Words) -> Vec<Row> {
     page(s, width, w).0
 }
 
-/// The row a question's page must keep in view: the refusal, if there is one, else the option
-/// under the cursor or the typed answer. (A question longer than the window is scrolled to it;
-/// a document is scrolled by the participant.)
-pub fn focus(s: &Session, width: u16, w: &Words) -> Option<usize> {
-    page(s, width, w).1
-}
-
-fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
+/// The rows, and the row a question's page must keep in view: the refusal, if there is one,
+/// else the option under the cursor or the typed answer. (A question longer than the window is
+/// scrolled to it; a document is scrolled by the participant.)
+pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
     let Stage::Step { step, item } = s.stage() else {
         return (Vec::new(), None);
     };

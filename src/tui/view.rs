@@ -5,7 +5,7 @@ mod inset;
 mod panel;
 mod robot_words;
 
-pub use super::document::{body_size, focus as document_focus, rows as document_rows};
+pub use super::document::{body_size, page as document_page};
 pub use super::rows::{Piece, Role, Row, format_value};
 
 use inset::inset;

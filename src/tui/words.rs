@@ -36,34 +36,7 @@ impl Words {
     /// its English's `{marks}`.
     pub fn new(table: &BTreeMap<String, String>) -> Result<Words, WordsError> {
         for (key, text) in table {
-            let Some(english) = english(key) else {
-                return Err(WordsError {
-                    key: crate::text::printable(key).into_owned(),
-                    what:
-                        "not one of the program's words (`rewardlab protocol strings` lists them)"
-                            .into(),
-                });
-            };
-            if marks(text) != marks(english) {
-                let want: Vec<&str> = marks(english).into_iter().collect();
-                return Err(WordsError {
-                    key: key.clone(),
-                    what: format!(
-                        "must keep exactly the marks {} of the English, where the numbers and names go",
-                        if want.is_empty() {
-                            "(none)".to_string()
-                        } else {
-                            want.join(" ")
-                        }
-                    ),
-                });
-            }
-            if text.chars().any(char::is_control) {
-                return Err(WordsError {
-                    key: key.clone(),
-                    what: "holds a control character".into(),
-                });
-            }
+            check_entry(key, text)?;
         }
         Ok(Words {
             own: Arc::new(table.clone()),
@@ -75,10 +48,7 @@ impl Words {
     pub fn lenient(table: &BTreeMap<String, String>) -> Words {
         let good = table
             .iter()
-            .filter(|(k, v)| {
-                let one = BTreeMap::from([((*k).clone(), (*v).clone())]);
-                Words::new(&one).is_ok()
-            })
+            .filter(|(k, v)| check_entry(k, v).is_ok())
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         Words {
@@ -113,9 +83,43 @@ impl Words {
     }
 }
 
-/// The English of a key.
+/// One entry of a protocol's table: a key of the program's, keeping its English's `{marks}`,
+/// without control characters.
+fn check_entry(key: &str, text: &str) -> Result<(), WordsError> {
+    let Some(english) = english(key) else {
+        return Err(WordsError {
+            key: crate::text::printable(key).into_owned(),
+            what: "not one of the program's words (`rewardlab protocol strings` lists them)".into(),
+        });
+    };
+    if marks(text) != marks(english) {
+        let want: Vec<&str> = marks(english).into_iter().collect();
+        let want = if want.is_empty() {
+            "(none)".to_string()
+        } else {
+            want.join(" ")
+        };
+        return Err(WordsError {
+            key: key.to_string(),
+            what: format!(
+                "must keep exactly the marks {want} of the English, where the numbers and names go"
+            ),
+        });
+    }
+    if text.chars().any(char::is_control) {
+        return Err(WordsError {
+            key: key.to_string(),
+            what: "holds a control character".into(),
+        });
+    }
+    Ok(())
+}
+
+/// The English of a key, looked up by key (every screen looks up dozens of words a frame).
 fn english(key: &str) -> Option<&'static str> {
-    ENGLISH.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
+    static BY_KEY: std::sync::LazyLock<std::collections::HashMap<&str, &str>> =
+        std::sync::LazyLock::new(|| ENGLISH.iter().copied().collect());
+    BY_KEY.get(key).copied()
 }
 
 /// The `{name}` marks of a text.

@@ -119,7 +119,7 @@ fn yes() -> bool {
 pub enum ItemKind {
     /// One of `points` ordered points (answered 1 … points), with the labels of its ends.
     Likert {
-        /// How many points (2 to [`MAX_POINTS`]).
+        /// How many points (2 to `MAX_POINTS`).
         points: usize,
         /// The labels of the lowest and the highest point.
         anchors: [String; 2],

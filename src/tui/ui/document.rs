@@ -22,9 +22,9 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
     );
     let (width, height) = view::body_size(area.width, area.height);
     let w = m.words();
-    let rows = view::document_rows(s, width, w);
+    let (rows, focus) = view::document_page(s, width, w);
     // A question is kept scrolled to its focus; a document where the participant scrolled it.
-    let scroll = match view::document_focus(s, width, w) {
+    let scroll = match focus {
         Some(f) => u16::try_from(f.saturating_sub(usize::from(height).saturating_sub(1)))
             .unwrap_or(u16::MAX),
         None => m.scroll(),
