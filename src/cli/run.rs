@@ -58,6 +58,10 @@ pub(crate) struct RunArgs {
     /// Accept only the participant IDs in this file (one a line, as `rewardlab enroll` writes).
     #[arg(long, value_name = "FILE")]
     pub(crate) enrolled: Option<PathBuf>,
+    /// A pilot sitting: its record takes no allocation position and `analyze` leaves it out
+    /// (also set by `"pilot": true` in the protocol, or a file named PILOT in the sessions folder).
+    #[arg(long)]
+    pub(crate) pilot: bool,
 }
 
 pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
@@ -93,6 +97,20 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     }
     let made_folder = !args.sessions.exists();
     let store = Store::open(&args.sessions)?;
+    // The allocation log is checked (and, in a folder from before it, built) before anyone
+    // starts: a log that fails its check stops the run here, not at a participant's consent.
+    let log = store
+        .ensure_allocation_log(rewardlab::tui::now_ms())
+        .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?;
+    // (On a participant's terminal nothing about the folder is said: the log's first line
+    // says it was rebuilt.)
+    if let Some(n) = log.rebuilt_from.filter(|_| args.headless) {
+        note!(
+            "rewardlab: built the allocation log {} from the {n} records of this folder (once: from now on it keeps every position, whatever happens to the records)",
+            store.dir().join(rewardlab::study::ALLOCATION_LOG).display()
+        );
+    }
+    let pilot = args.pilot || protocol.file.pilot || store.pilot_folder();
     let robot = make_robot(&args.robot, &args.calibration).inspect_err(|_| {
         remove_if_empty(made_folder, &args.sessions);
     })?;
@@ -116,13 +134,21 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
             .context("cannot watch for signals")?;
     }
     let group = args.group;
+    let origin = origin();
+    let by = rewardlab::study::RunBy {
+        account: origin.account.clone(),
+        host: host_name(),
+        scripted: args.keys.is_some(),
+    };
     let options = RunOptions {
         protocol,
         protocol_given: args.protocol.is_some(),
         group,
         headless: args.headless,
         enrolled,
-        origin: origin(),
+        origin,
+        by,
+        pilot,
     };
     let mut ctx = Context::new(store, options, robot, stop);
     let color = if args.headless {
@@ -196,6 +222,13 @@ fn origin() -> rewardlab::study::Origin {
         rustix::process::getuid().as_raw(),
         std::process::id(),
     )
+}
+
+/// This machine's name, for the sitting's record (escaped and cut as the audit log's fields).
+fn host_name() -> Option<String> {
+    let uname = rustix::system::uname();
+    let name = uname.nodename().to_string_lossy();
+    (!name.is_empty()).then(|| printable(&name).chars().take(64).collect())
 }
 
 /// The last lines: what failed, if a save did, and then what is on disk, read back from it. On

@@ -106,9 +106,8 @@ pub struct Entry {
 impl Entry {
     /// The entry for the ID `id` typed at `now_ms` (ms since the Unix epoch).
     pub fn new(origin: &Origin, now_ms: u64, id: &str, action: Action, outcome: Outcome) -> Entry {
-        let time = std::time::UNIX_EPOCH + std::time::Duration::from_millis(now_ms);
         Entry {
-            time: humantime::format_rfc3339_millis(time).to_string(),
+            time: utc(now_ms),
             origin: origin.clone(),
             id: field(id),
             action,
@@ -157,6 +156,8 @@ fn reason(error: &OpenError) -> &'static str {
         OpenError::NotEnrolled(_) => "not-enrolled",
         OpenError::Finished(_) => "finished",
         OpenError::Declined(_) => "declined",
+        OpenError::Withdrawn { .. } => "withdrawn",
+        OpenError::NotPilot(_) => "not-pilot",
         OpenError::OtherProtocol { .. } => "other-protocol",
         OpenError::OtherGroup { .. } => "other-group",
         OpenError::Resume { .. } => "cannot-resume",
@@ -164,6 +165,7 @@ fn reason(error: &OpenError) -> &'static str {
             StoreError::BadId(_) => "invalid-id",
             StoreError::Locked(_) => "in-use",
             StoreError::Busy(_) => "still-in-use",
+            StoreError::BadAllocationLog { .. } => "allocation-log",
             StoreError::Duplicate { .. } | StoreError::OtherSpelling { .. } => "other-spelling",
             StoreError::Unreadable { .. }
             | StoreError::Invalid { .. }
@@ -171,6 +173,12 @@ fn reason(error: &OpenError) -> &'static str {
             _ => "folder",
         },
     }
+}
+
+/// A time (ms since the Unix epoch) as the logs write it: RFC 3339, UTC, to the millisecond.
+pub fn utc(ms: u64) -> String {
+    let time = std::time::UNIX_EPOCH + std::time::Duration::from_millis(ms);
+    humantime::format_rfc3339_millis(time).to_string()
 }
 
 /// A value from outside as the log keeps it: control characters escaped, cut.

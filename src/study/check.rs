@@ -91,6 +91,7 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
     );
     let expected = expected.record();
     steps::steps(record, &protocol)?;
+    consistency::marks(record)?;
     if record.status == Status::Declined {
         consistency::sittings(record)?;
         return Ok(protocol);

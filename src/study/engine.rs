@@ -110,6 +110,9 @@ pub enum Input {
 /// What the caller must do after an input.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Effect {
+    /// Allocate the participant now ([`Session::allocate`]), before the save that follows:
+    /// consent was just given in a protocol that allocates on consent.
+    Allocate,
     /// Save the record now (a reward was confirmed, or a phase result is ready).
     Save,
     /// Have the robot follow this trajectory, then send [`Input::RobotDone`].
@@ -338,6 +341,7 @@ impl Session {
 
 mod phase_end;
 mod start;
+pub use start::RunBy;
 mod steps;
 
 pub use steps::{AnswerProblem, Draft, Edit};

@@ -1,6 +1,7 @@
 //! The study: protocols as data, the participant's session as a state machine, its record, and
 //! where records are stored. Knows nothing of screens or hardware.
 
+pub(crate) mod allocation;
 pub(crate) mod audit;
 mod check;
 mod drive;
@@ -15,13 +16,19 @@ pub(crate) mod store;
 
 // What the study offers its users (the binary, the tests); its modules stay private, so that
 // this list is the whole of it.
+pub use allocation::{
+    ALLOCATION_LOG, Allocation, Log as AllocationLog, LogEntry as AllocationEntry, LogError,
+    MAX_REASON_CHARS, Rebuilt as AllocationRebuilt, ReplacementRequest, block_group, check_reason,
+};
 pub use audit::{
     Action as AuditAction, Entry as AuditEntry, MAX_AUDIT_BYTES, Origin, Outcome as AuditOutcome,
     parse as parse_audit,
 };
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
-pub use engine::{AnswerProblem, Draft, Edit, Effect, Input, ResumeError, Session, Slide, Stage};
+pub use engine::{
+    AnswerProblem, Draft, Edit, Effect, Input, ResumeError, RunBy, Session, Slide, Stage,
+};
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
 pub use open::OpenError;
 pub use outcome::{rated_pairs, sources};
@@ -34,10 +41,10 @@ pub use protocol::{
 };
 pub use record::{
     Advice, AnswerRevision, AnswerValue, ArrowMove, Assignment, Consent, FORMAT as RECORD_FORMAT,
-    ItemAnswer, Learner, MAX_HISTORY, PairRecord, PhaseRecord, PhaseResult, Record, Revision,
-    RobotChange, RobotRun, Sitting, SliderMove, Status, StepRecord, text_sha256,
+    ItemAnswer, Learner, MAX_HISTORY, Mark, MarkKind, PairRecord, PhaseRecord, PhaseResult, Record,
+    Revision, RobotChange, RobotRun, Sitting, SliderMove, Status, StepRecord, text_sha256,
 };
 pub use store::{
-    AuditError, Lock, MAX_ID_LEN, PROBE_BYTES, RecordFile, Store, StoreError, TAKE_OVER_WAIT,
-    read_file, validate_id,
+    AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile, Store, StoreError,
+    TAKE_OVER_WAIT, read_file, validate_id,
 };

@@ -3,7 +3,7 @@
 //! one resumed only with the protocol and group it began with, and a new one assigned its group
 //! (given, or balanced under the folder lock) and saved before it is handed over.
 
-use super::engine::{Effect, ResumeError, Session};
+use super::engine::{Effect, ResumeError, RunBy, Session};
 use super::enrolment::Enrolment;
 use super::protocol::{Group, Protocol};
 use super::record::{Assignment, Record, Status};
@@ -30,6 +30,10 @@ pub struct OpenRequest<'a> {
     /// Take the record over from another process of this program that holds it
     /// ([`Store::take_over`]) instead of refusing.
     pub take_over: bool,
+    /// Who runs the sitting.
+    pub by: &'a RunBy,
+    /// A pilot sitting: a new record is a pilot's; a study record is not resumed as one.
+    pub pilot: bool,
 }
 
 /// An open session: on disk, locked, and the effects of getting to where it resumes.
@@ -64,6 +68,21 @@ pub enum OpenError {
         "participant {0} declined to take part; that record keeps nothing else and is never reopened (a new sitting needs another ID)"
     )]
     Declined(String),
+    /// The participant withdrew.
+    #[error(
+        "participant {id} withdrew ({reason}); a withdrawn session is never reopened (a new sitting needs another ID)"
+    )]
+    Withdrawn {
+        /// The participant.
+        id: String,
+        /// Why, as recorded (escaped for printing).
+        reason: String,
+    },
+    /// A study record asked for as a pilot.
+    #[error(
+        "participant {0} is in the study, not a pilot; resume without --pilot (a pilot needs an ID of its own)"
+    )]
+    NotPilot(String),
     /// It began with another protocol.
     #[error(
         "participant {id} started with {}; resume without --protocol (the record holds the protocol it runs), or use another ID",
@@ -103,11 +122,9 @@ pub enum Plan {
     /// Resume the record: the session, and the effects of getting to where it resumes.
     Resume(Box<Session>, Vec<Effect>),
     /// Start a new session with this protocol, in the group given or, if none, the one the
-    /// folder's balance draws. (A record with no answer whose group was drawn is not started
-    /// yet: it is drawn again with the others, so that it never holds a block position nobody
-    /// uses.)
+    /// folder's allocation log gives.
     Start {
-        /// The protocol: the record's own, or the one asked for.
+        /// The protocol asked for.
         protocol: Box<Protocol>,
         /// The group given, if any.
         group: Option<Group>,
@@ -137,21 +154,10 @@ pub fn decide(req: &OpenRequest, id: &str, existing: Option<Record>) -> Result<P
         cause,
     };
     match existing {
-        Some(record) if store::answered(&record) || record.assignment == Assignment::Given => {
+        // A record keeps its group, answered or not: its position is the allocation log's.
+        Some(record) => {
             let (s, effects) = Session::resume(record, req.robot, req.now_ms).map_err(invalid)?;
             Ok(Plan::Resume(Box::new(s), effects))
-        }
-        // Its own copy of the protocol passed the record's check when it was loaded.
-        Some(record) => {
-            let protocol = Protocol::build(record.protocol).map_err(|e| {
-                invalid(ResumeError::Invalid(super::check::RecordError::Protocol(
-                    e.to_string(),
-                )))
-            })?;
-            Ok(Plan::Start {
-                protocol: Box::new(protocol),
-                group: req.group,
-            })
         }
         None => Ok(Plan::Start {
             protocol: Box::new(req.protocol.clone()),
@@ -171,23 +177,22 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
         store.lock(id)?
     };
     let (session, effects) = match decide(&req, id, store.load(id)?)? {
-        Plan::Resume(s, effects) => {
+        Plan::Resume(mut s, effects) => {
+            s.mark_sitting(req.by);
             store.save(&lock, s.record())?;
             (*s, effects)
         }
         Plan::Start { protocol, group } => {
-            // The balance counts the folder's records: under its lock, until this one is saved.
-            let folder = store.lock_folder()?;
-            let (group, assignment) = match group {
-                Some(g) => (g, Assignment::Given),
-                None => store.balanced_group(&protocol, id),
-            };
+            let (group, assignment) = allocation(store, &req, &protocol, id, group)?;
             let mut s = Session::new(*protocol, id, group, assignment, req.robot, req.now_ms);
+            s.mark_sitting(req.by);
+            if req.pilot {
+                s.mark_pilot();
+            }
             // A per-participant completion code comes from the system's randomness, so that
             // nobody can work out another participant's code from their own.
             s.draw_completion_code(&mut rand::TryRngCore::unwrap_err(rand::rngs::OsRng));
             store.save(&lock, s.record())?;
-            drop(folder);
             (s, vec![])
         }
     };
@@ -196,6 +201,30 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
         effects,
         lock,
     })
+}
+
+/// A new participant's group: the one given; a pilot's drawn at random outside the sequence;
+/// not yet, for a protocol that allocates on consent; or the allocation log's.
+fn allocation(
+    store: &Store,
+    req: &OpenRequest,
+    protocol: &Protocol,
+    id: &str,
+    group: Option<Group>,
+) -> Result<(Group, Assignment), OpenError> {
+    if let Some(g) = group {
+        return Ok((g, Assignment::Given));
+    }
+    if req.pilot {
+        let mut rng = rand::TryRngCore::unwrap_err(rand::rngs::OsRng);
+        let g = Group::ALL[rand::Rng::random_range(&mut rng, 0..Group::ALL.len())];
+        return Ok((g, Assignment::Random));
+    }
+    if protocol.allocates_on_consent() {
+        // A placeholder group until consent: nothing the participant sees depends on it.
+        return Ok((Group::Control, Assignment::Pending));
+    }
+    Ok(store.allocate(protocol, id, req.by.account.clone(), req.now_ms)?)
 }
 
 /// Which protocol a record ran, said against the one asked for: two files may share a name and
@@ -224,6 +253,15 @@ fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> 
             protocol: printable(&record.protocol.name).into_owned(),
             asked: printable(&req.protocol.file.name).into_owned(),
         });
+    }
+    if let Some(m) = record.withdrawn() {
+        return Err(OpenError::Withdrawn {
+            id,
+            reason: printable(&m.reason).into_owned(),
+        });
+    }
+    if req.pilot && !record.pilot {
+        return Err(OpenError::NotPilot(id));
     }
     if let Some(g) = req.group.filter(|&g| g != record.group) {
         return Err(OpenError::OtherGroup {

@@ -171,6 +171,9 @@ pub struct ProtocolFile {
     /// loaded (the table is then kept in `text`, so that a record holds the words shown).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub text_file: Option<String>,
+    /// Every sitting of this protocol is a pilot's (as `run --pilot`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub pilot: bool,
 }
 
 /// A phase ready to run: its pairs built.
@@ -210,6 +213,13 @@ impl Protocol {
     /// The default protocol.
     pub fn default_protocol() -> Protocol {
         Protocol::parse(DEFAULT_PROTOCOL).expect("the built-in protocol is valid")
+    }
+
+    /// Whether a new participant is allocated only once they consent: the protocol's order
+    /// begins (after the welcome) with a consent step, so that who declines takes no position.
+    pub fn allocates_on_consent(&self) -> bool {
+        let first = self.sequence.iter().find(|p| **p != Place::Welcome);
+        matches!(first, Some(Place::Step(j)) if self.file.steps[*j].kind == StepKind::Consent)
     }
 
     /// Parses and validates a protocol file's text.

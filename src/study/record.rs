@@ -69,6 +69,21 @@ pub enum Assignment {
         /// Seed of the block permutations.
         seed: u64,
     },
+    /// A dropout's position and group, taken by the participant who replaces them.
+    Replacement {
+        /// The dropout's position.
+        position: usize,
+        /// Size of each block.
+        block_size: usize,
+        /// Seed of the block permutations.
+        seed: u64,
+        /// The dropout.
+        replaces: String,
+    },
+    /// Not allocated yet: the protocol allocates once consent is given (`docs/allocation.md`).
+    Pending,
+    /// A pilot's group, drawn at random outside the study's sequence.
+    Random,
 }
 
 /// Whether the participant has finished.
@@ -309,6 +324,15 @@ pub struct Sitting {
     /// Whether a simulated teacher sat it (`rewardlab simulate`), not a person.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub simulated: bool,
+    /// The account that started it (`USER`), where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub account: Option<String>,
+    /// The machine it ran on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
+    /// Whether a key script played it (`run --keys`), not a person at the keyboard.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scripted: bool,
     /// Switches of robot during the sitting (after a fault, to the simulation).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robot_changes: Vec<RobotChange>,
@@ -362,12 +386,61 @@ pub struct Record {
     /// The completion code shown at the end, when the protocol gives one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub completion_code: Option<String>,
+    /// A pilot sitting (`run --pilot`): outside the allocation and the analysis.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub pilot: bool,
+    /// Withdrawals and exclusions, in order (`rewardlab withdraw`, `rewardlab exclude`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub marks: Vec<Mark>,
+}
+
+/// What an experimenter did to a record after the fact: the answers stay as they are.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mark {
+    /// Withdrawn or excluded.
+    pub kind: MarkKind,
+    /// When, ms since the Unix epoch.
+    pub at_ms: u64,
+    /// Why, in the experimenter's words.
+    pub reason: String,
+    /// The account that marked it, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by: Option<String>,
+    /// The machine it was marked on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
+}
+
+/// What a mark says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MarkKind {
+    /// The participant withdrew: never reopened, left out of the analysis.
+    Withdrawn,
+    /// The experimenter excluded the record from the analysis.
+    Excluded,
 }
 
 impl Record {
     /// Whether every sitting was a simulated teacher's.
     pub fn simulated(&self) -> bool {
         !self.sittings.is_empty() && self.sittings.iter().all(|s| s.simulated)
+    }
+
+    /// The participant's withdrawal, if they withdrew.
+    pub fn withdrawn(&self) -> Option<&Mark> {
+        self.marks.iter().find(|m| m.kind == MarkKind::Withdrawn)
+    }
+
+    /// The record's exclusion, if it is excluded.
+    pub fn excluded(&self) -> Option<&Mark> {
+        self.marks.iter().find(|m| m.kind == MarkKind::Excluded)
+    }
+
+    /// Whether any sitting was played by a key script.
+    pub fn scripted(&self) -> bool {
+        self.sittings.iter().any(|s| s.scripted)
     }
 
     /// Confirmed answers, and the pairs there are.

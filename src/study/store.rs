@@ -24,6 +24,8 @@ pub const PROBE_BYTES: usize = 1 << 20;
 const LOCK_RETRY: Duration = Duration::from_millis(300);
 /// How long to wait for another process's group assignment (which takes milliseconds).
 const FOLDER_LOCK_WAIT: Duration = Duration::from_secs(10);
+/// A file of this name in the sessions folder makes every sitting there a pilot's.
+pub const PILOT_MARK: &str = "PILOT";
 /// The folder lock's file name (a dot inside: no participant's lock can have it).
 const FOLDER_LOCK: &str = ".rewardlab.folder.lock";
 
@@ -123,6 +125,11 @@ impl Store {
     /// handle).
     pub fn path(&self, id: &str) -> PathBuf {
         self.folder.join(&record_name(id))
+    }
+
+    /// Whether the folder says its sittings are pilots: a file named [`PILOT_MARK`] in it.
+    pub fn pilot_folder(&self) -> bool {
+        self.folder.contains(PILOT_MARK)
     }
 
     /// Whether the folder holds a record file of this participant.
@@ -346,9 +353,7 @@ mod error;
 mod read;
 mod takeover;
 
-#[cfg(test)]
-pub(crate) use allocation::position;
-pub use allocation::{answered, block_group};
+pub use allocation::LogRead;
 pub use audit::AuditError;
 pub use takeover::TAKE_OVER_WAIT;
 

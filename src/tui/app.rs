@@ -48,6 +48,10 @@ pub struct Context {
     pub origin: crate::study::audit::Origin,
     /// The last failure to write the audit log, kept to report at exit.
     pub audit_error: Option<String>,
+    /// Who runs the sittings, for their records.
+    pub by: crate::study::RunBy,
+    /// Sittings are pilots.
+    pub pilot: bool,
 }
 
 /// How a run was asked for on the command line.
@@ -65,6 +69,10 @@ pub struct RunOptions {
     pub enrolled: Option<crate::study::enrolment::Enrolment>,
     /// Who runs this program (account, remote address), for the audit log.
     pub origin: crate::study::audit::Origin,
+    /// Who runs the sittings, for their records.
+    pub by: crate::study::RunBy,
+    /// Sittings are pilots (`--pilot`, or the protocol's or folder's setting).
+    pub pilot: bool,
 }
 
 impl RunOptions {
@@ -77,6 +85,8 @@ impl RunOptions {
             headless: false,
             enrolled: None,
             origin: crate::study::audit::Origin::default(),
+            by: crate::study::RunBy::default(),
+            pilot: false,
         }
     }
 }
@@ -96,6 +106,8 @@ impl Context {
             headless,
             enrolled,
             origin,
+            by,
+            pilot,
         } = options;
         Context {
             store,
@@ -114,6 +126,8 @@ impl Context {
             enrolled,
             origin,
             audit_error: None,
+            by,
+            pilot,
         }
     }
 }
@@ -307,6 +321,14 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
     while let Some(effect) = queue.pop_front() {
         let message = match effect {
             AppEffect::Quit => return true,
+            AppEffect::Allocate => match allocate(ctx, model) {
+                Ok((group, assignment)) => Message::Allocated(group, assignment),
+                Err(why) => {
+                    // Without a group nothing may go on: the session stops as after a save.
+                    queue.clear();
+                    Message::SaveFailed(why)
+                }
+            },
             AppEffect::Save => match save(ctx, model) {
                 None => continue,
                 Some(why) => {
@@ -341,6 +363,23 @@ fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> boo
 
 /// Saves the open session's record, returning what failed, if anything. After a failed save
 /// nothing more is saved (the record on disk is the one before).
+/// The open participant's group from the allocation log, under the folder lock.
+fn allocate(
+    ctx: &Context,
+    model: &Model,
+) -> Result<(crate::study::Group, crate::study::Assignment), String> {
+    let session = model.session().ok_or("no session is open")?;
+    let record = session.record();
+    ctx.store
+        .allocate(
+            session.protocol(),
+            &record.participant,
+            ctx.by.account.clone(),
+            now_ms(),
+        )
+        .map_err(|e| format!("the participant could not be allocated a group: {e}"))
+}
+
 fn save(ctx: &Context, model: &Model) -> Option<String> {
     if let Some(why) = model.save_failure() {
         return Some(why.to_string());

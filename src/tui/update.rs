@@ -188,6 +188,7 @@ impl Model {
             .into_iter()
             .map(|e| match e {
                 Effect::Save => AppEffect::Save,
+                Effect::Allocate => AppEffect::Allocate,
                 Effect::RunRobot { waypoints, ideal } => {
                     self.turn = RobotTurn::Starting(Run::new(waypoints.clone(), ideal));
                     AppEffect::RunRobot(waypoints)
@@ -207,6 +208,12 @@ pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<Ap
             take_over,
             result,
         } => opened(m, id, take_over, result),
+        Message::Allocated(group, assignment) => {
+            if let Screen::Session(s) = &mut m.screen {
+                s.allocate(group, assignment);
+            }
+            vec![]
+        }
         Message::SaveFailed(why) => {
             // Nothing after a failed save may happen: no robot run, no next phase.
             m.overlay = Some(Overlay::SaveFailed(why));

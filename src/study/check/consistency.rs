@@ -4,9 +4,9 @@
 //! steps). A record edited against these is refused as the others are (`docs/records.md`).
 
 use super::{RecordError, close, invalid};
+use crate::study::allocation::block_group;
 use crate::study::protocol::{Protocol, SliderSpec, TeachMode};
 use crate::study::record::{Assignment, PairRecord, Record};
-use crate::study::store::block_group;
 
 /// How far a wall clock may step back between two events of one record (an NTP correction, a
 /// laptop's clock set by hand) before their order counts as edited, ms.
@@ -19,13 +19,27 @@ fn in_order(earlier: u64, later: u64) -> bool {
 
 /// The group follows from a balanced allocation, which follows the protocol's own.
 pub(super) fn assignment(record: &Record, protocol: &Protocol) -> Result<(), RecordError> {
-    let Assignment::Balanced {
-        position,
-        block_size,
-        seed,
-    } = record.assignment
-    else {
-        return Ok(());
+    let (position, block_size, seed) = match &record.assignment {
+        Assignment::Balanced {
+            position,
+            block_size,
+            seed,
+        }
+        | Assignment::Replacement {
+            position,
+            block_size,
+            seed,
+            ..
+        } => (*position, *block_size, *seed),
+        Assignment::Given => return Ok(()),
+        Assignment::Random if record.pilot => return Ok(()),
+        Assignment::Random => {
+            return Err(invalid(
+                "assignment",
+                "drawn at random outside the sequence, which only a pilot's is",
+            ));
+        }
+        Assignment::Pending => return pending(record),
     };
     let spec = protocol.file.assignment;
     if (block_size, seed) != (spec.block_size, spec.seed) {
@@ -46,6 +60,46 @@ pub(super) fn assignment(record: &Record, protocol: &Protocol) -> Result<(), Rec
                 record.group.name(),
                 drawn.name()
             ),
+        ));
+    }
+    Ok(())
+}
+
+/// Withdrawals and exclusions: each at most once, with a reason given, and who sat each
+/// sitting written as this program writes it (printable, short).
+pub(super) fn marks(record: &Record) -> Result<(), RecordError> {
+    use crate::study::record::MarkKind;
+    for kind in [MarkKind::Withdrawn, MarkKind::Excluded] {
+        if record.marks.iter().filter(|m| m.kind == kind).count() > 1 {
+            return Err(invalid("marks", format!("{kind:?} twice")));
+        }
+    }
+    for m in &record.marks {
+        crate::study::allocation::check_reason(&m.reason).map_err(|why| invalid("marks", why))?;
+    }
+    let fields = record.sittings.iter().flat_map(|s| [&s.account, &s.host]);
+    for f in fields.flatten() {
+        if f.chars().count() > 80 || f.chars().any(char::is_control) {
+            return Err(invalid(
+                "sittings",
+                "an account or host name that is not one (too long, or control characters)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A record not allocated yet is one whose consent is still to come: nothing answered, not
+/// finished, and a protocol that allocates on consent.
+fn pending(record: &Record) -> Result<(), RecordError> {
+    let consented = record.steps.iter().any(|s| s.consent.is_some());
+    if record.status == crate::study::record::Status::Complete
+        || consented
+        || record.answers().0 > 0
+    {
+        return Err(invalid(
+            "assignment",
+            "not allocated yet, but consent was given or answers saved (allocation comes with consent)",
         ));
     }
     Ok(())

@@ -158,7 +158,7 @@ fn evaluation_starts_that_the_seed_does_not_draw_are_refused() {
 fn balanced(position: usize) -> Record {
     let protocol = Protocol::default_protocol();
     let spec = protocol.file.assignment;
-    let group = crate::study::store::block_group(position, spec.block_size, spec.seed);
+    let group = crate::study::block_group(position, spec.block_size, spec.seed);
     let mut teacher = |s: &Session, phase: usize, pair: usize| {
         s.record().phases[phase].pairs[pair].ideal_reward.round()
     };

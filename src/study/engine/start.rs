@@ -87,6 +87,8 @@ impl Session {
                 .completion
                 .as_ref()
                 .and_then(|c| c.code.clone()),
+            pilot: false,
+            marks: Vec::new(),
         };
         let mut session = Session {
             protocol,
@@ -161,6 +163,32 @@ impl Session {
         }
     }
 
+    /// Says who runs the sitting under way: the account, the machine, and whether a key script
+    /// plays it.
+    pub fn mark_sitting(&mut self, by: &RunBy) {
+        if let Some(s) = self.record.sittings.last_mut() {
+            s.account = by.account.clone();
+            s.host = by.host.clone();
+            s.scripted = by.scripted;
+        }
+    }
+
+    /// Marks a new record as a pilot's (before its first save).
+    pub fn mark_pilot(&mut self) {
+        self.record.pilot = true;
+    }
+
+    /// Allocates a session whose protocol allocates on consent ([`Assignment::Pending`] until
+    /// then): its group, and the guidance of its phases, which nobody has seen yet.
+    pub fn allocate(&mut self, group: Group, assignment: Assignment) {
+        self.record.group = group;
+        self.record.assignment = assignment;
+        for (ph, rec) in self.protocol.phases.iter().zip(&mut self.record.phases) {
+            rec.guided = ph.guided(group);
+            rec.show_ideal = ph.guided(group).then_some(ph.spec.show_ideal);
+        }
+    }
+
     /// Whether anything after place `k` of the order has begun.
     fn begun_after(&self, k: usize) -> bool {
         self.protocol.sequence[k + 1..].iter().any(|&p| match p {
@@ -210,6 +238,17 @@ impl Session {
     }
 }
 
+/// Who runs a sitting, as its record keeps it.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct RunBy {
+    /// The account (`USER`), where known.
+    pub account: Option<String>,
+    /// The machine's name.
+    pub host: Option<String>,
+    /// Whether a key script plays it.
+    pub scripted: bool,
+}
+
 pub(super) fn sitting(robot: &str, now_ms: u64) -> Sitting {
     Sitting {
         started_ms: now_ms,
@@ -217,6 +256,9 @@ pub(super) fn sitting(robot: &str, now_ms: u64) -> Sitting {
         robot: robot.to_string(),
         robot_settings: None,
         simulated: false,
+        account: None,
+        host: None,
+        scripted: false,
         robot_changes: Vec::new(),
     }
 }

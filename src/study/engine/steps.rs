@@ -5,7 +5,7 @@
 use super::{Effect, Session, Stage};
 use crate::study::protocol::{ItemKind, ItemSpec, Place, StepKind};
 use crate::study::record::{
-    AnswerRevision, AnswerValue, Consent, Status, push_bounded, text_sha256,
+    AnswerRevision, AnswerValue, Assignment, Consent, Status, push_bounded, text_sha256,
 };
 
 /// A questionnaire answer being written, before it is confirmed: what the screen shows.
@@ -153,7 +153,13 @@ impl Session {
                     text_sha256: text_sha256(text),
                 });
                 rec.done_ms = Some(now_ms);
-                self.save_and_go_on(step, now_ms)
+                let mut effects = self.save_and_go_on(step, now_ms);
+                // Allocated once consent is given: the group is drawn before the save that
+                // records the agreement, so the record never holds consent without a group.
+                if self.record.assignment == Assignment::Pending {
+                    effects.insert(0, Effect::Allocate);
+                }
+                effects
             }
             (StepKind::Consent, Input::Decline) => self.decline(now_ms),
             (StepKind::Message | StepKind::Debrief, Input::Confirm) => {

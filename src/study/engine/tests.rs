@@ -9,6 +9,7 @@ use crate::study::record::Assignment;
 /// What an effect is, without its payload.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
+    Allocate,
     Save,
     RunRobot,
 }
@@ -17,6 +18,7 @@ fn kinds(effects: &[Effect]) -> Vec<Kind> {
     effects
         .iter()
         .map(|e| match e {
+            Effect::Allocate => Kind::Allocate,
             Effect::Save => Kind::Save,
             Effect::RunRobot { .. } => Kind::RunRobot,
         })

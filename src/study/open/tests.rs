@@ -13,8 +13,16 @@ fn request<'a>(id: &'a str, protocol: &'a Protocol, group: Option<Group>) -> Ope
         now_ms: 5,
         enrolled: None,
         take_over: false,
+        by: &NOBODY,
+        pilot: false,
     }
 }
+
+static NOBODY: RunBy = RunBy {
+    account: None,
+    host: None,
+    scripted: false,
+};
 
 /// A record of `p` in `group`, with its first pair answered (or none).
 fn record(p: &Protocol, group: Group, assignment: Assignment, answered: bool) -> Record {
@@ -48,16 +56,11 @@ fn the_rules_decide_without_a_folder() {
     };
     assert_eq!(s.record().group, Group::Target);
     assert_eq!(s.record().sittings.len(), 2, "a new sitting");
-    // Unanswered with a given group: resumed; with a drawn one: drawn again.
+    // Unanswered with a given group: resumed (a drawn one too: the next test).
     let given = record(&p, Group::Control, Assignment::Given, false);
     assert!(matches!(
         decide(&req, "R1", Some(given)).unwrap(),
         Plan::Resume(..)
-    ));
-    let unstarted = record(&p, Group::Control, drawn(&p), false);
-    assert!(matches!(
-        decide(&req, "R1", Some(unstarted)).unwrap(),
-        Plan::Start { group: None, .. }
     ));
     // The other group asked for, or another protocol: refused.
     let answered = record(&p, Group::Control, Assignment::Given, true);
@@ -187,36 +190,81 @@ fn a_finished_or_mismatched_session_is_refused_and_left_as_it_is() {
 }
 
 #[test]
-fn an_unstarted_balanced_record_is_drawn_again_with_the_others() {
-    use std::collections::HashSet;
+fn an_unstarted_record_keeps_its_group() {
     let p = Protocol::default_protocol();
-    let named = |id: &str, answered: bool| {
-        let mut r = record(&p, Group::Control, drawn(&p), answered);
-        r.participant = id.to_string();
-        r
-    };
-    let name = p.file.name.as_str();
-    // U0 answered once; U1 opened and left without an answer; nobody is open now.
-    let folder = [named("U0", true), named("U1", false)];
-    let none = HashSet::new();
-    assert_eq!(
-        store::position(folder.clone(), &none, name, "U2"),
-        1,
-        "U1 holds no position"
-    );
-    // While U1 is still open it holds one, so that two starts never share a position.
-    let u1_open = HashSet::from(["u1".to_string()]);
-    assert_eq!(store::position(folder.clone(), &u1_open, name, "U2"), 2);
-    // U2 has answered since; U1, back, is drawn again after both (its own record not counted,
-    // in whatever case the ID was typed).
-    let folder = [named("U0", true), named("U1", false), named("U2", true)];
-    assert_eq!(store::position(folder.clone(), &none, name, "u1"), 2);
-    // The rules start U1's record afresh rather than resume it, with its own protocol.
+    // U1 opened and left without an answer: it resumes in its group (its position is the
+    // allocation log's, and is never drawn again).
+    let mut r = record(&p, Group::Control, drawn(&p), false);
+    r.participant = "U1".into();
     let req = request("U1", &p, None);
-    let plan = decide(&req, "U1", Some(named("U1", false))).unwrap();
-    assert!(matches!(plan, Plan::Start { group: None, .. }), "{plan:?}");
-    // Another protocol's participants take no position in this one's blocks.
-    let mut other = named("V1", true);
-    other.protocol.name = "other".into();
-    assert_eq!(store::position([other], &none, name, "U2"), 0);
+    let plan = decide(&req, "U1", Some(r)).unwrap();
+    let Plan::Resume(s, _) = plan else {
+        panic!("{plan:?}")
+    };
+    assert_eq!(
+        (s.record().group, &s.record().assignment),
+        (Group::Control, &drawn(&p))
+    );
+}
+
+#[test]
+fn no_two_participants_share_a_position_whatever_happens_to_the_records() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::default_protocol();
+    let position = |o: &Opened| match o.session.record().assignment {
+        Assignment::Balanced { position, .. } => position,
+        ref other => panic!("{other:?}"),
+    };
+    let mut seen = Vec::new();
+    for id in ["B1", "B2", "B3", "B4", "B5"] {
+        let o = open(&store, request(id, &p, None)).unwrap();
+        seen.push(position(&o));
+    }
+    assert_eq!(seen, [0, 1, 2, 3, 4]);
+    // B2 withdrew and their record was deleted: the next participant takes a new position,
+    // not B2's (which the older count from the records present gave again).
+    std::fs::remove_file(dir.path().join("B2.json")).unwrap();
+    let b6 = open(&store, request("B6", &p, None)).unwrap();
+    assert_eq!(position(&b6), 5);
+    // B2 back again has their own position and group, from the log.
+    let b2 = open(&store, request("B2", &p, None)).unwrap();
+    assert_eq!(position(&b2), 1);
+    // A pilot takes none.
+    let pilot = OpenRequest {
+        pilot: true,
+        ..request("PILOT1", &p, None)
+    };
+    let o = open(&store, pilot).unwrap();
+    assert!(o.session.record().pilot);
+    assert_eq!(o.session.record().assignment, Assignment::Random);
+    let b7 = open(&store, request("B7", &p, None)).unwrap();
+    assert_eq!(position(&b7), 6);
+}
+
+#[test]
+fn a_protocol_with_consent_first_allocates_on_consent() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::open(dir.path()).unwrap();
+    let p = Protocol::load("docs/examples/with-consent.json").unwrap();
+    assert!(p.allocates_on_consent());
+    let o = open(&store, request("C1", &p, None)).unwrap();
+    assert_eq!(o.session.record().assignment, Assignment::Pending);
+    // Nothing in the log until consent: who declines takes no position.
+    let log = store.allocation_log().unwrap();
+    assert_eq!(log.map_or(0, |l| l.allocations().count()), 0);
+    let (g, a) = store.allocate(&p, "C1", None, 9).unwrap();
+    assert_eq!(a, drawn_at(&p, 0));
+    assert_eq!(
+        g,
+        crate::study::block_group(0, p.file.assignment.block_size, p.file.assignment.seed)
+    );
+}
+
+fn drawn_at(p: &Protocol, position: usize) -> Assignment {
+    Assignment::Balanced {
+        position,
+        block_size: p.file.assignment.block_size,
+        seed: p.file.assignment.seed,
+    }
 }

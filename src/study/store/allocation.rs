@@ -1,86 +1,184 @@
-//! Balanced group assignment: the block randomisation a new participant's group is drawn from,
-//! and who counts towards a protocol's next position (records holding an answer, and sessions
-//! open right now). See `docs/records.md`, "Balanced group assignment".
+//! The allocation log in the sessions folder: read and appended under the folder lock with the
+//! records' atomic, link-refusing save, built once from the records of a folder that has none.
+//! The rules are `study::allocation`'s; what they promise is in `docs/allocation.md`.
 
-use std::fs::TryLockError;
-
-use rand::SeedableRng;
-use rand::seq::SliceRandom;
-use rand_chacha::ChaCha8Rng;
-
-use super::{Store, validate_id};
+use super::{Store, StoreError};
+use crate::folder::Existing;
+use crate::safe_file::ReadError;
+use crate::study::allocation::{
+    self, ALLOCATION_LOG, Allocation, Log, LogEntry, MAX_ALLOCATION_BYTES, ReplacementRequest,
+};
+use crate::study::audit::utc;
 use crate::study::protocol::{Group, Protocol};
-use crate::study::record::{Assignment, Record};
+use crate::study::record::Assignment;
+
+/// What reading the log found.
+#[derive(Debug)]
+pub struct LogRead {
+    /// The log.
+    pub log: Log,
+    /// Records it was built from just now, when the folder had no log.
+    pub rebuilt_from: Option<usize>,
+}
 
 impl Store {
-    /// Picks the group of a new participant by block randomisation: the `n`th participant of
-    /// this protocol gets entry `n mod B` of block `n / B`, a seeded permutation of B/2 targets
-    /// and B/2 controls. Counted: the other records of this protocol that hold an answer or are
-    /// open right now (a record left with no answer does not use up a position). Call it
-    /// holding [`Store::lock_folder`] until the new record's first save.
-    pub fn balanced_group(&self, protocol: &Protocol, except: &str) -> (Group, Assignment) {
-        // Locks first, records second: a record read after its lock was seen free is final
-        // (its process has gone), so no answer saved in between is missed.
-        let open = self.open_participants();
-        let records = self.records().into_iter().filter_map(|(_, r)| r.ok());
-        let position = position(records, &open, &protocol.file.name, except);
-        let spec = protocol.file.assignment;
-        (
-            block_group(position, spec.block_size, spec.seed),
-            Assignment::Balanced {
-                position,
-                block_size: spec.block_size,
-                seed: spec.seed,
-            },
-        )
+    /// The folder's allocation log, or `None` when it has none yet. A log that fails its check
+    /// is an error naming the line: it is the study's randomisation record, never rewritten.
+    pub fn allocation_log(&self) -> Result<Option<Log>, StoreError> {
+        let path = self.folder.join(ALLOCATION_LOG);
+        match self.folder.read_text(ALLOCATION_LOG, MAX_ALLOCATION_BYTES) {
+            Ok(text) => Log::parse(&text)
+                .map(Some)
+                .map_err(|e| StoreError::BadAllocationLog {
+                    path,
+                    why: e.to_string(),
+                }),
+            Err(ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(cause) => Err(StoreError::BadAllocationLog {
+                path,
+                why: cause.to_string(),
+            }),
+        }
     }
 
-    /// The (lower-case) IDs whose lock another process holds right now.
-    fn open_participants(&self) -> std::collections::HashSet<String> {
-        self.names()
+    /// The log, built from the folder's records (once, under the folder lock) when it has none:
+    /// the one time a start reads every record.
+    pub fn ensure_allocation_log(&self, now_ms: u64) -> Result<LogRead, StoreError> {
+        // Read without the lock where there is nothing to build: a log is only ever replaced
+        // whole, and a new folder gets no lock file until its first allocation.
+        if let Some(log) = self.allocation_log()? {
+            return Ok(LogRead {
+                log,
+                rebuilt_from: None,
+            });
+        }
+        if self.record_files().is_empty() {
+            return Ok(LogRead {
+                log: Log::default(),
+                rebuilt_from: None,
+            });
+        }
+        let _folder = self.lock_folder()?;
+        self.log_held(now_ms)
+    }
+
+    /// [`Store::ensure_allocation_log`] with the folder lock held.
+    fn log_held(&self, now_ms: u64) -> Result<LogRead, StoreError> {
+        if let Some(log) = self.allocation_log()? {
+            return Ok(LogRead {
+                log,
+                rebuilt_from: None,
+            });
+        }
+        let records: Vec<_> = self
+            .record_files()
             .into_iter()
-            .filter_map(|name| {
-                let id = name.strip_prefix('.')?.strip_suffix(".lock")?.to_string();
-                validate_id(&id).ok()?;
-                let file = self.folder.open_regular(&name).ok()?;
-                let held = matches!(file.try_lock_shared(), Err(TryLockError::WouldBlock));
-                held.then_some(id)
+            .filter_map(|f| f.read().ok())
+            .collect();
+        if records.is_empty() {
+            // A new folder: its log begins with its first allocation.
+            return Ok(LogRead {
+                log: Log::default(),
+                rebuilt_from: None,
+            });
+        }
+        let log = allocation::rebuild(&records, &utc(now_ms));
+        self.write_log(&log)?;
+        Ok(LogRead {
+            log,
+            rebuilt_from: Some(records.len()),
+        })
+    }
+
+    fn write_log(&self, log: &Log) -> Result<(), StoreError> {
+        let path = self.folder.join(ALLOCATION_LOG);
+        let text = allocation::text(log);
+        self.folder
+            .write_whole(
+                ALLOCATION_LOG,
+                ".allocation.jsonl.tmp",
+                Existing::Replace,
+                |file| std::io::Write::write_all(file, text.as_bytes()),
+            )
+            .map_err(|e| StoreError::Save {
+                path,
+                cause: match e {
+                    ReadError::Io(cause) => cause,
+                    other => std::io::Error::other(other.to_string()),
+                },
             })
-            .collect()
+    }
+
+    /// Allocates participant `id` of `protocol` under the folder lock: the position the log
+    /// already gives them (a record deleted and begun again keeps it), or a waiting
+    /// replacement's, or the sequence's next, appended to the log before anyone sees it.
+    pub fn allocate(
+        &self,
+        protocol: &Protocol,
+        id: &str,
+        by: Option<String>,
+        now_ms: u64,
+    ) -> Result<(Group, Assignment), StoreError> {
+        let _folder = self.lock_folder()?;
+        let LogRead { mut log, .. } = self.log_held(now_ms)?;
+        if let Some(a) = log.find(id).filter(|a| a.protocol == protocol.file.name) {
+            return Ok((a.group, assignment(a)));
+        }
+        let a = log.next(protocol, id, utc(now_ms), by);
+        let result = (a.group, assignment(&a));
+        log.push(LogEntry::Allocated(a))
+            .map_err(|why| StoreError::BadAllocationLog {
+                path: self.folder.join(ALLOCATION_LOG),
+                why,
+            })?;
+        self.write_log(&log)?;
+        Ok(result)
+    }
+
+    /// Asks that the next new participant of the dropout's protocol take their position and
+    /// group, recorded in the log with the reason and who asked.
+    pub fn request_replacement(
+        &self,
+        dropout: &str,
+        reason: &str,
+        by: Option<String>,
+        now_ms: u64,
+    ) -> Result<(), StoreError> {
+        let _folder = self.lock_folder()?;
+        let LogRead { mut log, .. } = self.log_held(now_ms)?;
+        let refused = |why| StoreError::Replacement {
+            id: dropout.to_string(),
+            why,
+        };
+        let protocol = log
+            .find(dropout)
+            .map(|a| a.protocol.clone())
+            .ok_or_else(|| refused("they hold no position in the allocation log (a pilot, a given group, or never allocated)".to_string()))?;
+        log.push(LogEntry::ReplacementRequested(ReplacementRequest {
+            participant: dropout.to_string(),
+            protocol,
+            reason: reason.to_string(),
+            time: utc(now_ms),
+            by,
+        }))
+        .map_err(refused)?;
+        self.write_log(&log)
     }
 }
 
-/// The rule of the balance, without the folder: the position the next participant of
-/// `protocol` takes is the number of the other participants of that protocol who hold one,
-/// those whose record holds an answer or who are open right now (`open`, lower-case IDs).
-pub fn position(
-    records: impl IntoIterator<Item = Record>,
-    open: &std::collections::HashSet<String>,
-    protocol: &str,
-    except: &str,
-) -> usize {
-    let except = except.to_ascii_lowercase();
-    records
-        .into_iter()
-        .filter(|r| {
-            let id = r.participant.to_ascii_lowercase();
-            r.protocol.name == protocol && id != except && (answered(r) || open.contains(&id))
-        })
-        .count()
-}
-
-/// Whether a record holds at least one answer.
-pub fn answered(r: &Record) -> bool {
-    r.answers().0 > 0
-}
-
-/// Entry `position mod block_size` of block `position / block_size`.
-pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
-    let block = (position / block_size) as u64;
-    let mut order: Vec<Group> = Group::ALL
-        .iter()
-        .flat_map(|&g| std::iter::repeat_n(g, block_size / Group::ALL.len()))
-        .collect();
-    order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed.wrapping_add(block)));
-    order[position % block_size]
+/// The record's assignment for a logged allocation.
+fn assignment(a: &Allocation) -> Assignment {
+    match &a.replaces {
+        Some(dropout) => Assignment::Replacement {
+            position: a.position,
+            block_size: a.block_size,
+            seed: a.seed,
+            replaces: dropout.clone(),
+        },
+        None => Assignment::Balanced {
+            position: a.position,
+            block_size: a.block_size,
+            seed: a.seed,
+        },
+    }
 }

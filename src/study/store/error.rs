@@ -61,9 +61,27 @@ pub enum StoreError {
     },
     /// Another process kept the folder lock too long.
     #[error(
-        "another rewardlab has held the sessions folder {0} for over 10 s while assigning a group; try again, or look for a stopped rewardlab"
+        "another rewardlab has held the sessions folder {0} for over 10 s while allocating a group; try again, or look for a stopped rewardlab"
     )]
     Busy(PathBuf),
+    /// The allocation log cannot be read or fails its check.
+    #[error(
+        "the allocation log {path} is refused: {why}; it is the study's randomisation record and is never rewritten: restore it from a backup, or move it away to rebuild it from the records (docs/allocation.md)"
+    )]
+    BadAllocationLog {
+        /// The log.
+        path: PathBuf,
+        /// What is wrong.
+        why: String,
+    },
+    /// A replacement cannot be asked for.
+    #[error("participant {id} cannot be replaced: {why}")]
+    Replacement {
+        /// The dropout.
+        id: String,
+        /// Why not.
+        why: String,
+    },
     /// A record could not be read or parsed.
     #[error("cannot read the record {path}: {message}; it is left untouched")]
     Unreadable {

@@ -171,31 +171,31 @@ fn a_failed_save_removes_its_temporary_file_and_keeps_the_record() {
 }
 
 #[test]
-fn an_unanswered_record_uses_up_no_position_unless_it_is_open() {
-    let (_dir, store) = folder();
+fn a_folder_without_a_log_gets_one_built_once_from_its_records() {
+    let (dir, store) = folder();
     let protocol = Protocol::default_protocol();
-    let l = store.lock("Q1").unwrap();
-    store.save(&l, &fresh("Q1")).unwrap();
-    let (_, a) = store.balanced_group(&protocol, "new");
-    assert_eq!(a, balanced(1), "open right now: counts");
-    drop(l);
-    // Another test of this binary spawning a process at this instant holds a copy of every
-    // descriptor, the lock's too, until the child's exec: wait for it to let go.
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
-    while store.balanced_group(&protocol, "new").1 != balanced(0) {
-        assert!(
-            std::time::Instant::now() < deadline,
-            "left with no answer: does not count"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(10));
+    for (id, position) in [("Q1", 0), ("Q3", 2)] {
+        let mut r = answered_record(id);
+        r.assignment = balanced(position);
+        r.group = crate::study::block_group(position, 8, 0);
+        let spec = protocol.file.assignment;
+        r.group = crate::study::block_group(position, spec.block_size, spec.seed);
+        let l = store.lock(id).unwrap();
+        store.save(&l, &r).unwrap();
     }
-    let l = store.lock("Q2").unwrap();
-    store.save(&l, &answered_record("Q2")).unwrap();
-    drop(l);
-    let (_, a) = store.balanced_group(&protocol, "new");
-    assert_eq!(a, balanced(1), "answered: counts");
-    let (_, a) = store.balanced_group(&protocol, "q2");
-    assert_eq!(a, balanced(0), "never counts itself");
+    let first = store.ensure_allocation_log(0).unwrap();
+    assert_eq!(first.rebuilt_from, Some(2));
+    assert_eq!(first.log.allocations().count(), 2);
+    // Once: the second look reads the log.
+    assert_eq!(store.ensure_allocation_log(0).unwrap().rebuilt_from, None);
+    let (_, a) = store.allocate(&protocol, "Q4", None, 1).unwrap();
+    assert_eq!(a, balanced(3), "after the last position the records held");
+    // The log is refused, naming its line, once edited against its rules; nothing is allocated.
+    let log = dir.path().join(crate::study::ALLOCATION_LOG);
+    let text = fs::read_to_string(&log).unwrap();
+    fs::write(&log, text.replace("\"position\":3", "\"position\":1")).unwrap();
+    let e = store.allocate(&protocol, "Q5", None, 2).unwrap_err();
+    assert!(e.to_string().contains("line 4"), "{e}");
 }
 
 fn balanced(position: usize) -> Assignment {

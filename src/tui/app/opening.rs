@@ -29,6 +29,8 @@ pub fn open(
         now_ms: now_ms(),
         enrolled: ctx.enrolled.as_ref(),
         take_over,
+        by: &ctx.by,
+        pilot: ctx.pilot,
     };
     let opened = crate::study::open::open(&ctx.store, request);
     log(ctx, id, take_over, &opened);

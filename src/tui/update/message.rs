@@ -37,6 +37,8 @@ pub enum Message {
     },
     /// Saving the record failed with this message.
     SaveFailed(String),
+    /// The participant was allocated this group, as [`AppEffect::Allocate`] asked.
+    Allocated(crate::study::Group, crate::study::Assignment),
     /// The simulated robot's run, known at once: its drawing is the run, and its report is
     /// held until the drawing ends.
     RobotPlanned(Report),
@@ -64,6 +66,8 @@ impl From<Command> for Message {
 /// What the loop must do after an update.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AppEffect {
+    /// Allocate the participant from the folder's allocation log (consent was just given).
+    Allocate,
     /// Save the session's record.
     Save,
     /// Have the robot follow the waypoints, reporting back with the robot's messages.
