@@ -16,6 +16,7 @@ use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::enroll::{EnrollArgs, enroll};
 use cli::eval::eval;
+use cli::mark::{MarkArgs, mark};
 use cli::protocol::{ProtocolCommand, protocol};
 use cli::robot::{RobotCommand, robot_check};
 use cli::run::{RunArgs, run};
@@ -63,6 +64,10 @@ enum Command {
     Power(PowerArgs),
     /// Fit the simulated teachers to published results (the paper's by default) and report.
     Calibrate(CalibrateArgs),
+    /// Mark a participant withdrawn: never reopened, left out of the analysis, answers kept.
+    Withdraw(MarkArgs),
+    /// Exclude a participant's record from the analysis (with the reason), answers kept.
+    Exclude(MarkArgs),
     /// Issue participant IDs that cannot be guessed, for `run --enrolled`.
     Enroll(EnrollArgs),
     /// Measure the speed figures of docs/measured-figures.md (medians; build with --release).
@@ -113,6 +118,8 @@ fn main() -> ExitCode {
         Some(Command::Power(args)) => power(&args),
         Some(Command::Calibrate(args)) => calibrate(&args),
         Some(Command::Enroll(args)) => enroll(&args),
+        Some(Command::Withdraw(args)) => mark(&args, rewardlab::study::MarkKind::Withdrawn),
+        Some(Command::Exclude(args)) => mark(&args, rewardlab::study::MarkKind::Excluded),
         Some(Command::Run(args)) => run(args),
         Some(Command::Protocol(command)) => protocol(&command),
         Some(Command::Robot(RobotCommand::List)) => {

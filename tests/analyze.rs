@@ -207,8 +207,13 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    // The 28 lines of the results table and 4 of the beliefs' movement between the groups.
-    assert_eq!(lines.len(), 28 + 4);
+    // The participant flow, the 28 lines of the results table and 4 of the beliefs' movement
+    // between the groups.
+    assert_eq!(lines.len(), 1 + 28 + 4);
+    let flow = &lines[0]["flow"];
+    assert_eq!(flow["target"]["analysed"], 5, "{flow}");
+    assert_eq!(flow["control"]["finished"], 5, "{flow}");
+    let lines = &lines[1..];
     assert!(
         lines
             .iter()
@@ -265,7 +270,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     );
 
     let participants = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
-    assert!(participants.starts_with("participant,group,phase,skill,metric,value"));
+    assert!(participants.starts_with("participant,site,group,phase,skill,metric,value"));
     assert_eq!(
         participants.lines().count(),
         1 + 10 * 4 * (4 + 1),
@@ -294,10 +299,26 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
 
     let plain = analyze(&dir, &["--plain"]);
     let text = String::from_utf8_lossy(&plain.stdout);
-    // The key of the medians, the header, 28 table rows and 4 belief rows.
+    // The key of the medians, the header, 28 table rows and 4 belief rows; the participant
+    // flow in comment lines.
     assert!(text.starts_with("# median 1 → 2: before → after"), "{text}");
     assert!(text.lines().nth(1).unwrap().starts_with("group"), "{text}");
-    assert_eq!(text.lines().count(), 2 + 28 + 4);
+    assert_eq!(
+        text.lines().filter(|l| !l.starts_with('#')).count(),
+        1 + 28 + 4
+    );
+    assert!(
+        text.contains("# participant flow, protocol `rewards` (10 records):"),
+        "{text}"
+    );
+    let analysed = text
+        .lines()
+        .find(|l| l.starts_with("#   analysed"))
+        .unwrap();
+    assert_eq!(
+        analysed.split_whitespace().collect::<Vec<_>>(),
+        ["#", "analysed", "5", "5"]
+    );
 }
 
 #[test]

@@ -6,6 +6,7 @@ use crate::math::RewardLearner;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use super::flow::Summary;
 use crate::math::State;
 use crate::study::outcome;
 use crate::study::protocol::{PhaseKind, Protocol, ProtocolFile};
@@ -113,6 +114,8 @@ pub struct PhaseData {
 pub struct Participant {
     /// The ID.
     pub id: String,
+    /// The site (sessions folder) of the record.
+    pub site: String,
     /// The group.
     pub group: Group,
     /// The compared phases, by id.
@@ -121,15 +124,69 @@ pub struct Participant {
     pub beliefs: Vec<super::diagnosis::Diagnosis>,
 }
 
-/// The participants of a folder, and the records left out with why.
+/// The participants of a folder (or several), and the records left out with why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cohort {
-    /// Who counts, in file-name order.
+    /// Who counts, in site then file-name order.
     pub participants: Vec<Participant>,
     /// Files left out, with the reason.
     pub excluded: Vec<(PathBuf, Exclusion)>,
     /// What the protocol compares.
     pub comparisons: Vec<Comparison>,
+    /// Every readable record, summarised for the participant flow.
+    pub summaries: Vec<Summary>,
+    /// Whether pilots count.
+    pub include_pilots: bool,
+}
+
+impl Cohort {
+    /// The participant flow of the cohort's protocol.
+    pub fn flow(&self, protocol: &str) -> super::flow::Flow {
+        let unreadable = self
+            .excluded
+            .iter()
+            .filter(|(_, e)| matches!(e, Exclusion::Unreadable(_)))
+            .count();
+        super::flow::flow(
+            protocol,
+            &self.summaries,
+            self.participants.iter().map(|p| p.group),
+            self.include_pilots,
+            unreadable,
+        )
+    }
+}
+
+/// A sessions folder of the analysis, and the name its records carry.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Site {
+    /// The name (the folder's own name unless given).
+    pub name: String,
+    /// The folder.
+    pub dir: PathBuf,
+}
+
+impl Site {
+    /// The site of a folder, named by the folder's last component.
+    pub fn of_dir(dir: &Path) -> Site {
+        let name = dir.file_name().map_or_else(
+            || dir.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        Site {
+            name,
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+/// How records are read into a cohort.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// The reward learner the phases are recomputed with.
+    pub learner: RewardLearner,
+    /// Count pilots' records as participants.
+    pub include_pilots: bool,
 }
 
 /// The folder given to read records from is not a folder (or is a link to one).
@@ -142,52 +199,109 @@ pub struct NotAFolder {
     pub cause: crate::safe_file::ReadError,
 }
 
-/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed. The
-/// reward phases are learnt with the protocol's own learner, as its sessions learnt them.
-pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, NotAFolder> {
-    Ok(load_all(dir, &[protocol], protocol.file.learner)?.remove(0))
+/// Why the records of several sites cannot be analysed together.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// A folder cannot be read.
+    #[error(transparent)]
+    NotAFolder(#[from] NotAFolder),
+    /// One participant ID in two sites.
+    #[error(
+        "participant {id} has a record in two sites, {} and {}; one participant is one record: move one out, or rename it if they are two people",
+        .first.display(), .second.display()
+    )]
+    SameParticipant {
+        /// The ID (escaped).
+        id: String,
+        /// One file.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+    /// Two sites ran different versions of one protocol.
+    #[error(
+        "the sites ran different versions of protocol `{protocol}`: `{field}` differs between the protocol given and {}; analyse each version apart (--protocol with the file it ran)",
+        .file.display()
+    )]
+    SiteProtocols {
+        /// The protocol's name (escaped).
+        protocol: String,
+        /// The first field that differs.
+        field: String,
+        /// A record of the other version.
+        file: PathBuf,
+    },
 }
 
-/// The cohorts of several protocols from one pass over the folder, the reward phases learnt
-/// with `learner`. Each record is read, checked and reduced to what the analysis needs by one
-/// of the processor's cores, then dropped, so memory grows with the participants' measures,
-/// not with their records.
+/// Reads every record of `dir`; complete records of `protocol` count, the rest are listed. The
+/// reward phases are learnt with the protocol's own learner, as its sessions learnt them.
+pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, LoadError> {
+    let options = LoadOptions {
+        learner: protocol.file.learner,
+        include_pilots: false,
+    };
+    Ok(load_all(&[Site::of_dir(dir)], &[protocol], options)?.remove(0))
+}
+
+/// The cohorts of several protocols from one pass over the sites' folders, the reward phases
+/// learnt with the options' learner. Each record is read, checked and reduced to what the
+/// analysis needs by one of the processor's cores, then dropped, so memory grows with the
+/// participants' measures, not with their records. One participant ID in two sites, or two
+/// sites' records of one protocol name with different contents, is refused.
 pub fn load_all(
-    dir: &Path,
+    sites: &[Site],
     protocols: &[&Protocol],
-    learner: RewardLearner,
-) -> Result<Vec<Cohort>, NotAFolder> {
-    let folder = crate::folder::Folder::open(dir).map_err(|cause| NotAFolder {
-        path: dir.to_path_buf(),
-        cause,
-    })?;
-    let files = Store::from_folder(folder).record_files();
+    options: LoadOptions,
+) -> Result<Vec<Cohort>, LoadError> {
+    let mut files = Vec::new();
+    for site in sites {
+        let folder = crate::folder::Folder::open(&site.dir).map_err(|cause| NotAFolder {
+            path: site.dir.clone(),
+            cause,
+        })?;
+        files.extend(
+            Store::from_folder(folder)
+                .record_files()
+                .into_iter()
+                .map(|f| (site.name.clone(), f)),
+        );
+    }
+    same_participant(&files)?;
     let comparisons: Vec<Vec<Comparison>> =
         protocols.iter().map(|p| comparisons(&p.file)).collect();
     type Outcomes = Vec<Result<Participant, Exclusion>>;
-    let checked: Vec<(PathBuf, Outcomes)> = crate::parallel::map(&files, |_, file| {
-        let record = file
-            .read()
-            .map_err(|e| Exclusion::Unreadable(e.to_string()));
-        let outcomes = protocols
-            .iter()
-            .zip(&comparisons)
-            .map(|(p, c)| match &record {
-                Ok(r) => participant(r, p, c, learner),
-                Err(e) => Err(e.clone()),
-            })
-            .collect();
-        (file.path.clone(), outcomes)
-    });
+    let checked: Vec<(PathBuf, Option<Summary>, Outcomes)> =
+        crate::parallel::map(&files, |_, (site, file)| {
+            let record = file
+                .read()
+                .map_err(|e| Exclusion::Unreadable(e.to_string()));
+            let summary = record.as_ref().ok().map(|r| Summary::of(r, site));
+            let outcomes = protocols
+                .iter()
+                .zip(&comparisons)
+                .map(|(p, c)| match &record {
+                    Ok(r) => participant(r, p, c, options).map(|part| Participant {
+                        site: site.clone(),
+                        ..part
+                    }),
+                    Err(e) => Err(e.clone()),
+                })
+                .collect();
+            (file.path.clone(), summary, outcomes)
+        });
     let mut cohorts: Vec<Cohort> = comparisons
         .into_iter()
         .map(|comparisons| Cohort {
             participants: Vec::new(),
             excluded: Vec::new(),
             comparisons,
+            summaries: Vec::new(),
+            include_pilots: options.include_pilots,
         })
         .collect();
-    for (path, outcomes) in checked {
+    let mut summaries = Vec::new();
+    for (path, summary, outcomes) in checked {
+        summaries.extend(summary);
         for (cohort, r) in cohorts.iter_mut().zip(outcomes) {
             match r {
                 Ok(p) => cohort.participants.push(p),
@@ -195,7 +309,93 @@ pub fn load_all(
             }
         }
     }
+    if sites.len() > 1 {
+        for (cohort, p) in cohorts.iter().zip(protocols) {
+            other_version(cohort, p)?;
+        }
+    }
+    for c in &mut cohorts {
+        c.summaries = summaries.clone();
+    }
     Ok(cohorts)
+}
+
+/// One ID (in any case) in two sites' folders.
+fn same_participant(files: &[(String, crate::study::RecordFile)]) -> Result<(), LoadError> {
+    let mut seen: std::collections::HashMap<String, (&str, &Path)> = Default::default();
+    for (site, f) in files {
+        let id = f.id.to_ascii_lowercase();
+        match seen.get(&id) {
+            Some((other, path)) if *other != site.as_str() => {
+                return Err(LoadError::SameParticipant {
+                    id: crate::text::printable(&f.id).into_owned(),
+                    first: path.to_path_buf(),
+                    second: f.path.clone(),
+                });
+            }
+            Some(_) => {}
+            None => {
+                seen.insert(id, (site, &f.path));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A record left out for running another version of the analysed protocol (same name).
+fn other_version(cohort: &Cohort, protocol: &Protocol) -> Result<(), LoadError> {
+    for (path, why) in &cohort.excluded {
+        if let Exclusion::OtherProtocol {
+            theirs,
+            field: Some(field),
+            ..
+        } = why
+            && *theirs == protocol.file.name
+        {
+            return Err(LoadError::SiteProtocols {
+                protocol: crate::text::printable(theirs).into_owned(),
+                field: field.clone(),
+                file: path.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The first field, as a path (`slider.max`, `phases[2].pairs`), where two protocols differ.
+pub fn first_difference(a: &ProtocolFile, b: &ProtocolFile) -> Option<String> {
+    fn walk(a: &serde_json::Value, b: &serde_json::Value, path: String) -> Option<String> {
+        use serde_json::Value;
+        match (a, b) {
+            (Value::Object(x), Value::Object(y)) => {
+                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                keys.into_iter().find_map(|k| {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    match (x.get(k), y.get(k)) {
+                        (Some(u), Some(v)) => walk(u, v, p),
+                        _ => Some(p),
+                    }
+                })
+            }
+            (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+                .iter()
+                .zip(y)
+                .enumerate()
+                .find_map(|(i, (u, v))| walk(u, v, format!("{path}[{i}]"))),
+            _ if a == b => None,
+            _ => Some(if path.is_empty() {
+                "(the whole file)".into()
+            } else {
+                path
+            }),
+        }
+    }
+    let value = |f: &ProtocolFile| serde_json::to_value(f).unwrap_or_default();
+    walk(&value(a), &value(b), String::new())
 }
 
 /// Why a record does not count in a cohort.
@@ -207,6 +407,15 @@ pub enum Exclusion {
     /// The participant declined consent (not a dropout: they never took part).
     #[error("declined consent")]
     Declined,
+    /// A pilot's record (counted only with `--include-pilots`).
+    #[error("a pilot's record (--include-pilots counts it)")]
+    Pilot,
+    /// The participant withdrew.
+    #[error("withdrew: {}", crate::text::printable(.0))]
+    Withdrawn(String),
+    /// The experimenter excluded the record.
+    #[error("excluded: {}", crate::text::printable(.0))]
+    Excluded(String),
     /// The participant has not finished.
     #[error("unfinished ({done} of {of} phases)")]
     Unfinished {
@@ -217,14 +426,17 @@ pub enum Exclusion {
     },
     /// It ran another protocol.
     #[error(
-        "it ran {} (pass --protocol with the file it ran)",
-        crate::study::open::other_protocol(.theirs, .ours)
+        "it ran {}{} (pass --protocol with the file it ran)",
+        crate::study::open::other_protocol(.theirs, .ours),
+        .field.as_ref().map(|f| format!(": `{f}` differs")).unwrap_or_default()
     )]
     OtherProtocol {
         /// The record's protocol.
         theirs: String,
         /// The analysed one.
         ours: String,
+        /// Where a protocol of the same name differs.
+        field: Option<String>,
     },
     /// A compared phase is not in it, or not answered.
     #[error("phase {0}")]
@@ -236,10 +448,20 @@ pub fn participant(
     record: &Record,
     protocol: &Protocol,
     comparisons: &[Comparison],
-    learner: RewardLearner,
+    options: LoadOptions,
 ) -> Result<Participant, Exclusion> {
+    let learner = options.learner;
     if record.status == Status::Declined {
         return Err(Exclusion::Declined);
+    }
+    if record.pilot && !options.include_pilots {
+        return Err(Exclusion::Pilot);
+    }
+    if let Some(m) = record.withdrawn() {
+        return Err(Exclusion::Withdrawn(m.reason.clone()));
+    }
+    if let Some(m) = record.excluded() {
+        return Err(Exclusion::Excluded(m.reason.clone()));
     }
     if record.status != Status::Complete {
         let done = record.phases.iter().filter(|p| p.result.is_some()).count();
@@ -255,9 +477,13 @@ pub fn participant(
         ..record.protocol.clone()
     };
     if asked != protocol.file {
+        let same_name = record.protocol.name == protocol.file.name;
         return Err(Exclusion::OtherProtocol {
             theirs: record.protocol.name.clone(),
             ours: protocol.file.name.clone(),
+            field: same_name
+                .then(|| first_difference(&protocol.file, &asked))
+                .flatten(),
         });
     }
     // The record runs this very protocol (checked above): only its start states are its own.
@@ -298,6 +524,7 @@ pub fn participant(
     }
     Ok(Participant {
         id: record.participant.clone(),
+        site: String::new(),
         group: record.group,
         phases,
         beliefs: super::diagnosis::diagnose_with(record, &own),
@@ -316,6 +543,8 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         participants: Vec::new(),
         excluded: Vec::new(),
         comparisons,
+        summaries: Vec::new(),
+        include_pilots: false,
     };
     // One record at a time, reduced to its measures and dropped: a caller that makes records
     // lazily holds one at a time, however large the cohort.
@@ -354,6 +583,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         }
         cohort.participants.push(Participant {
             id: r.participant.clone(),
+            site: String::new(),
             group: r.group,
             phases,
             // The power analysis needs no beliefs; simulate and analyze recompute them.

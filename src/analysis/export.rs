@@ -48,11 +48,20 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
     };
     let (mut p_file, mut d_file) = (begin(p_name, &p_path)?, begin(d_name, &d_path)?);
     let mut p = csv::Writer::from_writer(io::BufWriter::new(p_file.file()));
-    p.write_record(["participant", "group", "phase", "skill", "metric", "value"])
-        .map_err(&p_fail)?;
+    p.write_record([
+        "participant",
+        "site",
+        "group",
+        "phase",
+        "skill",
+        "metric",
+        "value",
+    ])
+    .map_err(&p_fail)?;
     let mut d = csv::Writer::from_writer(io::BufWriter::new(d_file.file()));
     d.write_record([
         "participant",
+        "site",
         "group",
         "phase",
         "skill",
@@ -72,6 +81,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                 let v = m.of(data);
                 p.write_record([
                     &who.id,
+                    &who.site,
                     who.group.name(),
                     phase,
                     &data.skill,
@@ -84,6 +94,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
             // LSPI stopped at its cap.
             p.write_record([
                 who.id.as_str(),
+                who.site.as_str(),
                 who.group.name(),
                 phase,
                 data.skill.as_str(),
@@ -96,6 +107,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                 let (ideal, given) = (pair.ideal_reward, pair.reward);
                 let row = [
                     who.id.clone(),
+                    who.site.clone(),
                     who.group.name().into(),
                     phase.to_string(),
                     data.skill.clone(),

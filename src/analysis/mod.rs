@@ -5,6 +5,7 @@ pub(crate) mod beliefs;
 pub(crate) mod cohort;
 pub(crate) mod diagnosis;
 pub(crate) mod export;
+pub(crate) mod flow;
 pub(crate) mod horizon;
 pub(crate) mod plots;
 pub(crate) mod screen;
@@ -16,11 +17,13 @@ pub(crate) mod write_error;
 // What the analysis offers outside it; its modules stay private, so that this list is the whole.
 pub use beliefs::{between_groups, plain as beliefs_text, svg as beliefs_svg};
 pub use cohort::{
-    AnsweredPair, Cohort, Comparison, Exclusion, NotAFolder, Participant, PhaseData,
-    from_records as cohort_from_records, load as load_cohort, load_all as load_cohorts,
+    AnsweredPair, Cohort, Comparison, Exclusion, LoadError, LoadOptions, NotAFolder, Participant,
+    PhaseData, Site, first_difference, from_records as cohort_from_records, load as load_cohort,
+    load_all as load_cohorts,
 };
 pub use diagnosis::{Diagnosis, diagnose_record, plain as diagnosis_text};
 pub use export::{csv as write_csv, json_lines as write_json_lines};
+pub use flow::{Flow, GroupFlow, Summary, flow, text as flow_text};
 pub use horizon::{
     Crossover, Curve, compare as compare_horizons, curves as horizon_curves,
     render as horizon_text, svg as horizon_svg,

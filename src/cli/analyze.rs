@@ -4,6 +4,7 @@ use super::Status;
 use std::path::PathBuf;
 
 use clap::Args;
+use rewardlab::analysis::Site;
 use rewardlab::math::RewardLearner;
 use rewardlab::study::Protocol;
 
@@ -12,9 +13,17 @@ use rewardlab::printable;
 
 #[derive(Debug, Args)]
 pub(crate) struct AnalyzeArgs {
-    /// The folder of session records.
-    #[arg(default_value = "sessions")]
-    pub(crate) dir: PathBuf,
+    /// The folders of session records, a site each, named by the folder (default: sessions).
+    pub(crate) dirs: Vec<PathBuf>,
+    /// A folder of session records, as `run --sessions` names it (may be repeated).
+    #[arg(long = "sessions", value_name = "DIR")]
+    pub(crate) sessions: Vec<PathBuf>,
+    /// A site with a name of its own: NAME=DIR (may be repeated).
+    #[arg(long = "site", value_name = "NAME=DIR", value_parser = parse_site)]
+    pub(crate) sites: Vec<Site>,
+    /// Count pilots' records (`run --pilot`) as participants.
+    #[arg(long)]
+    pub(crate) include_pilots: bool,
     /// The protocol the records must have run (built-in name or file).
     #[arg(long, default_value = "rewards")]
     pub(crate) protocol: String,
@@ -60,11 +69,68 @@ impl AnalyzeLearner {
     }
 }
 
+/// `NAME=DIR`: the name a site's rows carry, and its folder.
+fn parse_site(s: &str) -> Result<Site, String> {
+    let (name, dir) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s:?} is not NAME=DIR (for example --site lab=sessions-lab)"))?;
+    let ok = !name.is_empty()
+        && name.len() <= 32
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if !ok {
+        return Err(format!(
+            "site name {name:?} is not 1 to 32 letters, digits, '-' or '_'"
+        ));
+    }
+    if dir.is_empty() {
+        return Err(format!("site {name} names no folder"));
+    }
+    Ok(Site {
+        name: name.to_string(),
+        dir: PathBuf::from(dir),
+    })
+}
+
+impl AnalyzeArgs {
+    /// Every site asked for, each folder once: positional folders and `--sessions` named by
+    /// the folder, `--site` by its name; `sessions` when none is given.
+    pub(crate) fn sites(&self) -> anyhow::Result<Vec<Site>> {
+        let mut sites: Vec<Site> = self
+            .dirs
+            .iter()
+            .chain(&self.sessions)
+            .map(|d| Site::of_dir(d))
+            .chain(self.sites.iter().cloned())
+            .collect();
+        if sites.is_empty() {
+            sites.push(Site::of_dir(std::path::Path::new("sessions")));
+        }
+        for (i, a) in sites.iter().enumerate() {
+            for b in &sites[i + 1..] {
+                if a.dir == b.dir {
+                    anyhow::bail!("the folder {} is given twice", a.dir.display());
+                }
+                if a.name == b.name {
+                    anyhow::bail!(
+                        "two sites are named {} ({} and {}); name them with --site NAME=DIR",
+                        printable(&a.name),
+                        a.dir.display(),
+                        b.dir.display()
+                    );
+                }
+            }
+        }
+        Ok(sites)
+    }
+}
+
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     use rewardlab::analysis::{
-        Exclusion, beliefs_svg, beliefs_text, between_groups, box_plots_svg, compare_horizons,
-        horizon_curves, horizon_svg, horizon_text, load_cohorts, side_by_side, table, table_screen,
-        table_text, write_csv, write_json_lines,
+        Exclusion, LoadOptions, beliefs_svg, beliefs_text, between_groups, box_plots_svg,
+        compare_horizons, flow_text, horizon_curves, horizon_svg, horizon_text, load_cohorts,
+        side_by_side, table, table_screen, table_text, write_csv, write_json_lines,
     };
     let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
@@ -82,7 +148,12 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             learner.name()
         );
     }
-    let mut cohorts = load_cohorts(&args.dir, &wanted, learner)?;
+    let sites = args.sites()?;
+    let options = |learner| LoadOptions {
+        learner,
+        include_pilots: args.include_pilots,
+    };
+    let mut cohorts = load_cohorts(&sites, &wanted, options(learner))?;
     let cohort = cohorts.remove(0);
     let comparison = match (&other, cohorts.pop()) {
         (Some(p), Some(c)) => {
@@ -112,7 +183,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     // The other learner's table, from the same folder read again (records are not kept).
     let beside = beside
         .map(|l| {
-            let c = load_cohorts(&args.dir, &[&protocol], l)?.remove(0);
+            let c = load_cohorts(&sites, &[&protocol], options(l))?.remove(0);
             anyhow::Ok((l, table(&c)))
         })
         .transpose()?;
@@ -121,6 +192,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         out!("{}", printable(&table_text(&lines)));
     } else {
         out!("{}", printable(&table_screen(&cohort, &lines, width)));
+    }
+    let flow = cohort.flow(&protocol.file.name);
+    if args.plain {
+        for line in flow_text(&flow).lines() {
+            outln!("# {}", printable(line));
+        }
+    } else {
+        outln!("\n{}", printable(flow_text(&flow).trim_end()));
     }
     if !args.plain {
         let curves = beliefs_text(&cohort);
@@ -145,6 +224,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     }
     if let Some(json) = json_out {
         json.write(|file| {
+            json_line(file, &serde_json::json!({ "flow": &flow }))?;
             write_json_lines(&lines, learner.name(), file)?;
             if let Some((other, other_lines)) = &beside {
                 let policy_lines: Vec<_> = other_lines
@@ -180,7 +260,11 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         note!(
             "rewardlab analyze: no complete records of protocol `{}` in {}",
             printable(&protocol.file.name),
-            args.dir.display()
+            sites
+                .iter()
+                .map(|s| s.dir.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     Ok(Status::Done)

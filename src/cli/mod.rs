@@ -129,6 +129,7 @@ pub mod design;
 pub mod diagnose;
 pub mod enroll;
 pub mod eval;
+pub mod mark;
 pub mod protocol;
 pub mod robot;
 pub mod run;

@@ -137,7 +137,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     let origin = origin();
     let by = rewardlab::study::RunBy {
         account: origin.account.clone(),
-        host: host_name(),
+        host: rewardlab::study::host_name(),
         scripted: args.keys.is_some(),
     };
     let options = RunOptions {
@@ -215,20 +215,13 @@ fn remove_if_empty(made: bool, folder: &std::path::Path) {
 /// Who runs this program, for the audit log: the account and remote address sshd set (sshd sets
 /// `SSH_CONNECTION` after any variable the client sent, and takes only those `AcceptEnv` names;
 /// the user ID comes from the kernel whatever `USER` says).
-fn origin() -> rewardlab::study::Origin {
+pub(crate) fn origin() -> rewardlab::study::Origin {
     rewardlab::study::Origin::new(
         std::env::var("USER").ok().as_deref(),
         std::env::var("SSH_CONNECTION").ok().as_deref(),
         rustix::process::getuid().as_raw(),
         std::process::id(),
     )
-}
-
-/// This machine's name, for the sitting's record (escaped and cut as the audit log's fields).
-fn host_name() -> Option<String> {
-    let uname = rustix::system::uname();
-    let name = uname.nodename().to_string_lossy();
-    (!name.is_empty()).then(|| printable(&name).chars().take(64).collect())
 }
 
 /// The last lines: what failed, if a save did, and then what is on disk, read back from it. On

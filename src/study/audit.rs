@@ -59,6 +59,10 @@ pub enum Action {
     Open,
     /// Take over a session another process holds.
     TakeOver,
+    /// Mark a participant withdrawn (`rewardlab withdraw`).
+    Withdraw,
+    /// Exclude a record from the analysis (`rewardlab exclude`).
+    Exclude,
 }
 
 /// How it ended.
@@ -77,6 +81,8 @@ pub enum Outcome {
     Refused,
     /// The take-over did not happen (see `reason`).
     Failed,
+    /// The record was marked (withdrawn or excluded), its answers untouched.
+    Marked,
     /// The log reached [`MAX_AUDIT_BYTES`]; nothing after this line is logged.
     LogFull,
 }
@@ -128,7 +134,7 @@ impl Entry {
         let outcome = match (action, error) {
             (Action::TakeOver, _) => Outcome::Failed,
             (Action::Open, OpenError::Store(StoreError::Locked(_))) => Outcome::InUse,
-            (Action::Open, _) => Outcome::Refused,
+            (Action::Open | Action::Withdraw | Action::Exclude, _) => Outcome::Refused,
         };
         Entry {
             reason: Some(reason(error).to_string()),
@@ -173,6 +179,13 @@ fn reason(error: &OpenError) -> &'static str {
             _ => "folder",
         },
     }
+}
+
+/// This machine's name, as records keep it (escaped, cut).
+pub fn host_name() -> Option<String> {
+    let uname = rustix::system::uname();
+    let name = uname.nodename().to_string_lossy();
+    (!name.is_empty()).then(|| field(&name))
 }
 
 /// A time (ms since the Unix epoch) as the logs write it: RFC 3339, UTC, to the millisecond.

@@ -22,7 +22,7 @@ pub use allocation::{
 };
 pub use audit::{
     Action as AuditAction, Entry as AuditEntry, MAX_AUDIT_BYTES, Origin, Outcome as AuditOutcome,
-    parse as parse_audit,
+    host_name, parse as parse_audit, utc,
 };
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};

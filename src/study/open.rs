@@ -242,6 +242,12 @@ pub fn other_protocol(theirs: &str, asked: &str) -> String {
 /// A recorded session may go on: not finished, and run with the protocol and group asked for.
 fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> {
     let id = record.participant.clone();
+    if let Some(m) = record.withdrawn() {
+        return Err(OpenError::Withdrawn {
+            id,
+            reason: printable(&m.reason).into_owned(),
+        });
+    }
     match record.status {
         Status::Complete => return Err(OpenError::Finished(id)),
         Status::Declined => return Err(OpenError::Declined(id)),
@@ -252,12 +258,6 @@ fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> 
             id,
             protocol: printable(&record.protocol.name).into_owned(),
             asked: printable(&req.protocol.file.name).into_owned(),
-        });
-    }
-    if let Some(m) = record.withdrawn() {
-        return Err(OpenError::Withdrawn {
-            id,
-            reason: printable(&m.reason).into_owned(),
         });
     }
     if req.pilot && !record.pilot {

@@ -82,6 +82,21 @@ pub enum StoreError {
         /// Why not.
         why: String,
     },
+    /// A participant with no record to mark.
+    #[error(
+        "participant {0} has no record in this folder; check the ID and the folder (--sessions)"
+    )]
+    NoRecord(String),
+    /// A mark that cannot be made.
+    #[error("participant {id} cannot be marked {kind}: {why}")]
+    CannotMark {
+        /// The participant.
+        id: String,
+        /// `withdrawn` or `excluded`.
+        kind: &'static str,
+        /// Why not.
+        why: String,
+    },
     /// A record could not be read or parsed.
     #[error("cannot read the record {path}: {message}; it is left untouched")]
     Unreadable {

@@ -1,0 +1,318 @@
+//! Running a study as the experimenter does: withdrawals and exclusions, pilots, a dropout
+//! replaced, and several sites analysed together (docs/allocation.md, docs/analysis.md).
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use rewardlab::study::{Assignment, Group, Protocol, Record, Store};
+
+fn rewardlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(args)
+        .env("USER", "alice")
+        .output()
+        .unwrap()
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Complete records in `dir`: distinct poor rewards per participant, and the target group's
+/// last two phases right, so that the groups differ.
+fn complete(dir: &Path, ids: &[(&str, Group)], protocol: &Protocol) {
+    let store = Store::open(dir).unwrap();
+    for (i, &(id, group)) in ids.iter().enumerate() {
+        let offset = 10.0 + 3.0 * i as f64;
+        let reward = move |phase: usize, ideal: f64| {
+            if group == Group::Target && phase >= 7 {
+                ideal
+            } else {
+                (0.5 * ideal - offset).clamp(-100.0, 0.0)
+            }
+        };
+        let r = common::complete_session(protocol, id, group, &reward);
+        let lock = store.lock(id).unwrap();
+        store.save(&lock, &r).unwrap();
+    }
+}
+
+fn record(dir: &Path, id: &str) -> Record {
+    Store::reader(dir).unwrap().load(id).unwrap().unwrap()
+}
+
+const SIX: [(&str, Group); 6] = [
+    ("T1", Group::Target),
+    ("T2", Group::Target),
+    ("T3", Group::Target),
+    ("C1", Group::Control),
+    ("C2", Group::Control),
+    ("C3", Group::Control),
+];
+
+#[test]
+fn a_withdrawal_or_an_exclusion_marks_the_record_and_the_analysis_leaves_it_out() {
+    let dir = common::Temp::new();
+    complete(&dir, &SIX, &Protocol::default_protocol());
+    let before = record(&dir, "T1");
+    let out = rewardlab(&[
+        "withdraw",
+        "T1",
+        "--reason",
+        "moved away",
+        "--sessions",
+        path(&dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let out = rewardlab(&[
+        "exclude",
+        "C1",
+        "--reason",
+        "did not follow the instructions",
+        "--sessions",
+        path(&dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    // Marked, with when and by whom; every answer as it was.
+    let after = record(&dir, "T1");
+    assert_eq!(after.phases, before.phases);
+    let mark = after.withdrawn().unwrap();
+    assert_eq!(
+        (mark.reason.as_str(), mark.by.as_deref()),
+        ("moved away", Some("alice"))
+    );
+    assert!(record(&dir, "C1").excluded().is_some());
+    // Said in the audit log too.
+    let audit = std::fs::read_to_string(dir.join("audit.jsonl")).unwrap();
+    assert!(
+        audit.contains("\"action\":\"withdraw\"") && audit.contains("moved away"),
+        "{audit}"
+    );
+
+    let out = rewardlab(&["analyze", path(&dir), "--plain"]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(stderr.contains("T1.json: withdrew: moved away"), "{stderr}");
+    assert!(
+        stderr.contains("C1.json: excluded: did not follow the instructions"),
+        "{stderr}"
+    );
+    let row = |name: &str| {
+        let line = stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("#   {name}")))
+            .unwrap();
+        line.split_whitespace().rev().take(2).collect::<Vec<_>>()
+    };
+    // Columns are target, control (read here from the right).
+    assert_eq!(row("allocated"), ["3", "3"]);
+    assert_eq!(row("withdrew"), ["0", "1"]);
+    assert_eq!(row("excluded"), ["1", "0"]);
+    assert_eq!(row("analysed"), ["2", "2"]);
+    assert!(stdout.contains("T1 (target): moved away"), "{stdout}");
+
+    // Refused, with the reason, exit 2: twice, no record, an empty or multi-line reason.
+    for args in [
+        vec!["withdraw", "T1", "--reason", "again"],
+        vec!["withdraw", "X9", "--reason", "who"],
+        vec!["exclude", "T2", "--reason", " "],
+        vec!["exclude", "T2", "--reason", "a\nb"],
+    ] {
+        let mut args = args;
+        args.extend(["--sessions", path(&dir)]);
+        let out = rewardlab(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("already withdrawn")
+                || err.contains("no record")
+                || err.contains("--reason"),
+            "{err}"
+        );
+    }
+    // A withdrawn participant is never reopened.
+    let keys = dir.join("keys.txt");
+    std::fs::write(&keys, "Enter\n").unwrap();
+    let out = rewardlab(&[
+        "run",
+        "--participant",
+        "T1",
+        "--sessions",
+        path(&dir),
+        "--headless",
+        "--keys",
+        path(&keys),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("withdrew"));
+}
+
+/// A headless sitting of `id` that only passes the welcome.
+fn start(dir: &Path, id: &str, extra: &[&str]) -> Record {
+    let keys = dir.join(format!("keys-{id}.txt"));
+    std::fs::write(&keys, "Enter\n").unwrap();
+    let mut args = vec![
+        "run",
+        "--participant",
+        id,
+        "--sessions",
+        path(dir),
+        "--headless",
+        "--keys",
+        path(&keys),
+    ];
+    args.extend(extra);
+    let out = rewardlab(&args);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    std::fs::remove_file(keys).unwrap();
+    record(dir, id)
+}
+
+fn position(r: &Record) -> usize {
+    match r.assignment {
+        Assignment::Balanced { position, .. } | Assignment::Replacement { position, .. } => {
+            position
+        }
+        ref other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_pilot_takes_no_position_and_a_replacement_takes_the_dropouts() {
+    let dir = common::Temp::new();
+    let b1 = start(&dir, "B1", &[]);
+    let sitting = &b1.sittings[0];
+    assert_eq!(
+        (sitting.account.as_deref(), sitting.scripted),
+        (Some("alice"), true)
+    );
+    assert!(sitting.host.is_some());
+    let pilot = start(&dir, "PILOT1", &["--pilot"]);
+    assert!(pilot.pilot);
+    assert_eq!(pilot.assignment, Assignment::Random);
+    let b2 = start(&dir, "B2", &[]);
+    let b3 = start(&dir, "B3", &[]);
+    assert_eq!([position(&b1), position(&b2), position(&b3)], [0, 1, 2]);
+    // B2 drops out and is replaced: R1 takes B2's position and group; the sequence goes on.
+    let out = rewardlab(&[
+        "withdraw",
+        "B2",
+        "--reason",
+        "ill",
+        "--replace",
+        "--sessions",
+        path(&dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let r1 = start(&dir, "R1", &[]);
+    assert_eq!(
+        r1.assignment,
+        Assignment::Replacement {
+            position: 1,
+            block_size: 4,
+            seed: Protocol::default_protocol().file.assignment.seed,
+            replaces: "B2".into()
+        }
+    );
+    assert_eq!(r1.group, b2.group);
+    assert_eq!(position(&start(&dir, "B4", &[])), 3);
+    // B3's record deleted: the next still takes a new position.
+    std::fs::remove_file(dir.join("B3.json")).unwrap();
+    assert_eq!(position(&start(&dir, "B5", &[])), 4);
+    // The log says all of it, and a replacement is made once.
+    let log = Store::reader(&*dir)
+        .unwrap()
+        .allocation_log()
+        .unwrap()
+        .unwrap();
+    let ids: Vec<&str> = log.allocations().map(|a| a.participant.as_str()).collect();
+    assert_eq!(ids, ["B1", "B2", "B3", "R1", "B4", "B5"]);
+    assert!(log.waiting_replacements().is_empty());
+    // A folder marked as a pilot folder makes its sittings pilots too.
+    std::fs::write(dir.join("PILOT"), "piloting the new protocol\n").unwrap();
+    assert!(start(&dir, "B6", &[]).pilot);
+}
+
+#[test]
+fn two_sites_give_the_table_of_one_folder_holding_both() {
+    let (lab, remote, both) = (
+        common::Temp::new(),
+        common::Temp::new(),
+        common::Temp::new(),
+    );
+    let p = Protocol::default_protocol();
+    complete(
+        &lab,
+        &SIX[..3]
+            .iter()
+            .chain(&SIX[3..4])
+            .copied()
+            .collect::<Vec<_>>(),
+        &p,
+    );
+    complete(&remote, &SIX[4..], &p);
+    complete(&both, &SIX[..4], &p);
+    complete(&both, &SIX[4..], &p);
+    let table = |args: &[&str]| {
+        let mut all = vec!["analyze", "--plain"];
+        all.extend(args);
+        let out = rewardlab(&all);
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let site = format!("lab={}", path(&lab));
+    assert_eq!(
+        table(&["--site", &site, path(&remote)]),
+        table(&[path(&both)])
+    );
+    // Every exported row carries its site.
+    let csv = common::Temp::new();
+    let out = rewardlab(&[
+        "analyze",
+        "--site",
+        &site,
+        "--sessions",
+        path(&remote),
+        "--csv",
+        path(&csv),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let rows = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
+    let remote_name = remote.file_name().unwrap().to_str().unwrap();
+    assert!(rows.lines().skip(1).all(|l| {
+        l.split(',')
+            .nth(1)
+            .is_some_and(|s| s == "lab" || s == remote_name)
+    }));
+    assert!(rows.lines().any(|l| l.starts_with("T1,lab,")));
+
+    // One participant in two sites: refused, both files named.
+    complete(&remote, &[("T1", Group::Target)], &p);
+    let out = rewardlab(&["analyze", path(&lab), path(&remote)]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{}/T1.json", path(&lab)))
+            && err.contains(&format!("{}/T1.json", path(&remote))),
+        "{err}"
+    );
+    std::fs::remove_file(remote.join("T1.json")).unwrap();
+
+    // Another version of the protocol at one site: refused, the field named.
+    let mut other = p.file.clone();
+    other.slider.max = 10.0;
+    let other = Protocol::build(other).unwrap();
+    complete(&remote, &[("X1", Group::Control)], &other);
+    let out = rewardlab(&["analyze", path(&lab), path(&remote)]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("`slider.max` differs"), "{err}");
+}
