@@ -78,3 +78,51 @@ fn a_second_login_takes_over_a_stopped_session() {
     );
     let _ = pty.child.wait();
 }
+
+#[test]
+fn a_second_login_with_the_id_on_the_command_line_is_offered_the_take_over() {
+    // One account per participant runs `run --participant ID`: the same offer as the ID screen.
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let first = format!(
+        "{} run --participant K2 --group target --sessions {} 2>/dev/null",
+        env!("CARGO_BIN_EXE_rewardlab"),
+        sessions.display(),
+    );
+    let mut pty = pty::Pty::spawn(&first, &[("TERM", "xterm-256color")]);
+    pty.wait_text("Welcome");
+    let pid = pty::sessions_running(&sessions.display().to_string())[0];
+    assert!(
+        Command::new("kill")
+            .args(["-STOP", &pid.to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let keys = dir.path().join("keys.txt");
+    let second = |answer: &str| {
+        std::fs::write(&keys, answer).unwrap();
+        Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+            .args(["run", "--participant", "K2", "--sessions"])
+            .arg(&sessions)
+            .arg("--keys")
+            .arg(&keys)
+            .arg("--headless")
+            .output()
+            .unwrap()
+    };
+    // Declined: nothing happens to the first, and the command says so (exit 2).
+    let no = second("n");
+    assert_eq!(no.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&no.stderr).contains("not taken over"));
+    let yes = second("y Enter");
+    assert!(
+        yes.status.success(),
+        "{}",
+        String::from_utf8_lossy(&yes.stderr)
+    );
+    let record: rewardlab::study::Record =
+        serde_json::from_slice(&std::fs::read(sessions.join("K2.json")).unwrap()).unwrap();
+    assert_eq!(record.sittings.len(), 2, "taken over and resumed");
+    let _ = pty.child.wait();
+}

@@ -195,6 +195,14 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         )
         .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?
     };
+    if let Some(id) = &args.participant
+        && model.session().is_none()
+    {
+        // Offered the take-over of a record open elsewhere, and it did not happen.
+        bail!(
+            "participant {id} is open in another rewardlab right now and was not taken over; close that one first, or answer y when asked to take it over"
+        );
+    }
     report(&ctx, &model, &exit, !args.headless);
     Ok(if model.save_failure().is_some() {
         Status::SaveFailed

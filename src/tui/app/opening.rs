@@ -4,6 +4,7 @@
 
 use super::{Context, perform};
 use crate::study::Session;
+use crate::study::StoreError;
 use crate::study::audit::{Action, Entry, Outcome};
 use crate::study::open::{OpenError, OpenRequest, Opened};
 use crate::tui::now_ms;
@@ -65,13 +66,20 @@ fn log(ctx: &mut Context, id: &str, take_over: bool, opened: &Result<Opened, Ope
 }
 
 /// Opens the session of a participant given on the command line, before any drawing, so that
-/// a refused ID or a locked record is reported as an error of the command.
+/// a refused ID is reported as an error of the command. A record open in another process is
+/// offered for taking over, as the ID screen offers it.
 pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), OpenError> {
-    let opening = opening(ctx, id, false)?;
+    let result = match opening(ctx, id, false) {
+        Err(OpenError::Store(StoreError::Locked(held))) => {
+            Err(OpenError::Store(StoreError::Locked(held)))
+        }
+        Err(other) => return Err(other),
+        Ok(opening) => Ok(opening),
+    };
     let opened = Message::Opened {
         id: id.to_string(),
         take_over: false,
-        result: Ok(opening),
+        result,
     };
     let effects = update(model, opened, now_ms());
     perform(ctx, model, effects);
