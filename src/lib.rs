@@ -5,13 +5,14 @@
 // careful participant of `tests/common/drive.rs`) serves its unit tests too.
 extern crate self as rewardlab;
 
-// The library's surface is the seven areas below, each of which keeps its own modules private
+// The library's surface is the eight areas below, each of which keeps its own modules private
 // behind a list of what it offers, and the few utilities re-exported here that the command
 // line's own I/O needs. Nothing else is public; `unnameable_types` (Cargo.toml) holds the lists
 // complete and `tests/architecture.rs` holds them to this shape.
 pub mod analysis;
 pub mod eval;
 pub mod math;
+pub mod monitor;
 pub mod robot;
 pub mod simulate;
 pub mod study;

@@ -12,32 +12,53 @@ const MAX_LOCKS_TABLE: u64 = 16 << 20;
 
 /// The process that holds a `flock` lock on `file`, as the kernel's lock table says.
 pub fn holder(file: &File) -> Option<u32> {
-    let stat = rustix::fs::fstat(file).ok()?;
-    let table = crate::safe_file::read_text(Path::new("/proc/locks"), MAX_LOCKS_TABLE).ok()?;
-    let (major, minor) = (
-        rustix::fs::major(stat.st_dev),
-        rustix::fs::minor(stat.st_dev),
-    );
-    table
-        .lines()
-        .find_map(|line| flock_holder(line, (major, minor, stat.st_ino)))
-        .filter(|&pid| pid != std::process::id())
+    let pid = *table().get(&key(file)?)?;
+    (pid != std::process::id()).then_some(pid)
 }
 
-/// The holder named by one line of `/proc/locks` (`1: FLOCK ADVISORY WRITE 1933 fe:00:5308751 0
-/// EOF`) if it is a granted `flock` lock on the file `(major, minor, inode)`; waiting requests
-/// (`1: -> FLOCK …`) hold nothing.
-fn flock_holder(line: &str, (major, minor, ino): (u32, u32, u64)) -> Option<u32> {
+/// Every granted `flock` lock of the machine: file `(major, minor, inode)` to its holder, read
+/// once for looking at many lock files.
+pub fn table() -> std::collections::HashMap<(u32, u32, u64), u32> {
+    let Ok(text) = crate::safe_file::read_text(Path::new("/proc/locks"), MAX_LOCKS_TABLE) else {
+        return Default::default();
+    };
+    text.lines().filter_map(granted_flock).collect()
+}
+
+/// The key of `file` in [`table`].
+pub fn key(file: &File) -> Option<(u32, u32, u64)> {
+    let stat = rustix::fs::fstat(file).ok()?;
+    Some((
+        rustix::fs::major(stat.st_dev),
+        rustix::fs::minor(stat.st_dev),
+        stat.st_ino,
+    ))
+}
+
+/// The file and holder of one line of `/proc/locks` (`1: FLOCK ADVISORY WRITE 1933
+/// fe:00:5308751 0 EOF`) if it is a granted `flock` lock; waiting requests (`1: -> FLOCK …`)
+/// hold nothing.
+fn granted_flock(line: &str) -> Option<((u32, u32, u64), u32)> {
     let fields: Vec<&str> = line.split_whitespace().collect();
     let [_, "FLOCK", _, _, pid, file, ..] = fields.as_slice() else {
         return None;
     };
     let mut parts = file.split(':');
-    let (maj, min, i) = (parts.next()?, parts.next()?, parts.next()?);
-    let same = u32::from_str_radix(maj, 16).ok()? == major
-        && u32::from_str_radix(min, 16).ok()? == minor
-        && i.parse::<u64>().ok()? == ino;
-    same.then(|| pid.parse().ok()).flatten()
+    let key = (
+        u32::from_str_radix(parts.next()?, 16).ok()?,
+        u32::from_str_radix(parts.next()?, 16).ok()?,
+        parts.next()?.parse().ok()?,
+    );
+    Some((key, pid.parse().ok()?))
+}
+
+/// The holder named by one line if it is a granted `flock` lock on the file `(major, minor,
+/// inode)`.
+#[cfg(test)]
+fn flock_holder(line: &str, file: (u32, u32, u64)) -> Option<u32> {
+    granted_flock(line)
+        .filter(|(k, _)| *k == file)
+        .map(|(_, pid)| pid)
 }
 
 /// Whether `pid` runs this very program (a recycled process ID is never signalled).

@@ -17,6 +17,7 @@ use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::enroll::{EnrollArgs, enroll};
 use cli::eval::eval;
 use cli::mark::{MarkArgs, mark};
+use cli::monitor::{WatchArgs, monitor, status};
 use cli::protocol::{ProtocolCommand, protocol};
 use cli::robot::{RobotCommand, robot_check};
 use cli::run::{RunArgs, run};
@@ -64,6 +65,10 @@ enum Command {
     Power(PowerArgs),
     /// Fit the simulated teachers to published results (the paper's by default) and report.
     Calibrate(CalibrateArgs),
+    /// The live view of a running study: who is where, answers, times, flags, the balance.
+    Monitor(WatchArgs),
+    /// The monitor's view printed once (text, or JSON with --json), with the participant flow.
+    Status(WatchArgs),
     /// Mark a participant withdrawn: never reopened, left out of the analysis, answers kept.
     Withdraw(MarkArgs),
     /// Exclude a participant's record from the analysis (with the reason), answers kept.
@@ -103,6 +108,7 @@ fn main() -> ExitCode {
                 | Command::Bench
                 | Command::Robot(_)
                 | Command::Protocol(_)
+                | Command::Status(_)
         )
     );
     if prints_results && let Err(e) = cli::check_stdout() {
@@ -118,6 +124,8 @@ fn main() -> ExitCode {
         Some(Command::Power(args)) => power(&args),
         Some(Command::Calibrate(args)) => calibrate(&args),
         Some(Command::Enroll(args)) => enroll(&args),
+        Some(Command::Monitor(args)) => monitor(&args),
+        Some(Command::Status(args)) => status(&args),
         Some(Command::Withdraw(args)) => mark(&args, rewardlab::study::MarkKind::Withdrawn),
         Some(Command::Exclude(args)) => mark(&args, rewardlab::study::MarkKind::Excluded),
         Some(Command::Run(args)) => run(args),

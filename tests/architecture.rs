@@ -223,7 +223,7 @@ fn the_library_exports_a_curated_list() {
     assert_eq!(
         public_modules("lib.rs"),
         [
-            "analysis", "eval", "math", "robot", "simulate", "study", "tui"
+            "analysis", "eval", "math", "monitor", "robot", "simulate", "study", "tui"
         ]
     );
     // Each area's modules are its own: what is used outside is re-exported by name, so that the
@@ -233,6 +233,7 @@ fn the_library_exports_a_curated_list() {
         ("analysis/mod.rs", &[][..]),
         ("eval/mod.rs", &[]),
         ("math/mod.rs", &[]),
+        ("monitor/mod.rs", &[]),
         ("robot/mod.rs", &["gcode"]),
         ("simulate/mod.rs", &[]),
         ("simulate/calibrate.rs", &[]),

@@ -23,6 +23,14 @@ pub struct Summary {
     pub status: Status,
     /// Answers saved (pairs and questionnaire items).
     pub answers: usize,
+    /// Pairs answered, and the pairs there are.
+    pub pairs: (usize, usize),
+    /// Sittings so far.
+    pub sittings: usize,
+    /// When the record was created and last saved, ms since the Unix epoch.
+    pub created_ms: u64,
+    /// Last save.
+    pub updated_ms: u64,
     /// A pilot's.
     pub pilot: bool,
     /// Every sitting a simulated teacher's.
@@ -53,6 +61,10 @@ impl Summary {
             group: allocated.then_some(record.group),
             status: record.status,
             answers: record.answers().0 + items,
+            pairs: record.answers(),
+            sittings: record.sittings.len(),
+            created_ms: record.created_ms,
+            updated_ms: record.updated_ms,
             pilot: record.pilot,
             simulated: record.simulated(),
             scripted: record.scripted(),

@@ -70,7 +70,7 @@ impl AnalyzeLearner {
 }
 
 /// `NAME=DIR`: the name a site's rows carry, and its folder.
-fn parse_site(s: &str) -> Result<Site, String> {
+pub(crate) fn parse_site(s: &str) -> Result<Site, String> {
     let (name, dir) = s
         .split_once('=')
         .ok_or_else(|| format!("{s:?} is not NAME=DIR (for example --site lab=sessions-lab)"))?;
@@ -94,36 +94,44 @@ fn parse_site(s: &str) -> Result<Site, String> {
 }
 
 impl AnalyzeArgs {
-    /// Every site asked for, each folder once: positional folders and `--sessions` named by
-    /// the folder, `--site` by its name; `sessions` when none is given.
+    /// Every site asked for.
     pub(crate) fn sites(&self) -> anyhow::Result<Vec<Site>> {
-        let mut sites: Vec<Site> = self
-            .dirs
-            .iter()
-            .chain(&self.sessions)
-            .map(|d| Site::of_dir(d))
-            .chain(self.sites.iter().cloned())
-            .collect();
-        if sites.is_empty() {
-            sites.push(Site::of_dir(std::path::Path::new("sessions")));
-        }
-        for (i, a) in sites.iter().enumerate() {
-            for b in &sites[i + 1..] {
-                if a.dir == b.dir {
-                    anyhow::bail!("the folder {} is given twice", a.dir.display());
-                }
-                if a.name == b.name {
-                    anyhow::bail!(
-                        "two sites are named {} ({} and {}); name them with --site NAME=DIR",
-                        printable(&a.name),
-                        a.dir.display(),
-                        b.dir.display()
-                    );
-                }
+        sites(&self.dirs, &self.sessions, &self.sites)
+    }
+}
+
+/// Every site asked for, each folder once: positional folders and `--sessions` named by the
+/// folder, `--site` by its name; `sessions` when none is given.
+pub(crate) fn sites(
+    dirs: &[PathBuf],
+    sessions: &[PathBuf],
+    named: &[Site],
+) -> anyhow::Result<Vec<Site>> {
+    let mut sites: Vec<Site> = dirs
+        .iter()
+        .chain(sessions)
+        .map(|d| Site::of_dir(d))
+        .chain(named.iter().cloned())
+        .collect();
+    if sites.is_empty() {
+        sites.push(Site::of_dir(std::path::Path::new("sessions")));
+    }
+    for (i, a) in sites.iter().enumerate() {
+        for b in &sites[i + 1..] {
+            if a.dir == b.dir {
+                anyhow::bail!("the folder {} is given twice", a.dir.display());
+            }
+            if a.name == b.name {
+                anyhow::bail!(
+                    "two sites are named {} ({} and {}); name them with --site NAME=DIR",
+                    printable(&a.name),
+                    a.dir.display(),
+                    b.dir.display()
+                );
             }
         }
-        Ok(sites)
     }
+    Ok(sites)
 }
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {

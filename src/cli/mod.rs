@@ -130,6 +130,7 @@ pub mod diagnose;
 pub mod enroll;
 pub mod eval;
 pub mod mark;
+pub mod monitor;
 pub mod protocol;
 pub mod robot;
 pub mod run;

@@ -21,7 +21,7 @@ pub(crate) fn interactive(
     model: &mut Model,
     participant: Option<&str>,
 ) -> anyhow::Result<Exit> {
-    watchdog(Arc::clone(&ctx.stop));
+    watchdog(Arc::clone(&ctx.stop), true);
     quiet_panic_hook();
     let mut terminal = open_terminal().context(
         "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",
@@ -57,7 +57,7 @@ pub(crate) fn interactive(
 
 /// The participant's terminal: raw mode, the alternate screen, and a drawing area bounded
 /// whatever size the terminal claims (`tui::bounded`). `restore` undoes it.
-fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>> {
+pub(crate) fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>> {
     ratatui::crossterm::terminal::enable_raw_mode()?;
     let opened = execute!(
         io::stdout(),
@@ -73,13 +73,13 @@ fn open_terminal() -> io::Result<Terminal<Bounded<CrosstermBackend<io::Stdout>>>
 /// Restores the terminal if it can. ratatui's own `restore` reports a failure with `eprintln!`,
 /// which panics when stderr is the terminal that went away (a dropped SSH connection), and a
 /// panic there, inside the panic hook, aborts the program.
-fn restore() {
+pub(crate) fn restore() {
     let _ = ratatui::try_restore();
 }
 
 /// Replaces ratatui's panic hook (which calls its panicking `restore`) with one that restores
 /// the terminal and reports the panic without ever panicking itself.
-fn quiet_panic_hook() {
+pub(crate) fn quiet_panic_hook() {
     std::panic::set_hook(Box::new(|info| {
         // Only the main thread's panic ends the program. Another thread's (the robot's
         // driver) becomes a fault on the screen and in the record, and the screen stays.
@@ -101,7 +101,7 @@ fn quiet_panic_hook() {
 /// still there, the loop gets [`SIGNAL_GRACE`] to leave by itself. Every confirmed reward is
 /// already on disk, and a save cut short leaves the previous whole record (the store's rename
 /// protocol).
-pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
+pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool) {
     // Asked here, before the session opens, while the terminal is surely there.
     let mut answered = ratatui::crossterm::terminal::window_size().is_ok();
     std::thread::spawn(move || {
@@ -132,10 +132,15 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>) {
             event::DisableBracketedPaste
         );
         restore();
-        if terminal_gone {
-            note!("rewardlab: the terminal went away; every confirmed reward is saved");
+        let saved = if saves {
+            "; every confirmed reward is saved"
         } else {
-            note!("rewardlab: stopped by a signal; every confirmed reward is saved");
+            ""
+        };
+        if terminal_gone {
+            note!("rewardlab: the terminal went away{saved}");
+        } else {
+            note!("rewardlab: stopped by a signal{saved}");
         }
         std::process::exit(0);
     });

@@ -7,6 +7,7 @@ mod check;
 mod drive;
 mod engine;
 pub(crate) mod enrolment;
+pub(crate) mod live;
 pub(crate) mod open;
 pub(crate) mod outcome;
 mod phase_id;
@@ -30,6 +31,7 @@ pub use engine::{
     AnswerProblem, Draft, Edit, Effect, Input, ResumeError, RunBy, Session, Slide, Stage,
 };
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
+pub use live::{Live, MAX_LIVE_BYTES, Screen as LiveScreen, live_id, live_name};
 pub use open::OpenError;
 pub use outcome::{rated_pairs, sources};
 pub use phase_id::PhaseId;

@@ -350,6 +350,7 @@ fn record_name(id: &str) -> String {
 mod allocation;
 mod audit;
 mod error;
+mod live;
 mod marks;
 mod read;
 mod takeover;

@@ -52,6 +52,8 @@ pub struct Context {
     pub by: crate::study::RunBy,
     /// Sittings are pilots.
     pub pilot: bool,
+    /// What the experimenter's monitor was last told.
+    pub live: super::live::LiveReport,
 }
 
 /// How a run was asked for on the command line.
@@ -128,6 +130,7 @@ impl Context {
             audit_error: None,
             by,
             pilot,
+            live: Default::default(),
         }
     }
 }
@@ -161,6 +164,21 @@ pub fn run<B: Backend>(
 where
     B::Error: Send + Sync + 'static,
 {
+    let exit = run_loop(terminal, events, ctx, model);
+    // The monitor learns that this sitting has ended, and where it was.
+    ctx.live.update(&ctx.store, model, now_ms(), true);
+    exit
+}
+
+fn run_loop<B: Backend>(
+    terminal: &mut Terminal<B>,
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+) -> io::Result<Exit>
+where
+    B::Error: Send + Sync + 'static,
+{
     let mut dirty = true;
     // Whatever the terminal held before (a shell's text, a killed session's screen) must not
     // show through the blank cells: the first frame, and the first after a resize, repaint all.
@@ -173,6 +191,7 @@ where
             terminal.clear().map_err(io::Error::other)?;
             dirty = true;
         }
+        ctx.live.update(&ctx.store, model, now_ms(), false);
         if dirty {
             dirty = false;
             if let Some(quit) = draw_and_follow(terminal, ctx, model, &mut dirty)? {
@@ -234,6 +253,7 @@ where
         let burst = Instant::now();
         let mut next = Some(first);
         while let Some(event) = next {
+            ctx.live.last_key_ms = now_ms();
             for command in input::commands(model, event) {
                 if command == Command::Confirm && dirty {
                     dirty = false;

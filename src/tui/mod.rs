@@ -12,6 +12,7 @@ mod document;
 pub(crate) mod drive;
 mod keys;
 mod layout;
+mod live;
 mod robot_run;
 mod rows;
 mod script;
@@ -27,6 +28,7 @@ pub use app::{
 pub use bounded::{Bounded, MAX_COLS, MAX_ROWS};
 pub use command::Command;
 pub use keys::command_for;
+pub use live::{LiveReport, of as live_of};
 pub use robot_run::Arm;
 pub use script::{ScriptError, parse as parse_keys};
 pub use terminal_caps::{ascii_only, colour, refusal};

@@ -1,0 +1,232 @@
+use super::*;
+use crate::analysis::Summary;
+use crate::study::{Group, Live, LiveScreen, PhaseId, Status};
+
+fn summary(id: &str, group: Option<Group>, status: Status, answered: usize) -> Summary {
+    Summary {
+        id: id.into(),
+        site: "lab".into(),
+        protocol: "rewards".into(),
+        group,
+        status,
+        answers: answered,
+        pairs: (answered, 72),
+        sittings: 1,
+        created_ms: 0,
+        updated_ms: 0,
+        pilot: false,
+        simulated: false,
+        scripted: false,
+        withdrawn: None,
+        excluded: None,
+    }
+}
+
+fn live(id: &str, pid: u32, screen: LiveScreen, last_key_ms: u64) -> Live {
+    Live {
+        participant: id.into(),
+        pid,
+        sitting_ms: 1_000,
+        last_key_ms,
+        screen,
+        phase: Some(PhaseId::from("P3")),
+        pair: Some(4),
+        step: None,
+        answers: 20,
+        pairs: 72,
+        ended_ms: None,
+    }
+}
+
+const NOW: u64 = 1_000 + 3_725_000; // 1 h 02 min 05 s into the sitting
+const IDLE: u64 = 300_000;
+
+#[test]
+fn a_row_says_where_the_participant_is_and_flags_what_needs_an_eye() {
+    let s = summary("A1", Some(Group::Target), Status::InProgress, 20);
+    let l = live("A1", 42, LiveScreen::Answering, NOW - 10_000);
+    // Running: its process holds the lock.
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&l),
+        holder: Some(42),
+    };
+    let r = row("A1", "lab", &seen, NOW, IDLE);
+    assert!(r.active && r.flags.is_empty(), "{r:?}");
+    assert_eq!(r.place, "P3 pair 4 answering");
+    assert_eq!(
+        (r.in_session_ms, r.since_key_ms),
+        (Some(3_725_000), Some(10_000))
+    );
+    assert_eq!(duration(3_725_000), "1h02");
+    // Idle past the threshold.
+    let quiet = live("A1", 42, LiveScreen::Answering, NOW - IDLE - 1);
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&quiet),
+        holder: Some(42),
+    };
+    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Idle]);
+    // The process went without saying so (a dropped connection, a kill): gone.
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&l),
+        holder: None,
+    };
+    let r = row("A1", "lab", &seen, NOW, IDLE);
+    assert_eq!((r.active, r.flags.as_slice()), (false, &[Flag::Gone][..]));
+    // Another process holds the record (a second login taking it over).
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&l),
+        holder: Some(7),
+    };
+    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Held]);
+    // A fault on the robot.
+    let fault = live("A1", 42, LiveScreen::Fault, NOW);
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&fault),
+        holder: Some(42),
+    };
+    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Fault]);
+    // Ended: where it was left, no times.
+    let mut ended = l.clone();
+    ended.ended_ms = Some(NOW - 5);
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&ended),
+        holder: None,
+    };
+    let r = row("A1", "lab", &seen, NOW, IDLE);
+    assert_eq!(
+        (r.place.as_str(), r.in_session_ms, r.flags.len()),
+        ("left: P3 pair 4 answering", None, 0)
+    );
+    // By the record alone.
+    let done = summary("B1", Some(Group::Control), Status::Complete, 72);
+    let seen = Seen {
+        summary: Some(&done),
+        ..Seen::default()
+    };
+    assert_eq!(row("B1", "lab", &seen, NOW, IDLE).place, "finished");
+    let fresh = summary("B2", None, Status::InProgress, 0);
+    let seen = Seen {
+        summary: Some(&fresh),
+        ..Seen::default()
+    };
+    assert_eq!(row("B2", "lab", &seen, NOW, IDLE).place, "not started");
+}
+
+#[test]
+fn the_balance_shows_finished_blocks_and_only_how_far_the_open_one_is() {
+    use crate::study::{AllocationEntry, AllocationLog, Protocol};
+    let p = Protocol::default_protocol();
+    let mut log = AllocationLog::default();
+    for i in 0..6 {
+        let a = log.next(&p, &format!("P{i}"), String::new(), None);
+        log.push(AllocationEntry::Allocated(a)).unwrap();
+    }
+    let b = balance(&log);
+    assert_eq!(b.len(), 1);
+    assert_eq!((b[0].blocks.as_slice(), b[0].open), (&[(2, 2)][..], 2));
+}
+
+fn roster() -> Roster {
+    let s = [
+        summary("A1", Some(Group::Target), Status::InProgress, 20),
+        summary("A2", Some(Group::Control), Status::InProgress, 41),
+        summary("B1", Some(Group::Control), Status::Complete, 72),
+        summary("B2", None, Status::Declined, 0),
+    ];
+    let l1 = live("A1", 42, LiveScreen::Answering, NOW - 10_000);
+    let mut l2 = live("A2", 43, LiveScreen::RobotMoving, NOW - 400_000);
+    l2.phase = Some(PhaseId::from("P5"));
+    l2.pair = None;
+    let mut rows = vec![
+        row(
+            "A1",
+            "lab",
+            &Seen {
+                summary: Some(&s[0]),
+                live: Some(&l1),
+                holder: Some(42),
+            },
+            NOW,
+            IDLE,
+        ),
+        row(
+            "A2",
+            "lab",
+            &Seen {
+                summary: Some(&s[1]),
+                live: Some(&l2),
+                holder: Some(43),
+            },
+            NOW,
+            IDLE,
+        ),
+        row(
+            "B1",
+            "lab",
+            &Seen {
+                summary: Some(&s[2]),
+                ..Seen::default()
+            },
+            NOW,
+            IDLE,
+        ),
+        row(
+            "B2",
+            "lab",
+            &Seen {
+                summary: Some(&s[3]),
+                ..Seen::default()
+            },
+            NOW,
+            IDLE,
+        ),
+    ];
+    sort(&mut rows);
+    Roster {
+        now_ms: 1_797_552_000_000,
+        sites: vec!["lab".into()],
+        rows,
+        balance: vec![Balance {
+            protocol: "rewards".into(),
+            block_size: 4,
+            blocks: vec![(2, 2)],
+            open: 2,
+            waiting_replacements: 0,
+        }],
+        unreadable: vec![],
+    }
+}
+
+fn drawn(cols: u16, rows: u16) -> String {
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(cols, rows)).unwrap();
+    let r = roster();
+    t.draw(|f| render(f, &r, 0)).unwrap();
+    let buf = t.backend().buffer();
+    (0..rows)
+        .map(|y| {
+            let line: String = (0..cols)
+                .map(|x| buf[(x, y)].symbol().to_string())
+                .collect();
+            line.trim_end().to_string() + "\n"
+        })
+        .collect()
+}
+
+#[test]
+fn the_monitor_at_80_by_24() {
+    let screen = drawn(80, 24);
+    // Idle A2 first (flagged and running), the rows fit 80 columns.
+    assert!(screen.lines().all(|l| l.chars().count() <= 80));
+    insta::assert_snapshot!(screen);
+}
+
+#[test]
+fn the_monitor_at_120_by_30() {
+    insta::assert_snapshot!(drawn(120, 30));
+}
