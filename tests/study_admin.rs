@@ -316,3 +316,59 @@ fn two_sites_give_the_table_of_one_folder_holding_both() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("`slider.max` differs"), "{err}");
 }
+
+#[test]
+fn the_readmes_participant_flow_is_what_the_program_prints() {
+    use rewardlab::analysis::{Summary, flow, flow_text};
+    use rewardlab::study::Status;
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme.find("**The participant flow.**").unwrap();
+    let block = &readme[start..];
+    let block = &block[block.find("```\n").unwrap() + 4..];
+    let block = &block[..block.find("```").unwrap()];
+    let person = |id: &str, group: Option<Group>, status: Status, answers: usize| Summary {
+        id: id.into(),
+        site: "sessions".into(),
+        protocol: "rewards".into(),
+        group,
+        status,
+        answers,
+        pairs: (answers, 72),
+        sittings: 1,
+        created_ms: 0,
+        updated_ms: 0,
+        pilot: false,
+        simulated: false,
+        scripted: false,
+        withdrawn: None,
+        excluded: None,
+    };
+    use Group::{Control, Target};
+    let mut all = vec![person("D1", None, Status::Declined, 0)];
+    for i in 1..=6 {
+        let (t, c) = (format!("T{i}"), format!("C{i}"));
+        let t_status = if i == 3 {
+            Status::InProgress
+        } else {
+            Status::Complete
+        };
+        all.push(person(&t, Some(Target), t_status, 30));
+        let c_answers = if i == 6 { 0 } else { 72 };
+        let c_status = if i == 6 {
+            Status::InProgress
+        } else {
+            Status::Complete
+        };
+        all.push(person(&c, Some(Control), c_status, c_answers));
+    }
+    all[5].withdrawn = Some("moved away".into());
+    all[4].excluded = Some("did not follow the instructions".into());
+    for p in ["P1", "P2"] {
+        let mut pilot = person(p, Some(Target), Status::Complete, 72);
+        pilot.pilot = true;
+        all.push(pilot);
+    }
+    let analysed = [Target; 5].into_iter().chain([Control; 4]);
+    assert_eq!(flow_text(&flow("rewards", &all, analysed, false, 0)), block);
+}

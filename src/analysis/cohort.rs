@@ -417,12 +417,16 @@ pub enum Exclusion {
     #[error("excluded: {}", crate::text::printable(.0))]
     Excluded(String),
     /// The participant has not finished.
-    #[error("unfinished ({done} of {of} phases)")]
+    #[error("unfinished ({done} of {of} phases, {answered} of {pairs} answers)")]
     Unfinished {
         /// Phases with a result.
         done: usize,
         /// Phases in all.
         of: usize,
+        /// Pairs answered.
+        answered: usize,
+        /// Pairs in all.
+        pairs: usize,
     },
     /// It ran another protocol.
     #[error(
@@ -465,9 +469,12 @@ pub fn participant(
     }
     if record.status != Status::Complete {
         let done = record.phases.iter().filter(|p| p.result.is_some()).count();
+        let (answered, pairs) = record.answers();
         return Err(Exclusion::Unfinished {
             done,
             of: record.phases.len(),
+            answered,
+            pairs,
         });
     }
     // The learner the robot ran is not what the participant was asked: the analysis recomputes

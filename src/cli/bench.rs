@@ -14,6 +14,7 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
         .chain(figures::core::core_figures())
         .chain(figures::tui::tui_figures())
         .chain(figures::analysis::analysis_figures())
+        .chain(figures::running::running_figures())
         .chain(figures::simulate::simulate_figures())
         .chain(std::iter::once(figures::simulate::design_figure()));
     for f in figures {

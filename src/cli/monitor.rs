@@ -41,7 +41,7 @@ impl WatchArgs {
 
 /// The flows of the protocols in the folders, "analysed" meaning finished and neither withdrawn
 /// nor excluded (`analyze` says which of those its table counts).
-fn flows(w: &Watched) -> Vec<rewardlab::analysis::Flow> {
+fn flows(w: &Watched, unreadable: usize) -> Vec<rewardlab::analysis::Flow> {
     let mut protocols: Vec<&str> = w.summaries().map(|s| s.protocol.as_str()).collect();
     protocols.sort_unstable();
     protocols.dedup();
@@ -54,7 +54,6 @@ fn flows(w: &Watched) -> Vec<rewardlab::analysis::Flow> {
                 .filter(|s| s.status == rewardlab::study::Status::Complete)
                 .filter(|s| s.withdrawn.is_none() && s.excluded.is_none())
                 .filter_map(|s| s.group);
-            let unreadable = 0;
             flow(p, w.summaries(), analysed, false, unreadable)
         })
         .collect()
@@ -64,7 +63,7 @@ fn flows(w: &Watched) -> Vec<rewardlab::analysis::Flow> {
 pub(crate) fn status(args: &WatchArgs) -> anyhow::Result<Status> {
     let w = args.open()?;
     let roster = w.roster(rewardlab::tui::now_ms());
-    let flows = flows(&w);
+    let flows = flows(&w, roster.unreadable.len());
     if args.json {
         let json = serde_json::json!({ "roster": roster, "flows": flows });
         outln!("{}", serde_json::to_string_pretty(&json)?);

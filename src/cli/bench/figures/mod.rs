@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod core;
+pub mod running;
 pub mod scale;
 pub mod simulate;
 pub mod stability;
