@@ -91,6 +91,16 @@ fn a_withdrawal_or_an_exclusion_marks_the_record_and_the_analysis_leaves_it_out(
         "{audit}"
     );
 
+    // A pilot's complete record changes no count.
+    let mut pilot = common::complete_session(
+        &Protocol::default_protocol(),
+        "PILOT1",
+        Group::Target,
+        &|_, ideal| ideal,
+    );
+    pilot.pilot = true;
+    let store = Store::open(&*dir).unwrap();
+    store.save(&store.lock("PILOT1").unwrap(), &pilot).unwrap();
     let out = rewardlab(&["analyze", path(&dir), "--plain"]);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
@@ -114,6 +124,19 @@ fn a_withdrawal_or_an_exclusion_marks_the_record_and_the_analysis_leaves_it_out(
     assert_eq!(row("excluded"), ["1", "0"]);
     assert_eq!(row("analysed"), ["2", "2"]);
     assert!(stdout.contains("T1 (target): moved away"), "{stdout}");
+    assert!(stderr.contains("PILOT1.json: a pilot's record"), "{stderr}");
+    assert!(stdout.contains("1 pilots left out"), "{stdout}");
+    // Counted with --include-pilots.
+    let out = rewardlab(&["analyze", path(&dir), "--plain", "--include-pilots"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let analysed = stdout
+        .lines()
+        .find(|l| l.starts_with("#   analysed"))
+        .unwrap();
+    assert_eq!(
+        analysed.split_whitespace().collect::<Vec<_>>(),
+        ["#", "analysed", "3", "2"]
+    );
 
     // Refused, with the reason, exit 2: twice, no record, an empty or multi-line reason.
     for args in [

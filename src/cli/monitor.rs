@@ -14,7 +14,7 @@ use anyhow::Context as _;
 use clap::Args;
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
 use rewardlab::analysis::{Site, flow, flow_text};
-use rewardlab::monitor::{Roster, Watched, body_rows, render, text};
+use rewardlab::monitor::{Roster, Watched, ascii, body_rows, render, text};
 use rewardlab::printable;
 
 #[derive(Debug, Args)]
@@ -30,6 +30,9 @@ pub(crate) struct WatchArgs {
     /// `status`: print JSON (the rows, the balance and the flow) instead of text.
     #[arg(long)]
     pub(crate) json: bool,
+    /// ASCII only (no Unicode symbols); chosen by itself on a VT100 or the Linux console.
+    #[arg(long)]
+    pub(crate) ascii: bool,
 }
 
 impl WatchArgs {
@@ -68,9 +71,10 @@ pub(crate) fn status(args: &WatchArgs) -> anyhow::Result<Status> {
         let json = serde_json::json!({ "roster": roster, "flows": flows });
         outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {
-        out!("{}", printable(&text(&roster)));
+        let plain = |s: String| if args.ascii { ascii(&s) } else { s };
+        out!("{}", printable(&plain(text(&roster))));
         for f in &flows {
-            out!("\n{}", printable(&flow_text(f)));
+            out!("\n{}", printable(&plain(flow_text(f))));
         }
         for why in &roster.unreadable {
             note!("rewardlab status: {}", printable(why));
@@ -135,7 +139,9 @@ pub(crate) fn monitor(args: &WatchArgs) -> anyhow::Result<Status> {
     super::terminal::quiet_panic_hook();
     let mut terminal = super::terminal::open_terminal()
         .context("cannot open the terminal: the monitor needs one of at least 80×24 (over SSH, `ssh -t`); `rewardlab status` prints the same once")?;
-    let result = watch_loop(&mut terminal, &mut w, &rx, &stop);
+    let ascii_only =
+        args.ascii || rewardlab::tui::ascii_only(std::env::var("TERM").ok().as_deref());
+    let result = watch_loop(&mut terminal, &mut w, &rx, &stop, ascii_only);
     super::terminal::restore();
     result.map(|()| Status::Done)
 }
@@ -145,6 +151,7 @@ fn watch_loop<B: ratatui::backend::Backend>(
     w: &mut Watched,
     rx: &mpsc::Receiver<(usize, String)>,
     stop: &AtomicBool,
+    ascii_only: bool,
 ) -> anyhow::Result<()>
 where
     B::Error: Send + Sync + 'static,
@@ -163,7 +170,7 @@ where
             let r = w.roster(rewardlab::tui::now_ms());
             let height = terminal.size().map_or(24, |s| s.height);
             scroll = scroll.min(r.rows.len().saturating_sub(body_rows(&r, height)));
-            terminal.draw(|f| render(f, &r, scroll))?;
+            terminal.draw(|f| render(f, &r, scroll, ascii_only))?;
             roster = Some(r);
             drawn = Instant::now();
         }

@@ -9,7 +9,7 @@ mod watch;
 pub use roster::{
     Balance, Flag, Roster, Row, Seen, balance, duration, header, row, row_text, sort, text,
 };
-pub use view::{KEYS, body_rows, render};
+pub use view::{KEYS, ascii, body_rows, render};
 pub use watch::Watched;
 
 #[cfg(test)]

@@ -203,10 +203,10 @@ fn roster() -> Roster {
     }
 }
 
-fn drawn(cols: u16, rows: u16) -> String {
+fn drawn(cols: u16, rows: u16, ascii_only: bool) -> String {
     let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(cols, rows)).unwrap();
     let r = roster();
-    t.draw(|f| render(f, &r, 0)).unwrap();
+    t.draw(|f| render(f, &r, 0, ascii_only)).unwrap();
     let buf = t.backend().buffer();
     (0..rows)
         .map(|y| {
@@ -220,7 +220,7 @@ fn drawn(cols: u16, rows: u16) -> String {
 
 #[test]
 fn the_monitor_at_80_by_24() {
-    let screen = drawn(80, 24);
+    let screen = drawn(80, 24, false);
     // Idle A2 first (flagged and running), the rows fit 80 columns.
     assert!(screen.lines().all(|l| l.chars().count() <= 80));
     insta::assert_snapshot!(screen);
@@ -228,5 +228,13 @@ fn the_monitor_at_80_by_24() {
 
 #[test]
 fn the_monitor_at_120_by_30() {
-    insta::assert_snapshot!(drawn(120, 30));
+    insta::assert_snapshot!(drawn(120, 30, false));
+}
+
+#[test]
+fn the_monitor_in_ascii_is_the_same_view_in_ascii_only() {
+    let unicode = drawn(80, 24, false);
+    let plain = drawn(80, 24, true);
+    assert!(plain.is_ascii(), "{plain}");
+    assert_eq!(plain, ascii(&unicode));
 }

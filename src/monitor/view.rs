@@ -13,8 +13,26 @@ use super::roster::{self, Roster};
 /// The monitor's keys, as data: what each does, for the foot line and the help.
 pub const KEYS: &[(&str, &str)] = &[("↑/↓ PgUp/PgDn", "scroll"), ("q", "quit")];
 
-/// Draws `r`, its rows from `scroll`.
-pub fn render(frame: &mut Frame, r: &Roster, scroll: usize) {
+/// The monitor's words in ASCII only, for terminals without Unicode (a VT100, the Linux
+/// console): its few symbols replaced, anything else from outside transliterated.
+pub fn ascii(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '·' => "|".to_string(),
+            '—' => "-".to_string(),
+            '…' => "~".to_string(),
+            '–' => "-".to_string(),
+            '↑' => "Up".to_string(),
+            '↓' => "Down".to_string(),
+            c if c.is_ascii() => c.to_string(),
+            c => deunicode::deunicode_char(c).unwrap_or("?").to_string(),
+        })
+        .collect()
+}
+
+/// Draws `r`, its rows from `scroll`; `ascii_only` for terminals without Unicode.
+pub fn render(frame: &mut Frame, r: &Roster, scroll: usize, ascii_only: bool) {
+    let a = |s: String| if ascii_only { ascii(&s) } else { s };
     let area = frame.area();
     let header = roster::header(r);
     let header_lines = header.lines().count() as u16;
@@ -27,13 +45,13 @@ pub fn render(frame: &mut Frame, r: &Roster, scroll: usize) {
     .areas(area);
     let time = crate::study::utc(r.now_ms);
     let mut lines = vec![Line::styled(
-        format!(
+        a(format!(
             "rewardlab monitor · {}",
             &time[..19.min(time.len())].replace('T', " ")
-        ),
+        )),
         Style::new().add_modifier(Modifier::BOLD),
     )];
-    lines.extend(header.lines().map(|l| Line::from(l.to_string())));
+    lines.extend(header.lines().map(|l| Line::from(a(l.to_string()))));
     frame.render_widget(Paragraph::new(lines), top);
     // 12 + 8 + 7 + 6 + 6 + 3 and the spaces between: 50 columns besides the place and the
     // flags (8 at least: `idle held`).
@@ -59,7 +77,7 @@ pub fn render(frame: &mut Frame, r: &Roster, scroll: usize) {
             } else {
                 Style::new()
             };
-            Line::styled(roster::row_text(row, place), style)
+            Line::styled(a(roster::row_text(row, place)), style)
         })
         .collect();
     frame.render_widget(Paragraph::new(rows), body);
@@ -70,13 +88,13 @@ pub fn render(frame: &mut Frame, r: &Roster, scroll: usize) {
         .min(body.height as usize);
     let keys: Vec<String> = KEYS.iter().map(|(k, what)| format!("{k} {what}")).collect();
     frame.render_widget(
-        Paragraph::new(format!(
+        Paragraph::new(a(format!(
             " rows {}–{} of {} · {}",
             (scroll + 1).min(r.rows.len()),
             scroll + shown,
             r.rows.len(),
             keys.join(" · ")
-        ))
+        )))
         .style(Style::new().add_modifier(Modifier::DIM)),
         foot,
     );
