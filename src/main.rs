@@ -16,6 +16,7 @@ use cli::design::{DesignArgs, design};
 use cli::diagnose::{DiagnoseArgs, diagnose};
 use cli::enroll::{EnrollArgs, enroll};
 use cli::eval::eval;
+use cli::export::{ExportArgs, export};
 use cli::mark::{MarkArgs, mark};
 use cli::monitor::{WatchArgs, monitor, status};
 use cli::protocol::{ProtocolCommand, protocol};
@@ -55,6 +56,8 @@ enum Command {
     },
     /// The paper's results table, statistics and figures from the session records.
     Analyze(AnalyzeArgs),
+    /// Every record as tidy CSV tables with a Frictionless Data Package codebook.
+    Export(ExportArgs),
     /// Machine teaching for the pairs: the set that amplifies reward errors least.
     Design(DesignArgs),
     /// What each participant believes about the reward: the teacher model fitted per phase.
@@ -118,6 +121,7 @@ fn main() -> ExitCode {
         Some(Command::Eval { input, learner }) => eval(&input, learner),
         Some(Command::Bench) => bench(),
         Some(Command::Analyze(args)) => analyze(&args),
+        Some(Command::Export(args)) => export(&args),
         Some(Command::Simulate(args)) => simulate(&args),
         Some(Command::Diagnose(args)) => diagnose(&args),
         Some(Command::Design(args)) => design(&args),

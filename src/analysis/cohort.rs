@@ -205,6 +205,9 @@ pub enum LoadError {
     /// A folder cannot be read.
     #[error(transparent)]
     NotAFolder(#[from] NotAFolder),
+    /// An export's file cannot be written.
+    #[error(transparent)]
+    Write(#[from] super::WriteError),
     /// One participant ID in two sites.
     #[error(
         "participant {id} has a record in two sites, {} and {}; one participant is one record: move one out, or rename it if they are two people",

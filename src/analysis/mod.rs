@@ -12,6 +12,7 @@ pub(crate) mod screen;
 pub(crate) mod stats;
 pub(crate) mod table;
 pub(crate) mod table_text;
+pub(crate) mod tidy;
 pub(crate) mod write_error;
 
 // What the analysis offers outside it; its modules stay private, so that this list is the whole.
@@ -33,4 +34,7 @@ pub use screen::render as table_screen;
 pub use stats::{Method, TestResult, mann_whitney_u, wilcoxon};
 pub use table::{Line, Test, Unconverged, table};
 pub use table_text::{plain as table_text, side_by_side};
+pub use tidy::{
+    Exported, Field, ForeignKey, Kind as FieldKind, TABLES, Table, datapackage, export,
+};
 pub use write_error::WriteError;

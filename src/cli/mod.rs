@@ -129,6 +129,7 @@ pub mod design;
 pub mod diagnose;
 pub mod enroll;
 pub mod eval;
+pub mod export;
 pub mod mark;
 pub mod monitor;
 pub mod protocol;

@@ -1,0 +1,213 @@
+//! `rewardlab export`: a simulated cohort and a real (headless) participant with consent and a
+//! questionnaire, at two sites, exported, validated with the Frictionless reference validator,
+//! and read back with a CSV reader against the records (docs/export.md).
+
+mod common;
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::process::Command;
+
+use rewardlab::study::{Record, Store};
+
+fn rewardlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A table read back: its header and its rows as maps.
+fn table(out: &Path, name: &str) -> (Vec<String>, Vec<HashMap<String, String>>) {
+    let mut r = csv::Reader::from_path(out.join(format!("{name}.csv"))).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|row| {
+            header
+                .iter()
+                .cloned()
+                .zip(row.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn records(dir: &Path) -> Vec<Record> {
+    Store::reader(dir)
+        .unwrap()
+        .records()
+        .into_iter()
+        .map(|(_, r)| r.unwrap())
+        .collect()
+}
+
+#[test]
+fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
+    let (lab, online, out) = (
+        common::Temp::new(),
+        common::Temp::new(),
+        common::Temp::new(),
+    );
+    let made = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "20",
+        "--seed",
+        "3",
+        "--out",
+        path(&lab),
+        "--force",
+    ]);
+    assert!(made.status.success(), "{made:?}");
+    // A participant online: consent agreed, the demographics answered, then gone.
+    let keys = online.join("keys.txt");
+    std::fs::write(
+        &keys,
+        "PageDown PageDown PageDown PageDown a\nEnter\n2 5 Enter 2 Enter Down Down Enter Enter\n",
+    )
+    .unwrap();
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    );
+    let sessions = online.join("sessions");
+    let ran = rewardlab(&[
+        "run",
+        "--participant",
+        "W1",
+        "--protocol",
+        example,
+        "--sessions",
+        path(&sessions),
+        "--headless",
+        "--keys",
+        path(&keys),
+    ]);
+    assert!(ran.status.success(), "{ran:?}");
+    let site = format!("online={}", path(&sessions));
+    let exported = rewardlab(&["export", path(&lab), "--site", &site, "--out", path(&out)]);
+    assert!(exported.status.success(), "{exported:?}");
+
+    // The standard's own validator, where it is installed (CI installs it).
+    match Command::new("frictionless")
+        .args(["validate", "--json"])
+        .arg(out.join("datapackage.json"))
+        .output()
+    {
+        Ok(v) => {
+            let report: serde_json::Value =
+                serde_json::from_slice(&v.stdout).unwrap_or_else(|_| {
+                    panic!("frictionless said: {}", String::from_utf8_lossy(&v.stdout))
+                });
+            assert_eq!(
+                report["valid"],
+                true,
+                "{}",
+                serde_json::to_string_pretty(&report).unwrap()
+            );
+        }
+        Err(_) => eprintln!(
+            "frictionless is not installed (pip install frictionless): the package was not validated"
+        ),
+    }
+
+    // Every header is its codebook's fields, in order.
+    let package: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("datapackage.json")).unwrap()).unwrap();
+    for resource in package["resources"].as_array().unwrap() {
+        let name = resource["name"].as_str().unwrap();
+        let fields: Vec<&str> = resource["schema"]["fields"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(table(&out, name).0, fields, "{name}");
+    }
+
+    // The ratings: 72 rows per participant, each the record's pair, with its response time.
+    let (_, ratings) = table(&out, "ratings");
+    let lab_records = records(&lab);
+    assert_eq!(lab_records.len(), 40);
+    assert_eq!(ratings.len(), 72 * 41);
+    let by_key: HashMap<(String, String, String), &HashMap<String, String>> = ratings
+        .iter()
+        .map(|r| {
+            (
+                (
+                    r["participant"].clone(),
+                    r["phase"].clone(),
+                    r["pair"].clone(),
+                ),
+                r,
+            )
+        })
+        .collect();
+    for rec in &lab_records {
+        for ph in &rec.phases {
+            for (k, p) in ph.pairs.iter().enumerate() {
+                let row = by_key[&(
+                    rec.participant.clone(),
+                    ph.id.to_string(),
+                    (k + 1).to_string(),
+                )];
+                assert_eq!(row["site"], lab.file_name().unwrap().to_str().unwrap());
+                assert_eq!(row["reward"].parse::<f64>().unwrap(), p.reward.unwrap());
+                assert_eq!(row["ideal_reward"].parse::<f64>().unwrap(), p.ideal_reward);
+                let response: u64 = row["response_ms"].parse().unwrap();
+                assert_eq!(response, p.confirmed_ms.unwrap() - p.shown_ms.unwrap());
+            }
+        }
+    }
+    // The online participant: unanswered pairs are empty cells, consent and answers are there.
+    let w1 = records(&sessions).remove(0);
+    let w1_rows: Vec<_> = ratings
+        .iter()
+        .filter(|r| r["participant"] == "W1")
+        .collect();
+    assert!(
+        w1_rows
+            .iter()
+            .all(|r| r["reward"].is_empty() && r["site"] == "online")
+    );
+    let (_, participants) = table(&out, "participants");
+    let w1_row = participants
+        .iter()
+        .find(|r| r["participant"] == "W1")
+        .unwrap();
+    assert_eq!(
+        (
+            w1_row["status"].as_str(),
+            w1_row["analysed"].as_str(),
+            w1_row["scripted"].as_str()
+        ),
+        ("in_progress", "false", "true")
+    );
+    assert_eq!(
+        participants
+            .iter()
+            .filter(|r| r["analysed"] == "true")
+            .count(),
+        40
+    );
+    let (_, consent) = table(&out, "consent");
+    assert_eq!(consent.len(), 1);
+    assert_eq!(
+        consent[0]["text_sha256"],
+        w1.steps[0].consent.as_ref().unwrap().text_sha256
+    );
+    let (_, answers) = table(&out, "answers");
+    let age = answers.iter().find(|r| r["item"] == "age").unwrap();
+    assert_eq!(
+        (age["type"].as_str(), age["value"].as_str()),
+        ("number", "25")
+    );
+    // The tests table is the analysis's table: 28 lines.
+    assert_eq!(table(&out, "tests").1.len(), 28);
+}
