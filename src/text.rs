@@ -35,9 +35,31 @@ pub fn quoted(s: &str) -> String {
     format!("{head:?}{more}")
 }
 
+/// One minus sign throughout a text: the typographic one (U+2212) before every number on a
+/// UTF-8 terminal, or the ASCII hyphen-minus everywhere (`--plain`, files, other terminals).
+/// A hyphen counts as a minus sign only where a number starts: after a space, a bracket or the
+/// line's start, and before a digit (so IDs such as `sim-rewards-c0001` keep theirs).
+pub fn minus_signs(text: &str, typographic: bool) -> String {
+    if !typographic {
+        return text.replace('−', "-");
+    }
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    for (i, &c) in chars.iter().enumerate() {
+        let starts = i == 0 || matches!(chars[i - 1], ' ' | '(' | '[' | '\n' | '\t' | '+' | '/');
+        let digit = chars.get(i + 1).is_some_and(|d| d.is_ascii_digit());
+        out.push(if c == '-' && starts && digit {
+            '−'
+        } else {
+            c
+        });
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{QUOTE_CHARS, printable, quoted};
+    use super::{QUOTE_CHARS, minus_signs, printable, quoted};
 
     #[test]
     fn a_quoted_value_is_escaped_once_and_bounded() {
@@ -59,5 +81,18 @@ mod tests {
     #[test]
     fn plain_text_lines_and_tabs_pass_unchanged() {
         assert_eq!(printable("a\tb\nc — ü"), "a\tb\nc — ü");
+    }
+
+    #[test]
+    fn a_text_has_one_minus_sign() {
+        let mixed = "change −95.2 % median -380.424 (-1.5) sim-rewards-c0001 x-1";
+        assert_eq!(
+            minus_signs(mixed, false),
+            "change -95.2 % median -380.424 (-1.5) sim-rewards-c0001 x-1"
+        );
+        assert_eq!(
+            minus_signs(mixed, true),
+            "change −95.2 % median −380.424 (−1.5) sim-rewards-c0001 x-1"
+        );
     }
 }

@@ -301,8 +301,10 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     let text = String::from_utf8_lossy(&plain.stdout);
     // The key of the medians, the header, 28 table rows and 4 belief rows; the participant
     // flow in comment lines.
-    assert!(text.starts_with("# median 1 → 2: before → after"), "{text}");
-    assert!(text.lines().nth(1).unwrap().starts_with("group"), "{text}");
+    // The counts first, as a comment line; one minus sign (ASCII) throughout.
+    assert!(text.starts_with("# 10 participants (5 target, 5 control); 0 records left out\n# median 1 → 2: before → after"), "{text}");
+    assert!(text.lines().nth(2).unwrap().starts_with("group"), "{text}");
+    assert!(!text.contains('−') && text.contains("-100.0"), "{text}");
     assert_eq!(
         text.lines().filter(|l| !l.starts_with('#')).count(),
         1 + 28 + 4
@@ -419,4 +421,24 @@ fn both_learners_side_by_side_are_each_learners_own_table() {
     for line in section.lines() {
         assert!(line.chars().count() <= 80, "{line}");
     }
+}
+
+#[test]
+fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
+    let dir = temp("empty");
+    std::fs::create_dir_all(&*dir).unwrap();
+    let out = analyze(&dir, &[]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let untested: Vec<&str> = text.lines().filter(|l| l.contains("not tested")).collect();
+    assert!(untested.len() >= 28, "{text}");
+    let mut distinct = untested.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(distinct.len(), untested.len(), "{text}");
+    assert!(
+        untested
+            .iter()
+            .any(|l| l.contains("wilcoxon_pooled_demos: not tested"))
+    );
 }

@@ -264,3 +264,27 @@ fn a_bad_teachers_file_is_refused_naming_the_field() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn the_power_tables_header_lines_up_with_its_columns() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["power", "--per-group", "5,10", "--cohorts", "4"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    // The display column where each of a line's last two words ends.
+    let ends = |line: &str| -> Vec<usize> {
+        let chars: Vec<char> = line.chars().collect();
+        let mut ends: Vec<usize> = (0..chars.len())
+            .filter(|&i| chars[i] != ' ' && chars.get(i + 1).is_none_or(|c| *c == ' '))
+            .map(|i| i + 1)
+            .collect();
+        ends.split_off(ends.len() - 2)
+    };
+    let mut lines = text.lines();
+    let header = ends(lines.next().unwrap());
+    for row in lines.take_while(|l| !l.is_empty()) {
+        assert_eq!(ends(row), header, "{text}");
+    }
+}

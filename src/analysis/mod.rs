@@ -30,7 +30,7 @@ pub use horizon::{
     render as horizon_text, svg as horizon_svg,
 };
 pub use plots::svg as box_plots_svg;
-pub use screen::render as table_screen;
+pub use screen::{counts as counts_line, render as table_screen};
 pub use stats::{Method, TestResult, mann_whitney_u, wilcoxon};
 pub use table::{Line, Test, Unconverged, table};
 pub use table_text::{plain as table_text, side_by_side};

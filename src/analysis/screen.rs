@@ -49,10 +49,9 @@ impl Widget for BoxRow<'_> {
     }
 }
 
-/// The table and the box plots as text `width` columns wide.
-pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
-    let table = fitted(lines, width);
-    let mut text = String::new();
+/// How many count and how many are left out: `10 participants (5 target, 5 control); 1
+/// declined consent; 2 records left out`.
+pub fn counts(cohort: &Cohort) -> String {
     let count = |g: Group| cohort.participants.iter().filter(|p| p.group == g).count();
     // Those who declined consent never took part: counted apart from the records left out.
     let declined_n = cohort
@@ -65,13 +64,19 @@ pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
     } else {
         String::new()
     };
-    text += &format!(
-        "{} participants ({} target, {} control); {declined}{} records left out\n\n",
+    format!(
+        "{} participants ({} target, {} control); {declined}{} records left out",
         cohort.participants.len(),
         count(Group::Target),
         count(Group::Control),
         cohort.excluded.len() - declined_n
-    );
+    )
+}
+
+/// The table and the box plots as text `width` columns wide.
+pub fn render(cohort: &Cohort, lines: &[Line], width: u16) -> String {
+    let table = fitted(lines, width);
+    let mut text = counts(cohort) + "\n\n";
     text += &table;
     let plots = cohort.comparisons.len() * 2;
     let height = (plots * 7) as u16;

@@ -25,7 +25,7 @@ fn p_value(v: Option<f64>) -> String {
 fn change(l: &Line) -> String {
     l.reduction_pct.map_or("—".into(), |r| match -r {
         c if c.abs() < 0.05 => "0.0".into(),
-        c => format!("{c:+.1}").replace('-', "−"),
+        c => format!("{c:+.1}"),
     })
 }
 
@@ -66,7 +66,7 @@ fn test(l: &Line) -> String {
 /// The test's name and how p was computed, or why there is none.
 fn test_name(l: &Line) -> String {
     match (untested(l), l.method) {
-        (Some(why), _) => why.to_string(),
+        (Some(why), _) => format!("{}: {why}", l.test.name()),
         (None, Some(m)) => format!("{} ({})", l.test.name(), m.name()),
         (None, None) => l.test.name().to_string(),
     }

@@ -196,10 +196,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         })
         .transpose()?;
     let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
+    // One minus sign throughout: the typographic one on a UTF-8 terminal, `-` elsewhere.
+    let typographic = !args.plain && super::utf8_terminal();
+    let shown = |s: &str| rewardlab::minus_signs(&printable(s), typographic);
     if args.plain {
-        out!("{}", printable(&table_text(&lines)));
+        outln!("# {}", shown(&rewardlab::analysis::counts_line(&cohort)));
+        out!("{}", shown(&table_text(&lines)));
     } else {
-        out!("{}", printable(&table_screen(&cohort, &lines, width)));
+        out!("{}", shown(&table_screen(&cohort, &lines, width)));
     }
     let flow = cohort.flow(&protocol.file.name);
     if args.plain {
@@ -213,14 +217,14 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         let curves = beliefs_text(&cohort);
         if !curves.is_empty() {
             outln!("\nwhat the groups believe about the reward, phase by phase:");
-            out!("{}", printable(&curves));
+            out!("{}", shown(&curves));
         }
     }
     if let Some((other, other_lines)) = &beside {
         outln!("\nthe learnt policies' lines under each reward learner (docs/learner.md):");
         out!(
             "{}",
-            printable(&side_by_side(&[
+            shown(&side_by_side(&[
                 (learner.name(), &lines),
                 (other.name(), other_lines)
             ]))
@@ -228,7 +232,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     }
     if let Some((curves, crossings)) = &comparison {
         outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
-        out!("{}", printable(&horizon_text(curves, crossings, width)));
+        out!("{}", shown(&horizon_text(curves, crossings, width)));
     }
     if let Some(json) = json_out {
         json.write(|file| {

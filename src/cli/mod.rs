@@ -93,6 +93,18 @@ impl OutputFile {
     }
 }
 
+/// Whether standard output is a terminal with a UTF-8 locale (where the typographic minus sign
+/// and other symbols show as themselves).
+pub(crate) fn utf8_terminal() -> bool {
+    use std::io::IsTerminal as _;
+    let locale = ["LC_ALL", "LC_CTYPE", "LANG"]
+        .iter()
+        .find_map(|k| std::env::var(k).ok().filter(|v| !v.is_empty()))
+        .unwrap_or_default()
+        .to_ascii_lowercase();
+    std::io::stdout().is_terminal() && (locale.contains("utf-8") || locale.contains("utf8"))
+}
+
 /// A path from the command line, escaped for printing.
 pub(crate) fn printable_path(path: &std::path::Path) -> String {
     rewardlab::printable(&path.display().to_string()).into_owned()

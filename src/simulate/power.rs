@@ -134,7 +134,10 @@ pub fn plain(lines: &[PowerLine]) -> String {
     for l in lines.iter().filter(|l| l.per_group == first) {
         out += &format!(
             "{:<18} {:<20} {:<7} {:<22}",
-            l.group, l.comparison, l.metric, l.test
+            l.group,
+            l.comparison,
+            l.metric,
+            l.test.name()
         );
         for n in &sizes {
             let p = lines
