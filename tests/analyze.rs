@@ -297,6 +297,30 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         );
     }
 
+    // A box plot holds every participant's value before and after as a point, each pair
+    // joined, a legend of what is drawn, and each group's n and p (read from the SVG itself).
+    let box_plot = std::fs::read_to_string(svg.join("box_h1_S1_ade.svg")).unwrap();
+    let texts = svg_texts(&box_plot);
+    assert_eq!(
+        box_plot.matches("<circle").count(),
+        10 * 2 + 2,
+        "points and the legend's two"
+    );
+    for label in [
+        "before (P1)",
+        "after (P9)",
+        "one participant, before → after",
+    ] {
+        assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
+    }
+    for group in ["target", "control"] {
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.starts_with(&format!("{group}: n = 5, p = "))),
+            "{texts:?}"
+        );
+    }
     let plain = analyze(&dir, &["--plain"]);
     let text = String::from_utf8_lossy(&plain.stdout);
     // The key of the medians, the header, 28 table rows and 4 belief rows; the participant
@@ -441,4 +465,15 @@ fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
             .iter()
             .any(|l| l.contains("wilcoxon_pooled_demos: not tested"))
     );
+}
+
+/// The words of an SVG's text elements, trimmed.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let inner = &t[t.find('>')? + 1..t.find("</text>")?];
+            Some(inner.trim().to_string())
+        })
+        .collect()
 }

@@ -10,7 +10,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::cohort::{Cohort, Comparison, Participant};
-use super::table::{Metric, values};
+use super::table::{Line, Metric, Test, values};
 use crate::math::{SkillParams, WORKSPACE_HALF};
 use crate::study::Group;
 
@@ -21,6 +21,7 @@ const GREY: RGBColor = RGBColor(120, 120, 120);
 /// Every figure into `dir`; returns the files written.
 pub fn svg(
     cohort: &Cohort,
+    lines: &[Line],
     skills: &std::collections::BTreeMap<String, SkillParams>,
     dir: &Path,
 ) -> Result<Vec<String>, WriteError> {
@@ -29,7 +30,7 @@ pub fn svg(
     for c in &cohort.comparisons {
         for metric in [Metric::Ade, Metric::Armse] {
             let name = format!("box_{}_{}_{metric}.svg", c.name, c.skill);
-            boxes(cohort, c, metric, &folder, &name)?;
+            boxes(cohort, c, metric, lines, &folder, &name)?;
             files.push(name);
         }
     }
@@ -44,40 +45,58 @@ pub fn svg(
     Ok(files)
 }
 
-/// Box plots of one metric: for each group, before and after.
+/// Before in light grey with hollow points, after in dark blue with filled ones: the two differ
+/// in lightness and in shape, so they read apart in greyscale print too.
+const BEFORE: RGBColor = RGBColor(150, 150, 150);
+const AFTER: RGBColor = RGBColor(25, 55, 140);
+
+/// Box plots of one metric: for each group, before and after, every participant's value a
+/// point, each participant's before and after joined, a legend, and each group's n and p.
 fn boxes(
     cohort: &Cohort,
     c: &Comparison,
     metric: Metric,
+    lines: &[Line],
     folder: &Folder,
     name: &str,
 ) -> Result<(), WriteError> {
-    svg_file(folder, name, (640, 420), |root| {
+    svg_file(folder, name, (720, 480), |root| {
         root.fill(&WHITE)?;
-        let series: Vec<(String, Vec<f64>)> = Group::ALL
-            .iter()
-            .flat_map(|&g| {
-                [(&c.before, "pre"), (&c.after, "post")].map(|(phase, when)| {
-                    (
-                        format!("{} {when}", g.name()),
-                        values(cohort, g, phase, metric),
-                    )
-                })
-            })
-            .collect();
         // plotters never finishes an axis whose end is not a finite f32: keep the values, and the
-        // axis, finite.
-        let series: Vec<(String, Vec<f64>)> = series
-            .into_iter()
-            .map(|(l, v)| (l, v.into_iter().filter(|x| x.is_finite()).collect()))
-            .collect();
-        let top = series
+        // axis, finite (a participant with a value that is not is drawn with neither).
+        let paired = |g: Group| -> Vec<(f64, f64)> {
+            values(cohort, g, &c.before, metric)
+                .into_iter()
+                .zip(values(cohort, g, &c.after, metric))
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .collect()
+        };
+        let groups: Vec<(Group, Vec<(f64, f64)>)> =
+            Group::ALL.iter().map(|&g| (g, paired(g))).collect();
+        let top = groups
             .iter()
-            .flat_map(|(_, v)| v.iter().copied())
+            .flat_map(|(_, v)| v.iter().flat_map(|&(a, b)| [a, b]))
             .fold(0.0f64, f64::max)
             .clamp(1e-9, 1e30)
-            * 1.1;
-        let labels: Vec<String> = series.iter().map(|(l, _)| l.clone()).collect();
+            * 1.15;
+        // The x axis is numeric, a box at 0.5, 1.5, 2.5, 3.5, named by the label formatter.
+        let names: Vec<String> = Group::ALL
+            .iter()
+            .flat_map(|&g| {
+                [
+                    format!("{} before", g.name()),
+                    format!("{} after", g.name()),
+                ]
+            })
+            .collect();
+        let name_at = move |x: &f32| -> String {
+            let k = (*x - 0.5).round();
+            if (*x - 0.5 - k).abs() < 1e-3 && k >= 0.0 {
+                names.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
         let mut chart = ChartBuilder::on(root)
             .caption(
                 format!("{} — {}", metric.name().to_uppercase(), c.label()),
@@ -86,28 +105,89 @@ fn boxes(
             .margin(12)
             .x_label_area_size(34)
             .y_label_area_size(56)
-            .build_cartesian_2d(labels.into_segmented(), 0.0f32..top as f32)?;
+            .build_cartesian_2d(0.0f32..4.0f32, 0.0f32..top as f32)?;
         chart
             .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(9)
             .y_desc(metric.name().to_uppercase())
-            .x_label_formatter(&|v| match v {
-                SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
-                SegmentValue::Last => String::new(),
-            })
+            .x_label_formatter(&name_at)
             .draw()?;
-        let boxes = series
-            .iter()
-            .filter(|(_, v)| !v.is_empty())
-            .map(|(label, v)| {
-                let colour = if label.contains("post") {
-                    BLUE_IDEAL
-                } else {
-                    GREY
-                };
-                Boxplot::new_vertical(SegmentValue::CenterOf(label), &Quartiles::new(v))
-                    .style(colour)
+        for (k, (g, pairs)) in groups.iter().enumerate() {
+            if pairs.is_empty() {
+                continue;
+            }
+            let (pre, post) = (2.0 * k as f32 + 0.5, 2.0 * k as f32 + 1.5);
+            let (a, b): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
+            for (x, v, colour) in [(pre, &a, BEFORE), (post, &b, AFTER)] {
+                chart.draw_series(std::iter::once(
+                    Boxplot::new_vertical(x, &Quartiles::new(v))
+                        .width(40)
+                        .style(colour.stroke_width(2)),
+                ))?;
+            }
+            // Each participant's change, joined.
+            chart.draw_series(pairs.iter().map(|&(x, y)| {
+                PathElement::new(
+                    [(pre, x as f32), (post, y as f32)],
+                    BLACK.mix(0.25).stroke_width(1),
+                )
+            }))?;
+            chart.draw_series(
+                a.iter()
+                    .map(|&x| Circle::new((pre, x as f32), 4, BEFORE.stroke_width(2))),
+            )?;
+            chart.draw_series(
+                b.iter()
+                    .map(|&y| Circle::new((post, y as f32), 4, AFTER.filled())),
+            )?;
+            // n and p of the group's paired test, above its boxes.
+            let test = lines.iter().find(|l| {
+                l.group == g.name()
+                    && l.comparison == c.label()
+                    && l.metric == metric.name()
+                    && l.test == Test::Wilcoxon
             });
-        chart.draw_series(boxes)?;
+            let p = test.and_then(|l| l.p).map_or("—".to_string(), |p| {
+                if p < 1e-3 {
+                    format!("{p:.2e}")
+                } else {
+                    format!("{p:.4}")
+                }
+            });
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{}: n = {}, p = {p}", g.name(), pairs.len()),
+                (pre - 0.4, top as f32 * 0.98),
+                ("sans-serif", 13).into_font(),
+            )))?;
+        }
+        // The legend: what the boxes and points are.
+        for (text, colour, filled) in [
+            (format!("before ({})", c.before), BEFORE, false),
+            (format!("after ({})", c.after), AFTER, true),
+        ] {
+            chart
+                .draw_series(std::iter::empty::<Circle<(f32, f32), i32>>())?
+                .label(text)
+                .legend(move |(x, y)| {
+                    let style = if filled {
+                        colour.filled()
+                    } else {
+                        colour.stroke_width(2)
+                    };
+                    Circle::new((x + 8, y), 4, style)
+                });
+        }
+        chart
+            .draw_series(std::iter::empty::<Circle<(f32, f32), i32>>())?
+            .label("one participant, before → after")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.25)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
         Ok(())
     })
 }

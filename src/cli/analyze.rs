@@ -257,7 +257,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         write_csv(&cohort, dir)?;
     }
     if let Some(dir) = &args.svg {
-        let mut files = box_plots_svg(&cohort, &protocol.file.skills, dir)?;
+        let mut files = box_plots_svg(&cohort, &lines, &protocol.file.skills, dir)?;
         files.extend(beliefs_svg(&cohort, dir)?);
         if let Some((curves, crossings)) = &comparison {
             files.extend(horizon_svg(curves, crossings, dir)?);
