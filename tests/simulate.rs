@@ -288,3 +288,45 @@ fn the_power_tables_header_lines_up_with_its_columns() {
         assert_eq!(ends(row), header, "{text}");
     }
 }
+
+#[test]
+fn the_power_figure_draws_every_test_with_markers_over_the_sizes_asked() {
+    let dir = common::Temp::new();
+    let path = dir.join("power.svg");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["power", "--per-group", "10,20", "--cohorts", "4", "--svg"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let svg = std::fs::read_to_string(&path).unwrap();
+    let texts: Vec<String> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| Some(t[t.find('>')? + 1..t.find("</text>")?].trim().to_string()))
+        .collect();
+    // Every one of the table's 28 tests has a line, named in its panel's legend, with a marker
+    // at each of the two sizes; each of the 6 panels draws the target power.
+    let tests = texts
+        .iter()
+        .filter(|t| {
+            t.ends_with("wilcoxon") || t.ends_with("pooled_demos") || t.ends_with("mannwhitneyu")
+        })
+        .count();
+    assert_eq!(tests, 28, "{texts:?}");
+    assert_eq!(svg.matches("<circle").count(), 28 * 2);
+    assert_eq!(texts.iter().filter(|t| *t == "power 0.8").count(), 6);
+    // The x axis covers the sizes asked for, not 0 to them.
+    let ticks: Vec<f64> = texts
+        .iter()
+        .filter_map(|t| t.parse::<f64>().ok())
+        .filter(|&x| x > 1.05)
+        .collect();
+    let (lo, hi) = ticks
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(
+        (9.0..=10.0).contains(&lo) && (20.0..=21.0).contains(&hi),
+        "{ticks:?}"
+    );
+}

@@ -172,61 +172,108 @@ pub fn json_lines(lines: &[PowerLine], out: &mut impl Write) -> io::Result<()> {
     Ok(())
 }
 
-/// Power against cohort size for the per-participant and pooled tests of each group.
+/// The power a study is usually planned for, drawn on every panel.
+pub const TARGET_POWER: f64 = 0.8;
+
+/// Power against cohort size for every test of the table: a panel per group and comparison
+/// (target, control, target vs control; each comparison), a line per metric and test with a
+/// marker at each size simulated, the axis over the sizes asked for, the target power drawn.
+/// Lines that lie on each other (at power 1.0, say) still show: their markers are of different
+/// shapes and sizes.
 pub fn svg(lines: &[PowerLine], path: &Path) -> Result<(), WriteError> {
     let (folder, name) = crate::folder::output_place(path).map_err(WriteError::at(path))?;
-    crate::analysis::write_error::svg_file(&folder, &name, (760, 480), |root| {
+    let mut panels: Vec<(String, String)> = Vec::new();
+    for l in lines {
+        let key = (l.group.clone(), l.comparison.clone());
+        if !panels.contains(&key) {
+            panels.push(key);
+        }
+    }
+    let comparisons: Vec<&String> = {
+        let mut c: Vec<&String> = panels.iter().map(|(_, c)| c).collect();
+        c.dedup();
+        c.sort();
+        c.dedup();
+        c
+    };
+    let cols = comparisons.len().max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let (lo, hi) = lines.iter().fold((usize::MAX, 0), |(lo, hi), l| {
+        (lo.min(l.per_group), hi.max(l.per_group))
+    });
+    let (lo, hi) = if lo > hi {
+        (0.0, 1.0)
+    } else {
+        (lo as f64, hi as f64)
+    };
+    let pad = ((hi - lo) * 0.05).max(0.5);
+    let size = (560 * cols as u32, 380 * rows as u32 + 40);
+    crate::analysis::write_error::svg_file(&folder, &name, size, |root| {
         root.fill(&WHITE)?;
-        let max_n = lines.iter().map(|l| l.per_group).max().unwrap_or(1) as f64;
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                "Power of each test against participants per group",
-                ("sans-serif", 18),
-            )
-            .margin(12)
-            .x_label_area_size(34)
-            .y_label_area_size(44)
-            .build_cartesian_2d(0.0..max_n * 1.05, 0.0..1.0)?;
-        chart
-            .configure_mesh()
-            .x_desc("participants per group")
-            .y_desc("power")
-            .draw()?;
-        let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
-        for l in lines.iter().filter(|l| {
-            l.group != "target vs control" && (l.metric == "ade" || l.metric == "armse")
-        }) {
-            let name = format!(
-                "{} {} {} {}",
-                l.group,
-                &l.comparison[..2],
-                l.metric,
-                if l.test == Test::Wilcoxon {
-                    ""
-                } else {
-                    "pooled"
-                }
-            );
-            series
-                .entry(name)
-                .or_default()
-                .push((l.per_group as f64, l.power));
-        }
-        for (k, (name, pts)) in series.into_iter().enumerate() {
-            let colour = Palette99::pick(k).to_rgba();
+        let root = root.titled(
+            &format!(
+                "Power of each test against participants per group (target power {TARGET_POWER})"
+            ),
+            ("sans-serif", 20),
+        )?;
+        let areas = root.split_evenly((rows, cols));
+        for ((group, comparison), area) in panels.iter().zip(areas.iter()) {
+            let mut chart = ChartBuilder::on(area)
+                .caption(format!("{group} · {comparison}"), ("sans-serif", 15))
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(40)
+                .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..1.05)?;
             chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
-                .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
+                .configure_mesh()
+                .x_desc("participants per group")
+                .y_desc("power")
+                .draw()?;
+            chart
+                .draw_series(LineSeries::new(
+                    [(lo - pad, TARGET_POWER), (hi + pad, TARGET_POWER)],
+                    BLACK.mix(0.6).stroke_width(1),
+                ))?
+                .label(format!("power {TARGET_POWER}"))
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.6)));
+            let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+            for l in lines
+                .iter()
+                .filter(|l| &l.group == group && &l.comparison == comparison)
+            {
+                let name = format!("{} {}", l.metric, l.test.name());
+                match series.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, pts)) => pts.push((l.per_group as f64, l.power)),
+                    None => series.push((name, vec![(l.per_group as f64, l.power)])),
+                }
+            }
+            let count = series.len();
+            for (k, (name, pts)) in series.into_iter().enumerate() {
+                let colour = Palette99::pick(k).to_rgba();
+                // Drawn largest first, so that markers on top of each other stay visible.
+                let r = 3 + 2 * (count - 1 - k) as i32;
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                    .label(name)
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+                    });
+                chart.draw_series(pts.into_iter().map(move |p| {
+                    let style = if k % 2 == 0 {
+                        colour.filled()
+                    } else {
+                        colour.stroke_width(2)
+                    };
+                    Circle::new(p, r, style)
+                }))?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
         Ok(())
     })
 }
