@@ -288,8 +288,8 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
         4 + 10 * 2 + 4,
         "4 box plots, 2 trajectory figures per participant, 4 belief curves"
     );
-    for f in figures {
-        let s = std::fs::read_to_string(&f).unwrap();
+    for f in &figures {
+        let s = std::fs::read_to_string(f).unwrap();
         assert!(
             s.starts_with("<svg") && s.contains("</svg>"),
             "{}",
@@ -320,6 +320,32 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
                 .any(|t| t.starts_with(&format!("{group}: n = 5, p = "))),
             "{texts:?}"
         );
+    }
+    // A trajectory figure's legend lies right of the workspace, where it covers no path.
+    let path_figure = figures
+        .iter()
+        .find(|f| {
+            let name = f.to_string_lossy();
+            name.contains("trajectory_") && name.ends_with("_S1.svg")
+        })
+        .unwrap();
+    let path_svg = std::fs::read_to_string(path_figure).unwrap();
+    for label in ["ideal", "learnt before (P1)", "learnt after (P9)", "target"] {
+        let at = path_svg
+            .split("<text")
+            .skip(1)
+            .find(|t| t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()].trim() == label)
+            .unwrap_or_else(|| panic!("{label} in {path_svg}"));
+        let x: f64 = at
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(x >= 480.0, "{label} at x = {x}");
     }
     let plain = analyze(&dir, &["--plain"]);
     let text = String::from_utf8_lossy(&plain.stdout);

@@ -200,8 +200,11 @@ fn trajectories(
     folder: &Folder,
     name: &str,
 ) -> Result<(), WriteError> {
-    svg_file(folder, name, (480, 480), |root| {
-        root.fill(&WHITE)?;
+    svg_file(folder, name, (660, 480), |whole| {
+        whole.fill(&WHITE)?;
+        // The legend in a column of its own, right of the workspace, where it covers no path.
+        let (root, key) = whole.split_horizontally(480);
+        let root = &root;
         let h = WORKSPACE_HALF;
         // A path the learner did not settle on is wherever LSPI stopped: the caption says so.
         let unsettled: Vec<&str> = [&c.before, &c.after]
@@ -230,21 +233,17 @@ fn trajectories(
             .draw()?;
         match skill {
             SkillParams::Point { target, .. } => {
-                chart
-                    .draw_series(std::iter::once(Cross::new(
-                        (target[0], target[1]),
-                        6,
-                        BLACK.stroke_width(2),
-                    )))?
-                    .label("target");
+                chart.draw_series(std::iter::once(Cross::new(
+                    (target[0], target[1]),
+                    6,
+                    BLACK.stroke_width(2),
+                )))?;
             }
             SkillParams::Line { alpha, d, .. } => {
                 let (n, along) = ((alpha.cos(), alpha.sin()), (-alpha.sin(), alpha.cos()));
                 let on = (-d * n.0, -d * n.1);
                 let ends = [-3.0 * h, 3.0 * h].map(|s| (on.0 + s * along.0, on.1 + s * along.1));
-                chart
-                    .draw_series(LineSeries::new(ends, BLACK.stroke_width(2)))?
-                    .label("target");
+                chart.draw_series(LineSeries::new(ends, BLACK.stroke_width(2)))?;
             }
         }
         let ideal = &who.phases[&c.after].ideal;
@@ -264,20 +263,32 @@ fn trajectories(
                 format!("learnt after ({})", c.after),
             ),
         ];
-        for (points, colour, width, label) in draw {
+        let font = ("sans-serif", 13).into_font();
+        let row = |k: i32| 60 + 24 * k;
+        for (k, (points, colour, width, label)) in draw.into_iter().enumerate() {
             let pts: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
-            chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(width)))?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(width))
-                });
+            chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
+            let y = row(k as i32 + 1);
+            key.draw(&PathElement::new(
+                [(6, y), (28, y)],
+                colour.stroke_width(width),
+            ))?;
+            key.draw(&Text::new(label, (34, y - 7), font.clone()))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        let target = match skill {
+            SkillParams::Point { .. } => {
+                key.draw(&Cross::new((17, row(0)), 6, BLACK.stroke_width(2)))?;
+                "target"
+            }
+            SkillParams::Line { .. } => {
+                key.draw(&PathElement::new(
+                    [(6, row(0)), (28, row(0))],
+                    BLACK.stroke_width(2),
+                ))?;
+                "target line"
+            }
+        };
+        key.draw(&Text::new(target, (34, row(0) - 7), font))?;
         Ok(())
     })
 }
