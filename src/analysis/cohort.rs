@@ -187,6 +187,10 @@ pub struct LoadOptions {
     pub learner: RewardLearner,
     /// Count pilots' records as participants.
     pub include_pilots: bool,
+    /// Keep what only the figures and the beliefs need (each participant's paths, the teacher
+    /// model fitted per phase): without them a participant's measures are a few numbers, so a
+    /// caller that needs only the table (`export`) holds little per participant.
+    pub figures: bool,
 }
 
 /// The folder given to read records from is not a folder (or is a link to one).
@@ -242,6 +246,7 @@ pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, LoadError> {
     let options = LoadOptions {
         learner: protocol.file.learner,
         include_pilots: false,
+        figures: true,
     };
     Ok(load_all(&[Site::of_dir(dir)], &[protocol], options)?.remove(0))
 }
@@ -514,7 +519,11 @@ pub fn participant(
             return Err(Exclusion::Phase(format!("{id} has unanswered pairs")));
         }
         let (result, _) = outcome::learn_phase_with(&own, record, i, learner);
-        let (trajectory, ideal) = outcome::trajectories(&own, i, &result);
+        let (trajectory, ideal) = if options.figures {
+            outcome::trajectories(&own, i, &result)
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let policy = outcome::policy(&own, i, &result);
         let (pairs, demos) = answers(&record.phases[i]);
         phases.insert(
@@ -537,7 +546,11 @@ pub fn participant(
         site: String::new(),
         group: record.group,
         phases,
-        beliefs: super::diagnosis::diagnose_with(record, &own),
+        beliefs: if options.figures {
+            super::diagnosis::diagnose_with(record, &own)
+        } else {
+            Vec::new()
+        },
     })
 }
 

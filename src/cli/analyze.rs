@@ -160,6 +160,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     let options = |learner| LoadOptions {
         learner,
         include_pilots: args.include_pilots,
+        figures: true,
     };
     let mut cohorts = load_cohorts(&sites, &wanted, options(learner))?;
     let cohort = cohorts.remove(0);

@@ -37,6 +37,8 @@ pub(crate) fn export(args: &ExportArgs) -> anyhow::Result<Status> {
     let options = LoadOptions {
         learner: RewardLearner::Lspi,
         include_pilots: args.include_pilots,
+        // The tests table needs the participants' measures only, not their paths.
+        figures: false,
     };
     let cohort = load_cohorts(&sites, &[&protocol], options)?.remove(0);
     let done = write_export(

@@ -1,5 +1,5 @@
 //! How time and peak memory grow with the work: `eval` of 1,000 to 100,000 datasets, `analyze`
-//! of 200 to 4,000 records and `simulate` of 200 to 4,000 participants, each run as a child
+//! and `export` of 200 to 4,000 records and `simulate` of 200 to 4,000 participants, each run as a child
 //! process of this binary (as a user runs it), its peak resident memory read from /proc while
 //! it runs (Linux).
 
@@ -91,6 +91,21 @@ pub fn scale_figures() -> Vec<Scaled> {
                 peak_rss,
             });
         }
+        let export = dir.join(format!("export-{n}"));
+        let args = [
+            "export",
+            records.to_str().unwrap_or(""),
+            "--out",
+            export.to_str().unwrap_or(""),
+        ];
+        if let Some((time, peak_rss)) = run_child(&args) {
+            out.push(Scaled {
+                name: format!("export of {n} records"),
+                time,
+                peak_rss,
+            });
+        }
+        let _ = std::fs::remove_dir_all(&export);
     }
     for per_group in [100, 500, 2_000] {
         let sim = dir.join(format!("sim-{per_group}"));
