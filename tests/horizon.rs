@@ -110,9 +110,20 @@ fn cohorts_of_both_kinds_give_horizon_curves_with_a_crossover() {
             .iter()
             .any(|l| l["test"] == "horizon_crossover" && l["skill"] == "S1")
     );
-    assert!(
-        std::fs::read_to_string(svg.join("horizon_S2.svg"))
-            .unwrap()
-            .starts_with("<svg")
-    );
+    // The figure (the paper's Fig. 7): a band of ± one s.d. and a mean line per teaching mode,
+    // a legend naming both with their n, and the crossover in the caption.
+    let figure = std::fs::read_to_string(svg.join("horizon_S2.svg")).unwrap();
+    assert!(figure.starts_with("<svg"));
+    assert_eq!(figure.matches("<polygon").count(), 2, "a band per mode");
+    let texts: Vec<String> = figure
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| Some(t[t.find('>')? + 1..t.find("</text>")?].trim().to_string()))
+        .collect();
+    for mode in ["rewards", "actions"] {
+        let legend = format!("{mode} (n = 6), mean ± s.d.");
+        assert!(texts.contains(&legend), "{legend}: {texts:?}");
+    }
+    let caption = format!("crossover at T = {t}");
+    assert!(texts.iter().any(|x| x.contains(&caption)), "{texts:?}");
 }
