@@ -11,17 +11,13 @@ use std::process::Command;
 
 use common::wait_for;
 
-#[test]
-fn a_second_login_takes_over_a_stopped_session() {
-    let dir = tempfile::tempdir().unwrap();
-    let sessions = dir.path().join("sessions");
-    let status = dir.path().join("first-status");
-    // The first login: a session on a terminal, which then stops answering.
+/// A first login's session on a terminal (`run --participant ARGS`, then `after` in its shell),
+/// stopped with SIGSTOP once it shows the welcome: a connection dead without a word.
+fn stopped_login(sessions: &std::path::Path, args: &str, after: &str) -> (pty::Pty, u32) {
     let first = format!(
-        "{} run --participant K1 --group control --sessions {} 2>/dev/null; echo $? > {}",
+        "{} run --participant {args} --sessions {} 2>/dev/null{after}",
         env!("CARGO_BIN_EXE_rewardlab"),
         sessions.display(),
-        status.display()
     );
     let mut pty = pty::Pty::spawn(&first, &[("TERM", "xterm-256color")]);
     pty.wait_text("Welcome");
@@ -32,6 +28,20 @@ fn a_second_login_takes_over_a_stopped_session() {
             .status()
             .unwrap()
             .success()
+    );
+    (pty, pid)
+}
+
+#[test]
+fn a_second_login_takes_over_a_stopped_session() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let status = dir.path().join("first-status");
+    // The first login: a session on a terminal, which then stops answering.
+    let (mut pty, pid) = stopped_login(
+        &sessions,
+        "K1 --group control",
+        &format!("; echo $? > {}", status.display()),
     );
     // The second login types the same ID, is asked, and takes it over.
     let keys = dir.path().join("keys.txt");
@@ -84,21 +94,7 @@ fn a_second_login_with_the_id_on_the_command_line_is_offered_the_take_over() {
     // One account per participant runs `run --participant ID`: the same offer as the ID screen.
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("sessions");
-    let first = format!(
-        "{} run --participant K2 --group target --sessions {} 2>/dev/null",
-        env!("CARGO_BIN_EXE_rewardlab"),
-        sessions.display(),
-    );
-    let mut pty = pty::Pty::spawn(&first, &[("TERM", "xterm-256color")]);
-    pty.wait_text("Welcome");
-    let pid = pty::sessions_running(&sessions.display().to_string())[0];
-    assert!(
-        Command::new("kill")
-            .args(["-STOP", &pid.to_string()])
-            .status()
-            .unwrap()
-            .success()
-    );
+    let (mut pty, _) = stopped_login(&sessions, "K2 --group target", "");
     let keys = dir.path().join("keys.txt");
     let second = |answer: &str| {
         std::fs::write(&keys, answer).unwrap();

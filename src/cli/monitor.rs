@@ -126,15 +126,7 @@ pub(crate) fn monitor(args: &WatchArgs) -> anyhow::Result<Status> {
     let mut w = args.open()?;
     let (tx, rx) = mpsc::channel();
     let _watchers = watch(&w, tx)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [
-        signal_hook::consts::SIGTERM,
-        signal_hook::consts::SIGHUP,
-        signal_hook::consts::SIGINT,
-    ] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .context("cannot watch for signals")?;
-    }
+    let stop = super::terminal::stop_on_signals()?;
     super::terminal::watchdog(Arc::clone(&stop), false);
     super::terminal::quiet_panic_hook();
     let mut terminal = super::terminal::open_terminal()

@@ -2,8 +2,6 @@
 
 use super::Status;
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context as _, bail};
 use clap::Args;
@@ -124,15 +122,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         }
         None => Box::new(TerminalEvents),
     };
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [
-        signal_hook::consts::SIGTERM,
-        signal_hook::consts::SIGHUP,
-        signal_hook::consts::SIGINT,
-    ] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .context("cannot watch for signals")?;
-    }
+    let stop = super::terminal::stop_on_signals()?;
     let group = args.group;
     let origin = origin();
     let by = rewardlab::study::RunBy {

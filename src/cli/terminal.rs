@@ -146,6 +146,21 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool) {
     });
 }
 
+/// A flag that SIGTERM, SIGHUP and SIGINT set: the loop checks it and leaves cleanly, the
+/// terminal restored.
+pub(crate) fn stop_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGHUP,
+        signal_hook::consts::SIGINT,
+    ] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .context("cannot watch for signals")?;
+    }
+    Ok(stop)
+}
+
 /// How often the watchdog asks whether the terminal is still there: the longest crossterm can
 /// spin after a hang-up.
 const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
