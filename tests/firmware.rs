@@ -346,12 +346,17 @@ fn a_stop_during_a_move_halts_the_arm_within_0_3_s_short_of_its_target() {
     // Stop 150 ms into the second of three long moves, as Space would.
     let far = State::new(h, h);
     let mut first_arrival: Option<Instant> = None;
+    let mut asked: Option<Duration> = None;
     let report = arm.follow(
         &[State::new(h, -h), far, State::new(-h, h)],
         &mut |reached| {
             if reached >= 1 {
                 let at = *first_arrival.get_or_insert_with(Instant::now);
-                return at.elapsed() < Duration::from_millis(150);
+                let go_on = at.elapsed() < Duration::from_millis(150);
+                if !go_on && asked.is_none() {
+                    asked = Some(at.elapsed());
+                }
+                return go_on;
             }
             true
         },
@@ -369,7 +374,12 @@ fn a_stop_during_a_move_halts_the_arm_within_0_3_s_short_of_its_target() {
     arm.move_to(State::zeros()).unwrap();
     drop(arm);
     drop(board);
-    // In the board's own (simulated) time: the hold and reset arrive, and motion stops.
+    // In the board's own (simulated) time: the hold and reset arrive, and motion stops. The
+    // board's log stamps the host's bytes by the chunk they came in, and the stop came in the
+    // chunk of the second move's G0, `asked` later in wall time. The board runs at most at real
+    // time (`-r`), so in its time the stop arrived at most `asked` after that stamp, however
+    // late a busy machine made the driver ask: what remains is the halt itself.
+    let asked = asked.expect("the stop was asked for").as_secs_f64();
     let log = std::fs::read_to_string(&log).unwrap();
     let sent = logged_at(&log, "!\\x18").unwrap_or_else(|| panic!("the stop was sent: {log}"));
     let halted = log
@@ -389,8 +399,8 @@ fn a_stop_during_a_move_halts_the_arm_within_0_3_s_short_of_its_target() {
         .map(|(t, _)| t)
         .expect("the firmware said the motion stopped");
     assert!(
-        halted - sent < 0.3,
-        "{:.3} s from the stop to the halt",
+        halted - sent < asked + 0.3,
+        "{:.3} s from the second move's command to the halt, the stop asked {asked:.3} s after it",
         halted - sent
     );
 }
