@@ -294,12 +294,35 @@ fn the_power_figure_draws_every_test_with_markers_over_the_sizes_asked() {
     let dir = common::Temp::new();
     let path = dir.join("power.svg");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
-        .args(["power", "--per-group", "10,20", "--cohorts", "4", "--svg"])
+        .args([
+            "power",
+            "--per-group",
+            "10,20",
+            "--cohorts",
+            "4",
+            "--png",
+            "--svg",
+        ])
         .arg(&path)
         .output()
         .unwrap();
     assert!(out.status.success(), "{out:?}");
     let svg = std::fs::read_to_string(&path).unwrap();
+    // The PNG asked for beside it: a PNG image twice the SVG's size, its words drawn (a blank
+    // or word-less rendering would be far smaller than one with 28 legend entries).
+    let png = std::fs::read(dir.join("power.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let svg_width: u32 = svg
+        .split("width=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(width, 2 * svg_width);
     let texts: Vec<String> = svg
         .split("<text")
         .skip(1)

@@ -78,7 +78,7 @@ fn boxes(
             .flat_map(|(_, v)| v.iter().flat_map(|&(a, b)| [a, b]))
             .fold(0.0f64, f64::max)
             .clamp(1e-9, 1e30)
-            * 1.15;
+            * 1.45;
         // The x axis is numeric, a box at 0.5, 1.5, 2.5, 3.5, named by the label formatter.
         let names: Vec<String> = Group::ALL
             .iter()
@@ -157,7 +157,7 @@ fn boxes(
             });
             chart.draw_series(std::iter::once(Text::new(
                 format!("{}: n = {}, p = {p}", g.name(), pairs.len()),
-                (pre - 0.4, top as f32 * 0.98),
+                (pre - 0.4, top as f32 * 0.76),
                 ("sans-serif", 13).into_font(),
             )))?;
         }
@@ -184,7 +184,7 @@ fn boxes(
             .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.25)));
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(SeriesLabelPosition::UpperMiddle)
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .draw()?;

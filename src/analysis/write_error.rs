@@ -63,3 +63,52 @@ pub fn svg_file(
     }
     write_file(folder, name, svg.as_bytes())
 }
+
+/// An SVG figure as PNG, twice its size (for print), its words in DejaVu Sans (built into the
+/// program: a bare machine has no fonts, and a figure without its words is no figure).
+pub fn png_of_svg(svg: &str) -> Result<Vec<u8>, String> {
+    use resvg::{tiny_skia, usvg};
+    let fonts = usvg::FontdbResolver::new(|| {
+        let mut db = usvg::fontdb::Database::new();
+        db.load_font_data(dejavu::sans::regular().to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+        db
+    });
+    let options = usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    let resolvers = usvg::Resolvers {
+        font: &fonts,
+        ..Default::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options, &resolvers).map_err(|e| e.to_string())?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width() * 2, size.height() * 2)
+        .ok_or("the figure has no size")?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(2.0, 2.0),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.encode_png().map_err(|e| e.to_string())
+}
+
+/// Writes `<name>.png` beside each SVG figure `names` of `dir` (read back through the folder),
+/// returning the files written.
+pub fn png_beside(dir: &Path, names: &[String]) -> Result<Vec<String>, WriteError> {
+    let folder = out_folder(dir)?;
+    let mut written = Vec::new();
+    for name in names {
+        let path = folder.join(name);
+        let svg = folder
+            .read_text(name, 64 << 20)
+            .map_err(WriteError::at(&path))?;
+        let png = png_of_svg(&svg).map_err(|e| WriteError::at::<String>(&path)(e))?;
+        let png_name = format!("{}.png", name.trim_end_matches(".svg"));
+        write_file(&folder, &png_name, &png)?;
+        written.push(png_name);
+    }
+    Ok(written)
+}

@@ -39,6 +39,9 @@ pub(crate) struct AnalyzeArgs {
     /// Write the figures (box plots, per-participant trajectories) as SVG into this folder.
     #[arg(long, value_name = "DIR")]
     pub(crate) svg: Option<PathBuf>,
+    /// With --svg: every figure as PNG too (twice the size, for print).
+    #[arg(long, requires = "svg")]
+    pub(crate) png: bool,
     /// The reward learner the metrics are recomputed with: `lspi` (the paper's, whatever the
     /// sessions' robot ran), `lspi-early`, or `both` (the table with lspi, then the learnt
     /// policies' lines of both side by side).
@@ -262,6 +265,10 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         files.extend(beliefs_svg(&cohort, dir)?);
         if let Some((curves, crossings)) = &comparison {
             files.extend(horizon_svg(curves, crossings, dir)?);
+        }
+        if args.png {
+            let pngs = rewardlab::analysis::png_beside(dir, &files)?;
+            files.extend(pngs);
         }
         note!(
             "rewardlab analyze: {} figures in {}",

@@ -66,6 +66,9 @@ pub(crate) struct PowerArgs {
     /// Write the power curves as SVG.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// With --svg: the figure as PNG too, beside it (twice the size, for print).
+    #[arg(long, requires = "svg")]
+    pub(crate) png: bool,
     /// The reward learner of the simulated studies: `lspi` (the paper's, as `analyze` recomputes
     /// by default and as the `paper` teachers were fitted) or `lspi-early`.
     #[arg(long, value_enum, default_value = "lspi")]
@@ -184,6 +187,15 @@ pub(crate) fn power(args: &PowerArgs) -> anyhow::Result<Status> {
     }
     if let Some(path) = &args.svg {
         power_svg(&table, path)?;
+        if args.png {
+            let (dir, name) = (
+                path.parent().filter(|p| !p.as_os_str().is_empty()),
+                path.file_name().map(|n| n.to_string_lossy().into_owned()),
+            );
+            let dir = dir.unwrap_or(std::path::Path::new("."));
+            let name = name.ok_or_else(|| anyhow::anyhow!("--svg names no file"))?;
+            rewardlab::analysis::png_beside(dir, &[name])?;
+        }
     }
     Ok(Status::Done)
 }
