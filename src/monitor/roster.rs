@@ -255,13 +255,21 @@ pub fn duration(ms: u64) -> String {
 
 /// The roster as text, once (`rewardlab status`): the balance, a row per participant.
 pub fn text(r: &Roster) -> String {
+    // For scripts every ID whole: the column as wide as the longest.
+    let id = r
+        .rows
+        .iter()
+        .map(|x| x.id.chars().count())
+        .chain([12])
+        .max()
+        .unwrap_or(12);
     let mut t = header(r) + "\n";
     t += &format!(
-        "{:<12} {:<8} {:<26} {:>7} {:>6} {:>6} {:>3}  {}\n",
+        "{:<id$} {:<8} {:<26} {:>7} {:>6} {:>6} {:>3}  {}\n",
         "participant", "group", "where", "answers", "in", "idle", "sit", "flags"
     );
     for row in &r.rows {
-        t += &row_text(row, 26);
+        t += &row_text(row, id, 26);
         t.push('\n');
     }
     t
@@ -306,7 +314,7 @@ pub fn header(r: &Roster) -> String {
 }
 
 /// One row as text, its place column `place` characters wide.
-pub fn row_text(row: &Row, place: usize) -> String {
+pub fn row_text(row: &Row, id: usize, place: usize) -> String {
     let cut = |s: &str, n: usize| -> String {
         if s.chars().count() > n {
             s.chars().take(n.saturating_sub(1)).chain(['…']).collect()
@@ -320,8 +328,8 @@ pub fn row_text(row: &Row, place: usize) -> String {
         flags.push("pilot");
     }
     format!(
-        "{:<12} {:<8} {:<place$} {:>7} {:>6} {:>6} {:>3}  {}",
-        cut(&row.id, 12),
+        "{:<id$} {:<8} {:<place$} {:>7} {:>6} {:>6} {:>3}  {}",
+        cut(&row.id, id),
         row.group.map_or("—", |g| g.name()),
         cut(&row.place, place),
         format!("{}/{}", row.answers.0, row.answers.1),

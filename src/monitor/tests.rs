@@ -238,3 +238,18 @@ fn the_monitor_in_ascii_is_the_same_view_in_ascii_only() {
     assert!(plain.is_ascii(), "{plain}");
     assert_eq!(plain, ascii(&unicode));
 }
+
+#[test]
+fn status_prints_every_id_whole() {
+    let mut r = roster();
+    r.rows[0].id = "sim-rewards-c0001-long".into();
+    let t = text(&r);
+    assert!(t.contains("sim-rewards-c0001-long "), "{t}");
+    let header = t.lines().nth(2).unwrap();
+    let row = t.lines().nth(3).unwrap();
+    assert_eq!(
+        header.find("group"),
+        row.find("control").or(row.find("target")),
+        "{t}"
+    );
+}

@@ -77,7 +77,7 @@ pub fn render(frame: &mut Frame, r: &Roster, scroll: usize, ascii_only: bool) {
             } else {
                 Style::new()
             };
-            Line::styled(a(roster::row_text(row, place)), style)
+            Line::styled(a(roster::row_text(row, 12, place)), style)
         })
         .collect();
     frame.render_widget(Paragraph::new(rows), body);
