@@ -162,6 +162,7 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
                 assert_eq!(row["ideal_reward"].parse::<f64>().unwrap(), p.ideal_reward);
                 let response: u64 = row["response_ms"].parse().unwrap();
                 assert_eq!(response, p.confirmed_ms.unwrap() - p.shown_ms.unwrap());
+                assert_eq!(row["sitting"], "1", "a simulated teacher sits once");
             }
         }
     }

@@ -459,6 +459,14 @@ fn rating_rows(
         opt_int(p.shown_ms),
         opt_int(p.confirmed_ms),
         opt_int(response),
+        opt_int(p.confirmed_ms.map(|c| {
+            // The last sitting begun by then (a clock stepped back counts in the first).
+            r.sittings
+                .iter()
+                .filter(|s| s.started_ms <= c)
+                .count()
+                .max(1)
+        })),
         int(p.revisions.len() as u64 + p.revisions_dropped),
         int(p.slider.len() as u64 + p.slider_dropped + p.arrow.len() as u64 + p.arrow_dropped),
     ]);

@@ -211,6 +211,7 @@ pub const TABLES: &[Table] = &[
             f("shown_ms", Integer, "when the showing in which the answer was confirmed began").unit(MS),
             f("confirmed_ms", Integer, "when the answer was confirmed").unit(MS),
             f("response_ms", Integer, "confirmed_ms − shown_ms: the response time, never counting a restart's downtime").unit("ms"),
+            f("sitting", Integer, "the sitting the answer was confirmed in, from 1 (see sittings)").range(1.0, 1e9),
             f("revisions", Integer, "earlier answers replaced (see revisions)").required().range(0.0, 1e9),
             f("slider_moves", Integer, "slider or arrow positions recorded (see answer_events), dropped ones included").required().range(0.0, 1e12),
         ],
