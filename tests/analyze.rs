@@ -300,7 +300,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     // A box plot holds every participant's value before and after as a point, each pair
     // joined, a legend of what is drawn, and each group's n and p (read from the SVG itself).
     let box_plot = std::fs::read_to_string(svg.join("box_h1_S1_ade.svg")).unwrap();
-    let texts = svg_texts(&box_plot);
+    let texts = common::svg_texts(&box_plot);
     assert_eq!(
         box_plot.matches("<circle").count(),
         10 * 2 + 2,
@@ -491,15 +491,4 @@ fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
             .iter()
             .any(|l| l.contains("wilcoxon_pooled_demos: not tested"))
     );
-}
-
-/// The words of an SVG's text elements, trimmed.
-fn svg_texts(svg: &str) -> Vec<String> {
-    svg.split("<text")
-        .skip(1)
-        .filter_map(|t| {
-            let inner = &t[t.find('>')? + 1..t.find("</text>")?];
-            Some(inner.trim().to_string())
-        })
-        .collect()
 }

@@ -323,11 +323,7 @@ fn the_power_figure_draws_every_test_with_markers_over_the_sizes_asked() {
         .parse()
         .unwrap();
     assert_eq!(width, 2 * svg_width);
-    let texts: Vec<String> = svg
-        .split("<text")
-        .skip(1)
-        .filter_map(|t| Some(t[t.find('>')? + 1..t.find("</text>")?].trim().to_string()))
-        .collect();
+    let texts = common::svg_texts(&svg);
     // Every one of the table's 28 tests has a line, named in its panel's legend, with a marker
     // at each of the two sizes; each of the 6 panels draws the target power.
     let tests = texts

@@ -261,3 +261,14 @@ pub fn eval_stdin(input: impl AsRef<[u8]>) -> std::process::Output {
     writer.join().unwrap();
     out
 }
+
+/// The words of an SVG's text elements, trimmed.
+pub fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let inner = &t[t.find('>')? + 1..t.find("</text>")?];
+            Some(inner.trim().to_string())
+        })
+        .collect()
+}
