@@ -133,3 +133,53 @@ fn the_built_in_populations_are_named_and_a_missing_file_is_an_error() {
     assert_eq!(sim.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&sim.stderr).contains("/no/such/teachers.json"));
 }
+
+#[test]
+fn the_report_and_the_figures_show_fig_7_of_the_fresh_cohorts() {
+    let dir = common::Temp::new();
+    let figures = dir.join("figures");
+    let (out, report) = calibrate(&dir, "fig", &["--svg", figures.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // One fresh cohort of 10 per group: 10 guided participants per teaching mode and skill.
+    let r: serde_json::Value = serde_json::from_str(&report).unwrap();
+    let curves = r["horizons"].as_array().unwrap();
+    let named: Vec<(String, String, u64, usize)> = curves
+        .iter()
+        .map(|c| {
+            (
+                c["skill"].as_str().unwrap().to_string(),
+                c["cohort"].as_str().unwrap().to_string(),
+                c["n"].as_u64().unwrap(),
+                c["armse_mean"].as_array().unwrap().len(),
+            )
+        })
+        .collect();
+    let want = |s: &str, m: &str| (s.to_string(), m.to_string(), 10, 400);
+    assert_eq!(
+        named,
+        [
+            want("S1", "rewards"),
+            want("S1", "actions"),
+            want("S2", "rewards"),
+            want("S2", "actions")
+        ]
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("Fig. 7: mean ARMSE (mm) after training"),
+        "{text}"
+    );
+    assert!(text.lines().any(|l| l.starts_with("S2 actions")), "{text}");
+    for skill in ["S1", "S2"] {
+        let svg = std::fs::read_to_string(figures.join(format!("horizon_{skill}.svg"))).unwrap();
+        let words = common::svg_texts(&svg);
+        for mode in ["rewards", "actions"] {
+            let legend = format!("{mode} (n = 10), mean ± s.d.");
+            assert!(words.contains(&legend), "{skill}: {words:?}");
+        }
+    }
+}

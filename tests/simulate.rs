@@ -126,6 +126,53 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
 }
 
 #[test]
+fn a_rater_who_uses_half_the_slider_is_off_by_half_of_every_reward_and_teaches_the_ideal_policy() {
+    // The greedy policy of 0.5·j* is that of j*, so the robot learns what the ideal teacher
+    // teaches, while every answer is off by |j*|/2.
+    let protocol = Protocol::default_protocol();
+    let population = Population {
+        resolution: 0.0,
+        ..Population::default()
+    };
+    let half = Belief {
+        scale: 0.5,
+        ..Belief::IDEAL
+    };
+    let mut teacher = SimTeacher::with_belief(population, half, 1);
+    let record = run_session(
+        &protocol,
+        "half",
+        Group::Control,
+        Assignment::Given,
+        &mut teacher,
+        0,
+    );
+    for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
+        let result = rec.result.as_ref().unwrap();
+        let half_of_ideal: f64 = rec.pairs.iter().map(|p| p.ideal_reward.abs() / 2.0).sum();
+        assert!(
+            (result.scores.ade - half_of_ideal).abs() < 1e-9 * half_of_ideal.max(1.0),
+            "{}: {} against {half_of_ideal}",
+            rec.id,
+            result.scores.ade
+        );
+        if result.determined {
+            let gain = result.gain.expect("concave");
+            let ideal = math::ideal_gain(&ph.skill);
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!(
+                        (gain[i][j] - ideal[(i, j)]).abs() < 1e-6,
+                        "{}: {gain:?}",
+                        rec.id
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn the_default_population_improves_with_guidance_and_not_without() {
     let protocol = Protocol::default_protocol();
     let records = simulate_cohort(&protocol, Population::default(), 10, 42);

@@ -119,6 +119,44 @@ pub fn crossover(a: &[f64], b: &[f64]) -> Option<usize> {
         .map(|k| k + 1)
 }
 
+/// Several cohorts' curves of one skill and teaching mode pooled as if their participants were
+/// one cohort: the mean weighted by each cohort's n, the s.d. from the sums of squares within
+/// and between the cohorts. `None` when there is nobody to pool.
+pub fn pool(parts: &[&Curve]) -> Option<Curve> {
+    let first = parts.iter().find(|c| c.n > 0)?;
+    let n: usize = parts.iter().map(|c| c.n).sum();
+    let at = |k: usize| {
+        let mean = parts
+            .iter()
+            .map(|c| c.n as f64 * c.armse_mean[k])
+            .sum::<f64>()
+            / n as f64;
+        let squares: f64 = parts
+            .iter()
+            .filter(|c| c.n > 0)
+            .map(|c| {
+                (c.n - 1) as f64 * c.armse_sd[k].powi(2)
+                    + c.n as f64 * (c.armse_mean[k] - mean).powi(2)
+            })
+            .sum();
+        let sd = if n > 1 {
+            (squares / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        (mean, sd)
+    };
+    let (armse_mean, armse_sd) = (0..MAX_HORIZON).map(at).unzip();
+    Some(Curve {
+        test: first.test,
+        skill: first.skill.clone(),
+        cohort: first.cohort.clone(),
+        n,
+        armse_mean,
+        armse_sd,
+    })
+}
+
 /// Both cohorts' curves and their crossovers, skill by skill.
 pub fn compare(a: &[Curve], b: &[Curve]) -> Vec<Crossover> {
     a.iter()
@@ -292,6 +330,26 @@ mod tests {
         assert_eq!(crossover(&a, &b), Some(4), "a below b until T = 4");
         assert_eq!(crossover(&a, &a), None);
         assert_eq!(crossover(&[0.0, 1.0], &[0.0, 2.0]), None);
+    }
+
+    #[test]
+    fn pooled_cohorts_have_the_mean_and_sd_of_all_their_participants() {
+        // Participants 1 and 3 in one cohort (mean 2, s.d. √2), 5 alone in another: together
+        // 1, 3, 5, mean 3, s.d. √((4 + 0 + 4)/2) = 2.
+        let curve = |n: usize, mean: f64, sd: f64| Curve {
+            test: "horizon",
+            skill: "S1".into(),
+            cohort: "rewards".into(),
+            n,
+            armse_mean: vec![mean; MAX_HORIZON],
+            armse_sd: vec![sd; MAX_HORIZON],
+        };
+        let (a, b) = (curve(2, 2.0, 2f64.sqrt()), curve(1, 5.0, 0.0));
+        let p = pool(&[&a, &b]).unwrap();
+        assert_eq!(p.n, 3);
+        assert!((p.armse_mean[7] - 3.0).abs() < 1e-12);
+        assert!((p.armse_sd[399] - 2.0).abs() < 1e-12);
+        assert_eq!(pool(&[&curve(0, 0.0, 0.0)]), None);
     }
 
     #[test]

@@ -26,8 +26,8 @@ pub use diagnosis::{Diagnosis, diagnose_record, plain as diagnosis_text};
 pub use export::{csv as write_csv, json_lines as write_json_lines};
 pub use flow::{Flow, GroupFlow, Summary, flow, text as flow_text};
 pub use horizon::{
-    Crossover, Curve, compare as compare_horizons, curves as horizon_curves,
-    render as horizon_text, svg as horizon_svg,
+    Crossover, Curve, armse_by_horizon, compare as compare_horizons, curves as horizon_curves,
+    pool as pool_horizons, render as horizon_text, svg as horizon_svg,
 };
 pub use plots::svg as box_plots_svg;
 pub use screen::{counts as counts_line, render as table_screen};

@@ -42,6 +42,13 @@ pub(crate) struct CalibrateArgs {
     /// Write the report as JSON.
     #[arg(long, value_name = "FILE")]
     pub(crate) json: Option<PathBuf>,
+    /// Write the fitted population's Fig. 7 (`horizon_<skill>.svg`, both teaching modes, mean ±
+    /// s.d. over the fresh cohorts' guided participants) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) svg: Option<PathBuf>,
+    /// With --svg: the figures as PNG too.
+    #[arg(long, requires = "svg")]
+    pub(crate) png: bool,
 }
 
 /// The report's JSON: what was fitted, how, and how close it came.
@@ -128,6 +135,19 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
                 },
             )
         })?;
+    }
+    if let Some(dir) = &args.svg {
+        let mut files =
+            rewardlab::analysis::horizon_svg(&report.horizons, &report.horizon_crossovers(), dir)?;
+        if args.png {
+            let pngs = rewardlab::analysis::png_beside(dir, &files)?;
+            files.extend(pngs);
+        }
+        note!(
+            "rewardlab calibrate: {} figures in {}",
+            files.len(),
+            dir.display()
+        );
     }
     note!(
         "rewardlab calibrate: the fitted population is in {} (use it with --teachers {})",

@@ -33,6 +33,8 @@ pub struct CohortFigures {
     /// Per crossover target: the first horizon from which the reward-taught policies' mean ARMSE
     /// is below the action-taught ones' (`rewards_lower_from`).
     pub crossovers: Vec<Option<usize>>,
+    /// Per crossover target: the cohort's Fig. 7 curves, taught by rewards and by actions.
+    pub horizons: Vec<Option<(horizon::Curve, horizon::Curve)>>,
 }
 
 /// The two protocols a calibration simulates: the reward study, and the action study for
@@ -82,8 +84,8 @@ pub fn cohort_figures(
             line.map_or((None, None), |l| (l.reduction_pct.map(|r| -r), l.p))
         })
         .collect();
-    let crossovers = if targets.crossovers.is_empty() {
-        Vec::new()
+    let (crossovers, horizons) = if targets.crossovers.is_empty() {
+        (Vec::new(), Vec::new())
     } else {
         let actions = cohort::from_records(
             super::cohort_serially(&study.actions, population, targets.per_group, seed),
@@ -91,22 +93,27 @@ pub fn cohort_figures(
         );
         let theirs = horizon::curves(&actions, &study.actions);
         let ours = horizon::curves(&rewards, &study.rewards);
-        targets
+        let pairs: Vec<_> = targets
             .crossovers
             .iter()
             .map(|t| {
-                let curve = |c: &[horizon::Curve]| {
-                    c.iter()
-                        .find(|c| c.skill == t.skill)
-                        .map(|c| c.armse_mean.clone())
-                };
-                rewards_lower_from(&curve(&ours)?, &curve(&theirs)?)
+                let curve = |c: &[horizon::Curve]| c.iter().find(|c| c.skill == t.skill).cloned();
+                Some((curve(&ours)?, curve(&theirs)?))
             })
-            .collect()
+            .collect();
+        let at = pairs
+            .iter()
+            .map(|p| {
+                let (ours, theirs) = p.as_ref()?;
+                rewards_lower_from(&ours.armse_mean, &theirs.armse_mean)
+            })
+            .collect();
+        (at, pairs)
     };
     CohortFigures {
         changes,
         crossovers,
+        horizons,
     }
 }
 
@@ -135,13 +142,26 @@ pub fn measure(
     crate::parallel::map(seeds, |_, &s| cohort_figures(study, targets, population, s))
 }
 
-/// A horizon a crossover that never happens is counted at: one past the longest compared.
-const NEVER: f64 = (horizon::MAX_HORIZON + 1) as f64;
+/// The horizon a crossover that never happens within those compared is counted at: four times
+/// the longest, outside a factor of 2 of every target, so that never crossing cannot pass for
+/// a late crossing.
+pub(crate) const NEVER: f64 = (4 * horizon::MAX_HORIZON) as f64;
+
+/// How far a median change may be from the target's and count as its magnitude, in
+/// percentage points.
+pub const MAGNITUDE_BAND: f64 = 15.0;
+
+/// Whether a cohort's crossover `t` is within a factor of 2 of the target's `want`.
+pub fn within_factor_2(t: Option<usize>, want: usize) -> bool {
+    t.is_some_and(|t| 2 * t >= want && t <= 2 * want)
+}
 
 /// How far the cohorts are from the targets (0 when every cohort matches every target):
-/// per change target, the median change's distance in units of 50 percentage points, squared,
-/// plus the share of cohorts whose significance differs from the target's, squared; per
-/// crossover, the median horizon's ratio to the target's in factors of 2 (`log₂`), squared.
+/// per change target, the median change's distance in units of twice the magnitude band (so a
+/// change at the band's edge costs a quarter), squared, plus the share of cohorts whose
+/// significance differs from the target's, squared; per crossover, the median horizon's ratio
+/// to the target's in factors of 2 (`log₂`), squared, plus the share of cohorts not within a
+/// factor of 2 of it, squared.
 pub fn loss(targets: &Targets, figures: &[CohortFigures]) -> f64 {
     let mut total = 0.0;
     for (i, t) in targets.changes.iter().enumerate() {
@@ -153,7 +173,7 @@ pub fn loss(targets: &Targets, figures: &[CohortFigures]) -> f64 {
             } else {
                 quantile(&changes, 0.5)
             };
-            total += ((got - want) / 50.0).powi(2);
+            total += ((got - want) / (2.0 * MAGNITUDE_BAND)).powi(2);
         }
         let significant = figures
             .iter()
@@ -168,6 +188,12 @@ pub fn loss(targets: &Targets, figures: &[CohortFigures]) -> f64 {
             .map(|f| f.crossovers[i].map_or(NEVER, |t| t as f64))
             .collect();
         total += ((quantile(&at, 0.5) / t.t as f64).ln() / std::f64::consts::LN_2).powi(2);
+        let outside = figures
+            .iter()
+            .filter(|f| !within_factor_2(f.crossovers[i], t.t))
+            .count() as f64
+            / figures.len().max(1) as f64;
+        total += outside.powi(2);
     }
     total
 }

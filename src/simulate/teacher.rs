@@ -5,7 +5,7 @@
 //! a guided teacher moves its belief after each guided phase in the direction the phase teaches;
 //! a control teacher only practises.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
@@ -28,6 +28,15 @@ pub struct Belief {
     pub b: f64,
     /// Standard deviation of the noise (ideal 0).
     pub noise: f64,
+    /// Share of the slider's range used: the belief's reward comes out multiplied by it (ideal
+    /// 1). It changes what the rewards say, not what they teach: the greedy policy of
+    /// `scale · j` is that of `j`.
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Belief {
@@ -38,129 +47,24 @@ impl Belief {
         w_p: 0.0,
         b: 0.0,
         noise: 0.0,
+        scale: 1.0,
     };
 
     /// The reward this belief gives without noise.
     pub fn reward(&self, skill: &Skill, x: State, u: Action) -> f64 {
         let s = skill.state_cost(x);
         let progress = s - skill.state_cost(x + u);
-        -self.w_s * s - self.w_a * skill.action_cost(u) + self.w_p * progress + self.b
-    }
-}
-
-/// A range to draw from uniformly.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Range {
-    /// Lowest value.
-    pub min: f64,
-    /// Highest value.
-    pub max: f64,
-}
-
-impl Range {
-    fn draw(&self, rng: &mut impl Rng) -> f64 {
-        if self.max > self.min {
-            rng.random_range(self.min..=self.max)
-        } else {
-            self.min
-        }
-    }
-}
-
-/// How fast guidance corrects each part of the belief, per lesson.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Lessons {
-    /// Equidistant states, equal moves (P3): the noise shrinks by this fraction.
-    pub consistency: f64,
-    /// One state, many directions (P4): `w_p` shrinks by this fraction.
-    pub direction: f64,
-    /// Receding states (P5): `w_s` moves this fraction of the way to 1.
-    pub state: f64,
-    /// Growing moves (P6): `w_a` moves this fraction of the way to 1.
-    pub action: f64,
-    /// Mixed pairs (P7): every part moves this fraction of the way to its ideal.
-    pub everything: f64,
-}
-
-/// The teacher population, as data (`--teachers FILE`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Population {
-    /// Novices' `w_s`: inconsistent scale.
-    pub w_s: Range,
-    /// Novices' `w_a`: big moves under-penalised.
-    pub w_a: Range,
-    /// Novices' `w_p`: direction matters, moves toward the target rewarded.
-    pub w_p: Range,
-    /// Novices' `b`: positive rewards for good moves.
-    pub b: Range,
-    /// Novices' noise.
-    pub noise: Range,
-    /// In a guided phase, how far the reward is pulled toward the ideal bar on screen (0 … 1).
-    pub anchoring: f64,
-    /// What guidance corrects after each guided phase.
-    pub lessons: Lessons,
-    /// A control teacher's noise shrinks by this fraction per training phase (practice).
-    pub practice: f64,
-    /// The slider's resolution (a step of the keys); 0 for none.
-    pub resolution: f64,
-    /// How much of what was learnt on the trained skill a teacher applies to a skill it never
-    /// trained on (0: none, 1: all of it).
-    pub transfer: f64,
-    /// How the same teachers demonstrate actions (action phases).
-    #[serde(default)]
-    pub demonstrator: Demonstrators,
-}
-
-impl Default for Population {
-    /// Set so that a simulated cohort shows effects of the size the paper reports (docs/simulation.md).
-    fn default() -> Self {
-        Population {
-            w_s: Range { min: 0.3, max: 3.0 },
-            w_a: Range { min: 0.0, max: 0.6 },
-            w_p: Range { min: 0.5, max: 3.0 },
-            b: Range {
-                min: -10.0,
-                max: 25.0,
-            },
-            noise: Range {
-                min: 3.0,
-                max: 12.0,
-            },
-            anchoring: 0.6,
-            lessons: Lessons {
-                consistency: 0.5,
-                direction: 0.7,
-                state: 0.65,
-                action: 0.7,
-                everything: 0.65,
-            },
-            practice: 0.05,
-            resolution: 1.0,
-            transfer: 0.93,
-            demonstrator: Demonstrators::default(),
-        }
-    }
-}
-
-impl Population {
-    /// A novice drawn from the population.
-    pub fn novice(&self, rng: &mut impl Rng) -> Belief {
-        Belief {
-            w_s: self.w_s.draw(rng),
-            w_a: self.w_a.draw(rng),
-            w_p: self.w_p.draw(rng),
-            b: self.b.draw(rng),
-            noise: self.noise.draw(rng),
-        }
+        self.scale
+            * (-self.w_s * s - self.w_a * skill.action_cost(u) + self.w_p * progress + self.b)
     }
 }
 
 mod builtin;
 mod demonstrator;
 mod limits;
+mod population;
+
+pub use population::{Lessons, Population, Range};
 
 pub use limits::{MAX_OFFSET, MAX_WEIGHT};
 
@@ -178,6 +82,8 @@ pub struct SimTeacher {
     /// How it demonstrated at the start.
     pub demo_initial: DemoBelief,
     population: Population,
+    /// This teacher's factor on every lesson rate (`Population::learning`).
+    pub learning: f64,
     rng: ChaCha8Rng,
     last_phase: Option<usize>,
     /// The skills of the guided phases met so far.
@@ -197,6 +103,10 @@ impl SimTeacher {
             noise: d.noise.draw(&mut rng),
         };
         t.demo_initial = t.demo_belief;
+        // The habits last, so that a population without them draws every teacher as before.
+        t.belief.scale = population.scale.draw(&mut rng);
+        t.initial = t.belief;
+        t.learning = population.learning.draw(&mut rng);
         t
     }
 
@@ -213,6 +123,7 @@ impl SimTeacher {
             demo_belief: perfect,
             demo_initial: perfect,
             population,
+            learning: 1.0,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed),
             last_phase: None,
             trained: Vec::new(),
@@ -256,6 +167,7 @@ impl SimTeacher {
             w_p: mix(b.w_p, i.w_p),
             b: mix(b.b, i.b),
             noise: mix(b.noise, i.noise),
+            scale: mix(b.scale, i.scale),
         }
     }
 
@@ -274,17 +186,35 @@ impl SimTeacher {
         if !self.trained.contains(&phase.spec.skill) {
             self.trained.push(phase.spec.skill.clone());
         }
+        // Each teacher learns at its own share of the population's rates.
+        let rate = |r: f64| (r * self.learning).clamp(0.0, 1.0);
+        let toward = |v: f64, ideal: f64, r: f64| v + r * (ideal - v);
         if phase.spec.teach == crate::study::protocol::TeachMode::Actions {
-            let r = self.population.demonstrator.lesson;
-            let d = &mut self.demo_belief;
-            d.gain += r * (1.0 - d.gain);
-            d.angle *= 1.0 - r;
-            d.noise *= 1.0 - r;
+            let d = self.population.demonstrator;
+            let r = rate(d.lesson);
+            // What guidance cannot remove stays: a share of the novice's gain and aim.
+            let (gain, angle) = (
+                1.0 + d.persistent * (self.demo_initial.gain - 1.0),
+                d.persistent * self.demo_initial.angle,
+            );
+            let now = &mut self.demo_belief;
+            now.gain = toward(now.gain, gain, r);
+            // Written so that with nothing persistent it is the plain shrink, `angle · (1 − r)`.
+            now.angle = angle + (now.angle - angle) * (1.0 - r);
+            now.noise *= 1.0 - r;
             return;
         }
         let b = &mut self.belief;
         let l = self.population.lessons;
-        let toward = |v: f64, ideal: f64, r: f64| v + r * (ideal - v);
+        let l = Lessons {
+            consistency: rate(l.consistency),
+            direction: rate(l.direction),
+            state: rate(l.state),
+            action: rate(l.action),
+            everything: rate(l.everything),
+            scale: rate(l.scale),
+        };
+        b.scale = toward(b.scale, 1.0, l.scale);
         match phase.spec.pairs {
             PairSource::Equidistant { .. } => b.noise *= 1.0 - l.consistency,
             PairSource::Directions { .. } => b.w_p *= 1.0 - l.direction,

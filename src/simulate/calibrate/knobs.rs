@@ -32,7 +32,7 @@ macro_rules! knob {
 /// Every fitted parameter. The slider's resolution is the protocol's, not a belief, and stays;
 /// so does `anchoring`, which only acts where the ideal is in view while answering (the built-in
 /// protocols show it after: the paper's lessons come as feedback).
-pub const KNOBS: [Knob; 21] = [
+pub const KNOBS: [Knob; 29] = [
     knob!("w_s.min", 0.05, 1.5, w_s.min),
     knob!("w_s.max", 0.5, 5.0, w_s.max),
     knob!("w_a.min", 0.0, 1.0, w_a.min),
@@ -54,6 +54,16 @@ pub const KNOBS: [Knob; 21] = [
     knob!("demonstrator.gain.max", 0.5, 3.0, demonstrator.gain.max),
     knob!("demonstrator.noise.max", 0.0, 20.0, demonstrator.noise.max),
     knob!("demonstrator.lesson", 0.0, 1.0, demonstrator.lesson),
+    // The habits (docs/simulation.md, "Habits"): the share of the slider's range a rater uses,
+    // how unevenly teachers learn, and the aim a demonstrator keeps.
+    knob!("scale.min", 0.2, 1.0, scale.min),
+    knob!("scale.max", 0.4, 1.0, scale.max),
+    knob!("lessons.scale", 0.0, 1.0, lessons.scale),
+    knob!("learning.min", 0.0, 1.0, learning.min),
+    knob!("learning.max", 0.3, 2.0, learning.max),
+    knob!("demonstrator.angle.min", -1.5, 0.0, demonstrator.angle.min),
+    knob!("demonstrator.angle.max", 0.0, 1.5, demonstrator.angle.max),
+    knob!("demonstrator.persistent", 0.0, 1.0, demonstrator.persistent),
 ];
 
 /// How far inside its range a start value is put, so that the logistic has a slope there.
@@ -85,6 +95,8 @@ pub fn to_population(v: &[f64], base: &Population) -> Population {
         &mut p.w_p,
         &mut p.b,
         &mut p.noise,
+        &mut p.scale,
+        &mut p.learning,
         &mut p.demonstrator.gain,
         &mut p.demonstrator.noise,
     ] {

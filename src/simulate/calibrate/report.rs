@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::CohortFigures;
 use super::targets::Targets;
+use crate::analysis::{Crossover, Curve, compare_horizons, pool_horizons};
 use crate::math::quantile::quantile;
 
 /// One change target against the cohorts.
@@ -26,6 +27,9 @@ pub struct ChangeRow {
     /// The change goes the target's way (where it gives one) and the test is significant in
     /// most cohorts exactly where the target's was.
     pub matched: bool,
+    /// Where the target gives a change: whether the cohorts' median is within
+    /// [`MAGNITUDE_BAND`](super::MAGNITUDE_BAND) percentage points of it.
+    pub within_band: Option<bool>,
 }
 
 /// One crossover target against the cohorts.
@@ -36,11 +40,13 @@ pub struct CrossoverRow {
     /// The target's horizon.
     pub paper_t: usize,
     /// The cohorts' median horizon and its 5 % and 95 % quantiles (a crossover that never
-    /// happens counts as 401); `None` when no cohort crosses.
+    /// happens counts as 1,600); `None` when no cohort crosses.
     pub t: Option<[f64; 3]>,
     /// Share of the cohorts whose curves cross at all.
     pub share_crossing: f64,
-    /// The median horizon is within a factor of 2 of the target's.
+    /// Share of the cohorts whose crossover is within a factor of 2 of the target's.
+    pub share_within_factor_2: f64,
+    /// Most cohorts' crossovers are within a factor of 2 of the target's.
     pub matched: bool,
 }
 
@@ -55,7 +61,13 @@ pub struct Report {
     pub changes: Vec<ChangeRow>,
     /// The crossover targets.
     pub crossovers: Vec<CrossoverRow>,
+    /// Fig. 7 of the population: per crossover skill, the reward-taught then the action-taught
+    /// curve, every cohort's guided participants pooled (mean and s.d. over them).
+    pub horizons: Vec<Curve>,
 }
+
+/// The horizons the report's text gives Fig. 7's curves at.
+pub const SHOWN_HORIZONS: [usize; 9] = [2, 5, 10, 20, 50, 100, 200, 280, 400];
 
 impl Report {
     /// The report of `figures`, one per cohort.
@@ -89,6 +101,10 @@ impl Report {
                     change_pct,
                     share_significant,
                     matched: direction && (share_significant > 0.5) == t.significant,
+                    within_band: t.change_pct.map(|want| {
+                        change_pct
+                            .is_some_and(|[got, ..]| (got - want).abs() <= super::MAGNITUDE_BAND)
+                    }),
                 }
             })
             .collect();
@@ -104,22 +120,51 @@ impl Report {
                     .map(|x| x.map_or(super::NEVER, |t| t as f64))
                     .collect();
                 let t_spread = (crossing > 0).then(|| spread(&all)).flatten();
-                let want = t.t as f64;
+                let within = at
+                    .iter()
+                    .filter(|&&x| super::within_factor_2(x, t.t))
+                    .count() as f64
+                    / n;
                 CrossoverRow {
                     skill: t.skill.clone(),
                     paper_t: t.t,
-                    matched: t_spread.is_some_and(|[m, ..]| m >= want / 2.0 && m <= want * 2.0),
+                    matched: within > 0.5,
                     t: t_spread,
                     share_crossing: crossing as f64 / n,
+                    share_within_factor_2: within,
                 }
             })
+            .collect();
+        let horizons = (0..targets.crossovers.len())
+            .flat_map(|i| {
+                let pairs: Vec<&(Curve, Curve)> = figures
+                    .iter()
+                    .filter_map(|f| f.horizons[i].as_ref())
+                    .collect();
+                let ours: Vec<&Curve> = pairs.iter().map(|p| &p.0).collect();
+                let theirs: Vec<&Curve> = pairs.iter().map(|p| &p.1).collect();
+                [pool_horizons(&ours), pool_horizons(&theirs)]
+            })
+            .flatten()
             .collect();
         Report {
             targets: targets.name.clone(),
             cohorts: figures.len(),
             changes,
             crossovers,
+            horizons,
         }
+    }
+
+    /// Where the pooled curves of each skill cross (for the figure's caption).
+    pub fn horizon_crossovers(&self) -> Vec<Crossover> {
+        let (ours, theirs): (Vec<Curve>, Vec<Curve>) = self
+            .horizons
+            .chunks(2)
+            .filter(|c| c.len() == 2)
+            .map(|c| (c[0].clone(), c[1].clone()))
+            .unzip();
+        compare_horizons(&ours, &theirs)
     }
 
     /// The targets the population does not match.
@@ -142,9 +187,19 @@ impl Report {
         let pct = |v: f64| format!("{v:+.0} %").replace('-', "−");
         let num = |v: f64| format!("{v:+.0}").replace('-', "−");
         let verdict = |m: bool| if m { "matched" } else { "NOT matched" };
+        let band = |b: Option<bool>| match b {
+            Some(true) => ", in band",
+            Some(false) => ", off band",
+            None => "",
+        };
         let mut out = format!(
-            "{} targets against {} simulated cohorts\n    {:<18}{:<31}{:<12}\n",
-            self.targets, self.cohorts, "paper", "simulated: median [5 %, 95 %]", "p < α in"
+            "{} targets against {} simulated cohorts (band: a median within {} points)\n    {:<18}{:<24}{:<10}\n",
+            self.targets,
+            self.cohorts,
+            super::MAGNITUDE_BAND,
+            "paper",
+            "median [5 %, 95 %]",
+            "p < α in"
         );
         for r in &self.changes {
             let paper = format!(
@@ -156,23 +211,47 @@ impl Report {
                 format!("{} [{}, {}]", pct(m), num(lo), num(hi))
             });
             out += &format!(
-                "{}\n    {paper:<18}{sim:<31}{:<12}{}\n",
+                "{}\n    {paper:<18}{sim:<24}{:<10}{}{}\n",
                 r.label,
                 format!("{:.0} %", 100.0 * r.share_significant),
-                verdict(r.matched)
+                verdict(r.matched),
+                band(r.within_band)
             );
         }
         for r in &self.crossovers {
+            let t = |v: f64| {
+                if v >= super::NEVER {
+                    "never".to_string()
+                } else {
+                    format!("{v:.0}")
+                }
+            };
             let sim = r.t.map_or("never".into(), |[m, lo, hi]| {
-                format!("t {m:.0} [{lo:.0}, {hi:.0}]")
+                format!("t {} [{}, {}]", t(m), t(lo), t(hi))
             });
             out += &format!(
-                "Fig. 7 crossover ({}), rewards lower from\n    {:<18}{sim:<31}{:<12}{}\n",
+                "Fig. 7 crossover ({}), rewards lower from; {:.0} % of cohorts cross, {:.0} % within ×2\n    {:<18}{sim:<34}{}\n",
                 r.skill,
+                100.0 * r.share_crossing,
+                100.0 * r.share_within_factor_2,
                 format!("t {}", r.paper_t),
-                format!("{:.0} % cross", 100.0 * r.share_crossing),
                 verdict(r.matched)
             );
+        }
+        if !self.horizons.is_empty() {
+            out += "\nFig. 7: mean ARMSE (mm) after training, the cohorts' guided participants pooled\n";
+            out += &format!("{:<16}", "T");
+            for t in SHOWN_HORIZONS {
+                out += &format!("{t:>7}");
+            }
+            out += "\n";
+            for c in &self.horizons {
+                out += &format!("{:<16}", format!("{} {}", c.skill, c.cohort));
+                for t in SHOWN_HORIZONS {
+                    out += &format!("{:>7.1}", c.armse_mean[t - 1]);
+                }
+                out += "\n";
+            }
         }
         // The padded columns leave no trailing blanks.
         out.lines()

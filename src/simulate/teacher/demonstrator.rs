@@ -20,6 +20,11 @@ pub struct Demonstrators {
     pub noise: Range,
     /// After each guided action phase, every error shrinks by this fraction.
     pub lesson: f64,
+    /// The share of a novice's gain and angle error that no guidance removes (an aiming or
+    /// motor habit): the lesson moves the gain toward `1 + persistent · (gain₀ − 1)` and the
+    /// angle toward `persistent · angle₀`. Default 0: guidance can remove every error.
+    #[serde(default)]
+    pub persistent: f64,
 }
 
 impl Default for Demonstrators {
@@ -32,6 +37,7 @@ impl Default for Demonstrators {
             },
             noise: Range { min: 2.0, max: 8.0 },
             lesson: 0.45,
+            persistent: 0.0,
         }
     }
 }

@@ -8,6 +8,8 @@ use crate::simulate::FieldError;
 pub const MAX_WEIGHT: f64 = 1e3;
 /// Largest magnitude of a reward offset, a noise or a rounding step (the slider spans 100).
 pub const MAX_OFFSET: f64 = 1e4;
+/// Largest share of the slider's range, or factor on the lesson rates, a teacher can have.
+pub const MAX_FACTOR: f64 = 10.0;
 
 impl Population {
     /// Checks the values.
@@ -24,6 +26,8 @@ impl Population {
             ("demonstrator.gain", d.gain, MAX_WEIGHT),
             ("demonstrator.angle", d.angle, std::f64::consts::PI),
             ("demonstrator.noise", d.noise, MAX_OFFSET),
+            ("scale", self.scale, MAX_FACTOR),
+            ("learning", self.learning, MAX_FACTOR),
         ];
         for (name, r, limit) in ranges {
             let inside = |v: f64| v.is_finite() && v.abs() <= limit;
@@ -37,7 +41,18 @@ impl Population {
                 ));
             }
         }
-        for (name, r) in [("noise", self.noise), ("demonstrator.noise", d.noise)] {
+        // A scale of 0 or below would turn every reward into 0 or its opposite.
+        if self.scale.min <= 0.0 {
+            return Err(FieldError::new(
+                "scale",
+                format!("must be above 0 (got a `min` of {})", self.scale.min),
+            ));
+        }
+        for (name, r) in [
+            ("noise", self.noise),
+            ("demonstrator.noise", d.noise),
+            ("learning", self.learning),
+        ] {
             if r.min < 0.0 {
                 return Err(FieldError::new(name, "must not be negative"));
             }
@@ -52,7 +67,9 @@ impl Population {
             ("lessons.state", l.state),
             ("lessons.action", l.action),
             ("lessons.everything", l.everything),
+            ("lessons.scale", l.scale),
             ("demonstrator.lesson", d.lesson),
+            ("demonstrator.persistent", d.persistent),
         ];
         for (name, v) in fractions {
             if !(0.0..=1.0).contains(&v) {
