@@ -104,7 +104,7 @@ fn a_bad_targets_file_is_refused_naming_the_field() {
 #[test]
 fn the_built_in_populations_are_named_and_a_missing_file_is_an_error() {
     let dir = common::Temp::new();
-    for teachers in ["paper", "hand"] {
+    for teachers in ["paper", "paper-v1", "hand"] {
         let sessions = dir.join(teachers);
         let sim = rewardlab(&[
             "simulate",
@@ -182,4 +182,20 @@ fn the_report_and_the_figures_show_fig_7_of_the_fresh_cohorts() {
             assert!(words.contains(&legend), "{skill}: {words:?}");
         }
     }
+}
+
+#[test]
+fn the_papers_table_alone_is_a_built_in_target() {
+    let dir = common::Temp::new();
+    let (out, report) = calibrate(&dir, "table", &["--targets", "paper-table"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_str(&report).unwrap();
+    assert_eq!(r["targets"], "paper-table");
+    assert_eq!(r["changes"].as_array().unwrap().len(), 12);
+    assert!(r["crossovers"].as_array().unwrap().is_empty());
+    assert!(r["horizons"].as_array().unwrap().is_empty());
 }

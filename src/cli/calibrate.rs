@@ -14,9 +14,10 @@ use super::{OutputFile, Status, json_line};
 
 #[derive(Debug, Args)]
 pub(crate) struct CalibrateArgs {
-    /// Results to fit (JSON, the format of the built-in paper's; see docs/simulation.md). Default: the
-    /// paper's table.
-    #[arg(long, value_name = "FILE")]
+    /// Results to fit: `paper` (the default: the paper's table and Fig. 7's crossovers),
+    /// `paper-table` (the table alone), or a file (JSON, the format of the built-in paper's; see
+    /// docs/simulation.md).
+    #[arg(long, value_name = "paper|paper-table|FILE")]
     pub(crate) targets: Option<PathBuf>,
     /// The reward learner the simulated sessions run.
     #[arg(long, value_enum, default_value = "lspi")]
@@ -33,8 +34,9 @@ pub(crate) struct CalibrateArgs {
     /// Seed of the cohorts.
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
-    /// The population to start from: `hand` (the default), `paper`, or a population file.
-    #[arg(long, value_name = "paper|hand|FILE", default_value = "hand")]
+    /// The population to start from: `hand` (the default), `paper`, `paper-v1`, or a population
+    /// file.
+    #[arg(long, value_name = "paper|paper-v1|hand|FILE", default_value = "hand")]
     pub(crate) start: String,
     /// Where to write the fitted population (for `--teachers FILE`).
     #[arg(long, value_name = "FILE")]
@@ -67,9 +69,11 @@ struct ReportFile<'a> {
 }
 
 pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
-    let targets = match &args.targets {
-        None => Targets::paper(),
-        Some(path) => {
+    let targets = match args.targets.as_deref().and_then(|p| p.to_str()) {
+        None | Some("paper") => Targets::paper(),
+        Some("paper-table") => Targets::paper_table(),
+        Some(_) => {
+            let path = args.targets.as_deref().expect("given");
             let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the targets file {}", path.display()))?;
             Targets::parse(&text)

@@ -20,9 +20,9 @@ pub(crate) struct CohortArgs {
     #[arg(long, default_value = "rewards")]
     pub(crate) protocol: String,
     /// The teacher population: `paper` (the default: fitted by `rewardlab calibrate` to the
-    /// paper's table), `hand` (the earlier hand-tuned one), or a population file (JSON; see
-    /// docs/simulation.md).
-    #[arg(long, value_name = "paper|hand|FILE", default_value = "paper")]
+    /// paper's table and its magnitudes), `paper-v1` (the first fit, before the habits), `hand`
+    /// (the earlier hand-tuned one), or a population file (JSON; see docs/simulation.md).
+    #[arg(long, value_name = "paper|paper-v1|hand|FILE", default_value = "paper")]
     pub(crate) teachers: String,
 }
 
@@ -78,6 +78,7 @@ pub(crate) struct PowerArgs {
 pub(crate) fn population(name_or_file: &str) -> anyhow::Result<Population> {
     match name_or_file {
         "paper" => return Ok(Population::paper()),
+        "paper-v1" => return Ok(Population::paper_v1()),
         "hand" => return Ok(Population::default()),
         _ => {}
     }

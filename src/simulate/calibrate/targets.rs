@@ -106,6 +106,16 @@ impl Targets {
         Targets::parse(PAPER).expect("the built-in targets are valid")
     }
 
+    /// The paper's table without Fig. 7's crossovers (`--targets paper-table`): what the
+    /// built-in `paper` teachers were fitted to (docs/simulation.md).
+    pub fn paper_table() -> Targets {
+        Targets {
+            name: "paper-table".into(),
+            crossovers: Vec::new(),
+            ..Targets::paper()
+        }
+    }
+
     /// Parses and checks a targets file's text; the error names the field.
     pub fn parse(text: &str) -> Result<Targets, FieldError> {
         let mut json = serde_json::Deserializer::from_str(text);

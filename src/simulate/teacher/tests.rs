@@ -47,12 +47,13 @@ fn phase(protocol: &str, is: fn(&PairSource) -> bool) -> Phase {
 
 #[test]
 fn a_population_file_without_the_habits_still_reads_and_means_none() {
-    // A file as `calibrate` wrote them before the habits existed: the built-in paper one.
-    let text = include_str!("paper.json");
+    // A file as `calibrate` wrote them before the habits existed: the built-in first fit.
+    let text = include_str!("paper-v1.json");
     assert!(!text.contains("scale") && !text.contains("learning"));
     let p: Population = serde_json::from_str(text).unwrap();
     assert_eq!((p.scale, p.learning), (Range::ONE, Range::ONE));
     assert_eq!((p.lessons.scale, p.demonstrator.persistent), (0.0, 0.0));
+    assert_eq!(p, Population::paper_v1());
     let t = SimTeacher::novice(p, 7);
     assert_eq!((t.belief.scale, t.learning), (1.0, 1.0));
 }
