@@ -199,3 +199,28 @@ fn the_papers_table_alone_is_a_built_in_target() {
     assert!(r["crossovers"].as_array().unwrap().is_empty());
     assert!(r["horizons"].as_array().unwrap().is_empty());
 }
+
+#[test]
+fn a_fit_that_finds_nothing_better_answers_the_start_unchanged() {
+    // One evaluation: the start alone. Its habits sit at the edges of the knobs' ranges
+    // (`learning.min`, `lessons.scale`), which the optimiser's vector cannot hold exactly.
+    let dir = common::Temp::new();
+    let out = dir.join("same.json");
+    let o = rewardlab(&[
+        "calibrate",
+        "--start",
+        "paper-v1",
+        "--evaluations",
+        "1",
+        "--cohorts",
+        "1",
+        "--check-cohorts",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let written: rewardlab::simulate::Population =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(written, rewardlab::simulate::Population::paper_v1());
+}

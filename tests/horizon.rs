@@ -1,6 +1,8 @@
 //! The rewards-vs-actions comparison of Fig. 7 from simulated cohorts of both kinds in one
 //! folder: the curves, their JSON, the SVG, and a crossover.
 
+mod common;
+
 use std::process::Command;
 
 fn rewardlab(args: &[&str]) -> std::process::Output {
@@ -115,11 +117,7 @@ fn cohorts_of_both_kinds_give_horizon_curves_with_a_crossover() {
     let figure = std::fs::read_to_string(svg.join("horizon_S2.svg")).unwrap();
     assert!(figure.starts_with("<svg"));
     assert_eq!(figure.matches("<polygon").count(), 2, "a band per mode");
-    let texts: Vec<String> = figure
-        .split("<text")
-        .skip(1)
-        .filter_map(|t| Some(t[t.find('>')? + 1..t.find("</text>")?].trim().to_string()))
-        .collect();
+    let texts = common::svg_texts(&figure);
     for mode in ["rewards", "actions"] {
         let legend = format!("{mode} (n = 6), mean ± s.d.");
         assert!(texts.contains(&legend), "{legend}: {texts:?}");

@@ -74,6 +74,28 @@ fn a_seeded_simulation_is_reproducible_bit_for_bit() {
     assert!(!again.status.success());
 }
 
+/// Where the phase's pairs determine the Q-function, its learnt gain is the ideal one, to `tol`.
+fn assert_ideal_gain_where_determined(
+    ph: &rewardlab::study::Phase,
+    rec: &rewardlab::study::PhaseRecord,
+    tol: f64,
+) {
+    let result = rec.result.as_ref().unwrap();
+    if result.determined {
+        let gain = result.gain.expect("concave");
+        let ideal = math::ideal_gain(&ph.skill);
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    (gain[i][j] - ideal[(i, j)]).abs() < tol,
+                    "{}: {gain:?}",
+                    rec.id
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
     let protocol = Protocol::default_protocol();
@@ -93,19 +115,7 @@ fn the_ideal_teacher_scores_no_error_and_teaches_the_ideal_policy() {
     for (ph, rec) in protocol.phases.iter().zip(&record.phases) {
         let result = rec.result.as_ref().unwrap();
         assert_eq!(result.scores.ade, 0.0, "{}", rec.id);
-        if result.determined {
-            let gain = result.gain.expect("concave");
-            let ideal = math::ideal_gain(&ph.skill);
-            for i in 0..2 {
-                for j in 0..2 {
-                    assert!(
-                        (gain[i][j] - ideal[(i, j)]).abs() < 1e-9,
-                        "{}: {gain:?}",
-                        rec.id
-                    );
-                }
-            }
-        }
+        assert_ideal_gain_where_determined(ph, rec, 1e-9);
     }
     // With the keys' resolution of 1, each reward is off by at most half a step.
     let mut teacher = SimTeacher::with_belief(Population::default(), Belief::IDEAL, 1);
@@ -156,19 +166,7 @@ fn a_rater_who_uses_half_the_slider_is_off_by_half_of_every_reward_and_teaches_t
             rec.id,
             result.scores.ade
         );
-        if result.determined {
-            let gain = result.gain.expect("concave");
-            let ideal = math::ideal_gain(&ph.skill);
-            for i in 0..2 {
-                for j in 0..2 {
-                    assert!(
-                        (gain[i][j] - ideal[(i, j)]).abs() < 1e-6,
-                        "{}: {gain:?}",
-                        rec.id
-                    );
-                }
-            }
-        }
+        assert_ideal_gain_where_determined(ph, rec, 1e-6);
     }
 }
 

@@ -285,7 +285,11 @@ pub fn fit(
         done,
     };
     let x0 = knobs::to_vector(&start);
-    let start_loss = objective(budget).cost(&x0).expect("the cost never fails");
+    // The start itself, not its vector: a knob at its range's edge comes back from the vector
+    // a little inside it, and a fit that finds nothing better must answer the start unchanged.
+    let start_loss = loss(targets, &measure(study, targets, start, &seeds));
+    *best.lock().expect("no panic") = (1, Some((start_loss, x0.clone(), start)));
+    done();
     let global = ((budget as f64 * GLOBAL_SHARE) as usize).max(1);
     let d = x0.len();
     let swarm = ParticleSwarm::new((vec![-LOGIT_BOX; d], vec![LOGIT_BOX; d]), PARTICLES)
