@@ -228,114 +228,6 @@ impl Log {
         self.entries.push(entry);
         Ok(())
     }
-
-    /// Whether `entry` may follow the entries so far.
-    fn check(&self, entry: &LogEntry) -> Result<(), String> {
-        match entry {
-            LogEntry::Rebuilt(_) if !self.entries.is_empty() => {
-                Err("a rebuild is only ever the log's first line".into())
-            }
-            LogEntry::Rebuilt(_) => Ok(()),
-            LogEntry::Allocated(a) => self.check_allocation(a),
-            LogEntry::ReplacementRequested(r) => {
-                let Some(a) = self.find(&r.participant) else {
-                    return Err(format!(
-                        "replaces {:?}, who holds no position",
-                        r.participant
-                    ));
-                };
-                if a.protocol != r.protocol {
-                    return Err(format!(
-                        "{:?} holds a position of protocol {:?}, not {:?}",
-                        r.participant, a.protocol, r.protocol
-                    ));
-                }
-                let asked = self.entries.iter().any(|e| {
-                    matches!(e, LogEntry::ReplacementRequested(x) if x.participant.eq_ignore_ascii_case(&r.participant))
-                });
-                if asked {
-                    return Err(format!("{:?} is already being replaced", r.participant));
-                }
-                check_reason(&r.reason)
-            }
-        }
-    }
-
-    fn check_allocation(&self, a: &Allocation) -> Result<(), String> {
-        super::store::validate_id(&a.participant).map_err(|e| e.to_string())?;
-        if a.block_size == 0 || !a.block_size.is_multiple_of(Group::ALL.len()) {
-            return Err(format!(
-                "block size {} is not a positive even number",
-                a.block_size
-            ));
-        }
-        let drawn = block_group(a.position, a.block_size, a.seed);
-        if drawn != a.group {
-            return Err(format!(
-                "{} is in the {} group, but position {} draws {}",
-                a.participant,
-                a.group.name(),
-                a.position,
-                drawn.name()
-            ));
-        }
-        if self.find(&a.participant).is_some() {
-            return Err(format!("{} already holds a position", a.participant));
-        }
-        if let Some(dropout) = &a.replaces {
-            let waiting = self.waiting_replacements();
-            let Some(d) = self.find(dropout) else {
-                return Err(format!("replaces {dropout:?}, who holds no position"));
-            };
-            if !waiting
-                .iter()
-                .any(|r| r.participant.eq_ignore_ascii_case(dropout))
-            {
-                return Err(format!(
-                    "replaces {dropout:?}, whose replacement was not asked for"
-                ));
-            }
-            if (d.position, &d.protocol) != (a.position, &a.protocol) {
-                return Err(format!("replaces {dropout:?} but not in their position"));
-            }
-            return Ok(());
-        }
-        let next = self.next_position(&a.protocol);
-        // A rebuilt log keeps what the records said, two records at one position included (the
-        // older rule could reissue one); everything after it is in strict order.
-        let ok = if a.rebuilt {
-            a.position + 1 >= next
-        } else {
-            a.position >= next
-        };
-        if !ok {
-            return Err(format!(
-                "position {} of protocol {:?} comes after position {} was taken",
-                a.position,
-                a.protocol,
-                next - 1
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// A reason given on the command line: said, short, and printable.
-pub fn check_reason(reason: &str) -> Result<(), String> {
-    if reason.trim().is_empty() {
-        return Err("the reason is empty: say why in a few words".into());
-    }
-    if reason.chars().count() > MAX_REASON_CHARS {
-        return Err(format!(
-            "the reason is longer than {MAX_REASON_CHARS} characters"
-        ));
-    }
-    if reason.chars().any(char::is_control) {
-        return Err(
-            "the reason holds a control character (a newline, a tab): write it on one line".into(),
-        );
-    }
-    Ok(())
 }
 
 /// The log of a folder that has none, from its records: one allocation per balanced record, in
@@ -400,6 +292,10 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed.wrapping_add(block)));
     order[position % block_size]
 }
+
+mod check;
+
+pub use check::check_reason;
 
 #[cfg(test)]
 mod tests;
