@@ -350,22 +350,16 @@ fn the_readmes_participant_flow_is_what_the_program_prints() {
     let block = &readme[start..];
     let block = &block[block.find("```\n").unwrap() + 4..];
     let block = &block[..block.find("```").unwrap()];
-    let person = |id: &str, group: Option<Group>, status: Status, answers: usize| Summary {
-        id: id.into(),
-        site: "sessions".into(),
-        protocol: "rewards".into(),
-        group,
-        status,
-        answers,
-        pairs: (answers, 72),
-        sittings: 1,
-        created_ms: 0,
-        updated_ms: 0,
-        pilot: false,
-        simulated: false,
-        scripted: false,
-        withdrawn: None,
-        excluded: None,
+    let person = |id: &str, group: Option<Group>, status: Status, answers: usize| {
+        Summary::unmarked(
+            id,
+            "sessions",
+            "rewards",
+            group,
+            status,
+            answers,
+            (answers, 72),
+        )
     };
     use Group::{Control, Target};
     let mut all = vec![person("D1", None, Status::Declined, 0)];

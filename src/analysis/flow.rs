@@ -44,6 +44,36 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// A record's summary with nothing marked (one sitting, no pilot, no simulation, no script,
+    /// no withdrawal or exclusion, times 0): for a flow built without records.
+    pub fn unmarked(
+        id: &str,
+        site: &str,
+        protocol: &str,
+        group: Option<Group>,
+        status: Status,
+        answers: usize,
+        pairs: (usize, usize),
+    ) -> Summary {
+        Summary {
+            id: id.into(),
+            site: site.into(),
+            protocol: protocol.into(),
+            group,
+            status,
+            answers,
+            pairs,
+            sittings: 1,
+            created_ms: 0,
+            updated_ms: 0,
+            pilot: false,
+            simulated: false,
+            scripted: false,
+            withdrawn: None,
+            excluded: None,
+        }
+    }
+
     /// The summary of a record read from `site`.
     pub fn of(record: &Record, site: &str) -> Summary {
         let items = record

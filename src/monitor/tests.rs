@@ -3,23 +3,8 @@ use crate::analysis::Summary;
 use crate::study::{Group, Live, LiveScreen, PhaseId, Status};
 
 fn summary(id: &str, group: Option<Group>, status: Status, answered: usize) -> Summary {
-    Summary {
-        id: id.into(),
-        site: "lab".into(),
-        protocol: "rewards".into(),
-        group,
-        status,
-        answers: answered,
-        pairs: (answered, 72),
-        sittings: 1,
-        created_ms: 0,
-        updated_ms: 0,
-        pilot: false,
-        simulated: false,
-        scripted: false,
-        withdrawn: None,
-        excluded: None,
-    }
+    let pairs = (answered, 72);
+    Summary::unmarked(id, "lab", "rewards", group, status, answered, pairs)
 }
 
 fn live(id: &str, pid: u32, screen: LiveScreen, last_key_ms: u64) -> Live {

@@ -1,23 +1,8 @@
 use super::*;
 
 fn summary(id: &str, group: Option<Group>, status: Status, answers: usize) -> Summary {
-    Summary {
-        id: id.into(),
-        site: "lab".into(),
-        protocol: "rewards".into(),
-        group,
-        status,
-        answers,
-        pairs: (answers.min(72), 72),
-        sittings: 1,
-        created_ms: 0,
-        updated_ms: 0,
-        pilot: false,
-        simulated: false,
-        scripted: false,
-        withdrawn: None,
-        excluded: None,
-    }
+    let pairs = (answers.min(72), 72);
+    Summary::unmarked(id, "lab", "rewards", group, status, answers, pairs)
 }
 
 #[test]
