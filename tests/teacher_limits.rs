@@ -53,7 +53,7 @@ fn an_exact_rater_at_the_slider_steps_succeeds_or_fails_by_the_rounding_alone() 
     let exact = taught(&study, Belief::IDEAL, &["P9", "P8"]);
     assert!(exact[0] < 1.0, "{exact:?}");
     let (mut failed, mut fine) = (0, 0);
-    let mut s2: Vec<f64> = Vec::new();
+    let (mut s2, mut failing): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     for i in 0..=50 {
         let scale = 0.5 + 0.01 * f64::from(i);
         let at = taught(
@@ -66,14 +66,22 @@ fn an_exact_rater_at_the_slider_steps_succeeds_or_fails_by_the_rounding_alone() 
         );
         // Failing: an error that stays (non-concave or unstable); fine: below 5 mm at T = 400.
         failed += usize::from(at[0] > 20.0);
+        if at[0] > 20.0 {
+            failing.push(at[0]);
+        }
         fine += usize::from(at[0] < 5.0);
         s2.push(at[1]);
     }
     s2.sort_by(f64::total_cmp);
     println!(
-        "S1 (P9): of 51 scales 0.50–1.00, {failed} fail and {fine} teach a policy within 5 mm; \
-         S2 (P8): ARMSE at T = 400 from {:.0} to {:.0} mm (exact rater: {:.0})",
-        s2[0], s2[50], exact[1]
+        "S1 (P9): of 51 scales 0.50–1.00, {failed} fail ({:.0}–{:.0} mm at T = 400) and {fine} \
+         teach a policy within 5 mm; S2 (P8): ARMSE at T = 400 from {:.0} to {:.0} mm (exact \
+         rater: {:.0})",
+        failing.iter().copied().fold(f64::INFINITY, f64::min),
+        failing.iter().copied().fold(0.0, f64::max),
+        s2[0],
+        s2[50],
+        exact[1]
     );
     // Rounding alone decides: some scales teach well, others fail; a scale is not a mistake
     // the greedy policy sees, so without the rounding every one would teach the ideal policy
