@@ -224,3 +224,20 @@ fn a_fit_that_finds_nothing_better_answers_the_start_unchanged() {
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(written, rewardlab::simulate::Population::paper_v1());
 }
+
+#[test]
+fn a_targets_path_that_is_not_utf8_is_read_as_a_file_not_taken_for_the_default() {
+    use std::os::unix::ffi::OsStrExt as _;
+    let dir = common::Temp::new();
+    let odd = dir.join(std::ffi::OsStr::from_bytes(b"targets-\xff.json"));
+    let o = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["calibrate", "--evaluations", "1", "--cohorts", "1", "--out"])
+        .arg(dir.join("out.json"))
+        .arg("--targets")
+        .arg(&odd)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("cannot read the targets file"), "{err}");
+}

@@ -69,11 +69,12 @@ struct ReportFile<'a> {
 }
 
 pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
-    let targets = match args.targets.as_deref().and_then(|p| p.to_str()) {
-        None | Some("paper") => Targets::paper(),
-        Some("paper-table") => Targets::paper_table(),
-        Some(_) => {
-            let path = args.targets.as_deref().expect("given");
+    // A name is matched whole; any other path (one that is not UTF-8 included) is a file.
+    let targets = match args.targets.as_deref() {
+        None => Targets::paper(),
+        Some(p) if p.to_str() == Some("paper") => Targets::paper(),
+        Some(p) if p.to_str() == Some("paper-table") => Targets::paper_table(),
+        Some(path) => {
             let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
                 .with_context(|| format!("cannot read the targets file {}", path.display()))?;
             Targets::parse(&text)
