@@ -1,18 +1,20 @@
 //! What limits the simulated teachers (docs/simulation.md, README "What the simulated teachers
 //! cannot match"): with 8 pairs LSPI fits the rewards exactly, so the slider's 1-unit steps
 //! alone decide whether an otherwise exact rater's policy works; and a linear policy on S1 keeps
-//! an error that does not die out only when it is unstable, and then a large one. Run with
-//! `--nocapture` to see the counts the README quotes.
+//! an error that does not die out only when it is unstable, and then a large one; test pairs
+//! from `rewardlab design` remove the first limit. Run with `--nocapture` to see the counts the
+//! README quotes.
+
+mod common;
 
 use rewardlab::analysis::{armse_by_horizon, cohort_from_records};
 use rewardlab::math::{Policy, RewardLearner, ideal_gain};
 use rewardlab::simulate::{Belief, Lessons, Population, SimTeacher, Study, run_session};
-use rewardlab::study::{Assignment, Group};
+use rewardlab::study::{Assignment, Group, Protocol};
 
 /// ARMSE at T = 400 of the policies an otherwise exact rater with `belief` teaches in the
-/// phases `ids`, learnt with the paper's lspi.
-fn taught(study: &Study, belief: Belief, ids: &[&str]) -> Vec<f64> {
-    let protocol = &study.rewards;
+/// phases `ids` of `protocol`.
+fn taught(protocol: &Protocol, belief: Belief, ids: &[&str]) -> Vec<f64> {
     let nothing = Lessons {
         consistency: 0.0,
         direction: 0.0,
@@ -50,14 +52,14 @@ fn taught(study: &Study, belief: Belief, ids: &[&str]) -> Vec<f64> {
 fn an_exact_rater_at_the_slider_steps_succeeds_or_fails_by_the_rounding_alone() {
     let study = Study::built_in(RewardLearner::Lspi);
     // The exact rater's own S1 policy: the rounding leaves it stable and near the ideal.
-    let exact = taught(&study, Belief::IDEAL, &["P9", "P8"]);
+    let exact = taught(&study.rewards, Belief::IDEAL, &["P9", "P8"]);
     assert!(exact[0] < 1.0, "{exact:?}");
     let (mut failed, mut fine) = (0, 0);
     let (mut s2, mut failing): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     for i in 0..=50 {
         let scale = 0.5 + 0.01 * f64::from(i);
         let at = taught(
-            &study,
+            &study.rewards,
             Belief {
                 scale,
                 ..Belief::IDEAL
@@ -130,4 +132,35 @@ fn an_unstable_linear_policy_on_s1_keeps_an_error_of_tens_of_millimetres() {
         "{unstable} unstable of 961; the smallest ARMSE at T = 400 among them: {smallest:.1} mm"
     );
     assert!(unstable > 100 && smallest > 15.0, "{unstable} {smallest}");
+}
+
+#[test]
+fn with_test_pairs_from_design_no_slider_scale_fails() {
+    // `rewardlab design` picks the S1 test pairs that amplify reward errors least; the same
+    // sweep as above then never fails (docs/learner.md, machine teaching for the pairs).
+    let dir = common::Temp::new();
+    let file = dir.join("designed.json");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["design", "--skill", "S1", "--protocol-out"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut protocol = Protocol::load(file.to_str().unwrap()).unwrap();
+    protocol.file.learner = RewardLearner::Lspi;
+    let worst = (0..=50)
+        .map(|i| {
+            let scale = 0.5 + 0.01 * f64::from(i);
+            taught(
+                &protocol,
+                Belief {
+                    scale,
+                    ..Belief::IDEAL
+                },
+                &["P9"],
+            )[0]
+        })
+        .fold(0.0, f64::max);
+    println!("designed S1 test pairs: the worst of 51 scales keeps {worst:.2} mm at T = 400");
+    assert!(worst < 5.0, "{worst}");
 }
