@@ -1,8 +1,10 @@
-//! The simulated teacher: a belief about the reward, `j̃ = −w_s·s(x) − w_a·a(u) + w_p·p(x,u) + b`
-//! plus Gaussian noise, with `s` the skill's state cost, `a` its action cost and
-//! `p(x, u) = s(x) − s(x + u)` the progress an action makes. The ideal teacher has
-//! `w_s = w_a = 1, w_p = b = 0` and no noise. Novices draw their misconceptions from a population;
-//! a guided teacher moves its belief after each guided phase in the direction the phase teaches;
+//! The simulated teacher: a belief about the reward,
+//! `j̃ = scale · (−w_s·s(x) − w_a·a(u) + w_p·p(x,u) + b)` plus Gaussian noise, with `s` the
+//! skill's state cost, `a` its action cost, `p(x, u) = s(x) − s(x + u)` the progress an action
+//! makes and `scale` the share of the slider's range the rater uses. The ideal teacher has
+//! `w_s = w_a = scale = 1, w_p = b = 0` and no noise. Novices draw their misconceptions and habits
+//! from a population (`teacher/population.rs`); a guided teacher moves its belief after each
+//! guided phase in the direction the phase teaches, at its own share of the population's rates;
 //! a control teacher only practises.
 
 use rand::SeedableRng;
