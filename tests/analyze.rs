@@ -336,15 +336,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
             .skip(1)
             .find(|t| t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()].trim() == label)
             .unwrap_or_else(|| panic!("{label} in {path_svg}"));
-        let x: f64 = at
-            .split("x=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
+        let x = common::svg_number(at, "x");
         assert!(x >= 480.0, "{label} at x = {x}");
     }
     let plain = analyze(&dir, &["--plain"]);

@@ -358,15 +358,7 @@ fn the_power_figure_draws_every_test_with_markers_over_the_sizes_asked() {
     let png = std::fs::read(dir.join("power.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
-    let svg_width: u32 = svg
-        .split("width=\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let svg_width = common::svg_number(&svg, "width") as u32;
     assert_eq!(width, 2 * svg_width);
     let texts = common::svg_texts(&svg);
     // Every one of the table's 28 tests has a line, named in its panel's legend, with a marker

@@ -262,6 +262,18 @@ pub fn eval_stdin(input: impl AsRef<[u8]>) -> std::process::Output {
     out
 }
 
+/// The number in the first `name="…"` attribute of an SVG fragment.
+pub fn svg_number(fragment: &str, name: &str) -> f64 {
+    let value = fragment
+        .split(&format!("{name}=\""))
+        .nth(1)
+        .and_then(|rest| rest.split('"').next())
+        .unwrap_or_else(|| panic!("no {name}=\"…\" in {fragment:.80}"));
+    value
+        .parse()
+        .unwrap_or_else(|e| panic!("{name}=\"{value}\": {e}"))
+}
+
 /// The words of an SVG's text elements, trimmed.
 pub fn svg_texts(svg: &str) -> Vec<String> {
     svg.split("<text")

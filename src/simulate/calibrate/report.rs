@@ -143,9 +143,13 @@ impl Report {
                     .collect();
                 let ours: Vec<&Curve> = pairs.iter().map(|p| &p.0).collect();
                 let theirs: Vec<&Curve> = pairs.iter().map(|p| &p.1).collect();
-                [pool_horizons(&ours), pool_horizons(&theirs)]
+                // Both modes or neither, so that the curves always come in (rewards, actions)
+                // pairs.
+                match (pool_horizons(&ours), pool_horizons(&theirs)) {
+                    (Some(a), Some(b)) => vec![a, b],
+                    _ => Vec::new(),
+                }
             })
-            .flatten()
             .collect();
         Report {
             targets: targets.name.clone(),
@@ -160,8 +164,7 @@ impl Report {
     pub fn horizon_crossovers(&self) -> Vec<Crossover> {
         let (ours, theirs): (Vec<Curve>, Vec<Curve>) = self
             .horizons
-            .chunks(2)
-            .filter(|c| c.len() == 2)
+            .chunks_exact(2)
             .map(|c| (c[0].clone(), c[1].clone()))
             .unzip();
         compare_horizons(&ours, &theirs)
