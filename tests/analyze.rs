@@ -483,4 +483,6 @@ fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
             .iter()
             .any(|l| l.contains("wilcoxon_pooled_demos: not tested"))
     );
+    // Nobody's phases: no line about how many of them the learner did not settle on.
+    assert!(!text.contains("did not settle on 0 of 0"), "{text}");
 }

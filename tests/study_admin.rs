@@ -255,6 +255,18 @@ fn a_pilot_takes_no_position_and_a_replacement_takes_the_dropouts() {
     let ids: Vec<&str> = log.allocations().map(|a| a.participant.as_str()).collect();
     assert_eq!(ids, ["B1", "B2", "B3", "R1", "B4", "B5"]);
     assert!(log.waiting_replacements().is_empty());
+    // B3 stays allocated in the flow, named as having no record, in analyze and in status.
+    let b3_group = b3.group.name();
+    for command in ["analyze", "status"] {
+        let out = rewardlab(&[command, path(&dir)]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains(&format!("      B3 ({b3_group})\n")),
+            "{command}:\n{text}"
+        );
+        let row = text.lines().find(|l| l.starts_with("B3 ")).unwrap_or("");
+        assert_eq!(command == "status", row.contains("no-record"), "{text}");
+    }
     // A folder marked as a pilot folder makes its sittings pilots too.
     std::fs::write(dir.join("PILOT"), "piloting the new protocol\n").unwrap();
     assert!(start(&dir, "B6", &[]).pilot);

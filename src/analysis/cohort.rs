@@ -138,6 +138,8 @@ pub struct Cohort {
     pub comparisons: Vec<Comparison>,
     /// Every readable record, summarised for the participant flow.
     pub summaries: Vec<Summary>,
+    /// Positions of the sites' allocation logs whose participant has no record there.
+    pub unrecorded: Vec<crate::study::Allocation>,
     /// Whether pilots count.
     pub include_pilots: bool,
 }
@@ -150,13 +152,15 @@ impl Cohort {
             .iter()
             .filter(|(_, e)| matches!(e, Exclusion::Unreadable(_)))
             .count();
-        super::flow::flow(
+        let mut flow = super::flow::flow(
             protocol,
             &self.summaries,
             self.participants.iter().map(|p| p.group),
             self.include_pilots,
             unreadable,
-        )
+        );
+        flow.add_unrecorded(&self.unrecorded);
+        flow
     }
 }
 
@@ -182,17 +186,23 @@ pub fn load_all(
     options: LoadOptions,
 ) -> Result<Vec<Cohort>, LoadError> {
     let mut files = Vec::new();
+    let mut unrecorded = Vec::new();
+    let mut bad_logs = Vec::new();
     for site in sites {
         let folder = crate::folder::Folder::open(&site.dir).map_err(|cause| NotAFolder {
             path: site.dir.clone(),
             cause,
         })?;
-        files.extend(
-            Store::from_folder(folder)
-                .record_files()
-                .into_iter()
-                .map(|f| (site.name.clone(), f)),
-        );
+        let store = Store::from_folder(folder);
+        let records = store.record_files();
+        match store.allocation_log() {
+            Ok(log) => unrecorded.extend(sites::unrecorded(log.as_ref(), &records)),
+            Err(e) => bad_logs.push((
+                store.dir().join(crate::study::ALLOCATION_LOG),
+                Exclusion::Unreadable(e.to_string()),
+            )),
+        }
+        files.extend(records.into_iter().map(|f| (site.name.clone(), f)));
     }
     same_participant(&files)?;
     let comparisons: Vec<Vec<Comparison>> =
@@ -224,6 +234,7 @@ pub fn load_all(
             excluded: Vec::new(),
             comparisons,
             summaries: Vec::new(),
+            unrecorded: unrecorded.clone(),
             include_pilots: options.include_pilots,
         })
         .collect();
@@ -244,6 +255,7 @@ pub fn load_all(
     }
     for c in &mut cohorts {
         c.summaries = summaries.clone();
+        c.excluded.extend(bad_logs.iter().cloned());
     }
     Ok(cohorts)
 }

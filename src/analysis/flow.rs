@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::study::record::{Assignment, Status};
-use crate::study::{Group, Record};
+use crate::study::{Allocation, Group, Record};
 
 /// What the flow needs of one record: a few numbers, so that a folder of thousands is cheap.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -119,6 +119,10 @@ pub struct GroupFlow {
     pub excluded: Vec<(String, String)>,
     /// Counted in the analysis.
     pub analysed: usize,
+    /// Allocated in the folder's allocation log, with no record in the folder (deleted or
+    /// moved by hand, or the sitting ended before its first save): IDs. Counted in
+    /// `allocated`, and in no later stage.
+    pub unrecorded: Vec<String>,
 }
 
 /// The flow of one protocol's records.
@@ -161,6 +165,19 @@ impl Flow {
         match g {
             Group::Target => &mut self.target,
             Group::Control => &mut self.control,
+        }
+    }
+
+    /// Counts positions of the allocation log whose participant has no record: they were
+    /// allocated, whatever became of the file, so CONSORT's "allocated" keeps them. Positions
+    /// of other protocols are left to their own flow.
+    pub fn add_unrecorded<'a>(&mut self, allocations: impl IntoIterator<Item = &'a Allocation>) {
+        for a in allocations {
+            if a.protocol == self.protocol {
+                let column = self.group_mut(a.group);
+                column.allocated += 1;
+                column.unrecorded.push(a.participant.clone());
+            }
         }
     }
 }
@@ -238,6 +255,14 @@ pub fn text(f: &Flow) -> String {
         format!("  {what:<34}{:>8}{:>9}\n", n(&f.target), n(&f.control))
     };
     t += &row("allocated", |g| g.allocated);
+    if f.target.unrecorded.len() + f.control.unrecorded.len() > 0 {
+        t += &row("  of them with no record", |g| g.unrecorded.len());
+        t += &Group::ALL
+            .iter()
+            .flat_map(|&g| f.group(g).unrecorded.iter().map(move |id| (g, id)))
+            .map(|(g, id)| format!("      {id} ({})\n", g.name()))
+            .collect::<String>();
+    }
     t += &row("started (an answer saved)", |g| g.started);
     t += &row("finished", |g| g.finished);
     t += &row("withdrew", |g| g.withdrawn.len());

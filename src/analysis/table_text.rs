@@ -156,7 +156,8 @@ pub fn fitted(lines: &[Line], width: u16) -> String {
             )
         };
         out += &format!("    n {}   {medians}   p {}\n", sizes(l), p_value(l.p));
-        if let Some(u) = l.unconverged {
+        // With nobody there is nothing to say of their phases.
+        if let Some(u) = l.unconverged.filter(|u| u.of > 0) {
             out += &format!(
                 "    the learner did not settle on {} of {} phases before, {} of {} after\n",
                 u.before, u.of, u.after, u.of

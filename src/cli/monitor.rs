@@ -57,7 +57,9 @@ fn flows(w: &Watched, unreadable: usize) -> Vec<rewardlab::analysis::Flow> {
                 .filter(|s| s.status == rewardlab::study::Status::Complete)
                 .filter(|s| s.withdrawn.is_none() && s.excluded.is_none())
                 .filter_map(|s| s.group);
-            flow(p, w.summaries(), analysed, false, unreadable)
+            let mut f = flow(p, w.summaries(), analysed, false, unreadable);
+            f.add_unrecorded(w.unrecorded());
+            f
         })
         .collect()
 }

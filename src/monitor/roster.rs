@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::analysis::Summary;
 use crate::study::record::Status;
-use crate::study::{AllocationLog, Group, Live, LiveScreen};
+use crate::study::{Allocation, AllocationLog, Group, Live, LiveScreen};
 
 /// What is worth the experimenter's eye.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -23,6 +23,9 @@ pub enum Flag {
     Fault,
     /// A save failed.
     SaveFailed,
+    /// Allocated in the log, and no record in the folder (deleted or moved, or the sitting
+    /// ended before its first save).
+    NoRecord,
 }
 
 impl Flag {
@@ -34,6 +37,7 @@ impl Flag {
             Flag::Held => "held",
             Flag::Fault => "FAULT",
             Flag::SaveFailed => "SAVE",
+            Flag::NoRecord => "no-record",
         }
     }
 }
@@ -105,10 +109,24 @@ pub struct Seen<'a> {
     pub live: Option<&'a Live>,
     /// The process holding the record's lock, if any.
     pub holder: Option<u32>,
+    /// The participant's position in the allocation log, if they have one.
+    pub allocation: Option<&'a Allocation>,
+}
+
+impl Seen<'_> {
+    /// The participant's ID as they gave it: the record's, the session's or the log's (the
+    /// folder's file names are in lower case).
+    fn id(&self) -> &str {
+        self.summary
+            .map(|s| s.id.as_str())
+            .or(self.live.map(|l| l.participant.as_str()))
+            .or(self.allocation.map(|a| a.participant.as_str()))
+            .unwrap_or_default()
+    }
 }
 
 /// One participant's row at `now_ms`, idle after `idle_ms` without a key.
-pub fn row(id: &str, site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
+pub fn row(site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
     let live = seen.live.filter(|l| l.ended_ms.is_none());
     let running = live.is_some_and(|l| seen.holder == Some(l.pid));
     let mut flags = Vec::new();
@@ -128,6 +146,9 @@ pub fn row(id: &str, site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row 
     if seen.holder.is_some() && !running {
         flags.push(Flag::Held);
     }
+    if seen.summary.is_none() && seen.allocation.is_some() && live.is_none() {
+        flags.push(Flag::NoRecord);
+    }
     let s = seen.summary;
     let answers = match (live, s) {
         (Some(l), _) => (l.answers, l.pairs),
@@ -135,9 +156,9 @@ pub fn row(id: &str, site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row 
         (None, None) => (0, 0),
     };
     Row {
-        id: id.to_string(),
+        id: seen.id().to_string(),
         site: site.to_string(),
-        group: s.and_then(|s| s.group),
+        group: s.and_then(|s| s.group).or(seen.allocation.map(|a| a.group)),
         place: match live {
             Some(l) => live_place(l),
             None => record_place(s, seen.live),
@@ -179,7 +200,7 @@ fn live_place(l: &Live) -> String {
 /// Where a participant not running now is, by their record (and the last screen they saw).
 fn record_place(s: Option<&Summary>, ended: Option<&Live>) -> String {
     let Some(s) = s else {
-        return "no record yet".into();
+        return "no record".into();
     };
     if s.withdrawn.is_some() {
         return "withdrawn".into();

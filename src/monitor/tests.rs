@@ -35,8 +35,9 @@ fn a_row_says_where_the_participant_is_and_flags_what_needs_an_eye() {
         summary: Some(&s),
         live: Some(&l),
         holder: Some(42),
+        allocation: None,
     };
-    let r = row("A1", "lab", &seen, NOW, IDLE);
+    let r = row("lab", &seen, NOW, IDLE);
     assert!(r.active && r.flags.is_empty(), "{r:?}");
     assert_eq!(r.place, "P3 pair 4 answering");
     assert_eq!(
@@ -50,31 +51,35 @@ fn a_row_says_where_the_participant_is_and_flags_what_needs_an_eye() {
         summary: Some(&s),
         live: Some(&quiet),
         holder: Some(42),
+        allocation: None,
     };
-    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Idle]);
+    assert_eq!(row("lab", &seen, NOW, IDLE).flags, [Flag::Idle]);
     // The process went without saying so (a dropped connection, a kill): gone.
     let seen = Seen {
         summary: Some(&s),
         live: Some(&l),
         holder: None,
+        allocation: None,
     };
-    let r = row("A1", "lab", &seen, NOW, IDLE);
+    let r = row("lab", &seen, NOW, IDLE);
     assert_eq!((r.active, r.flags.as_slice()), (false, &[Flag::Gone][..]));
     // Another process holds the record (a second login taking it over).
     let seen = Seen {
         summary: Some(&s),
         live: Some(&l),
         holder: Some(7),
+        allocation: None,
     };
-    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Held]);
+    assert_eq!(row("lab", &seen, NOW, IDLE).flags, [Flag::Held]);
     // A fault on the robot.
     let fault = live("A1", 42, LiveScreen::Fault, NOW);
     let seen = Seen {
         summary: Some(&s),
         live: Some(&fault),
         holder: Some(42),
+        allocation: None,
     };
-    assert_eq!(row("A1", "lab", &seen, NOW, IDLE).flags, [Flag::Fault]);
+    assert_eq!(row("lab", &seen, NOW, IDLE).flags, [Flag::Fault]);
     // Ended: where it was left, no times.
     let mut ended = l.clone();
     ended.ended_ms = Some(NOW - 5);
@@ -82,8 +87,9 @@ fn a_row_says_where_the_participant_is_and_flags_what_needs_an_eye() {
         summary: Some(&s),
         live: Some(&ended),
         holder: None,
+        allocation: None,
     };
-    let r = row("A1", "lab", &seen, NOW, IDLE);
+    let r = row("lab", &seen, NOW, IDLE);
     assert_eq!(
         (r.place.as_str(), r.in_session_ms, r.flags.len()),
         ("left: P3 pair 4 answering", None, 0)
@@ -94,13 +100,26 @@ fn a_row_says_where_the_participant_is_and_flags_what_needs_an_eye() {
         summary: Some(&done),
         ..Seen::default()
     };
-    assert_eq!(row("B1", "lab", &seen, NOW, IDLE).place, "finished");
+    assert_eq!(row("lab", &seen, NOW, IDLE).place, "finished");
     let fresh = summary("B2", None, Status::InProgress, 0);
     let seen = Seen {
         summary: Some(&fresh),
         ..Seen::default()
     };
-    assert_eq!(row("B2", "lab", &seen, NOW, IDLE).place, "not started");
+    assert_eq!(row("lab", &seen, NOW, IDLE).place, "not started");
+    // A position in the allocation log and no record (deleted): the log's ID, case and group.
+    let log = crate::study::AllocationLog::default();
+    let p = crate::study::Protocol::default_protocol();
+    let a = log.next(&p, "Mx7", String::new(), None);
+    let seen = Seen {
+        allocation: Some(&a),
+        ..Seen::default()
+    };
+    let r = row("lab", &seen, NOW, IDLE);
+    assert_eq!(
+        (r.id.as_str(), r.group, r.place.as_str(), r.flags.as_slice()),
+        ("Mx7", Some(a.group), "no record", &[Flag::NoRecord][..])
+    );
 }
 
 #[test]
@@ -130,29 +149,28 @@ fn roster() -> Roster {
     l2.pair = None;
     let mut rows = vec![
         row(
-            "A1",
             "lab",
             &Seen {
                 summary: Some(&s[0]),
                 live: Some(&l1),
                 holder: Some(42),
+                allocation: None,
             },
             NOW,
             IDLE,
         ),
         row(
-            "A2",
             "lab",
             &Seen {
                 summary: Some(&s[1]),
                 live: Some(&l2),
                 holder: Some(43),
+                allocation: None,
             },
             NOW,
             IDLE,
         ),
         row(
-            "B1",
             "lab",
             &Seen {
                 summary: Some(&s[2]),
@@ -162,7 +180,6 @@ fn roster() -> Roster {
             IDLE,
         ),
         row(
-            "B2",
             "lab",
             &Seen {
                 summary: Some(&s[3]),

@@ -120,6 +120,16 @@ impl Watched {
             .flat_map(|s| s.records.values().filter_map(|r| r.as_ref().ok()))
     }
 
+    /// Positions of the sites' allocation logs whose participant has no record in that site.
+    pub fn unrecorded(&self) -> impl Iterator<Item = &crate::study::Allocation> {
+        self.sites.iter().flat_map(|s| {
+            s.log
+                .iter()
+                .flat_map(|l| l.allocations())
+                .filter(|a| !s.records.contains_key(&a.participant.to_ascii_lowercase()))
+        })
+    }
+
     /// The view now, with the lock table read once.
     pub fn roster(&self, now_ms: u64) -> Roster {
         let table = crate::lock_holder::table();
@@ -127,7 +137,18 @@ impl Watched {
         let mut unreadable = Vec::new();
         let mut balance = Vec::new();
         for s in &self.sites {
-            let mut ids: Vec<&String> = s.records.keys().chain(s.lives.keys()).collect();
+            let allocated: HashMap<String, &crate::study::Allocation> = s
+                .log
+                .iter()
+                .flat_map(|l| l.allocations())
+                .map(|a| (a.participant.to_ascii_lowercase(), a))
+                .collect();
+            let mut ids: Vec<&String> = s
+                .records
+                .keys()
+                .chain(s.lives.keys())
+                .chain(allocated.keys())
+                .collect();
             ids.sort();
             ids.dedup();
             for id in ids {
@@ -140,9 +161,9 @@ impl Watched {
                     summary,
                     live: s.lives.get(id),
                     holder: s.locks.get(id).and_then(|k| table.get(k)).copied(),
+                    allocation: allocated.get(id).copied(),
                 };
-                let shown = summary.map_or(id.as_str(), |x| x.id.as_str());
-                rows.push(roster::row(shown, &s.name, &seen, now_ms, self.idle_ms));
+                rows.push(roster::row(&s.name, &seen, now_ms, self.idle_ms));
             }
             if let Some(log) = &s.log {
                 balance.extend(roster::balance(log));

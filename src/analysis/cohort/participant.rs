@@ -127,6 +127,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         excluded: Vec::new(),
         comparisons,
         summaries: Vec::new(),
+        unrecorded: Vec::new(),
         include_pilots: false,
     };
     // One record at a time, reduced to its measures and dropped: a caller that makes records

@@ -68,3 +68,40 @@ fn each_record_is_counted_once_at_every_stage_it_reached() {
         (8, 4, 2)
     );
 }
+
+#[test]
+fn an_allocation_whose_record_is_gone_is_still_allocated_and_named() {
+    use Group::{Control, Target};
+    // B1 and B3 have records; B2 took a control position and its record was deleted.
+    let all = [
+        summary("B1", Some(Target), Status::InProgress, 1),
+        summary("B3", Some(Target), Status::InProgress, 1),
+    ];
+    let mut f = flow("rewards", &all, [], false, 0);
+    let allocation = |id: &str, position, group, protocol: &str| crate::study::Allocation {
+        position,
+        participant: id.into(),
+        group,
+        protocol: protocol.into(),
+        block_size: 4,
+        seed: 7,
+        time: "2026-12-18T00:00:00Z".into(),
+        by: None,
+        replaces: None,
+        rebuilt: false,
+    };
+    let log = [
+        allocation("B1", 0, Target, "rewards"),
+        allocation("B2", 1, Control, "rewards"),
+        allocation("B3", 2, Target, "rewards"),
+        allocation("X9", 0, Control, "actions"),
+    ];
+    // The flow is told which positions have no record; one of another protocol is not its own.
+    f.add_unrecorded([&log[1], &log[3]]);
+    assert_eq!((f.target.allocated, f.control.allocated), (2, 1));
+    assert_eq!(f.control.unrecorded, ["B2".to_string()]);
+    assert_eq!(f.control.started, 0);
+    let t = text(&f);
+    let block = "\n    of them with no record                 0        1\n      B2 (control)\n";
+    assert!(t.contains(block), "{t}");
+}
