@@ -130,6 +130,12 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
             .collect();
         assert_eq!(table(&out, name).0, fields, "{name}");
     }
+    // It says what the tests table analysed.
+    let about = package["description"].as_str().unwrap();
+    assert!(
+        about.contains("the analysis of protocol `rewards` with the lspi learner."),
+        "{about}"
+    );
 
     // The ratings: 72 rows per participant, each the record's pair, with its response time.
     let (_, ratings) = table(&out, "ratings");

@@ -121,8 +121,9 @@ pub struct Participant {
     pub site: String,
     /// The group.
     pub group: Group,
-    /// The compared phases, by id.
-    pub phases: BTreeMap<PhaseId, PhaseData>,
+    /// The compared phases, by id. Boxed because a map's node has room for eleven values
+    /// and a participant has about four: unboxed, the empty slots were 3 KB a participant.
+    pub phases: BTreeMap<PhaseId, Box<PhaseData>>,
     /// The teacher model fitted to each reward phase, in phase order.
     pub beliefs: Vec<super::diagnosis::Diagnosis>,
 }
@@ -142,6 +143,8 @@ pub struct Cohort {
     pub unrecorded: Vec<crate::study::Allocation>,
     /// Whether pilots count.
     pub include_pilots: bool,
+    /// The learner the reward phases' measures were computed with.
+    pub learner: crate::math::RewardLearner,
 }
 
 impl Cohort {
@@ -236,6 +239,7 @@ pub fn load_all(
             summaries: Vec::new(),
             unrecorded: unrecorded.clone(),
             include_pilots: options.include_pilots,
+            learner: options.learner,
         })
         .collect();
     let mut summaries = Vec::new();

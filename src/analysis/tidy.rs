@@ -155,13 +155,22 @@ pub fn export(
             )
             .map_err(w)?;
     }
-    let _ = protocol;
     let rows = tables.commit().map_err(w)?;
     let sources: Vec<String> = sites
         .iter()
         .map(|s| format!("{} ({})", s.name, s.dir.display()))
         .collect();
-    let package = datapackage(&crate::study::audit::utc(created_ms), &sources);
+    let analysis = format!(
+        "protocol `{}` with the {} learner{}",
+        crate::text::printable(&protocol.file.name),
+        cohort.learner.name(),
+        if cohort.include_pilots {
+            ", pilots included"
+        } else {
+            ""
+        }
+    );
+    let package = datapackage(&crate::study::audit::utc(created_ms), &sources, &analysis);
     let text = serde_json::to_vec_pretty(&package).expect("the package serialises");
     super::write_error::write_file(&folder, "datapackage.json", &text).map_err(w)?;
     Ok(Exported { rows, refused })

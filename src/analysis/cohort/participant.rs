@@ -85,10 +85,16 @@ pub fn participant(
             (Vec::new(), Vec::new())
         };
         let policy = outcome::policy(&own, i, &result);
-        let (pairs, demos) = answers(&record.phases[i]);
+        // The answers as shown are for the figures and `analyze --csv` only: an export writes
+        // them from the record itself, and keeps per participant only what its tests need.
+        let (pairs, demos) = if options.figures {
+            answers(&record.phases[i])
+        } else {
+            (Vec::new(), Vec::new())
+        };
         phases.insert(
             id.clone(),
-            PhaseData {
+            Box::new(PhaseData {
                 skill: own.phases[i].spec.skill.clone(),
                 scores: result.scores,
                 converged: result.converged,
@@ -98,7 +104,7 @@ pub fn participant(
                 policy,
                 trajectory,
                 ideal,
-            },
+            }),
         );
     }
     Ok(Participant {
@@ -129,6 +135,8 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         summaries: Vec::new(),
         unrecorded: Vec::new(),
         include_pilots: false,
+        // The engine's results, computed with the protocol's own learner.
+        learner: protocol.file.learner,
     };
     // One record at a time, reduced to its measures and dropped: a caller that makes records
     // lazily holds one at a time, however large the cohort.
@@ -150,7 +158,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
             let i = r.phases.iter().position(|p| &p.id == id).unwrap_or(0);
             phases.insert(
                 id.clone(),
-                PhaseData {
+                Box::new(PhaseData {
                     skill: ph.skill.clone(),
                     scores: result.scores,
                     converged: result.converged,
@@ -162,7 +170,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
                     // are most of a participant's measures (power at 800 per group: 36 → 13 MB).
                     trajectory: Vec::new(),
                     ideal: Vec::new(),
-                },
+                }),
             );
         }
         cohort.participants.push(Participant {

@@ -37,9 +37,10 @@ pub struct LoadOptions {
     pub learner: RewardLearner,
     /// Count pilots' records as participants.
     pub include_pilots: bool,
-    /// Keep what only the figures and the beliefs need (each participant's paths, the teacher
-    /// model fitted per phase): without them a participant's measures are a few numbers, so a
-    /// caller that needs only the table (`export`) holds little per participant.
+    /// Keep what only the figures, the beliefs and `analyze --csv` need (each participant's
+    /// paths, the teacher model fitted per phase, the pairs as shown and answered): without
+    /// them a participant's measures are a few numbers, so a caller that needs only the table
+    /// (`export`) holds little per participant.
     pub figures: bool,
 }
 

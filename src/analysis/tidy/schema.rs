@@ -380,8 +380,9 @@ pub const TABLES: &[Table] = &[
     },
 ];
 
-/// The codebook: a Frictionless Tabular Data Package describing every table.
-pub fn datapackage(created: &str, sources: &[String]) -> Value {
+/// The codebook: a Frictionless Tabular Data Package describing every table, `analysis` saying
+/// which protocol and learner the tests table analysed.
+pub fn datapackage(created: &str, sources: &[String], analysis: &str) -> Value {
     let resources: Vec<Value> = TABLES
         .iter()
         .map(|t| {
@@ -416,7 +417,7 @@ pub fn datapackage(created: &str, sources: &[String]) -> Value {
         "name": "rewardlab-export",
         "title": "Training People to Reward Robots: session records, tidy",
         "description": format!(
-            "Exported by {} from {}. Each table is one observation per row; empty cells are missing values; times are ms since the Unix epoch (UTC).",
+            "Exported by {} from {}. Each table is one observation per row; empty cells are missing values; times are ms since the Unix epoch (UTC). The tests table is the analysis of {analysis}.",
             crate::study::record::program(),
             sources.join(", ")
         ),
