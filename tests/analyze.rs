@@ -321,6 +321,55 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
             "{texts:?}"
         );
     }
+    // Tukey whiskers: each box's caps (its short level lines) lie on a participant's point
+    // of that box's colour, not at 1.5 IQR past the quartiles where there may be no data.
+    for colour in ["#969696", "#19378C"] {
+        let lines = box_plot
+            .split("<polyline")
+            .skip(1)
+            .filter(|l| l.contains(&format!("stroke=\"{colour}\" stroke-width=\"2\"")));
+        let points: Vec<Vec<(f64, f64)>> = lines
+            .map(|l| {
+                let list = l
+                    .split("points=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap();
+                list.split_whitespace()
+                    .map(|xy| {
+                        let (x, y) = xy.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect()
+            })
+            .collect();
+        let caps: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.len() == 2 && p[0].1 == p[1].1)
+            .filter(|p| (1.0..25.0).contains(&(p[1].0 - p[0].0).abs()))
+            .map(|p| ((p[0].0 + p[1].0) / 2.0, p[0].1))
+            .collect();
+        assert_eq!(
+            caps.len(),
+            2 * 2,
+            "two caps on each of {colour}'s two boxes"
+        );
+        let dots: Vec<(f64, f64)> = box_plot
+            .split("<circle")
+            .skip(1)
+            .filter(|c| c.contains(&format!("\"{colour}\"")))
+            .map(|c| (common::svg_number(c, "cx"), common::svg_number(c, "cy")))
+            .collect();
+        for (x, y) in caps {
+            assert!(
+                dots.iter()
+                    .any(|&(cx, cy)| (cx - x).abs() <= 1.0 && (cy - y).abs() <= 1.0),
+                "a {colour} cap at ({x}, {y}) on no point: {dots:?}"
+            );
+        }
+    }
     // A trajectory figure's legend lies right of the workspace, where it covers no path.
     let path_figure = figures
         .iter()

@@ -11,6 +11,7 @@ use plotters::prelude::*;
 
 use super::cohort::{Cohort, Comparison, Participant};
 use super::table::{Line, Metric, Test, values};
+use crate::math::quantile::{TukeyBox, tukey_box};
 use crate::math::{SkillParams, WORKSPACE_HALF};
 use crate::study::Group;
 
@@ -120,11 +121,9 @@ fn boxes(
             let (pre, post) = (2.0 * k as f32 + 0.5, 2.0 * k as f32 + 1.5);
             let (a, b): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
             for (x, v, colour) in [(pre, &a, BEFORE), (post, &b, AFTER)] {
-                chart.draw_series(std::iter::once(
-                    Boxplot::new_vertical(x, &Quartiles::new(v))
-                        .width(40)
-                        .style(colour.stroke_width(2)),
-                ))?;
+                if let Some(t) = tukey_box(v) {
+                    chart.draw_series(box_lines(x, t, colour))?;
+                }
             }
             // Each participant's change, joined.
             chart.draw_series(pairs.iter().map(|&(x, y)| {
@@ -190,6 +189,32 @@ fn boxes(
             .draw()?;
         Ok(())
     })
+}
+
+/// A Tukey box at `x` as lines: the box from q1 to q3 with its median, and whiskers with caps
+/// that end at data. (plotters' own `Boxplot` ends them at the fences, past the data.)
+fn box_lines(x: f32, t: TukeyBox, colour: RGBColor) -> Vec<PathElement<(f32, f32)>> {
+    let (half, cap) = (0.125, 0.06);
+    let y = |v: f64| v as f32;
+    let style = colour.stroke_width(2);
+    let outline = vec![
+        (x - half, y(t.q1)),
+        (x + half, y(t.q1)),
+        (x + half, y(t.q3)),
+        (x - half, y(t.q3)),
+        (x - half, y(t.q1)),
+    ];
+    [
+        outline,
+        vec![(x - half, y(t.median)), (x + half, y(t.median))],
+        vec![(x, y(t.q1)), (x, y(t.low))],
+        vec![(x, y(t.q3)), (x, y(t.high))],
+        vec![(x - cap, y(t.low)), (x + cap, y(t.low))],
+        vec![(x - cap, y(t.high)), (x + cap, y(t.high))],
+    ]
+    .into_iter()
+    .map(|points| PathElement::new(points, style))
+    .collect()
 }
 
 /// The learnt policy's path before and after, the ideal path, and the target, seen from above.
