@@ -332,6 +332,15 @@ fn the_power_tables_header_lines_up_with_its_columns() {
     for row in lines.take_while(|l| !l.is_empty()) {
         assert_eq!(ends(row), header, "{text}");
     }
+    // Five pairs cannot reach p < 0.05 (2/32 = 0.0625), and the table says 0; ten can (2/1024).
+    assert!(
+        text.contains("with n=5 a Wilcoxon signed-rank test cannot give p below 2/2^5 = 0.0625"),
+        "{text}"
+    );
+    for row in text.lines().filter(|l| l.contains(" wilcoxon ")) {
+        assert!(row.contains(" 0.000 "), "{row}");
+    }
+    assert!(!text.contains("with n=10 "), "{text}");
 }
 
 #[test]
