@@ -14,9 +14,8 @@ use super::now_ms;
 use super::robot_run::Arm;
 use super::ui;
 use super::ui::theme::Theme;
-use super::update::{AppEffect, Message, Model, update};
+use super::update::{Message, Model};
 use crate::robot::Robot;
-use crate::robot::SimRobot;
 use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Store};
 
@@ -328,93 +327,12 @@ where
     Ok((frame.area.width, frame.area.height))
 }
 
-/// Applies a message and carries out its effects; returns whether to quit.
-fn apply(ctx: &mut Context, model: &mut Model, message: Message) -> bool {
-    let effects = update(model, message, now_ms());
-    perform(ctx, model, effects)
-}
-
-/// Carries out effects, each result going back to `update` as a message (and the effects of
-/// that carried out in turn). Returns whether to quit.
-fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> bool {
-    let mut queue = std::collections::VecDeque::from(effects);
-    while let Some(effect) = queue.pop_front() {
-        let message = match effect {
-            AppEffect::Quit => return true,
-            AppEffect::Allocate => match allocate(ctx, model) {
-                Ok((group, assignment)) => Message::Allocated(group, assignment),
-                Err(why) => {
-                    // Without a group nothing may go on: the session stops as after a save.
-                    queue.clear();
-                    Message::SaveFailed(why)
-                }
-            },
-            AppEffect::Save => match save(ctx, model) {
-                None => continue,
-                Some(why) => {
-                    // Nothing after a failed save may happen: no robot run, no next phase.
-                    queue.clear();
-                    Message::SaveFailed(why)
-                }
-            },
-            AppEffect::RunRobot(waypoints) => ctx.arm.start(waypoints),
-            AppEffect::StopRobot => {
-                ctx.arm.abort();
-                continue;
-            }
-            AppEffect::Repaint => {
-                ctx.repaint = true;
-                continue;
-            }
-            AppEffect::UseSimulation(why) => {
-                ctx.arm.replace(Box::new(SimRobot));
-                Message::RobotReplaced {
-                    name: ctx.arm.name(),
-                    why,
-                }
-            }
-            AppEffect::Open(id) => opening::opened(ctx, id, false),
-            AppEffect::TakeOver(id) => opening::opened(ctx, id, true),
-        };
-        queue.extend(update(model, message, now_ms()));
-    }
-    false
-}
-
-/// Saves the open session's record, returning what failed, if anything. After a failed save
-/// nothing more is saved (the record on disk is the one before).
-/// The open participant's group from the allocation log, under the folder lock.
-fn allocate(
-    ctx: &Context,
-    model: &Model,
-) -> Result<(crate::study::Group, crate::study::Assignment), String> {
-    let session = model.session().ok_or("no session is open")?;
-    let record = session.record();
-    ctx.store
-        .allocate(
-            session.protocol(),
-            &record.participant,
-            ctx.by.account.clone(),
-            now_ms(),
-        )
-        .map_err(|e| format!("the participant could not be allocated a group: {e}"))
-}
-
-fn save(ctx: &Context, model: &Model) -> Option<String> {
-    if let Some(why) = model.save_failure() {
-        return Some(why.to_string());
-    }
-    let (session, lock) = (model.session()?, ctx.lock.as_ref()?);
-    ctx.store
-        .save(lock, session.record())
-        .err()
-        .map(|e| e.to_string())
-}
-
+mod effects;
 mod events;
 mod input;
 mod opening;
 
 pub use events::{Events, ScriptEvents, TerminalEvents};
 
+use effects::{apply, perform};
 pub use opening::{open, open_given};

@@ -1,0 +1,91 @@
+//! The effects `update` asks for, carried out at the edge: allocating a group, saving the
+//! record, starting and stopping the robot, opening a session; each result goes back to
+//! `update` as a message.
+
+use super::{Context, opening};
+use crate::robot::SimRobot;
+use crate::tui::now_ms;
+use crate::tui::update::{AppEffect, Message, Model, update};
+
+/// Applies a message and carries out its effects; returns whether to quit.
+pub(super) fn apply(ctx: &mut Context, model: &mut Model, message: Message) -> bool {
+    let effects = update(model, message, now_ms());
+    perform(ctx, model, effects)
+}
+
+/// Carries out effects, each result going back to `update` as a message (and the effects of
+/// that carried out in turn). Returns whether to quit.
+pub(super) fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffect>) -> bool {
+    let mut queue = std::collections::VecDeque::from(effects);
+    while let Some(effect) = queue.pop_front() {
+        let message = match effect {
+            AppEffect::Quit => return true,
+            AppEffect::Allocate => match allocate(ctx, model) {
+                Ok((group, assignment)) => Message::Allocated(group, assignment),
+                Err(why) => {
+                    // Without a group nothing may go on: the session stops as after a save.
+                    queue.clear();
+                    Message::SaveFailed(why)
+                }
+            },
+            AppEffect::Save => match save(ctx, model) {
+                None => continue,
+                Some(why) => {
+                    // Nothing after a failed save may happen: no robot run, no next phase.
+                    queue.clear();
+                    Message::SaveFailed(why)
+                }
+            },
+            AppEffect::RunRobot(waypoints) => ctx.arm.start(waypoints),
+            AppEffect::StopRobot => {
+                ctx.arm.abort();
+                continue;
+            }
+            AppEffect::Repaint => {
+                ctx.repaint = true;
+                continue;
+            }
+            AppEffect::UseSimulation(why) => {
+                ctx.arm.replace(Box::new(SimRobot));
+                Message::RobotReplaced {
+                    name: ctx.arm.name(),
+                    why,
+                }
+            }
+            AppEffect::Open(id) => opening::opened(ctx, id, false),
+            AppEffect::TakeOver(id) => opening::opened(ctx, id, true),
+        };
+        queue.extend(update(model, message, now_ms()));
+    }
+    false
+}
+
+/// The open participant's group from the allocation log, under the folder lock.
+fn allocate(
+    ctx: &Context,
+    model: &Model,
+) -> Result<(crate::study::Group, crate::study::Assignment), String> {
+    let session = model.session().ok_or("no session is open")?;
+    let record = session.record();
+    ctx.store
+        .allocate(
+            session.protocol(),
+            &record.participant,
+            ctx.by.account.clone(),
+            now_ms(),
+        )
+        .map_err(|e| format!("the participant could not be allocated a group: {e}"))
+}
+
+/// Saves the open session's record, returning what failed, if anything. After a failed save
+/// nothing more is saved (the record on disk is the one before).
+fn save(ctx: &Context, model: &Model) -> Option<String> {
+    if let Some(why) = model.save_failure() {
+        return Some(why.to_string());
+    }
+    let (session, lock) = (model.session()?, ctx.lock.as_ref()?);
+    ctx.store
+        .save(lock, session.record())
+        .err()
+        .map(|e| e.to_string())
+}
