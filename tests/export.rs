@@ -90,6 +90,21 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
         path(&keys),
     ]);
     assert!(ran.status.success(), "{ran:?}");
+    // A second one allocated the same way, whose record was then deleted.
+    let ran = rewardlab(&[
+        "run",
+        "--participant",
+        "W2",
+        "--protocol",
+        example,
+        "--sessions",
+        path(&sessions),
+        "--headless",
+        "--keys",
+        path(&keys),
+    ]);
+    assert!(ran.status.success(), "{ran:?}");
+    std::fs::remove_file(sessions.join("W2.json")).unwrap();
     let site = format!("online={}", path(&sessions));
     let exported = rewardlab(&["export", path(&lab), "--site", &site, "--out", path(&out)]);
     assert!(exported.status.success(), "{exported:?}");
@@ -136,6 +151,40 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
         about.contains("the analysis of protocol `rewards` with the lspi learner."),
         "{about}"
     );
+
+    // The allocation log, a row per line: begun by the first start (its first line says it was
+    // built from the folder's records, none), then W1 and W2 taking positions 0 and 1 of the
+    // example protocol's sequence; W2's record is gone, its allocation is not.
+    let (_, allocations) = table(&out, "allocations");
+    let w1 = Store::reader(&*sessions)
+        .unwrap()
+        .load("W1")
+        .unwrap()
+        .unwrap();
+    let rows: Vec<(&str, &str, &str, &str, &str)> = allocations
+        .iter()
+        .map(|r| {
+            let cell = |k: &str| r[k].as_str();
+            (
+                cell("site"),
+                cell("event"),
+                cell("participant"),
+                cell("position"),
+                cell("has_record"),
+            )
+        })
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            ("online", "rebuilt", "", "", ""),
+            ("online", "allocated", "W1", "0", "true"),
+            ("online", "allocated", "W2", "1", "false"),
+        ]
+    );
+    assert_eq!(allocations[1]["group"], w1.group.name());
+    let seed = w1.protocol.assignment.seed.to_string();
+    assert_eq!(allocations[1]["seed"], seed);
 
     // The ratings: 72 rows per participant, each the record's pair, with its response time.
     let (_, ratings) = table(&out, "ratings");

@@ -13,9 +13,11 @@ use crate::folder::{Existing, Folder, Pending, temporary_name};
 use crate::study::Store;
 use crate::study::protocol::Protocol;
 
+mod allocations;
 mod rows;
 mod schema;
 
+use allocations::allocation_rows;
 use rows::{int, opt_num, record_rows, text};
 
 pub use schema::{Field, ForeignKey, Kind, TABLES, Table, datapackage};
@@ -124,7 +126,9 @@ pub fn export(
             path: site.dir.clone(),
             cause,
         })?;
-        for file in Store::from_folder(f).record_files() {
+        let store = Store::from_folder(f);
+        let files = store.record_files();
+        for file in &files {
             match file.read() {
                 Ok(r) => {
                     let counted = analysed.contains(r.participant.as_str());
@@ -132,6 +136,19 @@ pub fn export(
                 }
                 Err(e) => refused.push((file.path.clone(), e.to_string())),
             }
+        }
+        let ids: std::collections::HashSet<String> =
+            files.iter().map(|f| f.id.to_ascii_lowercase()).collect();
+        let has_record = |id: &str| ids.contains(&id.to_ascii_lowercase());
+        match store.allocation_log() {
+            Ok(Some(log)) => {
+                allocation_rows(&mut tables, &log, &site.name, has_record).map_err(w)?;
+            }
+            Ok(None) => {}
+            Err(e) => refused.push((
+                store.dir().join(crate::study::ALLOCATION_LOG),
+                e.to_string(),
+            )),
         }
     }
     for (k, line) in super::table::table(cohort).iter().enumerate() {

@@ -1,4 +1,4 @@
-//! The export's eleven tables, field by field: what each column holds, its type, unit and
+//! The export's twelve tables, field by field: what each column holds, its type, unit and
 //! constraints, and the keys that join the tables. Read by the CSV writers for their headers
 //! and by `datapackage` for the codebook.
 
@@ -262,6 +262,29 @@ pub const TABLES: &[Table] = &[
         ],
         primary_key: &["participant", "step"],
         foreign_keys: &[TO_PARTICIPANT],
+    },
+    Table {
+        name: "allocations",
+        description: "one row per line of each site's allocation log (allocation.jsonl), the study's randomisation record: every position taken, every replacement asked for, and the line saying the log was rebuilt from older records",
+        fields: &[
+            SITE,
+            f("line", Integer, "the line of the site's log, from 1").required().range(1.0, 1e9),
+            f("event", Text, "what the line records").required().values(&["allocated", "replacement-requested", "rebuilt"]),
+            f("participant", Text, "who took the position, or the dropout to replace"),
+            f("protocol", Text, "the protocol's name (each has a sequence of its own)"),
+            f("position", Integer, "the place in the protocol's sequence: entry position mod block_size of block position / block_size").range(0.0, 1e9),
+            f("group", Text, "the group the position draws").values(GROUPS),
+            f("block_size", Integer, "the protocol's block size then").range(1.0, 1e9),
+            f("seed", Integer, "the protocol's seed then (0 … 2^64 − 1), from which the sequence can be regenerated"),
+            f("replaces", Text, "the dropout whose position and group a replacement took"),
+            f("reason", Text, "why a replacement was asked for, as the experimenter recorded it"),
+            f("rebuilt", Boolean, "read back from a record when the log was rebuilt (not seen being allocated)"),
+            f("time", Text, "when, UTC (RFC 3339)").required(),
+            f("by", Text, "the account that took or asked for it, where known"),
+            f("has_record", Boolean, "whether the site holds a record of the participant (false: deleted or moved, or the sitting ended before its first save)"),
+        ],
+        primary_key: &["site", "line"],
+        foreign_keys: &[],
     },
     Table {
         name: "tests",
