@@ -152,9 +152,8 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
         "{about}"
     );
 
-    // The allocation log, a row per line: begun by the first start (its first line says it was
-    // built from the folder's records, none), then W1 and W2 taking positions 0 and 1 of the
-    // example protocol's sequence; W2's record is gone, its allocation is not.
+    // The allocation log, a row per line: W1 and W2 took positions 0 and 1 of the example
+    // protocol's sequence; W2's record is gone, its allocation is not.
     let (_, allocations) = table(&out, "allocations");
     let w1 = Store::reader(&*sessions)
         .unwrap()
@@ -177,14 +176,13 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
     assert_eq!(
         rows,
         [
-            ("online", "rebuilt", "", "", ""),
             ("online", "allocated", "W1", "0", "true"),
             ("online", "allocated", "W2", "1", "false"),
         ]
     );
-    assert_eq!(allocations[1]["group"], w1.group.name());
+    assert_eq!(allocations[0]["group"], w1.group.name());
     let seed = w1.protocol.assignment.seed.to_string();
-    assert_eq!(allocations[1]["seed"], seed);
+    assert_eq!(allocations[0]["seed"], seed);
 
     // The ratings: 72 rows per participant, each the record's pair, with its response time.
     let (_, ratings) = table(&out, "ratings");

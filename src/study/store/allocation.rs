@@ -75,14 +75,18 @@ impl Store {
             .into_iter()
             .filter_map(|f| f.read().ok())
             .collect();
-        if records.is_empty() {
-            // A new folder: its log begins with its first allocation.
+        let log = allocation::rebuild(&records, &utc(now_ms));
+        if log.allocations().next().is_none() {
+            // Records that hold no position (given groups, consent not yet agreed to): nothing
+            // to rebuild. The log is begun empty, so that no later start reads every record
+            // again, and its first line will be its first allocation.
+            let empty = Log::default();
+            self.write_log(&empty)?;
             return Ok(LogRead {
-                log: Log::default(),
+                log: empty,
                 rebuilt_from: None,
             });
         }
-        let log = allocation::rebuild(&records, &utc(now_ms));
         self.write_log(&log)?;
         Ok(LogRead {
             log,

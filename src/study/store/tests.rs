@@ -177,7 +177,6 @@ fn a_folder_without_a_log_gets_one_built_once_from_its_records() {
     for (id, position) in [("Q1", 0), ("Q3", 2)] {
         let mut r = answered_record(id);
         r.assignment = balanced(position);
-        r.group = crate::study::block_group(position, 8, 0);
         let spec = protocol.file.assignment;
         r.group = crate::study::block_group(position, spec.block_size, spec.seed);
         let l = store.lock(id).unwrap();
@@ -196,6 +195,32 @@ fn a_folder_without_a_log_gets_one_built_once_from_its_records() {
     fs::write(&log, text.replace("\"position\":3", "\"position\":1")).unwrap();
     let e = store.allocate(&protocol, "Q5", None, 2).unwrap_err();
     assert!(e.to_string().contains("line 4"), "{e}");
+}
+
+#[test]
+fn records_that_hold_no_position_leave_nothing_to_rebuild() {
+    // A consent-first start (pending) and a given group: no position was ever taken, so the
+    // log begins with the first allocation, not with a line saying it was rebuilt.
+    let (_dir, store) = folder();
+    for (id, assignment) in [("W1", Assignment::Pending), ("G1", Assignment::Given)] {
+        let mut r = fresh(id);
+        r.assignment = assignment;
+        let l = store.lock(id).unwrap();
+        store.save(&l, &r).unwrap();
+    }
+    let read = store.ensure_allocation_log(0).unwrap();
+    assert_eq!((read.rebuilt_from, read.log.entries().len()), (None, 0));
+    // Begun empty, so that the next start reads the log, not the records.
+    let begun = store.allocation_log().unwrap().map(|l| l.entries().len());
+    assert_eq!(begun, Some(0));
+    store
+        .allocate(&Protocol::default_protocol(), "W1", None, 1)
+        .unwrap();
+    let log = store.allocation_log().unwrap().unwrap();
+    assert!(
+        matches!(log.entries(), [crate::study::AllocationEntry::Allocated(a)] if a.participant == "W1"),
+        "{log:?}"
+    );
 }
 
 fn balanced(position: usize) -> Assignment {
