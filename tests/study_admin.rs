@@ -401,3 +401,36 @@ fn the_readmes_participant_flow_is_what_the_program_prints() {
     let analysed = [Target; 5].into_iter().chain([Control; 4]);
     assert_eq!(flow_text(&flow("rewards", &all, analysed, false, 0)), block);
 }
+
+#[test]
+fn a_broken_allocation_log_is_named_by_analyze_and_status_and_counts_as_no_record() {
+    let dir = common::Temp::new();
+    start(&dir, "B1", &[]);
+    let log = dir.join(rewardlab::study::ALLOCATION_LOG);
+    let mut text = std::fs::read_to_string(&log).unwrap();
+    text.push_str("{\"event\":\"bogus\"}\n");
+    std::fs::write(&log, text).unwrap();
+    let out = rewardlab(&["analyze", path(&dir)]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        stderr.contains("allocation.jsonl is refused: line 2")
+            && stderr.contains("the participant flow counts the records only"),
+        "{stderr}"
+    );
+    // One record left out (B1, unfinished): the log is a file, not a record.
+    assert!(stdout.contains("; 1 records left out"), "{stdout}");
+    assert!(stdout.contains("1 files unreadable or refused"), "{stdout}");
+    let out = rewardlab(&["status", path(&dir)]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(stdout.contains("; 1 files unreadable"), "{stdout}");
+    assert!(
+        stderr.contains("allocation.jsonl is refused: line 2"),
+        "{stderr}"
+    );
+}

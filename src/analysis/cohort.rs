@@ -141,6 +141,8 @@ pub struct Cohort {
     pub summaries: Vec<Summary>,
     /// Positions of the sites' allocation logs whose participant has no record there.
     pub unrecorded: Vec<crate::study::Allocation>,
+    /// Allocation logs that fail their check, with why (the flow then counts records only).
+    pub bad_logs: Vec<(PathBuf, String)>,
     /// Whether pilots count.
     pub include_pilots: bool,
     /// The learner the reward phases' measures were computed with.
@@ -154,7 +156,8 @@ impl Cohort {
             .excluded
             .iter()
             .filter(|(_, e)| matches!(e, Exclusion::Unreadable(_)))
-            .count();
+            .count()
+            + self.bad_logs.len();
         let mut flow = super::flow::flow(
             protocol,
             &self.summaries,
@@ -202,7 +205,7 @@ pub fn load_all(
             Ok(log) => unrecorded.extend(sites::unrecorded(log.as_ref(), &records)),
             Err(e) => bad_logs.push((
                 store.dir().join(crate::study::ALLOCATION_LOG),
-                Exclusion::Unreadable(e.to_string()),
+                e.to_string(),
             )),
         }
         files.extend(records.into_iter().map(|f| (site.name.clone(), f)));
@@ -238,6 +241,7 @@ pub fn load_all(
             comparisons,
             summaries: Vec::new(),
             unrecorded: unrecorded.clone(),
+            bad_logs: bad_logs.clone(),
             include_pilots: options.include_pilots,
             learner: options.learner,
         })
@@ -259,7 +263,6 @@ pub fn load_all(
     }
     for c in &mut cohorts {
         c.summaries = summaries.clone();
-        c.excluded.extend(bad_logs.iter().cloned());
     }
     Ok(cohorts)
 }

@@ -190,6 +190,10 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             note!("rewardlab analyze: {}", printable(&why));
         }
     }
+    for (_, why) in &cohort.bad_logs {
+        let why = format!("{why}; meanwhile the participant flow counts the records only");
+        note!("rewardlab analyze: {}", printable(&why));
+    }
     let mut lines = table(&cohort);
     lines.extend(between_groups(&cohort));
     // The other learner's table, from the same folder read again (records are not kept).

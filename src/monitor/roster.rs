@@ -96,7 +96,7 @@ pub struct Roster {
     pub rows: Vec<Row>,
     /// Per protocol.
     pub balance: Vec<Balance>,
-    /// Records that could not be read (named by `status`).
+    /// Files that could not be read, records or the allocation log (named by `status`).
     pub unreadable: Vec<String>,
 }
 
@@ -306,7 +306,7 @@ pub fn header(r: &Roster) -> String {
         r.sites.join(", ")
     );
     if !r.unreadable.is_empty() {
-        t += &format!("; {} records unreadable", r.unreadable.len());
+        t += &format!("; {} files unreadable", r.unreadable.len());
     }
     t.push('\n');
     for b in &r.balance {

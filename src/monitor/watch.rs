@@ -23,6 +23,8 @@ struct SiteState {
     lives: HashMap<String, Live>,
     locks: HashMap<String, LockKey>,
     log: Option<AllocationLog>,
+    /// Why the allocation log cannot be read, when it cannot.
+    log_error: Option<String>,
 }
 
 /// Every folder watched.
@@ -71,6 +73,7 @@ impl Watched {
                 lives: HashMap::new(),
                 locks: HashMap::new(),
                 log: None,
+                log_error: None,
             };
             let files = state.store.record_files();
             let name = site.name.clone();
@@ -168,6 +171,11 @@ impl Watched {
             if let Some(log) = &s.log {
                 balance.extend(roster::balance(log));
             }
+            unreadable.extend(
+                s.log_error
+                    .iter()
+                    .map(|e| crate::text::printable(e).into_owned()),
+            );
         }
         roster::sort(&mut rows);
         Roster {
@@ -210,7 +218,10 @@ impl SiteState {
                     self.locks.remove(id);
                 }
             },
-            Some(Kind::Log) => self.log = self.store.allocation_log().ok().flatten(),
+            Some(Kind::Log) => match self.store.allocation_log() {
+                Ok(log) => (self.log, self.log_error) = (log, None),
+                Err(e) => (self.log, self.log_error) = (None, Some(e.to_string())),
+            },
             None => {}
         }
     }

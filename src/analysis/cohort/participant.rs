@@ -134,6 +134,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         comparisons,
         summaries: Vec::new(),
         unrecorded: Vec::new(),
+        bad_logs: Vec::new(),
         include_pilots: false,
         // The engine's results, computed with the protocol's own learner.
         learner: protocol.file.learner,
