@@ -267,6 +267,23 @@ fn a_pilot_takes_no_position_and_a_replacement_takes_the_dropouts() {
         let row = text.lines().find(|l| l.starts_with("B3 ")).unwrap_or("");
         assert_eq!(command == "status", row.contains("no-record"), "{text}");
     }
+    // And in the flow scripts read: `analyze --json`'s first line, `status --json`.
+    let json = dir.join("table.jsonl");
+    let out = rewardlab(&["analyze", path(&dir), "--json", path(&json)]);
+    assert!(out.status.success(), "{out:?}");
+    let text = std::fs::read_to_string(&json).unwrap();
+    let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    assert_eq!(
+        first["flow"][b3_group]["unrecorded"],
+        serde_json::json!(["B3"])
+    );
+    std::fs::remove_file(&json).unwrap();
+    let out = rewardlab(&["status", path(&dir), "--json"]);
+    let status: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        status["flows"][0][b3_group]["unrecorded"],
+        serde_json::json!(["B3"])
+    );
     // A folder marked as a pilot folder makes its sittings pilots too.
     std::fs::write(dir.join("PILOT"), "piloting the new protocol\n").unwrap();
     assert!(start(&dir, "B6", &[]).pilot);
