@@ -77,33 +77,22 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
         "/docs/examples/with-consent.json"
     );
     let sessions = online.join("sessions");
-    let ran = rewardlab(&[
-        "run",
-        "--participant",
-        "W1",
-        "--protocol",
-        example,
-        "--sessions",
-        path(&sessions),
-        "--headless",
-        "--keys",
-        path(&keys),
-    ]);
-    assert!(ran.status.success(), "{ran:?}");
-    // A second one allocated the same way, whose record was then deleted.
-    let ran = rewardlab(&[
-        "run",
-        "--participant",
-        "W2",
-        "--protocol",
-        example,
-        "--sessions",
-        path(&sessions),
-        "--headless",
-        "--keys",
-        path(&keys),
-    ]);
-    assert!(ran.status.success(), "{ran:?}");
+    // W2 is allocated the same way as W1; its record is then deleted.
+    for id in ["W1", "W2"] {
+        let ran = rewardlab(&[
+            "run",
+            "--participant",
+            id,
+            "--protocol",
+            example,
+            "--sessions",
+            path(&sessions),
+            "--headless",
+            "--keys",
+            path(&keys),
+        ]);
+        assert!(ran.status.success(), "{ran:?}");
+    }
     std::fs::remove_file(sessions.join("W2.json")).unwrap();
     let site = format!("online={}", path(&sessions));
     let exported = rewardlab(&["export", path(&lab), "--site", &site, "--out", path(&out)]);

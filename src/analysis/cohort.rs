@@ -202,7 +202,11 @@ pub fn load_all(
         let store = Store::from_folder(folder);
         let records = store.record_files();
         match store.allocation_log() {
-            Ok(log) => unrecorded.extend(sites::unrecorded(log.as_ref(), &records)),
+            Ok(log) => {
+                let folded = crate::study::folded_ids(&records);
+                let has_record = |id: &str| folded.contains(id);
+                unrecorded.extend(log.iter().flat_map(|l| l.unrecorded(has_record)).cloned());
+            }
             Err(e) => bad_logs.push((
                 store.dir().join(crate::study::ALLOCATION_LOG),
                 e.to_string(),

@@ -137,9 +137,8 @@ pub fn export(
                 Err(e) => refused.push((file.path.clone(), e.to_string())),
             }
         }
-        let ids: std::collections::HashSet<String> =
-            files.iter().map(|f| f.id.to_ascii_lowercase()).collect();
-        let has_record = |id: &str| ids.contains(&id.to_ascii_lowercase());
+        let folded = crate::study::folded_ids(&files);
+        let has_record = |id: &str| folded.contains(&id.to_ascii_lowercase());
         match store.allocation_log() {
             Ok(Some(log)) => {
                 allocation_rows(&mut tables, &log, &site.name, has_record).map_err(w)?;

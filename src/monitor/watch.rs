@@ -8,7 +8,7 @@ use std::path::Path;
 use super::roster::{self, Roster, Seen};
 use crate::analysis::{NotAFolder, Site, Summary};
 use crate::folder::Folder;
-use crate::study::{ALLOCATION_LOG, AllocationLog, Live, Store, live_id, validate_id};
+use crate::study::{ALLOCATION_LOG, Allocation, AllocationLog, Live, Store, live_id, validate_id};
 
 /// The file `(major, minor, inode)` of a lock, as the kernel's lock table names it.
 type LockKey = (u32, u32, u64);
@@ -23,6 +23,9 @@ struct SiteState {
     lives: HashMap<String, Live>,
     locks: HashMap<String, LockKey>,
     log: Option<AllocationLog>,
+    /// The log's positions by lower-case ID, made when the log is read (the rows are worked
+    /// out every second).
+    allocated: HashMap<String, Allocation>,
     /// Why the allocation log cannot be read, when it cannot.
     log_error: Option<String>,
 }
@@ -73,6 +76,7 @@ impl Watched {
                 lives: HashMap::new(),
                 locks: HashMap::new(),
                 log: None,
+                allocated: HashMap::new(),
                 log_error: None,
             };
             let files = state.store.record_files();
@@ -123,13 +127,12 @@ impl Watched {
             .flat_map(|s| s.records.values().filter_map(|r| r.as_ref().ok()))
     }
 
-    /// Positions of the sites' allocation logs whose participant has no record in that site.
-    pub fn unrecorded(&self) -> impl Iterator<Item = &crate::study::Allocation> {
+    /// Positions of the sites' allocation logs whose participant has no record in that site,
+    /// in the logs' order.
+    pub fn unrecorded(&self) -> impl Iterator<Item = &Allocation> {
         self.sites.iter().flat_map(|s| {
-            s.log
-                .iter()
-                .flat_map(|l| l.allocations())
-                .filter(|a| !s.records.contains_key(&a.participant.to_ascii_lowercase()))
+            let has_record = |id: &str| s.records.contains_key(id);
+            s.log.iter().flat_map(move |l| l.unrecorded(has_record))
         })
     }
 
@@ -140,17 +143,11 @@ impl Watched {
         let mut unreadable = Vec::new();
         let mut balance = Vec::new();
         for s in &self.sites {
-            let allocated: HashMap<String, &crate::study::Allocation> = s
-                .log
-                .iter()
-                .flat_map(|l| l.allocations())
-                .map(|a| (a.participant.to_ascii_lowercase(), a))
-                .collect();
             let mut ids: Vec<&String> = s
                 .records
                 .keys()
                 .chain(s.lives.keys())
-                .chain(allocated.keys())
+                .chain(s.allocated.keys())
                 .collect();
             ids.sort();
             ids.dedup();
@@ -164,7 +161,7 @@ impl Watched {
                     summary,
                     live: s.lives.get(id),
                     holder: s.locks.get(id).and_then(|k| table.get(k)).copied(),
-                    allocation: allocated.get(id).copied(),
+                    allocation: s.allocated.get(id),
                 };
                 rows.push(roster::row(&s.name, &seen, now_ms, self.idle_ms));
             }
@@ -218,10 +215,18 @@ impl SiteState {
                     self.locks.remove(id);
                 }
             },
-            Some(Kind::Log) => match self.store.allocation_log() {
-                Ok(log) => (self.log, self.log_error) = (log, None),
-                Err(e) => (self.log, self.log_error) = (None, Some(e.to_string())),
-            },
+            Some(Kind::Log) => {
+                (self.log, self.log_error) = match self.store.allocation_log() {
+                    Ok(log) => (log, None),
+                    Err(e) => (None, Some(e.to_string())),
+                };
+                self.allocated = self
+                    .log
+                    .iter()
+                    .flat_map(|l| l.allocations())
+                    .map(|a| (a.participant.to_ascii_lowercase(), a.clone()))
+                    .collect();
+            }
             None => {}
         }
     }

@@ -161,14 +161,13 @@ pub fn plain(lines: &[PowerLine]) -> String {
         );
         // Up to 13 pairs the signed-rank test is exact or, with ties or zeros, a permutation of
         // the signs of at most n ranks: either way no p below 2 · 2⁻ⁿ (every change one sign).
-        for n in sizes
-            .iter()
-            .filter(|&&n| n <= 13 && 2.0 * 0.5f64.powi(n as i32) >= l.alpha)
-        {
-            out += &format!(
-                "with n={n} a Wilcoxon signed-rank test cannot give p below 2/2^{n} = {:.4}, so the\n  power of each `wilcoxon` line at that size is 0, whatever the teachers\n",
-                2.0 * 0.5f64.powi(*n as i32)
-            );
+        for &n in sizes.iter().filter(|&&n| n <= 13) {
+            let floor = 2.0 * 0.5f64.powi(n as i32);
+            if floor >= l.alpha {
+                out += &format!(
+                    "with n={n} a Wilcoxon signed-rank test cannot give p below 2/2^{n} = {floor:.4}, so the\n  power of each `wilcoxon` line at that size is 0, whatever the teachers\n"
+                );
+            }
         }
     }
     out

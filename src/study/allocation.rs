@@ -154,6 +154,17 @@ impl Log {
             .find(|a| a.participant.eq_ignore_ascii_case(id))
     }
 
+    /// The positions whose participant has no record, in the log's order: deleted or moved
+    /// records, or sittings that ended before their first save. `has_record` is asked of each
+    /// participant's ID in lower case (IDs equal but for case are one participant).
+    pub fn unrecorded(
+        &self,
+        has_record: impl Fn(&str) -> bool,
+    ) -> impl Iterator<Item = &Allocation> {
+        self.allocations()
+            .filter(move |a| !has_record(&a.participant.to_ascii_lowercase()))
+    }
+
     /// The replacements asked for and not yet made, oldest first.
     pub fn waiting_replacements(&self) -> Vec<&ReplacementRequest> {
         self.entries

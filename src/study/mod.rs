@@ -48,5 +48,5 @@ pub use record::{
 };
 pub use store::{
     AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile, Store, StoreError,
-    TAKE_OVER_WAIT, read_file, validate_id,
+    TAKE_OVER_WAIT, folded_ids, read_file, validate_id,
 };

@@ -361,7 +361,7 @@ pub use takeover::TAKE_OVER_WAIT;
 
 pub use error::{StoreError, validate_id};
 use read::read_record;
-pub use read::{RecordFile, read_file};
+pub use read::{RecordFile, folded_ids, read_file};
 
 #[cfg(test)]
 mod tests;

@@ -115,21 +115,6 @@ pub(super) fn same_participant(
     Ok(())
 }
 
-/// The positions of a site's allocation log whose participant (in any case) has no record
-/// among `records`: the flow still counts them as allocated.
-pub(super) fn unrecorded(
-    log: Option<&crate::study::AllocationLog>,
-    records: &[crate::study::RecordFile],
-) -> Vec<crate::study::Allocation> {
-    let have: std::collections::HashSet<String> =
-        records.iter().map(|f| f.id.to_ascii_lowercase()).collect();
-    log.into_iter()
-        .flat_map(|l| l.allocations())
-        .filter(|a| !have.contains(&a.participant.to_ascii_lowercase()))
-        .cloned()
-        .collect()
-}
-
 /// A record left out for running another version of the analysed protocol (same name).
 pub(super) fn other_version(cohort: &Cohort, protocol: &Protocol) -> Result<(), LoadError> {
     for (path, why) in &cohort.excluded {

@@ -62,6 +62,12 @@ fn parse_record(
     Ok(Some(record))
 }
 
+/// The participants of a listing, their IDs in lower case: IDs equal but for case are one
+/// participant, so this is what to look an ID up in.
+pub fn folded_ids(files: &[RecordFile]) -> std::collections::HashSet<String> {
+    files.iter().map(|f| f.id.to_ascii_lowercase()).collect()
+}
+
 /// One record file of a sessions folder, listed but not read.
 #[derive(Debug, Clone)]
 pub struct RecordFile {
