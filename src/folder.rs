@@ -22,6 +22,18 @@ pub struct Folder {
     fd: Arc<OwnedFd>,
 }
 
+/// A file's modification time, size and inode: a change to any of them is a change of the
+/// file (a whole-file write renames a new inode over the name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stamp {
+    /// Seconds and nanoseconds.
+    pub modified: (i64, i64),
+    /// Bytes.
+    pub size: u64,
+    /// The inode.
+    pub inode: u64,
+}
+
 /// Whether [`Folder::write_whole`] may replace a file already at the name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {
@@ -135,6 +147,17 @@ impl Folder {
             return false;
         };
         (at.st_dev, at.st_ino) == (open.st_dev, open.st_ino) && open.st_nlink == 1
+    }
+
+    /// What the name's metadata says of its content, without following a link: enough to tell
+    /// that a file changed without reading it. `None` when nothing has the name.
+    pub fn stamp(&self, name: &str) -> Option<Stamp> {
+        let st = rustix::fs::statat(&*self.fd, name, AtFlags::SYMLINK_NOFOLLOW).ok()?;
+        Some(Stamp {
+            modified: (st.st_mtime as i64, st.st_mtime_nsec as i64),
+            size: st.st_size as u64,
+            inode: st.st_ino as u64,
+        })
     }
 
     /// Whether anything (a file, a link, a folder) has the name.

@@ -24,6 +24,6 @@ mod parallel;
 mod safe_file;
 mod text;
 
-pub use folder::{Existing, Folder, Pending, output_place, temporary_name, write_output};
+pub use folder::{Existing, Folder, Pending, Stamp, output_place, temporary_name, write_output};
 pub use safe_file::{MAX_INPUT_BYTES, ReadError, open_regular, read_text};
 pub use text::{QUOTE_CHARS, minus_signs, printable, quoted};

@@ -108,8 +108,13 @@ pub(crate) fn regular(file: File, single: bool) -> Result<File, ReadError> {
     Ok(file)
 }
 
-/// Reads all of `file`, refusing more than `limit` bytes.
+/// Reads all of `file`, refusing more than `limit` bytes. A file whose length already says it
+/// is too large is refused before a byte is read (a 300 MB record costs one `fstat`, not 256 MB
+/// of memory); one that grows while it is read is still cut at the limit.
 pub(crate) fn read_limited(file: File, limit: u64) -> Result<Vec<u8>, ReadError> {
+    if rustix::fs::fstat(&file)?.st_size as u64 > limit {
+        return Err(ReadError::TooLarge { limit });
+    }
     let mut bytes = Vec::new();
     file.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {

@@ -97,3 +97,158 @@ fn the_monitor_follows_a_running_session_and_touches_nothing() {
     assert_eq!(row["place"], "left: P1 instructions", "{row}");
     assert_eq!(json["flows"][0]["protocol"], "rewards");
 }
+
+/// The keys of a whole session of the default protocol, control group (no feedback screens).
+fn whole_session_keys() -> String {
+    let mut keys = String::from("Enter\n");
+    for _ in 0..9 {
+        keys += &common::phase_keys(false, "PageDown Left");
+    }
+    keys
+}
+
+/// The header's clock, `rewardlab monitor · 2026-12-21 19:58:09`.
+fn clock(p: &pty::Pty) -> String {
+    p.row(0)
+        .split('·')
+        .nth(1)
+        .unwrap_or_default()
+        .trim()
+        .to_string()
+}
+
+#[test]
+fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_log() {
+    let dir = common::Temp::new();
+    let sessions = dir.join("sessions");
+    let program = env!("CARGO_BIN_EXE_rewardlab");
+    // Simulated records, their groups given: the folder has no allocation log.
+    let made = std::process::Command::new(program)
+        .args(["simulate", "--per-group", "3", "--seed", "4", "--out"])
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(made.status.success(), "{made:?}");
+    assert!(!sessions.join("allocation.jsonl").exists());
+    let mut monitor = pty::Pty::spawn(
+        &format!("{program} monitor {}", sessions.display()),
+        &[("TERM", "xterm-256color")],
+    );
+    let shows = |p: &pty::Pty, text: &str| {
+        p.screen
+            .as_ref()
+            .is_some_and(|s| s.screen().contents().contains(text))
+    };
+    // Every ID whole, each simulated record marked so.
+    monitor.wait_screen("the six simulated records", |p| {
+        shows(p, "6 participants") && shows(p, "sim-rewards-t0003 ")
+    });
+    let row_of = |p: &pty::Pty, id: &str| {
+        (0..24)
+            .map(|r| p.row(r))
+            .find(|l| l.starts_with(id))
+            .unwrap_or_default()
+    };
+    assert!(row_of(&monitor, "sim-rewards-c0001").ends_with("sim"));
+    // Another process excludes one record: its row says so, with the reason.
+    let excluded = std::process::Command::new(program)
+        .args(["exclude", "sim-rewards-c0002", "--reason", "did not follow"])
+        .arg("--sessions")
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(excluded.status.success(), "{excluded:?}");
+    // (At 80 columns the reason is cut to the room there is; `status` prints it whole.)
+    monitor.wait_screen("the exclusion", |p| {
+        row_of(p, "sim-rewards-c0002").contains("excluded: did not f…")
+    });
+    // The audit log's latest notices, on a key: the exclusion, by whom.
+    monitor.send_burst(b"a");
+    monitor.wait_screen("the audit notices", |p| {
+        shows(p, "audit log") && shows(p, "sim-rewards-c0002 exclude marked")
+    });
+    // And a whole headless session, start to end, into the watched folder.
+    let keys = dir.join("whole.keys");
+    std::fs::write(&keys, whole_session_keys()).unwrap();
+    let session = std::process::Command::new(program)
+        .args([
+            "run",
+            "--participant",
+            "H1",
+            "--group",
+            "control",
+            "--headless",
+        ])
+        .arg("--keys")
+        .arg(&keys)
+        .arg("--sessions")
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(session.status.success(), "{session:?}");
+    monitor.wait_screen("the headless session finished", |p| {
+        shows(p, "7 participants") && row_of(p, "H1 ").contains("finished")
+    });
+    assert!(row_of(&monitor, "H1 ").contains("72/72"));
+    // The monitor still keeps time (it is not stuck reading), and `q` ends it at once.
+    let before = clock(&monitor);
+    monitor.wait_screen("the clock to move", |p| {
+        let now = clock(p);
+        !now.is_empty() && now != before
+    });
+    monitor.send_burst(b"q");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    loop {
+        if let Some(status) = monitor.child.try_wait().unwrap() {
+            assert!(status.success(), "{status:?}");
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "q did not end the monitor"
+        );
+        monitor.pump(false);
+    }
+}
+
+#[test]
+fn the_monitor_ends_at_once_on_sigterm_while_records_change_under_it() {
+    let dir = common::Temp::new();
+    let sessions = dir.join("sessions");
+    let program = env!("CARGO_BIN_EXE_rewardlab");
+    let made = std::process::Command::new(program)
+        .args(["simulate", "--per-group", "2", "--seed", "5", "--out"])
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(made.status.success(), "{made:?}");
+    let mut monitor = pty::Pty::spawn(
+        &format!("exec {program} monitor {}", sessions.display()),
+        &[("TERM", "xterm-256color")],
+    );
+    monitor.wait_screen("the records", |p| p.row(1).contains("4 participants"));
+    // Saves land in the folder as fast as a process can make them (temporary file renamed
+    // over a record): the monitor reads them within its budget and still answers a signal.
+    let record = std::fs::read(sessions.join("sim-rewards-c0001.json")).unwrap();
+    for k in 0..50 {
+        let tmp = sessions.join(format!(".save.{k}.tmp"));
+        std::fs::write(&tmp, &record).unwrap();
+        std::fs::rename(&tmp, sessions.join("sim-rewards-c0001.json")).unwrap();
+    }
+    let pid = monitor.child.id();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-TERM", &pid.to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while monitor.child.try_wait().unwrap().is_none() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "SIGTERM did not end the monitor"
+        );
+        monitor.pump(false);
+    }
+}

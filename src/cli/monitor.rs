@@ -1,21 +1,23 @@
 //! `rewardlab monitor DIR...` (the live view on a terminal) and `rewardlab status DIR...` (the
 //! same once, as text or JSON): what the experimenter sees of a running study. Both only read
-//! the folders; the monitor follows their changes with the system's file watcher (inotify),
-//! polling once a second where that is not available.
+//! the folders; the monitor follows their changes with the system's file watcher (inotify), or
+//! by polling once a second where that is not available or `--poll` asks for it.
 
 use super::Status;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use clap::Args;
-use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::event::Event;
 use rewardlab::analysis::{Site, flow, flow_text};
-use rewardlab::monitor::{Roster, Watched, ascii, body_rows, render, text};
+use rewardlab::monitor::{
+    Changes, Follower, View, Watched, act_for, ascii, clamp_scroll, matters, render, text, update,
+};
 use rewardlab::printable;
+use rewardlab::tui::{Events, TerminalEvents};
 
 #[derive(Debug, Args)]
 pub(crate) struct WatchArgs {
@@ -33,12 +35,15 @@ pub(crate) struct WatchArgs {
     /// ASCII only (no Unicode symbols); chosen by itself on a VT100 or the Linux console.
     #[arg(long)]
     pub(crate) ascii: bool,
+    /// `monitor`: look at the folders once a second instead of using the system's file watcher
+    /// (a network file system, where the watcher does not see other machines' changes).
+    #[arg(long)]
+    pub(crate) poll: bool,
 }
 
 impl WatchArgs {
-    fn open(&self) -> anyhow::Result<Watched> {
-        let sites = super::analyze::sites(&self.dirs, &[], &self.sites)?;
-        Ok(Watched::open(&sites, self.idle * 60_000)?)
+    fn sites(&self) -> anyhow::Result<Vec<Site>> {
+        super::analyze::sites(&self.dirs, &[], &self.sites)
     }
 }
 
@@ -66,8 +71,8 @@ fn flows(w: &Watched, unreadable: usize) -> Vec<rewardlab::analysis::Flow> {
 
 /// `rewardlab status`.
 pub(crate) fn status(args: &WatchArgs) -> anyhow::Result<Status> {
-    let w = args.open()?;
-    let roster = w.roster(rewardlab::tui::now_ms());
+    let mut w = Watched::open(&args.sites()?, args.idle * 60_000)?;
+    let roster = w.roster(rewardlab::tui::now_ms()).clone();
     let flows = flows(&w, roster.unreadable.len());
     if args.json {
         let json = serde_json::json!({ "roster": roster, "flows": flows });
@@ -85,114 +90,92 @@ pub(crate) fn status(args: &WatchArgs) -> anyhow::Result<Status> {
     Ok(Status::Done)
 }
 
-/// Watches every site's folder; each changed file's name comes down `tx` with its site.
-fn watch(
-    w: &Watched,
-    tx: mpsc::Sender<(usize, String)>,
-) -> anyhow::Result<Vec<Box<dyn notify::Watcher>>> {
-    use notify::{RecursiveMode, Watcher as _};
-    let mut watchers: Vec<Box<dyn notify::Watcher>> = Vec::new();
-    for i in 0..w.len() {
-        let tx = tx.clone();
-        let handler = move |event: notify::Result<notify::Event>| {
-            if let Ok(event) = event {
-                for path in event.paths {
-                    if let Some(name) = path.file_name().and_then(|n| n.to_str()) {
-                        let _ = tx.send((i, name.to_string()));
-                    }
-                }
-            }
-        };
-        let dir = w.dir(i).to_path_buf();
-        if let Ok(mut native) = notify::recommended_watcher(handler.clone())
-            && native.watch(&dir, RecursiveMode::NonRecursive).is_ok()
-        {
-            watchers.push(Box::new(native));
-            continue;
-        }
-        // No inotify (its limits reached, a network file system): poll once a second.
-        let mut poller = notify::PollWatcher::new(
-            handler,
-            notify::Config::default().with_poll_interval(Duration::from_secs(1)),
-        )?;
-        poller
-            .watch(&dir, RecursiveMode::NonRecursive)
-            .with_context(|| format!("cannot watch {}", dir.display()))?;
-        watchers.push(Box::new(poller));
-    }
-    Ok(watchers)
-}
-
 /// `rewardlab monitor`.
 pub(crate) fn monitor(args: &WatchArgs) -> anyhow::Result<Status> {
-    let mut w = args.open()?;
-    let (tx, rx) = mpsc::channel();
-    let _watchers = watch(&w, tx)?;
+    let sites = args.sites()?;
+    // Followed before the first read, so that no change in between is missed.
+    let dirs: Vec<PathBuf> = sites.iter().map(|s| s.dir.clone()).collect();
+    let follower = Follower::start(&dirs, matters, args.poll)
+        .context("cannot follow the sessions folders' changes")?;
+    let mut w = Watched::open(&sites, args.idle * 60_000)?;
     let stop = super::terminal::stop_on_signals()?;
-    super::terminal::watchdog(Arc::clone(&stop), false);
+    // The monitor's wait never hands a hung-up terminal to crossterm (`TerminalEvents`), so
+    // nothing spins after a hang-up, and a slower watchdog costs nothing but its 50 wakeups a
+    // second, which were a third of the monitor's idle work.
+    super::terminal::watchdog(Arc::clone(&stop), false, Duration::from_millis(250));
     super::terminal::quiet_panic_hook();
     let mut terminal = super::terminal::open_terminal()
         .context("cannot open the terminal: the monitor needs one of at least 80×24 (over SSH, `ssh -t`); `rewardlab status` prints the same once")?;
     let ascii_only =
         args.ascii || rewardlab::tui::ascii_only(std::env::var("TERM").ok().as_deref());
-    let result = watch_loop(&mut terminal, &mut w, &rx, &stop, ascii_only);
+    let result = watch_loop(&mut terminal, &mut w, &follower, &stop, ascii_only);
     super::terminal::restore();
     result.map(|()| Status::Done)
 }
 
+/// The longest the loop waits for a key before it looks at the folders' changes and the stop
+/// flag (a signal is seen within this), and the most it spends reading changed files before it
+/// draws: a burst of changes (a whole simulated cohort written into the folder) is read across
+/// frames, and a frame is drawn at least every second whatever arrives.
+const WAIT: Duration = Duration::from_millis(100);
+const READ_BUDGET: Duration = Duration::from_millis(250);
+const TICK: Duration = Duration::from_secs(1);
+
 fn watch_loop<B: ratatui::backend::Backend>(
     terminal: &mut ratatui::Terminal<B>,
     w: &mut Watched,
-    rx: &mpsc::Receiver<(usize, String)>,
+    follower: &Follower,
     stop: &AtomicBool,
     ascii_only: bool,
 ) -> anyhow::Result<()>
 where
     B::Error: Send + Sync + 'static,
 {
-    let mut scroll = 0usize;
-    let mut roster: Option<Roster> = None;
+    let mut keys = TerminalEvents::default();
+    let mut view = View::default();
+    let mut pending = Changes::default();
+    let mut redraw = true;
     let mut drawn = Instant::now();
+    let height = |t: &ratatui::Terminal<B>| t.size().map_or(24, |s| s.height);
     while !stop.load(Ordering::Relaxed) {
-        // Every change waiting is read before the next frame; the times move once a second.
-        let mut changed = false;
-        while let Ok((i, name)) = rx.try_recv() {
-            w.changed(i, &name);
-            changed = true;
+        // Changes are read within a budget, coalesced by file: the rest wait for the next turn.
+        follower.gather(&mut pending, READ_BUDGET);
+        let changed = !pending.is_empty();
+        let until = Instant::now() + READ_BUDGET;
+        while Instant::now() < until
+            && let Some(c) = pending.pop()
+        {
+            w.apply(&c);
         }
-        if changed || roster.is_none() || drawn.elapsed() >= Duration::from_secs(1) {
+        if changed || redraw || drawn.elapsed() >= TICK {
+            let height = height(terminal);
             let r = w.roster(rewardlab::tui::now_ms());
-            let height = terminal.size().map_or(24, |s| s.height);
-            scroll = scroll.min(r.rows.len().saturating_sub(body_rows(&r, height)));
-            terminal.draw(|f| render(f, &r, scroll, ascii_only))?;
-            roster = Some(r);
+            clamp_scroll(&mut view, r, height);
+            terminal.draw(|f| render(f, r, &view, ascii_only))?;
+            redraw = false;
             drawn = Instant::now();
         }
-        if !event::poll(Duration::from_millis(100))? {
-            continue;
-        }
-        let Event::Key(key) = event::read()? else {
-            // A resize: drawn again at once.
-            roster = None;
+        // Changes still waiting: look again at once, keys first.
+        let wait = if pending.is_empty() {
+            WAIT.min(TICK.saturating_sub(drawn.elapsed()))
+        } else {
+            Duration::ZERO
+        };
+        let Some(event) = keys.next(wait)? else {
             continue;
         };
-        if key.kind == KeyEventKind::Release {
+        let Event::Key(key) = event else {
+            // A resize: drawn again at once.
+            redraw = true;
             continue;
+        };
+        let (Some(act), Some(r)) = (act_for(&key), w.last()) else {
+            continue;
+        };
+        if !update(&mut view, act, r, height(terminal)) {
+            return Ok(());
         }
-        let page = roster.as_ref().map_or(10, |r| {
-            body_rows(r, terminal.size().map_or(24, |s| s.height)).max(1)
-        });
-        match key.code {
-            KeyCode::Char('q') | KeyCode::Esc => return Ok(()),
-            KeyCode::Char('c') if key.modifiers.contains(KeyModifiers::CONTROL) => return Ok(()),
-            KeyCode::Down => scroll += 1,
-            KeyCode::Up => scroll = scroll.saturating_sub(1),
-            KeyCode::PageDown => scroll += page,
-            KeyCode::PageUp => scroll = scroll.saturating_sub(page),
-            KeyCode::Home => scroll = 0,
-            _ => continue,
-        }
-        roster = None;
+        redraw = true;
     }
     Ok(())
 }

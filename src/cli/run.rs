@@ -120,7 +120,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
                 .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
             Box::new(ScriptEvents::new(events))
         }
-        None => Box::new(TerminalEvents),
+        None => Box::new(TerminalEvents::default()),
     };
     let stop = super::terminal::stop_on_signals()?;
     let group = args.group;

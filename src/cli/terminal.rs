@@ -21,7 +21,7 @@ pub(crate) fn interactive(
     model: &mut Model,
     participant: Option<&str>,
 ) -> anyhow::Result<Exit> {
-    watchdog(Arc::clone(&ctx.stop), true);
+    watchdog(Arc::clone(&ctx.stop), true, WATCH_PERIOD);
     quiet_panic_hook();
     let mut terminal = open_terminal().context(
         "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",
@@ -95,13 +95,13 @@ pub(crate) fn quiet_panic_hook() {
 /// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
 /// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
 /// crossterm's reader spins on end-of-file inside its own loop and never returns to ours, a full
-/// core spent. So this thread asks the terminal every [`WATCH_PERIOD`] whether it is still there
+/// core spent. So this thread asks the terminal every `period` whether it is still there
 /// and ends the program the first time it is not: before a signal, and during the grace after
 /// one (sshd sends SIGHUP just before it closes the terminal). After a signal with the terminal
 /// still there, the loop gets [`SIGNAL_GRACE`] to leave by itself. Every confirmed reward is
 /// already on disk, and a save cut short leaves the previous whole record (the store's rename
 /// protocol).
-pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool) {
+pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool, period: std::time::Duration) {
     // Asked here, before the session opens, while the terminal is surely there.
     let mut answered = ratatui::crossterm::terminal::window_size().is_ok();
     std::thread::spawn(move || {
@@ -115,7 +115,7 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool) {
         };
         let mut terminal_gone = false;
         while !stop.load(std::sync::atomic::Ordering::Relaxed) {
-            std::thread::sleep(WATCH_PERIOD);
+            std::thread::sleep(period);
             if gone() {
                 terminal_gone = true;
                 stop.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -123,7 +123,7 @@ pub(crate) fn watchdog(stop: Arc<AtomicBool>, saves: bool) {
         }
         let grace_ends = std::time::Instant::now() + SIGNAL_GRACE;
         while !terminal_gone && std::time::Instant::now() < grace_ends {
-            std::thread::sleep(WATCH_PERIOD);
+            std::thread::sleep(period);
             terminal_gone = gone();
         }
         let _ = execute!(
@@ -161,8 +161,8 @@ pub(crate) fn stop_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
     Ok(stop)
 }
 
-/// How often the watchdog asks whether the terminal is still there: the longest crossterm can
-/// spin after a hang-up.
-const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
+/// How often the participant's watchdog asks whether the terminal is still there: the longest
+/// crossterm can spin after a hang-up.
+pub(crate) const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
 /// How long the loop has to leave by itself after a signal.
 const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);

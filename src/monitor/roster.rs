@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::analysis::Summary;
 use crate::study::record::Status;
-use crate::study::{Allocation, AllocationLog, Group, Live, LiveScreen};
+use crate::study::{Allocation, AllocationLog, AuditEntry, AuditOutcome, Group, Live, LiveScreen};
 
 /// What is worth the experimenter's eye.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -42,6 +42,36 @@ impl Flag {
     }
 }
 
+/// What a participant's record says they are, beyond where they are: never an alarm (the
+/// row is not flagged for it), always shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mark {
+    /// Withdrew (`rewardlab withdraw`).
+    Withdrawn,
+    /// Excluded from the analysis (`rewardlab exclude`).
+    Excluded,
+    /// Declined the consent.
+    Declined,
+    /// A pilot's record.
+    Pilot,
+    /// Every sitting a simulated teacher's (`rewardlab simulate`).
+    Simulated,
+}
+
+impl Mark {
+    /// As the table writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mark::Withdrawn => "withdrawn",
+            Mark::Excluded => "excluded",
+            Mark::Declined => "declined",
+            Mark::Pilot => "pilot",
+            Mark::Simulated => "sim",
+        }
+    }
+}
+
 /// One participant's row.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Row {
@@ -63,10 +93,10 @@ pub struct Row {
     pub since_key_ms: Option<u64>,
     /// Sittings so far.
     pub sittings: usize,
-    /// A pilot's record.
-    pub pilot: bool,
     /// What needs looking at.
     pub flags: Vec<Flag>,
+    /// What the record says they are.
+    pub marks: Vec<Mark>,
 }
 
 /// A protocol's allocation: finished blocks' balance, and how far the open block is taken
@@ -98,6 +128,52 @@ pub struct Roster {
     pub balance: Vec<Balance>,
     /// Files that could not be read, records or the allocation log (named by `status`).
     pub unreadable: Vec<String>,
+    /// The audit logs' latest notices, oldest first.
+    pub audit: Vec<Notice>,
+}
+
+/// A line of a site's audit log worth the experimenter's eye: an ID refused, a session in use,
+/// a take-over, a record marked, the log full (sessions started and resumed are not).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Notice {
+    /// The site whose log it is.
+    pub site: String,
+    /// The entry, as the log has it (its words escaped there).
+    #[serde(flatten)]
+    pub entry: AuditEntry,
+}
+
+impl Notice {
+    /// Whether an entry is worth showing.
+    pub fn notable(e: &AuditEntry) -> bool {
+        !matches!(e.outcome, AuditOutcome::Started | AuditOutcome::Resumed)
+    }
+}
+
+/// A notice in one line: `19:45:06 lab P99 open refused (not-enrolled) participant
+/// 203.0.113.5:51234`.
+pub fn notice_text(n: &Notice) -> String {
+    let word = |v: serde_json::Result<serde_json::Value>| {
+        v.ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    };
+    let e = &n.entry;
+    let mut t = format!(
+        "{} {} {} {} {}",
+        e.time.get(11..19).unwrap_or(&e.time),
+        n.site,
+        if e.id.is_empty() { "—" } else { &e.id },
+        word(serde_json::to_value(e.action)),
+        word(serde_json::to_value(e.outcome)),
+    );
+    if let Some(r) = &e.reason {
+        t += &format!(" ({r})");
+    }
+    for who in [&e.origin.account, &e.origin.from].into_iter().flatten() {
+        t += &format!(" {who}");
+    }
+    crate::text::printable(&t).into_owned()
 }
 
 /// What is known of one participant.
@@ -127,8 +203,20 @@ impl Seen<'_> {
 
 /// One participant's row at `now_ms`, idle after `idle_ms` without a key.
 pub fn row(site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
-    let live = seen.live.filter(|l| l.ended_ms.is_none());
-    let running = live.is_some_and(|l| seen.holder == Some(l.pid));
+    let s = seen.summary;
+    let running = seen
+        .live
+        .is_some_and(|l| l.ended_ms.is_none() && seen.holder == Some(l.pid));
+    // A session's report speaks for the participant while it runs, or while the record is
+    // still open (a session gone without ending it); once the record is settled (finished,
+    // declined, withdrawn, excluded) a report left behind by a killed session says nothing.
+    let settled = s.is_some_and(|s| {
+        s.status != Status::InProgress || s.withdrawn.is_some() || s.excluded.is_some()
+    });
+    let live = seen
+        .live
+        .filter(|l| l.ended_ms.is_none())
+        .filter(|_| running || !settled);
     let mut flags = Vec::new();
     if let Some(l) = live {
         if !running && seen.holder.is_none() {
@@ -149,7 +237,6 @@ pub fn row(site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
     if seen.summary.is_none() && seen.allocation.is_some() && live.is_none() {
         flags.push(Flag::NoRecord);
     }
-    let s = seen.summary;
     let answers = match (live, s) {
         (Some(l), _) => (l.answers, l.pairs),
         (None, Some(s)) => s.pairs,
@@ -172,9 +259,23 @@ pub fn row(site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
             .filter(|_| running)
             .map(|l| now_ms.saturating_sub(l.last_key_ms)),
         sittings: s.map_or(0, |s| s.sittings),
-        pilot: s.is_some_and(|s| s.pilot),
         flags,
+        marks: s.map(marks).unwrap_or_default(),
     }
+}
+
+/// The marks of a record.
+fn marks(s: &Summary) -> Vec<Mark> {
+    [
+        (s.withdrawn.is_some(), Mark::Withdrawn),
+        (s.excluded.is_some(), Mark::Excluded),
+        (s.status == Status::Declined, Mark::Declined),
+        (s.pilot, Mark::Pilot),
+        (s.simulated, Mark::Simulated),
+    ]
+    .into_iter()
+    .filter_map(|(has, m)| has.then_some(m))
+    .collect()
 }
 
 /// Where a live session is: `P3 pair 4 answering`, `consent`, `about-you item 2`.
@@ -202,8 +303,12 @@ fn record_place(s: Option<&Summary>, ended: Option<&Live>) -> String {
     let Some(s) = s else {
         return "no record".into();
     };
-    if s.withdrawn.is_some() {
-        return "withdrawn".into();
+    let reason = |r: &str| crate::text::printable(r).into_owned();
+    if let Some(why) = &s.withdrawn {
+        return format!("withdrawn: {}", reason(why));
+    }
+    if let Some(why) = &s.excluded {
+        return format!("excluded: {}", reason(why));
     }
     match s.status {
         Status::Complete => "finished".into(),
@@ -254,14 +359,17 @@ pub fn balance(log: &AllocationLog) -> Vec<Balance> {
 
 /// The roster's rows in order: who is running first, then those flagged, then by ID.
 pub fn sort(rows: &mut [Row]) {
-    rows.sort_by(|a, b| {
-        (!a.active, a.flags.is_empty(), &a.site, &a.id).cmp(&(
-            !b.active,
-            b.flags.is_empty(),
-            &b.site,
-            &b.id,
-        ))
-    });
+    rows.sort_by(order);
+}
+
+/// The roster's order: who is running first, then those flagged, then by site and ID.
+pub fn order(a: &Row, b: &Row) -> std::cmp::Ordering {
+    (!a.active, a.flags.is_empty(), &a.site, &a.id).cmp(&(
+        !b.active,
+        b.flags.is_empty(),
+        &b.site,
+        &b.id,
+    ))
 }
 
 /// A duration as the table writes it: `45s`, `12m`, `1h05`.
@@ -274,23 +382,16 @@ pub fn duration(ms: u64) -> String {
     }
 }
 
-/// The roster as text, once (`rewardlab status`): the balance, a row per participant.
+/// The roster as text, once (`rewardlab status`): the balance, a row per participant, every
+/// column there and every ID whole (for scripts).
 pub fn text(r: &Roster) -> String {
-    // For scripts every ID whole: the column as wide as the longest.
-    let id = r
-        .rows
-        .iter()
-        .map(|x| x.id.chars().count())
-        .chain([12])
-        .max()
-        .unwrap_or(12);
+    let rows: Vec<&Row> = r.rows.iter().collect();
+    let columns = Columns::whole(&rows);
     let mut t = header(r) + "\n";
-    t += &format!(
-        "{:<id$} {:<8} {:<26} {:>7} {:>6} {:>6} {:>3}  {}\n",
-        "participant", "group", "where", "answers", "in", "idle", "sit", "flags"
-    );
+    t += &columns.header();
+    t.push('\n');
     for row in &r.rows {
-        t += &row_text(row, id, 26);
+        t += &columns.row(row);
         t.push('\n');
     }
     t
@@ -334,29 +435,180 @@ pub fn header(r: &Roster) -> String {
     t.trim_end().to_string()
 }
 
-/// One row as text, its place column `place` characters wide.
-pub fn row_text(row: &Row, id: usize, place: usize) -> String {
-    let cut = |s: &str, n: usize| -> String {
-        if s.chars().count() > n {
-            s.chars().take(n.saturating_sub(1)).chain(['…']).collect()
-        } else {
-            s.to_string()
-        }
-    };
-    let opt = |v: Option<u64>| v.map_or("—".to_string(), duration);
-    let mut flags: Vec<&str> = row.flags.iter().map(|f| f.name()).collect();
-    if row.pilot {
-        flags.push("pilot");
+/// The table's columns: the ID as wide as the longest ID shown, the place as wide as there is
+/// room for; on a narrow terminal the sittings, then the time in the sitting, give way before
+/// the place is cut below [`Columns::MIN_PLACE`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Columns {
+    /// The ID's width.
+    pub id: usize,
+    /// The place's width.
+    pub place: usize,
+    /// Whether the time in the sitting is shown.
+    pub in_session: bool,
+    /// Whether the sittings are shown.
+    pub sittings: bool,
+    /// The flags' width.
+    pub flags: usize,
+}
+
+impl Columns {
+    /// The place is cut no shorter than this while a column can still give way.
+    pub const MIN_PLACE: usize = 16;
+    /// The widest place column: longer places are cut.
+    const MAX_PLACE: usize = 48;
+
+    /// The ID column's width for `rows`: the longest ID (at most [`crate::study::MAX_ID_LEN`],
+    /// the longest an ID can be), and never narrower than its heading.
+    fn id_width(rows: &[&Row]) -> usize {
+        rows.iter()
+            .map(|x| x.id.chars().count())
+            .max()
+            .unwrap_or(0)
+            .clamp("participant".len(), crate::study::MAX_ID_LEN)
     }
-    format!(
-        "{:<id$} {:<8} {:<place$} {:>7} {:>6} {:>6} {:>3}  {}",
-        cut(&row.id, id),
-        row.group.map_or("—", |g| g.name()),
-        cut(&row.place, place),
-        format!("{}/{}", row.answers.0, row.answers.1),
-        opt(row.in_session_ms),
-        opt(row.since_key_ms),
-        row.sittings,
-        flags.join(" ")
-    )
+
+    /// The flags column's width for `rows`: the longest flags shown, and never narrower than
+    /// its heading.
+    fn flags_width(rows: &[&Row]) -> usize {
+        rows.iter()
+            .map(|x| flags_width(x))
+            .max()
+            .unwrap_or(0)
+            .max("flags".len())
+    }
+
+    /// Every column, the place 26 wide (`rewardlab status`).
+    pub fn whole(rows: &[&Row]) -> Columns {
+        Columns {
+            id: Columns::id_width(rows),
+            place: 26,
+            in_session: true,
+            sittings: true,
+            flags: Columns::flags_width(rows),
+        }
+    }
+
+    /// The columns that fit `width` terminal columns for `rows`.
+    pub fn fit(rows: &[&Row], width: usize) -> Columns {
+        let mut c = Columns {
+            id: Columns::id_width(rows),
+            place: 0,
+            in_session: true,
+            sittings: true,
+            flags: Columns::flags_width(rows),
+        };
+        loop {
+            let room = width.saturating_sub(c.fixed() + c.flags);
+            c.place = room.min(Columns::MAX_PLACE);
+            if room >= Columns::MIN_PLACE || !(c.sittings || c.in_session) {
+                return c;
+            }
+            if c.sittings {
+                c.sittings = false;
+            } else {
+                c.in_session = false;
+            }
+        }
+    }
+
+    /// Columns besides the place and the flags, with the spaces between.
+    fn fixed(&self) -> usize {
+        // ID, group 8, answers 7, idle 6, each after a space; two spaces before the flags.
+        let mut n = self.id + 1 + 8 + 1 + 1 + 7 + 1 + 6 + 2;
+        if self.in_session {
+            n += 1 + 6;
+        }
+        if self.sittings {
+            n += 1 + 3;
+        }
+        n
+    }
+
+    /// The heading line.
+    pub fn header(&self) -> String {
+        self.line(
+            "participant",
+            "group",
+            "where",
+            ["answers", "in", "idle", "sit"].map(String::from),
+            "flags",
+        )
+    }
+
+    /// One row.
+    pub fn row(&self, row: &Row) -> String {
+        let opt = |v: Option<u64>| v.map_or("—".to_string(), duration);
+        self.line(
+            &row.id,
+            row.group.map_or("—", |g| g.name()),
+            &row.place,
+            [
+                format!("{}/{}", row.answers.0, row.answers.1),
+                opt(row.in_session_ms),
+                opt(row.since_key_ms),
+                row.sittings.to_string(),
+            ],
+            &flags_shown(row),
+        )
+    }
+
+    fn line(
+        &self,
+        id: &str,
+        group: &str,
+        place: &str,
+        [answers, in_session, idle, sittings]: [String; 4],
+        flags: &str,
+    ) -> String {
+        let (idw, placew) = (self.id, self.place);
+        let mut t = format!(
+            "{:<idw$} {:<8} {:<placew$} {:>7}",
+            cut(id, idw),
+            group,
+            cut(place, placew),
+            answers
+        );
+        if self.in_session {
+            t += &format!(" {in_session:>6}");
+        }
+        t += &format!(" {idle:>6}");
+        if self.sittings {
+            t += &format!(" {sittings:>3}");
+        }
+        t + "  " + flags
+    }
+}
+
+/// The flags column of a row: its flags, then whether it is a pilot's or a simulation's (the
+/// place says withdrawn, excluded and declined, with the reason).
+fn flags_shown(row: &Row) -> String {
+    let flags = row.flags.iter().map(|f| f.name());
+    let marks = row
+        .marks
+        .iter()
+        .filter(|m| matches!(m, Mark::Pilot | Mark::Simulated))
+        .map(|m| m.name());
+    flags.chain(marks).collect::<Vec<_>>().join(" ")
+}
+
+/// The width of [`flags_shown`], worked out without writing it (for every row, every frame).
+fn flags_width(row: &Row) -> usize {
+    let words = row.flags.iter().map(|f| f.name().len()).chain(
+        row.marks
+            .iter()
+            .filter(|m| matches!(m, Mark::Pilot | Mark::Simulated))
+            .map(|m| m.name().len()),
+    );
+    let (n, chars) = words.fold((0usize, 0), |(n, c), w| (n + 1, c + w));
+    chars + n.saturating_sub(1)
+}
+
+/// `s` cut to `n` characters, an ellipsis marking the cut.
+fn cut(s: &str, n: usize) -> String {
+    if s.chars().count() > n {
+        s.chars().take(n.saturating_sub(1)).chain(['…']).collect()
+    } else {
+        s.to_string()
+    }
 }

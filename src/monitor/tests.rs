@@ -202,13 +202,15 @@ fn roster() -> Roster {
             waiting_replacements: 0,
         }],
         unreadable: vec![],
+        audit: vec![],
     }
 }
 
 fn drawn(cols: u16, rows: u16, ascii_only: bool) -> String {
     let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(cols, rows)).unwrap();
     let r = roster();
-    t.draw(|f| render(f, &r, 0, ascii_only)).unwrap();
+    t.draw(|f| render(f, &r, &View::default(), ascii_only))
+        .unwrap();
     let buf = t.backend().buffer();
     (0..rows)
         .map(|y| {

@@ -1,14 +1,18 @@
 //! The sessions folders as the monitor sees them: every record summarised once, then only the
-//! files that change re-read (a record, a live report, the allocation log, a lock file), as the
-//! file watcher or the poller names them. Only reads; takes no lock (`docs/monitor.md`).
+//! files that change re-read (a record, a live report, the allocation log, the audit log, a
+//! lock file), as the follower names them (`follow`). Only reads; takes no lock
+//! (`docs/monitor.md`).
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::roster::{self, Roster, Seen};
+use super::follow::Change;
+use super::roster::{self, Notice, Roster, Row, Seen};
 use crate::analysis::{NotAFolder, Site, Summary};
 use crate::folder::Folder;
-use crate::study::{ALLOCATION_LOG, Allocation, AllocationLog, Live, Store, live_id, validate_id};
+use crate::study::{
+    ALLOCATION_LOG, Allocation, AllocationLog, Live, Store, audit::AUDIT_LOG, live_id, validate_id,
+};
 
 /// The file `(major, minor, inode)` of a lock, as the kernel's lock table names it.
 type LockKey = (u32, u32, u64);
@@ -28,6 +32,8 @@ struct SiteState {
     allocated: HashMap<String, Allocation>,
     /// Why the allocation log cannot be read, when it cannot.
     log_error: Option<String>,
+    /// The audit log's latest notices.
+    notices: Vec<Notice>,
 }
 
 /// Every folder watched.
@@ -36,6 +42,10 @@ pub struct Watched {
     sites: Vec<SiteState>,
     /// Idle after this long without a key, ms.
     pub idle_ms: u64,
+    /// The last roster worked out.
+    cache: Option<Cached>,
+    /// Whether a file changed since.
+    dirty: bool,
 }
 
 /// What a changed file name is to the monitor.
@@ -44,11 +54,26 @@ enum Kind<'a> {
     Live(&'a str),
     Lock(&'a str),
     Log,
+    Audit,
+}
+
+/// Notices kept of each audit log, and shown: the latest.
+const NOTICES: usize = 5;
+/// Entries read from the audit log's end to find them (sessions started and resumed are
+/// most of a log, and are not notices).
+const AUDIT_TAIL: usize = 200;
+
+/// Whether a file of a sessions folder changes what the monitor shows.
+pub fn matters(name: &str) -> bool {
+    kind(name).is_some()
 }
 
 fn kind(name: &str) -> Option<Kind<'_>> {
     if name == ALLOCATION_LOG {
         return Some(Kind::Log);
+    }
+    if name == AUDIT_LOG {
+        return Some(Kind::Audit);
     }
     if let Some(id) = live_id(name) {
         return validate_id(id).is_ok().then_some(Kind::Live(id));
@@ -61,41 +86,37 @@ fn kind(name: &str) -> Option<Kind<'_>> {
 }
 
 impl Watched {
-    /// Reads every folder once: its records (in parallel), live reports, lock files and log.
+    /// Reads every folder once: its records (in parallel), live reports, lock files and logs.
     pub fn open(sites: &[Site], idle_ms: u64) -> Result<Watched, NotAFolder> {
-        let mut states = Vec::new();
-        for site in sites {
-            let folder = Folder::open(&site.dir).map_err(|cause| NotAFolder {
-                path: site.dir.clone(),
-                cause,
-            })?;
-            let mut state = SiteState {
-                name: site.name.clone(),
-                store: Store::from_folder(folder.clone()),
-                records: HashMap::new(),
-                lives: HashMap::new(),
-                locks: HashMap::new(),
-                log: None,
-                allocated: HashMap::new(),
-                log_error: None,
-            };
-            let files = state.store.record_files();
-            let name = site.name.clone();
-            let read = crate::parallel::map(&files, |_, f| {
-                (f.id.to_ascii_lowercase(), summary(f.read(), &name))
-            });
-            state.records.extend(read);
-            for n in folder.names().unwrap_or_default() {
-                if !matches!(kind(&n), Some(Kind::Record(_)) | None) {
-                    state.changed(&n);
+        let sites = sites
+            .iter()
+            .map(SiteState::read)
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Watched {
+            sites,
+            idle_ms,
+            cache: None,
+            dirty: true,
+        })
+    }
+
+    /// Applies a change the follower named.
+    pub fn apply(&mut self, change: &Change) {
+        self.dirty = true;
+        match change {
+            Change::File { site, name } => self.changed(*site, name),
+            Change::Everything { site } => {
+                if let Some(s) = self.sites.get_mut(*site) {
+                    let again = SiteState::read(&Site {
+                        name: s.name.clone(),
+                        dir: s.store.dir().to_path_buf(),
+                    });
+                    if let Ok(again) = again {
+                        *s = again;
+                    }
                 }
             }
-            states.push(state);
         }
-        Ok(Watched {
-            sites: states,
-            idle_ms,
-        })
     }
 
     /// The folder of site `i`.
@@ -115,6 +136,7 @@ impl Watched {
 
     /// File `name` of site `i` changed (or appeared, or went): read it again.
     pub fn changed(&mut self, i: usize, name: &str) {
+        self.dirty = true;
         if let Some(s) = self.sites.get_mut(i) {
             s.changed(name);
         }
@@ -136,13 +158,60 @@ impl Watched {
         })
     }
 
-    /// The view now, with the lock table read once.
-    pub fn roster(&self, now_ms: u64) -> Roster {
+    /// The view now, with the lock table read once. Rows that only a change in the folder can
+    /// change (no live report, no lock file: most of a study's records) are worked out again
+    /// only after one; the others, whose times and flags move with the clock and the lock
+    /// table, every time.
+    pub fn roster(&mut self, now_ms: u64) -> &Roster {
         let table = crate::lock_holder::table();
+        let kept = self
+            .cache
+            .take()
+            .filter(|_| !self.dirty)
+            .and_then(|mut c| self.refresh(&mut c, &table, now_ms).then_some(c));
+        let fresh = kept.unwrap_or_else(|| self.build(&table, now_ms));
+        self.dirty = false;
+        &self.cache.insert(fresh).roster
+    }
+
+    /// The roster last worked out, if any.
+    pub fn last(&self) -> Option<&Roster> {
+        self.cache.as_ref().map(|c| &c.roster)
+    }
+
+    /// The row of participant `id` (lower case) of site `site`.
+    fn row(&self, site: usize, id: &str, table: &LockTable, now_ms: u64) -> Row {
+        let s = &self.sites[site];
+        let seen = Seen {
+            summary: s.records.get(id).and_then(|r| r.as_ref().ok()),
+            live: s.lives.get(id),
+            holder: s.locks.get(id).and_then(|k| table.get(k)).copied(),
+            allocation: s.allocated.get(id),
+        };
+        roster::row(&s.name, &seen, now_ms, self.idle_ms)
+    }
+
+    /// Works out again the rows that move with the clock and the lock table; false when one of
+    /// them changed place in the order (the whole is then built again).
+    fn refresh(&self, c: &mut Cached, table: &LockTable, now_ms: u64) -> bool {
+        for (i, site, id) in &c.moving {
+            let new = self.row(*site, id, table, now_ms);
+            let old = &mut c.roster.rows[*i];
+            if (new.active, new.flags.is_empty()) != (old.active, old.flags.is_empty()) {
+                return false;
+            }
+            *old = new;
+        }
+        c.roster.now_ms = now_ms;
+        true
+    }
+
+    fn build(&self, table: &LockTable, now_ms: u64) -> Cached {
         let mut rows = Vec::new();
+        let mut keys = Vec::new();
         let mut unreadable = Vec::new();
         let mut balance = Vec::new();
-        for s in &self.sites {
+        for (i, s) in self.sites.iter().enumerate() {
             let mut ids: Vec<&String> = s
                 .records
                 .keys()
@@ -152,18 +221,11 @@ impl Watched {
             ids.sort();
             ids.dedup();
             for id in ids {
-                let record = s.records.get(id);
-                if let Some(Err(why)) = record {
+                if let Some(Err(why)) = s.records.get(id) {
                     unreadable.push(crate::text::printable(why).into_owned());
                 }
-                let summary = record.and_then(|r| r.as_ref().ok());
-                let seen = Seen {
-                    summary,
-                    live: s.lives.get(id),
-                    holder: s.locks.get(id).and_then(|k| table.get(k)).copied(),
-                    allocation: s.allocated.get(id),
-                };
-                rows.push(roster::row(&s.name, &seen, now_ms, self.idle_ms));
+                rows.push(self.row(i, id, table, now_ms));
+                keys.push((i, id.clone()));
             }
             if let Some(log) = &s.log {
                 balance.extend(roster::balance(log));
@@ -174,18 +236,80 @@ impl Watched {
                     .map(|e| crate::text::printable(e).into_owned()),
             );
         }
-        roster::sort(&mut rows);
-        Roster {
-            now_ms,
-            sites: self.sites.iter().map(|s| s.name.clone()).collect(),
-            rows,
-            balance,
-            unreadable,
+        // Sorted with their keys, so that the moving rows' places are known.
+        let mut order: Vec<usize> = (0..rows.len()).collect();
+        order.sort_by(|&a, &b| roster::order(&rows[a], &rows[b]));
+        let mut moving = Vec::new();
+        let mut sorted = Vec::with_capacity(rows.len());
+        let mut rows: Vec<Option<Row>> = rows.into_iter().map(Some).collect();
+        for (at, i) in order.into_iter().enumerate() {
+            let (site, id) = &keys[i];
+            let s = &self.sites[*site];
+            if s.lives.contains_key(id) || s.locks.contains_key(id) {
+                moving.push((at, *site, id.clone()));
+            }
+            sorted.extend(rows[i].take());
+        }
+        let mut audit: Vec<Notice> = self.sites.iter().flat_map(|s| s.notices.clone()).collect();
+        audit.sort_by(|a, b| a.entry.time.cmp(&b.entry.time));
+        audit.drain(..audit.len().saturating_sub(NOTICES));
+        Cached {
+            roster: Roster {
+                now_ms,
+                sites: self.sites.iter().map(|s| s.name.clone()).collect(),
+                rows: sorted,
+                balance,
+                unreadable,
+                audit,
+            },
+            moving,
         }
     }
 }
 
+/// The kernel's lock table, as `crate::lock_holder::table` reads it.
+type LockTable = HashMap<LockKey, u32>;
+
+/// The last roster, and where in it the rows are that move with the clock and the lock table.
+#[derive(Debug)]
+struct Cached {
+    roster: Roster,
+    /// Row index, site, lower-case ID.
+    moving: Vec<(usize, usize, String)>,
+}
+
 impl SiteState {
+    /// Reads a folder whole: its records (in parallel), live reports, lock files and logs.
+    fn read(site: &Site) -> Result<SiteState, NotAFolder> {
+        let folder = Folder::open(&site.dir).map_err(|cause| NotAFolder {
+            path: site.dir.clone(),
+            cause,
+        })?;
+        let mut state = SiteState {
+            name: site.name.clone(),
+            store: Store::from_folder(folder.clone()),
+            records: HashMap::new(),
+            lives: HashMap::new(),
+            locks: HashMap::new(),
+            log: None,
+            allocated: HashMap::new(),
+            log_error: None,
+            notices: Vec::new(),
+        };
+        let files = state.store.record_files();
+        let name = site.name.clone();
+        let read = crate::parallel::map(&files, |_, f| {
+            (f.id.to_ascii_lowercase(), summary(f.read(), &name))
+        });
+        state.records.extend(read);
+        for n in folder.names().unwrap_or_default() {
+            if !matches!(kind(&n), Some(Kind::Record(_)) | None) {
+                state.changed(&n);
+            }
+        }
+        Ok(state)
+    }
+
     fn changed(&mut self, name: &str) {
         match kind(name) {
             Some(Kind::Record(id)) => {
@@ -226,6 +350,20 @@ impl SiteState {
                     .flat_map(|l| l.allocations())
                     .map(|a| (a.participant.to_ascii_lowercase(), a.clone()))
                     .collect();
+            }
+            Some(Kind::Audit) => {
+                // An unreadable log shows no notices; `status` and the SSH page's checks name it.
+                let (entries, _) = self.store.audit_tail(AUDIT_TAIL).unwrap_or_default();
+                let mut notices: Vec<Notice> = entries
+                    .into_iter()
+                    .filter(Notice::notable)
+                    .map(|entry| Notice {
+                        site: self.name.clone(),
+                        entry,
+                    })
+                    .collect();
+                notices.drain(..notices.len().saturating_sub(NOTICES));
+                self.notices = notices;
             }
             None => {}
         }
