@@ -79,7 +79,7 @@ enum Command {
     /// Issue participant IDs that cannot be guessed, for `run --enrolled`.
     Enroll(EnrollArgs),
     /// Measure the speed figures of docs/measured-figures.md (medians; build with --release).
-    Bench,
+    Bench(cli::bench::BenchArgs),
     /// Protocols: print a built-in one to start from, or check a file and list its order.
     #[command(subcommand)]
     Protocol(ProtocolCommand),
@@ -108,7 +108,7 @@ fn main() -> ExitCode {
                 | Command::Design(_)
                 | Command::Power(_)
                 | Command::Calibrate(_)
-                | Command::Bench
+                | Command::Bench(_)
                 | Command::Robot(_)
                 | Command::Protocol(_)
                 | Command::Status(_)
@@ -119,7 +119,7 @@ fn main() -> ExitCode {
     }
     let result = match cli.command {
         Some(Command::Eval { input, learner }) => eval(&input, learner),
-        Some(Command::Bench) => bench(),
+        Some(Command::Bench(args)) => bench(&args),
         Some(Command::Analyze(args)) => analyze(&args),
         Some(Command::Export(args)) => export(&args),
         Some(Command::Simulate(args)) => simulate(&args),

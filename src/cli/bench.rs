@@ -4,19 +4,61 @@ mod figures;
 
 use super::Status;
 
-pub(crate) fn bench() -> anyhow::Result<Status> {
+/// A part of the figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum Part {
+    /// The participant's session: memory, redraws, start.
+    Session,
+    /// The learner and `eval`.
+    Learner,
+    /// `analyze`, `simulate`, `power`, `design`.
+    Analysis,
+    /// Allocation with many records.
+    Allocation,
+    /// `monitor` on a terminal, with other processes changing its folder.
+    Monitor,
+    /// The learner's stability under a nudge of the rewards.
+    Stability,
+    /// How time and memory grow with the work.
+    Scale,
+}
+
+#[derive(Debug, clap::Args)]
+pub(crate) struct BenchArgs {
+    /// Only these parts (all when none is named).
+    #[arg(value_enum)]
+    parts: Vec<Part>,
+}
+
+pub(crate) fn bench(args: &BenchArgs) -> anyhow::Result<Status> {
     if cfg!(debug_assertions) {
         note!("rewardlab bench: this is a debug build; run `cargo run --release -- bench`");
     }
+    let want = |p: Part| args.parts.is_empty() || args.parts.contains(&p);
     // Memory first: the figure is this process's peak so far.
-    let figures = figures::tui::memory_figure()
-        .into_iter()
-        .chain(figures::core::core_figures())
-        .chain(figures::tui::tui_figures())
-        .chain(figures::analysis::analysis_figures())
-        .chain(figures::running::running_figures())
-        .chain(figures::simulate::simulate_figures())
-        .chain(std::iter::once(figures::simulate::design_figure()));
+    let mut figures = Vec::new();
+    if want(Part::Session) {
+        figures.extend(figures::tui::memory_figure());
+    }
+    if want(Part::Learner) {
+        figures.extend(figures::core::core_figures());
+    }
+    if want(Part::Session) {
+        figures.extend(figures::tui::tui_figures());
+    }
+    if want(Part::Analysis) {
+        figures.extend(figures::analysis::analysis_figures());
+    }
+    if want(Part::Allocation) {
+        figures.extend(figures::running::running_figures());
+    }
+    if want(Part::Monitor) {
+        figures.extend(figures::monitor::monitor_figures());
+    }
+    if want(Part::Analysis) {
+        figures.extend(figures::simulate::simulate_figures());
+        figures.push(figures::simulate::design_figure());
+    }
     for f in figures {
         let verdict = if f.ok() { "ok" } else { "MISSES GOAL" };
         outln!(
@@ -26,6 +68,12 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
             f.samples,
             f.goal
         );
+        if let Some((floor, what)) = &f.floor {
+            outln!("{:<88} {:>11}   ({what})", "    floor", floor.to_string());
+        }
+    }
+    if !want(Part::Stability) {
+        return scale(want(Part::Scale));
     }
     outln!(
         "\nthe learner's answer under a 1e-9 nudge of every reward ({} random 8-pair sets each):",
@@ -72,6 +120,13 @@ pub(crate) fn bench() -> anyhow::Result<Status> {
             row.all_zero,
             cells.join(", ")
         );
+    }
+    scale(want(Part::Scale))
+}
+
+fn scale(wanted: bool) -> anyhow::Result<Status> {
+    if !wanted {
+        return Ok(Status::Done);
     }
     outln!("\nhow time and peak memory grow with the work (one run each, as a child process):");
     for s in figures::scale::scale_figures() {

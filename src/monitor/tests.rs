@@ -257,3 +257,139 @@ fn status_prints_every_id_whole() {
         "{t}"
     );
 }
+
+#[test]
+fn a_settled_record_speaks_over_a_report_left_by_a_killed_session() {
+    // Killed in P1 (its report never says it ended), then withdrawn by the experimenter.
+    let mut s = summary("W1", Some(Group::Target), Status::InProgress, 3);
+    s.withdrawn = Some("moved away".into());
+    let l = live("W1", 42, LiveScreen::Instructions, NOW - 10_000);
+    let seen = Seen {
+        summary: Some(&s),
+        live: Some(&l),
+        holder: None,
+        allocation: None,
+    };
+    let r = row("lab", &seen, NOW, IDLE);
+    assert_eq!(r.place, "withdrawn: moved away");
+    assert!(r.flags.is_empty(), "{r:?}");
+    assert_eq!(r.marks, [Mark::Withdrawn]);
+    // Finished and excluded: the reason in the place, the mark among the marks.
+    let mut done = summary("X1", Some(Group::Control), Status::Complete, 72);
+    done.excluded = Some("did not follow the instructions".into());
+    done.simulated = true;
+    let seen = Seen {
+        summary: Some(&done),
+        ..Seen::default()
+    };
+    let r = row("lab", &seen, NOW, IDLE);
+    assert_eq!(r.place, "excluded: did not follow the instructions");
+    assert_eq!(r.marks, [Mark::Excluded, Mark::Simulated]);
+    // An open record with the same report: the session is gone, and says where it was.
+    let open = summary("W2", Some(Group::Target), Status::InProgress, 3);
+    let seen = Seen {
+        summary: Some(&open),
+        live: Some(&l),
+        holder: None,
+        allocation: None,
+    };
+    assert_eq!(row("lab", &seen, NOW, IDLE).flags, [Flag::Gone]);
+}
+
+#[test]
+fn ids_are_shown_whole_and_the_columns_give_way_at_80() {
+    let mut r = roster();
+    let long = "P".repeat(crate::study::MAX_ID_LEN);
+    r.rows[2].id = long.clone();
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+    t.draw(|f| render(f, &r, &View::default(), false)).unwrap();
+    let buf = t.backend().buffer();
+    let lines: Vec<String> = (0..24)
+        .map(|y| (0..80).map(|x| buf[(x, y)].symbol().to_string()).collect())
+        .collect();
+    let row = lines.iter().find(|l| l.starts_with(&long)).expect("whole");
+    // The 32 characters, a space, the group: the sittings column gave way for the place.
+    assert_eq!(&row[long.len()..long.len() + 9], " control ");
+    let kept: Vec<&Row> = r.rows.iter().collect();
+    let c = Columns::fit(&kept, 80);
+    assert!(!c.sittings && c.place >= Columns::MIN_PLACE, "{c:?}");
+    assert!(c.header().chars().count() <= 80);
+    // With short IDs every column is there.
+    r.rows[2].id = "B1".into();
+    let kept: Vec<&Row> = r.rows.iter().collect();
+    let c = Columns::fit(&kept, 80);
+    assert!(
+        c.sittings && c.in_session && c.id == "participant".len(),
+        "{c:?}"
+    );
+}
+
+#[test]
+fn keys_sort_and_filter_the_rows_and_scroll_within_them() {
+    let r = roster();
+    let mut v = View::default();
+    let ids = |v: &View| {
+        shown(&r, v)
+            .iter()
+            .map(|x| x.id.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(ids(&v), ["A2", "A1", "B1", "B2"]);
+    let press = |v: &mut View, code| {
+        let key = ratatui::crossterm::event::KeyEvent::from(code);
+        update(v, act_for(&key).expect("bound"), &r, 24)
+    };
+    use ratatui::crossterm::event::KeyCode;
+    // s: by ID.
+    assert!(press(&mut v, KeyCode::Char('s')));
+    assert_eq!(ids(&v), ["A1", "A2", "B1", "B2"]);
+    // g: the target group only, then control, then all again.
+    press(&mut v, KeyCode::Char('g'));
+    assert_eq!(ids(&v), ["A1"]);
+    press(&mut v, KeyCode::Char('g'));
+    assert_eq!(ids(&v), ["A2", "B1"]);
+    press(&mut v, KeyCode::Char('g'));
+    // f: flagged (A2 is idle), then active, then each mark.
+    press(&mut v, KeyCode::Char('f'));
+    assert_eq!(ids(&v), ["A2"]);
+    press(&mut v, KeyCode::Char('f'));
+    assert_eq!(ids(&v), ["A1", "A2"]);
+    // t: one site only; with one site there is nothing to choose.
+    press(&mut v, KeyCode::Char('t'));
+    assert_eq!(v.site, None);
+    // Scrolling stays within the rows shown: two rows fit the screen.
+    press(&mut v, KeyCode::End);
+    assert_eq!(v.scroll, 0);
+    // q, Esc and Ctrl+C end it.
+    assert!(!press(&mut v, KeyCode::Char('q')));
+    assert!(!press(&mut v, KeyCode::Esc));
+    let ctrl_c = ratatui::crossterm::event::KeyEvent::new(
+        KeyCode::Char('c'),
+        ratatui::crossterm::event::KeyModifiers::CONTROL,
+    );
+    assert_eq!(act_for(&ctrl_c), Some(Act::Quit));
+    // Every binding the foot line names is one a key reaches.
+    assert!(KEYS.iter().all(|b| !b.keys.is_empty()));
+}
+
+#[test]
+fn the_scroll_reaches_the_last_page_and_no_further() {
+    let mut r = roster();
+    let first = r.rows[2].clone();
+    r.rows = (0..100)
+        .map(|i| Row {
+            id: format!("R{i:03}"),
+            ..first.clone()
+        })
+        .collect();
+    let mut v = View::default();
+    update(&mut v, Act::Bottom, &r, 24);
+    let body = body_rows(&r, &v, 24);
+    assert_eq!(v.scroll, 100 - body);
+    update(&mut v, Act::Page(1), &r, 24);
+    assert_eq!(v.scroll, 100 - body);
+    update(&mut v, Act::Page(-1), &r, 24);
+    assert_eq!(v.scroll, 100 - 2 * body);
+    update(&mut v, Act::Top, &r, 24);
+    assert_eq!(v.scroll, 0);
+}

@@ -45,10 +45,19 @@ fn parse_record(
         Err(e) if e.is_not_found() => return Ok(None),
         Err(e) => return Err(unreadable(e.to_string())),
     };
-    let mut json = serde_json::Deserializer::from_str(&text);
-    let record: Record = serde_path_to_error::deserialize(&mut json)
-        .map_err(|e| unreadable(format!("field `{}`: {}", e.path(), e.inner())))?;
-    json.end().map_err(|e| unreadable(e.to_string()))?;
+    // Parsed plainly first: tracking the path of every field costs a tenth of the time of
+    // reading a folder, and is needed only to name the field of a record that fails.
+    let record: Record = match serde_json::from_str(&text) {
+        Ok(record) => record,
+        Err(plain) => {
+            let mut json = serde_json::Deserializer::from_str(&text);
+            let tracked: Result<Record, _> = serde_path_to_error::deserialize(&mut json);
+            return Err(unreadable(match tracked {
+                Err(e) => format!("field `{}`: {}", e.path(), e.inner()),
+                Ok(_) => plain.to_string(),
+            }));
+        }
+    };
     if id.is_some_and(|id| record.participant != id) {
         return Err(StoreError::WrongParticipant {
             path: path.to_path_buf(),

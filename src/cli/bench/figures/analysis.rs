@@ -71,5 +71,6 @@ pub fn analysis_figures() -> Vec<Figure> {
         value: Measure::Time(time),
         samples: 5,
         goal: Measure::Time(Duration::from_secs(1)),
+        floor: None,
     }]
 }

@@ -64,24 +64,28 @@ pub fn core_figures() -> Vec<Figure> {
             value: Measure::Time(phase(&ideal)),
             samples: 4001,
             goal: Measure::Time(Duration::from_micros(50)),
+            floor: None,
         },
         Figure {
             name: "one phase, rewards with uniform ±5 noise (half never converge)",
             value: Measure::Time(phase(&noisy)),
             samples: 4001,
             goal: Measure::Time(Duration::from_micros(50)),
+            floor: None,
         },
         Figure {
             name: "one phase, the same noisy rewards, lspi-early (the issue's bound: 100 µs)",
             value: Measure::Time(phase_with(&noisy, RewardLearner::LspiEarly)),
             samples: 4001,
             goal: Measure::Time(Duration::from_micros(100)),
+            floor: None,
         },
         Figure {
             name: "10,000 JSON Lines datasets through eval (parse, learn, measure, print)",
             value: Measure::Time(jsonl),
             samples: 7,
             goal: Measure::Time(Duration::from_secs(1)),
+            floor: None,
         },
     ]
 }

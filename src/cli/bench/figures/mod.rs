@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod core;
+pub mod monitor;
 pub mod running;
 pub mod scale;
 pub mod simulate;
@@ -22,6 +23,9 @@ pub struct Figure {
     pub samples: usize,
     /// The goal it should meet.
     pub goal: Measure,
+    /// What the same work costs at the machine's limit, and what that is: the ratio of the
+    /// figure to it is what the program adds.
+    pub floor: Option<(Measure, &'static str)>,
 }
 
 /// A time or an amount.
@@ -31,6 +35,8 @@ pub enum Measure {
     Time(Duration),
     /// Bytes.
     Bytes(u64),
+    /// A share of one core.
+    Share(f64),
 }
 
 impl std::fmt::Display for Measure {
@@ -39,6 +45,7 @@ impl std::fmt::Display for Measure {
             Measure::Time(d) => write!(f, "{d:.3?}"),
             Measure::Bytes(b) if *b >= 1 << 20 => write!(f, "{:.1} MiB", *b as f64 / 1048576.0),
             Measure::Bytes(b) => write!(f, "{b} B"),
+            Measure::Share(s) => write!(f, "{:.2} % core", s * 100.0),
         }
     }
 }

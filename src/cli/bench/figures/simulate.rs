@@ -42,12 +42,14 @@ pub fn simulate_figures() -> Vec<Figure> {
             value: Measure::Time(written),
             samples: 3,
             goal: Measure::Time(Duration::from_secs(3)),
+            floor: None,
         },
         Figure {
             name: "power --per-group 10,20 --cohorts 250 (15,000 participants, analysis, tests)",
             value: Measure::Time(power_time),
             samples: 3,
             goal: Measure::Time(Duration::from_secs(10)),
+            floor: None,
         },
     ]
 }
@@ -77,5 +79,6 @@ pub fn design_figure() -> Figure {
         value: Measure::Time(time),
         samples: 5,
         goal: Measure::Time(Duration::from_secs(10)),
+        floor: None,
     }
 }

@@ -139,6 +139,7 @@ pub fn memory_figure() -> Option<Figure> {
         value: Measure::Bytes(peak_rss()?),
         samples: 1,
         goal: Measure::Bytes(15 << 20),
+        floor: None,
     })
 }
 
@@ -166,18 +167,21 @@ pub fn tui_figures() -> Vec<Figure> {
         value: Measure::Time(redraw),
         samples: 2001,
         goal: Measure::Time(Duration::from_millis(1)),
+        floor: None,
     });
     figures.push(Figure {
         name: "bytes sent to the terminal for one slider step, worst of 2001",
         value: Measure::Bytes(*bytes.last().unwrap_or(&0)),
         samples: 2001,
         goal: Measure::Bytes(300),
+        floor: None,
     });
     figures.push(Figure {
         name: "bytes sent to the terminal for one slider step, median",
         value: Measure::Bytes(bytes[bytes.len() / 2]),
         samples: 2001,
         goal: Measure::Bytes(300),
+        floor: None,
     });
     // Without colour, and in ASCII, the workspace's layers are drawn again to find their cells
     // (the grid dimmed, the marks bold; each kind of mark its own character).
@@ -212,6 +216,7 @@ pub fn tui_figures() -> Vec<Figure> {
             value: Measure::Time(redraw),
             samples: 501,
             goal: Measure::Time(Duration::from_millis(1)),
+            floor: None,
         });
     }
     let first = median_of(51, || {
@@ -225,6 +230,7 @@ pub fn tui_figures() -> Vec<Figure> {
         value: Measure::Time(first),
         samples: 51,
         goal: Measure::Time(Duration::from_millis(50)),
+        floor: None,
     });
     if let Some(f) = process_start() {
         figures.push(f);
@@ -260,6 +266,7 @@ fn process_start() -> Option<Figure> {
         value: Measure::Time(time),
         samples: 21,
         goal: Measure::Time(Duration::from_millis(50)),
+        floor: None,
     })
 }
 
@@ -306,6 +313,7 @@ fn idle() -> Vec<Figure> {
         value: Measure::Bytes(waiting),
         samples: 1,
         goal: Measure::Bytes(0),
+        floor: None,
     }];
     if let (Some(a), Some(b)) = (cpu0, cpu_time()) {
         out.push(Figure {
@@ -313,6 +321,7 @@ fn idle() -> Vec<Figure> {
             value: Measure::Time(b - a),
             samples: 1,
             goal: Measure::Time(Duration::from_millis(20)),
+            floor: None,
         });
     }
     out

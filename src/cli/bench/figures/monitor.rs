@@ -1,0 +1,461 @@
+//! The monitor as an experimenter runs it: this binary's `monitor` on a pseudo-terminal of
+//! 80×24 over a folder of 1,000 records with no allocation log, its screen read back through a
+//! terminal emulator (vt100), its CPU from /proc (every thread's `schedstat`, in ns), and every
+//! change made by another process: `exclude`, a whole headless session, a participant answering
+//! at a terminal of their own twice a second. Each figure has its floor beside it: what the
+//! same work costs without the monitor's part in it.
+
+use std::ffi::OsStr;
+use std::fs::File;
+use std::io::{Read, Write};
+use std::num::NonZeroU16;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use rustix::pty::OpenptFlags;
+
+use super::{Figure, Measure, median_of};
+
+/// A program of this binary on a pseudo-terminal of 80×24, its screen emulated.
+struct Screen {
+    master: File,
+    parser: vt100::Parser,
+    child: Child,
+}
+
+impl Screen {
+    /// Runs this binary with `args` as the session leader of a new pseudo-terminal.
+    fn spawn<S: AsRef<OsStr>>(args: &[S]) -> Option<Screen> {
+        let flags = OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC;
+        let master = rustix::pty::openpt(flags).ok()?;
+        rustix::pty::grantpt(&master).ok()?;
+        rustix::pty::unlockpt(&master).ok()?;
+        let name = rustix::pty::ptsname(&master, Vec::new()).ok()?;
+        let slave = File::options()
+            .read(true)
+            .write(true)
+            .open(name.to_str().ok()?)
+            .ok()?;
+        let size = rustix::termios::Winsize {
+            ws_row: 24,
+            ws_col: 80,
+            ws_xpixel: 0,
+            ws_ypixel: 0,
+        };
+        rustix::termios::tcsetwinsize(&slave, size).ok()?;
+        // util-linux's setsid makes the terminal the program's controlling one, as a login does
+        // (no fork: a spawned child leads no process group, so the pid is the program's).
+        let child = Command::new("setsid")
+            .arg("-c")
+            .arg(std::env::current_exe().ok()?)
+            .args(args)
+            .env("TERM", "xterm-256color")
+            .stdin(slave.try_clone().ok()?)
+            .stdout(slave.try_clone().ok()?)
+            .stderr(slave)
+            .spawn()
+            .ok()?;
+        Some(Screen {
+            master: File::from(master),
+            parser: vt100::Parser::new(NonZeroU16::new(24)?, NonZeroU16::new(80)?, 0),
+            child,
+        })
+    }
+
+    /// Reads what the program wrote, waiting at most `wait` for the first of it.
+    fn pump(&mut self, wait: Duration) {
+        use rustix::event::{PollFd, PollFlags, Timespec};
+        let mut fds = [PollFd::new(&self.master, PollFlags::IN)];
+        let timeout = Timespec::try_from(wait).ok();
+        if !matches!(rustix::event::poll(&mut fds, timeout.as_ref()), Ok(n) if n > 0) {
+            return;
+        }
+        let mut buf = [0u8; 65536];
+        if let Ok(n) = self.master.read(&mut buf) {
+            self.parser.process(&buf[..n]);
+        }
+    }
+
+    /// The screen's text.
+    fn text(&self) -> String {
+        self.parser.screen().contents()
+    }
+
+    /// Waits at most `limit` until the screen satisfies `ready`; how long it took.
+    fn wait_for(&mut self, limit: Duration, ready: impl Fn(&str) -> bool) -> Option<Duration> {
+        let start = Instant::now();
+        while !ready(&self.text()) {
+            if start.elapsed() > limit {
+                return None;
+            }
+            self.pump(Duration::from_millis(2));
+        }
+        Some(start.elapsed())
+    }
+
+    /// Keeps the screen read for `d` (a program blocked writing to its terminal does nothing).
+    fn watch_for(&mut self, d: Duration) {
+        let until = Instant::now() + d;
+        while Instant::now() < until {
+            self.pump(until.saturating_duration_since(Instant::now()));
+        }
+    }
+
+    fn send(&mut self, bytes: &[u8]) {
+        let _ = self.master.write_all(bytes);
+    }
+
+    /// CPU time of every thread so far, ns.
+    fn cpu_ns(&self) -> Option<u64> {
+        cpu_ns(self.child.id())
+    }
+
+    /// Peak resident memory so far, bytes.
+    fn peak(&self) -> Option<u64> {
+        super::tui::peak_rss_of(&self.child.id().to_string())
+    }
+
+    /// The share of a core the program used over the next `d` (the screen read meanwhile).
+    fn core_share(&mut self, d: Duration) -> Option<f64> {
+        let (c0, t0) = (self.cpu_ns()?, Instant::now());
+        self.watch_for(d);
+        let (c1, t1) = (self.cpu_ns()?, Instant::now());
+        Some((c1 - c0) as f64 / (t1 - t0).as_nanos() as f64)
+    }
+}
+
+impl Drop for Screen {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// CPU time of every thread of `pid` so far, ns (the first field of each thread's schedstat).
+fn cpu_ns(pid: u32) -> Option<u64> {
+    let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).ok()?;
+    let mut ns = 0;
+    for t in tasks.flatten() {
+        let stat = std::fs::read_to_string(t.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns)
+}
+
+/// Runs this binary with `args` to its end; how long it took.
+fn run(args: &[&OsStr]) -> Option<Duration> {
+    let start = Instant::now();
+    let status = Command::new(std::env::current_exe().ok()?)
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .ok()?;
+    status.success().then(|| start.elapsed())
+}
+
+fn median(mut v: Vec<Duration>) -> Option<Duration> {
+    v.sort();
+    v.get(v.len() / 2).copied()
+}
+
+fn median_f(mut v: Vec<f64>) -> Option<f64> {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied()
+}
+
+/// A share of a core as a figure's measure (ns of CPU per second).
+fn share(s: f64) -> Measure {
+    Measure::Share(s)
+}
+
+/// The keys of a whole session of the default protocol, control group.
+fn session_keys() -> String {
+    let pair = "PageDown Left Enter ";
+    let mut keys = String::from("Enter\n");
+    for _ in 0..9 {
+        keys += &format!("Enter {} Enter\n", pair.repeat(8));
+    }
+    keys
+}
+
+/// The figures.
+pub fn monitor_figures() -> Vec<Figure> {
+    let dir = std::env::temp_dir().join(format!("rewardlab-bench-watch-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let figures = measure(&dir).unwrap_or_default();
+    let _ = std::fs::remove_dir_all(&dir);
+    figures
+}
+
+fn measure(dir: &Path) -> Option<Vec<Figure>> {
+    let sessions = dir.join("sessions");
+    std::fs::create_dir_all(&sessions).ok()?;
+    super::analysis::write_records(&sessions, 1000, 5).ok()?;
+    let mut figures = Vec::new();
+    let watch: [&OsStr; 2] = ["monitor".as_ref(), sessions.as_os_str()];
+    // The floors: the process alone, and the records' bytes from the page cache.
+    let start_alone = median(
+        (0..11)
+            .filter_map(|_| run(&["--version".as_ref()]))
+            .collect(),
+    )?;
+    let bytes = read_all(&sessions)?;
+    let read = median_of(5, || {
+        std::hint::black_box(read_all(&sessions));
+    });
+    // First frame: started, every record read and checked, the rows on the screen.
+    let mut starts = Vec::new();
+    for _ in 0..3 {
+        let mut m = Screen::spawn(&watch)?;
+        starts.push(m.wait_for(Duration::from_secs(30), |t| {
+            t.contains("1000 participants") && t.contains("B0000")
+        })?);
+    }
+    figures.push(Figure {
+        name: "`monitor` on a terminal over 1,000 records: start to the first frame",
+        value: Measure::Time(median(starts)?),
+        samples: 3,
+        goal: Measure::Time(Duration::from_millis(500)),
+        floor: Some((
+            Measure::Time(start_alone + read),
+            leak(format!(
+                "the process alone {start_alone:.1?} + the records' {:.0} MB from the page cache {read:.1?}",
+                bytes as f64 / 1e6
+            )),
+        )),
+    });
+    let mut m = Screen::spawn(&watch)?;
+    m.wait_for(Duration::from_secs(30), |t| t.contains("1000 participants"))?;
+    m.watch_for(Duration::from_secs(2));
+    let idle: Vec<f64> = (0..5)
+        .filter_map(|_| m.core_share(Duration::from_secs(2)))
+        .collect();
+    figures.push(Figure {
+        name: "`monitor` idle over 1,000 records (a frame a second: the clock, the lock table)",
+        value: share(median_f(idle)?),
+        samples: 5,
+        goal: share(0.002),
+        floor: Some((share(0.0), "nothing changes")),
+    });
+    // An exclusion made by another process, to the screen showing it.
+    let mut shown = Vec::new();
+    let mut alone = Vec::new();
+    for k in 0..7 {
+        let id = format!("B{k:04}");
+        let args: [&OsStr; 6] = [
+            "exclude".as_ref(),
+            id.as_ref(),
+            "--reason".as_ref(),
+            "bench".as_ref(),
+            "--sessions".as_ref(),
+            sessions.as_os_str(),
+        ];
+        let mut child = Command::new(std::env::current_exe().ok()?)
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .ok()?;
+        let seen = m.wait_for(Duration::from_secs(10), |t| {
+            t.lines()
+                .any(|l| l.starts_with(&id) && l.contains("excluded: bench"))
+        })?;
+        shown.push(seen);
+        child.wait().ok()?;
+        // The command's own time, with nothing to show: excluding a record off the screen.
+        let other = format!("B{:04}", 900 + k);
+        let args: [&OsStr; 6] = [
+            "exclude".as_ref(),
+            other.as_ref(),
+            "--reason".as_ref(),
+            "bench".as_ref(),
+            "--sessions".as_ref(),
+            sessions.as_os_str(),
+        ];
+        alone.push(run(&args)?);
+        m.watch_for(Duration::from_millis(300));
+    }
+    figures.push(Figure {
+        name: "an `exclude` by another process until the monitor's screen shows it",
+        value: Measure::Time(median(shown)?),
+        samples: 7,
+        goal: Measure::Time(Duration::from_millis(500)),
+        floor: Some((
+            Measure::Time(median(alone)?),
+            "the `exclude` command alone, start to exit",
+        )),
+    });
+    // A whole headless session written into the folder by another process.
+    let keys = dir.join("whole.keys");
+    std::fs::write(&keys, session_keys()).ok()?;
+    let session_args = |id: &str| -> Vec<std::ffi::OsString> {
+        let mut a: Vec<std::ffi::OsString> = ["run", "--headless", "--group", "control"]
+            .map(Into::into)
+            .to_vec();
+        a.extend(["--participant".into(), id.into(), "--keys".into()]);
+        a.push(keys.clone().into());
+        a.push("--sessions".into());
+        a.push(sessions.clone().into());
+        a
+    };
+    let alone_session = median(
+        ["Z7", "Z8", "Z9"]
+            .iter()
+            .filter_map(|id| {
+                let args = session_args(id);
+                let args: Vec<&OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+                run(&args)
+            })
+            .collect(),
+    )?;
+    m.watch_for(Duration::from_millis(500));
+    let c0 = m.cpu_ns()?;
+    let start = Instant::now();
+    let args = session_args("A1");
+    let mut child = Command::new(std::env::current_exe().ok()?)
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .ok()?;
+    let seen = m.wait_for(Duration::from_secs(60), |t| {
+        t.lines()
+            .any(|l| l.starts_with("A1 ") && l.contains("finished"))
+    })?;
+    child.wait().ok()?;
+    let during = (m.cpu_ns()? - c0) as f64 / start.elapsed().as_nanos() as f64;
+    figures.push(Figure {
+        name: "a whole headless session by another process until the screen shows it finished",
+        value: Measure::Time(seen),
+        samples: 1,
+        goal: Measure::Time(alone_session + Duration::from_millis(500)),
+        floor: Some((
+            Measure::Time(alone_session),
+            "the headless session alone, start to exit",
+        )),
+    });
+    figures.push(Figure {
+        name: "`monitor`'s share of a core while that session ran",
+        value: share(during),
+        samples: 1,
+        goal: share(0.5),
+        floor: Some((share(0.0), "the session's saves only need reading")),
+    });
+    // A participant at a terminal of their own, answering twice a second.
+    let mut answering = Vec::new();
+    let mut after = Vec::new();
+    for k in 0..3 {
+        let id = format!("A{}", k + 2);
+        let args: [&OsStr; 7] = [
+            "run".as_ref(),
+            "--participant".as_ref(),
+            id.as_ref(),
+            "--group".as_ref(),
+            "control".as_ref(),
+            "--sessions".as_ref(),
+            sessions.as_os_str(),
+        ];
+        let mut p = Screen::spawn(&args)?;
+        p.wait_for(Duration::from_secs(30), |t| t.contains("Welcome"))?;
+        p.send(b"\r");
+        p.watch_for(Duration::from_millis(500));
+        p.send(b"\r");
+        p.watch_for(Duration::from_millis(500));
+        let c0 = m.cpu_ns()?;
+        let t0 = Instant::now();
+        for _ in 0..8 {
+            p.send(b"\x1b[6~\r");
+            let until = Instant::now() + Duration::from_millis(500);
+            while Instant::now() < until {
+                p.pump(Duration::from_millis(5));
+                m.pump(Duration::from_millis(5));
+            }
+        }
+        answering.push((m.cpu_ns()? - c0) as f64 / t0.elapsed().as_nanos() as f64);
+        // Back to idle: the two seconds from 2 s after the last answer.
+        m.watch_for(Duration::from_secs(2));
+        after.push(m.core_share(Duration::from_secs(2))?);
+        p.send(b"qy");
+        p.watch_for(Duration::from_millis(500));
+    }
+    figures.push(Figure {
+        name: "`monitor`'s share of a core while a participant answers twice a second",
+        value: share(median_f(answering)?),
+        samples: 3,
+        goal: share(0.02),
+        floor: Some((share(0.0), "two record saves a second to read")),
+    });
+    figures.push(Figure {
+        name: "`monitor`'s share of a core 2–4 s after the last answer",
+        value: share(median_f(after)?),
+        samples: 3,
+        goal: share(0.002),
+        floor: Some((share(0.0), "nothing changes")),
+    });
+    drop(m);
+    figures.extend(oversize(dir));
+    Some(figures)
+}
+
+/// A 300 MB record (sparse): refused by its length before it is read, at the cost of an fstat.
+fn oversize(dir: &Path) -> Vec<Figure> {
+    let big = dir.join("big");
+    let empty = dir.join("empty");
+    let made = std::fs::create_dir_all(&big)
+        .and_then(|()| std::fs::create_dir_all(&empty))
+        .and_then(|()| File::create(big.join("p1.json")))
+        .and_then(|f| f.set_len(300 << 20));
+    if made.is_err() {
+        return Vec::new();
+    }
+    let status = |d: &Path| {
+        (0..11)
+            .filter_map(|_| run(&["status".as_ref(), d.as_os_str()]))
+            .collect::<Vec<_>>()
+    };
+    let (with, without) = (median(status(&big)), median(status(&empty)));
+    let peak = |d: &Path| {
+        let mut m = Screen::spawn(&["monitor".as_ref(), d.as_os_str()])?;
+        m.wait_for(Duration::from_secs(30), |t| t.contains("participants in"))?;
+        m.peak()
+    };
+    let mut figures = Vec::new();
+    if let (Some(with), Some(without)) = (with, without) {
+        figures.push(Figure {
+            name: "`status` over a folder whose one record is 300 MB (refused by its length)",
+            value: Measure::Time(with),
+            samples: 11,
+            goal: Measure::Time(without + Duration::from_millis(10)),
+            floor: Some((Measure::Time(without), "`status` over an empty folder")),
+        });
+    }
+    if let (Some(with), Some(without)) = (peak(&big), peak(&empty)) {
+        figures.push(Figure {
+            name: "`monitor`'s peak memory over that folder",
+            value: Measure::Bytes(with),
+            samples: 1,
+            goal: Measure::Bytes(without + (1 << 20)),
+            floor: Some((Measure::Bytes(without), "`monitor` over an empty folder")),
+        });
+    }
+    figures
+}
+
+/// Every file of a folder read whole; the bytes read.
+fn read_all(dir: &Path) -> Option<u64> {
+    let mut n = 0;
+    let mut buf = Vec::new();
+    for e in std::fs::read_dir(dir).ok()?.flatten() {
+        buf.clear();
+        n += File::open(e.path()).ok()?.read_to_end(&mut buf).ok()? as u64;
+    }
+    Some(n)
+}
+
+/// A floor's words, made once per run of `bench`.
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
