@@ -94,8 +94,9 @@ pub(crate) fn quiet_panic_hook() {
 
 /// Makes sure a signal or a hang-up ends the program. The loop notices a signal within half a
 /// second and leaves cleanly; but when the terminal has gone away (a dropped SSH connection),
-/// crossterm's reader spins on end-of-file inside its own loop and never returns to ours, a full
-/// core spent. So this thread asks the terminal every `period` whether it is still there
+/// the loop waits on, and draws to, a terminal that is no more (crossterm's own reader, left to
+/// itself, spun on its end of file: a full core spent). So this thread asks the terminal every
+/// `period` whether it is still there
 /// and ends the program the first time it is not: before a signal, and during the grace after
 /// one (sshd sends SIGHUP just before it closes the terminal). After a signal with the terminal
 /// still there, the loop gets [`SIGNAL_GRACE`] to leave by itself. Every confirmed reward is
@@ -161,8 +162,11 @@ pub(crate) fn stop_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
     Ok(stop)
 }
 
-/// How often the participant's watchdog asks whether the terminal is still there: the longest
-/// crossterm can spin after a hang-up.
-pub(crate) const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(20);
+/// How often the participant's watchdog asks whether the terminal is still there: how soon a
+/// terminal gone without a hang-up signal ends the session. crossterm is never left to spin on
+/// a hung-up terminal's end of file any more (`TerminalEvents` waits in `poll(2)` itself and
+/// asks crossterm for at most a millisecond), so this need not be short: at 20 ms it was 50
+/// wakeups a second, 0.4 % of a core for each idle session.
+pub(crate) const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(100);
 /// How long the loop has to leave by itself after a signal.
 const SIGNAL_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);

@@ -6,7 +6,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Figure, Measure, median_of};
-use rewardlab::analysis::{load_cohort, table};
 use rewardlab::simulate::run_session;
 use rewardlab::study::Assignment;
 use rewardlab::study::StoreError;
@@ -59,18 +58,27 @@ pub fn analysis_figures() -> Vec<Figure> {
     if write_records(&dir, 1000, 5).is_err() {
         return Vec::new();
     }
-    let protocol = Protocol::default_protocol();
-    let time = median_of(5, || {
-        let c = load_cohort(&dir, &protocol).expect("records");
-        assert_eq!(c.participants.len(), 1000);
-        std::hint::black_box(table(&c));
+    // `analyze DIR` as a user runs it; the floor is the process and the records' bytes.
+    let time = super::command_median(5, &["analyze".as_ref(), dir.as_os_str()]);
+    let start = super::process_alone().unwrap_or_default();
+    let bytes = super::read_all(&dir).unwrap_or(0);
+    let read = median_of(5, || {
+        std::hint::black_box(super::read_all(&dir));
     });
     let _ = std::fs::remove_dir_all(&dir);
-    vec![Figure {
-        name: "1,000 records analysed (read, metrics recomputed, table and tests)",
+    time.map(|time| Figure {
+        name: "`analyze DIR` of 1,000 records (read, checked, metrics recomputed, table, tests)",
         value: Measure::Time(time),
         samples: 5,
         goal: Measure::Time(Duration::from_secs(1)),
-        floor: None,
-    }]
+        floor: Some((
+            Measure::Time(start + read),
+            super::words(format!(
+                "the process alone {start:.1?} + the records' {:.0} MB from the page cache {read:.1?}",
+                bytes as f64 / 1e6
+            )),
+        )),
+    })
+    .into_iter()
+    .collect()
 }

@@ -57,6 +57,52 @@ impl Figure {
     }
 }
 
+/// Runs this binary with `args` to its end, as a user runs it; how long it took (`None` if it
+/// failed).
+pub fn command_time<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Option<Duration> {
+    let start = Instant::now();
+    let status = std::process::Command::new(std::env::current_exe().ok()?)
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .ok()?;
+    status.success().then(|| start.elapsed())
+}
+
+/// The median of `samples` runs of the command.
+pub fn command_median<S: AsRef<std::ffi::OsStr>>(samples: usize, args: &[S]) -> Option<Duration> {
+    let mut times: Vec<Duration> = (0..samples).filter_map(|_| command_time(args)).collect();
+    times.sort();
+    times.get(times.len() / 2).copied()
+}
+
+/// This binary's start and exit alone (`--version`): the floor of every command's time.
+pub fn process_alone() -> Option<Duration> {
+    command_median(11, &["--version"])
+}
+
+/// Every file of a folder read whole, its bytes: what reading it costs from the page cache.
+pub fn read_all(dir: &std::path::Path) -> Option<u64> {
+    use std::io::Read as _;
+    let mut n = 0;
+    let mut buf = Vec::new();
+    for e in std::fs::read_dir(dir).ok()?.flatten() {
+        buf.clear();
+        n += std::fs::File::open(e.path())
+            .ok()?
+            .read_to_end(&mut buf)
+            .ok()? as u64;
+    }
+    Some(n)
+}
+
+/// A floor's words, made once per run of `bench`.
+pub fn words(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
 /// The median time of `samples` runs of `f`.
 pub fn median_of(samples: usize, mut f: impl FnMut()) -> Duration {
     let mut times: Vec<Duration> = (0..samples)

@@ -15,7 +15,9 @@ use std::time::{Duration, Instant};
 
 use rustix::pty::OpenptFlags;
 
-use super::{Figure, Measure, median_of};
+use super::{
+    Figure, Measure, command_time as run, median_of, process_alone, read_all, words as leak,
+};
 
 /// A program of this binary on a pseudo-terminal of 80×24, its screen emulated.
 struct Screen {
@@ -143,19 +145,6 @@ fn cpu_ns(pid: u32) -> Option<u64> {
     Some(ns)
 }
 
-/// Runs this binary with `args` to its end; how long it took.
-fn run(args: &[&OsStr]) -> Option<Duration> {
-    let start = Instant::now();
-    let status = Command::new(std::env::current_exe().ok()?)
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .ok()?;
-    status.success().then(|| start.elapsed())
-}
-
 fn median(mut v: Vec<Duration>) -> Option<Duration> {
     v.sort();
     v.get(v.len() / 2).copied()
@@ -197,11 +186,7 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
     let mut figures = Vec::new();
     let watch: [&OsStr; 2] = ["monitor".as_ref(), sessions.as_os_str()];
     // The floors: the process alone, and the records' bytes from the page cache.
-    let start_alone = median(
-        (0..11)
-            .filter_map(|_| run(&["--version".as_ref()]))
-            .collect(),
-    )?;
+    let start_alone = process_alone()?;
     let bytes = read_all(&sessions)?;
     let read = median_of(5, || {
         std::hint::black_box(read_all(&sessions));
@@ -442,20 +427,4 @@ fn oversize(dir: &Path) -> Vec<Figure> {
         });
     }
     figures
-}
-
-/// Every file of a folder read whole; the bytes read.
-fn read_all(dir: &Path) -> Option<u64> {
-    let mut n = 0;
-    let mut buf = Vec::new();
-    for e in std::fs::read_dir(dir).ok()?.flatten() {
-        buf.clear();
-        n += File::open(e.path()).ok()?.read_to_end(&mut buf).ok()? as u64;
-    }
-    Some(n)
-}
-
-/// A floor's words, made once per run of `bench`.
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
 }

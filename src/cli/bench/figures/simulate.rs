@@ -3,55 +3,64 @@
 use std::time::Duration;
 
 use super::{Figure, Measure, median_of};
-use rewardlab::simulate::Population;
-use rewardlab::simulate::{power, save_all, simulate_cohort};
-use rewardlab::study::{Protocol, Store};
 
 /// `simulate` of 1,000 participants with records written, and `power --per-group 10,20
-/// --cohorts 250`.
+/// --cohorts 250`, each as a user runs it; their floor is the learner's work alone: the phases
+/// they learn, at one phase's median, over both cores.
 pub fn simulate_figures() -> Vec<Figure> {
-    let protocol = Protocol::default_protocol();
     let base = std::env::temp_dir().join(format!("rewardlab-bench-sim-{}", std::process::id()));
-    let mut run = 0;
-    let written = median_of(3, || {
-        run += 1;
+    let mut times = Vec::new();
+    for run in 0..3 {
         let dir = base.join(run.to_string());
-        let store = Store::open(&dir).expect("a temporary folder");
-        let records = simulate_cohort(&protocol, Population::default(), 500, run);
-        save_all(
-            &store,
-            &store.lock_folder().expect("a free folder"),
-            &records,
-        )
-        .expect("records written");
-    });
+        let seed = run.to_string();
+        let args: [&std::ffi::OsStr; 7] = [
+            "simulate".as_ref(),
+            "--per-group".as_ref(),
+            "500".as_ref(),
+            "--seed".as_ref(),
+            seed.as_ref(),
+            "--out".as_ref(),
+            dir.as_os_str(),
+        ];
+        times.extend(super::command_time(&args));
+    }
+    times.sort();
+    let bytes = super::read_all(&base.join("0")).unwrap_or(0);
     let _ = std::fs::remove_dir_all(&base);
-    let power_time = median_of(3, || {
-        std::hint::black_box(power(
-            &protocol,
-            Population::default(),
-            &[10, 20],
-            250,
-            0.05,
-            1,
-        ));
-    });
-    vec![
-        Figure {
-            name: "simulate 1,000 participants, all nine phases, records written",
+    let power_time =
+        super::command_median(3, &["power", "--per-group", "10,20", "--cohorts", "250"]);
+    let phase = super::core::noisy_phase_time();
+    let start = super::process_alone().unwrap_or_default();
+    let floor = |phases: u32| start + phase * phases / 2;
+    let mut figures = Vec::new();
+    if let Some(&written) = times.get(times.len() / 2) {
+        figures.push(Figure {
+            name: "`simulate --per-group 500 --out DIR`: 1,000 participants, nine phases, records written",
             value: Measure::Time(written),
             samples: 3,
             goal: Measure::Time(Duration::from_secs(3)),
-            floor: None,
-        },
-        Figure {
-            name: "power --per-group 10,20 --cohorts 250 (15,000 participants, analysis, tests)",
+            floor: Some((
+                Measure::Time(floor(9_000)),
+                super::words(format!(
+                    "the process alone + 9,000 phases at one noisy phase's {phase:.0?}, 2 cores (and {:.0} MB written)",
+                    bytes as f64 / 1e6
+                )),
+            )),
+        });
+    }
+    if let Some(power_time) = power_time {
+        figures.push(Figure {
+            name: "`power --per-group 10,20 --cohorts 250` (15,000 participants, analysis, tests)",
             value: Measure::Time(power_time),
             samples: 3,
             goal: Measure::Time(Duration::from_secs(10)),
-            floor: None,
-        },
-    ]
+            floor: Some((
+                Measure::Time(floor(135_000)),
+                "the process alone + 135,000 phases at one noisy phase's median, 2 cores",
+            )),
+        });
+    }
+    figures
 }
 
 /// `design` for one skill: the search, as the command runs it.
@@ -75,7 +84,7 @@ pub fn design_figure() -> Figure {
         .expect("S1's whole workspace has feasible pairs");
     });
     Figure {
-        name: "design: the search for S1's 8 pairs (400 restarts, 10 refined × 6,000 moves)",
+        name: "design: the search for S1's 8 pairs (in process: what `design` runs)",
         value: Measure::Time(time),
         samples: 5,
         goal: Measure::Time(Duration::from_secs(10)),

@@ -135,7 +135,7 @@ pub fn memory_figure() -> Option<Figure> {
     .ok()?;
     let _ = std::fs::remove_dir_all(&dir);
     Some(Figure {
-        name: "peak resident memory, whole headless session P1–P9",
+        name: "peak resident memory, whole headless session P1–P9 (in process: `app::run`)",
         value: Measure::Bytes(peak_rss()?),
         samples: 1,
         goal: Measure::Bytes(15 << 20),
@@ -162,12 +162,25 @@ pub fn tui_figures() -> Vec<Figure> {
         bytes.push(counter.0.load(Ordering::Relaxed) - before);
     });
     bytes.sort();
+    // The cheapest redraw there is: ratatui's diff of two 80×24 buffers one cell apart.
+    let area = ratatui::layout::Rect::new(0, 0, 80, 24);
+    let (a, mut b) = (
+        ratatui::buffer::Buffer::empty(area),
+        ratatui::buffer::Buffer::empty(area),
+    );
+    b[(40, 12)].set_symbol("x");
+    let diff = median_of(2001, || {
+        std::hint::black_box(a.diff(std::hint::black_box(&b)));
+    });
     figures.push(Figure {
-        name: "redraw after one slider step, 80×24 (update + diff + write)",
+        name: "redraw after one slider step, 80×24 (in process: update + diff + write)",
         value: Measure::Time(redraw),
         samples: 2001,
         goal: Measure::Time(Duration::from_millis(1)),
-        floor: None,
+        floor: Some((
+            Measure::Time(diff),
+            "ratatui's diff of two 80×24 buffers one cell apart",
+        )),
     });
     figures.push(Figure {
         name: "bytes sent to the terminal for one slider step, worst of 2001",
@@ -225,12 +238,17 @@ pub fn tui_figures() -> Vec<Figure> {
         let m = rating_model();
         app::draw(&mut term, &m, COLOUR).expect("draw");
     });
+    let blank = median_of(51, || {
+        let counter = Counting::default();
+        let mut term = terminal(&counter);
+        term.draw(|_| {}).expect("draw");
+    });
     figures.push(Figure {
-        name: "first frame: protocol built, session made, full 80×24 frame drawn",
+        name: "first frame: protocol built, session made, full 80×24 frame drawn (in process)",
         value: Measure::Time(first),
         samples: 51,
         goal: Measure::Time(Duration::from_millis(50)),
-        floor: None,
+        floor: Some((Measure::Time(blank), "a blank 80×24 frame drawn")),
     });
     if let Some(f) = process_start() {
         figures.push(f);
@@ -261,12 +279,13 @@ fn process_start() -> Option<Figure> {
         assert!(status.is_ok_and(|s| s.success()), "the headless run works");
     });
     let _ = std::fs::remove_dir_all(&dir);
+    let alone = super::process_alone()?;
     Some(Figure {
-        name: "process start → first frame → exit (headless; includes the record's first fsync)",
+        name: "`run --headless` start → first frame → exit (includes the record's first fsync)",
         value: Measure::Time(time),
         samples: 21,
         goal: Measure::Time(Duration::from_millis(50)),
-        floor: None,
+        floor: Some((Measure::Time(alone), "the process alone (`--version`)")),
     })
 }
 
@@ -309,19 +328,19 @@ fn idle() -> Vec<Figure> {
     // The loop draws once on entry; what counts is what it sends while waiting after that.
     let waiting = counter.0.load(Ordering::Relaxed) - events.at_first_wait.unwrap_or(0);
     let mut out = vec![Figure {
-        name: "bytes sent while idle for 2 s (no redraws while nothing changes)",
+        name: "bytes sent while idle for 2 s (in process: `app::run`, events that never come)",
         value: Measure::Bytes(waiting),
         samples: 1,
         goal: Measure::Bytes(0),
-        floor: None,
+        floor: Some((Measure::Bytes(0), "nothing changes")),
     }];
     if let (Some(a), Some(b)) = (cpu0, cpu_time()) {
         out.push(Figure {
-            name: "CPU time used while idle for 2 s (10 ms resolution)",
+            name: "CPU time used while idle for 2 s (in process; 10 ms resolution)",
             value: Measure::Time(b - a),
             samples: 1,
             goal: Measure::Time(Duration::from_millis(20)),
-            floor: None,
+            floor: Some((Measure::Time(Duration::ZERO), "nothing changes")),
         });
     }
     out
