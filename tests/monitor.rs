@@ -117,19 +117,26 @@ fn clock(p: &pty::Pty) -> String {
         .to_string()
 }
 
-#[test]
-fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_log() {
+/// A folder of `per_group` simulated records a group, made by `simulate`: their groups given,
+/// so the folder has no allocation log.
+fn simulated(per_group: u32, seed: u32) -> (common::Temp, std::path::PathBuf) {
     let dir = common::Temp::new();
     let sessions = dir.join("sessions");
-    let program = env!("CARGO_BIN_EXE_rewardlab");
-    // Simulated records, their groups given: the folder has no allocation log.
-    let made = std::process::Command::new(program)
-        .args(["simulate", "--per-group", "3", "--seed", "4", "--out"])
+    let made = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["simulate", "--per-group", &per_group.to_string()])
+        .args(["--seed", &seed.to_string(), "--out"])
         .arg(&sessions)
         .output()
         .unwrap();
     assert!(made.status.success(), "{made:?}");
     assert!(!sessions.join("allocation.jsonl").exists());
+    (dir, sessions)
+}
+
+#[test]
+fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_log() {
+    let (dir, sessions) = simulated(3, 4);
+    let program = env!("CARGO_BIN_EXE_rewardlab");
     let mut monitor = pty::Pty::spawn(
         &format!("{program} monitor {}", sessions.display()),
         &[("TERM", "xterm-256color")],
@@ -213,15 +220,8 @@ fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_l
 
 #[test]
 fn the_monitor_ends_at_once_on_sigterm_while_records_change_under_it() {
-    let dir = common::Temp::new();
-    let sessions = dir.join("sessions");
+    let (_dir, sessions) = simulated(2, 5);
     let program = env!("CARGO_BIN_EXE_rewardlab");
-    let made = std::process::Command::new(program)
-        .args(["simulate", "--per-group", "2", "--seed", "5", "--out"])
-        .arg(&sessions)
-        .output()
-        .unwrap();
-    assert!(made.status.success(), "{made:?}");
     let mut monitor = pty::Pty::spawn(
         &format!("exec {program} monitor {}", sessions.display()),
         &[("TERM", "xterm-256color")],
