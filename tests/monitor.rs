@@ -252,3 +252,29 @@ fn the_monitor_ends_at_once_on_sigterm_while_records_change_under_it() {
         monitor.pump(false);
     }
 }
+
+#[test]
+fn with_poll_the_monitor_looks_at_the_folder_itself_and_sees_the_same() {
+    let (_dir, sessions) = simulated(1, 6);
+    let program = env!("CARGO_BIN_EXE_rewardlab");
+    let mut monitor = pty::Pty::spawn(
+        &format!("{program} monitor --poll {}", sessions.display()),
+        &[("TERM", "xterm-256color")],
+    );
+    monitor.wait_screen("the records", |p| p.row(1).contains("2 participants"));
+    let withdrawn = std::process::Command::new(program)
+        .args(["withdraw", "sim-rewards-t0001", "--reason", "moved away"])
+        .arg("--sessions")
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(withdrawn.status.success(), "{withdrawn:?}");
+    monitor.wait_screen("the withdrawal", |p| {
+        (0..24).any(|r| {
+            let row = p.row(r);
+            row.starts_with("sim-rewards-t0001") && row.contains("withdrawn: moved aw")
+        })
+    });
+    monitor.send_burst(b"q");
+    let _ = monitor.child.wait();
+}
