@@ -338,6 +338,38 @@ pub fn temporary_name(name: &str) -> String {
     format!(".{name}.{}.tmp", std::process::id())
 }
 
+/// The process whose temporary file of `name` `file` is, if it is one ([`temporary_name`]).
+fn temporary_of(file: &str, name: &str) -> Option<u32> {
+    let pid = file
+        .strip_prefix('.')?
+        .strip_prefix(name)?
+        .strip_prefix('.')?
+        .strip_suffix(".tmp")?;
+    pid.bytes()
+        .all(|b| b.is_ascii_digit())
+        .then(|| pid.parse().ok())?
+}
+
+impl Folder {
+    /// Removes the temporary files of `names` ([`temporary_name`]) that runs killed before
+    /// they finished left behind: only regular files of that pattern, and only of processes
+    /// that are gone (a run still writing keeps its own). Returns how many were removed.
+    pub fn remove_stale_temporaries(&self, names: &[String]) -> usize {
+        let gone =
+            |pid: u32| pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists();
+        let regular = |n: &str| {
+            rustix::fs::statat(&*self.fd, n, AtFlags::SYMLINK_NOFOLLOW)
+                .is_ok_and(|st| FileType::from_raw_mode(st.st_mode) == FileType::RegularFile)
+        };
+        self.names()
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|f| names.iter().any(|n| temporary_of(f, n).is_some_and(gone)))
+            .filter(|f| regular(f) && self.remove(f).is_ok())
+            .count()
+    }
+}
+
 impl AsFd for Folder {
     fn as_fd(&self) -> std::os::fd::BorrowedFd<'_> {
         self.fd.as_fd()

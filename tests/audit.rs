@@ -171,3 +171,31 @@ fn the_tail_is_the_last_entries_read_from_the_end() {
     let ids: Vec<_> = tail.iter().map(|e| e.id.as_str()).collect();
     assert_eq!((ids, skipped), (vec!["N297", "N298", "N299"], 0));
 }
+
+#[test]
+fn an_entry_after_a_line_cut_short_begins_a_line_of_its_own_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    std::fs::create_dir(&sessions).unwrap();
+    // The last write before a full disk (or a kill) stopped mid-line: no newline at the end.
+    let whole = r#"{"time":"2026-12-01T00:00:00.000Z","uid":0,"pid":1,"id":"A1","action":"open","outcome":"started"}"#;
+    let cut = format!("{whole}\n{{\"time\":\"2026-12-01T00:0");
+    std::fs::write(sessions.join("audit.jsonl"), &cut).unwrap();
+    let out = run(&sessions, &typed("B2"), &[]);
+    assert!(out.status.success(), "{out:?}");
+    let text = std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap();
+    // What was there is kept byte for byte; the new entry is a line of its own.
+    assert!(text.starts_with(&cut), "{text}");
+    let (entries, skipped) = parse(&text);
+    assert_eq!(
+        skipped, 1,
+        "only the line cut short is not an entry: {text}"
+    );
+    let last = entries.last().unwrap();
+    assert_eq!((last.id.as_str(), last.outcome), ("B2", Outcome::Started));
+    assert!(
+        last.after_cut_line,
+        "the entry says the line before it was cut short"
+    );
+    assert!(!entries[0].after_cut_line);
+}

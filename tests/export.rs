@@ -254,3 +254,32 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
     // The tests table is the analysis's table: 28 lines.
     assert_eq!(table(&out, "tests").1.len(), 28);
 }
+
+#[test]
+fn an_export_removes_what_a_killed_export_left_and_nothing_else() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let made = rewardlab(&["simulate", "--per-group", "1", "--out", path(&sessions)]);
+    assert!(made.status.success(), "{made:?}");
+    let out = dir.path().join("export");
+    std::fs::create_dir(&out).unwrap();
+    // Left by an export killed mid-write (its process long gone; no pid reaches 2^22 + 5), by
+    // one still running (this test's own process), a link at such a name, and a file of
+    // another pattern.
+    let stale = out.join(".ratings.csv.4194309.tmp");
+    let stale_package = out.join(".datapackage.json.4194309.tmp");
+    let running = out.join(format!(".ratings.csv.{}.tmp", std::process::id()));
+    let kept_target = dir.path().join("elsewhere.txt");
+    let link = out.join(".participants.csv.4194310.tmp");
+    let other = out.join(".ratings.csv.4194311.bak");
+    for f in [&stale, &stale_package, &running, &kept_target, &other] {
+        std::fs::write(f, "x").unwrap();
+    }
+    std::os::unix::fs::symlink(&kept_target, &link).unwrap();
+    let exported = rewardlab(&["export", path(&sessions), "--out", path(&out)]);
+    assert!(exported.status.success(), "{exported:?}");
+    assert!(!stale.exists() && !stale_package.exists());
+    assert!(running.exists() && other.exists() && kept_target.exists());
+    assert!(link.symlink_metadata().is_ok(), "a link is never removed");
+    assert!(out.join("ratings.csv").exists());
+}

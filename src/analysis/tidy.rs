@@ -38,6 +38,13 @@ struct Tables {
 
 impl Tables {
     fn begin(folder: Folder) -> Result<Tables, WriteError> {
+        // What an export killed before it finished left behind goes first.
+        let names: Vec<String> = TABLES
+            .iter()
+            .map(|t| format!("{}.csv", t.name))
+            .chain(["datapackage.json".to_string()])
+            .collect();
+        folder.remove_stale_temporaries(&names);
         let mut writers = Vec::new();
         for table in TABLES {
             let name = format!("{}.csv", table.name);

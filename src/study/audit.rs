@@ -107,6 +107,10 @@ pub struct Entry {
     /// What the participant was told, for a refusal.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub detail: Option<String>,
+    /// The log's last line ended without its newline when this entry was written (a write cut
+    /// short by a full disk or a kill): this entry began a line of its own after it.
+    #[serde(skip_serializing_if = "std::ops::Not::not", default)]
+    pub after_cut_line: bool,
 }
 
 impl Entry {
@@ -120,6 +124,7 @@ impl Entry {
             outcome,
             reason: None,
             detail: None,
+            after_cut_line: false,
         }
     }
 

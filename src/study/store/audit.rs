@@ -45,7 +45,19 @@ impl Store {
         };
         let mut file = self.folder.open_append(AUDIT_LOG).map_err(cannot)?;
         let size = file.metadata().map_err(|e| cannot(e.into()))?.len();
-        let line = entry.line();
+        // A line cut short (a write stopped by a full disk or a kill) is left as it is, and
+        // this entry begins a line of its own after it, saying so: glued to it, both would be
+        // lost to every reader.
+        let cut = size > 0 && !ends_with_newline(&file, size);
+        let line = if cut {
+            let marked = Entry {
+                after_cut_line: true,
+                ..entry.clone()
+            };
+            format!("\n{}", marked.line())
+        } else {
+            entry.line()
+        };
         if size + line.len() as u64 <= MAX_AUDIT_BYTES {
             file.write_all(line.as_bytes())
                 .and_then(|()| file.sync_data())
@@ -56,9 +68,15 @@ impl Store {
             let full = Entry::new(&entry.origin, 0, "", Action::Open, Outcome::LogFull);
             let full = Entry {
                 time: entry.time.clone(),
+                after_cut_line: cut,
                 ..full
             };
-            file.write_all(full.line().as_bytes())
+            let line = if cut {
+                format!("\n{}", full.line())
+            } else {
+                full.line()
+            };
+            file.write_all(line.as_bytes())
                 .and_then(|()| file.sync_data())
                 .map_err(|e| cannot(e.into()))?;
         }
@@ -94,6 +112,12 @@ impl Store {
 /// The most bytes one entry's line can have (an ID and an account of 80 characters, each
 /// escape at most 10 bytes, a refusal's message): the tail reads this much per line wanted.
 const MAX_LINE_BYTES: u64 = 4096;
+
+/// Whether the file's last byte is a newline.
+fn ends_with_newline(file: &std::fs::File, size: u64) -> bool {
+    let mut last = [0u8; 1];
+    file.read_exact_at(&mut last, size - 1).is_ok() && last[0] == b'\n'
+}
 
 /// Whether the log's last line is the one saying it is full.
 fn ends_full(file: &std::fs::File, size: u64) -> bool {
