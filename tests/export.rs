@@ -283,3 +283,38 @@ fn an_export_removes_what_a_killed_export_left_and_nothing_else() {
     assert!(link.symlink_metadata().is_ok(), "a link is never removed");
     assert!(out.join("ratings.csv").exists());
 }
+
+#[test]
+fn a_stored_result_edited_by_hand_is_refused_with_the_field_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let made = rewardlab(&["simulate", "--per-group", "1", "--out", path(&sessions)]);
+    assert!(made.status.success(), "{made:?}");
+    // The record check does not learn: an ARMSE set to 0 passes it.
+    let file = sessions.join("sim-rewards-t0001.json");
+    let mut r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    r["phases"][0]["result"]["armse"] = serde_json::json!(0.0);
+    std::fs::write(&file, serde_json::to_string(&r).unwrap()).unwrap();
+    let out = dir.path().join("export");
+    let exported = rewardlab(&["export", path(&sessions), "--out", path(&out)]);
+    let stderr = String::from_utf8_lossy(&exported.stderr);
+    assert_eq!(exported.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("sim-rewards-t0001.json")
+            && stderr.contains("`phases[0].result.armse` (P1) is 0.0 in the record"),
+        "{stderr}"
+    );
+    // Its rows are not handed on; the other participant's are.
+    let (_, results) = table(&out, "phase_results");
+    assert!(
+        results
+            .iter()
+            .all(|row| row["participant"] != "sim-rewards-t0001")
+    );
+    assert!(
+        results
+            .iter()
+            .any(|row| row["participant"] == "sim-rewards-c0001")
+    );
+}

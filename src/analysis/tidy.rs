@@ -135,13 +135,26 @@ pub fn export(
         })?;
         let store = Store::from_folder(f);
         let files = store.record_files();
-        for file in &files {
-            match file.read() {
-                Ok(r) => {
-                    let counted = analysed.contains(r.participant.as_str());
-                    record_rows(&mut tables, &r, &site.name, counted).map_err(w)?;
+        // Read and checked a few at a time on every core (learning each phase again is most
+        // of an export's work), written in the folder's order.
+        for batch in files.chunks(4 * crate::parallel::workers()) {
+            let read = crate::parallel::map(batch, |_, file| {
+                let r = file.read().map_err(|e| e.to_string())?;
+                // A stored result is written as the session computed it only when the
+                // record's answers still give it: an edited one is refused, not handed on.
+                crate::study::verify_results(&r).map_err(|why| {
+                    format!("{why}; the record was changed after the session saved it")
+                })?;
+                Ok::<_, String>(r)
+            });
+            for (file, r) in batch.iter().zip(read) {
+                match r {
+                    Ok(r) => {
+                        let counted = analysed.contains(r.participant.as_str());
+                        record_rows(&mut tables, &r, &site.name, counted).map_err(w)?;
+                    }
+                    Err(why) => refused.push((file.path.clone(), why)),
                 }
-                Err(e) => refused.push((file.path.clone(), e.to_string())),
             }
         }
         let folded = crate::study::folded_ids(&files);

@@ -33,7 +33,7 @@ pub use engine::{
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
 pub use live::{Live, MAX_LIVE_BYTES, Screen as LiveScreen, live_id, live_name};
 pub use open::OpenError;
-pub use outcome::{rated_pairs, sources};
+pub use outcome::{rated_pairs, sources, verify_results};
 pub use phase_id::PhaseId;
 pub use protocol::{
     AssignmentSpec, At, CODE_ALPHABET, CompletionSpec, DEFAULT_PROTOCOL, EvaluationSpec, Group,

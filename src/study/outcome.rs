@@ -207,3 +207,65 @@ pub fn trajectories(
     };
     (path(&learnt), path(&ideal))
 }
+
+/// Whether every stored phase result is what the record's own answers give: each phase with a
+/// result learnt again (with the learner it names, from the pairs it names) and compared whole,
+/// all but the robot's run, which is what happened rather than what was computed. The first
+/// field that differs is named, with both values. A record edited by hand (an ARMSE set to 0)
+/// fails here while it passes the record check, which does not learn.
+pub fn verify_results(record: &Record) -> Result<(), String> {
+    let Ok(mut protocol) = Protocol::build(record.protocol.clone()) else {
+        return Err("its protocol does not build".into());
+    };
+    protocol.starts = record
+        .evaluation_starts
+        .iter()
+        .map(|&s| State::from(s))
+        .collect();
+    let comparable = |r: &PhaseResult| {
+        serde_json::to_value(PhaseResult {
+            robot: None,
+            ..r.clone()
+        })
+        .unwrap_or_default()
+    };
+    for (i, ph) in record.phases.iter().enumerate() {
+        let Some(stored) = &ph.result else { continue };
+        let learner = match stored.learner {
+            Learner::Reward(l) => l,
+            Learner::Ridge => protocol.file.learner,
+        };
+        let (again, _) = learn_phase_with(&protocol, record, i, learner);
+        let (stored, again) = (comparable(stored), comparable(&again));
+        if let Some((path, had, got)) = first_difference(&stored, &again, String::new()) {
+            return Err(format!(
+                "`phases[{i}].result{path}` ({}) is {had} in the record, and {got} learnt again from its answers",
+                ph.id
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The first place two JSON values differ: its path (`.scores.armse`, `.gain[0][1]`) and both
+/// values.
+fn first_difference(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    at: String,
+) -> Option<(String, String, String)> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => x.iter().find_map(|(k, v)| {
+            let w = y.get(k).unwrap_or(&Value::Null);
+            first_difference(v, w, format!("{at}.{k}"))
+        }),
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(k, (v, w))| first_difference(v, w, format!("{at}[{k}]"))),
+        _ if a == b => None,
+        _ => Some((at, a.to_string(), b.to_string())),
+    }
+}
