@@ -204,18 +204,8 @@ fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_l
         !now.is_empty() && now != before
     });
     monitor.send_burst(b"q");
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
-    loop {
-        if let Some(status) = monitor.child.try_wait().unwrap() {
-            assert!(status.success(), "{status:?}");
-            break;
-        }
-        assert!(
-            std::time::Instant::now() < deadline,
-            "q did not end the monitor"
-        );
-        monitor.pump(false);
-    }
+    let status = monitor.wait_exit("q");
+    assert!(status.success(), "{status:?}");
 }
 
 #[test]
@@ -243,14 +233,7 @@ fn the_monitor_ends_at_once_on_sigterm_while_records_change_under_it() {
             .unwrap()
             .success()
     );
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
-    while monitor.child.try_wait().unwrap().is_none() {
-        assert!(
-            std::time::Instant::now() < deadline,
-            "SIGTERM did not end the monitor"
-        );
-        monitor.pump(false);
-    }
+    monitor.wait_exit("SIGTERM");
 }
 
 #[test]
@@ -276,5 +259,5 @@ fn with_poll_the_monitor_looks_at_the_folder_itself_and_sees_the_same() {
         })
     });
     monitor.send_burst(b"q");
-    let _ = monitor.child.wait();
+    monitor.wait_exit("q");
 }

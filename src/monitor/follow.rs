@@ -152,19 +152,6 @@ impl Follower {
             }
         }
     }
-
-    /// Waits at most `timeout` for a change to come, and moves it and every other waiting
-    /// into `pending`; whether one came.
-    pub fn wait(&self, pending: &mut Changes, timeout: Duration) -> bool {
-        match self.rx.recv_timeout(timeout) {
-            Ok(c) => {
-                pending.push(c);
-                self.gather(pending, Duration::from_millis(20));
-                true
-            }
-            Err(_) => false,
-        }
-    }
 }
 
 /// inotify on every folder, or `None` where it cannot be had for one of them.
@@ -304,7 +291,8 @@ mod tests {
         let mut p = Changes::default();
         let deadline = Instant::now() + Duration::from_secs(30);
         while p.is_empty() && Instant::now() < deadline {
-            f.wait(&mut p, Duration::from_millis(200));
+            std::thread::sleep(Duration::from_millis(50));
+            f.gather(&mut p, Duration::from_millis(20));
         }
         assert_eq!(
             p.pop(),

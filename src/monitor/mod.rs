@@ -4,19 +4,17 @@
 //! lock (`docs/monitor.md`).
 
 mod follow;
+mod keys;
+mod lines;
 mod roster;
 mod view;
 mod watch;
 
 pub use follow::{Change, Changes, Follower, How, POLL_PERIOD};
-pub use roster::{
-    Balance, Columns, Flag, Mark, Notice, Roster, Row, Seen, balance, duration, header,
-    notice_text, row, sort, text,
-};
-pub use view::{
-    Act, Binding, KEYS, Show, Sort, View, act_for, ascii, body_rows, clamp_scroll, render, shown,
-    update,
-};
+pub use keys::{Act, Binding, KEYS, act_for};
+pub use lines::{Columns, duration, header, notice_text, text};
+pub use roster::{Balance, Flag, Mark, Notice, Roster, Row, Seen, balance, row, sort};
+pub use view::{Show, Sort, View, ascii, body_rows, clamp_scroll, render, shown, update};
 pub use watch::{Watched, matters};
 
 #[cfg(test)]

@@ -1,17 +1,18 @@
 //! The monitor drawn, as update/render over what the experimenter chose to see: the header
 //! (counts, the balance per block), a row per participant that fits the terminal's width (the
 //! ID whole, the place column taking the rest), flagged rows marked, the audit log's latest
-//! notices on a key, and the keys at the foot. The keys are data ([`KEYS`]). 80×24 and up;
+//! notices on a key, and the keys at the foot (`keys`). 80×24 and up;
 //! ASCII and monochrome terminals read it the same.
 
 use ratatui::Frame;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use ratatui::layout::{Constraint, Layout};
 use ratatui::style::{Modifier, Style};
 use ratatui::text::Line;
 use ratatui::widgets::Paragraph;
 
-use super::roster::{self, Columns, Mark, Roster, Row};
+use super::keys::{Act, KEYS};
+use super::lines::{self, Columns};
+use super::roster::{Mark, Roster, Row};
 use crate::study::Group;
 
 /// How the rows are ordered.
@@ -110,152 +111,6 @@ pub struct View {
     pub show: Show,
     /// Whether the audit log's latest notices are shown.
     pub audit: bool,
-}
-
-/// What a key does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Act {
-    /// Leave the monitor.
-    Quit,
-    /// Scroll by this many rows (negative: up).
-    Scroll(i32),
-    /// Scroll by this many pages.
-    Page(i32),
-    /// To the first row.
-    Top,
-    /// To the last page.
-    Bottom,
-    /// The next order.
-    Sort,
-    /// The next kind of rows shown.
-    Show,
-    /// The next group shown (all, target, control).
-    Group,
-    /// The next site shown (all, then each).
-    Site,
-    /// Show or hide the audit log's notices.
-    Audit,
-}
-
-/// One binding: the keys, what they do, and how the foot line names them.
-#[derive(Debug, Clone, Copy)]
-pub struct Binding {
-    /// The keys (with Ctrl where `ctrl`).
-    pub keys: &'static [KeyCode],
-    /// Whether Ctrl is held.
-    pub ctrl: bool,
-    /// What they do.
-    pub act: Act,
-    /// The keys as the foot line names them (`None`: not named there).
-    pub label: Option<&'static str>,
-    /// What they do, as the foot line says it.
-    pub what: &'static str,
-}
-
-/// The monitor's keys, as data: the loop looks a key up here, the foot line is written from it.
-pub const KEYS: &[Binding] = &[
-    Binding {
-        keys: &[KeyCode::Down],
-        ctrl: false,
-        act: Act::Scroll(1),
-        label: Some("↑↓ PgUp/Dn"),
-        what: "scroll",
-    },
-    Binding {
-        keys: &[KeyCode::Up],
-        ctrl: false,
-        act: Act::Scroll(-1),
-        label: None,
-        what: "up",
-    },
-    Binding {
-        keys: &[KeyCode::PageDown, KeyCode::Char(' ')],
-        ctrl: false,
-        act: Act::Page(1),
-        label: None,
-        what: "page down",
-    },
-    Binding {
-        keys: &[KeyCode::PageUp],
-        ctrl: false,
-        act: Act::Page(-1),
-        label: None,
-        what: "page up",
-    },
-    Binding {
-        keys: &[KeyCode::Home],
-        ctrl: false,
-        act: Act::Top,
-        label: None,
-        what: "first row",
-    },
-    Binding {
-        keys: &[KeyCode::End],
-        ctrl: false,
-        act: Act::Bottom,
-        label: None,
-        what: "last row",
-    },
-    Binding {
-        keys: &[KeyCode::Char('s')],
-        ctrl: false,
-        act: Act::Sort,
-        label: Some("s"),
-        what: "sort",
-    },
-    Binding {
-        keys: &[KeyCode::Char('f')],
-        ctrl: false,
-        act: Act::Show,
-        label: Some("f"),
-        what: "flag",
-    },
-    Binding {
-        keys: &[KeyCode::Char('g')],
-        ctrl: false,
-        act: Act::Group,
-        label: Some("g"),
-        what: "group",
-    },
-    Binding {
-        keys: &[KeyCode::Char('t')],
-        ctrl: false,
-        act: Act::Site,
-        label: Some("t"),
-        what: "site",
-    },
-    Binding {
-        keys: &[KeyCode::Char('a')],
-        ctrl: false,
-        act: Act::Audit,
-        label: Some("a"),
-        what: "audit",
-    },
-    Binding {
-        keys: &[KeyCode::Char('q'), KeyCode::Esc],
-        ctrl: false,
-        act: Act::Quit,
-        label: Some("q"),
-        what: "quit",
-    },
-    Binding {
-        keys: &[KeyCode::Char('c')],
-        ctrl: true,
-        act: Act::Quit,
-        label: None,
-        what: "quit",
-    },
-];
-
-/// What `key` does, if anything (key releases do nothing).
-pub fn act_for(key: &KeyEvent) -> Option<Act> {
-    if key.kind == KeyEventKind::Release {
-        return None;
-    }
-    let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
-    KEYS.iter()
-        .find(|b| b.ctrl == ctrl && b.keys.contains(&key.code))
-        .map(|b| b.act)
 }
 
 /// The rows `view` keeps of `r`, in its order.
@@ -359,7 +214,7 @@ const AUDIT_LINES: usize = 5;
 
 /// The lines above the column headings.
 fn top_lines(r: &Roster) -> u16 {
-    roster::header(r).lines().count() as u16 + 1
+    lines::header(r).lines().count() as u16 + 1
 }
 
 /// The audit pane's height: its heading and its notices (at least one line saying none).
@@ -375,7 +230,7 @@ fn audit_lines(r: &Roster, view: &View) -> u16 {
 pub fn render(frame: &mut Frame, r: &Roster, view: &View, ascii_only: bool) {
     let a = |s: String| if ascii_only { ascii(&s) } else { s };
     let area = frame.area();
-    let header = roster::header(r);
+    let header = lines::header(r);
     let [top, columns, body, audit, state, foot] = Layout::vertical([
         Constraint::Length(top_lines(r)),
         Constraint::Length(1),
@@ -426,11 +281,7 @@ pub fn render(frame: &mut Frame, r: &Roster, view: &View, ascii_only: bool) {
         if notices.is_empty() {
             lines.push(Line::from("  none"));
         }
-        lines.extend(
-            notices
-                .iter()
-                .map(|n| Line::from(a(roster::notice_text(n)))),
-        );
+        lines.extend(notices.iter().map(|n| Line::from(a(lines::notice_text(n)))));
         frame.render_widget(Paragraph::new(lines), audit);
     }
     frame.render_widget(

@@ -4,7 +4,6 @@
 //! (`docs/monitor.md`).
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use super::follow::Change;
 use super::roster::{self, Notice, Roster, Row, Seen};
@@ -119,23 +118,8 @@ impl Watched {
         }
     }
 
-    /// The folder of site `i`.
-    pub fn dir(&self, i: usize) -> &Path {
-        self.sites[i].store.dir()
-    }
-
-    /// How many sites.
-    pub fn len(&self) -> usize {
-        self.sites.len()
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.sites.is_empty()
-    }
-
     /// File `name` of site `i` changed (or appeared, or went): read it again.
-    pub fn changed(&mut self, i: usize, name: &str) {
+    fn changed(&mut self, i: usize, name: &str) {
         self.dirty = true;
         if let Some(s) = self.sites.get_mut(i) {
             s.changed(name);
@@ -158,10 +142,9 @@ impl Watched {
         })
     }
 
-    /// The view now, with the lock table read once. Rows that only a change in the folder can
-    /// change (no live report, no lock file: most of a study's records) are worked out again
-    /// only after one; the others, whose times and flags move with the clock and the lock
-    /// table, every time.
+    /// The view now, with the lock table read once. Only the rows of sessions that have not
+    /// said they ended move with the clock, and are worked out again every time; the rest only
+    /// after a change in the folder or a lock changing hands.
     pub fn roster(&mut self, now_ms: u64) -> &Roster {
         let table = crate::lock_holder::table();
         let kept = self
@@ -191,9 +174,22 @@ impl Watched {
         roster::row(&s.name, &seen, now_ms, self.idle_ms)
     }
 
-    /// Works out again the rows that move with the clock and the lock table; false when one of
-    /// them changed place in the order (the whole is then built again).
+    /// The holder of every participant's lock file (a study leaves one per participant who
+    /// ever sat), as the lock table says now.
+    fn holders(&self, table: &LockTable) -> Vec<Option<u32>> {
+        self.sites
+            .iter()
+            .flat_map(|s| s.locks.values().map(|k| table.get(k).copied()))
+            .collect()
+    }
+
+    /// Works out again the rows that move with the clock; false when a lock changed hands (the
+    /// rows it touches say who holds it) or a row changed place in the order (the whole is
+    /// then built again).
     fn refresh(&self, c: &mut Cached, table: &LockTable, now_ms: u64) -> bool {
+        if self.holders(table) != c.holders {
+            return false;
+        }
         for (i, site, id) in &c.moving {
             let new = self.row(*site, id, table, now_ms);
             let old = &mut c.roster.rows[*i];
@@ -245,7 +241,8 @@ impl Watched {
         for (at, i) in order.into_iter().enumerate() {
             let (site, id) = &keys[i];
             let s = &self.sites[*site];
-            if s.lives.contains_key(id) || s.locks.contains_key(id) {
+            // Only a session that has not said it ended moves with the clock (its times, idle).
+            if s.lives.get(id).is_some_and(|l| l.ended_ms.is_none()) {
                 moving.push((at, *site, id.clone()));
             }
             sorted.extend(rows[i].take());
@@ -263,6 +260,7 @@ impl Watched {
                 audit,
             },
             moving,
+            holders: self.holders(table),
         }
     }
 }
@@ -270,12 +268,15 @@ impl Watched {
 /// The kernel's lock table, as `crate::lock_holder::table` reads it.
 type LockTable = HashMap<LockKey, u32>;
 
-/// The last roster, and where in it the rows are that move with the clock and the lock table.
+/// The last roster, where in it the rows are that move with the clock, and the locks' holders
+/// it was built with.
 #[derive(Debug)]
 struct Cached {
     roster: Roster,
     /// Row index, site, lower-case ID.
     moving: Vec<(usize, usize, String)>,
+    /// Every lock file's holder when it was built ([`Watched::holders`]).
+    holders: Vec<Option<u32>>,
 }
 
 impl SiteState {

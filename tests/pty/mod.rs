@@ -217,3 +217,21 @@ pub fn sessions_running(needle: &str) -> Vec<u32> {
         })
         .collect()
 }
+
+impl Pty {
+    /// Waits at most 10 s for the program to end, reading its output meanwhile (a program
+    /// blocked writing to its terminal never ends); its exit status.
+    pub fn wait_exit(&mut self, what: &str) -> std::process::ExitStatus {
+        let deadline = std::time::Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status;
+            }
+            assert!(
+                std::time::Instant::now() < deadline,
+                "{what} did not end it"
+            );
+            self.pump(false);
+        }
+    }
+}

@@ -6,6 +6,7 @@ pub mod core;
 pub mod monitor;
 pub mod running;
 pub mod scale;
+pub mod screen;
 pub mod simulate;
 pub mod stability;
 pub mod tui;

@@ -1,5 +1,6 @@
 //! The monitor as an experimenter runs it: this binary's `monitor` on a pseudo-terminal of
-//! 80×24 over a folder of 1,000 records with no allocation log, its screen read back through a
+//! 80×24 over a folder of 1,000 records with no allocation log, each with the lock file and
+//! the last live report its sessions left, its screen read back through a
 //! terminal emulator (vt100), its CPU from /proc (every thread's `schedstat`, in ns), and every
 //! change made by another process: `exclude`, a whole headless session, a participant answering
 //! at a terminal of their own twice a second. Each figure has its floor beside it: what the
@@ -7,143 +8,14 @@
 
 use std::ffi::OsStr;
 use std::fs::File;
-use std::io::{Read, Write};
-use std::num::NonZeroU16;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use rustix::pty::OpenptFlags;
-
+use super::screen::Screen;
 use super::{
     Figure, Measure, command_time as run, median_of, process_alone, read_all, words as leak,
 };
-
-/// A program of this binary on a pseudo-terminal of 80×24, its screen emulated.
-struct Screen {
-    master: File,
-    parser: vt100::Parser,
-    child: Child,
-}
-
-impl Screen {
-    /// Runs this binary with `args` as the session leader of a new pseudo-terminal.
-    fn spawn<S: AsRef<OsStr>>(args: &[S]) -> Option<Screen> {
-        let flags = OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC;
-        let master = rustix::pty::openpt(flags).ok()?;
-        rustix::pty::grantpt(&master).ok()?;
-        rustix::pty::unlockpt(&master).ok()?;
-        let name = rustix::pty::ptsname(&master, Vec::new()).ok()?;
-        let slave = File::options()
-            .read(true)
-            .write(true)
-            .open(name.to_str().ok()?)
-            .ok()?;
-        let size = rustix::termios::Winsize {
-            ws_row: 24,
-            ws_col: 80,
-            ws_xpixel: 0,
-            ws_ypixel: 0,
-        };
-        rustix::termios::tcsetwinsize(&slave, size).ok()?;
-        // util-linux's setsid makes the terminal the program's controlling one, as a login does
-        // (no fork: a spawned child leads no process group, so the pid is the program's).
-        let child = Command::new("setsid")
-            .arg("-c")
-            .arg(std::env::current_exe().ok()?)
-            .args(args)
-            .env("TERM", "xterm-256color")
-            .stdin(slave.try_clone().ok()?)
-            .stdout(slave.try_clone().ok()?)
-            .stderr(slave)
-            .spawn()
-            .ok()?;
-        Some(Screen {
-            master: File::from(master),
-            parser: vt100::Parser::new(NonZeroU16::new(24)?, NonZeroU16::new(80)?, 0),
-            child,
-        })
-    }
-
-    /// Reads what the program wrote, waiting at most `wait` for the first of it.
-    fn pump(&mut self, wait: Duration) {
-        use rustix::event::{PollFd, PollFlags, Timespec};
-        let mut fds = [PollFd::new(&self.master, PollFlags::IN)];
-        let timeout = Timespec::try_from(wait).ok();
-        if !matches!(rustix::event::poll(&mut fds, timeout.as_ref()), Ok(n) if n > 0) {
-            return;
-        }
-        let mut buf = [0u8; 65536];
-        if let Ok(n) = self.master.read(&mut buf) {
-            self.parser.process(&buf[..n]);
-        }
-    }
-
-    /// The screen's text.
-    fn text(&self) -> String {
-        self.parser.screen().contents()
-    }
-
-    /// Waits at most `limit` until the screen satisfies `ready`; how long it took.
-    fn wait_for(&mut self, limit: Duration, ready: impl Fn(&str) -> bool) -> Option<Duration> {
-        let start = Instant::now();
-        while !ready(&self.text()) {
-            if start.elapsed() > limit {
-                return None;
-            }
-            self.pump(Duration::from_millis(2));
-        }
-        Some(start.elapsed())
-    }
-
-    /// Keeps the screen read for `d` (a program blocked writing to its terminal does nothing).
-    fn watch_for(&mut self, d: Duration) {
-        let until = Instant::now() + d;
-        while Instant::now() < until {
-            self.pump(until.saturating_duration_since(Instant::now()));
-        }
-    }
-
-    fn send(&mut self, bytes: &[u8]) {
-        let _ = self.master.write_all(bytes);
-    }
-
-    /// CPU time of every thread so far, ns.
-    fn cpu_ns(&self) -> Option<u64> {
-        cpu_ns(self.child.id())
-    }
-
-    /// Peak resident memory so far, bytes.
-    fn peak(&self) -> Option<u64> {
-        super::tui::peak_rss_of(&self.child.id().to_string())
-    }
-
-    /// The share of a core the program used over the next `d` (the screen read meanwhile).
-    fn core_share(&mut self, d: Duration) -> Option<f64> {
-        let (c0, t0) = (self.cpu_ns()?, Instant::now());
-        self.watch_for(d);
-        let (c1, t1) = (self.cpu_ns()?, Instant::now());
-        Some((c1 - c0) as f64 / (t1 - t0).as_nanos() as f64)
-    }
-}
-
-impl Drop for Screen {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-/// CPU time of every thread of `pid` so far, ns (the first field of each thread's schedstat).
-fn cpu_ns(pid: u32) -> Option<u64> {
-    let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).ok()?;
-    let mut ns = 0;
-    for t in tasks.flatten() {
-        let stat = std::fs::read_to_string(t.path().join("schedstat")).ok()?;
-        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(ns)
-}
 
 fn median(mut v: Vec<Duration>) -> Option<Duration> {
     v.sort();
@@ -170,6 +42,32 @@ fn session_keys() -> String {
     keys
 }
 
+/// Gives every record what a study leaves beside it: the lock file its sessions took and the
+/// last report of its session, which said it ended (written as a session writes it).
+fn as_a_study_leaves_it(sessions: &Path) -> Option<()> {
+    use rewardlab::study::{Live, LiveScreen, Store};
+    let store = Store::open(sessions).ok()?;
+    for f in store.record_files() {
+        let id = f.id.to_ascii_lowercase();
+        File::create(sessions.join(format!(".{id}.lock"))).ok()?;
+        let live = Live {
+            participant: f.id.clone(),
+            pid: std::process::id(),
+            sitting_ms: 0,
+            last_key_ms: 0,
+            screen: LiveScreen::Finished,
+            phase: None,
+            pair: None,
+            step: None,
+            answers: 72,
+            pairs: 72,
+            ended_ms: Some(1),
+        };
+        store.write_live(&live).ok()?;
+    }
+    Some(())
+}
+
 /// The figures.
 pub fn monitor_figures() -> Vec<Figure> {
     let dir = std::env::temp_dir().join(format!("rewardlab-bench-watch-{}", std::process::id()));
@@ -183,6 +81,7 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
     let sessions = dir.join("sessions");
     std::fs::create_dir_all(&sessions).ok()?;
     super::analysis::write_records(&sessions, 1000, 5).ok()?;
+    as_a_study_leaves_it(&sessions)?;
     let mut figures = Vec::new();
     let watch: [&OsStr; 2] = ["monitor".as_ref(), sessions.as_os_str()];
     // The floors: the process alone, and the records' bytes from the page cache.
