@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use cli::Status;
+use cli::allocation::{AllocationCommand, allocation};
 use cli::analyze::{AnalyzeArgs, analyze};
 use cli::bench::bench;
 use cli::calibrate::{CalibrateArgs, calibrate};
@@ -76,6 +77,9 @@ enum Command {
     Withdraw(MarkArgs),
     /// Exclude a participant's record from the analysis (with the reason), answers kept.
     Exclude(MarkArgs),
+    /// The allocation log: `repair` brings it back into agreement with the records.
+    #[command(subcommand)]
+    Allocation(AllocationCommand),
     /// Issue participant IDs that cannot be guessed, for `run --enrolled`.
     Enroll(EnrollArgs),
     /// Measure the speed figures of docs/measured-figures.md (medians; build with --release).
@@ -112,6 +116,7 @@ fn main() -> ExitCode {
                 | Command::Robot(_)
                 | Command::Protocol(_)
                 | Command::Status(_)
+                | Command::Allocation(_)
         )
     );
     if prints_results && let Err(e) = cli::check_stdout() {
@@ -134,6 +139,7 @@ fn main() -> ExitCode {
         Some(Command::Exclude(args)) => mark(&args, rewardlab::study::MarkKind::Excluded),
         Some(Command::Run(args)) => run(args),
         Some(Command::Protocol(command)) => protocol(&command),
+        Some(Command::Allocation(command)) => allocation(&command),
         Some(Command::Robot(RobotCommand::List)) => {
             rewardlab::robot::list_ports(&mut io::stdout().lock())
                 .map(|_| Status::Done)

@@ -143,6 +143,8 @@ pub struct Cohort {
     pub unrecorded: Vec<crate::study::Allocation>,
     /// Allocation logs that fail their check, with why (the flow then counts records only).
     pub bad_logs: Vec<(PathBuf, String)>,
+    /// How the sites' records and allocation logs disagree, a line each naming both files.
+    pub disagreements: Vec<String>,
     /// Whether pilots count.
     pub include_pilots: bool,
     /// The learner the reward phases' measures were computed with.
@@ -194,6 +196,7 @@ pub fn load_all(
     let mut files = Vec::new();
     let mut unrecorded = Vec::new();
     let mut bad_logs = Vec::new();
+    let mut logs = Vec::new();
     for site in sites {
         let folder = crate::folder::Folder::open(&site.dir).map_err(|cause| NotAFolder {
             path: site.dir.clone(),
@@ -206,6 +209,7 @@ pub fn load_all(
                 let folded = crate::study::folded_ids(&records);
                 let has_record = |id: &str| folded.contains(id);
                 unrecorded.extend(log.iter().flat_map(|l| l.unrecorded(has_record)).cloned());
+                logs.extend(log.map(|l| (site, l)));
             }
             Err(e) => bad_logs.push((
                 store.dir().join(crate::study::ALLOCATION_LOG),
@@ -246,6 +250,7 @@ pub fn load_all(
             summaries: Vec::new(),
             unrecorded: unrecorded.clone(),
             bad_logs: bad_logs.clone(),
+            disagreements: Vec::new(),
             include_pilots: options.include_pilots,
             learner: options.learner,
         })
@@ -265,8 +270,21 @@ pub fn load_all(
             other_version(cohort, p)?;
         }
     }
+    let disagreements: Vec<String> = logs
+        .iter()
+        .flat_map(|(site, log)| {
+            let claims = summaries
+                .iter()
+                .filter(|s| s.site == site.name)
+                .filter_map(|s| s.claim.as_ref());
+            crate::study::disagreements(log, claims)
+                .into_iter()
+                .map(|d| d.message(&site.dir))
+        })
+        .collect();
     for c in &mut cohorts {
         c.summaries = summaries.clone();
+        c.disagreements = disagreements.clone();
     }
     Ok(cohorts)
 }

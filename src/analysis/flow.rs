@@ -41,6 +41,10 @@ pub struct Summary {
     pub withdrawn: Option<String>,
     /// Why the record is excluded, if it is.
     pub excluded: Option<String>,
+    /// The position of the allocation sequence the record holds, if it holds one: checked
+    /// against the folder's allocation log.
+    #[serde(skip)]
+    pub claim: Option<crate::study::Claim>,
 }
 
 impl Summary {
@@ -71,6 +75,7 @@ impl Summary {
             scripted: false,
             withdrawn: None,
             excluded: None,
+            claim: None,
         }
     }
 
@@ -100,6 +105,7 @@ impl Summary {
             scripted: record.scripted(),
             withdrawn: record.withdrawn().map(|m| m.reason.clone()),
             excluded: record.excluded().map(|m| m.reason.clone()),
+            claim: crate::study::Claim::of(record),
         }
     }
 }

@@ -190,6 +190,9 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             note!("rewardlab analyze: {}", printable(&why));
         }
     }
+    for why in &cohort.disagreements {
+        note!("rewardlab analyze: {}", printable(why));
+    }
     for (_, why) in &cohort.bad_logs {
         let why = format!("{why}; meanwhile the participant flow counts the records only");
         note!("rewardlab analyze: {}", printable(&why));

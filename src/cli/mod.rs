@@ -134,6 +134,7 @@ pub(crate) fn progress(total: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
+pub mod allocation;
 pub mod analyze;
 pub mod bench;
 pub mod calibrate;

@@ -83,7 +83,7 @@ pub(crate) fn status(args: &WatchArgs) -> anyhow::Result<Status> {
         for f in &flows {
             out!("\n{}", printable(&plain(flow_text(f))));
         }
-        for why in &roster.unreadable {
+        for why in roster.unreadable.iter().chain(&roster.disagreements) {
             note!("rewardlab status: {}", printable(why));
         }
     }

@@ -42,6 +42,12 @@ pub fn header(r: &Roster) -> String {
     if !r.unreadable.is_empty() {
         t += &format!("; {} files unreadable", r.unreadable.len());
     }
+    if !r.disagreements.is_empty() {
+        t += &format!(
+            "; the allocation log and the records disagree ({}: `rewardlab status` names them)",
+            r.disagreements.len()
+        );
+    }
     t.push('\n');
     for b in &r.balance {
         let blocks: Vec<String> = b

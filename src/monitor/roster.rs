@@ -128,6 +128,8 @@ pub struct Roster {
     pub balance: Vec<Balance>,
     /// Files that could not be read, records or the allocation log (named by `status`).
     pub unreadable: Vec<String>,
+    /// How the records and the allocation logs disagree, a line each naming both files.
+    pub disagreements: Vec<String>,
     /// The audit logs' latest notices, oldest first.
     pub audit: Vec<Notice>,
 }

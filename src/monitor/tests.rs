@@ -202,6 +202,7 @@ fn roster() -> Roster {
             waiting_replacements: 0,
         }],
         unreadable: vec![],
+        disagreements: vec![],
         audit: vec![],
     }
 }

@@ -1,7 +1,7 @@
 //! The sessions folders as the monitor sees them: every record summarised once, then only the
 //! files that change re-read (a record, a live report, the allocation log, the audit log, a
-//! lock file), as the follower names them (`follow`). Only reads; takes no lock
-//! (`docs/monitor.md`).
+//! lock file), as the follower names them (`follow`). Only reads; takes no lock but a shared
+//! hold of the folder lock while it reads the allocation log (`docs/monitor.md`).
 
 use std::collections::HashMap;
 
@@ -206,6 +206,7 @@ impl Watched {
         let mut rows = Vec::new();
         let mut keys = Vec::new();
         let mut unreadable = Vec::new();
+        let mut disagreements = Vec::new();
         let mut balance = Vec::new();
         for (i, s) in self.sites.iter().enumerate() {
             let mut ids: Vec<&String> = s
@@ -225,6 +226,15 @@ impl Watched {
             }
             if let Some(log) = &s.log {
                 balance.extend(roster::balance(log));
+                let claims = s
+                    .records
+                    .values()
+                    .filter_map(|r| r.as_ref().ok()?.claim.as_ref());
+                disagreements.extend(
+                    crate::study::disagreements(log, claims)
+                        .iter()
+                        .map(|d| d.message(s.store.dir())),
+                );
             }
             unreadable.extend(
                 s.log_error
@@ -257,6 +267,7 @@ impl Watched {
                 rows: sorted,
                 balance,
                 unreadable,
+                disagreements,
                 audit,
             },
             moving,

@@ -8,8 +8,9 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::chain::{Chain, ChainBegun};
 use super::protocol::{Group, Protocol};
-use super::record::{Assignment, Record};
+use super::record::Record;
 
 /// The log's file name in the sessions folder.
 pub const ALLOCATION_LOG: &str = "allocation.jsonl";
@@ -26,8 +27,11 @@ pub enum LogEntry {
     Allocated(Allocation),
     /// The experimenter asked that the next new participant replace a dropout.
     ReplacementRequested(ReplacementRequest),
-    /// The log was built from the records of a folder that had none (always its first line).
+    /// The log was built from the records of a folder that had none, or from a damaged log and
+    /// the records together (always its first line).
     Rebuilt(Rebuilt),
+    /// `rewardlab allocation repair` restored positions the records hold and the log lacked.
+    Repaired(Repaired),
 }
 
 /// A position taken.
@@ -55,9 +59,13 @@ pub struct Allocation {
     /// The dropout this participant replaces: the position and group are theirs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub replaces: Option<String>,
-    /// Read back from a record when the log was rebuilt (not seen being allocated).
+    /// Read back from a record or a damaged log when the log was rebuilt (not seen being
+    /// allocated).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub rebuilt: bool,
+    /// The record this position was restored from by a repair, the log having lost it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restored_from: Option<String>,
 }
 
 /// A replacement asked for.
@@ -87,15 +95,35 @@ pub struct Rebuilt {
     pub allocations: usize,
     /// When, UTC.
     pub time: String,
+    /// Where the damaged log this one was rebuilt from was kept, byte for byte.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damaged_log: Option<String>,
 }
 
-impl LogEntry {
-    /// The entry as one line of the log, newline included.
-    pub fn line(&self) -> String {
-        let mut line = serde_json::to_string(self).expect("a log entry serialises");
-        line.push('\n');
-        line
-    }
+/// A repair's summary line, after the lines it appended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Repaired {
+    /// Positions restored from records.
+    pub restored: usize,
+    /// Records read.
+    pub records: usize,
+    /// When, UTC.
+    pub time: String,
+    /// The account that ran the repair, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by: Option<String>,
+}
+
+/// One line as the file holds it: the entry, and its link in the log's hash chain.
+#[derive(Serialize, Deserialize)]
+struct Line<E> {
+    #[serde(flatten)]
+    entry: E,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    chain_begun: Option<ChainBegun>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    prev: Option<String>,
 }
 
 /// A log that failed its check.
@@ -109,30 +137,56 @@ pub struct LogError {
 }
 
 /// A checked log.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default)]
 pub struct Log {
     entries: Vec<LogEntry>,
+    chain: Chain,
+}
+
+impl PartialEq for Log {
+    fn eq(&self, other: &Log) -> bool {
+        self.entries == other.entries && self.chain.link() == other.chain.link()
+    }
 }
 
 impl Log {
     /// Reads a log's text, refusing anything this program would not have written: lines that
-    /// do not parse, a group its position does not draw, a participant twice, positions of a
-    /// sequence out of order, a replacement nobody asked for.
+    /// do not parse, a link of the hash chain that does not hold (a line edited, removed or
+    /// moved), a group its position does not draw, a participant twice, positions of a
+    /// sequence out of order or with one missing, a replacement nobody asked for.
     pub fn parse(text: &str) -> Result<Log, LogError> {
         let mut log = Log::default();
-        for (i, line) in text.lines().enumerate() {
+        let count = lines(text).count();
+        for (i, line) in lines(text).enumerate() {
             let at = |why: String| LogError { line: i + 1, why };
-            let entry: LogEntry = serde_json::from_str(line).map_err(|e| at(e.to_string()))?;
+            if i + 1 == count && !text.ends_with('\n') {
+                return Err(at("it is cut short (no newline at its end)".into()));
+            }
+            let Line {
+                entry,
+                prev,
+                chain_begun,
+            } = serde_json::from_str::<Line<LogEntry>>(line).map_err(|e| at(e.to_string()))?;
+            log.chain
+                .take(line.as_bytes(), prev.as_deref(), chain_begun.as_ref())
+                .map_err(at)?;
             log.check(&entry).map_err(at)?;
             log.entries.push(entry);
         }
-        if !text.is_empty() && !text.ends_with('\n') {
-            return Err(LogError {
-                line: text.lines().count(),
-                why: "it is cut short (no newline at its end)".into(),
-            });
-        }
         Ok(log)
+    }
+
+    /// Every line of `text` that parses as an entry, with its number, whatever its link and
+    /// whether it may follow the others: what a repair can read of a damaged log.
+    pub fn readable_lines(text: &str) -> Vec<(usize, LogEntry)> {
+        lines(text)
+            .enumerate()
+            .filter_map(|(i, line)| {
+                serde_json::from_str::<Line<LogEntry>>(line)
+                    .ok()
+                    .map(|l| (i + 1, l.entry))
+            })
+            .collect()
     }
 
     /// The entries, in order.
@@ -230,65 +284,76 @@ impl Log {
             by,
             replaces,
             rebuilt: false,
+            restored_from: None,
         }
     }
 
-    /// Adds an entry that passes the log's check.
-    pub fn push(&mut self, entry: LogEntry) -> Result<(), String> {
+    /// Adds an entry that passes the log's check, and gives the line to append to the file:
+    /// linked to the line before (and, on a log begun before the chain, saying so).
+    pub fn push(&mut self, entry: LogEntry) -> Result<String, String> {
         self.check(&entry)?;
+        let begun = self.chain.begins_here();
+        let prev = self.chain.link().to_string();
+        let line = serde_json::to_string(&Line {
+            entry: &entry,
+            chain_begun: begun.clone(),
+            prev: Some(prev.clone()),
+        })
+        .expect("a log entry serialises");
+        self.chain
+            .take(line.as_bytes(), Some(&prev), begun.as_ref())
+            .expect("a line linked by the chain itself holds");
         self.entries.push(entry);
-        Ok(())
+        Ok(line + "\n")
     }
 }
 
-/// The log of a folder that has none, from its records: one allocation per balanced record, in
-/// the order of the positions they hold, marked as rebuilt.
-pub fn rebuild(records: &[Record], time: &str) -> Log {
+/// The lines of a log's text, each without the newline that ends it (a carriage return before
+/// it is kept: it is one of the line's bytes, and JSON reads it as space).
+fn lines(text: &str) -> impl Iterator<Item = &str> {
+    text.strip_suffix('\n')
+        .unwrap_or(text)
+        .split('\n')
+        .filter(|_| !text.is_empty())
+}
+
+/// The log of a folder that has none, from its records: one allocation per record that holds a
+/// position, in the order of the positions they hold, marked as rebuilt; and its text.
+pub fn rebuild(records: &[Record], time: &str) -> (Log, String) {
     let mut found: Vec<Allocation> = records
         .iter()
-        .filter_map(|r| {
-            let (position, block_size, seed, replaces) = match &r.assignment {
-                Assignment::Balanced {
-                    position,
-                    block_size,
-                    seed,
-                } => (*position, *block_size, *seed, None),
-                _ => return None,
-            };
-            Some(Allocation {
-                position,
-                participant: r.participant.clone(),
-                group: r.group,
-                protocol: r.protocol.name.clone(),
-                block_size,
-                seed,
-                time: super::audit::utc(r.created_ms),
-                by: r.sittings.first().and_then(|s| s.account.clone()),
-                replaces,
-                rebuilt: true,
-            })
+        .filter_map(Claim::of)
+        .map(|c| Allocation {
+            rebuilt: true,
+            ..c.allocation()
         })
         .collect();
+    // New positions before their replacements, so that each dropout is in the log first.
     found.sort_by(|a, b| {
-        (&a.protocol, a.position, &a.time).cmp(&(&b.protocol, b.position, &b.time))
+        (&a.protocol, a.position, a.replaces.is_some(), &a.time).cmp(&(
+            &b.protocol,
+            b.position,
+            b.replaces.is_some(),
+            &b.time,
+        ))
     });
     let mut log = Log::default();
-    log.entries.push(LogEntry::Rebuilt(Rebuilt {
-        records: records.len(),
-        allocations: found.len(),
-        time: time.to_string(),
-    }));
+    let mut text = log
+        .push(LogEntry::Rebuilt(Rebuilt {
+            records: records.len(),
+            allocations: found.len(),
+            time: time.to_string(),
+            damaged_log: None,
+        }))
+        .expect("a rebuild is the first line");
     for a in found {
         // A record that fails the log's check (its group edited) stays out of the log; the
         // record itself is refused wherever it is read.
-        let _ = log.push(LogEntry::Allocated(a));
+        if let Ok(line) = log.push(LogEntry::Allocated(a)) {
+            text += &line;
+        }
     }
-    log
-}
-
-/// The whole log as its file holds it.
-pub fn text(log: &Log) -> String {
-    log.entries.iter().map(LogEntry::line).collect()
+    (log, text)
 }
 
 /// Entry `position mod block_size` of block `position / block_size`: a seeded permutation of
@@ -304,8 +369,11 @@ pub fn block_group(position: usize, block_size: usize, seed: u64) -> Group {
     order[position % block_size]
 }
 
+mod agree;
 mod check;
+pub mod repair;
 
+pub use agree::{Claim, Disagreement, disagreements};
 pub use check::check_reason;
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 
 pub(crate) mod allocation;
 pub(crate) mod audit;
+pub(crate) mod chain;
 mod check;
 mod drive;
 mod engine;
@@ -18,13 +19,15 @@ pub(crate) mod store;
 // What the study offers its users (the binary, the tests); its modules stay private, so that
 // this list is the whole of it.
 pub use allocation::{
-    ALLOCATION_LOG, Allocation, Log as AllocationLog, LogEntry as AllocationEntry, LogError,
-    MAX_REASON_CHARS, Rebuilt as AllocationRebuilt, ReplacementRequest, block_group, check_reason,
+    ALLOCATION_LOG, Allocation, Claim, Disagreement, Log as AllocationLog,
+    LogEntry as AllocationEntry, LogError, MAX_REASON_CHARS, Rebuilt as AllocationRebuilt,
+    Repaired as AllocationRepaired, ReplacementRequest, block_group, check_reason, disagreements,
 };
 pub use audit::{
     Action as AuditAction, Entry as AuditEntry, MAX_AUDIT_BYTES, Origin, Outcome as AuditOutcome,
     host_name, parse as parse_audit, utc,
 };
+pub use chain::{ChainBegun, sha256_hex};
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
 pub use engine::{
@@ -47,6 +50,6 @@ pub use record::{
     Revision, RobotChange, RobotRun, Sitting, SliderMove, Status, StepRecord, text_sha256,
 };
 pub use store::{
-    AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile, Store, StoreError,
-    TAKE_OVER_WAIT, folded_ids, read_file, validate_id,
+    AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile, RepairReport,
+    Store, StoreError, TAKE_OVER_WAIT, folded_ids, read_file, validate_id,
 };

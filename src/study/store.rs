@@ -343,7 +343,7 @@ impl Store {
 }
 
 /// The file name of a participant's record.
-fn record_name(id: &str) -> String {
+pub(crate) fn record_name(id: &str) -> String {
     format!("{id}.json")
 }
 
@@ -355,7 +355,7 @@ mod marks;
 mod read;
 mod takeover;
 
-pub use allocation::LogRead;
+pub use allocation::{LogRead, RepairReport};
 pub use audit::AuditError;
 pub use takeover::TAKE_OVER_WAIT;
 

@@ -135,6 +135,7 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
         summaries: Vec::new(),
         unrecorded: Vec::new(),
         bad_logs: Vec::new(),
+        disagreements: Vec::new(),
         include_pilots: false,
         // The engine's results, computed with the protocol's own learner.
         learner: protocol.file.learner,

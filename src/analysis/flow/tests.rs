@@ -88,6 +88,7 @@ fn an_allocation_whose_record_is_gone_is_still_allocated_and_named() {
         time: "2026-12-18T00:00:00Z".into(),
         by: None,
         replaces: None,
+        restored_from: None,
         rebuilt: false,
     };
     let log = [

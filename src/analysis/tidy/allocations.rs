@@ -42,6 +42,9 @@ pub(super) fn allocation_rows(
                 )
             }
             AllocationEntry::Rebuilt(b) => ("rebuilt", "", "", None, &b.time, None, ""),
+            AllocationEntry::Repaired(r) => {
+                ("repaired", "", "", None, &r.time, r.by.as_deref(), "")
+            }
         };
         t.row(
             "allocations",
@@ -58,6 +61,11 @@ pub(super) fn allocation_rows(
                 text(allocation.and_then(|a| a.replaces.as_deref()).unwrap_or("")),
                 text(reason),
                 allocation.map_or(String::new(), |a| boolean(a.rebuilt)),
+                text(
+                    allocation
+                        .and_then(|a| a.restored_from.as_deref())
+                        .unwrap_or(""),
+                ),
                 text(time),
                 text(by.unwrap_or("")),
                 if who.is_empty() {

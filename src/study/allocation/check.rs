@@ -12,6 +12,7 @@ impl Log {
                 Err("a rebuild is only ever the log's first line".into())
             }
             LogEntry::Rebuilt(_) => Ok(()),
+            LogEntry::Repaired(_) => Ok(()),
             LogEntry::Allocated(a) => self.check_allocation(a),
             LogEntry::ReplacementRequested(r) => {
                 let Some(a) = self.find(&r.participant) else {
@@ -58,6 +59,9 @@ impl Log {
         if self.find(&a.participant).is_some() {
             return Err(format!("{} already holds a position", a.participant));
         }
+        if a.rebuilt || a.restored_from.is_some() {
+            return self.check_read_back(a);
+        }
         if let Some(dropout) = &a.replaces {
             let waiting = self.waiting_replacements();
             let Some(d) = self.find(dropout) else {
@@ -76,20 +80,35 @@ impl Log {
             }
             return Ok(());
         }
+        // Each new position is the one after the last: a gap is a line removed.
         let next = self.next_position(&a.protocol);
-        // A rebuilt log keeps what the records said, two records at one position included (the
-        // older rule could reissue one); everything after it is in strict order.
-        let ok = if a.rebuilt {
-            a.position + 1 >= next
-        } else {
-            a.position >= next
-        };
-        if !ok {
+        if a.position < next {
             return Err(format!(
                 "position {} of protocol {:?} comes after position {} was taken",
                 a.position,
                 a.protocol,
                 next - 1
+            ));
+        }
+        if a.position > next {
+            return Err(format!(
+                "position {} of protocol {:?} comes where position {next} should (a line before it was removed)",
+                a.position, a.protocol
+            ));
+        }
+        Ok(())
+    }
+
+    /// A position read back from a record (a rebuild, a repair): kept as the record says it.
+    /// A rebuilt log keeps two records at one position (the rule before the log could reissue
+    /// one), which the records' check names; a repair never restores a position the log gives.
+    fn check_read_back(&self, a: &Allocation) -> Result<(), String> {
+        if a.restored_from.is_some()
+            && let Some(h) = self.holder(&a.protocol, a.position, a.replaces.as_deref())
+        {
+            return Err(format!(
+                "position {} of protocol {:?} is already {}'s",
+                a.position, a.protocol, h.participant
             ));
         }
         Ok(())

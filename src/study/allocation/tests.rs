@@ -1,5 +1,6 @@
 use super::*;
 use crate::study::protocol::Protocol;
+use crate::study::record::Assignment;
 
 fn protocol() -> Protocol {
     Protocol::default_protocol()
@@ -82,10 +83,11 @@ fn a_replacement_takes_the_dropouts_position_and_group_once() {
 fn a_log_edited_against_its_rules_is_refused_with_the_line() {
     let p = protocol();
     let mut log = Log::default();
+    let mut good = String::new();
     for i in 0..3 {
-        allocate(&mut log, &p, &format!("B{i}"));
+        let a = log.next(&p, &format!("B{i}"), "t".into(), None);
+        good += &log.push(LogEntry::Allocated(a)).unwrap();
     }
-    let good = text(&log);
     assert_eq!(Log::parse(&good).unwrap(), log);
     let lines: Vec<&str> = good.lines().collect();
     // A group changed by hand.
@@ -98,9 +100,28 @@ fn a_log_edited_against_its_rules_is_refused_with_the_line() {
     let e = Log::parse(&edited).unwrap_err();
     assert_eq!(e.line, 2);
     assert!(e.why.contains("draws"), "{e}");
-    // Positions out of order (a line removed and put back later).
+    // Positions out of order (a line removed and put back later): the second line's link
+    // is to a line that is no longer before it.
     let reordered = format!("{}\n{}\n{}\n", lines[0], lines[2], lines[1]);
-    assert_eq!(Log::parse(&reordered).unwrap_err().line, 3);
+    let e = Log::parse(&reordered).unwrap_err();
+    assert_eq!(e.line, 2);
+    assert!(e.why.contains("link"), "{e}");
+    // A line removed: a gap, named at the line after it.
+    let gap = format!("{}\n{}\n", lines[0], lines[2]);
+    assert_eq!(Log::parse(&gap).unwrap_err().line, 2);
+    // The links taken off by hand: the positions themselves say a line is missing.
+    let unlinked: Vec<String> = [lines[0], lines[2]]
+        .iter()
+        .map(|l| {
+            let mut v: serde_json::Map<String, serde_json::Value> =
+                serde_json::from_str(l).unwrap();
+            v.remove("prev");
+            serde_json::to_string(&v).unwrap()
+        })
+        .collect();
+    let e = Log::parse(&(unlinked.join("\n") + "\n")).unwrap_err();
+    assert_eq!(e.line, 2);
+    assert!(e.why.contains("should"), "{e}");
     // A line cut short, and a field nobody writes.
     assert!(Log::parse(&good[..good.len() - 1]).is_err());
     let extra = good.replacen("\"seed\"", "\"secret\":1,\"seed\"", 1);
@@ -133,18 +154,19 @@ fn a_rebuilt_log_keeps_the_records_positions_and_goes_on_after_the_last() {
     let given = Session::new(p.clone(), "G1", Group::Target, Assignment::Given, "sim", 0);
     let mut all = records.to_vec();
     all.push(given.record().clone());
-    let log = rebuild(&all, "t");
+    let (log, text) = rebuild(&all, "t");
     assert_eq!(
         log.entries()[0],
         LogEntry::Rebuilt(Rebuilt {
             records: 5,
             allocations: 4,
-            time: "t".into()
+            time: "t".into(),
+            damaged_log: None,
         })
     );
     assert_eq!(log.allocations().count(), 4);
     assert_eq!(log.next_position(&p.file.name), 4);
-    assert_eq!(Log::parse(&text(&log)).unwrap(), log);
+    assert_eq!(Log::parse(&text).unwrap(), log);
 }
 
 #[test]

@@ -66,13 +66,22 @@ pub enum StoreError {
     Busy(PathBuf),
     /// The allocation log cannot be read or fails its check.
     #[error(
-        "the allocation log {path} is refused: {why}; it is the study's randomisation record and is never rewritten: restore it from a backup, or move it away to rebuild it from the records (docs/allocation.md)"
+        "the allocation log {path} is refused: {why}; it is the study's randomisation record and no position is given out from it: restore it and the records from one backup, or run `rewardlab allocation repair {}` (docs/allocation.md)",
+        crate::text::printable(&.path.parent().unwrap_or(std::path::Path::new(".")).display().to_string())
     )]
     BadAllocationLog {
         /// The log.
         path: PathBuf,
         /// What is wrong.
         why: String,
+    },
+    /// The records and the allocation log disagree (the first way, and how many more).
+    #[error("{first}{}", if *.more > 0 { format!(" (and {} more: `rewardlab status` lists them)", .more) } else { String::new() })]
+    LogDisagrees {
+        /// The first disagreement, in one line.
+        first: String,
+        /// How many more there are.
+        more: usize,
     },
     /// A replacement cannot be asked for.
     #[error("participant {id} cannot be replaced: {why}")]

@@ -265,11 +265,11 @@ pub const TABLES: &[Table] = &[
     },
     Table {
         name: "allocations",
-        description: "one row per line of each site's allocation log (allocation.jsonl), the study's randomisation record: every position taken, every replacement asked for, and the line saying the log was rebuilt from older records",
+        description: "one row per line of each site's allocation log (allocation.jsonl), the study's randomisation record: every position taken, every replacement asked for, the line saying the log was rebuilt from older records or a damaged log, and a repair's summary",
         fields: &[
             SITE,
             f("line", Integer, "the line of the site's log, from 1").required().range(1.0, 1e9),
-            f("event", Text, "what the line records").required().values(&["allocated", "replacement-requested", "rebuilt"]),
+            f("event", Text, "what the line records").required().values(&["allocated", "replacement-requested", "rebuilt", "repaired"]),
             f("participant", Text, "who took the position, or the dropout to replace"),
             f("protocol", Text, "the protocol's name (each has a sequence of its own)"),
             f("position", Integer, "the place in the protocol's sequence: entry position mod block_size of block position / block_size").range(0.0, 1e9),
@@ -278,7 +278,8 @@ pub const TABLES: &[Table] = &[
             f("seed", Integer, "the protocol's seed then (0 … 2^64 − 1), from which the sequence can be regenerated"),
             f("replaces", Text, "the dropout whose position and group a replacement took"),
             f("reason", Text, "why a replacement was asked for, as the experimenter recorded it"),
-            f("rebuilt", Boolean, "read back from a record when the log was rebuilt (not seen being allocated)"),
+            f("rebuilt", Boolean, "read back from a record or a damaged log when the log was rebuilt (not seen being allocated)"),
+            f("restored_from", Text, "the record a repair restored this position from, the log having lost it"),
             f("time", Text, "when, UTC (RFC 3339)").required(),
             f("by", Text, "the account that took or asked for it, where known"),
             f("has_record", Boolean, "whether the site holds a record of the participant (false: deleted or moved, or the sitting ended before its first save)"),

@@ -22,9 +22,7 @@ fn folder(name: &str, n: usize) -> Option<std::path::PathBuf> {
             "2026-12-17T00:00:00.000Z".into(),
             None,
         );
-        let entry = AllocationEntry::Allocated(a);
-        text += &entry.line();
-        log.push(entry).ok()?;
+        text += &log.push(AllocationEntry::Allocated(a)).ok()?;
     }
     std::fs::write(dir.join(ALLOCATION_LOG), text).ok()?;
     Some(dir)
