@@ -261,3 +261,76 @@ fn a_crlf_log_is_appended_to_byte_for_byte() {
     assert!(third.contains("\"chain_begun\""), "{third}");
     assert_eq!(position(&start(&dir, "B4")), 3);
 }
+#[test]
+fn a_withdrawal_mark_removed_by_hand_does_not_reopen_the_record() {
+    let dir = common::Temp::new();
+    start(&dir, "B1");
+    start(&dir, "B2");
+    let out = rewardlab(&[
+        "withdraw",
+        "B2",
+        "--reason",
+        "moved away",
+        "--sessions",
+        path(&dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let file = dir.join("B2.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    record.as_object_mut().unwrap().remove("marks");
+    std::fs::write(&file, serde_json::to_string_pretty(&record).unwrap()).unwrap();
+    let out = try_start(&dir, "B2");
+    assert_ne!(out.status.code(), Some(0), "{out:?}");
+    let err = stderr(&out);
+    assert!(
+        line_with(&err, &["B2.json", "audit.jsonl", "withdrawn"]).is_some(),
+        "{err}"
+    );
+    let out = rewardlab(&["status", path(&dir)]);
+    assert!(
+        line_with(&stderr(&out), &["B2.json", "audit.jsonl", "withdrawn"]).is_some(),
+        "{out:?}"
+    );
+    // The reverse: B1 marked by hand, the audit log (which saw B1 begin) silent.
+    let file = dir.join("B1.json");
+    let mut b1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    b1["marks"] = serde_json::json!([{
+        "kind": "withdrawn",
+        "at_ms": b1["created_ms"].as_u64().unwrap() + 1,
+        "reason": "added by hand",
+        "by": null,
+        "host": null
+    }]);
+    std::fs::write(&file, serde_json::to_string_pretty(&b1).unwrap()).unwrap();
+    let out = rewardlab(&["analyze", path(&dir)]);
+    assert!(
+        line_with(
+            &stderr(&out),
+            &[
+                "B1.json is marked withdrawn",
+                "audit.jsonl",
+                "does not say so"
+            ],
+        )
+        .is_some(),
+        "{out:?}"
+    );
+}
+
+#[test]
+fn an_edited_audit_line_is_named_by_status() {
+    let dir = common::Temp::new();
+    start(&dir, "B1");
+    start(&dir, "B2");
+    let file = dir.join("audit.jsonl");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.lines().all(|l| l.contains("\"prev\":")), "{text}");
+    std::fs::write(&file, text.replacen("\"B1\"", "\"B7\"", 1)).unwrap();
+    let out = rewardlab(&["status", path(&dir)]);
+    assert!(
+        line_with(&stderr(&out), &["audit.jsonl", "line 2"]).is_some(),
+        "{out:?}"
+    );
+}

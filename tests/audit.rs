@@ -198,4 +198,25 @@ fn an_entry_after_a_line_cut_short_begins_a_line_of_its_own_and_says_so() {
         "the entry says the line before it was cut short"
     );
     assert!(!entries[0].after_cut_line);
+    // The log was begun before the hash chain: its first linked line says how many lines came
+    // before it and their SHA-256 (the cut one's bytes included, and the newline put after it).
+    let begun = last.chain_begun.clone().expect("the chain begins here");
+    assert_eq!(begun.earlier_lines, 2);
+    assert_eq!(
+        begun.earlier_sha256,
+        rewardlab::study::sha256_hex(format!("{cut}\n").as_bytes())
+    );
+    let check = rewardlab::study::check_audit_chain;
+    assert_eq!(check(&text), Ok(()));
+    let out = run(&sessions, &typed("B3"), &[]);
+    assert!(out.status.success(), "{out:?}");
+    let text = std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap();
+    assert_eq!(check(&text), Ok(()), "{text}");
+    // An edit of the lines before the chain is found where the chain begins; of a linked
+    // line, at the line after it.
+    let e = check(&text.replacen("\"A1\"", "\"A9\"", 1)).unwrap_err();
+    assert_eq!(e.0, 3, "{e:?}");
+    let b2 = text.lines().position(|l| l.contains("\"B2\"")).unwrap();
+    let e = check(&text.replacen("\"B2\"", "\"B7\"", 1)).unwrap_err();
+    assert_eq!(e.0, b2 + 2, "{e:?}");
 }

@@ -121,6 +121,14 @@ fn concurrent_starts_get_distinct_block_positions() {
     positions.sort_unstable();
     assert_eq!(positions, (0..20).collect::<Vec<_>>());
     assert_eq!(targets, 10, "10 and 10");
+    // Both logs' hash chains hold, each line linked to the one that really came before it
+    // however the 20 processes' appends interleaved.
+    let audit = std::fs::read_to_string(sessions.join("audit.jsonl")).unwrap();
+    assert!(audit.lines().count() >= 20, "{audit}");
+    assert_eq!(rewardlab::study::check_audit_chain(&audit), Ok(()));
+    let log = std::fs::read_to_string(sessions.join("allocation.jsonl")).unwrap();
+    let log = rewardlab::study::AllocationLog::parse(&log).unwrap();
+    assert_eq!(log.allocations().count(), 20);
 }
 
 #[test]

@@ -197,6 +197,7 @@ pub fn load_all(
     let mut unrecorded = Vec::new();
     let mut bad_logs = Vec::new();
     let mut logs = Vec::new();
+    let mut audits = Vec::new();
     for site in sites {
         let folder = crate::folder::Folder::open(&site.dir).map_err(|cause| NotAFolder {
             path: site.dir.clone(),
@@ -216,6 +217,7 @@ pub fn load_all(
                 e.to_string(),
             )),
         }
+        audits.push((site, store.audit_marks()));
         files.extend(records.into_iter().map(|f| (site.name.clone(), f)));
     }
     same_participant(&files)?;
@@ -270,18 +272,22 @@ pub fn load_all(
             other_version(cohort, p)?;
         }
     }
-    let disagreements: Vec<String> = logs
-        .iter()
-        .flat_map(|(site, log)| {
-            let claims = summaries
-                .iter()
-                .filter(|s| s.site == site.name)
-                .filter_map(|s| s.claim.as_ref());
-            crate::study::disagreements(log, claims)
-                .into_iter()
-                .map(|d| d.message(&site.dir))
-        })
-        .collect();
+    let mut disagreements: Vec<String> = Vec::new();
+    for (site, (chain, marks)) in &audits {
+        disagreements.extend(chain.iter().cloned());
+        for s in summaries.iter().filter(|s| s.site == site.name) {
+            disagreements.extend(marks.disagreements(&s.marked(), &site.dir));
+        }
+    }
+    disagreements.extend(logs.iter().flat_map(|(site, log)| {
+        let claims = summaries
+            .iter()
+            .filter(|s| s.site == site.name)
+            .filter_map(|s| s.claim.as_ref());
+        crate::study::disagreements(log, claims)
+            .into_iter()
+            .map(|d| d.message(&site.dir))
+    }));
     for c in &mut cohorts {
         c.summaries = summaries.clone();
         c.disagreements = disagreements.clone();

@@ -79,6 +79,24 @@ impl Summary {
         }
     }
 
+    /// What the audit log's check of marks needs of the record.
+    pub fn marked(&self) -> crate::study::MarkedRecord {
+        use crate::study::MarkKind;
+        let kinds = [
+            (self.withdrawn.is_some(), MarkKind::Withdrawn),
+            (self.excluded.is_some(), MarkKind::Excluded),
+        ];
+        crate::study::MarkedRecord {
+            file: crate::study::store::record_name(&self.id),
+            participant: self.id.clone(),
+            marks: kinds
+                .iter()
+                .filter(|(has, _)| *has)
+                .map(|&(_, k)| k)
+                .collect(),
+        }
+    }
+
     /// The summary of a record read from `site`.
     pub fn of(record: &Record, site: &str) -> Summary {
         let items = record

@@ -10,7 +10,8 @@ use super::roster::{self, Notice, Roster, Row, Seen};
 use crate::analysis::{NotAFolder, Site, Summary};
 use crate::folder::Folder;
 use crate::study::{
-    ALLOCATION_LOG, Allocation, AllocationLog, Live, Store, audit::AUDIT_LOG, live_id, validate_id,
+    ALLOCATION_LOG, Allocation, AllocationLog, AuditMarks, Live, Store, audit::AUDIT_LOG, live_id,
+    validate_id,
 };
 
 /// The file `(major, minor, inode)` of a lock, as the kernel's lock table names it.
@@ -33,6 +34,8 @@ struct SiteState {
     log_error: Option<String>,
     /// The audit log's latest notices.
     notices: Vec<Notice>,
+    /// Where the audit log's chain fails, and the marks it holds (held against the records).
+    audit: (Option<String>, AuditMarks),
 }
 
 /// Every folder watched.
@@ -224,6 +227,10 @@ impl Watched {
                 rows.push(self.row(i, id, table, now_ms));
                 keys.push((i, id.clone()));
             }
+            disagreements.extend(s.audit.0.iter().cloned());
+            for summary in s.records.values().filter_map(|r| r.as_ref().ok()) {
+                disagreements.extend(s.audit.1.disagreements(&summary.marked(), s.store.dir()));
+            }
             if let Some(log) = &s.log {
                 balance.extend(roster::balance(log));
                 let claims = s
@@ -307,6 +314,7 @@ impl SiteState {
             allocated: HashMap::new(),
             log_error: None,
             notices: Vec::new(),
+            audit: Default::default(),
         };
         let files = state.store.record_files();
         let name = site.name.clone();
@@ -376,6 +384,7 @@ impl SiteState {
                     .collect();
                 notices.drain(..notices.len().saturating_sub(NOTICES));
                 self.notices = notices;
+                self.audit = self.store.audit_marks();
             }
             None => {}
         }

@@ -8,7 +8,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::chain::{Chain, ChainBegun};
+use super::chain::{Chain, ChainBegun, lines};
 use super::protocol::{Group, Protocol};
 use super::record::Record;
 
@@ -306,15 +306,6 @@ impl Log {
         self.entries.push(entry);
         Ok(line + "\n")
     }
-}
-
-/// The lines of a log's text, each without the newline that ends it (a carriage return before
-/// it is kept: it is one of the line's bytes, and JSON reads it as space).
-fn lines(text: &str) -> impl Iterator<Item = &str> {
-    text.strip_suffix('\n')
-        .unwrap_or(text)
-        .split('\n')
-        .filter(|_| !text.is_empty())
 }
 
 /// The log of a folder that has none, from its records: one allocation per record that holds a

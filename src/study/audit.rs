@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::chain::ChainBegun;
 use super::open::OpenError;
 use super::store::StoreError;
 use crate::text::printable;
@@ -111,6 +112,12 @@ pub struct Entry {
     /// short by a full disk or a kill): this entry began a line of its own after it.
     #[serde(skip_serializing_if = "std::ops::Not::not", default)]
     pub after_cut_line: bool,
+    /// On the first linked line of a log begun before the hash chain: the lines before it.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub chain_begun: Option<ChainBegun>,
+    /// The SHA-256 of the line before, hex (`study::chain`): set by the store as it appends.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub prev: Option<String>,
 }
 
 impl Entry {
@@ -125,6 +132,8 @@ impl Entry {
             reason: None,
             detail: None,
             after_cut_line: false,
+            chain_begun: None,
+            prev: None,
         }
     }
 
@@ -176,7 +185,10 @@ fn reason(error: &OpenError) -> &'static str {
             StoreError::BadId(_) => "invalid-id",
             StoreError::Locked(_) => "in-use",
             StoreError::Busy(_) => "still-in-use",
-            StoreError::BadAllocationLog { .. } => "allocation-log",
+            StoreError::BadAllocationLog { .. } | StoreError::LogDisagrees { .. } => {
+                "allocation-log"
+            }
+            StoreError::MarkDisagrees(_) => "audit-log",
             StoreError::Duplicate { .. } | StoreError::OtherSpelling { .. } => "other-spelling",
             StoreError::Unreadable { .. }
             | StoreError::Invalid { .. }
@@ -219,6 +231,11 @@ pub fn parse(text: &str) -> (Vec<Entry>, usize) {
         .collect();
     (entries, skipped)
 }
+
+mod agree;
+
+pub(crate) use agree::next_link;
+pub use agree::{AuditMarks, MarkedRecord, check_chain};
 
 #[cfg(test)]
 mod tests {

@@ -93,6 +93,15 @@ impl Chain {
         Ok(())
     }
 
+    /// Takes in a line cut short (a write stopped by a full disk or a kill), which carries no
+    /// link: the line after it links to its bytes as they are.
+    pub fn take_cut(&mut self, bytes: &[u8]) {
+        self.next = sha256_hex(bytes);
+        self.all.update(bytes);
+        self.all.update(b"\n");
+        self.lines += 1;
+    }
+
     /// The link the next line must carry.
     pub fn link(&self) -> &str {
         &self.next
@@ -110,6 +119,16 @@ impl Chain {
             earlier_sha256: format!("{:x}", self.all.clone().finalize()),
         }
     }
+}
+
+/// The lines of a log's text, each without the newline that ends it (a carriage return before
+/// it is kept: it is one of the line's bytes, and JSON reads it as space); a last line without
+/// its newline is one of them.
+pub fn lines(text: &str) -> impl Iterator<Item = &str> {
+    text.strip_suffix('\n')
+        .unwrap_or(text)
+        .split('\n')
+        .filter(|_| !text.is_empty())
 }
 
 #[cfg(test)]

@@ -24,8 +24,9 @@ pub use allocation::{
     Repaired as AllocationRepaired, ReplacementRequest, block_group, check_reason, disagreements,
 };
 pub use audit::{
-    Action as AuditAction, Entry as AuditEntry, MAX_AUDIT_BYTES, Origin, Outcome as AuditOutcome,
-    host_name, parse as parse_audit, utc,
+    Action as AuditAction, AuditMarks, Entry as AuditEntry, MAX_AUDIT_BYTES, MarkedRecord, Origin,
+    Outcome as AuditOutcome, check_chain as check_audit_chain, host_name, parse as parse_audit,
+    utc,
 };
 pub use chain::{ChainBegun, sha256_hex};
 pub use check::{RecordError, check};
@@ -50,6 +51,6 @@ pub use record::{
     Revision, RobotChange, RobotRun, Sitting, SliderMove, Status, StepRecord, text_sha256,
 };
 pub use store::{
-    AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile, RepairReport,
-    Store, StoreError, TAKE_OVER_WAIT, folded_ids, read_file, validate_id,
+    AuditCheck, AuditError, Lock, LogRead, MAX_ID_LEN, PILOT_MARK, PROBE_BYTES, RecordFile,
+    RepairReport, Store, StoreError, TAKE_OVER_WAIT, folded_ids, read_file, validate_id,
 };

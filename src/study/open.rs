@@ -176,7 +176,11 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
     } else {
         store.lock(id)?
     };
-    let (session, effects) = match decide(&req, id, store.load(id)?)? {
+    let existing = store.load(id)?;
+    if let Some(record) = &existing {
+        store.check_against_logs(record)?;
+    }
+    let (session, effects) = match decide(&req, id, existing)? {
         Plan::Resume(mut s, effects) => {
             s.mark_sitting(req.by);
             store.save(&lock, s.record())?;

@@ -356,7 +356,7 @@ mod read;
 mod takeover;
 
 pub use allocation::{LogRead, RepairReport};
-pub use audit::AuditError;
+pub use audit::{AuditCheck, AuditError};
 pub use takeover::TAKE_OVER_WAIT;
 
 pub use error::{StoreError, validate_id};

@@ -44,39 +44,41 @@ impl Store {
             cause,
         };
         let mut file = self.folder.open_append(AUDIT_LOG).map_err(cannot)?;
+        // Held from reading the last line to writing the next, so that each line's link is to
+        // the line that really comes before it, however many processes append at once.
+        file.lock().map_err(|e| cannot(e.into()))?;
         let size = file.metadata().map_err(|e| cannot(e.into()))?.len();
         // A line cut short (a write stopped by a full disk or a kill) is left as it is, and
         // this entry begins a line of its own after it, saying so: glued to it, both would be
         // lost to every reader.
         let cut = size > 0 && !ends_with_newline(&file, size);
-        let line = if cut {
-            let marked = Entry {
-                after_cut_line: true,
-                ..entry.clone()
-            };
-            format!("\n{}", marked.line())
-        } else {
-            entry.line()
+        let (prev, chain_begun) = link(&file, size).map_err(|e| cannot(e.into()))?;
+        let linked = |e: Entry| Entry {
+            after_cut_line: cut,
+            prev: Some(prev.clone()),
+            chain_begun: chain_begun.clone(),
+            ..e
         };
-        if size + line.len() as u64 <= MAX_AUDIT_BYTES {
-            file.write_all(line.as_bytes())
+        let line = |e: &Entry| {
+            if cut {
+                format!("\n{}", e.line())
+            } else {
+                e.line()
+            }
+        };
+        let this = line(&linked(entry.clone()));
+        if size + this.len() as u64 <= MAX_AUDIT_BYTES {
+            file.write_all(this.as_bytes())
                 .and_then(|()| file.sync_data())
                 .map_err(|e| cannot(e.into()))?;
             return Ok(());
         }
         if !ends_full(&file, size) {
-            let full = Entry::new(&entry.origin, 0, "", Action::Open, Outcome::LogFull);
             let full = Entry {
                 time: entry.time.clone(),
-                after_cut_line: cut,
-                ..full
+                ..Entry::new(&entry.origin, 0, "", Action::Open, Outcome::LogFull)
             };
-            let line = if cut {
-                format!("\n{}", full.line())
-            } else {
-                full.line()
-            };
-            file.write_all(line.as_bytes())
+            file.write_all(line(&linked(full)).as_bytes())
                 .and_then(|()| file.sync_data())
                 .map_err(|e| cannot(e.into()))?;
         }
@@ -113,6 +115,26 @@ impl Store {
 /// escape at most 10 bytes, a refusal's message): the tail reads this much per line wanted.
 const MAX_LINE_BYTES: u64 = 4096;
 
+/// Bytes at the log's end read for the link of the next line: many lines' worth.
+const LINK_TAIL: u64 = 64 << 10;
+
+/// The link and `chain_begun` of the next line of the log `file` of `size` bytes: from its end
+/// when that tells, otherwise (a log begun before the chain) from all of it, once.
+fn link(
+    file: &std::fs::File,
+    size: u64,
+) -> std::io::Result<(String, Option<crate::study::ChainBegun>)> {
+    let from = size.saturating_sub(LINK_TAIL);
+    let mut tail = vec![0; (size - from) as usize];
+    file.read_exact_at(&mut tail, from)?;
+    if let Some(link) = audit::next_link(&tail, from == 0) {
+        return Ok(link);
+    }
+    let mut whole = vec![0; size as usize];
+    file.read_exact_at(&mut whole, 0)?;
+    Ok(audit::next_link(&whole, true).expect("the whole log tells"))
+}
+
 /// Whether the file's last byte is a newline.
 fn ends_with_newline(file: &std::fs::File, size: u64) -> bool {
     let mut last = [0u8; 1];
@@ -129,4 +151,67 @@ fn ends_full(file: &std::fs::File, size: u64) -> bool {
     let tail = String::from_utf8_lossy(&tail);
     let last = tail.trim_end().rsplit('\n').next().unwrap_or("");
     audit::parse(last).0.first().map(|e| e.outcome) == Some(Outcome::LogFull)
+}
+
+impl Store {
+    /// The whole audit log's text (`None`: there is none), for its chain and its marks.
+    pub fn audit_text(&self) -> Result<Option<String>, ReadError> {
+        match self.folder.read_text(AUDIT_LOG, MAX_AUDIT_BYTES) {
+            Err(e) if e.is_not_found() => Ok(None),
+            other => other.map(Some),
+        }
+    }
+
+    /// The audit log read whole: where its hash chain fails (or why it cannot be read), said
+    /// in a line, and the withdrawals and exclusions it holds.
+    pub fn audit_marks(&self) -> (Option<String>, audit::AuditMarks) {
+        let path =
+            crate::text::printable(&self.folder.join(AUDIT_LOG).display().to_string()).into_owned();
+        match self.audit_text() {
+            Ok(Some(text)) => {
+                let chain = audit::check_chain(&text).err().map(|(line, why)| {
+                    format!(
+                        "the audit log {path} fails its check at line {line}: {why}; it is kept as it is and appended to, so restore it from a backup if the edit was not yours (docs/records.md)"
+                    )
+                });
+                (chain, audit::AuditMarks::of(&text))
+            }
+            Ok(None) => (None, audit::AuditMarks::default()),
+            Err(e) => (
+                Some(format!("the audit log {path} cannot be read: {e}")),
+                audit::AuditMarks::default(),
+            ),
+        }
+    }
+
+    /// The audit log held against itself and against `records`' marks.
+    pub fn audit_check<'a>(
+        &self,
+        records: impl IntoIterator<Item = &'a crate::study::MarkedRecord>,
+    ) -> AuditCheck {
+        let (chain, marks) = self.audit_marks();
+        AuditCheck {
+            chain,
+            marks: records
+                .into_iter()
+                .flat_map(|r| marks.disagreements(r, self.dir()))
+                .collect(),
+        }
+    }
+}
+
+/// What the audit log's check found, each a line naming the files.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AuditCheck {
+    /// Where its hash chain fails, or why it cannot be read.
+    pub chain: Option<String>,
+    /// Records whose marks it contradicts.
+    pub marks: Vec<String>,
+}
+
+impl AuditCheck {
+    /// Every line found.
+    pub fn lines(self) -> impl Iterator<Item = String> {
+        self.chain.into_iter().chain(self.marks)
+    }
 }

@@ -83,6 +83,9 @@ pub enum StoreError {
         /// How many more there are.
         more: usize,
     },
+    /// A record's marks and the audit log disagree (one line naming both).
+    #[error("{0}")]
+    MarkDisagrees(String),
     /// A replacement cannot be asked for.
     #[error("participant {id} cannot be replaced: {why}")]
     Replacement {
