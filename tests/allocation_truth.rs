@@ -1,7 +1,8 @@
 //! The allocation log and the records hold each other to the truth (docs/allocation.md): a log
 //! restored from an older backup, a line edited or deleted, a mark removed from a record by hand
 //! is named, no position is given out twice, and `rewardlab allocation repair` settles what can
-//! be settled. Every case runs the binary on a folder other runs of it made.
+//! be settled; a stored result edited by hand is refused when its record is opened. Every case
+//! runs the binary on a folder other runs of it made.
 
 mod common;
 
@@ -331,6 +332,48 @@ fn an_edited_audit_line_is_named_by_status() {
     let out = rewardlab(&["status", path(&dir)]);
     assert!(
         line_with(&stderr(&out), &["audit.jsonl", "line 2"]).is_some(),
+        "{out:?}"
+    );
+}
+
+#[test]
+fn a_stored_result_edited_by_hand_is_refused_when_the_record_is_opened() {
+    let dir = common::Temp::new();
+    let keys = dir.join("keys.txt");
+    std::fs::write(
+        &keys,
+        format!("Enter\n{}", common::phase_keys(false, "PageDown Left")),
+    )
+    .unwrap();
+    let sitting = || {
+        rewardlab(&[
+            "run",
+            "--participant",
+            "E1",
+            "--group",
+            "control",
+            "--sessions",
+            path(&dir),
+            "--headless",
+            "--keys",
+            path(&keys),
+        ])
+    };
+    let out = sitting();
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    let file = dir.join("E1.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let armse = &mut record["phases"][0]["result"]["armse"];
+    assert!(armse.as_f64().unwrap() > 1.0, "{armse}");
+    *armse = serde_json::json!(0.0);
+    std::fs::write(&file, serde_json::to_string_pretty(&record).unwrap()).unwrap();
+    // The phase's result is learnt again from its answers before the record is reopened.
+    std::fs::write(&keys, "Enter\n").unwrap();
+    let out = sitting();
+    assert_ne!(out.status.code(), Some(0), "{out:?}");
+    assert!(
+        line_with(&stderr(&out), &["E1.json", "phases[0].result.armse"]).is_some(),
         "{out:?}"
     );
 }

@@ -27,6 +27,9 @@ pub enum RecordError {
     /// The participant field is not a valid ID.
     #[error("its participant {} is not a valid participant ID", crate::text::quoted(.0))]
     BadId(String),
+    /// A stored phase result is not what the record's answers give (an edit by hand).
+    #[error("a stored result is not what its own answers give: {0}")]
+    Result(String),
     /// Its own protocol copy does not validate.
     #[error("its protocol is not valid: {0}")]
     Protocol(String),

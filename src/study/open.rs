@@ -178,7 +178,7 @@ pub fn open(store: &Store, req: OpenRequest) -> Result<Opened, OpenError> {
     };
     let existing = store.load(id)?;
     if let Some(record) = &existing {
-        store.check_against_logs(record)?;
+        store.check_opened(record)?;
     }
     let (session, effects) = match decide(&req, id, existing)? {
         Plan::Resume(mut s, effects) => {

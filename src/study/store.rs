@@ -352,6 +352,7 @@ mod audit;
 mod error;
 mod live;
 mod marks;
+mod opened;
 mod read;
 mod takeover;
 

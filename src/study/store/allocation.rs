@@ -278,23 +278,6 @@ fn assignment(a: &Allocation) -> Assignment {
     }
 }
 
-impl Store {
-    /// A record about to be opened, held against the folder's logs: the position it holds must
-    /// be the allocation log's, and its marks the audit log's (a withdrawal mark removed by
-    /// hand does not reopen it).
-    pub fn check_against_logs(&self, record: &crate::study::Record) -> Result<(), StoreError> {
-        let marked = crate::study::MarkedRecord::of(record);
-        // (The audit log's chain is `status`'s to name: an edited audit line stops nobody.)
-        if let Some(first) = self.audit_check([&marked]).marks.into_iter().next() {
-            return Err(StoreError::MarkDisagrees(first));
-        }
-        if let (Some(claim), Some(log)) = (Claim::of(record), self.allocation_log()?) {
-            disagreement_error(self.dir(), &allocation::disagreements(&log, [&claim]))?;
-        }
-        Ok(())
-    }
-}
-
 /// What a repair did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RepairReport {
