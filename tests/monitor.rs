@@ -261,3 +261,44 @@ fn with_poll_the_monitor_looks_at_the_folder_itself_and_sees_the_same() {
     monitor.send_burst(b"q");
     monitor.wait_exit("q");
 }
+
+#[test]
+fn the_monitor_names_a_log_behind_the_records_in_its_header() {
+    let dir = common::Temp::new();
+    let sessions = dir.join("sessions");
+    let program = env!("CARGO_BIN_EXE_rewardlab");
+    let keys = dir.join("k");
+    std::fs::write(&keys, "Enter\n").unwrap();
+    for id in ["B1", "B2"] {
+        let out = std::process::Command::new(program)
+            .args(["run", "--participant", id, "--headless"])
+            .arg("--keys")
+            .arg(&keys)
+            .arg("--sessions")
+            .arg(&sessions)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{out:?}");
+    }
+    // The log restored from a backup taken before B2 began.
+    let log = sessions.join("allocation.jsonl");
+    let first = std::fs::read_to_string(&log)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(&log, first + "\n").unwrap();
+    let mut monitor = pty::Pty::spawn(
+        &format!("{program} monitor {}", sessions.display()),
+        &[("TERM", "xterm-256color")],
+    );
+    monitor.wait_screen("the disagreement", |p| {
+        (0..6).any(|r| {
+            p.row(r)
+                .starts_with("! allocation.jsonl is behind the records: B2.json holds position 1")
+        })
+    });
+    monitor.send_burst(b"q");
+    assert!(monitor.wait_exit("q").success());
+}

@@ -42,13 +42,22 @@ pub fn header(r: &Roster) -> String {
     if !r.unreadable.is_empty() {
         t += &format!("; {} files unreadable", r.unreadable.len());
     }
-    if !r.disagreements.is_empty() {
+
+    t.push('\n');
+    // The first disagreement whole (its files come first, so a narrow terminal still shows
+    // them); `status` prints every one.
+    if let Some(first) = r.disagreements.first() {
+        let more = r.disagreements.len() - 1;
         t += &format!(
-            "; the allocation log and the records disagree ({}: `rewardlab status` names them)",
-            r.disagreements.len()
+            "! {}{}\n",
+            crate::text::printable(first),
+            if more > 0 {
+                format!(" (and {more} more: `rewardlab status`)")
+            } else {
+                String::new()
+            }
         );
     }
-    t.push('\n');
     for b in &r.balance {
         let blocks: Vec<String> = b
             .blocks

@@ -1,7 +1,7 @@
 //! The sessions folders as the monitor sees them: every record summarised once, then only the
 //! files that change re-read (a record, a live report, the allocation log, the audit log, a
-//! lock file), as the follower names them (`follow`). Only reads; takes no lock but a shared
-//! hold of the folder lock while it reads the allocation log (`docs/monitor.md`).
+//! lock file), as the follower names them (`follow`). Only reads; takes no lock
+//! (`docs/monitor.md`).
 
 use std::collections::HashMap;
 

@@ -119,10 +119,10 @@ pub enum Disagreement {
 }
 
 impl Disagreement {
-    /// The disagreement in one line, naming both files and what to do, `dir` being the folder.
+    /// The disagreement in one line, naming both files and what to do, `dir` being their folder.
     pub fn message(&self, dir: &std::path::Path) -> String {
-        let log = dir.join(ALLOCATION_LOG);
-        let log = printable(&log.display().to_string()).into_owned();
+        // The files by name first (a narrow monitor still shows them), the folder in the hint.
+        let log = ALLOCATION_LOG;
         let repair = format!(
             "restore the log and the records from one backup, or run `rewardlab allocation repair {}` (docs/allocation.md)",
             printable(&dir.display().to_string())

@@ -121,8 +121,10 @@ impl AuditMarks {
     /// the folder): a mark the log holds and the record lacks, or (where the log saw the
     /// record's session begin and never filled up) a mark the record holds and the log lacks.
     pub fn disagreements(&self, record: &MarkedRecord, dir: &std::path::Path) -> Vec<String> {
-        let audit = printable(&dir.join(AUDIT_LOG).display().to_string()).into_owned();
-        let file = printable(&dir.join(&record.file).display().to_string()).into_owned();
+        // The files by name first (a narrow monitor still shows them), the folder at the end.
+        let audit = AUDIT_LOG;
+        let file = printable(&record.file).into_owned();
+        let folder = printable(&dir.display().to_string()).into_owned();
         let mut found = Vec::new();
         for kind in [MarkKind::Withdrawn, MarkKind::Excluded] {
             let logged = self
@@ -132,12 +134,12 @@ impl AuditMarks {
             let has = record.marks.contains(&kind);
             match logged {
                 Some((line, _, _)) if !has => found.push(format!(
-                    "{file} is not marked {kind}, but {audit} line {line} says {} was {kind}: a mark removed by hand does not undo it; put the record back from a backup (docs/records.md)",
+                    "{file} is not marked {kind}, but {audit} line {line} says {} was {kind}: a mark removed by hand does not undo it; put the record back from a backup (in {folder}; docs/records.md)",
                     printable(&record.participant),
                     kind = kind.name()
                 )),
                 None if has && self.covers(&record.participant) => found.push(format!(
-                    "{file} is marked {kind}, but {audit}, which saw the session begin, does not say so: a mark is only made by `rewardlab {}`, which logs it (docs/records.md)",
+                    "{file} is marked {kind}, but {audit}, which saw the session begin, does not say so: a mark is only made by `rewardlab {}`, which logs it (in {folder}; docs/records.md)",
                     match kind {
                         MarkKind::Withdrawn => "withdraw",
                         MarkKind::Excluded => "exclude",

@@ -1,5 +1,5 @@
-//! The allocation log in the sessions folder: read under a shared hold of the folder lock,
-//! appended to under the folder lock and never rewritten, built once from the records of a folder
+//! The allocation log in the sessions folder: read without a lock, appended to under the folder
+//! lock and never rewritten, built once from the records of a folder
 //! that has none, and checked against the records it does not name before a position is given.
 //! The rules are `study::allocation`'s; what they promise is in `docs/allocation.md`.
 
@@ -26,47 +26,40 @@ pub struct LogRead {
 impl Store {
     /// The folder's allocation log, or `None` when it has none yet. A log that fails its check
     /// (a line that does not parse, a link of its hash chain that does not hold, a position
-    /// out of order) is an error naming the line: it is the study's randomisation record. Read
-    /// under a shared hold of the folder lock where there is one, so that a line being
-    /// appended is never read half written.
+    /// out of order) is an error naming the line: it is the study's randomisation record.
+    /// Read without a lock (a reader never holds up a start): a last line without its newline
+    /// may be an append caught halfway, so it is read again for a moment before it is taken
+    /// for a line cut short.
     pub fn allocation_log(&self) -> Result<Option<Log>, StoreError> {
-        let _shared = self.share_folder_lock();
-        self.read_log()
-    }
-
-    fn read_log(&self) -> Result<Option<Log>, StoreError> {
         let path = self.folder.join(ALLOCATION_LOG);
-        match self.folder.read_text(ALLOCATION_LOG, MAX_ALLOCATION_BYTES) {
-            Ok(text) => Log::parse(&text)
-                .map(Some)
-                .map_err(|e| StoreError::BadAllocationLog {
-                    path,
-                    why: e.to_string(),
-                }),
-            Err(ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(cause) => Err(StoreError::BadAllocationLog {
-                path,
-                why: cause.to_string(),
-            }),
-        }
-    }
-
-    /// The folder lock held shared for a read, where the folder has one (a folder gets it with
-    /// its first allocation; a log without one was never appended to by this version). A lock
-    /// held longer than a reader should wait is read past: appends are whole lines, and a read
-    /// caught in one says the log is cut short, which the next read clears.
-    fn share_folder_lock(&self) -> Option<std::fs::File> {
-        let file = self.folder.open_regular(super::FOLDER_LOCK).ok()?;
-        let deadline = std::time::Instant::now() + SHARED_WAIT;
-        loop {
-            match file.try_lock_shared() {
-                Ok(()) => return Some(file),
-                Err(std::fs::TryLockError::WouldBlock) if std::time::Instant::now() < deadline => {
-                    std::thread::sleep(std::time::Duration::from_millis(2));
+        let deadline = std::time::Instant::now() + APPEND_WAIT;
+        let text = loop {
+            match self.folder.read_text(ALLOCATION_LOG, MAX_ALLOCATION_BYTES) {
+                Ok(text)
+                    if !text.is_empty()
+                        && !text.ends_with('\n')
+                        && std::time::Instant::now() < deadline =>
+                {
+                    std::thread::sleep(std::time::Duration::from_millis(1));
                 }
-                Err(_) => return None,
+                Ok(text) => break text,
+                Err(ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+                    return Ok(None);
+                }
+                Err(cause) => {
+                    return Err(StoreError::BadAllocationLog {
+                        path,
+                        why: cause.to_string(),
+                    });
+                }
             }
-        }
+        };
+        Log::parse(&text)
+            .map(Some)
+            .map_err(|e| StoreError::BadAllocationLog {
+                path,
+                why: e.to_string(),
+            })
     }
 
     /// The log, built from the folder's records (once, under the folder lock) when it has none,
@@ -95,7 +88,7 @@ impl Store {
 
     /// [`Store::ensure_allocation_log`] with the folder lock held.
     fn log_held(&self, now_ms: u64) -> Result<LogRead, StoreError> {
-        if let Some(log) = self.read_log()? {
+        if let Some(log) = self.allocation_log()? {
             return Ok(LogRead {
                 log,
                 rebuilt_from: None,
@@ -258,8 +251,9 @@ pub(super) fn disagreement_error(
     }
 }
 
-/// How long a reader waits for an append to finish before it reads anyway.
-const SHARED_WAIT: std::time::Duration = std::time::Duration::from_millis(500);
+/// How long a reader waits for an append it caught halfway to finish: an append is one write
+/// of a few hundred bytes.
+const APPEND_WAIT: std::time::Duration = std::time::Duration::from_millis(50);
 
 /// The record's assignment for a logged allocation.
 fn assignment(a: &Allocation) -> Assignment {

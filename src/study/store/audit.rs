@@ -171,7 +171,7 @@ impl Store {
             Ok(Some(text)) => {
                 let chain = audit::check_chain(&text).err().map(|(line, why)| {
                     format!(
-                        "the audit log {path} fails its check at line {line}: {why}; it is kept as it is and appended to, so restore it from a backup if the edit was not yours (docs/records.md)"
+                        "{AUDIT_LOG} fails its check at line {line}: {why}; it is kept as it is and appended to: restore {path} from a backup if the edit was not yours (docs/records.md)"
                     )
                 });
                 (chain, audit::AuditMarks::of(&text))
