@@ -88,24 +88,7 @@ fn append(mut log: Log, claims: &[Claim], cx: &Context) -> Result<Plan, Vec<Disa
     in_log_order(&mut restore);
     let mut lines = String::new();
     let mut said = Vec::new();
-    for c in &restore {
-        let a = Allocation {
-            restored_from: Some(c.file.clone()),
-            ..c.allocation()
-        };
-        match log.push(LogEntry::Allocated(a)) {
-            Ok(line) => {
-                lines += &line;
-                said.push(format!(
-                    "restored {}: {}, from {}",
-                    c.participant,
-                    c.place(),
-                    c.file
-                ));
-            }
-            Err(why) => said.push(format!("not restored {}: {why}", c.file)),
-        }
-    }
+    restore_all(&mut log, &restore, &mut lines, &mut said);
     lines += &log
         .push(LogEntry::Repaired(Repaired {
             restored: restore.len(),
@@ -183,14 +166,24 @@ fn rebuild(text: &str, damage: &str, claims: &[Claim], cx: &Context) -> Plan {
             Err(why) => said.push(format!("set aside line {line}: {why}")),
         }
     }
-    for c in &restore {
+    restore_all(&mut log, &restore, &mut out, &mut said);
+    Plan {
+        write: Write::Replace(out),
+        said,
+    }
+}
+
+/// Appends to `log` (and its lines to `text`) the positions `claims` hold, each marked with the
+/// record it was restored from, saying each in `said`.
+fn restore_all(log: &mut Log, claims: &[Claim], text: &mut String, said: &mut Vec<String>) {
+    for c in claims {
         let a = Allocation {
             restored_from: Some(c.file.clone()),
             ..c.allocation()
         };
         match log.push(LogEntry::Allocated(a)) {
-            Ok(l) => {
-                out += &l;
+            Ok(line) => {
+                *text += &line;
                 said.push(format!(
                     "restored {}: {}, from {}",
                     c.participant,
@@ -200,10 +193,6 @@ fn rebuild(text: &str, damage: &str, claims: &[Claim], cx: &Context) -> Plan {
             }
             Err(why) => said.push(format!("not restored {}: {why}", c.file)),
         }
-    }
-    Plan {
-        write: Write::Replace(out),
-        said,
     }
 }
 
