@@ -106,13 +106,17 @@ fn cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
 }
 
 /// The graph between the children of `within` (the crate's top level when empty): an edge from
-/// the child a file belongs to, to each other child it names.
+/// the child a file belongs to, to each other child it names. Unit tests are left out: a test
+/// may build what it checks with any part of the program.
 fn graph(within: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let depth = within.len();
     let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for file in sources(&src) {
         let own = module_path(&src, &file);
+        if own.iter().any(|m| m == "tests") {
+            continue;
+        }
         if own.len() <= depth
             || own[..depth] != *within
             || ["lib", "main"].contains(&own[0].as_str())
@@ -242,4 +246,60 @@ fn the_library_exports_a_curated_list() {
     ] {
         assert_eq!(public_modules(area), open, "{area}");
     }
+}
+
+#[test]
+fn errors_are_typed_but_at_the_command_line() {
+    // A function's error is a type saying what went wrong, not a sentence: only the command
+    // line's argument parsers (clap takes a message) return `Result<_, String>`.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut stringly = Vec::new();
+    for file in sources(&src) {
+        let name = file.to_string_lossy();
+        if name.ends_with("tests.rs") || name.contains("/tests/") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (k, line) in text.lines().enumerate() {
+            // `Result<…, String>`: the Result's last argument, whatever its first holds.
+            for (at, _) in line.match_indices("Result<") {
+                let mut depth = 0;
+                let args = line[at + 7..]
+                    .char_indices()
+                    .find_map(|(i, c)| {
+                        match c {
+                            '<' | '(' => depth += 1,
+                            '>' | ')' if depth == 0 => return Some(&line[at + 7..at + 7 + i]),
+                            '>' | ')' => depth -= 1,
+                            _ => {}
+                        }
+                        None
+                    })
+                    .unwrap_or("");
+                if args.ends_with(", String") {
+                    stringly.push(format!("{}:{}", file.display(), k + 1));
+                }
+            }
+        }
+    }
+    let outside_cli: Vec<&String> = stringly
+        .iter()
+        .filter(|f| !f.contains("/src/cli/") && !f.contains("/src/robot/choice.rs"))
+        .collect();
+    assert!(outside_cli.is_empty(), "{outside_cli:?}");
+    assert!(stringly.len() <= 5, "{stringly:?}");
+}
+
+#[test]
+fn the_modules_inside_study_form_no_cycle() {
+    let g = graph(&["study"]);
+    assert!(g.contains_key("engine") && g.contains_key("store"), "{g:?}");
+    assert_eq!(cycle(&g), None, "{g:?}");
+}
+
+#[test]
+fn the_modules_inside_the_screens_drawing_form_no_cycle() {
+    let g = graph(&["tui", "ui"]);
+    assert!(g.contains_key("workspace"), "{g:?}");
+    assert_eq!(cycle(&g), None, "{g:?}");
 }

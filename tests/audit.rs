@@ -215,8 +215,15 @@ fn an_entry_after_a_line_cut_short_begins_a_line_of_its_own_and_says_so() {
     // An edit of the lines before the chain is found where the chain begins; of a linked
     // line, at the line after it.
     let e = check(&text.replacen("\"A1\"", "\"A9\"", 1)).unwrap_err();
-    assert_eq!(e.0, 3, "{e:?}");
+    use rewardlab::study::{AuditProblem, ChainError};
+    assert_eq!(
+        (e.line, e.problem),
+        (3, AuditProblem::Chain(ChainError::BegunUnsaid(2)))
+    );
     let b2 = text.lines().position(|l| l.contains("\"B2\"")).unwrap();
     let e = check(&text.replacen("\"B2\"", "\"B7\"", 1)).unwrap_err();
-    assert_eq!(e.0, b2 + 2, "{e:?}");
+    assert_eq!(
+        (e.line, e.problem),
+        (b2 + 2, AuditProblem::Chain(ChainError::Broken))
+    );
 }

@@ -55,6 +55,18 @@ fn a_small_calibration_reports_every_target_and_writes_a_population_simulate_tak
     assert!(r["loss"].as_f64().unwrap() <= r["start_loss"].as_f64().unwrap());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("target · h1 · armse (wilcoxon)"), "{text}");
+    // How each search ended, in argmin's words: the swarm is given a number of iterations
+    // (the budget's share over its 20 particles) and runs them all.
+    assert_eq!(
+        r["global_search_end"], "Maximum number of iterations reached",
+        "{report}"
+    );
+    assert!(r["polish_end"].as_str().is_some_and(|s| !s.is_empty()));
+    assert!(
+        text.contains("the particle swarm ended: Maximum number of iterations reached\n"),
+        "{text}"
+    );
+    assert!(text.contains("\nNelder–Mead ended: "), "{text}");
     for line in text.lines() {
         assert!(line.chars().count() <= 80, "{line}");
     }

@@ -51,9 +51,8 @@ pub fn rated(record: &Record, phase: usize) -> Vec<Rated> {
 }
 
 /// Every answered reward phase of a record, diagnosed (its own protocol copy rebuilt).
-pub fn diagnose_record(record: &Record) -> Result<Vec<Diagnosis>, String> {
-    let protocol =
-        Protocol::build(record.protocol.clone()).map_err(|e| format!("its protocol: {e}"))?;
+pub fn diagnose_record(record: &Record) -> Result<Vec<Diagnosis>, crate::study::ProtocolError> {
+    let protocol = Protocol::build(record.protocol.clone())?;
     Ok(diagnose_with(record, &protocol))
 }
 

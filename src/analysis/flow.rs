@@ -87,7 +87,7 @@ impl Summary {
             (self.excluded.is_some(), MarkKind::Excluded),
         ];
         crate::study::MarkedRecord {
-            file: crate::study::store::record_name(&self.id),
+            file: crate::study::id::record_name(&self.id),
             participant: self.id.clone(),
             marks: kinds
                 .iter()

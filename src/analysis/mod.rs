@@ -37,4 +37,4 @@ pub use table_text::{plain as table_text, side_by_side};
 pub use tidy::{
     Exported, Field, ForeignKey, Kind as FieldKind, TABLES, Table, datapackage, export,
 };
-pub use write_error::{WriteError, png_beside, png_of_svg};
+pub use write_error::{PngError, WriteError, png_beside, png_of_svg};

@@ -206,7 +206,7 @@ pub fn export(
             ""
         }
     );
-    let package = datapackage(&crate::study::audit::utc(created_ms), &sources, &analysis);
+    let package = datapackage(&crate::study::utc(created_ms), &sources, &analysis);
     let text = serde_json::to_vec_pretty(&package).expect("the package serialises");
     super::write_error::write_file(&folder, "datapackage.json", &text).map_err(w)?;
     Ok(Exported { rows, refused })

@@ -64,9 +64,23 @@ pub fn svg_file(
     write_file(folder, name, svg.as_bytes())
 }
 
+/// Why a figure could not be drawn as PNG.
+#[derive(Debug, thiserror::Error)]
+pub enum PngError {
+    /// The SVG does not parse.
+    #[error(transparent)]
+    Svg(#[from] resvg::usvg::Error),
+    /// It has no size to draw at.
+    #[error("the figure has no size")]
+    NoSize,
+    /// The PNG encoder's error.
+    #[error("cannot encode the PNG: {0}")]
+    Encode(String),
+}
+
 /// An SVG figure as PNG, twice its size (for print), its words in DejaVu Sans (built into the
 /// program: a bare machine has no fonts, and a figure without its words is no figure).
-pub fn png_of_svg(svg: &str) -> Result<Vec<u8>, String> {
+pub fn png_of_svg(svg: &str) -> Result<Vec<u8>, PngError> {
     use resvg::{tiny_skia, usvg};
     let fonts = usvg::FontdbResolver::new(|| {
         let mut db = usvg::fontdb::Database::new();
@@ -82,17 +96,19 @@ pub fn png_of_svg(svg: &str) -> Result<Vec<u8>, String> {
         font: &fonts,
         ..Default::default()
     };
-    let tree = usvg::Tree::from_str(svg, &options, &resolvers).map_err(|e| e.to_string())?;
+    let tree = usvg::Tree::from_str(svg, &options, &resolvers)?;
     let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width() * 2, size.height() * 2)
-        .ok_or("the figure has no size")?;
+    let mut pixmap =
+        tiny_skia::Pixmap::new(size.width() * 2, size.height() * 2).ok_or(PngError::NoSize)?;
     pixmap.fill(tiny_skia::Color::WHITE);
     resvg::render(
         &tree,
         tiny_skia::Transform::from_scale(2.0, 2.0),
         &mut pixmap.as_mut(),
     );
-    pixmap.encode_png().map_err(|e| e.to_string())
+    pixmap
+        .encode_png()
+        .map_err(|e| PngError::Encode(e.to_string()))
 }
 
 /// Writes `<name>.png` beside each SVG figure `names` of `dir` (read back through the folder),
@@ -105,7 +121,7 @@ pub fn png_beside(dir: &Path, names: &[String]) -> Result<Vec<String>, WriteErro
         let svg = folder
             .read_text(name, 64 << 20)
             .map_err(WriteError::at(&path))?;
-        let png = png_of_svg(&svg).map_err(|e| WriteError::at::<String>(&path)(e))?;
+        let png = png_of_svg(&svg).map_err(WriteError::at(&path))?;
         let png_name = format!("{}.png", name.trim_end_matches(".svg"));
         write_file(&folder, &png_name, &png)?;
         written.push(png_name);

@@ -62,6 +62,9 @@ struct ReportFile<'a> {
     evaluations: usize,
     loss: f64,
     start_loss: f64,
+    /// How the particle swarm and Nelder–Mead ended, as argmin says.
+    global_search_end: String,
+    polish_end: String,
     unmatched: Vec<String>,
     population: &'a rewardlab::simulate::Population,
     #[serde(flatten)]
@@ -111,6 +114,11 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
         fit.loss,
         fit.start_loss
     );
+    outln!(
+        "the particle swarm ended: {}\nNelder–Mead ended: {}\n",
+        fit.global_end,
+        fit.polish_end
+    );
     out!("{}", rewardlab::printable(&report.text()));
     let unmatched = report.unmatched();
     if !unmatched.is_empty() {
@@ -134,6 +142,8 @@ pub(crate) fn calibrate(args: &CalibrateArgs) -> anyhow::Result<Status> {
                     evaluations: fit.evaluations,
                     loss: fit.loss,
                     start_loss: fit.start_loss,
+                    global_search_end: fit.global_end.to_string(),
+                    polish_end: fit.polish_end.to_string(),
                     unmatched,
                     population: &fit.population,
                     report: &report,

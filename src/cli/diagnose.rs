@@ -42,7 +42,7 @@ pub(crate) fn diagnose(args: &DiagnoseArgs) -> anyhow::Result<Status> {
             }
             match r
                 .map_err(|e| e.to_string())
-                .and_then(|r| diagnose_record(&r))
+                .and_then(|r| diagnose_record(&r).map_err(|e| format!("its protocol: {e}")))
             {
                 Ok(d) => rows.extend(d),
                 Err(e) => {

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::math::{self, Evaluation, LspiResult, RewardLearner, Termination};
 pub use input::{Dataset, InputError, parse};
-pub use split::{Chunk, Datasets};
+pub use split::{Chunk, ChunkError, Datasets};
 
 /// The result of one dataset, as `eval` prints it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -208,12 +208,12 @@ fn write_in_order(
 
 /// One dataset: its JSON line, or the error located in the input.
 fn one(chunk: Chunk, learner: RewardLearner) -> Result<Vec<u8>, LineError> {
-    let text = chunk.text.map_err(|message| LineError {
+    let text = chunk.text.map_err(|e| LineError {
         line: chunk.line,
         column: None,
         error: InputError {
             field: None,
-            message,
+            message: e.to_string(),
             position: None,
         },
     })?;

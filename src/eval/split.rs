@@ -18,7 +18,18 @@ pub struct Chunk {
     /// 1-based line of the input where it starts.
     pub line: usize,
     /// Its text, or what was wrong with its bytes.
-    pub text: Result<String, String>,
+    pub text: Result<String, ChunkError>,
+}
+
+/// What is wrong with a dataset's bytes.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChunkError {
+    /// Longer than a dataset may be.
+    #[error("a dataset longer than {MAX_DATASET_BYTES} bytes; split it")]
+    TooLong,
+    /// Not UTF-8: the first bad byte, from 1.
+    #[error("not UTF-8 text (byte {0} of the dataset); save the file as UTF-8")]
+    NotUtf8(usize),
 }
 
 /// Brace depth outside strings, across lines.
@@ -133,9 +144,7 @@ impl<R: BufRead> Datasets<R> {
 fn too_long(line: usize) -> Chunk {
     Chunk {
         line,
-        text: Err(format!(
-            "a dataset longer than {MAX_DATASET_BYTES} bytes; split it"
-        )),
+        text: Err(ChunkError::TooLong),
     }
 }
 
@@ -144,12 +153,8 @@ fn decode(line: usize, mut bytes: Vec<u8>) -> Chunk {
     while bytes.last().is_some_and(u8::is_ascii_whitespace) {
         bytes.pop();
     }
-    let text = String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "not UTF-8 text (byte {} of the dataset); save the file as UTF-8",
-            e.utf8_error().valid_up_to() + 1
-        )
-    });
+    let text =
+        String::from_utf8(bytes).map_err(|e| ChunkError::NotUtf8(e.utf8_error().valid_up_to() + 1));
     Chunk { line, text }
 }
 

@@ -372,7 +372,7 @@ fn svd_solve(a: SMatrix<f64, 8, 8>, b: &Features) -> (Omega, usize) {
 
 mod early;
 
-pub use early::{RewardLearner, SETTLED_BY};
+pub use early::{RewardLearner, SETTLED_BY, UnknownName};
 
 #[cfg(test)]
 mod tests;

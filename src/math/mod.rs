@@ -21,7 +21,9 @@ pub use design::{
     Request, StateBox, amplification, report as design_report, search as design_search,
 };
 pub use lqr::ideal_gain;
-pub use lspi::{AxisRule, LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, Termination, learn};
+pub use lspi::{
+    AxisRule, LspiResult, Pair, Policy, RewardLearner, SETTLED_BY, Termination, UnknownName, learn,
+};
 pub use metrics::{Evaluation, Scores, evaluate};
 pub use rollout::Rollout;
 pub use skill::{PrincipalAxis, Skill, SkillError, SkillParams};

@@ -10,8 +10,8 @@ use super::roster::{self, Notice, Roster, Row, Seen};
 use crate::analysis::{NotAFolder, Site, Summary};
 use crate::folder::Folder;
 use crate::study::{
-    ALLOCATION_LOG, Allocation, AllocationLog, AuditMarks, Live, Store, audit::AUDIT_LOG, live_id,
-    validate_id,
+    ALLOCATION_LOG, Allocation, AllocationLog, AuditMarks, Live, Store, StoreError,
+    audit::AUDIT_LOG, live_id, validate_id,
 };
 
 /// The file `(major, minor, inode)` of a lock, as the kernel's lock table names it.
@@ -23,7 +23,7 @@ struct SiteState {
     name: String,
     store: Store,
     /// Lower-case ID to the record's summary, or why it cannot be read.
-    records: HashMap<String, Result<Summary, String>>,
+    records: HashMap<String, Result<Summary, StoreError>>,
     lives: HashMap<String, Live>,
     locks: HashMap<String, LockKey>,
     log: Option<AllocationLog>,
@@ -222,7 +222,7 @@ impl Watched {
             ids.dedup();
             for id in ids {
                 if let Some(Err(why)) = s.records.get(id) {
-                    unreadable.push(crate::text::printable(why).into_owned());
+                    unreadable.push(crate::text::printable(&why.to_string()).into_owned());
                 }
                 rows.push(self.row(i, id, table, now_ms));
                 keys.push((i, id.clone()));
@@ -392,9 +392,8 @@ impl SiteState {
 }
 
 fn summary(
-    read: Result<crate::study::Record, crate::study::StoreError>,
+    read: Result<crate::study::Record, StoreError>,
     site: &str,
-) -> Result<Summary, String> {
+) -> Result<Summary, StoreError> {
     read.map(|r| Summary::of(&r, site))
-        .map_err(|e| e.to_string())
 }

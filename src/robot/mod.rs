@@ -48,15 +48,20 @@ impl From<Outcome> for String {
 }
 
 impl TryFrom<String> for Outcome {
-    type Error = String;
-    fn try_from(s: String) -> Result<Self, String> {
+    type Error = crate::math::UnknownName;
+    fn try_from(s: String) -> Result<Self, crate::math::UnknownName> {
         match s.as_str() {
             "completed" => Ok(Outcome::Completed),
             "stopped" => Ok(Outcome::Stopped),
             _ => s
                 .strip_prefix("fault: ")
                 .map(|why| Outcome::Fault(why.to_string()))
-                .ok_or_else(|| format!("`{s}` is not `completed`, `stopped` or `fault: …`")),
+                .ok_or_else(|| {
+                    crate::math::UnknownName::new(
+                        &s,
+                        "a robot's outcome: `completed`, `stopped` or `fault: …`",
+                    )
+                }),
         }
     }
 }

@@ -209,6 +209,42 @@ pub struct Fit {
     pub start_loss: f64,
     /// Populations evaluated.
     pub evaluations: usize,
+    /// How the particle swarm ended, as argmin says (the budget's share reached, usually).
+    pub global_end: SearchEnd,
+    /// How Nelder–Mead ended (converged, or the budget reached).
+    pub polish_end: SearchEnd,
+}
+
+/// How one of a fit's searches ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SearchEnd {
+    /// It ran and stopped for this reason.
+    Ended(argmin::core::TerminationStatus),
+    /// argmin refused to run it (its error's words).
+    Failed(String),
+}
+
+impl std::fmt::Display for SearchEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        use argmin::core::TerminationStatus;
+        match self {
+            SearchEnd::Ended(TerminationStatus::Terminated(reason)) => {
+                write!(f, "{}", reason.text())
+            }
+            SearchEnd::Ended(TerminationStatus::NotTerminated) => write!(f, "not terminated"),
+            SearchEnd::Failed(why) => write!(f, "failed: {why}"),
+        }
+    }
+}
+
+/// How an argmin run ended.
+fn search_end<O, S: argmin::core::State>(
+    run: Result<argmin::core::OptimizationResult<O, impl argmin::core::Solver<O, S>, S>, Error>,
+) -> SearchEnd {
+    match run {
+        Ok(result) => SearchEnd::Ended(result.state().get_termination_status().clone()),
+        Err(e) => SearchEnd::Failed(e.to_string()),
+    }
 }
 
 /// The best point evaluated so far: its loss, vector and population.
@@ -294,10 +330,12 @@ pub fn fit(
     let d = x0.len();
     let swarm = ParticleSwarm::new((vec![-LOGIT_BOX; d], vec![LOGIT_BOX; d]), PARTICLES)
         .with_rng_generator(ChaCha8Rng::seed_from_u64(seed));
-    // The cost never fails, so neither does a run; its answer is kept in `best`.
-    let _ = Executor::new(objective(global), swarm)
-        .configure(|state| state.max_iters((global / PARTICLES + 1) as u64))
-        .run();
+    // The cost never fails; the run's answer is kept in `best`, and how it ended is reported.
+    let global_end = search_end(
+        Executor::new(objective(global), swarm)
+            .configure(|state| state.max_iters((global / PARTICLES + 1) as u64))
+            .run(),
+    );
     let from = best
         .lock()
         .expect("no panic")
@@ -316,9 +354,11 @@ pub fn fit(
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(1e-9)
         .expect("a positive tolerance");
-    let _ = Executor::new(objective(budget), solver)
-        .configure(|state| state.max_iters(budget as u64))
-        .run();
+    let polish_end = search_end(
+        Executor::new(objective(budget), solver)
+            .configure(|state| state.max_iters(budget as u64))
+            .run(),
+    );
     let (evaluated, best) = best.into_inner().expect("no panic");
     let (loss, _, population) = best.expect("the start was evaluated");
     Fit {
@@ -326,6 +366,8 @@ pub fn fit(
         loss,
         start_loss,
         evaluations: evaluated,
+        global_end,
+        polish_end,
     }
 }
 

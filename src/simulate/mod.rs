@@ -20,7 +20,8 @@ pub use calibrate::targets::{
     ChangeTarget, CrossoverTarget, PAPER as PAPER_TARGETS, Targets, TestName,
 };
 pub use calibrate::{
-    CohortFigures, Fit, Study, cohort_seeds, fit as fit_population, measure as measure_population,
+    CohortFigures, Fit, SearchEnd, Study, cohort_seeds, fit as fit_population,
+    measure as measure_population,
 };
 pub use power::{
     PowerLine, json_lines as power_json_lines, plain as power_text, power, power_with_progress,

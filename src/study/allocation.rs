@@ -8,7 +8,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::chain::{Chain, ChainBegun, lines};
+use super::chain::{Chain, ChainBegun, ChainError, lines};
 use super::protocol::{Group, Protocol};
 use super::record::Record;
 
@@ -126,15 +126,25 @@ struct Line<E> {
     prev: Option<String>,
 }
 
-/// A log that failed its check.
+/// What is wrong with a line of the allocation log.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("line {line}: {why}")]
-pub struct LogError {
-    /// The line, from 1.
-    pub line: usize,
-    /// What is wrong with it.
-    pub why: String,
+pub enum LineProblem {
+    /// The last line has no newline: a write cut short.
+    #[error("it is cut short (no newline at its end)")]
+    Cut,
+    /// It is not an entry (the JSON reader's words).
+    #[error("{0}")]
+    NotAnEntry(String),
+    /// Its link in the hash chain.
+    #[error(transparent)]
+    Chain(#[from] ChainError),
+    /// It may not follow the lines before it.
+    #[error(transparent)]
+    Rule(#[from] EntryError),
 }
+
+/// An allocation log that failed its check.
+pub type LogError = super::chain::LogError<LineProblem>;
 
 /// A checked log.
 #[derive(Debug, Clone, Default)]
@@ -158,19 +168,23 @@ impl Log {
         let mut log = Log::default();
         let count = lines(text).count();
         for (i, line) in lines(text).enumerate() {
-            let at = |why: String| LogError { line: i + 1, why };
+            let at = |problem: LineProblem| LogError {
+                line: i + 1,
+                problem,
+            };
             if i + 1 == count && !text.ends_with('\n') {
-                return Err(at("it is cut short (no newline at its end)".into()));
+                return Err(at(LineProblem::Cut));
             }
             let Line {
                 entry,
                 prev,
                 chain_begun,
-            } = serde_json::from_str::<Line<LogEntry>>(line).map_err(|e| at(e.to_string()))?;
+            } = serde_json::from_str::<Line<LogEntry>>(line)
+                .map_err(|e| at(LineProblem::NotAnEntry(e.to_string())))?;
             log.chain
                 .take(line.as_bytes(), prev.as_deref(), chain_begun.as_ref())
-                .map_err(at)?;
-            log.check(&entry).map_err(at)?;
+                .map_err(|e| at(e.into()))?;
+            log.check(&entry).map_err(|e| at(e.into()))?;
             log.entries.push(entry);
         }
         Ok(log)
@@ -290,7 +304,7 @@ impl Log {
 
     /// Adds an entry that passes the log's check, and gives the line to append to the file:
     /// linked to the line before (and, on a log begun before the chain, saying so).
-    pub fn push(&mut self, entry: LogEntry) -> Result<String, String> {
+    pub fn push(&mut self, entry: LogEntry) -> Result<String, EntryError> {
         self.check(&entry)?;
         let begun = self.chain.begins_here();
         let prev = self.chain.link().to_string();
@@ -365,7 +379,7 @@ mod check;
 pub mod repair;
 
 pub use agree::{Claim, Disagreement, disagreements};
-pub use check::check_reason;
+pub use check::{EntryError, ReasonError, check_reason};
 
 #[cfg(test)]
 mod tests;

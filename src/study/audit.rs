@@ -6,8 +6,6 @@
 use serde::{Deserialize, Serialize};
 
 use super::chain::ChainBegun;
-use super::open::OpenError;
-use super::store::StoreError;
 use crate::text::printable;
 
 /// The log's name in the sessions folder (no record can have it: records end in `.json`).
@@ -18,7 +16,7 @@ pub const MAX_AUDIT_BYTES: u64 = 64 << 20;
 /// Most characters of an ID or account kept (an ID typed is at most twice the longest).
 const MAX_FIELD_CHARS: usize = 80;
 /// Most characters of a refusal's message kept.
-const MAX_DETAIL_CHARS: usize = 1000;
+pub(crate) const MAX_DETAIL_CHARS: usize = 1000;
 
 /// Who is asking: the same for every entry of one run.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -137,64 +135,11 @@ impl Entry {
         }
     }
 
-    /// The entry of an opening that failed with `error`.
-    pub fn refused(
-        origin: &Origin,
-        now_ms: u64,
-        id: &str,
-        action: Action,
-        error: &OpenError,
-    ) -> Entry {
-        let outcome = match (action, error) {
-            (Action::TakeOver, _) => Outcome::Failed,
-            (Action::Open, OpenError::Store(StoreError::Locked(_))) => Outcome::InUse,
-            (Action::Open | Action::Withdraw | Action::Exclude, _) => Outcome::Refused,
-        };
-        Entry {
-            reason: Some(reason(error).to_string()),
-            detail: Some(
-                printable(&error.to_string())
-                    .chars()
-                    .take(MAX_DETAIL_CHARS)
-                    .collect(),
-            ),
-            ..Entry::new(origin, now_ms, id, action, outcome)
-        }
-    }
-
     /// The line written: JSON, then a newline.
     pub fn line(&self) -> String {
         let mut line = serde_json::to_string(self).expect("an entry is plain data");
         line.push('\n');
         line
-    }
-}
-
-/// A short code for why opening failed.
-fn reason(error: &OpenError) -> &'static str {
-    match error {
-        OpenError::NotEnrolled(_) => "not-enrolled",
-        OpenError::Finished(_) => "finished",
-        OpenError::Declined(_) => "declined",
-        OpenError::Withdrawn { .. } => "withdrawn",
-        OpenError::NotPilot(_) => "not-pilot",
-        OpenError::OtherProtocol { .. } => "other-protocol",
-        OpenError::OtherGroup { .. } => "other-group",
-        OpenError::Resume { .. } => "cannot-resume",
-        OpenError::Store(e) => match e {
-            StoreError::BadId(_) => "invalid-id",
-            StoreError::Locked(_) => "in-use",
-            StoreError::Busy(_) => "still-in-use",
-            StoreError::BadAllocationLog { .. } | StoreError::LogDisagrees { .. } => {
-                "allocation-log"
-            }
-            StoreError::MarkDisagrees(_) => "audit-log",
-            StoreError::Duplicate { .. } | StoreError::OtherSpelling { .. } => "other-spelling",
-            StoreError::Unreadable { .. }
-            | StoreError::Invalid { .. }
-            | StoreError::WrongParticipant { .. } => "bad-record",
-            _ => "folder",
-        },
     }
 }
 
@@ -205,14 +150,10 @@ pub fn host_name() -> Option<String> {
     (!name.is_empty()).then(|| field(&name))
 }
 
-/// A time (ms since the Unix epoch) as the logs write it: RFC 3339, UTC, to the millisecond.
-pub fn utc(ms: u64) -> String {
-    let time = std::time::UNIX_EPOCH + std::time::Duration::from_millis(ms);
-    humantime::format_rfc3339_millis(time).to_string()
-}
+pub use super::time::utc;
 
 /// A value from outside as the log keeps it: control characters escaped, cut.
-fn field(s: &str) -> String {
+pub(crate) fn field(s: &str) -> String {
     printable(s).chars().take(MAX_FIELD_CHARS).collect()
 }
 
@@ -235,7 +176,7 @@ pub fn parse(text: &str) -> (Vec<Entry>, usize) {
 mod agree;
 
 pub(crate) use agree::next_link;
-pub use agree::{AuditMarks, MarkedRecord, check_chain};
+pub use agree::{AuditLogError, AuditMarks, AuditProblem, MarkedRecord, check_chain};
 
 #[cfg(test)]
 mod tests {
@@ -283,20 +224,6 @@ mod tests {
         assert_eq!(v["action"], "open");
         assert!(v.get("reason").is_none());
         assert_eq!(parse(&line), (vec![e], 0));
-    }
-
-    #[test]
-    fn a_refusal_says_why_in_a_code_and_in_the_words_the_participant_saw() {
-        let error = OpenError::NotEnrolled("P99".into());
-        let e = Entry::refused(&origin(), 0, "P99", Action::Open, &error);
-        assert_eq!(e.outcome, Outcome::Refused);
-        assert_eq!(e.reason.as_deref(), Some("not-enrolled"));
-        assert!(e.detail.unwrap().contains("not one of this study's"));
-        let locked = OpenError::Store(StoreError::Locked("P1".into()));
-        let open = Entry::refused(&origin(), 0, "P1", Action::Open, &locked);
-        assert_eq!(open.outcome, Outcome::InUse);
-        let take = Entry::refused(&origin(), 0, "P1", Action::TakeOver, &locked);
-        assert_eq!(take.outcome, Outcome::Failed);
     }
 
     #[test]

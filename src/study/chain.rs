@@ -22,6 +22,36 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     format!("{:x}", Sha256::digest(bytes))
 }
 
+/// Why a line's link does not hold.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ChainError {
+    /// Its link is not the SHA-256 of the line before.
+    #[error(
+        "its link to the line before does not hold: a line before it was edited, removed or moved, or this one was"
+    )]
+    Broken,
+    /// It has no link, after lines that had.
+    #[error("it has no link to the line before (a line rewardlab did not write)")]
+    Unlinked,
+    /// The first linked line of an older log does not say what came before it, or says it
+    /// wrong.
+    #[error("the chain begins here without saying so over the {0} lines before it (chain_begun)")]
+    BegunUnsaid(usize),
+    /// A line says the chain begins, after it began.
+    #[error("it says the chain begins here, but it began before")]
+    BegunTwice,
+}
+
+/// A log that failed its check: the first line that is wrong, and how.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}: {problem}")]
+pub struct LogError<P: std::error::Error> {
+    /// The line, from 1.
+    pub line: usize,
+    /// What is wrong with it.
+    pub problem: P,
+}
+
 /// The links of a log read line by line from its start: each line is checked against the one
 /// before, and what the next line appended must carry is known at the end.
 #[derive(Debug, Clone)]
@@ -54,33 +84,17 @@ impl Chain {
         bytes: &[u8],
         prev: Option<&str>,
         begun: Option<&ChainBegun>,
-    ) -> Result<(), String> {
+    ) -> Result<(), ChainError> {
         match prev {
-            Some(link) if link != self.next => {
-                return Err(
-                    "its link to the line before does not hold: a line before it was edited, \
-                     removed or moved, or this one was"
-                        .into(),
-                );
+            Some(link) if link != self.next => return Err(ChainError::Broken),
+            // The first link of a log begun before the chain must say what came before it.
+            Some(_) if !self.linked && self.lines > 0 && begun != Some(&self.begun()) => {
+                return Err(ChainError::BegunUnsaid(self.lines));
             }
-            Some(_) if !self.linked && self.lines > 0 => {
-                let expected = self.begun();
-                if begun != Some(&expected) {
-                    return Err(format!(
-                        "the chain begins here without saying so over the {} lines before it (chain_begun)",
-                        self.lines
-                    ));
-                }
-            }
-            Some(_) if begun.is_some() => {
-                return Err("it says the chain begins here, but it began before".into());
-            }
+            Some(_) if !self.linked && self.lines > 0 => {}
+            Some(_) if begun.is_some() => return Err(ChainError::BegunTwice),
             Some(_) => {}
-            None if self.linked => {
-                return Err(
-                    "it has no link to the line before (a line rewardlab did not write)".into(),
-                );
-            }
+            None if self.linked => return Err(ChainError::Unlinked),
             None => {}
         }
         if prev.is_some() {

@@ -4,10 +4,9 @@
 //! in the workspace. A record that fails is named with the reason and never rewritten
 //! (`docs/records.md`).
 
-use super::engine::Session;
+use super::id::is_id;
 use super::protocol::{Protocol, SliderSpec, TeachMode};
 use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, Record, Status};
-use super::store::validate_id;
 use crate::math::{ACTION_LIMIT, State, in_workspace};
 
 mod consistency;
@@ -29,7 +28,7 @@ pub enum RecordError {
     BadId(String),
     /// A stored phase result is not what the record's answers give (an edit by hand).
     #[error("a stored result is not what its own answers give: {0}")]
-    Result(String),
+    Result(crate::study::outcome::ResultMismatch),
     /// Its own protocol copy does not validate.
     #[error("its protocol is not valid: {0}")]
     Protocol(String),
@@ -80,19 +79,20 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             found: record.format,
         });
     }
-    validate_id(&record.participant).map_err(|_| RecordError::BadId(record.participant.clone()))?;
+    if !is_id(&record.participant) {
+        return Err(RecordError::BadId(record.participant.clone()));
+    }
     let protocol = Protocol::build(record.protocol.clone())
         .map_err(|e| RecordError::Protocol(e.to_string()))?;
     // What this protocol makes for this participant: the pairs, ideal rewards and guidance.
-    let expected = Session::new(
-        protocol.clone(),
+    let expected = &Record::fresh(
+        &protocol,
         &record.participant,
         record.group,
         record.assignment.clone(),
         "",
         0,
     );
-    let expected = expected.record();
     steps::steps(record, &protocol)?;
     consistency::marks(record)?;
     if record.status == Status::Declined {
@@ -138,9 +138,9 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             ));
         }
         for (k, (p, w)) in got.pairs.iter().zip(&want.pairs).enumerate() {
-            check_pair(p, w, got.teach, &slider)
-                .and_then(|()| consistency::answer(p, got.teach, &slider, person))
-                .map_err(|what| invalid(format!("{at} pair {}", k + 1), what))?;
+            let at = format!("{at} pair {}", k + 1);
+            check_pair(p, w, got.teach, &slider, &at)?;
+            consistency::answer(p, got.teach, &slider, person, &at)?;
         }
         let all_answered = got.pairs.iter().all(PairRecord::answered);
         if got.result.is_some() && !all_answered {
@@ -201,14 +201,21 @@ fn check_pair(
     want: &PairRecord,
     teach: TeachMode,
     slider: &SliderSpec,
-) -> Result<(), String> {
+    at: &str,
+) -> Result<(), RecordError> {
     if p.state != want.state || p.action != want.action {
-        return Err("its state or action is not the one its protocol makes".into());
+        return Err(invalid(
+            at,
+            "its state or action is not the one its protocol makes",
+        ));
     }
     if !close(p.ideal_reward, want.ideal_reward) {
-        return Err(format!(
-            "ideal reward {} is not the skill's reward for the pair ({})",
-            p.ideal_reward, want.ideal_reward
+        return Err(invalid(
+            at,
+            format!(
+                "ideal reward {} is not the skill's reward for the pair ({})",
+                p.ideal_reward, want.ideal_reward
+            ),
         ));
     }
     let ideal_action_ok = match (p.ideal_action, want.ideal_action) {
@@ -217,17 +224,23 @@ fn check_pair(
         _ => false,
     };
     if !ideal_action_ok {
-        return Err("its ideal action is not the skill's ideal action for the state".into());
+        return Err(invalid(
+            at,
+            "its ideal action is not the skill's ideal action for the state",
+        ));
     }
     if !close(p.slider_start, want.slider_start) {
-        return Err(format!(
-            "slider start {} is not where its protocol starts the slider ({})",
-            p.slider_start, want.slider_start
+        return Err(invalid(
+            at,
+            format!(
+                "slider start {} is not where its protocol starts the slider ({})",
+                p.slider_start, want.slider_start
+            ),
         ));
     }
     let scale = format!("the slider's scale ({} … {})", slider.min, slider.max);
     if let Some(r) = slider_values(p).find(|&r| !on_scale(r, slider)) {
-        return Err(format!("reward {r} is off {scale}"));
+        return Err(invalid(at, format!("reward {r} is off {scale}")));
     }
     let demos = p
         .demo
@@ -235,15 +248,21 @@ fn check_pair(
         .chain(p.revisions.iter().filter_map(|r| r.demo.as_ref()))
         .chain(p.arrow.iter().map(|m| &m.action));
     if let Some(u) = demos.into_iter().find(|&&u| !in_box(u)) {
-        return Err(format!(
-            "demonstrated action ({}, {}) is outside the admissible box (±{ACTION_LIMIT} mm)",
-            u[0], u[1]
+        return Err(invalid(
+            at,
+            format!(
+                "demonstrated action ({}, {}) is outside the admissible box (±{ACTION_LIMIT} mm)",
+                u[0], u[1]
+            ),
         ));
     }
     let over = [p.slider.len(), p.arrow.len(), p.revisions.len()];
     if over.iter().any(|&n| n > MAX_HISTORY) {
-        return Err(format!(
-            "a history longer than {MAX_HISTORY} entries (this program keeps at most that many)"
+        return Err(invalid(
+            at,
+            format!(
+                "a history longer than {MAX_HISTORY} entries (this program keeps at most that many)"
+            ),
         ));
     }
     let wrong_kind = match teach {
@@ -251,7 +270,7 @@ fn check_pair(
         TeachMode::Actions => p.reward.is_some(),
     };
     if wrong_kind {
-        return Err("its answer is of the other teaching mode".into());
+        return Err(invalid(at, "its answer is of the other teaching mode"));
     }
     Ok(())
 }

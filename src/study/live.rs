@@ -106,20 +106,39 @@ pub struct Live {
     pub ended_ms: Option<u64>,
 }
 
+/// Why a live file is not one this program wrote.
+#[derive(Debug, thiserror::Error)]
+pub enum LiveError {
+    /// Not a live report's JSON.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// Its participant is not a valid ID.
+    #[error("its participant is not a valid participant ID")]
+    BadId,
+    /// A step id too long or with control characters.
+    #[error("a step id that is not one")]
+    BadStep,
+    /// More answers than pairs.
+    #[error("more answers than pairs")]
+    Answers,
+}
+
 impl Live {
     /// Reads a live file's text, refusing what this program would not write.
-    pub fn parse(text: &str) -> Result<Live, String> {
-        let live: Live = serde_json::from_str(text).map_err(|e| e.to_string())?;
-        super::store::validate_id(&live.participant).map_err(|e| e.to_string())?;
+    pub fn parse(text: &str) -> Result<Live, LiveError> {
+        let live: Live = serde_json::from_str(text)?;
+        if !super::id::is_id(&live.participant) {
+            return Err(LiveError::BadId);
+        }
         if live
             .step
             .as_ref()
             .is_some_and(|s| s.len() > 64 || s.chars().any(char::is_control))
         {
-            return Err("a step id that is not one".into());
+            return Err(LiveError::BadStep);
         }
         if live.answers > live.pairs {
-            return Err("more answers than pairs".into());
+            return Err(LiveError::Answers);
         }
         Ok(live)
     }

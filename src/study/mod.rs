@@ -8,6 +8,7 @@ mod check;
 mod drive;
 mod engine;
 pub(crate) mod enrolment;
+pub(crate) mod id;
 pub(crate) mod live;
 pub(crate) mod open;
 pub(crate) mod outcome;
@@ -15,29 +16,31 @@ mod phase_id;
 pub(crate) mod protocol;
 pub(crate) mod record;
 pub(crate) mod store;
+mod time;
 
 // What the study offers its users (the binary, the tests); its modules stay private, so that
 // this list is the whole of it.
 pub use allocation::{
-    ALLOCATION_LOG, Allocation, Claim, Disagreement, Log as AllocationLog,
-    LogEntry as AllocationEntry, LogError, MAX_REASON_CHARS, Rebuilt as AllocationRebuilt,
-    Repaired as AllocationRepaired, ReplacementRequest, block_group, check_reason, disagreements,
+    ALLOCATION_LOG, Allocation, Claim, Disagreement, EntryError, LineProblem, Log as AllocationLog,
+    LogEntry as AllocationEntry, LogError, MAX_REASON_CHARS, ReasonError,
+    Rebuilt as AllocationRebuilt, Repaired as AllocationRepaired, ReplacementRequest, block_group,
+    check_reason, disagreements,
 };
 pub use audit::{
-    Action as AuditAction, AuditMarks, Entry as AuditEntry, MAX_AUDIT_BYTES, MarkedRecord, Origin,
-    Outcome as AuditOutcome, check_chain as check_audit_chain, host_name, parse as parse_audit,
-    utc,
+    Action as AuditAction, AuditLogError, AuditMarks, AuditProblem, Entry as AuditEntry,
+    MAX_AUDIT_BYTES, MarkedRecord, Origin, Outcome as AuditOutcome,
+    check_chain as check_audit_chain, host_name, parse as parse_audit, utc,
 };
-pub use chain::{ChainBegun, sha256_hex};
+pub use chain::{ChainBegun, ChainError, LogError as LogLineError, sha256_hex};
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
 pub use engine::{
     AnswerProblem, Draft, Edit, Effect, Input, ResumeError, RunBy, Session, Slide, Stage,
 };
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
-pub use live::{Live, MAX_LIVE_BYTES, Screen as LiveScreen, live_id, live_name};
+pub use live::{Live, LiveError, MAX_LIVE_BYTES, Screen as LiveScreen, live_id, live_name};
 pub use open::OpenError;
-pub use outcome::{rated_pairs, sources, verify_results};
+pub use outcome::{ResultMismatch, rated_pairs, sources, verify_results};
 pub use phase_id::PhaseId;
 pub use protocol::{
     AssignmentSpec, At, CODE_ALPHABET, CompletionSpec, DEFAULT_PROTOCOL, EvaluationSpec, Group,

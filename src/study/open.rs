@@ -277,5 +277,7 @@ fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> 
     Ok(())
 }
 
+mod refusal;
+
 #[cfg(test)]
 mod tests;

@@ -208,14 +208,34 @@ pub fn trajectories(
     (path(&learnt), path(&ideal))
 }
 
+/// Why a record's stored results are not what its answers give.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ResultMismatch {
+    /// Its own protocol copy does not build, so nothing can be learnt again.
+    #[error("its protocol does not build")]
+    NoProtocol,
+    /// A stored value differs from the one learnt again.
+    #[error("`{field}` ({phase}) is {had} in the record, and {got} learnt again from its answers")]
+    Differs {
+        /// The field, as a path into the record (`phases[0].result.armse`).
+        field: String,
+        /// The phase's id.
+        phase: String,
+        /// The stored value, as JSON.
+        had: String,
+        /// The value learnt again, as JSON.
+        got: String,
+    },
+}
+
 /// Whether every stored phase result is what the record's own answers give: each phase with a
 /// result learnt again (with the learner it names, from the pairs it names) and compared whole,
 /// all but the robot's run, which is what happened rather than what was computed. The first
 /// field that differs is named, with both values. A record edited by hand (an ARMSE set to 0)
 /// fails here while it passes the record check, which does not learn.
-pub fn verify_results(record: &Record) -> Result<(), String> {
+pub fn verify_results(record: &Record) -> Result<(), ResultMismatch> {
     let Ok(mut protocol) = Protocol::build(record.protocol.clone()) else {
-        return Err("its protocol does not build".into());
+        return Err(ResultMismatch::NoProtocol);
     };
     protocol.starts = record
         .evaluation_starts
@@ -238,10 +258,12 @@ pub fn verify_results(record: &Record) -> Result<(), String> {
         let (again, _) = learn_phase_with(&protocol, record, i, learner);
         let (stored, again) = (comparable(stored), comparable(&again));
         if let Some((path, had, got)) = first_difference(&stored, &again, String::new()) {
-            return Err(format!(
-                "`phases[{i}].result{path}` ({}) is {had} in the record, and {got} learnt again from its answers",
-                ph.id
-            ));
+            return Err(ResultMismatch::Differs {
+                field: format!("phases[{i}].result{path}"),
+                phase: ph.id.to_string(),
+                had,
+                got,
+            });
         }
     }
     Ok(())

@@ -301,10 +301,10 @@ impl Protocol {
                 );
                 bad(at("skill"), msg)
             })?;
-            let pairs =
-                build_pairs(&spec.pairs, &skill, &phases).map_err(|m| bad(at("pairs"), m))?;
+            let pairs = build_pairs(&spec.pairs, &skill, &phases)
+                .map_err(|e| bad(at("pairs"), e.to_string()))?;
             for (n, (x, u)) in pairs.iter().enumerate() {
-                check_pair(*x, *u).map_err(|m| bad(at("pairs"), format!("pair {}: {m}", n + 1)))?;
+                check_pair(*x, *u).map_err(|e| bad(at("pairs"), format!("pair {}: {e}", n + 1)))?;
             }
             let start = State::from(spec.robot_start);
             if !crate::math::in_workspace(start) || spec.robot_start.iter().any(|v| !v.is_finite())

@@ -39,15 +39,16 @@ impl From<Learner> for String {
 }
 
 impl TryFrom<String> for Learner {
-    type Error = String;
-    fn try_from(name: String) -> Result<Learner, String> {
+    type Error = crate::math::UnknownName;
+    fn try_from(name: String) -> Result<Learner, crate::math::UnknownName> {
         if name == "ridge" {
             return Ok(Learner::Ridge);
         }
-        let shown: String = name.chars().take(48).collect();
-        RewardLearner::try_from(name)
+        RewardLearner::try_from(name.clone())
             .map(Learner::Reward)
-            .map_err(|_| format!("{shown:?} is not a learner: `lspi`, `lspi-early` or `ridge`"))
+            .map_err(|_| {
+                crate::math::UnknownName::new(&name, "a learner: `lspi`, `lspi-early` or `ridge`")
+            })
     }
 }
 
@@ -386,8 +387,11 @@ pub fn program() -> String {
     format!("rewardlab {}", env!("CARGO_PKG_VERSION"))
 }
 
+mod fresh;
 mod sittings;
 mod steps;
+
+pub(crate) use fresh::{sitting, slider_middle};
 
 pub use sittings::{Mark, MarkKind, RobotChange, Sitting};
 pub use steps::{AnswerRevision, AnswerValue, Consent, ItemAnswer, StepRecord, text_sha256};

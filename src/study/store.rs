@@ -13,8 +13,7 @@ use super::record::Record;
 use crate::folder::{Existing, Folder};
 use crate::safe_file::{MAX_RECORD_BYTES, ReadError};
 
-/// Longest participant ID accepted.
-pub const MAX_ID_LEN: usize = 32;
+pub use super::id::MAX_ID_LEN;
 /// Room the writability probe proves before anyone starts, bytes: a complete record of the
 /// default protocol measured 219 KB (one slider move per pair) to 493 KB (forty), and a save
 /// needs the old record and the new one side by side.
@@ -342,10 +341,7 @@ impl Store {
     }
 }
 
-/// The file name of a participant's record.
-pub(crate) fn record_name(id: &str) -> String {
-    format!("{id}.json")
-}
+pub(crate) use super::id::record_name;
 
 mod allocation;
 mod audit;

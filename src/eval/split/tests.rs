@@ -1,6 +1,6 @@
 use super::*;
 
-fn split(input: &[u8]) -> Vec<(usize, Result<String, String>)> {
+fn split(input: &[u8]) -> Vec<(usize, Result<String, ChunkError>)> {
     Datasets::new(input)
         .map(|c| c.unwrap())
         .map(|c| (c.line, c.text))
@@ -41,7 +41,8 @@ fn a_line_that_is_not_utf8_is_its_own_error_and_the_rest_go_on() {
     let got = split(b"{\"a\": \"\xff\"}\n{\"b\": 2}\n");
     assert_eq!(got.len(), 2);
     assert_eq!(got[0].0, 1);
-    assert!(got[0].1.as_ref().unwrap_err().contains("not UTF-8"));
+    // `{"a": "` is seven bytes: the eighth is the first that is not UTF-8.
+    assert_eq!(got[0].1, Err(ChunkError::NotUtf8(8)));
     assert_eq!(got[1], (2, Ok("{\"b\": 2}".into())));
 }
 
@@ -60,7 +61,7 @@ fn a_dataset_over_the_limit_is_refused_and_skipped() {
     input.extend(b"\"}\n{\"b\": 2}\n");
     let got = split(&input);
     assert_eq!(got.len(), 2);
-    assert!(got[0].1.as_ref().unwrap_err().contains("longer than"));
+    assert_eq!(got[0].1, Err(ChunkError::TooLong));
     assert_eq!(got[1], (2, Ok("{\"b\": 2}".into())));
 }
 
@@ -71,7 +72,7 @@ fn a_line_that_never_ends_stops_the_input_with_an_error() {
     input.extend(b"\"}\n{\"b\": 2}\n");
     let mut datasets = Datasets::new(&input[..]);
     let first = datasets.next().unwrap().unwrap();
-    assert!(first.text.unwrap_err().contains("longer than"));
+    assert_eq!(first.text, Err(ChunkError::TooLong));
     let stop = datasets.next().unwrap().unwrap_err().to_string();
     assert!(
         stop.contains("line 1 runs on") && stop.contains("nothing after it"),

@@ -40,19 +40,35 @@ pub enum RewardLearner {
     LspiEarly,
 }
 
-impl TryFrom<String> for RewardLearner {
-    type Error = String;
+/// A name a field does not take (a learner misspelt in a file).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{shown:?} is not {expected}")]
+pub struct UnknownName {
+    /// The name as given, cut to 48 characters (Debug quoting escapes control characters; the
+    /// core uses no other module, so not `crate::text::quoted`).
+    shown: String,
+    /// What it should have been.
+    expected: &'static str,
+}
 
-    fn try_from(name: String) -> Result<RewardLearner, String> {
+impl UnknownName {
+    /// `name`, which is not `expected` (`"a learner: `lspi` or `lspi-early`"`).
+    pub fn new(name: &str, expected: &'static str) -> UnknownName {
+        UnknownName {
+            shown: name.chars().take(48).collect(),
+            expected,
+        }
+    }
+}
+
+impl TryFrom<String> for RewardLearner {
+    type Error = UnknownName;
+
+    fn try_from(name: String) -> Result<RewardLearner, UnknownName> {
         [RewardLearner::Lspi, RewardLearner::LspiEarly]
             .into_iter()
             .find(|l| l.name() == name)
-            .ok_or_else(|| {
-                // Debug quoting escapes control characters; a long value is cut (the core
-                // uses no other module, so not crate::text::quoted).
-                let shown: String = name.chars().take(48).collect();
-                format!("{shown:?} is not a learner: `lspi` or `lspi-early`")
-            })
+            .ok_or_else(|| UnknownName::new(&name, "a learner: `lspi` or `lspi-early`"))
     }
 }
 

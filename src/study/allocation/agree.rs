@@ -54,7 +54,7 @@ impl Claim {
             _ => return None,
         };
         Some(Claim {
-            file: crate::study::store::record_name(&record.participant),
+            file: crate::study::id::record_name(&record.participant),
             participant: record.participant.clone(),
             protocol: record.protocol.name.clone(),
             group: record.group,
@@ -62,7 +62,7 @@ impl Claim {
             block_size,
             seed,
             replaces,
-            time: crate::study::audit::utc(record.created_ms),
+            time: crate::study::time::utc(record.created_ms),
             by: record.sittings.first().and_then(|s| s.account.clone()),
         })
     }

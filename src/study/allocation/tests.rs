@@ -29,11 +29,10 @@ fn positions_follow_the_log_and_are_never_taken_twice() {
     // cannot be allocated again under any spelling.
     assert_eq!(log.next_position(&p.file.name), 6);
     let again = log.next(&p, "b2", String::new(), None);
-    assert!(
-        log.push(LogEntry::Allocated(again))
-            .unwrap_err()
-            .contains("already holds")
-    );
+    assert!(matches!(
+        log.push(LogEntry::Allocated(again)),
+        Err(EntryError::AlreadyHolds(_))
+    ));
 }
 
 #[test]
@@ -99,13 +98,16 @@ fn a_log_edited_against_its_rules_is_refused_with_the_line() {
     let edited = format!("{}\n{flipped}\n{}\n", lines[0], lines[2]);
     let e = Log::parse(&edited).unwrap_err();
     assert_eq!(e.line, 2);
-    assert!(e.why.contains("draws"), "{e}");
+    assert!(
+        matches!(e.problem, LineProblem::Rule(EntryError::WrongGroup { .. })),
+        "{e}"
+    );
     // Positions out of order (a line removed and put back later): the second line's link
     // is to a line that is no longer before it.
     let reordered = format!("{}\n{}\n{}\n", lines[0], lines[2], lines[1]);
     let e = Log::parse(&reordered).unwrap_err();
     assert_eq!(e.line, 2);
-    assert!(e.why.contains("link"), "{e}");
+    assert_eq!(e.problem, LineProblem::Chain(ChainError::Broken), "{e}");
     // A line removed: a gap, named at the line after it.
     let gap = format!("{}\n{}\n", lines[0], lines[2]);
     assert_eq!(Log::parse(&gap).unwrap_err().line, 2);
@@ -121,7 +123,13 @@ fn a_log_edited_against_its_rules_is_refused_with_the_line() {
         .collect();
     let e = Log::parse(&(unlinked.join("\n") + "\n")).unwrap_err();
     assert_eq!(e.line, 2);
-    assert!(e.why.contains("should"), "{e}");
+    assert!(
+        matches!(
+            e.problem,
+            LineProblem::Rule(EntryError::Skipped { next: 1, .. })
+        ),
+        "{e}"
+    );
     // A line cut short, and a field nobody writes.
     assert!(Log::parse(&good[..good.len() - 1]).is_err());
     let extra = good.replacen("\"seed\"", "\"secret\":1,\"seed\"", 1);

@@ -8,17 +8,34 @@ use crate::study::chain::{Chain, ChainBegun, lines};
 use crate::study::record::{MarkKind, Record};
 use crate::text::printable;
 
-/// Where the chain of a log's `text` first fails: the line, from 1, and why. Lines that are not
-/// entries are allowed only where a write was cut short: the last line of a log without its
-/// final newline, or a line the next entry says it follows (`after_cut_line`).
-pub fn check_chain(text: &str) -> Result<(), (usize, String)> {
+/// What is wrong with a line of the audit log.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum AuditProblem {
+    /// Its link in the hash chain.
+    #[error(transparent)]
+    Chain(#[from] crate::study::chain::ChainError),
+    /// Not an entry, where no write was cut short.
+    #[error("it is not an entry, and no entry after it says a write was cut short there")]
+    NotAnEntry,
+}
+
+/// An audit log whose chain fails.
+pub type AuditLogError = crate::study::chain::LogError<AuditProblem>;
+
+/// Where the chain of a log's `text` first fails. Lines that are not entries are allowed only
+/// where a write was cut short: the last line of a log without its final newline, or a line the
+/// next entry says it follows (`after_cut_line`).
+pub fn check_chain(text: &str) -> Result<(), AuditLogError> {
     let all: Vec<&str> = lines(text).collect();
     let mut chain = Chain::default();
     for (i, line) in all.iter().enumerate() {
         match serde_json::from_str::<Entry>(line) {
             Ok(e) => chain
                 .take(line.as_bytes(), e.prev.as_deref(), e.chain_begun.as_ref())
-                .map_err(|why| (i + 1, why))?,
+                .map_err(|e| AuditLogError {
+                    line: i + 1,
+                    problem: e.into(),
+                })?,
             Err(_) => {
                 let last_cut = i + 1 == all.len() && !text.ends_with('\n');
                 let next_says_cut = all
@@ -26,11 +43,10 @@ pub fn check_chain(text: &str) -> Result<(), (usize, String)> {
                     .and_then(|l| serde_json::from_str::<Entry>(l).ok())
                     .is_some_and(|e| e.after_cut_line);
                 if !(last_cut || next_says_cut) {
-                    return Err((
-                        i + 1,
-                        "it is not an entry, and no entry after it says a write was cut short there"
-                            .into(),
-                    ));
+                    return Err(AuditLogError {
+                        line: i + 1,
+                        problem: AuditProblem::NotAnEntry,
+                    });
                 }
                 chain.take_cut(line.as_bytes());
             }
@@ -173,7 +189,7 @@ impl MarkedRecord {
     /// A record's.
     pub fn of(record: &Record) -> MarkedRecord {
         MarkedRecord {
-            file: crate::study::store::record_name(&record.participant),
+            file: crate::study::id::record_name(&record.participant),
             participant: record.participant.clone(),
             marks: record.marks.iter().map(|m| m.kind).collect(),
         }

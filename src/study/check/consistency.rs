@@ -75,7 +75,8 @@ pub(super) fn marks(record: &Record) -> Result<(), RecordError> {
         }
     }
     for m in &record.marks {
-        crate::study::allocation::check_reason(&m.reason).map_err(|why| invalid("marks", why))?;
+        crate::study::allocation::check_reason(&m.reason)
+            .map_err(|why| invalid("marks", why.to_string()))?;
     }
     let fields = record.sittings.iter().flat_map(|s| [&s.account, &s.host]);
     for f in fields.flatten() {
@@ -141,15 +142,17 @@ pub(super) fn answer(
     teach: TeachMode,
     slider: &SliderSpec,
     person: bool,
-) -> Result<(), String> {
+    at: &str,
+) -> Result<(), RecordError> {
     match teach {
         TeachMode::Rewards => {
             let stood = p.slider.last().map_or(p.slider_start, |m| m.value);
             if let Some(r) = p.reward
                 && !close(r, stood)
             {
-                return Err(format!(
-                    "reward {r} is not where the slider last stood ({stood})"
+                return Err(invalid(
+                    at,
+                    format!("reward {r} is not where the slider last stood ({stood})"),
                 ));
             }
         }
@@ -158,9 +161,12 @@ pub(super) fn answer(
             if let Some(u) = p.demo
                 && !(close(u[0], stood[0]) && close(u[1], stood[1]))
             {
-                return Err(format!(
-                    "demonstrated action ({}, {}) is not where the arrow last stood",
-                    u[0], u[1]
+                return Err(invalid(
+                    at,
+                    format!(
+                        "demonstrated action ({}, {}) is not where the arrow last stood",
+                        u[0], u[1]
+                    ),
                 ));
             }
         }
@@ -169,43 +175,53 @@ pub(super) fn answer(
         // The keys move by steps from the middle, Home and End go to the ends and a click lands
         // on a step: only a simulated teacher answers between them.
         if let Some(v) = super::slider_values(p).find(|&v| !on_step(v, slider)) {
-            return Err(format!(
-                "reward {v} is between the slider's steps of {} (a person's answer is always on one)",
-                slider.fine
+            return Err(invalid(
+                at,
+                format!(
+                    "reward {v} is between the slider's steps of {} (a person's answer is always on one)",
+                    slider.fine
+                ),
             ));
         }
     }
     if let (Some(shown), Some(confirmed)) = (p.shown_ms, p.confirmed_ms)
         && !in_order(shown, confirmed)
     {
-        return Err("confirmed before it was shown".into());
+        return Err(invalid(at, "confirmed before it was shown"));
     }
     if p.revisions
         .iter()
         .any(|r| r.shown_ms.is_some_and(|s| !in_order(s, r.confirmed_ms)))
     {
-        return Err("an earlier answer was confirmed before it was shown".into());
+        return Err(invalid(
+            at,
+            "an earlier answer was confirmed before it was shown",
+        ));
     }
     // Every showing, and so all of the history, comes after the first.
     let first_shown = p.first_shown_ms.or(p.shown_ms);
     if let (Some(first), Some(shown)) = (p.first_shown_ms, p.shown_ms)
         && !in_order(first, shown)
     {
-        return Err("shown before it was first shown".into());
+        return Err(invalid(at, "shown before it was first shown"));
     }
     let times: Vec<u64> = p.slider.iter().map(|m| m.t_ms).collect();
     let arrows: Vec<u64> = p.arrow.iter().map(|m| m.t_ms).collect();
     let revised: Vec<u64> = p.revisions.iter().map(|r| r.confirmed_ms).collect();
     for (what, t) in [("slider", times), ("arrow", arrows), ("revision", revised)] {
         if t.windows(2).any(|w| !in_order(w[0], w[1])) {
-            return Err(format!("its {what} history is out of time order"));
+            return Err(invalid(
+                at,
+                format!("its {what} history is out of time order"),
+            ));
         }
         let first_before_shown = first_shown
             .zip(t.first())
             .is_some_and(|(s, &f)| !in_order(s, f));
         if first_before_shown {
-            return Err(format!(
-                "its {what} history starts before the pair was shown"
+            return Err(invalid(
+                at,
+                format!("its {what} history starts before the pair was shown"),
             ));
         }
     }

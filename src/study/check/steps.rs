@@ -89,7 +89,12 @@ pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordEr
                 .iter()
                 .chain(a.revisions.iter().filter_map(|r| r.value.as_ref()));
             for v in values {
-                fits(v, item).map_err(|what| invalid(at.clone(), what))?;
+                if !takes(item, v) {
+                    return Err(invalid(
+                        at.clone(),
+                        format!("an answer a {} item does not take", item.answer.name()),
+                    ));
+                }
             }
         }
         if got.done()
@@ -132,8 +137,8 @@ fn code(record: &Record, protocol: &Protocol) -> Result<(), RecordError> {
 }
 
 /// Whether an answer is one the item takes.
-fn fits(v: &AnswerValue, item: &ItemSpec) -> Result<(), String> {
-    let ok = match (v, &item.answer) {
+fn takes(item: &ItemSpec, v: &AnswerValue) -> bool {
+    match (v, &item.answer) {
         (AnswerValue::Likert(p), ItemKind::Likert { points, .. }) => (1..=*points).contains(p),
         (AnswerValue::Choice(c), ItemKind::Choice { options }) => *c < options.len(),
         (AnswerValue::Multi(picked), ItemKind::Multi { options }) => {
@@ -151,14 +156,6 @@ fn fits(v: &AnswerValue, item: &ItemSpec) -> Result<(), String> {
             t.chars().count() <= *max_chars && !t.chars().any(char::is_control)
         }
         _ => false,
-    };
-    if ok {
-        Ok(())
-    } else {
-        Err(format!(
-            "an answer a {} item does not take",
-            item.answer.name()
-        ))
     }
 }
 

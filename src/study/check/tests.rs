@@ -1,5 +1,6 @@
 use super::*;
 use crate::math::RewardLearner;
+use crate::study::engine::Session;
 use crate::study::protocol::Group;
 use crate::study::record::Assignment;
 

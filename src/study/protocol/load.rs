@@ -34,23 +34,51 @@ pub enum LoadError {
     },
 }
 
+/// Why a file named beside the protocol cannot be read.
+#[derive(Debug, thiserror::Error)]
+enum BesideError {
+    /// Not a plain file name.
+    #[error(
+        "{} is not a file name beside the protocol: use letters, digits, '-', '_' and '.' only (no folders)",
+        crate::text::quoted(.0)
+    )]
+    NotPlain(String),
+    /// It cannot be read.
+    #[error("cannot read {}: {cause}", crate::text::quoted(.name))]
+    Unreadable {
+        /// The name.
+        name: String,
+        /// Why.
+        cause: crate::safe_file::ReadError,
+    },
+    /// The words file is not a JSON object of words.
+    #[error("{} is not a JSON object of words: {cause}", crate::text::quoted(.name))]
+    NotWords {
+        /// The name.
+        name: String,
+        /// The JSON reader's words.
+        cause: serde_json::Error,
+    },
+}
+
 /// The words of a step's `text_file`: a plain file name in the protocol's own folder (no path,
 /// no link), read whole as UTF-8, at most four bytes per character of the longest text.
-fn read_beside(folder: &std::path::Path, name: &str) -> Result<String, String> {
+fn read_beside(folder: &std::path::Path, name: &str) -> Result<String, BesideError> {
     let plain = !name.is_empty()
         && !name.starts_with('.')
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
     if !plain {
-        return Err(format!(
-            "{} is not a file name beside the protocol: use letters, digits, '-', '_' and '.' only (no folders)",
-            crate::text::quoted(name)
-        ));
+        return Err(BesideError::NotPlain(name.to_string()));
     }
     let limit = 4 * super::steps::MAX_STEP_TEXT as u64;
-    crate::safe_file::read_text(&folder.join(name), limit)
-        .map_err(|e| format!("cannot read {}: {e}", crate::text::quoted(name)))
+    crate::safe_file::read_text(&folder.join(name), limit).map_err(|cause| {
+        BesideError::Unreadable {
+            name: name.to_string(),
+            cause,
+        }
+    })
 }
 
 impl Protocol {
@@ -90,22 +118,20 @@ impl Protocol {
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
         for (j, step) in file.steps.iter_mut().enumerate() {
             if let Some(name) = step.text_file.as_ref().filter(|_| step.text.is_empty()) {
-                step.text = read_beside(folder, name).map_err(|message| {
-                    invalid(super::bad(format!("steps[{j}].text_file"), message))
+                step.text = read_beside(folder, name).map_err(|e| {
+                    invalid(super::bad(format!("steps[{j}].text_file"), e.to_string()))
                 })?;
             }
         }
         if let Some(name) = file.text_file.clone().filter(|_| file.text.is_empty()) {
             let words = read_beside(folder, &name)
                 .and_then(|text| {
-                    serde_json::from_str(&text).map_err(|e| {
-                        format!(
-                            "{} is not a JSON object of words: {e}",
-                            crate::text::quoted(&name)
-                        )
+                    serde_json::from_str(&text).map_err(|cause| BesideError::NotWords {
+                        name: name.clone(),
+                        cause,
                     })
                 })
-                .map_err(|message| invalid(super::bad("text_file", message)))?;
+                .map_err(|e| invalid(super::bad("text_file", e.to_string())))?;
             file.text = words;
         }
         Protocol::build(file).map_err(invalid)

@@ -106,39 +106,77 @@ pub struct PairSpec {
     pub action: [f64; 2],
 }
 
+/// Why a pair cannot be drawn.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub(super) enum PairError {
+    /// A coordinate is not a number.
+    #[error("coordinates must be finite")]
+    NotFinite,
+    /// The state or the arrowhead is off the workspace.
+    #[error(
+        "state ({:.2}, {:.2}) or its arrowhead ({:.2}, {:.2}) leaves the workspace (±70 mm)",
+        .state.x, .state.y, .state.x + .action.x, .state.y + .action.y
+    )]
+    OffWorkspace {
+        /// The state.
+        state: State,
+        /// The action.
+        action: Action,
+    },
+    /// The action is not admissible.
+    #[error("action ({:.2}, {:.2}) is outside the admissible box (±50 mm)", .0.x, .0.y)]
+    NotAdmissible(Action),
+}
+
 /// A pair must be drawable: state and arrowhead in the workspace, action admissible.
-pub(super) fn check_pair(x: State, u: Action) -> Result<(), String> {
+pub(super) fn check_pair(x: State, u: Action) -> Result<(), PairError> {
     let finite = x.iter().chain(u.iter()).all(|v| v.is_finite());
     if !finite {
-        return Err("coordinates must be finite".into());
+        return Err(PairError::NotFinite);
     }
     let eps = 1e-9; // curriculum rules land exactly on the limits, up to rounding
     if x.iter()
         .chain((x + u).iter())
         .any(|v| v.abs() > WORKSPACE_HALF + eps)
     {
-        return Err(format!(
-            "state ({:.2}, {:.2}) or its arrowhead ({:.2}, {:.2}) leaves the workspace (±70 mm)",
-            x.x,
-            x.y,
-            x.x + u.x,
-            x.y + u.y
-        ));
+        return Err(PairError::OffWorkspace {
+            state: x,
+            action: u,
+        });
     }
     if u.iter().any(|v| v.abs() > ACTION_LIMIT + eps) {
-        return Err(format!(
-            "action ({:.2}, {:.2}) is outside the admissible box (±50 mm)",
-            u.x, u.y
-        ));
+        return Err(PairError::NotAdmissible(u));
     }
     Ok(())
+}
+
+/// Why a phase's pairs cannot be made from its `pairs`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(super) enum SourceError {
+    /// A count out of range.
+    #[error("`count` must be 1 to {MAX_PAIRS} (got {0})")]
+    Count(usize),
+    /// A random source's box out of range.
+    #[error(
+        "the `state` half-width must be in (0, {WORKSPACE_HALF}] mm and the `action` half-width in (0, {ACTION_LIMIT}] mm"
+    )]
+    Box,
+    /// `repeat` of a phase that does not come before.
+    #[error("`repeat` names `{0}`, which is not an earlier phase")]
+    NotEarlier(String),
+    /// No pair at all.
+    #[error("a phase needs at least one pair")]
+    Empty,
+    /// Too many pairs.
+    #[error("at most {MAX_PAIRS} pairs in a phase")]
+    TooMany,
 }
 
 pub(super) fn build_pairs(
     source: &PairSource,
     skill: &Skill,
     earlier: &[Phase],
-) -> Result<Vec<(State, Action)>, String> {
+) -> Result<Vec<(State, Action)>, SourceError> {
     let toward = |x: State, size: f64| -> Action {
         let d = skill.nearest_target(x) - x;
         if d.norm() == 0.0 {
@@ -149,7 +187,7 @@ pub(super) fn build_pairs(
     };
     let ring = |count: usize| (0..count).map(move |k| TAU * k as f64 / count as f64);
     if let Some(n) = source.count().filter(|n| !(1..=MAX_PAIRS).contains(n)) {
-        return Err(format!("`count` must be 1 to {MAX_PAIRS} (got {n})"));
+        return Err(SourceError::Count(n));
     }
     let pairs = match source {
         PairSource::Random {
@@ -160,9 +198,7 @@ pub(super) fn build_pairs(
         } => {
             let state_ok = *state > 0.0 && *state <= WORKSPACE_HALF;
             if !(state_ok && *action > 0.0 && *action <= ACTION_LIMIT) {
-                return Err(format!(
-                    "the `state` half-width must be in (0, {WORKSPACE_HALF}] mm and the `action` half-width in (0, {ACTION_LIMIT}] mm"
-                ));
+                return Err(SourceError::Box);
             }
             let mut rng = ChaCha8Rng::seed_from_u64(*seed);
             let mut draw = |h: f64| State::new(rng.random_range(-h..=h), rng.random_range(-h..=h));
@@ -211,13 +247,13 @@ pub(super) fn build_pairs(
             .iter()
             .find(|p| p.spec.id == *phase)
             .map(|p| p.pairs.clone())
-            .ok_or_else(|| format!("`repeat` names `{phase}`, which is not an earlier phase"))?,
+            .ok_or_else(|| SourceError::NotEarlier(phase.to_string()))?,
     };
     if pairs.is_empty() {
-        return Err("a phase needs at least one pair".into());
+        return Err(SourceError::Empty);
     }
     if pairs.len() > MAX_PAIRS {
-        return Err(format!("at most {MAX_PAIRS} pairs in a phase"));
+        return Err(SourceError::TooMany);
     }
     Ok(pairs)
 }

@@ -10,9 +10,9 @@ use crate::study::allocation::{
     self, ALLOCATION_LOG, Allocation, Claim, Disagreement, Log, LogEntry, MAX_ALLOCATION_BYTES,
     ReplacementRequest, repair::Write,
 };
-use crate::study::audit::utc;
 use crate::study::protocol::{Group, Protocol};
 use crate::study::record::Assignment;
+use crate::study::time::utc;
 
 /// What reading the log found.
 #[derive(Debug)]
@@ -199,7 +199,7 @@ impl Store {
             log.push(LogEntry::Allocated(a))
                 .map_err(|why| StoreError::BadAllocationLog {
                     path: self.folder.join(ALLOCATION_LOG),
-                    why,
+                    why: why.to_string(),
                 })?;
         self.append_log(&line)?;
         Ok(result)
@@ -216,7 +216,7 @@ impl Store {
     ) -> Result<(), StoreError> {
         let _folder = self.lock_folder()?;
         let LogRead { mut log, .. } = self.log_held(now_ms)?;
-        let refused = |why| StoreError::Replacement {
+        let refused = |why: String| StoreError::Replacement {
             id: dropout.to_string(),
             why,
         };
@@ -232,7 +232,7 @@ impl Store {
                 time: utc(now_ms),
                 by,
             }))
-            .map_err(refused)?;
+            .map_err(|e| refused(e.to_string()))?;
         self.append_log(&line)
     }
 }

@@ -169,7 +169,8 @@ impl Store {
             crate::text::printable(&self.folder.join(AUDIT_LOG).display().to_string()).into_owned();
         match self.audit_text() {
             Ok(Some(text)) => {
-                let chain = audit::check_chain(&text).err().map(|(line, why)| {
+                let chain = audit::check_chain(&text).err().map(|e| {
+                    let (line, why) = (e.line, e.problem);
                     format!(
                         "{AUDIT_LOG} fails its check at line {line}: {why}; it is kept as it is and appended to: restore {path} from a backup if the edit was not yours (docs/records.md)"
                     )

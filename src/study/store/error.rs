@@ -3,7 +3,6 @@
 use std::io;
 use std::path::PathBuf;
 
-use super::MAX_ID_LEN;
 use crate::safe_file::ReadError;
 use crate::study::check::RecordError;
 
@@ -168,16 +167,10 @@ pub enum StoreError {
     },
 }
 
-/// Checks a participant ID: letters, digits, `-`, `_`, at most [`MAX_ID_LEN`], not starting with
+/// Checks a participant ID: letters, digits, `-`, `_`, at most [`crate::study::id::MAX_ID_LEN`], not starting with
 /// `-` (it would read as an option).
 pub fn validate_id(id: &str) -> Result<(), StoreError> {
-    let ok = !id.is_empty()
-        && id.len() <= MAX_ID_LEN
-        && !id.starts_with('-')
-        && id
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    if ok {
+    if crate::study::id::is_id(id) {
         Ok(())
     } else {
         Err(StoreError::BadId(id.to_string()))

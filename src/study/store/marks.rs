@@ -37,11 +37,11 @@ impl Store {
             return Err(refused(format!(
                 "the record is already {} ({}, {})",
                 m.kind.name(),
-                crate::study::audit::utc(m.at_ms),
+                crate::study::time::utc(m.at_ms),
                 crate::text::printable(&m.reason)
             )));
         }
-        crate::study::allocation::check_reason(&mark.reason).map_err(refused)?;
+        crate::study::allocation::check_reason(&mark.reason).map_err(|e| refused(e.to_string()))?;
         record.marks.push(mark);
         self.save(&lock, &record)?;
         Ok(record)

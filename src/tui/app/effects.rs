@@ -21,11 +21,15 @@ pub(super) fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffe
         let message = match effect {
             AppEffect::Quit => return true,
             AppEffect::Allocate => match allocate(ctx, model) {
-                Ok((group, assignment)) => Message::Allocated(group, assignment),
-                Err(why) => {
+                // (Only a session's consent asks for a group.)
+                None => continue,
+                Some(Ok((group, assignment))) => Message::Allocated(group, assignment),
+                Some(Err(e)) => {
                     // Without a group nothing may go on: the session stops as after a save.
                     queue.clear();
-                    Message::SaveFailed(why)
+                    Message::SaveFailed(format!(
+                        "the participant could not be allocated a group: {e}"
+                    ))
                 }
             },
             AppEffect::Save => match save(ctx, model) {
@@ -64,17 +68,14 @@ pub(super) fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffe
 fn allocate(
     ctx: &Context,
     model: &Model,
-) -> Result<(crate::study::Group, crate::study::Assignment), String> {
-    let session = model.session().ok_or("no session is open")?;
-    let record = session.record();
-    ctx.store
-        .allocate(
-            session.protocol(),
-            &record.participant,
-            ctx.by.account.clone(),
-            now_ms(),
-        )
-        .map_err(|e| format!("the participant could not be allocated a group: {e}"))
+) -> Option<Result<(crate::study::Group, crate::study::Assignment), crate::study::StoreError>> {
+    let session = model.session()?;
+    Some(ctx.store.allocate(
+        session.protocol(),
+        &session.record().participant,
+        ctx.by.account.clone(),
+        now_ms(),
+    ))
 }
 
 /// Saves the open session's record, returning what failed, if anything. After a failed save

@@ -123,6 +123,12 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         },
         a.canvas,
     );
+    // The close-up over the canvas, inside its border (it draws on the workspace's cells, so the
+    // workspace knows nothing of it).
+    if let Some(inset) = &v.workspace.inset {
+        let inner = Block::bordered().inner(a.canvas);
+        inset::draw(frame.buffer_mut(), inner, &v.workspace, inset, t);
+    }
     panel::draw(frame, a.panel, &v.panel, t);
     answer(frame, a.slider, v.answer, t, m.words());
     if let Some(n) = v.notice {

@@ -59,9 +59,6 @@ impl Widget for Drawn<'_> {
                 cell.modifier.insert(Modifier::BOLD);
             }
         }
-        if let Some(inset) = &self.view.inset {
-            super::inset::draw(buf, inner, self.view, inset, self.theme);
-        }
     }
 }
 
