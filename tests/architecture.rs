@@ -197,6 +197,24 @@ fn only_update_writes_the_model() {
         .filter(|l| l.starts_with("pub"))
         .collect();
     assert!(public.is_empty(), "public fields of Model: {public:?}");
+    // The engine is fed through `update` alone (`Message::Input` for a simulated teacher).
+    assert!(
+        !text.contains("pub fn input("),
+        "Model::input is a second door into the model"
+    );
+    // The loop's context is the effect layer's: set up through methods, written by it alone.
+    let app = std::fs::read_to_string(src.join("tui/app.rs")).unwrap();
+    let start = app
+        .find("pub struct Context {")
+        .expect("the context is in app.rs");
+    let body = &app[start..start + app[start..].find("\n}").unwrap()];
+    let public: Vec<&str> = body
+        .lines()
+        .skip(1)
+        .map(str::trim)
+        .filter(|l| l.starts_with("pub"))
+        .collect();
+    assert!(public.is_empty(), "public fields of Context: {public:?}");
     // And no method that could write them is added anywhere else.
     for file in sources(&src) {
         let text = std::fs::read_to_string(&file).unwrap();

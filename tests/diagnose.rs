@@ -140,7 +140,7 @@ fn a_full_rewards_targeted_session_runs_from_a_key_script() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().to_path_buf();
     let mut ctx = common::context(&dir, Some(Group::Target));
-    ctx.protocol = Protocol::load("rewards-targeted").unwrap();
+    ctx.set_protocol(Protocol::load("rewards-targeted").unwrap());
     let mut keys = String::from("Enter\n");
     for phase in 0..9 {
         let training = (2..=6).contains(&phase);
@@ -180,7 +180,7 @@ fn a_full_rewards_targeted_session_runs_from_a_key_script() {
     }
     // The control group of the same protocol sees no advice.
     let mut ctx = common::context(&dir, Some(Group::Control));
-    ctx.protocol = Protocol::load("rewards-targeted").unwrap();
+    ctx.set_protocol(Protocol::load("rewards-targeted").unwrap());
     let mut keys = String::from("Enter\n");
     for _ in 0..9 {
         keys += &format!("Enter {} Enter\n", "Right Enter ".repeat(8));

@@ -237,7 +237,7 @@ fn the_board_unplugged_during_a_session_is_the_fault_screen_and_the_session_resu
     };
     let arm = connect(&board, Calibration::default());
     let mut ctx = common::context(&dir, Some(rewardlab::study::Group::Control));
-    ctx.arm.replace(Box::new(arm));
+    ctx.arm().replace(Box::new(arm));
     // Pull the plug once the robot's run of P1 is under way (its third move sent).
     let board = Arc::new(Mutex::new(board));
     let unplugger = Arc::clone(&board);

@@ -195,7 +195,7 @@ fn a_running_session_whose_lock_is_deleted_stops_taking_answers_and_says_so() {
     use rewardlab::tui::{self as app, ScriptEvents};
     let dir = tempfile::tempdir().unwrap();
     let mut ctx = common::context(dir.path(), Some(Group::Target));
-    ctx.exit_when_done = false;
+    ctx.wait_on_last_screen();
     let mut model = common::opened(&mut ctx, "L2", true);
     let kept = std::fs::read(dir.path().join("L2.json")).unwrap();
     // Deleted by hand, then a second login's lock in its place.

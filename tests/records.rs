@@ -182,7 +182,7 @@ fn after_a_failed_save_the_screen_says_so_and_takes_no_answer() {
     let dir = tempfile::tempdir().unwrap();
     // As on a terminal: the session stays on screen after the failure instead of exiting.
     let mut ctx = context(dir.path(), Some(Group::Control));
-    ctx.exit_when_done = false;
+    ctx.wait_on_last_screen();
     let mut model = common::opened(&mut ctx, "G3", true);
     // The record's name becomes a folder in the way: the rename of the next save fails.
     let record = dir.path().join("G3.json");

@@ -153,8 +153,8 @@ fn rating_feedback_and_worked_example() {
         matches!(s, Stage::Rating { phase: 4, pair: 3 })
     });
     snap("rating_short_move_inset", &mut short);
-    m.input(Input::Slide(Slide::To(-20.0)), 1);
-    m.input(Input::Confirm, 2);
+    update(&mut m, Message::Input(Input::Slide(Slide::To(-20.0))), 1);
+    update(&mut m, Message::Input(Input::Confirm), 2);
     snap("feedback_after", &mut m);
     // A worked example: the ideal in view while answering.
     let mut v = serde_json::to_value(&Protocol::default_protocol().file).unwrap();
@@ -169,11 +169,19 @@ fn rating_feedback_and_worked_example() {
 fn demonstrating_a_move_and_its_feedback() {
     let mut m = model(Protocol::load("actions").unwrap(), Group::Target, true);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
-    m.input(Input::Nudge(Action::new(12.0, -7.0)), 1);
+    update(
+        &mut m,
+        Message::Input(Input::Nudge(Action::new(12.0, -7.0))),
+        1,
+    );
     snap("demonstrating_p1", &mut m);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, .. }));
-    m.input(Input::Nudge(Action::new(-10.0, 4.0)), 1);
-    m.input(Input::Confirm, 2);
+    update(
+        &mut m,
+        Message::Input(Input::Nudge(Action::new(-10.0, 4.0))),
+        1,
+    );
+    update(&mut m, Message::Input(Input::Confirm), 2);
     snap("demonstration_feedback", &mut m);
 }
 
@@ -182,9 +190,9 @@ fn the_robots_run_while_it_moves_and_for_each_outcome() {
     // Moving: the path drawn as far as the animation has come.
     let mut m = model(Protocol::default_protocol(), Group::Target, false);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 2, pair: 7 }));
-    m.input(Input::Slide(Slide::To(-31.0)), 1);
-    m.input(Input::Confirm, 2);
-    m.input(Input::Confirm, 3);
+    update(&mut m, Message::Input(Input::Slide(Slide::To(-31.0))), 1);
+    update(&mut m, Message::Input(Input::Confirm), 2);
+    update(&mut m, Message::Input(Input::Confirm), 3);
     // The simulated robot's run, one tick of its drawing in.
     let n = m.turn().run().unwrap().waypoints.len();
     let planned = Report {
@@ -240,8 +248,17 @@ fn overlays_too_small_and_finished() {
     snap("finished", &mut m);
     let mut m = default_model(Group::Control);
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
-    let failed = "could not save sessions/SNAP1.json: No space left on device (os error 28)";
-    update(&mut m, Message::SaveFailed(failed.into()), 1);
+    // What a full disk makes of the save: "could not save sessions/SNAP1.json: No space left
+    // on device (os error 28)".
+    let failed = rewardlab::study::StoreError::Save {
+        path: "sessions/SNAP1.json".into(),
+        cause: std::io::Error::from_raw_os_error(28),
+    };
+    update(
+        &mut m,
+        Message::SaveFailed(rewardlab::tui::SaveFailure::Save(failed)),
+        1,
+    );
     snap("save_failed", &mut m);
 }
 
@@ -271,8 +288,8 @@ fn the_docs_show_the_rating_and_feedback_screens_as_they_are() {
 #[test]
 fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
     let mut m = model(Protocol::default_protocol(), Group::Control, true);
-    m.input(rewardlab::study::Input::Confirm, 1);
-    m.input(rewardlab::study::Input::Confirm, 2);
+    update(&mut m, Message::Input(rewardlab::study::Input::Confirm), 1);
+    update(&mut m, Message::Input(rewardlab::study::Input::Confirm), 2);
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).unwrap();
     app::draw(&mut terminal, &m, MONO).unwrap();
     let screen = dump(terminal.backend().buffer());

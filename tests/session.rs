@@ -43,6 +43,10 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
         let keys = full_run_keys(group == Group::Target);
         let run = play(&mut ctx, Some("P01"), &keys, (80, 24)).unwrap();
         assert_eq!(run.exit, Exit::Finished, "exits when complete");
+        // Each save is reported back to the model (the last at or after the record's own
+        // last update).
+        let saved = run.model.saved_ms().expect("the loop said it saved");
+        assert!(saved >= run.record.as_ref().unwrap().updated_ms, "{saved}");
         assert!(run.screen.contains("Thank you"), "{}", run.screen);
         let record = run.record.unwrap();
         assert_eq!(record.status, Status::Complete);
@@ -589,7 +593,7 @@ fn drawing_the_first_run(
     ratatui::Terminal<ratatui::backend::TestBackend>,
 ) {
     use rewardlab::tui::{self as app, ScriptEvents};
-    ctx.arm.set_background(true);
+    ctx.arm().set_background(true);
     let mut model = common::opened(ctx, id, false);
     let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
     let keys = format!(
@@ -653,7 +657,7 @@ fn a_session_resumed_during_the_robots_run_draws_the_run_before_offering_to_go_o
     // Resumed on a terminal: the first frames show the run being drawn, and only its end offers
     // to go on.
     let mut ctx = context(&dir, Some(Group::Control));
-    ctx.arm.set_background(true);
+    ctx.arm().set_background(true);
     let mut model = common::opened(&mut ctx, "RR1", false);
     let (backend, watch) = common::backend::Watched::new(80, 24);
     let mut terminal = Terminal::new(backend).unwrap();
@@ -696,9 +700,9 @@ impl rewardlab::robot::Robot for PanickingDriver {
 fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
     let dir = temp("panic");
     let mut ctx = context(&dir, Some(Group::Control));
-    ctx.arm.replace(Box::new(PanickingDriver));
-    ctx.arm.set_background(true);
-    ctx.exit_when_done = false;
+    ctx.arm().replace(Box::new(PanickingDriver));
+    ctx.arm().set_background(true);
+    ctx.wait_on_last_screen();
     let keys = format!("Enter {}", phase_keys(false, "Left"));
     let run = play(&mut ctx, Some("PD1"), &keys, (80, 24)).unwrap();
     assert!(run.screen.contains("fault"), "{}", run.screen);

@@ -13,7 +13,7 @@ fn temp(_name: &str) -> common::Temp {
 
 fn context(dir: &std::path::Path, group: Group) -> rewardlab::tui::Context {
     let mut ctx = common::context(dir, Some(group));
-    ctx.protocol = Protocol::load("actions").unwrap();
+    ctx.set_protocol(Protocol::load("actions").unwrap());
     ctx
 }
 

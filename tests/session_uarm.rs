@@ -39,8 +39,8 @@ fn context_with_arm(
     )
     .unwrap();
     let mut ctx = common::context(dir, Some(Group::Control));
-    ctx.arm.replace(Box::new(arm));
-    ctx.arm.set_background(background);
+    ctx.arm().replace(Box::new(arm));
+    ctx.arm().set_background(background);
     ctx
 }
 

@@ -213,7 +213,16 @@ fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
         Model::new(Screen::Session(Box::new(s)), true)
     };
     let mut m = fresh();
-    update(&mut m, Message::SaveFailed(pseudo("disk full")), 1);
+    update(
+        &mut m,
+        Message::SaveFailed(rewardlab::tui::SaveFailure::Save(
+            rewardlab::study::StoreError::Save {
+                path: pseudo("sessions/T1.json").into(),
+                cause: std::io::Error::other(pseudo("disk full")),
+            },
+        )),
+        1,
+    );
     check("a failed save", &m, &mut left);
     let mut m = fresh();
     walk(&mut m, |s| matches!(s, Stage::Learnt { .. }));

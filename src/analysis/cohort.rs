@@ -280,13 +280,20 @@ pub fn load_all(
         }
     }
     disagreements.extend(logs.iter().flat_map(|(site, log)| {
-        let claims = summaries
+        let claims: Vec<_> = summaries
             .iter()
             .filter(|s| s.site == site.name)
-            .filter_map(|s| s.claim.as_ref());
-        crate::study::disagreements(log, claims)
-            .into_iter()
-            .map(|d| d.message(&site.dir))
+            .filter_map(|s| s.claim.as_ref())
+            .collect();
+        let mut found = crate::study::disagreements(log, claims.iter().copied());
+        if !found.is_empty() {
+            // The log was read before the records: a start may have appended to it since (its
+            // line comes before its record), so it is read again before anything is named.
+            if let Ok(Some(now)) = Store::reader(&site.dir).and_then(|s| s.allocation_log()) {
+                found = crate::study::disagreements(&now, claims.iter().copied());
+            }
+        }
+        found.into_iter().map(|d| d.message(&site.dir))
     }));
     for c in &mut cohorts {
         c.summaries = summaries.clone();

@@ -159,13 +159,13 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         args.headless,
     )
     .with_words(words);
-    ctx.theme = Theme {
+    ctx.set_theme(Theme {
         color,
         ascii: args.ascii
             || (!args.unicode
                 && !args.headless
                 && rewardlab::tui::ascii_only(env("TERM").as_deref())),
-    };
+    });
     let mut events = events;
     let exit = if args.headless {
         if let Some(id) = &args.participant
@@ -227,21 +227,21 @@ pub(crate) fn origin() -> rewardlab::study::Origin {
 /// counts) are not shown, since nothing may tell a participant their group: they are thanked and
 /// told their answers are saved, as read back from the disk.
 pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_facing: bool) {
-    if let Some(e) = ctx.audit_error.as_ref().filter(|_| !participant_facing) {
+    if let Some(e) = ctx.audit_error().filter(|_| !participant_facing) {
         note!("rewardlab: {}", printable(e));
     }
     let Some(session) = model.session() else {
         return;
     };
     let id = &session.record().participant;
-    let path = ctx.store.path(id);
+    let path = ctx.store().path(id);
     if let Some(e) = model.save_failure() {
         note!(
             "rewardlab: saving failed: {}; the session stopped there and nothing after it was kept",
             printable(e)
         );
     }
-    let on_disk = ctx.store.load(id).ok().flatten();
+    let on_disk = ctx.store().load(id).ok().flatten();
     let declined = on_disk
         .as_ref()
         .is_some_and(|r| r.status == RecordStatus::Declined);
@@ -271,7 +271,7 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
         Exit::TerminalGone => " (the terminal went away)",
         _ => "",
     };
-    match ctx.store.load(id) {
+    match ctx.store().load(id) {
         Ok(Some(r)) if r.status == RecordStatus::Declined => note!(
             "rewardlab: participant {id} declined consent; the record keeps only that, in {}{why}",
             path.display()

@@ -21,7 +21,7 @@ pub(crate) fn interactive(
     model: &mut Model,
     participant: Option<&str>,
 ) -> anyhow::Result<Exit> {
-    watchdog(Arc::clone(&ctx.stop), true, WATCH_PERIOD);
+    watchdog(Arc::clone(ctx.stop()), true, WATCH_PERIOD);
     quiet_panic_hook();
     let mut terminal = open_terminal().context(
         "cannot open the terminal: the study's screen needs one, UTF-8 and at least 80×24 (over SSH, connect with `ssh -t`, not `ssh -T`), or play a key script with --keys FILE --headless",

@@ -19,40 +19,43 @@ use crate::robot::Robot;
 use crate::study::store::Lock;
 use crate::study::{Group, Protocol, Store};
 
-/// What the loop needs besides the model.
+/// What the loop needs besides the model: the effect layer's own (its fields are written by
+/// the loop and the effects alone; a caller sets it up through its methods before the run).
 pub struct Context {
     /// The sessions folder.
-    pub store: Store,
+    store: Store,
     /// The protocol for new sessions.
-    pub protocol: Protocol,
+    protocol: Protocol,
     /// Whether `--protocol` was given (a resumed session must then match it).
-    pub protocol_given: bool,
+    protocol_given: bool,
     /// The group given on the command line, if any.
-    pub group: Option<Group>,
+    group: Option<Group>,
     /// The robot, and its run under way.
-    pub arm: Arm,
+    arm: Arm,
     /// Exit when the session is complete instead of waiting on its last screen (headless).
-    pub exit_when_done: bool,
+    exit_when_done: bool,
     /// Set by a signal handler (SIGTERM, SIGHUP, SIGINT): leave cleanly.
-    pub stop: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
     /// The lock on the open participant's record.
-    pub lock: Option<Lock>,
+    lock: Option<Lock>,
     /// How the terminal shows things (colour, ASCII only).
-    pub theme: Theme,
+    theme: Theme,
     /// The next frame repaints the whole terminal (asked for by [`AppEffect::Repaint`]).
     repaint: bool,
     /// The IDs the study issued, when it accepts only those.
-    pub enrolled: Option<crate::study::enrolment::Enrolment>,
+    enrolled: Option<crate::study::enrolment::Enrolment>,
     /// Who runs this program, for the audit log.
-    pub origin: crate::study::audit::Origin,
+    origin: crate::study::audit::Origin,
     /// The last failure to write the audit log, kept to report at exit.
-    pub audit_error: Option<String>,
+    audit_error: Option<String>,
     /// Who runs the sittings, for their records.
-    pub by: crate::study::RunBy,
+    by: crate::study::RunBy,
     /// Sittings are pilots.
-    pub pilot: bool,
+    pilot: bool,
     /// What the experimenter's monitor was last told.
-    pub live: super::live::LiveReport,
+    live: super::live::LiveReport,
+    /// Opening the session given on the command line asked to quit at once.
+    quit_asked: bool,
 }
 
 /// How a run was asked for on the command line.
@@ -130,7 +133,43 @@ impl Context {
             by,
             pilot,
             live: Default::default(),
+            quit_asked: false,
         }
+    }
+
+    /// The sessions folder.
+    pub fn store(&self) -> &Store {
+        &self.store
+    }
+
+    /// The flag a signal handler sets to stop the loop.
+    pub fn stop(&self) -> &Arc<AtomicBool> {
+        &self.stop
+    }
+
+    /// The last failure to write the audit log, to report at exit.
+    pub fn audit_error(&self) -> Option<&str> {
+        self.audit_error.as_deref()
+    }
+
+    /// The robot, to set up before the run (another driver, a run in the background).
+    pub fn arm(&mut self) -> &mut Arm {
+        &mut self.arm
+    }
+
+    /// Shows things in `theme` (colour, ASCII only).
+    pub fn set_theme(&mut self, theme: Theme) {
+        self.theme = theme;
+    }
+
+    /// Runs new sessions with `protocol`.
+    pub fn set_protocol(&mut self, protocol: Protocol) {
+        self.protocol = protocol;
+    }
+
+    /// Waits on the session's last screen rather than exiting there (as on a terminal).
+    pub fn wait_on_last_screen(&mut self) {
+        self.exit_when_done = false;
     }
 }
 
@@ -178,6 +217,9 @@ fn run_loop<B: Backend>(
 where
     B::Error: Send + Sync + 'static,
 {
+    if ctx.quit_asked {
+        return Ok(left(model));
+    }
     let mut dirty = true;
     // Whatever the terminal held before (a shell's text, a killed session's screen) must not
     // show through the blank cells: the first frame, and the first after a resize, repaint all.

@@ -36,7 +36,7 @@ pub use ui::render;
 pub use ui::theme::Theme;
 pub use update::{
     AppEffect, Message, Mode, Model, OnScreen, Opening, Overlay, RobotTurn, Run, STEPS_PER_TICK,
-    Screen, update,
+    SaveFailure, Screen, update,
 };
 pub use view::Role;
 pub use words::{ENGLISH, Words, WordsError, strings_json, untranslated};

@@ -14,7 +14,7 @@ use super::words::Words;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session};
-pub use message::{AppEffect, Message, Opening};
+pub use message::{AppEffect, Message, Opening, SaveFailure};
 pub use mode::{Mode, OnScreen};
 pub use turn::{RobotTurn, Run};
 
@@ -65,6 +65,8 @@ pub struct Model {
     size: (u16, u16),
     /// How far a step's document is scrolled, in rows (0 whenever the stage changes).
     scroll: u16,
+    /// When the record was last saved (ms), as the loop reported it.
+    saved_ms: Option<u64>,
     /// The words the screen is written in: the session's protocol's, or before a session the
     /// run's.
     words: Words,
@@ -82,6 +84,7 @@ impl Model {
             notice: None,
             size: (80, 24),
             scroll: 0,
+            saved_ms: None,
             words: Words::english(),
         }
         .with_session_words()
@@ -169,8 +172,14 @@ impl Model {
         matches!(self.turn, RobotTurn::Drawing { .. }) && self.mode() != Mode::TooSmall
     }
 
-    /// Feeds an engine input and translates its effects (for tests that answer without keys).
-    pub fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
+    /// When the record was last saved (ms since the Unix epoch), as the loop reported it.
+    pub fn saved_ms(&self) -> Option<u64> {
+        self.saved_ms
+    }
+
+    /// Feeds an engine input and translates its effects: the keys' way into the engine (and,
+    /// through [`Message::Input`], a simulated teacher's).
+    pub(in crate::tui) fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
         let Screen::Session(session) = &mut self.screen else {
             return vec![];
         };
@@ -202,6 +211,7 @@ impl Model {
 pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<AppEffect> {
     match message.into() {
         Message::Command(command) => command_update(m, command, now_ms),
+        Message::Input(input) => m.input(input, now_ms),
         Message::Resized(width, height) => m.resized(width, height),
         Message::Opened {
             id,
@@ -214,9 +224,13 @@ pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<Ap
             }
             vec![]
         }
+        Message::Saved => {
+            m.saved_ms = Some(now_ms);
+            vec![]
+        }
         Message::SaveFailed(why) => {
             // Nothing after a failed save may happen: no robot run, no next phase.
-            m.overlay = Some(Overlay::SaveFailed(why));
+            m.overlay = Some(Overlay::SaveFailed(why.detail()));
             m.turn = RobotTurn::Idle;
             vec![AppEffect::StopRobot]
         }

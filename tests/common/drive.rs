@@ -27,11 +27,11 @@ pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
                 let u = s.record().phases[phase].pairs[pair]
                     .ideal_action
                     .expect("an action phase records the ideal move");
-                m.input(Input::Point(Action::from(u)), t);
+                update(m, Message::Input(Input::Point(Action::from(u))), t);
             }
             Stage::Rating { phase, pair } => {
                 let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
-                m.input(Input::Slide(Slide::To(r)), t);
+                update(m, Message::Input(Input::Slide(Slide::To(r))), t);
             }
             Stage::Learnt { .. } => {
                 // The simulated robot's run, its report, then Enter until the screen is left.
@@ -71,7 +71,7 @@ pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
             }
             _ => {}
         }
-        m.input(Input::Confirm, t);
+        update(m, Message::Input(Input::Confirm), t);
     }
     panic!("the stage asked for never came");
 }

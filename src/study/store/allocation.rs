@@ -132,7 +132,17 @@ impl Store {
             .filter_map(|f| f.read().ok())
             .filter_map(|r| Claim::of(&r))
             .collect();
-        allocation::disagreements(log, &claims)
+        let found = allocation::disagreements(log, &claims);
+        if found.is_empty() {
+            return found;
+        }
+        // A start elsewhere may have appended its line after `log` was read and saved its
+        // record before these were: every record's line is appended before the record is
+        // saved, so the log read now holds the line of every record read above.
+        match self.allocation_log() {
+            Ok(Some(now)) => allocation::disagreements(&now, &claims),
+            _ => found,
+        }
     }
 
     /// [`Store::unlogged_disagreements`] as an error naming the first.

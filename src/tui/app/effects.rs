@@ -5,7 +5,7 @@
 use super::{Context, opening};
 use crate::robot::SimRobot;
 use crate::tui::now_ms;
-use crate::tui::update::{AppEffect, Message, Model, update};
+use crate::tui::update::{AppEffect, Message, Model, SaveFailure, update};
 
 /// Applies a message and carries out its effects; returns whether to quit.
 pub(super) fn apply(ctx: &mut Context, model: &mut Model, message: Message) -> bool {
@@ -27,17 +27,21 @@ pub(super) fn perform(ctx: &mut Context, model: &mut Model, effects: Vec<AppEffe
                 Some(Err(e)) => {
                     // Without a group nothing may go on: the session stops as after a save.
                     queue.clear();
-                    Message::SaveFailed(format!(
-                        "the participant could not be allocated a group: {e}"
-                    ))
+                    Message::SaveFailed(SaveFailure::Allocation(e))
                 }
             },
             AppEffect::Save => match save(ctx, model) {
-                None => continue,
-                Some(why) => {
+                Saving::NoSession => continue,
+                // After a failed save nothing more is saved, and nothing after it happens.
+                Saving::AfterFailure => {
+                    queue.clear();
+                    continue;
+                }
+                Saving::Done(Ok(())) => Message::Saved,
+                Saving::Done(Err(e)) => {
                     // Nothing after a failed save may happen: no robot run, no next phase.
                     queue.clear();
-                    Message::SaveFailed(why)
+                    Message::SaveFailed(SaveFailure::Save(e))
                 }
             },
             AppEffect::RunRobot(waypoints) => ctx.arm.start(waypoints),
@@ -78,15 +82,23 @@ fn allocate(
     ))
 }
 
-/// Saves the open session's record, returning what failed, if anything. After a failed save
-/// nothing more is saved (the record on disk is the one before).
-fn save(ctx: &Context, model: &Model) -> Option<String> {
-    if let Some(why) = model.save_failure() {
-        return Some(why.to_string());
+/// Whether a save was made.
+enum Saving {
+    /// Not tried: no session is open.
+    NoSession,
+    /// Not tried: an earlier save failed (the record on disk is the one before).
+    AfterFailure,
+    /// Tried, with this result.
+    Done(Result<(), crate::study::StoreError>),
+}
+
+/// Saves the open session's record. After a failed save nothing more is saved.
+fn save(ctx: &Context, model: &Model) -> Saving {
+    if model.save_failure().is_some() {
+        return Saving::AfterFailure;
     }
-    let (session, lock) = (model.session()?, ctx.lock.as_ref()?);
-    ctx.store
-        .save(lock, session.record())
-        .err()
-        .map(|e| e.to_string())
+    match (model.session(), ctx.lock.as_ref()) {
+        (Some(session), Some(lock)) => Saving::Done(ctx.store.save(lock, session.record())),
+        _ => Saving::NoSession,
+    }
 }

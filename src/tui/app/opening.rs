@@ -82,7 +82,8 @@ pub fn open_given(ctx: &mut Context, id: &str, model: &mut Model) -> Result<(), 
         result,
     };
     let effects = update(model, opened, now_ms());
-    perform(ctx, model, effects);
+    // A quit asked for while opening ends the run before its first frame.
+    ctx.quit_asked = perform(ctx, model, effects);
     Ok(())
 }
 

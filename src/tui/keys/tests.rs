@@ -10,6 +10,7 @@ use crate::study::record::Assignment;
 use crate::study::store::StoreError;
 use crate::study::{Session, Stage};
 use crate::tui::drive::walk;
+use crate::tui::update::SaveFailure;
 use crate::tui::update::{Message, Mode, OnScreen, Screen, update};
 
 use super::list::{
@@ -133,7 +134,10 @@ fn model_in(mode: Mode) -> Model {
                 Message::RobotFinished(fault),
             )
         }
-        Mode::SaveFailed => with(rewarding(), Message::SaveFailed("disk full".into())),
+        Mode::SaveFailed => with(
+            rewarding(),
+            Message::SaveFailed(SaveFailure::disk("disk full")),
+        ),
         Mode::TooSmall => with(rewarding(), Message::Resized(60, 20)),
     }
 }

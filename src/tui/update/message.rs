@@ -6,6 +6,41 @@ use crate::study::open::OpenError;
 use crate::study::{Effect, Session};
 use crate::tui::command::Command;
 
+/// Why a session can take no more answers.
+#[derive(Debug, thiserror::Error)]
+pub enum SaveFailure {
+    /// The record could not be saved.
+    #[error(transparent)]
+    Save(crate::study::StoreError),
+    /// No group could be allocated at consent.
+    #[error("the participant could not be allocated a group: {0}")]
+    Allocation(crate::study::StoreError),
+}
+
+impl SaveFailure {
+    /// What the failed-save screen tells the experimenter: for a save, the file and the
+    /// system's words (the screen's own translated words already say that saving failed, so
+    /// none of the program's English is shown under a translated protocol); otherwise the
+    /// store's whole message.
+    pub fn detail(&self) -> String {
+        match self {
+            SaveFailure::Save(crate::study::StoreError::Save { path, cause }) => {
+                format!("{}: {cause}", path.display())
+            }
+            other => other.to_string(),
+        }
+    }
+
+    /// A save that failed for `why` (a full disk, in tests).
+    #[cfg(test)]
+    pub fn disk(why: &str) -> SaveFailure {
+        SaveFailure::Save(crate::study::StoreError::Save {
+            path: "record.json".into(),
+            cause: std::io::Error::other(why.to_string()),
+        })
+    }
+}
+
 /// A session the loop opened, with what it needs next.
 #[derive(Debug)]
 pub struct Opening {
@@ -23,6 +58,9 @@ pub struct Opening {
 pub enum Message {
     /// A key, a click or the clock.
     Command(Command),
+    /// An answer given straight to the engine, as a simulated teacher (or a test) gives it:
+    /// the slider set to a value, the arrow pointed at a move.
+    Input(crate::study::Input),
     /// The terminal is this size (columns, rows), as the last frame found it.
     Resized(u16, u16),
     /// The participant's session was opened (or refused), as [`AppEffect::Open`] or
@@ -35,8 +73,11 @@ pub enum Message {
         /// The session, or why not.
         result: Result<Box<Opening>, OpenError>,
     },
-    /// Saving the record failed with this message.
-    SaveFailed(String),
+    /// The record was saved, as [`AppEffect::Save`] asked.
+    Saved,
+    /// Saving the record (or allocating the participant's group) failed: the session takes no
+    /// more answers.
+    SaveFailed(SaveFailure),
     /// The participant was allocated this group, as [`AppEffect::Allocate`] asked.
     Allocated(crate::study::Group, crate::study::Assignment),
     /// The simulated robot's run, known at once: its drawing is the run, and its report is

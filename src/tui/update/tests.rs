@@ -258,11 +258,15 @@ fn a_fault_opens_the_experimenters_choice_over_any_question() {
 fn after_a_failed_save_the_run_is_gone_the_arm_stops_and_no_answer_is_taken() {
     let mut m = at_the_run();
     update(&mut m, Message::RobotMoving, 1);
-    let effects = update(&mut m, Message::SaveFailed("disk full".into()), 2);
+    let effects = update(
+        &mut m,
+        Message::SaveFailed(SaveFailure::disk("disk full")),
+        2,
+    );
     assert_eq!(effects, vec![AppEffect::StopRobot]);
     assert_eq!(
         (m.mode(), m.save_failure()),
-        (Mode::SaveFailed, Some("disk full"))
+        (Mode::SaveFailed, Some("record.json: disk full"))
     );
     assert_eq!(m.turn, RobotTurn::Idle);
     // The arm's late report changes nothing.
