@@ -272,8 +272,23 @@ pub fn load_all(
             other_version(cohort, p)?;
         }
     }
+    let disagreements = disagreements(&audits, &logs, &summaries);
+    for c in &mut cohorts {
+        c.summaries = summaries.clone();
+        c.disagreements = disagreements.clone();
+    }
+    Ok(cohorts)
+}
+
+/// How each site's records and logs disagree, a line each: the audit log's chain and marks,
+/// and the allocation log's positions.
+fn disagreements(
+    audits: &[(&Site, (Option<String>, crate::study::AuditMarks))],
+    logs: &[(&Site, crate::study::AllocationLog)],
+    summaries: &[Summary],
+) -> Vec<String> {
     let mut disagreements: Vec<String> = Vec::new();
-    for (site, (chain, marks)) in &audits {
+    for (site, (chain, marks)) in audits {
         disagreements.extend(chain.iter().cloned());
         for s in summaries.iter().filter(|s| s.site == site.name) {
             disagreements.extend(marks.disagreements(&s.marked(), &site.dir));
@@ -295,11 +310,7 @@ pub fn load_all(
         }
         found.into_iter().map(|d| d.message(&site.dir))
     }));
-    for c in &mut cohorts {
-        c.summaries = summaries.clone();
-        c.disagreements = disagreements.clone();
-    }
-    Ok(cohorts)
+    disagreements
 }
 
 /// Why a record does not count in a cohort.

@@ -6,7 +6,7 @@
 
 use super::id::is_id;
 use super::protocol::{Protocol, SliderSpec, TeachMode};
-use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, Record, Status};
+use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, PhaseRecord, Record, Status};
 use crate::math::{ACTION_LIMIT, State, in_workspace};
 
 mod consistency;
@@ -111,61 +111,85 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
     }
     consistency::assignment(record, &protocol)?;
     consistency::sittings(record)?;
-    let person = !record.sittings.iter().any(|s| s.simulated);
-    let slider = protocol.file.slider;
     for (i, (got, want)) in record.phases.iter().zip(&expected.phases).enumerate() {
-        let at = format!("phases[{i}] ({})", want.id);
-        let same_phase = got.id == want.id
-            && got.skill == want.skill
-            && got.teach == want.teach
-            && got.guided == want.guided
-            // Older records hold no timing; a record that holds one holds its protocol's.
-            && (got.show_ideal.is_none() || got.show_ideal == want.show_ideal);
-        if !same_phase {
-            return Err(invalid(
-                at,
-                "its id, skill, teaching mode or guidance differs from its protocol's",
-            ));
-        }
-        if got.pairs.len() != want.pairs.len() {
-            return Err(invalid(
-                at,
-                format!(
-                    "{} pairs, but its protocol has {}",
-                    got.pairs.len(),
-                    want.pairs.len()
-                ),
-            ));
-        }
-        for (k, (p, w)) in got.pairs.iter().zip(&want.pairs).enumerate() {
-            let at = format!("{at} pair {}", k + 1);
-            check_pair(p, w, got.teach, &slider, &at)?;
-            consistency::answer(p, got.teach, &slider, person, &at)?;
-        }
-        let all_answered = got.pairs.iter().all(PairRecord::answered);
-        if got.result.is_some() && !all_answered {
-            return Err(invalid(
-                at,
-                "it has a learner's result but unanswered pairs",
-            ));
-        }
-        let learner = match got.teach {
-            TeachMode::Rewards => Learner::Reward(protocol.file.learner),
-            TeachMode::Actions => Learner::Ridge,
-        };
-        if got.result.as_ref().is_some_and(|r| r.learner != learner) {
-            return Err(invalid(
-                at,
-                format!(
-                    "its result names a learner its protocol does not run (this one runs {} on rewards, ridge on actions)",
-                    protocol.file.learner.name()
-                ),
-            ));
-        }
+        check_phase(record, &protocol, i, got, want)?;
     }
     if record.status == Status::Complete && record.phases.iter().any(|p| p.result.is_none()) {
         return Err(invalid("status", "complete, but a phase has no result"));
     }
+    check_starts(record, &protocol, expected)?;
+    Ok(protocol)
+}
+
+/// One phase against what its protocol makes: its kind, its pairs and their answers, and a
+/// result only once every pair is answered, from the learner its protocol runs.
+fn check_phase(
+    record: &Record,
+    protocol: &Protocol,
+    i: usize,
+    got: &PhaseRecord,
+    want: &PhaseRecord,
+) -> Result<(), RecordError> {
+    let person = !record.sittings.iter().any(|s| s.simulated);
+    let slider = protocol.file.slider;
+    let at = format!("phases[{i}] ({})", want.id);
+    let same_phase = got.id == want.id
+        && got.skill == want.skill
+        && got.teach == want.teach
+        && got.guided == want.guided
+        // Older records hold no timing; a record that holds one holds its protocol's.
+        && (got.show_ideal.is_none() || got.show_ideal == want.show_ideal);
+    if !same_phase {
+        return Err(invalid(
+            at,
+            "its id, skill, teaching mode or guidance differs from its protocol's",
+        ));
+    }
+    if got.pairs.len() != want.pairs.len() {
+        return Err(invalid(
+            at,
+            format!(
+                "{} pairs, but its protocol has {}",
+                got.pairs.len(),
+                want.pairs.len()
+            ),
+        ));
+    }
+    for (k, (p, w)) in got.pairs.iter().zip(&want.pairs).enumerate() {
+        let at = format!("{at} pair {}", k + 1);
+        check_pair(p, w, got.teach, &slider, &at)?;
+        consistency::answer(p, got.teach, &slider, person, &at)?;
+    }
+    let all_answered = got.pairs.iter().all(PairRecord::answered);
+    if got.result.is_some() && !all_answered {
+        return Err(invalid(
+            at,
+            "it has a learner's result but unanswered pairs",
+        ));
+    }
+    let learner = match got.teach {
+        TeachMode::Rewards => Learner::Reward(protocol.file.learner),
+        TeachMode::Actions => Learner::Ridge,
+    };
+    if got.result.as_ref().is_some_and(|r| r.learner != learner) {
+        return Err(invalid(
+            at,
+            format!(
+                "its result names a learner its protocol does not run (this one runs {} on rewards, ridge on actions)",
+                protocol.file.learner.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The evaluation's start states: as many as the protocol asks for, each in the workspace and
+/// the one its seed draws (recomputed, in `expected`).
+fn check_starts(
+    record: &Record,
+    protocol: &Protocol,
+    expected: &Record,
+) -> Result<(), RecordError> {
     let starts = &record.evaluation_starts;
     if starts.len() != protocol.file.evaluation.starts {
         return Err(invalid(
@@ -192,7 +216,7 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
             "not the start state its protocol's seed draws",
         ));
     }
-    Ok(protocol)
+    Ok(())
 }
 
 /// One pair against what its protocol makes.

@@ -37,6 +37,19 @@ pub(super) fn record_rows(
     site: &str,
     analysed: bool,
 ) -> Result<(), WriteError> {
+    participant_row(t, r, site, analysed)?;
+    sitting_rows(t, r, site)?;
+    phase_rows(t, r, site)?;
+    step_rows(t, r, site)
+}
+
+/// The record's row of `participants`.
+fn participant_row(
+    t: &mut Tables,
+    r: &Record,
+    site: &str,
+    analysed: bool,
+) -> Result<(), WriteError> {
     let id = || r.participant.clone();
     let site = || site.to_string();
     let (assignment, position, replaces) = match &r.assignment {
@@ -87,6 +100,13 @@ pub(super) fn record_rows(
             r.completion_code.clone().unwrap_or_default(),
         ],
     )?;
+    Ok(())
+}
+
+/// A row of `sittings` per sitting.
+fn sitting_rows(t: &mut Tables, r: &Record, site: &str) -> Result<(), WriteError> {
+    let id = || r.participant.clone();
+    let site = || site.to_string();
     for (k, s) in r.sittings.iter().enumerate() {
         t.row(
             "sittings",
@@ -104,6 +124,13 @@ pub(super) fn record_rows(
             ],
         )?;
     }
+    Ok(())
+}
+
+/// Each phase's ratings, its learner's result and the robot's run.
+fn phase_rows(t: &mut Tables, r: &Record, site_name: &str) -> Result<(), WriteError> {
+    let id = || r.participant.clone();
+    let site = || site_name.to_string();
     // The record passed its check, so its protocol builds.
     let protocol = Protocol::build(r.protocol.clone()).ok();
     for (i, ph) in r.phases.iter().enumerate() {
@@ -146,52 +173,76 @@ pub(super) fn record_rows(
                 num(res.scores.regret),
             ],
         )?;
-        let Some(run) = &res.robot else { continue };
-        let end = run
-            .reached
-            .checked_sub(1)
-            .and_then(|k| run.planned.get(k))
-            .copied();
-        let skill = protocol.as_ref().map(|p| &p.phases[i].skill);
-        let distance = end.zip(skill).map(|(e, s)| {
-            let x = crate::math::State::new(e[0], e[1]);
-            (x - s.nearest_target(x)).norm()
-        });
+        if let Some(run) = &res.robot {
+            let skill = protocol.as_ref().map(|p| &p.phases[i].skill);
+            robot_rows(t, r, site_name, &ph.id.to_string(), res, run, skill)?;
+        }
+    }
+    Ok(())
+}
+
+/// A phase's rows of `robot_runs` and `robot_paths`.
+fn robot_rows(
+    t: &mut Tables,
+    r: &Record,
+    site: &str,
+    phase: &str,
+    res: &crate::study::PhaseResult,
+    run: &crate::study::RobotRun,
+    skill: Option<&crate::math::Skill>,
+) -> Result<(), WriteError> {
+    let id = || r.participant.clone();
+    let site = || site.to_string();
+    let end = run
+        .reached
+        .checked_sub(1)
+        .and_then(|k| run.planned.get(k))
+        .copied();
+    let distance = end.zip(skill).map(|(e, s)| {
+        let x = crate::math::State::new(e[0], e[1]);
+        (x - s.nearest_target(x)).norm()
+    });
+    t.row(
+        "robot_runs",
+        vec![
+            id(),
+            site(),
+            phase.to_string(),
+            text(&run.robot),
+            run.outcome.to_string(),
+            int(run.planned.len()),
+            int(run.reached),
+            num(res.robot_start[0]),
+            num(res.robot_start[1]),
+            opt_num(end.map(|e| e[0])),
+            opt_num(end.map(|e| e[1])),
+            opt_num(distance),
+        ],
+    )?;
+    for (k, x) in run.planned.iter().enumerate() {
+        let ideal = run.ideal.get(k);
         t.row(
-            "robot_runs",
+            "robot_paths",
             vec![
                 id(),
                 site(),
-                ph.id.to_string(),
-                text(&run.robot),
-                run.outcome.to_string(),
-                int(run.planned.len()),
-                int(run.reached),
-                num(res.robot_start[0]),
-                num(res.robot_start[1]),
-                opt_num(end.map(|e| e[0])),
-                opt_num(end.map(|e| e[1])),
-                opt_num(distance),
+                phase.to_string(),
+                int(k + 1),
+                num(x[0]),
+                num(x[1]),
+                opt_num(ideal.map(|i| i[0])),
+                opt_num(ideal.map(|i| i[1])),
+                boolean(k < run.reached),
             ],
         )?;
-        for (k, x) in run.planned.iter().enumerate() {
-            let ideal = run.ideal.get(k);
-            t.row(
-                "robot_paths",
-                vec![
-                    id(),
-                    site(),
-                    ph.id.to_string(),
-                    int(k + 1),
-                    num(x[0]),
-                    num(x[1]),
-                    opt_num(ideal.map(|i| i[0])),
-                    opt_num(ideal.map(|i| i[1])),
-                    boolean(k < run.reached),
-                ],
-            )?;
-        }
     }
+    Ok(())
+}
+
+/// The steps' rows: `consent`, and `answers` per questionnaire item.
+fn step_rows(t: &mut Tables, r: &Record, site: &str) -> Result<(), WriteError> {
+    let id = || r.participant.clone();
+    let site = || site.to_string();
     for (j, step) in r.steps.iter().enumerate() {
         let Some(spec) = r.protocol.steps.get(j) else {
             continue;
