@@ -113,6 +113,16 @@ fn a_log_cut_back_gives_out_no_taken_position_and_repair_restores_it() {
             "{command}: {err}"
         );
     }
+    let out = rewardlab(&["status", "--json", path(&dir)]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let said = json["roster"]["disagreements"].as_array().unwrap();
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert!(
+        said[0]
+            .as_str()
+            .unwrap()
+            .contains("B6.json holds position 5")
+    );
     // repair appends what the records hold and says so; the log is not rewritten.
     let out = rewardlab(&["allocation", "repair", path(&dir)]);
     assert_eq!(out.status.code(), Some(0), "{out:?}");

@@ -139,9 +139,8 @@ pub(crate) fn sites(
 
 pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
     use rewardlab::analysis::{
-        Exclusion, LoadOptions, beliefs_svg, beliefs_text, between_groups, box_plots_svg,
-        compare_horizons, flow_text, horizon_curves, horizon_svg, horizon_text, load_cohorts,
-        side_by_side, table, table_screen, table_text, write_csv, write_json_lines,
+        LoadOptions, between_groups, compare_horizons, horizon_curves, load_cohorts, table,
+        write_csv,
     };
     let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
@@ -179,24 +178,7 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         }
         _ => None,
     };
-    for (path, why) in &cohort.excluded {
-        // Records of the other teaching mode are not left out: they are the comparison.
-        let other_mode = matches!(
-            (why, &other),
-            (Exclusion::OtherProtocol { theirs, .. }, Some(p)) if *theirs == p.file.name
-        );
-        if !(other_mode && comparison.is_some()) {
-            let why = format!("left out {}: {why}", path.display());
-            note!("rewardlab analyze: {}", printable(&why));
-        }
-    }
-    for why in &cohort.disagreements {
-        note!("rewardlab analyze: {}", printable(why));
-    }
-    for (_, why) in &cohort.bad_logs {
-        let why = format!("{why}; meanwhile the participant flow counts the records only");
-        note!("rewardlab analyze: {}", printable(&why));
-    }
+    say_left_out(&cohort, other.as_ref(), comparison.is_some());
     let mut lines = table(&cohort);
     lines.extend(between_groups(&cohort));
     // The other learner's table, from the same folder read again (records are not kept).
@@ -206,82 +188,38 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             anyhow::Ok((l, table(&c)))
         })
         .transpose()?;
-    let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
-    // One minus sign throughout: the typographic one on a UTF-8 terminal, `-` elsewhere.
-    let typographic = !args.plain && super::utf8_terminal();
-    let shown = |s: &str| rewardlab::minus_signs(&printable(s), typographic);
-    if args.plain {
-        outln!("# {}", shown(&rewardlab::analysis::counts_line(&cohort)));
-        out!("{}", shown(&table_text(&lines)));
-    } else {
-        out!("{}", shown(&table_screen(&cohort, &lines, width)));
-    }
     let flow = cohort.flow(&protocol.file.name);
-    if args.plain {
-        for line in flow_text(&flow).lines() {
-            outln!("# {}", printable(line));
-        }
-    } else {
-        outln!("\n{}", printable(flow_text(&flow).trim_end()));
-    }
-    if !args.plain {
-        let curves = beliefs_text(&cohort);
-        if !curves.is_empty() {
-            outln!("\nwhat the groups believe about the reward, phase by phase:");
-            out!("{}", shown(&curves));
-        }
-    }
-    if let Some((other, other_lines)) = &beside {
-        outln!("\nthe learnt policies' lines under each reward learner (docs/learner.md):");
-        out!(
-            "{}",
-            shown(&side_by_side(&[
-                (learner.name(), &lines),
-                (other.name(), other_lines)
-            ]))
-        );
-    }
-    if let Some((curves, crossings)) = &comparison {
-        outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
-        out!("{}", shown(&horizon_text(curves, crossings, width)));
-    }
+    print_results(
+        args.plain,
+        &cohort,
+        &flow,
+        &lines,
+        learner,
+        beside.as_ref(),
+        comparison.as_ref(),
+    )?;
     if let Some(json) = json_out {
-        json.write(|file| {
-            json_line(file, &serde_json::json!({ "flow": &flow }))?;
-            write_json_lines(&lines, learner.name(), file)?;
-            if let Some((other, other_lines)) = &beside {
-                let policy_lines: Vec<_> = other_lines
-                    .iter()
-                    .filter(|l| l.unconverged.is_some())
-                    .cloned()
-                    .collect();
-                write_json_lines(&policy_lines, other.name(), file)?;
-            }
-            if let Some((curves, crossings)) = &comparison {
-                curves.iter().try_for_each(|c| json_line(file, c))?;
-                crossings.iter().try_for_each(|x| json_line(file, x))?;
-            }
-            Ok(())
-        })?;
+        write_json(
+            json,
+            &flow,
+            &lines,
+            learner,
+            beside.as_ref(),
+            comparison.as_ref(),
+        )?;
     }
     if let Some(dir) = &args.csv {
         write_csv(&cohort, dir)?;
     }
     if let Some(dir) = &args.svg {
-        let mut files = box_plots_svg(&cohort, &lines, &protocol.file.skills, dir)?;
-        files.extend(beliefs_svg(&cohort, dir)?);
-        if let Some((curves, crossings)) = &comparison {
-            files.extend(horizon_svg(curves, crossings, dir)?);
-        }
-        if args.png {
-            let pngs = rewardlab::analysis::png_beside(dir, &files)?;
-            files.extend(pngs);
-        }
-        note!(
-            "rewardlab analyze: {} figures in {}",
-            files.len(),
-            dir.display()
-        );
+        write_figures(
+            dir,
+            args.png,
+            &cohort,
+            &lines,
+            &protocol,
+            comparison.as_ref(),
+        )?;
     }
     if cohort.participants.is_empty() {
         note!(
@@ -295,6 +233,147 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         );
     }
     Ok(Status::Done)
+}
+
+/// The table, the flow, the beliefs, the other learner's lines and the horizon curves on
+/// stdout: for a terminal, or `--plain` for a script (its text lines behind `# `).
+fn print_results(
+    plain: bool,
+    cohort: &rewardlab::analysis::Cohort,
+    flow: &rewardlab::analysis::Flow,
+    lines: &[rewardlab::analysis::Line],
+    learner: RewardLearner,
+    beside: Option<&(RewardLearner, Vec<rewardlab::analysis::Line>)>,
+    comparison: Option<&Comparison>,
+) -> anyhow::Result<()> {
+    use rewardlab::analysis::{
+        beliefs_text, flow_text, horizon_text, side_by_side, table_screen, table_text,
+    };
+    let width = ratatui::crossterm::terminal::size().map_or(100, |(w, _)| w);
+    // One minus sign throughout: the typographic one on a UTF-8 terminal, `-` elsewhere.
+    let typographic = !plain && super::utf8_terminal();
+    let shown = |s: &str| rewardlab::minus_signs(&printable(s), typographic);
+    if plain {
+        outln!("# {}", shown(&rewardlab::analysis::counts_line(cohort)));
+        out!("{}", shown(&table_text(lines)));
+    } else {
+        out!("{}", shown(&table_screen(cohort, lines, width)));
+    }
+    if plain {
+        for line in flow_text(flow).lines() {
+            outln!("# {}", printable(line));
+        }
+    } else {
+        outln!("\n{}", printable(flow_text(flow).trim_end()));
+    }
+    if !plain {
+        let curves = beliefs_text(cohort);
+        if !curves.is_empty() {
+            outln!("\nwhat the groups believe about the reward, phase by phase:");
+            out!("{}", shown(&curves));
+        }
+    }
+    if let Some((other, other_lines)) = beside {
+        outln!("\nthe learnt policies' lines under each reward learner (docs/learner.md):");
+        out!(
+            "{}",
+            shown(&side_by_side(&[
+                (learner.name(), lines),
+                (other.name(), other_lines)
+            ]))
+        );
+    }
+    if let Some((curves, crossings)) = comparison {
+        outln!("\nrewards vs actions, ARMSE against horizon (guided participants after training):");
+        out!("{}", shown(&horizon_text(curves, crossings, width)));
+    }
+    Ok(())
+}
+
+/// The rewards-vs-actions comparison: the horizon curves and where they cross.
+type Comparison = (
+    Vec<rewardlab::analysis::Curve>,
+    Vec<rewardlab::analysis::Crossover>,
+);
+
+/// The records left out, the logs' disagreements and a broken allocation log, each on stderr
+/// (records of the other teaching mode, when they make the comparison, are not left out).
+fn say_left_out(cohort: &rewardlab::analysis::Cohort, other: Option<&Protocol>, comparing: bool) {
+    for (path, why) in &cohort.excluded {
+        // Records of the other teaching mode are not left out: they are the comparison.
+        let other_mode = matches!(
+            (why, other),
+            (rewardlab::analysis::Exclusion::OtherProtocol { theirs, .. }, Some(p)) if *theirs == p.file.name
+        );
+        if !(other_mode && comparing) {
+            let why = format!("left out {}: {why}", path.display());
+            note!("rewardlab analyze: {}", printable(&why));
+        }
+    }
+    for why in &cohort.disagreements {
+        note!("rewardlab analyze: {}", printable(why));
+    }
+    for (_, why) in &cohort.bad_logs {
+        let why = format!("{why}; meanwhile the participant flow counts the records only");
+        note!("rewardlab analyze: {}", printable(&why));
+    }
+}
+
+/// The flow, the table's lines (and the other learner's policy lines) and the horizon curves,
+/// one JSON value a line.
+fn write_json(
+    json: OutputFile,
+    flow: &rewardlab::analysis::Flow,
+    lines: &[rewardlab::analysis::Line],
+    learner: RewardLearner,
+    beside: Option<&(RewardLearner, Vec<rewardlab::analysis::Line>)>,
+    comparison: Option<&Comparison>,
+) -> anyhow::Result<()> {
+    use rewardlab::analysis::write_json_lines;
+    json.write(|file| {
+        json_line(file, &serde_json::json!({ "flow": flow }))?;
+        write_json_lines(lines, learner.name(), file)?;
+        if let Some((other, other_lines)) = beside {
+            let policy_lines: Vec<_> = other_lines
+                .iter()
+                .filter(|l| l.unconverged.is_some())
+                .cloned()
+                .collect();
+            write_json_lines(&policy_lines, other.name(), file)?;
+        }
+        if let Some((curves, crossings)) = comparison {
+            curves.iter().try_for_each(|c| json_line(file, c))?;
+            crossings.iter().try_for_each(|x| json_line(file, x))?;
+        }
+        Ok(())
+    })
+}
+
+/// The figures as SVG (and PNG beside them), said on stderr.
+fn write_figures(
+    dir: &std::path::Path,
+    png: bool,
+    cohort: &rewardlab::analysis::Cohort,
+    lines: &[rewardlab::analysis::Line],
+    protocol: &Protocol,
+    comparison: Option<&Comparison>,
+) -> anyhow::Result<()> {
+    use rewardlab::analysis::{beliefs_svg, box_plots_svg, horizon_svg};
+    let mut files = box_plots_svg(cohort, lines, &protocol.file.skills, dir)?;
+    files.extend(beliefs_svg(cohort, dir)?);
+    if let Some((curves, crossings)) = comparison {
+        files.extend(horizon_svg(curves, crossings, dir)?);
+    }
+    if png {
+        let pngs = rewardlab::analysis::png_beside(dir, &files)?;
+        files.extend(pngs);
+    }
+    note!(
+        "rewardlab analyze: {} figures in {}",
+        files.len(),
+        dir.display()
+    );
+    Ok(())
 }
 
 /// The built-in protocol of the other teaching mode, for the rewards-vs-actions comparison.
