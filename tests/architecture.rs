@@ -181,21 +181,25 @@ fn in_update(src: &Path, file: &Path) -> bool {
     own.len() >= 2 && own[0] == "tui" && own[1] == "update"
 }
 
+/// The public fields of struct `name` in a file's `text`.
+fn public_fields<'a>(text: &'a str, name: &str) -> Vec<&'a str> {
+    let start = text
+        .find(&format!("pub struct {name} {{"))
+        .unwrap_or_else(|| panic!("{name} is not where it was"));
+    let body = &text[start..start + text[start..].find("\n}").unwrap()];
+    body.lines()
+        .skip(1)
+        .map(str::trim)
+        .filter(|l| l.starts_with("pub"))
+        .collect()
+}
+
 #[test]
 fn only_update_writes_the_model() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     // Its fields are private to `update`: everything else reads them through methods.
     let text = std::fs::read_to_string(src.join("tui/update.rs")).unwrap();
-    let start = text
-        .find("pub struct Model {")
-        .expect("the model is in update.rs");
-    let body = &text[start..start + text[start..].find("\n}").unwrap()];
-    let public: Vec<&str> = body
-        .lines()
-        .skip(1)
-        .map(str::trim)
-        .filter(|l| l.starts_with("pub"))
-        .collect();
+    let public = public_fields(&text, "Model");
     assert!(public.is_empty(), "public fields of Model: {public:?}");
     // The engine is fed through `update` alone (`Message::Input` for a simulated teacher).
     assert!(
@@ -204,16 +208,7 @@ fn only_update_writes_the_model() {
     );
     // The loop's context is the effect layer's: set up through methods, written by it alone.
     let app = std::fs::read_to_string(src.join("tui/app.rs")).unwrap();
-    let start = app
-        .find("pub struct Context {")
-        .expect("the context is in app.rs");
-    let body = &app[start..start + app[start..].find("\n}").unwrap()];
-    let public: Vec<&str> = body
-        .lines()
-        .skip(1)
-        .map(str::trim)
-        .filter(|l| l.starts_with("pub"))
-        .collect();
+    let public = public_fields(&app, "Context");
     assert!(public.is_empty(), "public fields of Context: {public:?}");
     // And no method that could write them is added anywhere else.
     for file in sources(&src) {

@@ -179,10 +179,11 @@ pub(crate) use agree::next_link;
 pub use agree::{AuditLogError, AuditMarks, AuditProblem, MarkedRecord, check_chain};
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn origin() -> Origin {
+    /// A participant's origin over SSH, for the entries of tests.
+    pub(crate) fn origin() -> Origin {
         Origin::new(
             Some("participant"),
             Some("203.0.113.5 51234 192.0.2.1 22"),

@@ -88,10 +88,10 @@ fn append(mut log: Log, claims: &[Claim], cx: &Context) -> Result<Plan, Vec<Disa
     in_log_order(&mut restore);
     let mut lines = String::new();
     let mut said = Vec::new();
-    restore_all(&mut log, &restore, &mut lines, &mut said);
+    let restored = restore_all(&mut log, &restore, &mut lines, &mut said);
     lines += &log
         .push(LogEntry::Repaired(Repaired {
-            restored: restore.len(),
+            restored,
             records: cx.records,
             time: cx.time.to_string(),
             by: cx.by.clone(),
@@ -174,8 +174,14 @@ fn rebuild(text: &str, damage: &str, claims: &[Claim], cx: &Context) -> Plan {
 }
 
 /// Appends to `log` (and its lines to `text`) the positions `claims` hold, each marked with the
-/// record it was restored from, saying each in `said`.
-fn restore_all(log: &mut Log, claims: &[Claim], text: &mut String, said: &mut Vec<String>) {
+/// record it was restored from, saying each in `said`; how many were.
+fn restore_all(
+    log: &mut Log,
+    claims: &[Claim],
+    text: &mut String,
+    said: &mut Vec<String>,
+) -> usize {
+    let mut restored = 0;
     for c in claims {
         let a = Allocation {
             restored_from: Some(c.file.clone()),
@@ -183,6 +189,7 @@ fn restore_all(log: &mut Log, claims: &[Claim], text: &mut String, said: &mut Ve
         };
         match log.push(LogEntry::Allocated(a)) {
             Ok(line) => {
+                restored += 1;
                 *text += &line;
                 said.push(format!(
                     "restored {}: {}, from {}",
@@ -194,6 +201,7 @@ fn restore_all(log: &mut Log, claims: &[Claim], text: &mut String, said: &mut Ve
             Err(why) => said.push(format!("not restored {}: {why}", c.file)),
         }
     }
+    restored
 }
 
 /// Why a damaged log's allocation cannot be kept: a record says otherwise.

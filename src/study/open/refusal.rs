@@ -65,15 +65,7 @@ fn reason(error: &OpenError) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn origin() -> Origin {
-        Origin::new(
-            Some("participant"),
-            Some("203.0.113.5 51234 192.0.2.1 22"),
-            1001,
-            42,
-        )
-    }
+    use crate::study::audit::tests::origin;
 
     #[test]
     fn a_refusal_says_why_in_a_code_and_in_the_words_the_participant_saw() {
