@@ -316,3 +316,62 @@ fn the_modules_inside_the_screens_drawing_form_no_cycle() {
     assert!(g.contains_key("workspace"), "{g:?}");
     assert_eq!(cycle(&g), None, "{g:?}");
 }
+
+/// The variant names of every `enum` in a file's text.
+fn enum_variants(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("pub enum ").or_else(|| rest.find("\nenum ")) {
+        let after = &rest[at..];
+        let name: String = after
+            .split_whitespace()
+            .nth(if after.starts_with("pub") { 2 } else { 1 })
+            .unwrap_or_default()
+            .chars()
+            .take_while(|c| c.is_alphanumeric())
+            .collect();
+        let body = &after[after.find('{').unwrap_or(0)..after.find("\n}").unwrap_or(after.len())];
+        for line in body.lines().map(str::trim) {
+            let variant: String = line.chars().take_while(|c| c.is_alphanumeric()).collect();
+            if variant.starts_with(|c: char| c.is_ascii_uppercase()) {
+                out.push((name.clone(), variant));
+            }
+        }
+        rest = &after[after.find("\n}").map_or(after.len(), |e| e + 2)..];
+    }
+    out
+}
+
+#[test]
+fn where_the_robots_run_is_has_one_home_in_the_engine() {
+    // The engine's `Turn` says whether a run is asked for, running, halting, reported or
+    // faulted; the screens read it from there. No enum of the TUI, the monitor or the live
+    // report may say it again (they once kept a copy, reset by hand to match).
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let engine = std::fs::read_to_string(src.join("study/engine/turn.rs")).unwrap();
+    let states: Vec<String> = enum_variants(&engine)
+        .into_iter()
+        .filter(|(e, _)| e == "Turn")
+        .map(|(_, v)| v)
+        .collect();
+    assert_eq!(
+        states,
+        ["Asked", "Running", "Halting", "Reported", "Faulted"],
+        "the engine's turn is where it was"
+    );
+    for file in sources(&src) {
+        let own = module_path(&src, &file);
+        if own[0] == "study" && own.get(1).is_some_and(|m| m == "engine") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (name, variant) in enum_variants(&text) {
+            assert!(
+                !["Asked", "Starting", "Halting", "Reported", "Faulted"]
+                    .contains(&variant.as_str()),
+                "{} has enum {name} with a run's state {variant}: read the engine's Turn instead",
+                file.display()
+            );
+        }
+    }
+}

@@ -13,11 +13,11 @@ use rewardlab::math::Action;
 use rewardlab::robot::{Outcome, Report};
 use rewardlab::study::Assignment;
 use rewardlab::study::{Group, Protocol};
-use rewardlab::study::{Input, Session, Slide, Stage};
+use rewardlab::study::{Input, Session, Slide, Stage, Turn};
 use rewardlab::tui as app;
 use rewardlab::tui::Command;
 use rewardlab::tui::Theme;
-use rewardlab::tui::{Message, Model, Overlay, RobotTurn, Screen, update};
+use rewardlab::tui::{Message, Model, Overlay, Screen, update};
 
 const MONO: Theme = Theme {
     color: false,
@@ -80,15 +80,16 @@ fn session(m: &Model) -> &Session {
 /// The robot's report, as the loop hands it over: for a run asked for, the driver's report;
 /// for a run being drawn, the Enter that shows it whole (the simulated robot's report).
 fn robot_done(m: &mut Model, outcome: Outcome, reached: usize) {
-    match m.turn() {
-        RobotTurn::Starting(run) => {
+    let turn = m.session().and_then(Session::turn);
+    match (turn, m.run()) {
+        (Some(Turn::Running), Some(run)) if run.drawn() => {
+            update(m, Command::Confirm, 1);
+        }
+        (Some(Turn::Asked | Turn::Running), Some(run)) => {
             let reached = reached.min(run.waypoints.len());
             update(m, Message::RobotFinished(Report { reached, outcome }), 1);
         }
-        RobotTurn::Drawing { .. } => {
-            update(m, Command::Confirm, 1);
-        }
-        turn => panic!("not at a robot's run: {turn:?}"),
+        other => panic!("not at a robot's run: {other:?}"),
     }
 }
 
@@ -194,7 +195,7 @@ fn the_robots_run_while_it_moves_and_for_each_outcome() {
     update(&mut m, Message::Input(Input::Confirm), 2);
     update(&mut m, Message::Input(Input::Confirm), 3);
     // The simulated robot's run, one tick of its drawing in.
-    let n = m.turn().run().unwrap().waypoints.len();
+    let n = m.run().unwrap().waypoints.len();
     let planned = Report {
         reached: n,
         outcome: Outcome::Completed,
@@ -215,7 +216,7 @@ fn the_robots_run_while_it_moves_and_for_each_outcome() {
         ),
     ] {
         let mut m = default_model(Group::Control);
-        walk(&mut m, |s| s == Stage::Learnt { phase: 0 });
+        walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 0, .. }));
         robot_done(&mut m, outcome, reached);
         snap(name, &mut m);
     }
@@ -351,7 +352,7 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
     insta::assert_snapshot!("ascii_rating_p2_line", p2);
     walk(&mut m, |s| matches!(s, Stage::Feedback { phase: 2, .. }));
     insta::assert_snapshot!("ascii_feedback_guided", ascii_frame(&mut m));
-    walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
+    walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2, .. }));
     robot_done(&mut m, Outcome::Completed, 100);
     let run = ascii_frame(&mut m);
     assert!(

@@ -614,16 +614,12 @@ fn the_simulated_robots_run_waits_while_the_window_is_too_small() {
     let dir = temp("small-run");
     let mut ctx = context(&dir, Some(Group::Control));
     let (mut model, mut terminal) = drawing_the_first_run(&mut ctx, "W4");
-    let shown = model.turn().run().unwrap().shown;
+    let shown = model.run().unwrap().shown;
     // The window shrinks to 60×20 at once, and time passes: nothing moves.
     terminal.backend_mut().resize(60, 20);
     app::run(&mut terminal, &mut Idle { left: 200 }, &mut ctx, &mut model).unwrap();
     assert!(common::text(terminal.backend().buffer()).contains("too small"));
-    assert_eq!(
-        model.turn().run().unwrap().shown,
-        shown,
-        "the run went on unseen"
-    );
+    assert_eq!(model.run().unwrap().shown, shown, "the run went on unseen");
     let result = model.session().unwrap().record().phases[0].result.clone();
     assert!(
         result.unwrap().robot.is_none(),
@@ -724,6 +720,9 @@ fn a_driver_that_panics_is_a_fault_the_participant_sees_and_the_record_keeps() {
     assert_eq!(robot.reached, 3, "as far as it got");
     assert_eq!(robot.robot, "uarm:/dev/test", "the arm's name, not sim");
     // The loop drew on: the panic ended nothing, and the experimenter's choice is open.
-    assert_eq!(run.model.turn().fault(), Some(why.as_str()));
+    assert_eq!(
+        run.model.session().and_then(|s| s.fault()),
+        Some(why.as_str())
+    );
     assert_eq!(run.model.mode(), rewardlab::tui::Mode::RobotFault);
 }

@@ -10,10 +10,8 @@ use std::collections::BTreeMap;
 use common::drive::walk;
 use ratatui::{Terminal, backend::TestBackend};
 use rewardlab::robot::{Outcome, Report};
-use rewardlab::study::{Assignment, Group, OpenError, Protocol, Session, Stage, StoreError};
-use rewardlab::tui::{
-    Command, ENGLISH, Message, Model, RobotTurn, Screen, Theme, Words, draw, update,
-};
+use rewardlab::study::{Assignment, Group, OpenError, Protocol, Session, Stage, StoreError, Turn};
+use rewardlab::tui::{Command, ENGLISH, Message, Model, Screen, Theme, Words, draw, update};
 
 /// A letter's look-alike outside ASCII, one column wide.
 fn pseudo_char(c: char) -> char {
@@ -267,9 +265,12 @@ fn session_screens(p: Protocol, left: &mut Vec<String>) {
             }
             last = Some(stage);
         }
-        if let Stage::Learnt { .. } = stage {
+        if let Stage::Learnt {
+            turn: Turn::Asked, ..
+        } = stage
+        {
             // The robot's run, reported and drawn, and the words for what it did.
-            if let RobotTurn::Starting(run) = m.turn() {
+            if let Some(run) = m.run() {
                 let report = Report {
                     reached: run.waypoints.len(),
                     outcome: Outcome::Completed,

@@ -4,10 +4,9 @@
 
 use super::protocol::{ItemKind, StepKind};
 use super::record::Assignment;
-use super::{Edit, Group, Input, Protocol, Record, Session, Slide, Stage};
-use crate::math::Action;
-use crate::math::metrics::HORIZON;
-use crate::robot::Outcome;
+use super::{Edit, Effect, Group, Input, Protocol, Record, Session, Slide, Stage, Turn};
+use crate::math::{Action, State};
+use crate::robot::{Robot, SimRobot};
 
 /// Who is rewarding: the reward a teacher gives to pair `pair` of phase `phase`, seeing the
 /// session as it stands (the ideal reward only matters where the phase shows it).
@@ -28,7 +27,9 @@ impl<F: FnMut(&Session, usize, usize) -> f64> Teacher for F {
 }
 
 /// Runs a whole session with a teacher at the keys and the simulated robot; returns the record.
-/// Times advance by 10 ms per input from `start_ms`.
+/// Times advance by 10 ms per input from `start_ms`. The robot's turn goes through the engine
+/// as the screen's does: the run asked for, the robot running it, its report, and after a fault
+/// the simulation chosen, as an experimenter would.
 pub fn run_session(
     protocol: &Protocol,
     id: &str,
@@ -46,27 +47,43 @@ pub fn run_session(
         start_ms,
     );
     s.mark_simulated();
+    let mut robot = SimRobot;
+    // The waypoints of the run the engine asked for last.
+    let mut asked: Vec<State> = Vec::new();
     let mut t = start_ms;
     loop {
         t += 10;
         match s.stage() {
             Stage::Rating { phase, pair } if s.demonstrating(phase) => {
                 let u = teacher.demonstrate(&s, phase, pair);
-                s.apply(Input::Point(u), t);
-                s.apply(Input::Confirm, t + 5);
+                apply(&mut s, Input::Point(u), t, &mut asked);
+                apply(&mut s, Input::Confirm, t + 5, &mut asked);
             }
             Stage::Rating { phase, pair } => {
                 let r = teacher.reward(&s, phase, pair);
-                s.apply(Input::Slide(Slide::To(r)), t);
-                s.apply(Input::Confirm, t + 5);
+                apply(&mut s, Input::Slide(Slide::To(r)), t, &mut asked);
+                apply(&mut s, Input::Confirm, t + 5, &mut asked);
             }
+            // The whole turn at one time: the run asked for, run, reported, and Enter.
             Stage::Learnt { .. } => {
-                let done = Input::RobotDone {
-                    reached: HORIZON,
-                    outcome: Outcome::Completed,
-                };
-                s.apply(done, t);
-                s.apply(Input::Confirm, t);
+                while let Some(turn) = s.turn() {
+                    let input = match turn {
+                        Turn::Asked => Input::RobotRunning,
+                        Turn::Running | Turn::Halting(_) => {
+                            let report = robot.follow(&asked, &mut |_| true);
+                            Input::RobotDone {
+                                reached: report.reached,
+                                outcome: report.outcome,
+                            }
+                        }
+                        Turn::Faulted => Input::SwitchRobot {
+                            to: robot.name(),
+                            reason: s.fault().unwrap_or_default().to_string(),
+                        },
+                        Turn::Reported { .. } => Input::Confirm,
+                    };
+                    apply(&mut s, input, t, &mut asked);
+                }
             }
             Stage::Done | Stage::Declined => return s.record().clone(),
             // A simulated participant agrees, and answers every question with its first
@@ -85,13 +102,22 @@ pub fn run_session(
                     None => vec![],
                 };
                 for input in edits {
-                    s.apply(input, t);
+                    apply(&mut s, input, t, &mut asked);
                 }
-                s.apply(Input::Confirm, t + 5);
+                apply(&mut s, Input::Confirm, t + 5, &mut asked);
             }
             _ => {
-                s.apply(Input::Confirm, t);
+                apply(&mut s, Input::Confirm, t, &mut asked);
             }
+        }
+    }
+}
+
+/// Applies an input to the session, keeping the waypoints of a run it asks for.
+fn apply(s: &mut Session, input: Input, t: u64, asked: &mut Vec<State>) {
+    for effect in s.apply(input, t) {
+        if let Effect::RunRobot { waypoints, .. } = effect {
+            *asked = waypoints;
         }
     }
 }

@@ -37,6 +37,8 @@ pub enum Stage {
     Learnt {
         /// Index of the phase.
         phase: usize,
+        /// Where the robot's run is.
+        turn: Turn,
     },
     /// Targeted feedback after a phase: the reading that matters most, with an example.
     Advice {
@@ -98,12 +100,24 @@ pub enum Input {
     Decline,
     /// Edit the questionnaire answer being written.
     Edit(Edit),
+    /// The robot answered that it runs (the arm moves, or the simulated robot's run is drawn).
+    RobotRunning,
+    /// Stop the robot's run under way, for this cause.
+    Halt(Halt),
     /// The robot finished (or stopped, or failed) the run it was asked for.
     RobotDone {
         /// Waypoints reached.
         reached: usize,
         /// `completed`, `stopped` or `fault: …`.
         outcome: Outcome,
+    },
+    /// The experimenter's choice after a fault: this robot (the simulation) runs from now on,
+    /// for this reason. Also a switch between runs.
+    SwitchRobot {
+        /// The robot's name for the record.
+        to: String,
+        /// Why, as the record keeps it.
+        reason: String,
     },
 }
 
@@ -122,6 +136,8 @@ pub enum Effect {
         /// The ideal policy's trajectory from the same start, to draw beside it.
         ideal: Vec<State>,
     },
+    /// Ask the robot's run under way to stop; its report ([`Input::RobotDone`]) follows.
+    StopRobot,
 }
 
 /// A participant's session.
@@ -217,10 +233,19 @@ impl Session {
             (Stage::Welcome, Input::Confirm) => self.after(Place::Welcome, now_ms),
             (Stage::Step { step, item }, input) => self.on_step(step, item, input, now_ms),
             (Stage::Instructions { phase }, Input::Confirm) => self.next_in_phase(phase, now_ms),
-            (Stage::Learnt { phase }, Input::RobotDone { reached, outcome }) => {
-                self.robot_done(phase, reached, outcome)
+            (Stage::Learnt { phase, turn }, Input::RobotRunning) => self.robot_running(phase, turn),
+            (Stage::Learnt { phase, turn }, Input::Halt(cause)) => self.halt(phase, turn, cause),
+            (Stage::Learnt { phase, turn }, Input::RobotDone { reached, outcome }) => {
+                self.robot_done(phase, turn, reached, outcome)
             }
-            (Stage::Learnt { phase }, Input::Confirm) if self.robot_ran(phase) => {
+            (_, Input::SwitchRobot { to, reason }) => self.switch_robot(&to, &reason, now_ms),
+            (
+                Stage::Learnt {
+                    phase,
+                    turn: Turn::Reported { .. },
+                },
+                Input::Confirm,
+            ) => {
                 if self.targeted(phase) {
                     self.advise(phase)
                 } else {
@@ -343,8 +368,10 @@ mod phase_end;
 mod start;
 pub use start::RunBy;
 mod steps;
+mod turn;
 
 pub use steps::{AnswerProblem, Draft, Edit};
+pub use turn::{Halt, Turn};
 
 #[cfg(test)]
 mod tests;

@@ -2,8 +2,8 @@
 //! [`Live`] report, written beside the record whenever it changes (and the last key's time at
 //! most once a second), never into the record (`docs/monitor.md`).
 
-use crate::study::{Live, LiveScreen as Screen, PhaseId, Session, Stage, StepKind, Store};
-use crate::tui::update::{Model, Overlay, RobotTurn};
+use crate::study::{Live, LiveScreen as Screen, PhaseId, Session, Stage, StepKind, Store, Turn};
+use crate::tui::update::Model;
 
 /// The session's last report, and when the participant last pressed a key.
 #[derive(Debug, Default)]
@@ -73,15 +73,8 @@ type Place = (Screen, Option<PhaseId>, Option<usize>, Option<String>);
 
 fn place(model: &Model, s: &Session) -> Place {
     let phase_id = |i: usize| Some(s.record().phases[i].id.clone());
-    if let Some(Overlay::SaveFailed(_)) = model.overlay() {
+    if model.save_failure().is_some() {
         return (Screen::SaveFailed, None, None, None);
-    }
-    if model.turn().fault().is_some() {
-        let phase = match s.stage() {
-            Stage::Learnt { phase } => phase_id(phase),
-            _ => None,
-        };
-        return (Screen::Fault, phase, None, None);
     }
     match s.stage() {
         Stage::Welcome => (Screen::Welcome, None, None, None),
@@ -90,15 +83,11 @@ fn place(model: &Model, s: &Session) -> Place {
         Stage::Feedback { phase, pair } => {
             (Screen::Feedback, phase_id(phase), Some(pair + 1), None)
         }
-        Stage::Learnt { phase } => {
-            let moving = matches!(
-                model.turn(),
-                RobotTurn::Starting(_) | RobotTurn::Moving { .. } | RobotTurn::Drawing { .. }
-            );
-            let screen = if moving {
-                Screen::RobotMoving
-            } else {
-                Screen::RobotDone
+        Stage::Learnt { phase, turn } => {
+            let screen = match turn {
+                Turn::Faulted => Screen::Fault,
+                turn if turn.under_way() => Screen::RobotMoving,
+                _ => Screen::RobotDone,
             };
             (screen, phase_id(phase), None, None)
         }

@@ -13,10 +13,10 @@ use super::command::Command;
 use super::words::Words;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
-use crate::study::{Effect, Input, Session};
+use crate::study::{Effect, Input, Session, Stage};
 pub use message::{AppEffect, Message, Opening, SaveFailure};
 pub use mode::{Mode, OnScreen};
-pub use turn::{RobotTurn, Run};
+pub use turn::Run;
 
 /// States of a trajectory drawn per animation tick.
 pub const STEPS_PER_TICK: usize = 4;
@@ -36,7 +36,8 @@ pub enum Screen {
 }
 
 /// A window over the screen. (The robot's fault is not one of them: it is a state of the
-/// robot's turn, [`RobotTurn::Faulted`], and the screen shows its choice from there.)
+/// engine's robot turn, [`crate::study::Turn::Faulted`], and the screen shows its choice from
+/// there.)
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Overlay {
     /// The key help.
@@ -56,7 +57,8 @@ pub struct Model {
     overlay: Option<Overlay>,
     /// Polar grid instead of Cartesian.
     polar: bool,
-    turn: RobotTurn,
+    /// The robot's run as drawn (the engine holds where the run is).
+    run: Option<Run>,
     /// Complete animations at once (headless runs).
     instant: bool,
     /// A one-line notice for the participant.
@@ -79,7 +81,7 @@ impl Model {
             screen,
             overlay: None,
             polar: false,
-            turn: RobotTurn::Idle,
+            run: None,
             instant,
             notice: None,
             size: (80, 24),
@@ -130,11 +132,6 @@ impl Model {
         self.polar
     }
 
-    /// The robot's turn.
-    pub fn turn(&self) -> &RobotTurn {
-        &self.turn
-    }
-
     /// The notice for the participant, if any.
     pub fn notice(&self) -> Option<&str> {
         self.notice.as_deref()
@@ -163,13 +160,13 @@ impl Model {
 
     /// Whether the robot's run is under way on the screen (the loop then ticks).
     pub fn animating(&self) -> bool {
-        self.turn.under_way()
+        self.run_under_way()
     }
 
     /// Whether the robot's run is being drawn by the clock (the simulated robot's, on a screen
     /// large enough to show it): a paced key script waits for it to end.
     pub fn drawing_run(&self) -> bool {
-        matches!(self.turn, RobotTurn::Drawing { .. }) && self.mode() != Mode::TooSmall
+        self.drawing() && self.mode() != Mode::TooSmall
     }
 
     /// When the record was last saved (ms since the Unix epoch), as the loop reported it.
@@ -179,7 +176,11 @@ impl Model {
 
     /// Feeds an engine input and translates its effects: the keys' way into the engine (and,
     /// through [`Message::Input`], a simulated teacher's).
+    /// Nothing reaches the engine after a failed save.
     pub(in crate::tui) fn input(&mut self, input: Input, now_ms: u64) -> Vec<AppEffect> {
+        if self.save_failure().is_some() {
+            return vec![];
+        }
         let Screen::Session(session) = &mut self.screen else {
             return vec![];
         };
@@ -191,15 +192,18 @@ impl Model {
         self.engine_effects(effects)
     }
 
-    /// Translates engine effects; a robot run starts the robot's turn.
+    /// Translates engine effects; a robot run asked for is drawn from its first waypoint.
     fn engine_effects(&mut self, effects: Vec<Effect>) -> Vec<AppEffect> {
         effects
             .into_iter()
             .map(|e| match e {
                 Effect::Save => AppEffect::Save,
                 Effect::Allocate => AppEffect::Allocate,
+                Effect::StopRobot => AppEffect::StopRobot,
                 Effect::RunRobot { waypoints, ideal } => {
-                    self.turn = RobotTurn::Starting(Run::new(waypoints.clone(), ideal));
+                    if let Some(Stage::Learnt { phase, .. }) = self.session().map(Session::stage) {
+                        self.run = Some(Run::new(phase, waypoints.clone(), ideal));
+                    }
                     AppEffect::RunRobot(waypoints)
                 }
             })
@@ -212,7 +216,7 @@ pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<Ap
     match message.into() {
         Message::Command(command) => command_update(m, command, now_ms),
         Message::Input(input) => m.input(input, now_ms),
-        Message::Resized(width, height) => m.resized(width, height),
+        Message::Resized(width, height) => m.resized(width, height, now_ms),
         Message::Opened {
             id,
             take_over,
@@ -231,20 +235,19 @@ pub fn update(m: &mut Model, message: impl Into<Message>, now_ms: u64) -> Vec<Ap
         Message::SaveFailed(why) => {
             // Nothing after a failed save may happen: no robot run, no next phase.
             m.overlay = Some(Overlay::SaveFailed(why.detail()));
-            m.turn = RobotTurn::Idle;
             vec![AppEffect::StopRobot]
         }
         Message::RobotPlanned(report) => m.robot_planned(report, now_ms),
-        Message::RobotMoving => m.robot_moving(),
+        Message::RobotMoving => m.input(Input::RobotRunning, now_ms),
         Message::RobotProgress(reached) => m.robot_progress(reached),
-        Message::RobotFinished(report) => m.robot_finished(report, now_ms),
-        Message::RobotReplaced { name, why } => match &mut m.screen {
-            Screen::Session(s) => {
-                let effects = s.switch_robot(&name, &why, now_ms);
-                m.engine_effects(effects)
-            }
-            Screen::IdEntry { .. } => vec![],
-        },
+        Message::RobotFinished(report) => m.report(report, now_ms),
+        Message::RobotReplaced { name, why } => {
+            let switch = Input::SwitchRobot {
+                to: name,
+                reason: why,
+            };
+            m.input(switch, now_ms)
+        }
     }
 }
 
@@ -267,7 +270,7 @@ fn opened(
             m.words = Words::lenient(&session.protocol().file.text);
             m.screen = Screen::Session(Box::new(session));
             m.overlay = None;
-            m.turn = RobotTurn::Idle;
+            m.run = None;
             m.engine_effects(effects)
         }
         Err(OpenError::Store(StoreError::Locked(_))) if !take_over => {
@@ -355,13 +358,10 @@ fn overlay_command(m: &mut Model, command: Command) -> Option<Vec<AppEffect>> {
     if m.save_failure().is_some() {
         return Some(vec![]);
     }
-    if let Some(why) = m.turn.fault() {
+    if let Some(why) = m.session().and_then(Session::fault) {
         return Some(match command {
-            Command::UseSimulation => {
-                let why = why.to_string();
-                m.turn.accept_fault();
-                vec![AppEffect::UseSimulation(why)]
-            }
+            // The engine's fault stands until the switch it asks for is recorded.
+            Command::UseSimulation => vec![AppEffect::UseSimulation(why.to_string())],
             Command::StopSession => vec![AppEffect::Quit],
             _ => vec![],
         });

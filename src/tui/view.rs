@@ -139,8 +139,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
             s,
             panel::Shown {
                 drawing: m.animating(),
-                live: m.turn().moving(),
-                halted_for_window: m.turn().halted_for_window(),
+                live: m.arm_moving(),
                 magnified,
                 grid_dot_mm: workspace.grid_dot_mm,
             },
@@ -162,7 +161,7 @@ fn phase_of(stage: Stage) -> Option<usize> {
         Stage::Instructions { phase }
         | Stage::Rating { phase, .. }
         | Stage::Feedback { phase, .. }
-        | Stage::Learnt { phase }
+        | Stage::Learnt { phase, .. }
         | Stage::Advice { phase } => Some(phase),
         Stage::Welcome | Stage::Done | Stage::Declined | Stage::Step { .. } => None,
     }
@@ -179,7 +178,7 @@ fn header(s: &Session, w: &Words) -> String {
         Stage::Welcome | Stage::Declined => w.get("header.start").to_string(),
         Stage::Done => w.get("header.finished").to_string(),
         Stage::Step { step, .. } => format!(" {}", phases_title(s, step)),
-        Stage::Instructions { phase } | Stage::Learnt { phase } | Stage::Advice { phase } => {
+        Stage::Instructions { phase } | Stage::Learnt { phase, .. } | Stage::Advice { phase } => {
             let spec = &phases[phase].spec;
             let part = (phase + 1).to_string();
             let values = [
@@ -248,7 +247,7 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
             view.pair = advice.and_then(|a| phases[phase].pairs.get(a.example).copied());
             view.title = m.words().get("workspace.example").to_string();
         }
-        Stage::Learnt { phase } => {
+        Stage::Learnt { phase, .. } => {
             view.paths = robot_paths(m, s, phase);
             view.title = m.words().get("workspace.run").to_string();
         }
@@ -286,7 +285,7 @@ fn robot_paths(m: &Model, s: &Session, phase: usize) -> Vec<Trace> {
     let rec = &s.record().phases[phase];
     let run = rec.result.as_ref().and_then(|r| r.robot.as_ref());
     let states = |v: &[[f64; 2]]| v.iter().map(|&p| State::from(p)).collect::<Vec<_>>();
-    let (planned, ideal) = match (m.turn().run(), run) {
+    let (planned, ideal) = match (m.run(), run) {
         (Some(a), _) => (a.waypoints.clone(), a.ideal.clone()),
         // The path as far as the robot went, as the run under way is cut where it stopped.
         (None, Some(r)) => (
@@ -300,7 +299,7 @@ fn robot_paths(m: &Model, s: &Session, phase: usize) -> Vec<Trace> {
         ),
         (None, None) => (Vec::new(), Vec::new()),
     };
-    let shown = m.turn().run().map_or(planned.len(), |a| a.shown);
+    let shown = m.run().map_or(planned.len(), |a| a.shown);
     let mut paths = vec![Trace {
         points: planned,
         shown,

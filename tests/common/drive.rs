@@ -9,9 +9,9 @@
 // too (`src/tui/mod.rs`; the library names itself `rewardlab`).
 use rewardlab::math::Action;
 use rewardlab::robot::{Outcome, Report};
-use rewardlab::study::{Input, ItemKind, Session, Slide, Stage, StepKind};
+use rewardlab::study::{Input, ItemKind, Session, Slide, Stage, StepKind, Turn};
 use rewardlab::tui::Command;
-use rewardlab::tui::{Message, Model, RobotTurn, update};
+use rewardlab::tui::{Message, Model, update};
 
 /// Answers until `until` holds of the stage. Panics if the session ends first (a test's
 /// mistake), or after 10,000 inputs.
@@ -33,9 +33,9 @@ pub fn walk(m: &mut Model, until: impl Fn(Stage) -> bool) {
                 let r = s.record().phases[phase].pairs[pair].ideal_reward.round();
                 update(m, Message::Input(Input::Slide(Slide::To(r))), t);
             }
-            Stage::Learnt { .. } => {
+            Stage::Learnt { turn, .. } => {
                 // The simulated robot's run, its report, then Enter until the screen is left.
-                if let RobotTurn::Starting(run) = m.turn() {
+                if let (Turn::Asked, Some(run)) = (turn, m.run()) {
                     let report = Report {
                         reached: run.waypoints.len(),
                         outcome: Outcome::Completed,

@@ -1,13 +1,12 @@
-//! The end of a phase in the session: the learner runs, the robot reports, targeted feedback,
-//! and the robot switched after a fault.
+//! The end of a phase in the session: the learner runs, the robot is asked for, targeted
+//! feedback.
 
 use super::{Effect, Session, Stage};
 use crate::math::State;
 use crate::math::diagnose::{self, Rated};
-use crate::robot::Outcome;
 use crate::study::outcome;
 use crate::study::protocol::TeachMode;
-use crate::study::record::{Advice, RobotChange, RobotRun};
+use crate::study::record::Advice;
 
 impl Session {
     /// Runs the learner on the phase's data, records the result and asks for the robot.
@@ -15,7 +14,10 @@ impl Session {
         let (result, waypoints) = outcome::learn_phase(&self.protocol, &self.record, phase);
         let (_, ideal) = outcome::trajectories(&self.protocol, phase, &result);
         self.record.phases[phase].result = Some(result);
-        self.stage = Stage::Learnt { phase };
+        self.stage = Stage::Learnt {
+            phase,
+            turn: super::Turn::Asked,
+        };
         let ideal = ideal.into_iter().map(State::from).collect();
         vec![Effect::Save, Effect::RunRobot { waypoints, ideal }]
     }
@@ -60,54 +62,10 @@ impl Session {
         vec![Effect::Save]
     }
 
-    pub(super) fn robot_ran(&self, phase: usize) -> bool {
-        let result = self.record.phases[phase].result.as_ref();
-        result.is_some_and(|r| r.robot.is_some())
-    }
-
-    pub(super) fn robot_done(
-        &mut self,
-        phase: usize,
-        reached: usize,
-        outcome: Outcome,
-    ) -> Vec<Effect> {
-        let robot = self.robot.clone();
-        let Some(result) = self.record.phases[phase].result.as_mut() else {
-            return vec![];
-        };
-        if result.robot.is_some() {
-            return vec![];
-        }
-        let (planned, ideal) = outcome::trajectories(&self.protocol, phase, result);
-        result.robot = Some(RobotRun {
-            robot,
-            planned,
-            ideal,
-            reached,
-            outcome,
-        });
-        vec![Effect::Save]
-    }
-
     /// Records what the robot of this sitting said of itself (firmware, calibration).
     pub fn describe_robot(&mut self, settings: Option<serde_json::Value>) {
         if let Some(s) = self.record.sittings.last_mut() {
             s.robot_settings = settings;
         }
-    }
-
-    /// Switches to another robot for the runs to come (after a fault, to the simulation), and
-    /// records the switch and why. Returns the effect of saving it.
-    pub fn switch_robot(&mut self, to: &str, reason: &str, now_ms: u64) -> Vec<Effect> {
-        let from = std::mem::replace(&mut self.robot, to.to_string());
-        if let Some(s) = self.record.sittings.last_mut() {
-            s.robot_changes.push(RobotChange {
-                at_ms: now_ms,
-                from,
-                to: to.to_string(),
-                reason: reason.to_string(),
-            });
-        }
-        vec![Effect::Save]
     }
 }

@@ -12,6 +12,7 @@ enum Kind {
     Allocate,
     Save,
     RunRobot,
+    StopRobot,
 }
 
 fn kinds(effects: &[Effect]) -> Vec<Kind> {
@@ -21,6 +22,7 @@ fn kinds(effects: &[Effect]) -> Vec<Kind> {
             Effect::Allocate => Kind::Allocate,
             Effect::Save => Kind::Save,
             Effect::RunRobot { .. } => Kind::RunRobot,
+            Effect::StopRobot => Kind::StopRobot,
         })
         .collect()
 }
@@ -34,6 +36,22 @@ fn session(group: Group) -> Session {
         "sim",
         0,
     )
+}
+
+fn learnt(turn: Turn) -> Stage {
+    Stage::Learnt { phase: 0, turn }
+}
+
+/// A session at P1's robot run, asked for.
+fn at_the_run() -> Session {
+    let mut s = session(Group::Control);
+    s.apply(Input::Confirm, 1);
+    s.apply(Input::Confirm, 2);
+    for _ in 0..8 {
+        s.apply(Input::Confirm, 3);
+    }
+    assert_eq!(s.stage(), learnt(Turn::Asked));
+    s
 }
 
 fn done(reached: usize) -> Input {
@@ -72,14 +90,17 @@ fn an_unguided_phase_from_welcome_to_the_robot_and_on() {
     // The last pair: saved, the learner runs, the robot is asked for.
     steps.push((
         Input::Confirm,
-        Stage::Learnt { phase: 0 },
+        learnt(Turn::Asked),
         vec![Kind::Save, Kind::RunRobot],
     ));
     // Enter before the robot reports does nothing.
-    steps.push((Input::Confirm, Stage::Learnt { phase: 0 }, vec![]));
-    steps.push((done(100), Stage::Learnt { phase: 0 }, vec![Kind::Save]));
+    steps.push((Input::Confirm, learnt(Turn::Asked), vec![]));
+    steps.push((Input::RobotRunning, learnt(Turn::Running), vec![]));
+    steps.push((Input::Confirm, learnt(Turn::Running), vec![]));
+    let over = learnt(Turn::Reported { halted: None });
+    steps.push((done(100), over, vec![Kind::Save]));
     // A second report of the same run is not recorded again.
-    steps.push((done(100), Stage::Learnt { phase: 0 }, vec![]));
+    steps.push((done(100), over, vec![]));
     steps.push((Input::Confirm, Stage::Instructions { phase: 1 }, vec![]));
     table(&mut s, &steps);
     let result = s.record().phases[0].result.as_ref().unwrap();
@@ -149,7 +170,7 @@ fn every_resume_point_is_where_the_record_stopped() {
     };
     assert_eq!(
         resume(&all_p1),
-        (Stage::Learnt { phase: 0 }, vec![Kind::Save, Kind::RunRobot])
+        (learnt(Turn::Asked), vec![Kind::Save, Kind::RunRobot])
     );
 }
 
@@ -198,4 +219,95 @@ fn a_response_time_counts_only_the_showing_it_was_given_in() {
     assert_eq!((p1.shown_ms, p1.confirmed_ms), (Some(80_000), Some(82_000)));
     assert_eq!(p1.first_shown_ms, Some(4_000));
     assert!(crate::study::check::check(s.record()).is_ok());
+}
+
+#[test]
+fn a_halt_keeps_its_first_cause_to_the_report_and_enter_waits_for_the_report() {
+    let mut s = at_the_run();
+    let halting = learnt(Turn::Halting(Halt::Participant));
+    let stopped = Input::RobotDone {
+        reached: 7,
+        outcome: Outcome::Stopped,
+    };
+    table(
+        &mut s,
+        &[
+            (Input::RobotRunning, learnt(Turn::Running), vec![]),
+            (
+                Input::Halt(Halt::Participant),
+                halting,
+                vec![Kind::StopRobot],
+            ),
+            // The window shrinking after Space asks nothing more: the participant's stop stands.
+            (Input::Halt(Halt::WindowTooSmall), halting, vec![]),
+            (Input::Confirm, halting, vec![]),
+            (
+                stopped,
+                learnt(Turn::Reported {
+                    halted: Some(Halt::Participant),
+                }),
+                vec![Kind::Save],
+            ),
+            // Over, nothing halts.
+            (
+                Input::Halt(Halt::Participant),
+                learnt(Turn::Reported {
+                    halted: Some(Halt::Participant),
+                }),
+                vec![],
+            ),
+            (Input::Confirm, Stage::Instructions { phase: 1 }, vec![]),
+        ],
+    );
+    let run = s.record().phases[0].result.as_ref().unwrap().robot.clone();
+    assert_eq!(
+        run.map(|r| (r.reached, r.outcome)),
+        Some((7, Outcome::Stopped))
+    );
+}
+
+#[test]
+fn a_fault_waits_for_the_experimenters_choice_which_is_recorded() {
+    let mut s = at_the_run();
+    let fault = Input::RobotDone {
+        reached: 2,
+        outcome: Outcome::Fault("unplugged".into()),
+    };
+    let switch = Input::SwitchRobot {
+        to: "sim".into(),
+        reason: "unplugged".into(),
+    };
+    table(
+        &mut s,
+        &[
+            (fault, learnt(Turn::Faulted), vec![Kind::Save]),
+            (Input::Confirm, learnt(Turn::Faulted), vec![]),
+            (
+                Input::Halt(Halt::Participant),
+                learnt(Turn::Faulted),
+                vec![],
+            ),
+        ],
+    );
+    assert_eq!(s.fault(), Some("unplugged"));
+    table(
+        &mut s,
+        &[
+            (
+                switch,
+                learnt(Turn::Reported { halted: None }),
+                vec![Kind::Save],
+            ),
+            (Input::Confirm, Stage::Instructions { phase: 1 }, vec![]),
+        ],
+    );
+    assert_eq!(s.fault(), None);
+    let changes = &s.record().sittings.last().unwrap().robot_changes;
+    assert_eq!(
+        changes
+            .iter()
+            .map(|c| (&*c.from, &*c.to, &*c.reason))
+            .collect::<Vec<_>>(),
+        [("sim", "sim", "unplugged")]
+    );
 }

@@ -56,9 +56,12 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
         Some(Mode::SaveFailed) => {
             save_failed(frame, theme, w, m.save_failure().unwrap_or_default())
         }
-        Some(Mode::RobotFault) => {
-            robot_fault(frame, theme, w, m.turn().fault().unwrap_or_default())
-        }
+        Some(Mode::RobotFault) => robot_fault(
+            frame,
+            theme,
+            w,
+            m.session().and_then(|s| s.fault()).unwrap_or_default(),
+        ),
         Some(Mode::Help) => {
             if let Some(on) = m.on_screen() {
                 help(frame, theme, w, on);

@@ -3,7 +3,7 @@
 //! session's own screen, what the participant is doing there. The key list (`tui::keys`) is
 //! written against these.
 
-use super::{Model, Overlay, RobotTurn, Screen};
+use super::{Model, Overlay, Screen};
 use crate::study::{ItemKind, Stage, StepKind};
 use crate::tui::layout;
 
@@ -100,6 +100,19 @@ impl Mode {
     ];
 }
 
+/// What can cover the session's screen, in the order one covers another: a failed save (which
+/// ends everything) over the robot's fault, the fault (waiting for the experimenter) over any
+/// question or the help.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Layer {
+    /// A question or the help ([`Overlay`]).
+    Question,
+    /// The engine's robot turn is faulted.
+    RobotFault,
+    /// A save failed.
+    SaveFailed,
+}
+
 impl Model {
     /// Which layer takes the keys now.
     pub fn mode(&self) -> Mode {
@@ -113,22 +126,19 @@ impl Model {
         })
     }
 
-    /// The layer over the screen, if one is open, whatever the window's size: a failed save
-    /// (which ends everything) over the robot's fault, the fault over any question or the help.
-    /// The keys follow it ([`Model::mode`]) and so does the drawing.
+    /// The layer over the screen, if one is open, whatever the window's size: the highest of
+    /// those open ([`Layer`]). The keys follow it ([`Model::mode`]) and so does the drawing.
     pub fn layer(&self) -> Option<Mode> {
-        if self.save_failure().is_some() {
-            return Some(Mode::SaveFailed);
-        }
-        if self.turn.fault().is_some() {
-            return Some(Mode::RobotFault);
-        }
-        self.overlay.as_ref().map(|o| match o {
-            Overlay::Help => Mode::Help,
-            Overlay::QuitQuestion => Mode::QuitQuestion,
-            Overlay::SaveFailed(_) => Mode::SaveFailed,
-            Overlay::TakeOver(_) => Mode::TakeOverQuestion,
-        })
+        let fault = self.session().and_then(|s| s.fault());
+        let fault = fault.map(|_| (Layer::RobotFault, Mode::RobotFault));
+        let overlay = self.overlay.as_ref().map(|o| match o {
+            Overlay::Help => (Layer::Question, Mode::Help),
+            Overlay::QuitQuestion => (Layer::Question, Mode::QuitQuestion),
+            Overlay::TakeOver(_) => (Layer::Question, Mode::TakeOverQuestion),
+            Overlay::SaveFailed(_) => (Layer::SaveFailed, Mode::SaveFailed),
+        });
+        let open = [fault, overlay].into_iter().flatten();
+        open.max_by_key(|(layer, _)| *layer).map(|(_, mode)| mode)
     }
 
     /// What the participant is doing on the session's screen (under any overlay); `None` on the
@@ -142,14 +152,8 @@ impl Model {
             Stage::Rating { .. } => OnScreen::Rewarding,
             Stage::Feedback { .. } => OnScreen::Feedback,
             // Asked for and not yet answered, the run is the arm's until the driver says otherwise.
-            Stage::Learnt { .. }
-                if matches!(self.turn, RobotTurn::Starting(_) | RobotTurn::Moving { .. }) =>
-            {
-                OnScreen::ArmMoving
-            }
-            Stage::Learnt { .. } if matches!(self.turn, RobotTurn::Drawing { .. }) => {
-                OnScreen::RobotDrawn
-            }
+            Stage::Learnt { .. } if self.arm_moving() => OnScreen::ArmMoving,
+            Stage::Learnt { .. } if self.drawing() => OnScreen::RobotDrawn,
             Stage::Done | Stage::Declined => OnScreen::Done,
             Stage::Step { step, item } => {
                 let spec = &s.protocol().file.steps[step];

@@ -1,7 +1,7 @@
 //! What a command does in the participant's session (no overlay open): the slider, the
 //! demonstrated arrow, confirming and going back, and the keys of the robot's turn.
 
-use super::{AppEffect, Model, Overlay, RobotTurn};
+use super::{AppEffect, Model, Overlay};
 use crate::study::{Input, Session, Slide, Stage};
 use crate::tui::command::Command;
 use crate::tui::layout;
@@ -37,20 +37,11 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
         command if matches!(stage, Stage::Step { .. }) => {
             super::step_keys::step(m, command, now_ms)
         }
-        // The arm's run ends when the arm does; Enter waits for it.
-        Command::Confirm if matches!(m.turn, RobotTurn::Starting(_) | RobotTurn::Moving { .. }) => {
-            vec![]
-        }
         // The first Enter during the simulated robot's drawing shows all of it (its report
-        // then goes to the engine); the next one goes on.
-        Command::Confirm if matches!(m.turn, RobotTurn::Drawing { .. }) => m.finish_drawing(now_ms),
-        Command::Confirm => {
-            let effects = m.input(Input::Confirm, now_ms);
-            if !matches!(m.session().map(Session::stage), Some(Stage::Learnt { .. })) {
-                m.turn = RobotTurn::Idle;
-            }
-            effects
-        }
+        // then goes to the engine); the next one goes on. The arm's run ends when the arm
+        // does: the engine takes no Enter before its report.
+        Command::Confirm if m.drawing() => m.finish_drawing(now_ms),
+        Command::Confirm => m.input(Input::Confirm, now_ms),
         Command::Back => {
             if matches!(stage, Stage::Rating { pair: 0, .. }) {
                 m.notice = Some(m.words.get("notice.first_move").into());

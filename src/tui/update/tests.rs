@@ -3,9 +3,9 @@
 
 use super::*;
 use crate::robot::{Outcome, Report};
-use crate::study::Stage;
 use crate::study::protocol::{Group, Protocol};
 use crate::study::record::Assignment;
+use crate::study::{Halt, Stage, Turn};
 
 fn in_session() -> Model {
     let s = Session::new(
@@ -124,13 +124,21 @@ fn at_the_run() -> Model {
         update(&mut m, Command::SlideFine(-1), 0);
         update(&mut m, Command::Confirm, 0);
     }
-    assert_eq!(m.session().unwrap().stage(), Stage::Learnt { phase: 0 });
-    assert!(matches!(m.turn, RobotTurn::Starting(_)), "{:?}", m.turn);
+    let asked = Stage::Learnt {
+        phase: 0,
+        turn: Turn::Asked,
+    };
+    assert_eq!(m.session().unwrap().stage(), asked);
+    assert!(m.run().is_some() && m.arm_moving());
     m
 }
 
+fn turn(m: &Model) -> Option<Turn> {
+    m.session()?.turn()
+}
+
 fn planned(m: &Model) -> usize {
-    m.turn.run().map_or(0, |r| r.waypoints.len())
+    m.run().map_or(0, |r| r.waypoints.len())
 }
 
 fn report(reached: usize, outcome: Outcome) -> Report {
@@ -159,15 +167,15 @@ fn the_simulated_robots_run_is_drawn_by_the_clock_and_reported_when_the_drawing_
     );
     assert!(m.drawing_run() && m.animating());
     update(&mut m, Command::Tick, 2);
-    assert_eq!(m.turn.run().unwrap().shown, 1 + STEPS_PER_TICK);
+    assert_eq!(m.run().unwrap().shown, 1 + STEPS_PER_TICK);
     assert_eq!(recorded(&m), None, "not reported while drawn");
     // The first Enter shows it whole, and the report goes to the engine with a save.
     assert_eq!(update(&mut m, Command::Confirm, 3), vec![AppEffect::Save]);
-    assert!(matches!(m.turn, RobotTurn::Reported { .. }), "{:?}", m.turn);
+    assert_eq!(turn(&m), Some(Turn::Reported { halted: None }));
     assert_eq!(recorded(&m), Some((n, Outcome::Completed)));
-    // The next Enter leaves the robot's screen.
+    // The next Enter leaves the robot's screen, and no run is shown there.
     update(&mut m, Command::Confirm, 4);
-    assert_eq!(m.turn, RobotTurn::Idle);
+    assert_eq!((turn(&m), m.run()), (None, None));
 }
 
 #[test]
@@ -183,21 +191,18 @@ fn space_stops_the_simulated_robots_drawing_where_it_is() {
     assert_eq!(update(&mut m, Command::StopRobot, 3), vec![AppEffect::Save]);
     let shown = 1 + STEPS_PER_TICK;
     assert_eq!(recorded(&m), Some((shown, Outcome::Stopped)));
-    assert_eq!(m.turn.run().unwrap().waypoints.len(), shown, "cut there");
+    assert_eq!(m.run().unwrap().waypoints.len(), shown, "cut there");
 }
 
 #[test]
 fn the_arms_run_follows_its_progress_and_a_window_too_small_halts_it() {
     let mut m = at_the_run();
     update(&mut m, Message::RobotMoving, 1);
-    assert!(m.turn.moving() && !m.drawing_run());
+    assert_eq!(turn(&m), Some(Turn::Running));
+    assert!(m.arm_moving() && !m.drawing_run());
     update(&mut m, Message::RobotProgress(5), 2);
-    assert_eq!(m.turn.run().unwrap().shown, 5);
+    assert_eq!(m.run().unwrap().shown, 5);
     assert_eq!(update(&mut m, Command::Confirm, 3), vec![], "Enter waits");
-    assert_eq!(
-        update(&mut m, Command::StopRobot, 3),
-        vec![AppEffect::StopRobot]
-    );
     // The window shrinks: the arm is halted, once.
     assert_eq!(
         update(&mut m, Message::Resized(60, 20), 4),
@@ -211,10 +216,15 @@ fn the_arms_run_follows_its_progress_and_a_window_too_small_halts_it() {
         6,
     );
     assert_eq!(effects, vec![AppEffect::Save]);
-    assert!(m.turn.halted_for_window());
+    assert_eq!(
+        turn(&m),
+        Some(Turn::Reported {
+            halted: Some(Halt::WindowTooSmall)
+        })
+    );
     assert_eq!(recorded(&m), Some((7, Outcome::Stopped)));
     assert_eq!(
-        m.turn.run().unwrap().waypoints.len(),
+        m.run().unwrap().waypoints.len(),
         7,
         "drawn as far as it got"
     );
@@ -243,7 +253,8 @@ fn a_fault_opens_the_experimenters_choice_over_any_question() {
         update(&mut m, Command::UseSimulation, 5),
         vec![AppEffect::UseSimulation("unplugged".into())]
     );
-    assert_eq!(m.mode(), Mode::Session(OnScreen::Reading));
+    // The choice is made when the switch it asks for is recorded.
+    assert_eq!(m.mode(), Mode::RobotFault);
     // The simulated robot takes over: the switch is recorded and saved.
     let replaced = Message::RobotReplaced {
         name: "sim".into(),
@@ -252,6 +263,7 @@ fn a_fault_opens_the_experimenters_choice_over_any_question() {
     assert_eq!(update(&mut m, replaced, 6), vec![AppEffect::Save]);
     let sitting = m.session().unwrap().record().sittings.last().unwrap();
     assert_eq!(sitting.robot_changes.len(), 1);
+    assert_eq!(m.mode(), Mode::Session(OnScreen::Reading));
 }
 
 #[test]
@@ -268,7 +280,7 @@ fn after_a_failed_save_the_run_is_gone_the_arm_stops_and_no_answer_is_taken() {
         (m.mode(), m.save_failure()),
         (Mode::SaveFailed, Some("record.json: disk full"))
     );
-    assert_eq!(m.turn, RobotTurn::Idle);
+    assert!(!m.animating() && !m.arm_moving());
     // The arm's late report changes nothing.
     update(
         &mut m,

@@ -4,7 +4,7 @@ use super::robot_words;
 use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
 use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
-use crate::study::{Session, Stage};
+use crate::study::{Session, Stage, Turn};
 use crate::tui::words::Words;
 
 /// What the screen shows beside the panel, which its words describe.
@@ -14,8 +14,6 @@ pub(super) struct Shown {
     pub drawing: bool,
     /// A real arm is moving it.
     pub live: bool,
-    /// The arm was halted because the window became too small to watch it.
-    pub halted_for_window: bool,
     /// The move is magnified in an inset.
     pub magnified: bool,
     /// The spacing of the grid's dots, mm.
@@ -37,7 +35,7 @@ pub(super) fn rows(s: &Session, shown: Shown, w: &Words) -> Vec<Row> {
             move_feedback(&mut p, s, phase, pair)
         }
         Stage::Feedback { phase, pair } => reward_feedback(&mut p, s, phase, pair),
-        Stage::Learnt { phase } => learnt(&mut p, s, phase, shown),
+        Stage::Learnt { phase, .. } => learnt(&mut p, s, phase, shown),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
             p.line(Role::Strong, w.get("done.thanks"));
@@ -293,7 +291,7 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
             &path,
             run.planned.len(),
             &run.outcome,
-            run_view.halted_for_window,
+            s.turn().and_then(Turn::halt),
             w,
         ));
     }

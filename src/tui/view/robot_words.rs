@@ -5,6 +5,7 @@
 
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
 use crate::robot::Outcome;
+use crate::study::Halt;
 use crate::tui::words::Words;
 
 /// Nearer than this to the target (mm) counts as reaching it: a few dots on the screen.
@@ -25,9 +26,10 @@ pub fn describe(
     path: &[State],
     planned: usize,
     outcome: &Outcome,
-    halted_for_window: bool,
+    halt: Option<Halt>,
     w: &Words,
 ) -> String {
+    let halted_for_window = halt == Some(Halt::WindowTooSmall);
     let Some(&end) = path.last() else {
         return w
             .get(match outcome {
@@ -173,9 +175,10 @@ mod tests {
         path: &[State],
         planned: usize,
         outcome: &Outcome,
-        halted: bool,
+        for_window: bool,
     ) -> String {
-        describe(skill, path, planned, outcome, halted, &Words::english())
+        let halt = for_window.then_some(Halt::WindowTooSmall);
+        describe(skill, path, planned, outcome, halt, &Words::english())
     }
 
     fn s1() -> Skill {

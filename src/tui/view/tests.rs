@@ -175,19 +175,14 @@ fn the_robots_run_is_drawn_as_far_as_the_animation_and_the_ideal_only_when_guide
     for (group, guided_paths) in [(Group::Target, 2), (Group::Control, 1)] {
         let mut m = model(Protocol::default_protocol(), group);
         // The end of the first training phase (P3).
-        walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2 }));
-        let n = m
-            .turn()
-            .run()
-            .expect("the run is asked for")
-            .waypoints
-            .len();
+        walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2, .. }));
+        let n = m.run().expect("the run is asked for").waypoints.len();
         let report = crate::robot::Report {
             reached: n,
             outcome: crate::robot::Outcome::Completed,
         };
         update(&mut m, Message::RobotPlanned(report), 9);
-        let a = m.turn().run().expect("the run is on the screen");
+        let a = m.run().expect("the run is on the screen");
         assert_eq!(a.shown, 1, "an animation starts at the first waypoint");
         let want = a.waypoints.clone();
         let v = super::session(&m, session(&m), SCREEN);
@@ -384,7 +379,7 @@ fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
             continue;
         }
         let report = crate::robot::Report {
-            reached: m.turn().run().map_or(0, |r| r.waypoints.len()),
+            reached: m.run().map_or(0, |r| r.waypoints.len()),
             outcome: crate::robot::Outcome::Completed,
         };
         update(&mut m, Message::RobotFinished(report), 9);
