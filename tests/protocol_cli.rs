@@ -96,7 +96,8 @@ fn strings_is_the_table_to_translate_and_check_names_what_is_left_in_english() {
     let table: serde_json::Map<String, serde_json::Value> =
         serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(table["verdict.high"], "You were {amount} too high.");
-    assert_eq!(table["keys.quit_yes.short"], "y = quit");
+    assert_eq!(table["keys.quit_yes.short"], "= quit");
+    assert_eq!(table["key.enter"], "Enter");
     // A protocol translating two words, from a file beside it: the others are named.
     let dir = tempfile::tempdir().unwrap();
     let mut p: serde_json::Value = serde_json::from_str(

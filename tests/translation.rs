@@ -11,7 +11,7 @@ use common::drive::walk;
 use ratatui::{Terminal, backend::TestBackend};
 use rewardlab::robot::{Outcome, Report};
 use rewardlab::study::{Assignment, Group, OpenError, Protocol, Session, Stage, StoreError, Turn};
-use rewardlab::tui::{Command, ENGLISH, Message, Model, Screen, Theme, Words, draw, update};
+use rewardlab::tui::{Command, Message, Model, Screen, Theme, catalogue, draw, update};
 
 /// A letter's look-alike outside ASCII, one column wide.
 fn pseudo_char(c: char) -> char {
@@ -95,9 +95,9 @@ fn pseudo_actions() -> Protocol {
 /// A protocol's own words and the program's table pseudo-translated.
 fn pseudo_of(mut file: serde_json::Value) -> Protocol {
     pseudo_json(&mut file, "");
-    let table: BTreeMap<String, String> = ENGLISH
-        .iter()
-        .map(|(k, v)| (k.to_string(), pseudo(v)))
+    let table: BTreeMap<String, String> = catalogue()
+        .into_iter()
+        .map(|(k, v)| (k, pseudo(v)))
         .collect();
     file["text"] = serde_json::to_value(table).unwrap();
     Protocol::parse(&file.to_string()).unwrap()
@@ -149,7 +149,7 @@ fn check_text(what: &str, text: String, seen: &mut Vec<String>) {
 #[test]
 fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
     let p = pseudo_protocol();
-    let words = Words::new(&p.file.text).unwrap();
+    let words = rewardlab::tui::checked_words(&p.file.text).unwrap();
     let mut left = Vec::new();
     // The ID screen, before a session, in the run's protocol's words.
     let id_screen = Model::new(

@@ -9,7 +9,7 @@ use rewardlab::printable;
 use rewardlab::study::{
     ItemKind, PhaseKind, Place, Protocol, ShowIdeal, StepKind, TeachMode, text_sha256,
 };
-use rewardlab::tui::{Words, strings_json, untranslated};
+use rewardlab::tui::{catalogue, checked_words, strings_json, untranslated};
 
 use super::Status;
 
@@ -48,7 +48,7 @@ pub(crate) fn protocol(command: &ProtocolCommand) -> anyhow::Result<Status> {
         }
         ProtocolCommand::Check { file } => {
             let p = Protocol::load(file)?;
-            Words::new(&p.file.text).with_context(|| format!("protocol file {file}"))?;
+            checked_words(&p.file.text).with_context(|| format!("protocol file {file}"))?;
             out!("{}", printable(&outline(&p)));
             if !p.file.text.is_empty() {
                 let left = untranslated(&p.file.text);
@@ -58,7 +58,7 @@ pub(crate) fn protocol(command: &ProtocolCommand) -> anyhow::Result<Status> {
                     outln!(
                         "{} of the program's {} words left in English: {}",
                         left.len(),
-                        rewardlab::tui::ENGLISH.len(),
+                        catalogue().len(),
                         left.join(", ")
                     );
                 }

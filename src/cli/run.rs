@@ -12,11 +12,11 @@ use rewardlab::robot::SimRobot;
 use rewardlab::robot::{Robot, RobotChoice};
 use rewardlab::robot::{Timeouts, Uarm, open_port};
 use rewardlab::study::{Group, Protocol, Status as RecordStatus, Store};
+use rewardlab::tui::Theme;
 use rewardlab::tui::{
     self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
 };
 use rewardlab::tui::{Model, Screen};
-use rewardlab::tui::{Theme, Words};
 
 use super::robot::CalibrationArgs;
 
@@ -69,7 +69,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     };
     // The screens' words in the protocol's language, refused before anyone sees a screen if
     // its table is wrong.
-    let words = Words::new(&protocol.file.text)
+    let words = rewardlab::tui::checked_words(&protocol.file.text)
         .with_context(|| format!("protocol {}", printable(&protocol.file.name)))?;
     let enrolled = args
         .enrolled

@@ -7,6 +7,7 @@ use super::rows::{Piece, Role, Row, format_value};
 use super::words::Words;
 use crate::study::protocol::{ItemKind, StepKind};
 use crate::study::{AnswerProblem, Draft, Session, Stage};
+use crate::tui::words::Word;
 
 /// Where the document's body goes in a window of `width`×`height`: the rows between the header
 /// and the notice line, inside a border.
@@ -55,9 +56,9 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
     let question = &spec.items[item];
     let n = spec.items.len();
     let key = if question.required {
-        "question.number"
+        Word::QuestionNumber
     } else {
-        "question.number_optional"
+        Word::QuestionNumberOptional
     };
     let (number, count) = ((item + 1).to_string(), n.to_string());
     out.push(vec![Piece {
@@ -127,11 +128,11 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
                 format!(" {unit}")
             };
             let (min, max) = (format_value(*min), format_value(*max));
-            let range = w.fill("question.range", &[("min", &min), ("max", &max)]);
+            let range = w.fill(Word::QuestionRange, &[("min", &min), ("max", &max)]);
             focus = Some(out.len());
             out.push(vec![Piece {
                 role: Role::You,
-                text: w.fill("question.answer", &[("typed", t), ("unit", &unit)]),
+                text: w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", &unit)]),
             }]);
             out.push(vec![Piece {
                 role: Role::Dim,
@@ -139,7 +140,7 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
             }]);
         }
         (ItemKind::Text { max_chars }, Draft::Typed(t)) => {
-            let typed = w.fill("question.answer", &[("typed", t), ("unit", "")]);
+            let typed = w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", "")]);
             let wrapped = textwrap::wrap(&typed, width);
             // The end of the typed words, where the next character goes.
             focus = Some(out.len() + wrapped.len() - 1);
@@ -152,7 +153,7 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
             out.push(vec![Piece {
                 role: Role::Dim,
                 text: w.fill(
-                    "question.length",
+                    Word::QuestionLength,
                     &[
                         ("count", &t.chars().count().to_string()),
                         ("max", &max_chars.to_string()),
@@ -176,12 +177,12 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
 /// What the screen says of a refused answer.
 fn problem_words(p: AnswerProblem, w: &Words) -> String {
     match p {
-        AnswerProblem::Unanswered => w.get("problem.unanswered").into(),
-        AnswerProblem::NotANumber => w.get("problem.not_a_number").into(),
+        AnswerProblem::Unanswered => w.get(Word::ProblemUnanswered).into(),
+        AnswerProblem::NotANumber => w.get(Word::ProblemNotANumber).into(),
         AnswerProblem::OutOfRange { min, max } => {
             let (min, max) = (format_value(min), format_value(max));
-            w.fill("problem.out_of_range", &[("min", &min), ("max", &max)])
+            w.fill(Word::ProblemOutOfRange, &[("min", &min), ("max", &max)])
         }
-        AnswerProblem::NotWhole => w.get("problem.not_whole").into(),
+        AnswerProblem::NotWhole => w.get(Word::ProblemNotWhole).into(),
     }
 }

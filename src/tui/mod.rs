@@ -4,6 +4,7 @@
 
 mod app;
 mod bounded;
+mod catalogue;
 mod command;
 mod document;
 /// The careful participant of the integration tests, for the unit tests too.
@@ -26,6 +27,7 @@ pub use app::{
     Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents, draw, open, open_given, run,
 };
 pub use bounded::{Bounded, MAX_COLS, MAX_ROWS};
+pub use catalogue::{catalogue, checked as checked_words, strings_json, untranslated};
 pub use command::Command;
 pub use keys::command_for;
 pub use live::{LiveReport, of as live_of};
@@ -39,7 +41,7 @@ pub use update::{
     Screen, update,
 };
 pub use view::Role;
-pub use words::{ENGLISH, Words, WordsError, strings_json, untranslated};
+pub use words::{Word, Words, WordsError};
 
 /// The wall clock, ms since the Unix epoch: the times the record keeps.
 pub fn now_ms() -> u64 {

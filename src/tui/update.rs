@@ -14,6 +14,7 @@ use super::words::Words;
 use crate::study::open::OpenError;
 use crate::study::store::{MAX_ID_LEN, StoreError};
 use crate::study::{Effect, Input, Session, Stage};
+use crate::tui::words::Word;
 pub use message::{AppEffect, Message, Opening, SaveFailure};
 pub use mode::{Mode, OnScreen};
 pub use turn::Run;
@@ -292,15 +293,15 @@ fn refusal_words(why: &OpenError, w: &Words) -> String {
     let id = |id: &str| crate::text::printable(id).into_owned();
     match why {
         OpenError::Store(StoreError::BadId(given)) => {
-            w.fill("refused.bad_id", &[("id", &crate::text::quoted(given))])
+            w.fill(Word::RefusedBadId, &[("id", &crate::text::quoted(given))])
         }
-        OpenError::NotEnrolled(given) => w.fill("refused.not_enrolled", &[("id", &id(given))]),
-        OpenError::Finished(given) => w.fill("refused.finished", &[("id", &id(given))]),
-        OpenError::Declined(given) => w.fill("refused.declined", &[("id", &id(given))]),
+        OpenError::NotEnrolled(given) => w.fill(Word::RefusedNotEnrolled, &[("id", &id(given))]),
+        OpenError::Finished(given) => w.fill(Word::RefusedFinished, &[("id", &id(given))]),
+        OpenError::Declined(given) => w.fill(Word::RefusedDeclined, &[("id", &id(given))]),
         OpenError::Store(StoreError::Locked(given)) => {
-            w.fill("refused.in_use", &[("id", &id(given))])
+            w.fill(Word::RefusedInUse, &[("id", &id(given))])
         }
-        other => w.fill("refused.other", &[("cause", &other.to_string())]),
+        other => w.fill(Word::RefusedOther, &[("cause", &other.to_string())]),
     }
 }
 
@@ -326,9 +327,8 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
         return match command {
             // Refused as it is typed: an ID longer than the rule allows could never be opened.
             Command::Type(_) if text.chars().count() >= MAX_ID_LEN => {
-                *error = Some(format!(
-                    "An ID has at most {MAX_ID_LEN} characters; the rest was not taken."
-                ));
+                let max = MAX_ID_LEN.to_string();
+                *error = Some(m.words.fill(Word::RefusedTooLong, &[("max", &max)]));
                 vec![]
             }
             Command::Type(c) => {
@@ -385,8 +385,9 @@ fn overlay_command(m: &mut Model, command: Command) -> Option<Vec<AppEffect>> {
                     m.overlay = None;
                     m.screen = Screen::IdEntry {
                         text: String::new(),
-                        error: Some(format!(
-                            "The session of {id} stays where it is open. Type another ID, or ask the experimenter."
+                        error: Some(m.words.fill(
+                            Word::RefusedTakeOverDeclined,
+                            &[("id", &crate::text::printable(&id))],
                         )),
                     };
                     vec![]

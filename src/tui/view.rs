@@ -8,6 +8,7 @@ mod robot_words;
 pub use super::document::{body_size, page as document_page};
 pub use super::rows::{Piece, Role, Row, format_value};
 
+use crate::tui::words::Word;
 use inset::inset;
 
 use super::keys;
@@ -175,8 +176,8 @@ fn header(s: &Session, w: &Words) -> String {
     let phases = &s.protocol().phases;
     let n = phases.len().to_string();
     match s.stage() {
-        Stage::Welcome | Stage::Declined => w.get("header.start").to_string(),
-        Stage::Done => w.get("header.finished").to_string(),
+        Stage::Welcome | Stage::Declined => w.get(Word::HeaderStart).to_string(),
+        Stage::Done => w.get(Word::HeaderFinished).to_string(),
         Stage::Step { step, .. } => format!(" {}", phases_title(s, step)),
         Stage::Instructions { phase } | Stage::Learnt { phase, .. } | Stage::Advice { phase } => {
             let spec = &phases[phase].spec;
@@ -187,14 +188,14 @@ fn header(s: &Session, w: &Words) -> String {
                 ("part", &part),
                 ("parts", &n),
             ];
-            w.fill("header.phase", &values)
+            w.fill(Word::HeaderPhase, &values)
         }
         Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
             let ph = &phases[phase];
             let after = match phases.len() - phase - 1 {
-                0 => w.get("header.last_part").to_string(),
-                1 => w.get("header.one_part_after").to_string(),
-                k => w.fill("header.parts_after", &[("count", &k.to_string())]),
+                0 => w.get(Word::HeaderLastPart).to_string(),
+                1 => w.get(Word::HeaderOnePartAfter).to_string(),
+                k => w.fill(Word::HeaderPartsAfter, &[("count", &k.to_string())]),
             };
             let (part, moved, moves) = (
                 (phase + 1).to_string(),
@@ -209,7 +210,7 @@ fn header(s: &Session, w: &Words) -> String {
                 ("moves", &moves),
                 ("after", &after),
             ];
-            w.fill("header.move", &values)
+            w.fill(Word::HeaderMove, &values)
         }
     }
 }
@@ -223,7 +224,7 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
         pair: None,
         ideal_arrow: None,
         paths: Vec::new(),
-        title: m.words().get("workspace.title").to_string(),
+        title: m.words().get(Word::WorkspaceTitle).to_string(),
         inset: None,
         grid_dot_mm: crate::tui::layout::grid_dot_mm(area),
     };
@@ -245,11 +246,11 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
             // The example pair the reading points to.
             let advice = s.record().phases[phase].advice.as_ref();
             view.pair = advice.and_then(|a| phases[phase].pairs.get(a.example).copied());
-            view.title = m.words().get("workspace.example").to_string();
+            view.title = m.words().get(Word::WorkspaceExample).to_string();
         }
         Stage::Learnt { phase, .. } => {
             view.paths = robot_paths(m, s, phase);
-            view.title = m.words().get("workspace.run").to_string();
+            view.title = m.words().get(Word::WorkspaceRun).to_string();
         }
         Stage::Welcome
         | Stage::Instructions { .. }

@@ -3,12 +3,12 @@
 //! protocol does not give falls back to English; `{name}` marks where a number or a name goes,
 //! and a translation must keep the same marks.
 
-use std::collections::{BTreeMap, BTreeSet};
-use std::sync::Arc;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::sync::{Arc, LazyLock};
 
 mod english;
 
-pub use english::ENGLISH;
+pub use english::Word;
 
 /// The words of one protocol: its own where it gives them, English elsewhere.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -26,29 +26,30 @@ pub struct WordsError {
     pub what: String,
 }
 
+impl Word {
+    /// The word of this name in a protocol's table, if the program has one (a record of
+    /// another version may name one this version does not have).
+    pub fn named(name: &str) -> Option<Word> {
+        static BY_NAME: LazyLock<HashMap<&str, Word>> =
+            LazyLock::new(|| Word::ALL.iter().map(|&w| (w.name(), w)).collect());
+        BY_NAME.get(name).copied()
+    }
+}
+
 impl Words {
     /// English throughout.
     pub fn english() -> Words {
         Words::default()
     }
 
-    /// A protocol's table, checked: every key one of the program's, every translation keeping
-    /// its English's `{marks}`.
-    pub fn new(table: &BTreeMap<String, String>) -> Result<Words, WordsError> {
-        for (key, text) in table {
-            check_entry(key, text)?;
-        }
-        Ok(Words {
-            own: Arc::new(table.clone()),
-        })
-    }
-
-    /// The table's words where a bad entry is left out (a record's own protocol, checked when it
-    /// was first run, read by a later version whose words may differ): English for those.
+    /// A protocol's table as its session reads it (a record's own protocol, checked when it
+    /// was first run, read by a later version whose words may differ): an entry with a control
+    /// character is left out, and one whose `{marks}` are not its English's is not used, so the
+    /// English shows there. `tui::catalogue::checked` refuses both, for a protocol about to run.
     pub fn lenient(table: &BTreeMap<String, String>) -> Words {
         let good = table
             .iter()
-            .filter(|(k, v)| check_entry(k, v).is_ok())
+            .filter(|(_, v)| !v.chars().any(char::is_control))
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         Words {
@@ -56,42 +57,38 @@ impl Words {
         }
     }
 
-    /// Whether `key` is one of the program's words (a record of another version may name one
-    /// this version does not have).
-    pub fn has(key: &str) -> bool {
-        english(key).is_some()
+    /// The words of `word`.
+    pub fn get(&self, word: Word) -> &str {
+        self.named(word.name(), word.english())
     }
 
-    /// The words of `key`.
-    pub fn get(&self, key: &str) -> &str {
-        match self.own.get(key) {
-            Some(own) => own,
-            None => english(key).unwrap_or_else(|| {
-                debug_assert!(false, "no English for the key {key}");
-                ""
-            }),
-        }
+    /// The words of `word` with each `{name}` replaced by its value.
+    pub fn fill(&self, word: Word, values: &[(&str, &str)]) -> String {
+        fill(self.get(word), values)
     }
 
-    /// The words of `key` with each `{name}` replaced by its value.
-    pub fn fill(&self, key: &str, values: &[(&str, &str)]) -> String {
-        let mut out = self.get(key).to_string();
-        for (name, value) in values {
-            out = out.replace(&format!("{{{name}}}"), value);
+    /// The table's words under `name`, whose English is `english` (the key list's words, kept
+    /// beside their bindings); the English where the table has none that keeps its marks.
+    pub fn named<'a>(&'a self, name: &str, english: &'a str) -> &'a str {
+        match self.own.get(name) {
+            Some(own) if marks(own) == marks(english) => own,
+            _ => english,
         }
-        out
     }
 }
 
-/// One entry of a protocol's table: a key of the program's, keeping its English's `{marks}`,
-/// without control characters.
-fn check_entry(key: &str, text: &str) -> Result<(), WordsError> {
-    let Some(english) = english(key) else {
-        return Err(WordsError {
-            key: crate::text::printable(key).into_owned(),
-            what: "not one of the program's words (`rewardlab protocol strings` lists them)".into(),
-        });
-    };
+/// `text` with each `{name}` replaced by its value.
+pub fn fill(text: &str, values: &[(&str, &str)]) -> String {
+    let mut out = text.to_string();
+    for (name, value) in values {
+        out = out.replace(&format!("{{{name}}}"), value);
+    }
+    out
+}
+
+/// One entry of a protocol's table, whose English is `english`: keeping its `{marks}`, without
+/// control characters.
+pub fn check_entry(key: &str, text: &str, english: &str) -> Result<(), WordsError> {
     if marks(text) != marks(english) {
         let want: Vec<&str> = marks(english).into_iter().collect();
         let want = if want.is_empty() {
@@ -115,13 +112,6 @@ fn check_entry(key: &str, text: &str) -> Result<(), WordsError> {
     Ok(())
 }
 
-/// The English of a key, looked up by key (every screen looks up dozens of words a frame).
-fn english(key: &str) -> Option<&'static str> {
-    static BY_KEY: std::sync::LazyLock<std::collections::HashMap<&str, &str>> =
-        std::sync::LazyLock::new(|| ENGLISH.iter().copied().collect());
-    BY_KEY.get(key).copied()
-}
-
 /// The `{name}` marks of a text.
 fn marks(text: &str) -> BTreeSet<&str> {
     let mut out = BTreeSet::new();
@@ -135,21 +125,3 @@ fn marks(text: &str) -> BTreeSet<&str> {
     }
     out
 }
-
-/// The keys a table does not translate.
-pub fn untranslated(table: &BTreeMap<String, String>) -> Vec<&'static str> {
-    ENGLISH
-        .iter()
-        .map(|(k, _)| *k)
-        .filter(|k| !table.contains_key(*k))
-        .collect()
-}
-
-/// The whole table as a JSON object of key and English, to translate: a protocol's `text`.
-pub fn strings_json() -> String {
-    let table: BTreeMap<&str, &str> = ENGLISH.iter().copied().collect();
-    serde_json::to_string_pretty(&table).expect("a map of strings") + "\n"
-}
-
-#[cfg(test)]
-mod tests;

@@ -1,5 +1,5 @@
 //! The list of key entries itself: every key the participant or the experimenter can press,
-//! what it sends, how the screen names it and where it works.
+//! what it sends, what the screen says it does (in English, beside it) and where it works.
 
 use ratatui::crossterm::event::{KeyCode, KeyModifiers};
 
@@ -39,35 +39,46 @@ const fn char(c: char) -> Key {
     plain(KeyCode::Char(c))
 }
 
-/// One entry of the list: keys that do one thing, and how the screen names them (in the words
-/// table, under `keys.ID.label`, `.what` and `.short`: `crate::tui::words`).
+/// One entry of the list: keys that do one thing, how the screen names them (written from the
+/// keys themselves: `tui::keys::label`) and what it says they do. The English is here, beside
+/// the binding; a protocol's `text` translates it under `keys.ID.what` and `keys.ID.short`.
 #[derive(Debug, Clone, Copy)]
 pub struct Entry {
-    /// Its name in the words table.
+    /// Its name in a protocol's `text` table.
     pub id: &'static str,
     /// The keys, each with the command it sends (terminals differ in whether Shift comes with
     /// `?`, so both are listed).
     pub keys: &'static [(Key, Command)],
-    /// Whether it has a short form, in the footer or a question's key line (else only the help
-    /// names it).
-    pub short: bool,
+    /// What they do, as the help says it (English).
+    pub what: &'static str,
+    /// The short form, in the footer or a question's key line: how many of the keys it names
+    /// (the rest are their aliases) and the words after them (English). `None`: only the help
+    /// names them.
+    pub short: Option<(usize, &'static str)>,
     /// Where they work.
     pub when: &'static [Mode],
 }
 
 impl Entry {
-    /// The keys, as the help writes them.
-    pub fn label<'w>(&self, w: &'w Words) -> &'w str {
-        w.get(&format!("keys.{}.label", self.id))
-    }
     /// What they do, in the help.
     pub fn what<'w>(&self, w: &'w Words) -> &'w str {
-        w.get(&format!("keys.{}.what", self.id))
+        w.named(&self.what_name(), self.what)
     }
-    /// The short form, if it has one.
-    pub fn short<'w>(&self, w: &'w Words) -> Option<&'w str> {
-        self.short
-            .then(|| w.get(&format!("keys.{}.short", self.id)))
+
+    /// The words of the short form after the keys, if it has one.
+    pub fn short_words<'w>(&self, w: &'w Words) -> Option<(usize, &'w str)> {
+        let (named, english) = self.short?;
+        Some((named, w.named(&self.short_name(), english)))
+    }
+
+    /// The name of [`Entry::what`] in a protocol's `text`.
+    pub fn what_name(&self) -> String {
+        format!("keys.{}.what", self.id)
+    }
+
+    /// The name of the short form's words in a protocol's `text`.
+    pub fn short_name(&self) -> String {
+        format!("keys.{}.short", self.id)
     }
 }
 
@@ -128,12 +139,14 @@ const QUESTIONS: &[Mode] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
 const fn entry(
     id: &'static str,
     keys: &'static [(Key, Command)],
-    short: bool,
+    what: &'static str,
+    short: Option<(usize, &'static str)>,
     when: &'static [Mode],
 ) -> Entry {
     Entry {
         id,
         keys,
+        what,
         short,
         when,
     }
@@ -150,20 +163,29 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::PageUp), Command::ScrollPage(-1)),
             (char(' '), Command::ScrollPage(1)),
         ],
-        true,
+        "read on / back",
+        Some((4, "read")),
         READ_THROUGH,
     ),
-    entry("agree", &[(char('a'), Command::Agree)], true, &[CONSENTING]),
+    entry(
+        "agree",
+        &[(char('a'), Command::Agree)],
+        "I agree to take part (once read to the end)",
+        Some((1, "I agree")),
+        &[CONSENTING],
+    ),
     entry(
         "decline",
         &[(char('d'), Command::Decline)],
-        true,
+        "I do not want to take part",
+        Some((1, "I decline")),
         &[CONSENTING],
     ),
     entry(
         "doc_continue",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "continue",
+        Some((1, "continue")),
         &[DOCUMENT],
     ),
     entry(
@@ -174,45 +196,58 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::Left), Command::Move(-1)),
             (plain(KeyCode::Right), Command::Move(1)),
         ],
-        true,
+        "the option before / after",
+        Some((2, "choose")),
         CHOICES,
     ),
-    entry("digits", DIGITS, true, CHOICES),
+    entry(
+        "digits",
+        DIGITS,
+        "the option of that number",
+        Some((9, "")),
+        CHOICES,
+    ),
     entry(
         "tick",
         &[(char(' '), Command::Toggle)],
-        true,
+        "tick or untick the option",
+        Some((1, "tick")),
         &[CHOOSING_SEVERAL],
     ),
     entry(
         "question_confirm",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "confirm this answer",
+        Some((1, "confirm")),
         &[CHOOSING, CHOOSING_SEVERAL, TYPING],
     ),
     entry(
         "question_back",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        true,
+        "back to the question before",
+        Some((1, "back")),
         CHOICES,
     ),
     // Typing an answer (characters are typed; see `command_for`).
     entry(
         "typed_delete",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        true,
+        "delete a character",
+        Some((1, "delete")),
         &[TYPING],
     ),
     entry(
         "typed_back",
         &[(plain(KeyCode::Up), Command::Move(-1))],
-        true,
+        "back to the question before",
+        Some((1, "back")),
         &[TYPING],
     ),
     entry(
         "typed_quit",
         &[(plain(KeyCode::Esc), Command::Quit)],
-        true,
+        "quit (asks first; your answers are saved)",
+        Some((1, "quit")),
         &[TYPING],
     ),
     entry(
@@ -221,7 +256,8 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::Left), Command::SlideFine(-1)),
             (plain(KeyCode::Right), Command::SlideFine(1)),
         ],
-        true,
+        "slider −1 / +1",
+        Some((2, "±1")),
         &[REWARDING],
     ),
     entry(
@@ -232,7 +268,8 @@ pub const ENTRIES: &[Entry] = &[
             (shift(KeyCode::Left), Command::SlideCoarse(-1)),
             (shift(KeyCode::Right), Command::SlideCoarse(1)),
         ],
-        true,
+        "slider −10 / +10",
+        Some((2, "±10")),
         &[REWARDING],
     ),
     entry(
@@ -241,7 +278,8 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::Home), Command::SlideMin),
             (plain(KeyCode::End), Command::SlideMax),
         ],
-        true,
+        "slider to the lowest / highest reward",
+        Some((2, "")),
         &[REWARDING],
     ),
     entry(
@@ -252,7 +290,8 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::Up), Command::RaiseFine(1)),
             (plain(KeyCode::Down), Command::RaiseFine(-1)),
         ],
-        true,
+        "move the arrowhead 1 mm",
+        Some((4, "1 mm")),
         &[DEMONSTRATING],
     ),
     entry(
@@ -263,43 +302,50 @@ pub const ENTRIES: &[Entry] = &[
             (shift(KeyCode::Up), Command::RaiseCoarse(1)),
             (shift(KeyCode::Down), Command::RaiseCoarse(-1)),
         ],
-        true,
+        "move the arrowhead 10 mm",
+        Some((4, "×10")),
         &[DEMONSTRATING],
     ),
     entry(
         "answer_confirm",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "confirm this answer",
+        Some((1, "confirm")),
         ANSWERING,
     ),
     entry(
         "answer_back",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        true,
+        "back to the previous move of this part",
+        Some((1, "back")),
         ANSWERING,
     ),
     entry(
         "feedback_next",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "the next move",
+        Some((1, "next")),
         &[FEEDBACK],
     ),
     entry(
         "feedback_change",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        true,
+        "change this answer",
+        Some((1, "change it")),
         &[FEEDBACK],
     ),
     entry(
         "reading_continue",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "continue",
+        Some((1, "continue")),
         &[READING],
     ),
     entry(
         "whole_path",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "show the robot's whole path",
+        Some((1, "whole path")),
         &[ROBOT_DRAWN],
     ),
     entry(
@@ -308,13 +354,15 @@ pub const ENTRIES: &[Entry] = &[
             (char(' '), Command::StopRobot),
             (plain(KeyCode::Esc), Command::StopRobot),
         ],
-        true,
+        "stop the robot at once",
+        Some((2, "stop the robot")),
         &[ROBOT_DRAWN, ARM_MOVING],
     ),
     entry(
         "polar",
         &[(char('p'), Command::TogglePolar)],
-        false,
+        "polar / Cartesian grid",
+        None,
         ALL_BUT_DONE,
     ),
     entry(
@@ -323,13 +371,15 @@ pub const ENTRIES: &[Entry] = &[
             (char('?'), Command::Help),
             (shift(KeyCode::Char('?')), Command::Help),
         ],
-        true,
+        "this help",
+        Some((1, "help")),
         WITH_HELP_AND_QUIT,
     ),
     entry(
         "quit",
         &[(char('q'), Command::Quit)],
-        true,
+        "quit (asks first; your answers are saved)",
+        Some((1, "quit")),
         WITH_HELP_AND_QUIT,
     ),
     entry(
@@ -338,13 +388,15 @@ pub const ENTRIES: &[Entry] = &[
             (plain(KeyCode::Enter), Command::Confirm),
             (char('q'), Command::Quit),
         ],
-        true,
+        "leave",
+        Some((2, "leave")),
         &[DONE],
     ),
     entry(
         "interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        false,
+        "quit at once (your answers are saved)",
+        None,
         &[
             READING,
             REWARDING,
@@ -365,50 +417,58 @@ pub const ENTRIES: &[Entry] = &[
     entry(
         "id_start",
         &[(plain(KeyCode::Enter), Command::Confirm)],
-        true,
+        "start",
+        Some((1, "start")),
         &[IdEntry],
     ),
     entry(
         "id_delete",
         &[(plain(KeyCode::Backspace), Command::Back)],
-        true,
+        "delete",
+        Some((1, "delete")),
         &[IdEntry],
     ),
     entry(
         "id_leave",
         &[(plain(KeyCode::Esc), Command::Quit)],
-        true,
+        "leave",
+        Some((1, "leave")),
         &[IdEntry],
     ),
     entry(
         "id_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        false,
+        "leave at once",
+        None,
         &[IdEntry],
     ),
     // The questions, each answered by its own keys.
     entry(
         "quit_yes",
         &[(char('y'), Command::Yes)],
-        true,
+        "quit",
+        Some((1, "= quit")),
         &[QuitQuestion],
     ),
     entry(
         "quit_no",
         &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
-        true,
+        "stay",
+        Some((1, "= stay")),
         &[QuitQuestion],
     ),
     entry(
         "take_over_yes",
         &[(char('y'), Command::Yes)],
-        true,
+        "take it over",
+        Some((1, "= take it over")),
         &[TakeOverQuestion],
     ),
     entry(
         "take_over_no",
         &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
-        true,
+        "leave it",
+        Some((1, "= leave it")),
         &[TakeOverQuestion],
     ),
     entry(
@@ -419,34 +479,45 @@ pub const ENTRIES: &[Entry] = &[
             (shift(KeyCode::Char('?')), Command::Help),
             (plain(KeyCode::Enter), Command::No),
         ],
-        true,
+        "close",
+        Some((2, "closes this help.")),
         &[Help],
     ),
     entry(
         "fault_simulation",
         &[(char('s'), Command::UseSimulation)],
-        true,
+        "go on with the simulated robot",
+        Some((1, "= go on with the simulated robot")),
         &[RobotFault],
     ),
     entry(
         "fault_stop",
         &[(char('q'), Command::StopSession)],
-        true,
+        "stop the session (everything is saved)",
+        Some((1, "= stop the session")),
         &[RobotFault],
     ),
     entry(
         "question_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        false,
+        "quit at once",
+        None,
         QUESTIONS,
     ),
     entry(
         "save_failed_interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        false,
+        "end the program (the experimenter)",
+        None,
         &[SaveFailed],
     ),
     // Ctrl+L repaints the whole screen, the terminal convention, for text that something else
     // wrote over it (ssh's own `~#` or "Broken pipe"), which the diffed redraws would leave.
-    entry("redraw", &[(ctrl('l'), Command::Redraw)], false, &Mode::ALL),
+    entry(
+        "redraw",
+        &[(ctrl('l'), Command::Redraw)],
+        "redraw the whole screen",
+        None,
+        &Mode::ALL,
+    ),
 ];

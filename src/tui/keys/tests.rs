@@ -261,21 +261,84 @@ fn every_footer_fits_80_columns_and_names_only_what_works_there() {
 fn every_situations_help_fits_an_80_by_24_terminal_with_how_to_close_it() {
     // The help box: a title line, a blank, a line per entry, a blank, the pointer line, the
     // closing line, and its two borders (ui::help).
+    // A label too long to share its line has one of its own (ui::help): each part fits the
+    // box's 70 columns.
+    let width = textwrap::core::display_width;
     for s in OnScreen::ALL.map(Mode::Session) {
-        let rows = 2 + entries(s).count() + 1 + 1 + 1 + 2;
+        let lines: usize = entries(s)
+            .map(|e| {
+                let (label, what) = (label(e, &EN), e.what(&EN));
+                assert!(width(&label) <= 70 && 19 + width(what) <= 70, "{}", e.id);
+                if width(&label) + 1 + width(what) > 70 {
+                    2
+                } else {
+                    1
+                }
+            })
+            .sum();
+        let rows = 2 + lines + 1 + 1 + 1 + 2;
         assert!(rows <= 24, "{s:?}: {rows} rows");
     }
-    assert_eq!(shorts(Mode::Help, " ", &EN), "Esc or ? closes this help.");
+    assert_eq!(shorts(Mode::Help, " ", &EN), "Esc/? closes this help.");
 }
 
 #[test]
-fn every_entry_has_its_words_in_the_table() {
+fn every_entry_says_what_it_does_and_names_no_more_keys_than_it_has() {
     for e in super::ENTRIES {
-        assert!(
-            !e.label(&EN).is_empty() && !e.what(&EN).is_empty(),
-            "{}",
-            e.id
-        );
-        assert_eq!(e.short(&EN).is_some(), e.short, "{}", e.id);
+        assert!(!e.what(&EN).is_empty(), "{}", e.id);
+        if let Some((named, _)) = e.short {
+            assert!((1..=e.keys.len()).contains(&named), "{}", e.id);
+        }
     }
+}
+
+fn entry(id: &str) -> &'static super::Entry {
+    super::ENTRIES.iter().find(|e| e.id == id).unwrap()
+}
+
+#[test]
+fn the_labels_are_written_from_the_bindings() {
+    let both = |id: &str| (label(entry(id), &EN), short(entry(id), &EN));
+    let some = |a: &str, b: &str| (a.to_string(), Some(b.to_string()));
+    // Arrows as glyphs side by side, apart from the names; the aliases left out of the short.
+    assert_eq!(
+        both("read"),
+        some("Down / Up / PageDown / PageUp / Space", "↓↑ PgDn/PgUp read")
+    );
+    assert_eq!(both("digits"), some("1 … 9", "1-9"));
+    // `?` and Shift+`?` are one key (terminals differ in sending Shift with it).
+    assert_eq!(both("help"), some("?", "? help"));
+    // A modifier the keys share is written once.
+    assert_eq!(
+        both("arrow_coarse"),
+        some(
+            "Shift+Left / Shift+Right / Shift+Up / Shift+Down",
+            "Shift+←→↑↓ ×10"
+        )
+    );
+    assert_eq!(both("slider_ends"), some("Home / End", "Home/End"));
+    assert_eq!(both("quit_no"), some("n / Esc", "n = stay"));
+    assert_eq!(
+        both("stop_robot"),
+        some("Space / Esc", "Space/Esc stop the robot")
+    );
+    assert_eq!(
+        (
+            label(entry("interrupt"), &EN),
+            short(entry("interrupt"), &EN)
+        ),
+        ("Ctrl+C".to_string(), None)
+    );
+    // A protocol's names of the keys reach every label.
+    let de = Words::lenient(&std::collections::BTreeMap::from([
+        ("key.enter".to_string(), "Eingabe".to_string()),
+        ("key.shift".to_string(), "Umschalt+{key}".to_string()),
+        ("keys.doc_continue.short".to_string(), "weiter".to_string()),
+    ]));
+    assert_eq!(short(entry("doc_continue"), &de).unwrap(), "Eingabe weiter");
+    assert_eq!(label(entry("doc_continue"), &de), "Eingabe");
+    assert_eq!(
+        short(entry("arrow_coarse"), &de).unwrap(),
+        "Umschalt+←→↑↓ ×10"
+    );
 }

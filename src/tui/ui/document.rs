@@ -1,6 +1,7 @@
 //! Drawing a step around the phases across the whole window: its title, the document or the
 //! question scrolled as the model says, a mark when more is below, the notice and the keys.
 
+use crate::tui::words::Word;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Text};
@@ -33,7 +34,7 @@ pub fn draw(frame: &mut Frame, m: &Model, t: Theme, s: &Session, header: &str, k
     let lines = super::panel::styled(&rows, t);
     let mut block = Block::bordered().padding(Padding::horizontal(1));
     if more {
-        let more = t.words(w.get("step.more_below")).into_owned();
+        let more = t.words(w.get(Word::StepMoreBelow)).into_owned();
         block = block.title_bottom(Line::styled(more, t.strong()));
     }
     frame.render_widget(

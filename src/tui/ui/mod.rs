@@ -9,6 +9,7 @@ pub mod slider;
 pub mod theme;
 pub mod workspace;
 
+use crate::tui::words::Word;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::Line;
@@ -30,7 +31,7 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
     let w = m.words();
     if !fits(area) {
         let msg = w.fill(
-            "too_small",
+            Word::TooSmall,
             &[
                 ("width", &area.width.to_string()),
                 ("height", &area.height.to_string()),
@@ -84,11 +85,11 @@ fn id_entry(frame: &mut Frame, t: Theme, w: &Words, text: &str, error: Option<&s
     // Tall enough for the longest message to wrap in full (the ID rule is three lines).
     let area = centered(frame.area(), 64, 14);
     let mut lines = vec![
-        Line::styled(w.get("id.title").to_string(), t.strong()),
+        Line::styled(w.get(Word::IdTitle).to_string(), t.strong()),
         Line::from(""),
-        Line::from(w.get("id.prompt").to_string()),
+        Line::from(w.get(Word::IdPrompt).to_string()),
         Line::from(""),
-        Line::from(w.fill("id.field", &[("id", text)])),
+        Line::from(w.fill(Word::IdField, &[("id", text)])),
         Line::from(""),
     ];
     if let Some(e) = error {
@@ -166,16 +167,16 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme, w: &Words) {
             area,
         ),
         Answer::Move { given, ideal } => {
-            let at = |key: &str, u: crate::math::Action| {
+            let at = |key: Word, u: crate::math::Action| {
                 let (x, y) = (format!("{:+.0}", u.x), format!("{:+.0}", u.y));
                 w.fill(key, &[("x", &x), ("y", &y)])
             };
-            let mut lines = vec![Line::styled(at("answer.move", given), t.you())];
+            let mut lines = vec![Line::styled(at(Word::AnswerMove, given), t.you())];
             if let Some(ideal) = ideal {
-                lines.push(Line::styled(at("answer.ideal", ideal), t.ideal()));
+                lines.push(Line::styled(at(Word::AnswerIdeal, ideal), t.ideal()));
             }
             lines.push(Line::styled(
-                t.words(w.get("answer.keys")).into_owned(),
+                t.words(w.get(Word::AnswerKeys)).into_owned(),
                 t.dim(),
             ));
             frame.render_widget(Paragraph::new(lines), area);
@@ -183,30 +184,42 @@ fn answer(frame: &mut Frame, area: Rect, answer: Answer, t: Theme, w: &Words) {
     }
 }
 
+/// The help box's width inside its border.
+const HELP_INNER: u16 = 70;
+
 /// The keys that do something where the participant is (the same table as the footer).
 fn help(frame: &mut Frame, t: Theme, w: &Words, on: OnScreen) {
     let mut lines = vec![
-        Line::styled(w.get("help.keys").to_string(), t.strong()),
+        Line::styled(w.get(Word::HelpKeys).to_string(), t.strong()),
         Line::from(""),
     ];
     for e in keys::entries(Mode::Session(on)) {
-        let line = format!("{:<18} {}", t.words(e.label(w)), e.what(w));
-        lines.push(Line::from(t.words(&line).into_owned()));
+        let (label, what) = (keys::label(e, w), e.what(w));
+        // A label too long to share its line with what it does has the line to itself.
+        let width = textwrap::core::display_width;
+        let line = if width(&label) + 1 + width(what) > HELP_INNER as usize {
+            format!("{label}\n{:<18} {what}", "")
+        } else {
+            format!("{label:<18} {what}")
+        };
+        for part in t.words(&line).lines() {
+            lines.push(Line::from(part.to_string()));
+        }
     }
     lines.push(Line::from(""));
     let pointer = match on {
-        OnScreen::Rewarding => w.get("help.click_slider"),
-        OnScreen::Demonstrating => w.get("help.click_workspace"),
+        OnScreen::Rewarding => w.get(Word::HelpClickSlider),
+        OnScreen::Demonstrating => w.get(Word::HelpClickWorkspace),
         _ => "",
     };
     if !pointer.is_empty() {
         lines.push(Line::from(pointer.to_string()));
     }
     lines.push(Line::styled(keys::shorts(Mode::Help, " ", w), t.dim()));
-    let area = centered(frame.area(), 72, lines.len() as u16 + 2);
+    let area = centered(frame.area(), HELP_INNER + 2, lines.len() as u16 + 2);
     frame.render_widget(Clear, area);
     frame.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(w.get("help.title").to_string())),
+        Paragraph::new(lines).block(Block::bordered().title(w.get(Word::HelpTitle).to_string())),
         area,
     );
 }
@@ -216,9 +229,9 @@ const GAP: &str = "    ";
 
 fn quit_question(frame: &mut Frame, t: Theme, w: &Words) {
     let lines = vec![
-        Line::styled(w.get("quit.title").to_string(), t.strong()),
+        Line::styled(w.get(Word::QuitTitle).to_string(), t.strong()),
         Line::from(""),
-        Line::from(w.get("quit.saved").to_string()),
+        Line::from(w.get(Word::QuitSaved).to_string()),
         Line::from(""),
         Line::from(keys::shorts(Mode::QuitQuestion, GAP, w)),
     ];
@@ -234,10 +247,10 @@ fn quit_question(frame: &mut Frame, t: Theme, w: &Words) {
 
 fn take_over_question(frame: &mut Frame, t: Theme, w: &Words, id: &str) {
     let lines = vec![
-        Line::styled(w.fill("take_over.title", &[("id", id)]), t.strong()),
+        Line::styled(w.fill(Word::TakeOverTitle, &[("id", id)]), t.strong()),
         Line::from(""),
-        Line::from(w.get("take_over.why").to_string()),
-        Line::from(w.get("take_over.what").to_string()),
+        Line::from(w.get(Word::TakeOverWhy).to_string()),
+        Line::from(w.get(Word::TakeOverWhat).to_string()),
         Line::from(""),
         Line::from(keys::shorts(Mode::TakeOverQuestion, GAP, w)),
     ];
@@ -253,11 +266,11 @@ fn take_over_question(frame: &mut Frame, t: Theme, w: &Words, id: &str) {
 
 fn robot_fault(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
     let lines = vec![
-        Line::styled(w.get("fault.title").to_string(), t.strong()),
+        Line::styled(w.get(Word::FaultTitle).to_string(), t.strong()),
         Line::from(""),
         Line::from(why.to_string()),
         Line::from(""),
-        Line::from(w.get("fault.saved").to_string()),
+        Line::from(w.get(Word::FaultSaved).to_string()),
         Line::from(keys::shorts(Mode::RobotFault, GAP, w)),
     ];
     let area = centered(frame.area(), 64, 12);
@@ -273,20 +286,20 @@ fn robot_fault(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
 /// Fills the screen: nothing can go on, and the participant must not think it can.
 fn save_failed(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
     let lines = vec![
-        Line::styled(w.get("save_failed.title").to_string(), t.strong()),
+        Line::styled(w.get(Word::SaveFailedTitle).to_string(), t.strong()),
         Line::from(""),
-        Line::from(w.get("save_failed.stop").to_string()),
+        Line::from(w.get(Word::SaveFailedStop).to_string()),
         Line::from(""),
-        Line::styled(w.get("save_failed.experimenter").to_string(), t.strong()),
+        Line::styled(w.get(Word::SaveFailedExperimenter).to_string(), t.strong()),
         Line::from(format!("{why}.")),
-        Line::from(w.get("save_failed.what").to_string()),
+        Line::from(w.get(Word::SaveFailedWhat).to_string()),
     ];
     let area = frame.area();
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: true })
-            .block(Block::bordered().title(w.get("save_failed.frame").to_string())),
+            .block(Block::bordered().title(w.get(Word::SaveFailedFrame).to_string())),
         area,
     );
 }

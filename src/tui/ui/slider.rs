@@ -1,6 +1,7 @@
 //! The reward slider: the participant's bar, and in guided phases the ideal reward's bar beside
 //! it, on one linear scale with its ends labelled and the values always written out.
 
+use crate::tui::words::Word;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
@@ -35,7 +36,12 @@ impl Widget for Slider<'_> {
         let you = track(area, 0);
         bar(buf, you, &self.scale, self.value, YOU_FILL, t.you());
         let label_style = if self.active { t.strong() } else { t.dim() };
-        buf.set_string(area.x, area.y, self.words.get("slider.reward"), label_style);
+        buf.set_string(
+            area.x,
+            area.y,
+            self.words.get(Word::SliderReward),
+            label_style,
+        );
         buf.set_string(
             you.right() + 1,
             you.y,
@@ -45,7 +51,7 @@ impl Widget for Slider<'_> {
         if let Some(ideal) = self.ideal {
             let row = track(area, 1);
             bar(buf, row, &self.scale, ideal, IDEAL_FILL, t.ideal());
-            buf.set_string(area.x, row.y, self.words.get("slider.ideal"), t.ideal());
+            buf.set_string(area.x, row.y, self.words.get(Word::SliderIdeal), t.ideal());
             buf.set_string(
                 row.right() + 1,
                 row.y,
@@ -71,8 +77,8 @@ impl Widget for Slider<'_> {
             t.dim(),
         );
         let (worst, best) = (
-            self.words.get("slider.worst"),
-            self.words.get("slider.best"),
+            self.words.get(Word::SliderWorst),
+            self.words.get(Word::SliderBest),
         );
         buf.set_string(area.x, scale.y, worst, t.dim());
         buf.set_string(scale.right() + 1, scale.y, format!("{best:>7}"), t.dim());

@@ -5,6 +5,7 @@ use super::{AppEffect, Model, Overlay};
 use crate::study::{Input, Session, Slide, Stage};
 use crate::tui::command::Command;
 use crate::tui::layout;
+use crate::tui::words::Word;
 
 pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     let Some(stage) = m.session().map(Session::stage) else {
@@ -18,7 +19,7 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
             vec![]
         }
         Command::Pasted => {
-            m.notice = Some(m.words.get("notice.pasted").into());
+            m.notice = Some(m.words.get(Word::NoticePasted).into());
             vec![]
         }
         Command::TogglePolar => {
@@ -44,7 +45,7 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
         Command::Confirm => m.input(Input::Confirm, now_ms),
         Command::Back => {
             if matches!(stage, Stage::Rating { pair: 0, .. }) {
-                m.notice = Some(m.words.get("notice.first_move").into());
+                m.notice = Some(m.words.get(Word::NoticeFirstMove).into());
             }
             m.input(Input::Back, now_ms)
         }

@@ -6,6 +6,7 @@ use super::{AppEffect, Model, OnScreen};
 use crate::study::{Edit, Input, Stage};
 use crate::tui::command::Command;
 use crate::tui::document;
+use crate::tui::words::Word;
 
 /// Applies a command on a step (the help and quitting are the session's own).
 pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
@@ -18,7 +19,7 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
             scroll_by(m, i64::from(n) * page)
         }
         Command::Agree if m.scroll < last_scroll(m) => {
-            m.notice = Some(m.words.get("notice.read_to_end").into());
+            m.notice = Some(m.words.get(Word::NoticeReadToEnd).into());
             vec![]
         }
         Command::Agree => m.input(Input::Agree, now_ms),
@@ -31,7 +32,7 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
         Command::Move(_) => edit(m, Edit::Next),
         Command::Pick(i) if i >= options(m) => {
             let count = options(m).to_string();
-            m.notice = Some(m.words.fill("notice.only_options", &[("count", &count)]));
+            m.notice = Some(m.words.fill(Word::NoticeOnlyOptions, &[("count", &count)]));
             vec![]
         }
         Command::Pick(i) => edit(m, Edit::Pick(i)),
@@ -44,7 +45,7 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
 /// To the question before, or a word that there is none.
 fn back(m: &mut Model, now_ms: u64) -> Vec<AppEffect> {
     if let Some(Stage::Step { item: 0, .. }) = m.session().map(|s| s.stage()) {
-        m.notice = Some(m.words.get("notice.first_question").into());
+        m.notice = Some(m.words.get(Word::NoticeFirstQuestion).into());
         return vec![];
     }
     m.input(Input::Back, now_ms)
@@ -71,9 +72,9 @@ fn scroll_by(m: &mut Model, by: i64) -> Vec<AppEffect> {
     if to == m.scroll {
         // Nothing moved: say why, and what to do from here.
         let key = match (by < 0, m.on_screen()) {
-            (true, _) => "notice.beginning",
-            (false, Some(OnScreen::Consenting)) => "notice.end_consent",
-            (false, _) => "notice.end",
+            (true, _) => Word::NoticeBeginning,
+            (false, Some(OnScreen::Consenting)) => Word::NoticeEndConsent,
+            (false, _) => Word::NoticeEnd,
         };
         m.notice = Some(m.words.get(key).into());
     }

@@ -5,6 +5,7 @@ use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
 use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage, Turn};
+use crate::tui::words::Word;
 use crate::tui::words::Words;
 
 /// What the screen shows beside the panel, which its words describe.
@@ -38,21 +39,21 @@ pub(super) fn rows(s: &Session, shown: Shown, w: &Words) -> Vec<Row> {
         Stage::Learnt { phase, .. } => learnt(&mut p, s, phase, shown),
         Stage::Advice { phase } => advice(&mut p, s, phase),
         Stage::Done => {
-            p.line(Role::Strong, w.get("done.thanks"));
+            p.line(Role::Strong, w.get(Word::DoneThanks));
             p.blank();
-            p.para(w.get("done.saved"));
+            p.para(w.get(Word::DoneSaved));
             if let Some(code) = &s.record().completion_code {
-                p.line(Role::Plain, w.get("done.code"));
+                p.line(Role::Plain, w.get(Word::DoneCode));
                 p.line(Role::You, code.clone());
                 p.blank();
             }
-            p.line(Role::Strong, w.get("done.leave"));
+            p.line(Role::Strong, w.get(Word::DoneLeave));
         }
         Stage::Declined => {
-            p.line(Role::Strong, w.get("declined.thanks"));
+            p.line(Role::Strong, w.get(Word::DeclinedThanks));
             p.blank();
-            p.para(w.get("declined.nothing_kept"));
-            p.line(Role::Strong, w.get("done.leave"));
+            p.para(w.get(Word::DeclinedNothingKept));
+            p.line(Role::Strong, w.get(Word::DoneLeave));
         }
         // A step is drawn across the whole window (view::document_rows), not in the panel.
         Stage::Step { .. } => {}
@@ -103,16 +104,16 @@ impl Rows<'_> {
 fn welcome(p: &mut Rows, s: &Session) {
     let w = p.w;
     let phases = &s.protocol().phases;
-    p.line(Role::Strong, w.get("welcome.title"));
+    p.line(Role::Strong, w.get(Word::WelcomeTitle));
     p.para(
         if phases.iter().all(|ph| ph.spec.teach == TeachMode::Actions) {
-            w.get("welcome.actions")
+            w.get(Word::WelcomeActions)
         } else {
-            w.get("welcome.rewards")
+            w.get(Word::WelcomeRewards)
         },
     );
-    p.para(w.fill("welcome.parts", &[("count", &phases.len().to_string())]));
-    p.line(Role::Strong, w.get("welcome.begin"));
+    p.para(w.fill(Word::WelcomeParts, &[("count", &phases.len().to_string())]));
+    p.line(Role::Strong, w.get(Word::WelcomeBegin));
 }
 
 fn instructions(p: &mut Rows, s: &Session, phase: usize) {
@@ -124,11 +125,11 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
     let (ideal, mark) = ideal_mark(rec.teach, w);
     let values = [("ideal", ideal), ("mark", mark.as_str())];
     if rec.ideal_while_answering() {
-        p.para(w.fill("instructions.ideal_before", &values));
+        p.para(w.fill(Word::InstructionsIdealBefore, &values));
     } else if rec.guided {
-        p.para(w.fill("instructions.ideal_after", &values));
+        p.para(w.fill(Word::InstructionsIdealAfter, &values));
     }
-    p.line(Role::Strong, w.get("instructions.start"));
+    p.line(Role::Strong, w.get(Word::InstructionsStart));
 }
 
 /// What the ideal answer is called and how it is shown: in the instructions and on the screen
@@ -136,25 +137,28 @@ fn instructions(p: &mut Rows, s: &Session, phase: usize) {
 fn ideal_mark(teach: TeachMode, w: &Words) -> (&str, String) {
     match teach {
         TeachMode::Rewards => (
-            w.get("ideal.reward"),
-            w.fill("ideal.reward_mark", &[("fill", IDEAL_FILL)]),
+            w.get(Word::IdealReward),
+            w.fill(Word::IdealRewardMark, &[("fill", IDEAL_FILL)]),
         ),
-        TeachMode::Actions => (w.get("ideal.move"), w.get("ideal.move_mark").to_string()),
+        TeachMode::Actions => (
+            w.get(Word::IdealMove),
+            w.get(Word::IdealMoveMark).to_string(),
+        ),
     }
 }
 
 /// The grid's spacing, as drawn by the workspace (lines every 35 mm, dots `dot_mm` apart).
 fn grid_words(dot_mm: f64, w: &Words) -> String {
-    w.fill("grid", &[("dot", &dot_mm.to_string())])
+    w.fill(Word::Grid, &[("dot", &dot_mm.to_string())])
 }
 
 /// The move's length in words; a short one is also shown magnified in a corner.
 fn move_length(u: crate::math::Action, magnified: bool, w: &Words) -> String {
     let length = format!("{:.1}", u.norm());
     let key = if magnified {
-        "move_length.magnified"
+        Word::MoveLengthMagnified
     } else {
-        "move_length"
+        Word::MoveLength
     };
     w.fill(key, &[("length", &length)])
 }
@@ -162,41 +166,43 @@ fn move_length(u: crate::math::Action, magnified: bool, w: &Words) -> String {
 /// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
 fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str) {
     let w = p.w;
-    p.marked(Role::You, "● ", w.get("legend.hand"));
+    p.marked(Role::You, "● ", w.get(Word::LegendHand));
     p.marked(Role::You, arrow, move_words);
-    p.marked(Role::You, "□ ", w.get("legend.box"));
+    p.marked(Role::You, "□ ", w.get(Word::LegendBox));
     match s.protocol().phases[phase].skill.params() {
-        SkillParams::Point { .. } => p.marked(Role::Target, "+ ", w.get("legend.point")),
-        SkillParams::Line { alpha, .. } => {
-            p.marked(Role::Target, super::line_glyph(alpha), w.get("legend.line"))
-        }
+        SkillParams::Point { .. } => p.marked(Role::Target, "+ ", w.get(Word::LegendPoint)),
+        SkillParams::Line { alpha, .. } => p.marked(
+            Role::Target,
+            super::line_glyph(alpha),
+            w.get(Word::LegendLine),
+        ),
     }
     p.blank();
 }
 
 fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     let w = p.w;
-    p.heading(w.get("show.heading"));
-    legend(p, s, phase, "━▶ ", w.get("show.arrow"));
+    p.heading(w.get(Word::ShowHeading));
+    legend(p, s, phase, "━▶ ", w.get(Word::ShowArrow));
     p.para(format!(
         "{} {}",
         move_length(s.arrow(), shown.magnified, w),
         grid_words(shown.grid_dot_mm, w)
     ));
-    p.para(w.get("show.what"));
+    p.para(w.get(Word::ShowWhat));
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
-        p.marked(Role::Ideal, "╍▶ ", w.get("show.ideal"));
+        p.marked(Role::Ideal, "╍▶ ", w.get(Word::ShowIdeal));
     } else if rec.guided {
         let (ideal, mark) = ideal_mark(TeachMode::Actions, w);
-        p.para(w.fill("after_enter", &[("ideal", ideal), ("mark", &mark)]));
+        p.para(w.fill(Word::AfterEnter, &[("ideal", ideal), ("mark", &mark)]));
     }
 }
 
 fn rate_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     let w = p.w;
-    p.heading(w.get("rate.heading"));
-    legend(p, s, phase, "→ ", w.get("rate.arrow"));
+    p.heading(w.get(Word::RateHeading));
+    legend(p, s, phase, "→ ", w.get(Word::RateArrow));
     if let Stage::Rating { pair, .. } = s.stage() {
         let (_, u) = s.protocol().phases[phase].pairs[pair];
         p.para(format!(
@@ -208,13 +214,13 @@ fn rate_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     // The scale's own ends, as the slider writes them.
     let scale = s.scale();
     let (best, worst) = (format_value(scale.max), format_value(scale.min));
-    p.para(w.fill("rate.what", &[("best", &best), ("worst", &worst)]));
+    p.para(w.fill(Word::RateWhat, &[("best", &best), ("worst", &worst)]));
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
-        p.marked(Role::Ideal, IDEAL_FILL.repeat(3), w.get("rate.ideal"));
+        p.marked(Role::Ideal, IDEAL_FILL.repeat(3), w.get(Word::RateIdeal));
     } else if rec.guided {
         let (ideal, mark) = ideal_mark(TeachMode::Rewards, w);
-        p.para(w.fill("after_enter", &[("ideal", ideal), ("mark", &mark)]));
+        p.para(w.fill(Word::AfterEnter, &[("ideal", ideal), ("mark", &mark)]));
     }
 }
 
@@ -224,44 +230,44 @@ fn move_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     let ideal = answer.ideal_action.unwrap_or_default();
     let off = (given[0] - ideal[0]).hypot(given[1] - ideal[1]);
     let w = p.w;
-    p.heading(w.get("feedback.move_heading"));
+    p.heading(w.get(Word::FeedbackMoveHeading));
     let (x, y) = (format!("{:+.0}", given[0]), format!("{:+.0}", given[1]));
     p.line(
         Role::You,
-        w.fill("feedback.you_showed", &[("x", &x), ("y", &y)]),
+        w.fill(Word::FeedbackYouShowed, &[("x", &x), ("y", &y)]),
     );
     let (x, y) = (format!("{:+.1}", ideal[0]), format!("{:+.1}", ideal[1]));
     p.line(
         Role::Ideal,
-        w.fill("feedback.ideal_move", &[("x", &x), ("y", &y)]),
+        w.fill(Word::FeedbackIdealMove, &[("x", &x), ("y", &y)]),
     );
     p.blank();
     p.para(if off < 1.0 {
-        w.get("verdict.spot_on").to_string()
+        w.get(Word::VerdictSpotOn).to_string()
     } else {
-        w.fill("feedback.move_off", &[("distance", &format!("{off:.1}"))])
+        w.fill(Word::FeedbackMoveOff, &[("distance", &format!("{off:.1}"))])
     });
-    p.para(w.get("feedback.move_next"));
+    p.para(w.get(Word::FeedbackMoveNext));
 }
 
 fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
     let answer = &s.record().phases[phase].pairs[pair];
     let given = answer.reward.unwrap_or(f64::NAN);
     let w = p.w;
-    p.heading(w.get("feedback.reward_heading"));
+    p.heading(w.get(Word::FeedbackRewardHeading));
     p.marked(
         Role::You,
-        w.fill("feedback.you_gave", &[("fill", YOU_FILL)]),
+        w.fill(Word::FeedbackYouGave, &[("fill", YOU_FILL)]),
         format_value(given),
     );
     p.marked(
         Role::Ideal,
-        w.fill("feedback.ideal_reward", &[("fill", IDEAL_FILL)]),
+        w.fill(Word::FeedbackIdealReward, &[("fill", IDEAL_FILL)]),
         ideal_shown(answer.ideal_reward),
     );
     p.blank();
     p.para(verdict(given, answer.ideal_reward, w));
-    p.para(w.get("feedback.reward_next"));
+    p.para(w.get(Word::FeedbackRewardNext));
 }
 
 /// The ideal reward as the feedback writes it.
@@ -274,10 +280,10 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
     let rec = &s.record().phases[phase];
     let result = rec.result.as_ref();
     let w = p.w;
-    p.heading(w.get("learnt.heading"));
-    p.marked(Role::You, "━━ ", w.get("learnt.path"));
+    p.heading(w.get(Word::LearntHeading));
+    p.marked(Role::You, "━━ ", w.get(Word::LearntPath));
     if rec.guided {
-        p.marked(Role::Ideal, "╍╍ ", w.get("learnt.ideal_path"));
+        p.marked(Role::Ideal, "╍╍ ", w.get(Word::LearntIdealPath));
     }
     p.blank();
     if let Some(run) = result.and_then(|r| r.robot.as_ref()).filter(|_| !running) {
@@ -296,17 +302,17 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
         ));
     }
     if result.is_some_and(|r| r.determined && !r.converged) {
-        p.para(w.get("learnt.unsettled"));
+        p.para(w.get(Word::LearntUnsettled));
     }
     if result.is_some_and(|r| !r.determined) {
-        p.para(w.get("learnt.undetermined"));
+        p.para(w.get(Word::LearntUndetermined));
     }
     p.line(
         Role::Strong,
         match (running, live) {
-            (true, true) => w.get("learnt.arm_moving"),
-            (true, false) => w.get("learnt.drawing"),
-            _ => w.get("continue"),
+            (true, true) => w.get(Word::LearntArmMoving),
+            (true, false) => w.get(Word::LearntDrawing),
+            _ => w.get(Word::Continue),
         },
     );
 }
@@ -314,29 +320,33 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
 fn advice(p: &mut Rows, s: &Session, phase: usize) {
     let rec = &s.record().phases[phase];
     let w = p.w;
-    p.heading(w.get("advice.heading"));
+    p.heading(w.get(Word::AdviceHeading));
     if let Some(advice) = &rec.advice {
         // The reading in the protocol's words where it has a name this version knows; else as
         // the record wrote it.
-        let reading = match advice.key.as_ref().map(|k| format!("reading.{k}")) {
-            Some(key) if Words::has(&key) => {
+        let reading = match advice
+            .key
+            .as_ref()
+            .and_then(|k| Word::named(&format!("reading.{k}")))
+        {
+            Some(key) => {
                 let values: Vec<(&str, &str)> = advice
                     .values
                     .iter()
                     .map(|(k, v)| (k.as_str(), v.as_str()))
                     .collect();
-                w.fill(&key, &values)
+                w.fill(key, &values)
             }
             _ => advice.reading.clone(),
         };
-        p.para(w.fill("advice.reading", &[("reading", &reading)]));
+        p.para(w.fill(Word::AdviceReading, &[("reading", &reading)]));
         if let Some(answer) = rec.pairs.get(advice.example) {
             let given = answer.reward.map_or("—".into(), format_value);
             let ideal = format!("{:.1}", answer.ideal_reward);
-            p.para(w.fill("advice.example", &[("given", &given), ("ideal", &ideal)]));
+            p.para(w.fill(Word::AdviceExample, &[("given", &given), ("ideal", &ideal)]));
         }
     }
-    p.line(Role::Strong, w.get("continue"));
+    p.line(Role::Strong, w.get(Word::Continue));
 }
 
 /// The verdict on a reward, decided from the very numbers the screen shows (the same
@@ -347,11 +357,11 @@ pub(super) fn verdict(given: f64, ideal: f64, w: &Words) -> String {
     let tenths = ((given - ideal) * 10.0).round();
     let amount = format!("{:.1}", tenths.abs() / 10.0);
     if tenths == 0.0 {
-        w.get("verdict.spot_on").to_string()
+        w.get(Word::VerdictSpotOn).to_string()
     } else if tenths > 0.0 {
-        w.fill("verdict.high", &[("amount", &amount)])
+        w.fill(Word::VerdictHigh, &[("amount", &amount)])
     } else {
-        w.fill("verdict.low", &[("amount", &amount)])
+        w.fill(Word::VerdictLow, &[("amount", &amount)])
     }
 }
 

@@ -6,6 +6,7 @@
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
 use crate::robot::Outcome;
 use crate::study::Halt;
+use crate::tui::words::Word;
 use crate::tui::words::Words;
 
 /// Nearer than this to the target (mm) counts as reaching it: a few dots on the screen.
@@ -33,18 +34,18 @@ pub fn describe(
     let Some(&end) = path.last() else {
         return w
             .get(match outcome {
-                Outcome::Stopped if halted_for_window => "robot.halted_unmoved",
-                Outcome::Stopped => "robot.stopped_unmoved",
-                Outcome::Fault(_) => "robot.fault_unmoved",
-                Outcome::Completed => "robot.unmoved",
+                Outcome::Stopped if halted_for_window => Word::RobotHaltedUnmoved,
+                Outcome::Stopped => Word::RobotStoppedUnmoved,
+                Outcome::Fault(_) => Word::RobotFaultUnmoved,
+                Outcome::Completed => Word::RobotUnmoved,
             })
             .to_string();
     };
     let line = matches!(skill.params(), SkillParams::Line { .. });
     let target = w.get(if line {
-        "robot.the_line"
+        Word::RobotTheLine
     } else {
-        "robot.the_target"
+        Word::RobotTheTarget
     });
     let away = |x: State| (x - skill.nearest_target(x)).norm();
     let (from, to) = (away(path[0]), away(end));
@@ -68,11 +69,11 @@ pub fn describe(
         ("to", to_mm.as_str()),
         ("target", target),
     ];
-    let closest_words = w.fill("robot.closest", &[("closest", &closest_mm)]);
+    let closest_words = w.fill(Word::RobotClosest, &[("closest", &closest_mm)]);
     let mut words = match outcome {
-        Outcome::Fault(_) => w.fill("robot.fault", &ran),
-        Outcome::Stopped if halted_for_window => w.fill("robot.halted", &ran),
-        Outcome::Stopped => w.fill("robot.stopped", &ran),
+        Outcome::Fault(_) => w.fill(Word::RobotFault, &ran),
+        Outcome::Stopped if halted_for_window => w.fill(Word::RobotHalted, &ran),
+        Outcome::Stopped => w.fill(Word::RobotStopped, &ran),
         Outcome::Completed if swinging => {
             let (near, far) = tail
                 .iter()
@@ -85,25 +86,25 @@ pub fn describe(
                 ("target", target),
             ];
             if far - near < 1.0 {
-                w.fill("robot.swinging_at", &swing)
+                w.fill(Word::RobotSwingingAt, &swing)
             } else {
-                w.fill("robot.swinging_between", &swing)
+                w.fill(Word::RobotSwingingBetween, &swing)
             }
         }
         Outcome::Completed if to < REACHED_MM && line && slid(skill, path) => {
-            w.get("robot.slid").to_string()
+            w.get(Word::RobotSlid).to_string()
         }
-        Outcome::Completed if to < REACHED_MM => w.fill("robot.reached", &[("target", target)]),
+        Outcome::Completed if to < REACHED_MM => w.fill(Word::RobotReached, &[("target", target)]),
         Outcome::Completed if to > from + REACHED_MM => {
-            let mut words = w.fill("robot.away", &moved);
+            let mut words = w.fill(Word::RobotAway, &moved);
             if closest < from - REACHED_MM {
                 words += &closest_words;
             }
             words
         }
-        Outcome::Completed if to < from - REACHED_MM => w.fill("robot.closer", &moved),
+        Outcome::Completed if to < from - REACHED_MM => w.fill(Word::RobotCloser, &moved),
         Outcome::Completed => {
-            let mut words = w.fill("robot.as_far", &moved);
+            let mut words = w.fill(Word::RobotAsFar, &moved);
             if closest < to - REACHED_MM {
                 words += &closest_words;
             }
@@ -111,10 +112,10 @@ pub fn describe(
         }
     };
     if *outcome == Outcome::Completed && still_moving && to >= REACHED_MM {
-        words += w.get("robot.still_moving");
+        words += w.get(Word::RobotStillMoving);
     }
     if let Some(wall) = wall(path, w) {
-        words += &w.fill("robot.wall", &[("wall", &wall)]);
+        words += &w.fill(Word::RobotWall, &[("wall", &wall)]);
     }
     words
 }
@@ -145,21 +146,21 @@ fn wall(path: &[State], w: &Words) -> Option<String> {
     let h = WORKSPACE_HALF - 1e-9;
     let touched = |f: &dyn Fn(&State) -> bool| path.iter().any(f);
     let vertical = match (touched(&|x| x.y >= h), touched(&|x| x.y <= -h)) {
-        (true, false) => Some(w.get("robot.top")),
-        (false, true) => Some(w.get("robot.bottom")),
+        (true, false) => Some(w.get(Word::RobotTop)),
+        (false, true) => Some(w.get(Word::RobotBottom)),
         _ => None,
     };
     let horizontal = match (touched(&|x| x.x >= h), touched(&|x| x.x <= -h)) {
-        (true, false) => Some(w.get("robot.right")),
-        (false, true) => Some(w.get("robot.left")),
+        (true, false) => Some(w.get(Word::RobotRight)),
+        (false, true) => Some(w.get(Word::RobotLeft)),
         _ => None,
     };
     match (vertical, horizontal) {
         (Some(v), Some(h)) => {
-            Some(w.fill("robot.wall_corner", &[("vertical", v), ("horizontal", h)]))
+            Some(w.fill(Word::RobotWallCorner, &[("vertical", v), ("horizontal", h)]))
         }
         (Some(side), None) | (None, Some(side)) => {
-            Some(w.fill("robot.wall_side", &[("side", side)]))
+            Some(w.fill(Word::RobotWallSide, &[("side", side)]))
         }
         (None, None) => None,
     }

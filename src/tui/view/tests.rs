@@ -315,7 +315,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     walk(&mut m, |s| s == Stage::Done);
     assert_eq!(
         super::session(&m, session(&m), SCREEN).keys,
-        " Enter or q leave"
+        " Enter/q leave"
     );
 }
 
