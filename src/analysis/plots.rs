@@ -118,77 +118,109 @@ fn boxes(
             if pairs.is_empty() {
                 continue;
             }
-            let (pre, post) = (2.0 * k as f32 + 0.5, 2.0 * k as f32 + 1.5);
-            let (a, b): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
-            for (x, v, colour) in [(pre, &a, BEFORE), (post, &b, AFTER)] {
-                if let Some(t) = tukey_box(v) {
-                    chart.draw_series(box_lines(x, t, colour))?;
-                }
-            }
-            // Each participant's change, joined.
-            chart.draw_series(pairs.iter().map(|&(x, y)| {
-                PathElement::new(
-                    [(pre, x as f32), (post, y as f32)],
-                    BLACK.mix(0.25).stroke_width(1),
-                )
-            }))?;
-            chart.draw_series(
-                a.iter()
-                    .map(|&x| Circle::new((pre, x as f32), 4, BEFORE.stroke_width(2))),
-            )?;
-            chart.draw_series(
-                b.iter()
-                    .map(|&y| Circle::new((post, y as f32), 4, AFTER.filled())),
-            )?;
-            // n and p of the group's paired test, above its boxes.
-            let test = lines.iter().find(|l| {
-                l.group == g.name()
-                    && l.comparison == c.label()
-                    && l.metric == metric.name()
-                    && l.test == Test::Wilcoxon
-            });
-            let p = test.and_then(|l| l.p).map_or("—".to_string(), |p| {
-                if p < 1e-3 {
-                    format!("{p:.2e}")
-                } else {
-                    format!("{p:.4}")
-                }
-            });
-            chart.draw_series(std::iter::once(Text::new(
-                format!("{}: n = {}, p = {p}", g.name(), pairs.len()),
-                (pre - 0.4, top as f32 * 0.76),
-                ("sans-serif", 13).into_font(),
-            )))?;
+            let p = wilcoxon_p(lines, *g, c, metric);
+            let label = format!("{}: n = {}, p = {p}", g.name(), pairs.len());
+            group_boxes(&mut chart, k, pairs, label, top)?;
         }
-        // The legend: what the boxes and points are.
-        for (text, colour, filled) in [
-            (format!("before ({})", c.before), BEFORE, false),
-            (format!("after ({})", c.after), AFTER, true),
-        ] {
-            chart
-                .draw_series(std::iter::empty::<Circle<(f32, f32), i32>>())?
-                .label(text)
-                .legend(move |(x, y)| {
-                    let style = if filled {
-                        colour.filled()
-                    } else {
-                        colour.stroke_width(2)
-                    };
-                    Circle::new((x + 8, y), 4, style)
-                });
+        box_legend(&mut chart, c)
+    })
+}
+
+/// What a figure's drawing returns.
+type Drawn = Result<(), Box<dyn std::error::Error + Send + Sync>>;
+
+/// A box plot's chart: boxes along x, the metric up y.
+type BoxChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf32, plotters::coord::types::RangedCoordf32>,
+>;
+
+/// The `k`th group's two boxes, its participants' points before and after, each joined, and
+/// `label` (its n and p) above them.
+fn group_boxes(
+    chart: &mut BoxChart,
+    k: usize,
+    pairs: &[(f64, f64)],
+    label: String,
+    top: f64,
+) -> Drawn {
+    let (pre, post) = (2.0 * k as f32 + 0.5, 2.0 * k as f32 + 1.5);
+    let (a, b): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
+    for (x, v, colour) in [(pre, &a, BEFORE), (post, &b, AFTER)] {
+        if let Some(t) = tukey_box(v) {
+            chart.draw_series(box_lines(x, t, colour))?;
         }
+    }
+    // Each participant's change, joined.
+    chart.draw_series(pairs.iter().map(|&(x, y)| {
+        PathElement::new(
+            [(pre, x as f32), (post, y as f32)],
+            BLACK.mix(0.25).stroke_width(1),
+        )
+    }))?;
+    chart.draw_series(
+        a.iter()
+            .map(|&x| Circle::new((pre, x as f32), 4, BEFORE.stroke_width(2))),
+    )?;
+    chart.draw_series(
+        b.iter()
+            .map(|&y| Circle::new((post, y as f32), 4, AFTER.filled())),
+    )?;
+    chart.draw_series(std::iter::once(Text::new(
+        label,
+        (pre - 0.4, top as f32 * 0.76),
+        ("sans-serif", 13).into_font(),
+    )))?;
+    Ok(())
+}
+
+/// The p of a group's paired test of the metric, as the figure writes it.
+fn wilcoxon_p(lines: &[Line], g: Group, c: &Comparison, metric: Metric) -> String {
+    let test = lines.iter().find(|l| {
+        l.group == g.name()
+            && l.comparison == c.label()
+            && l.metric == metric.name()
+            && l.test == Test::Wilcoxon
+    });
+    test.and_then(|l| l.p).map_or("—".to_string(), |p| {
+        if p < 1e-3 {
+            format!("{p:.2e}")
+        } else {
+            format!("{p:.4}")
+        }
+    })
+}
+
+/// The legend: what the boxes, the points and the lines are.
+fn box_legend<'a, 'b: 'a>(chart: &mut BoxChart<'a, 'b>, c: &Comparison) -> Drawn {
+    for (text, colour, filled) in [
+        (format!("before ({})", c.before), BEFORE, false),
+        (format!("after ({})", c.after), AFTER, true),
+    ] {
         chart
             .draw_series(std::iter::empty::<Circle<(f32, f32), i32>>())?
-            .label("one participant, before → after")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.25)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperMiddle)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
-        Ok(())
-    })
+            .label(text)
+            .legend(move |(x, y)| {
+                let style = if filled {
+                    colour.filled()
+                } else {
+                    colour.stroke_width(2)
+                };
+                Circle::new((x + 8, y), 4, style)
+            });
+    }
+    chart
+        .draw_series(std::iter::empty::<Circle<(f32, f32), i32>>())?
+        .label("one participant, before → after")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.25)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperMiddle)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
 }
 
 /// A Tukey box at `x` as lines: the box from q1 to q3 with its median, and whiskers with caps

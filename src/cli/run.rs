@@ -71,16 +71,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     // its table is wrong.
     let words = rewardlab::tui::checked_words(&protocol.file.text)
         .with_context(|| format!("protocol {}", printable(&protocol.file.name)))?;
-    let enrolled = args
-        .enrolled
-        .as_deref()
-        .map(|path| {
-            let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
-                .with_context(|| format!("cannot read the list of IDs {}", path.display()))?;
-            rewardlab::study::Enrolment::parse(&text)
-                .map_err(|e| anyhow::anyhow!("list of IDs {}: {e}", path.display()))
-        })
-        .transpose()?;
+    let enrolled = enrolment(&args)?;
     // What the command line alone refuses is refused before the sessions folder is made: a bad
     // ID or terminal leaves nothing behind. (An ID refused by the study's rules, not on its
     // list, say, is refused once the folder is open, and its audit log says so.)
@@ -94,34 +85,12 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         bail!("{why}");
     }
     let made_folder = !args.sessions.exists();
-    let store = Store::open(&args.sessions)?;
-    // The allocation log is checked (and, in a folder from before it, built) before anyone
-    // starts: a log that fails its check stops the run here, not at a participant's consent.
-    let log = store
-        .ensure_allocation_log(rewardlab::tui::now_ms())
-        .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?;
-    // (On a participant's terminal nothing about the folder is said: the log's first line
-    // says it was rebuilt.)
-    if let Some(n) = log.rebuilt_from.filter(|_| args.headless) {
-        note!(
-            "rewardlab: built the allocation log {} from the {n} records of this folder (once: from now on it keeps every position, whatever happens to the records)",
-            store.dir().join(rewardlab::study::ALLOCATION_LOG).display()
-        );
-    }
+    let store = open_sessions(&args, made_folder)?;
     let pilot = args.pilot || protocol.file.pilot || store.pilot_folder();
     let robot = make_robot(&args.robot, &args.calibration).inspect_err(|_| {
         remove_if_empty(made_folder, &args.sessions);
     })?;
-    let events: Box<dyn Events> = match &args.keys {
-        Some(path) => {
-            let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
-                .with_context(|| format!("cannot read the keys file {}", path.display()))?;
-            let events = rewardlab::tui::parse_keys(&text)
-                .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
-            Box::new(ScriptEvents::new(events))
-        }
-        None => Box::new(TerminalEvents::default()),
-    };
+    let mut events = events(&args)?;
     let stop = super::terminal::stop_on_signals()?;
     let group = args.group;
     let origin = origin();
@@ -141,16 +110,6 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         pilot,
     };
     let mut ctx = Context::new(store, options, robot, stop);
-    let color = if args.headless {
-        // No terminal to ask: colour unless NO_COLOR (key scripts check both themes).
-        env("NO_COLOR").is_none_or(|v| v.is_empty())
-    } else {
-        rewardlab::tui::colour(
-            env("TERM").as_deref(),
-            env("COLORTERM").as_deref(),
-            env("NO_COLOR").as_deref(),
-        )
-    };
     let mut model = Model::new(
         Screen::IdEntry {
             text: String::new(),
@@ -159,14 +118,7 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         args.headless,
     )
     .with_words(words);
-    ctx.set_theme(Theme {
-        color,
-        ascii: args.ascii
-            || (!args.unicode
-                && !args.headless
-                && rewardlab::tui::ascii_only(env("TERM").as_deref())),
-    });
-    let mut events = events;
+    ctx.set_theme(theme(&args));
     let exit = if args.headless {
         if let Some(id) = &args.participant
             && let Err(e) = app::open_given(&mut ctx, id, &mut model)
@@ -199,6 +151,67 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     } else {
         Status::Done
     })
+}
+
+/// The list of enrolled IDs, if one is given.
+fn enrolment(args: &RunArgs) -> anyhow::Result<Option<rewardlab::study::Enrolment>> {
+    let Some(path) = args.enrolled.as_deref() else {
+        return Ok(None);
+    };
+    let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
+        .with_context(|| format!("cannot read the list of IDs {}", path.display()))?;
+    let list = rewardlab::study::Enrolment::parse(&text)
+        .map_err(|e| anyhow::anyhow!("list of IDs {}: {e}", path.display()))?;
+    Ok(Some(list))
+}
+
+/// The sessions folder, opened (made if need be), its allocation log checked (and, in a folder
+/// from before it, built) before anyone starts: a log that fails its check stops the run here,
+/// not at a participant's consent.
+fn open_sessions(args: &RunArgs, made_folder: bool) -> anyhow::Result<Store> {
+    let store = Store::open(&args.sessions)?;
+    let log = store
+        .ensure_allocation_log(rewardlab::tui::now_ms())
+        .inspect_err(|_| remove_if_empty(made_folder, &args.sessions))?;
+    // (On a participant's terminal nothing about the folder is said: the log's first line
+    // says it was rebuilt.)
+    if let Some(n) = log.rebuilt_from.filter(|_| args.headless) {
+        note!(
+            "rewardlab: built the allocation log {} from the {n} records of this folder (once: from now on it keeps every position, whatever happens to the records)",
+            store.dir().join(rewardlab::study::ALLOCATION_LOG).display()
+        );
+    }
+    Ok(store)
+}
+
+/// Where the keys come from: a key script, or the terminal.
+fn events(args: &RunArgs) -> anyhow::Result<Box<dyn Events>> {
+    let Some(path) = &args.keys else {
+        return Ok(Box::new(TerminalEvents::default()));
+    };
+    let text = rewardlab::read_text(path, rewardlab::MAX_INPUT_BYTES)
+        .with_context(|| format!("cannot read the keys file {}", path.display()))?;
+    let events = rewardlab::tui::parse_keys(&text)
+        .map_err(|e| anyhow::anyhow!("keys file {}: {e}", path.display()))?;
+    Ok(Box::new(ScriptEvents::new(events)))
+}
+
+/// Colour and the character set, from the flags and what the terminal says of itself.
+fn theme(args: &RunArgs) -> Theme {
+    let env = |k: &str| std::env::var(k).ok();
+    let color = if args.headless {
+        // No terminal to ask: colour unless NO_COLOR (key scripts check both themes).
+        env("NO_COLOR").is_none_or(|v| v.is_empty())
+    } else {
+        rewardlab::tui::colour(
+            env("TERM").as_deref(),
+            env("COLORTERM").as_deref(),
+            env("NO_COLOR").as_deref(),
+        )
+    };
+    let ascii = args.ascii
+        || (!args.unicode && !args.headless && rewardlab::tui::ascii_only(env("TERM").as_deref()));
+    Theme { color, ascii }
 }
 
 /// Removes the sessions folder this run made, if nothing is in it: a run refused before any

@@ -30,139 +30,33 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
     let spec = &s.protocol().file.steps[step];
     let mut out = Vec::new();
     let width = usize::from(width.max(10));
-    let para = |out: &mut Vec<Row>, role: Role, text: &str| {
-        for line in text.split('\n') {
-            if line.trim().is_empty() {
-                out.push(Vec::new());
-                continue;
-            }
-            for w in textwrap::wrap(line, width) {
-                out.push(vec![Piece {
-                    role,
-                    text: w.into_owned(),
-                }]);
-            }
-        }
-    };
     if spec.kind != StepKind::Questionnaire {
-        para(&mut out, Role::Plain, &spec.text);
+        para(&mut out, Role::Plain, &spec.text, width);
         return (out, None);
     }
-    let mut focus = None;
     if item == 0 && !spec.text.trim().is_empty() {
-        para(&mut out, Role::Dim, &spec.text);
+        para(&mut out, Role::Dim, &spec.text, width);
         out.push(Vec::new());
     }
     let question = &spec.items[item];
-    let n = spec.items.len();
     let key = if question.required {
         Word::QuestionNumber
     } else {
         Word::QuestionNumberOptional
     };
-    let (number, count) = ((item + 1).to_string(), n.to_string());
+    let (number, count) = ((item + 1).to_string(), spec.items.len().to_string());
     out.push(vec![Piece {
         role: Role::Dim,
         text: w.fill(key, &[("number", &number), ("count", &count)]),
     }]);
-    para(&mut out, Role::Strong, &question.text);
+    para(&mut out, Role::Strong, &question.text, width);
     out.push(Vec::new());
-    let mark = |on: bool, several: bool| match (on, several) {
-        (true, false) => "(•)",
-        (false, false) => "( )",
-        (true, true) => "[x]",
-        (false, true) => "[ ]",
+    let mut focus = match (&question.answer, s.draft()) {
+        (ItemKind::Number { .. } | ItemKind::Text { .. }, Draft::Typed(t)) => {
+            typed(&mut out, &question.answer, t, width, w)
+        }
+        (answer, draft) => options(&mut out, answer, draft, width),
     };
-    let mut option =
-        |out: &mut Vec<Row>, cursor: bool, chosen: bool, several: bool, words: String| {
-            if cursor {
-                focus = Some(out.len());
-            }
-            let role = if chosen { Role::You } else { Role::Plain };
-            let text = format!(
-                "{} {} {words}",
-                if cursor { ">" } else { " " },
-                mark(chosen, several)
-            );
-            for (k, w) in textwrap::wrap(&text, width).into_iter().enumerate() {
-                let text = if k == 0 {
-                    w.into_owned()
-                } else {
-                    format!("      {w}")
-                };
-                out.push(vec![Piece { role, text }]);
-            }
-        };
-    match (&question.answer, s.draft()) {
-        (ItemKind::Likert { points, anchors }, Draft::One(sel)) => {
-            for p in 0..*points {
-                let label = match p {
-                    0 => format!("{}  {}", p + 1, anchors[0]),
-                    p if p + 1 == *points => format!("{}  {}", p + 1, anchors[1]),
-                    p => format!("{}", p + 1),
-                };
-                option(&mut out, *sel == Some(p), *sel == Some(p), false, label);
-            }
-        }
-        (ItemKind::Choice { options }, Draft::One(sel)) => {
-            for (k, o) in options.iter().enumerate() {
-                let label = format!("{}  {o}", k + 1);
-                option(&mut out, *sel == Some(k), *sel == Some(k), false, label);
-            }
-        }
-        (ItemKind::Multi { options }, Draft::Several { cursor, chosen }) => {
-            for (k, o) in options.iter().enumerate() {
-                option(
-                    &mut out,
-                    *cursor == k,
-                    chosen[k],
-                    true,
-                    format!("{}  {o}", k + 1),
-                );
-            }
-        }
-        (ItemKind::Number { min, max, unit, .. }, Draft::Typed(t)) => {
-            let unit = if unit.is_empty() {
-                String::new()
-            } else {
-                format!(" {unit}")
-            };
-            let (min, max) = (format_value(*min), format_value(*max));
-            let range = w.fill(Word::QuestionRange, &[("min", &min), ("max", &max)]);
-            focus = Some(out.len());
-            out.push(vec![Piece {
-                role: Role::You,
-                text: w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", &unit)]),
-            }]);
-            out.push(vec![Piece {
-                role: Role::Dim,
-                text: range,
-            }]);
-        }
-        (ItemKind::Text { max_chars }, Draft::Typed(t)) => {
-            let typed = w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", "")]);
-            let wrapped = textwrap::wrap(&typed, width);
-            // The end of the typed words, where the next character goes.
-            focus = Some(out.len() + wrapped.len() - 1);
-            for w in wrapped {
-                out.push(vec![Piece {
-                    role: Role::You,
-                    text: w.into_owned(),
-                }]);
-            }
-            out.push(vec![Piece {
-                role: Role::Dim,
-                text: w.fill(
-                    Word::QuestionLength,
-                    &[
-                        ("count", &t.chars().count().to_string()),
-                        ("max", &max_chars.to_string()),
-                    ],
-                ),
-            }]);
-        }
-        _ => {}
-    }
     if let Some(p) = s.problem() {
         out.push(Vec::new());
         focus = Some(out.len());
@@ -172,6 +66,119 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
         }]);
     }
     (out, focus)
+}
+
+/// A text wrapped to `width` in one role, its blank lines kept.
+fn para(out: &mut Vec<Row>, role: Role, text: &str, width: usize) {
+    for line in text.split('\n') {
+        if line.trim().is_empty() {
+            out.push(Vec::new());
+            continue;
+        }
+        for w in textwrap::wrap(line, width) {
+            out.push(vec![Piece {
+                role,
+                text: w.into_owned(),
+            }]);
+        }
+    }
+}
+
+/// A question's options, the cursor's and the chosen ones marked; the row of the cursor.
+fn options(out: &mut Vec<Row>, answer: &ItemKind, draft: &Draft, width: usize) -> Option<usize> {
+    let mut focus = None;
+    let mut option =
+        |out: &mut Vec<Row>, cursor: bool, chosen: bool, several: bool, words: String| {
+            if cursor {
+                focus = Some(out.len());
+            }
+            let mark = match (chosen, several) {
+                (true, false) => "(•)",
+                (false, false) => "( )",
+                (true, true) => "[x]",
+                (false, true) => "[ ]",
+            };
+            let role = if chosen { Role::You } else { Role::Plain };
+            let text = format!("{} {mark} {words}", if cursor { ">" } else { " " });
+            for (k, w) in textwrap::wrap(&text, width).into_iter().enumerate() {
+                let text = if k == 0 {
+                    w.into_owned()
+                } else {
+                    format!("      {w}")
+                };
+                out.push(vec![Piece { role, text }]);
+            }
+        };
+    match (answer, draft) {
+        (ItemKind::Likert { points, anchors }, Draft::One(sel)) => {
+            for p in 0..*points {
+                let label = match p {
+                    0 => format!("{}  {}", p + 1, anchors[0]),
+                    p if p + 1 == *points => format!("{}  {}", p + 1, anchors[1]),
+                    p => format!("{}", p + 1),
+                };
+                option(out, *sel == Some(p), *sel == Some(p), false, label);
+            }
+        }
+        (ItemKind::Choice { options }, Draft::One(sel)) => {
+            for (k, o) in options.iter().enumerate() {
+                let label = format!("{}  {o}", k + 1);
+                option(out, *sel == Some(k), *sel == Some(k), false, label);
+            }
+        }
+        (ItemKind::Multi { options }, Draft::Several { cursor, chosen }) => {
+            for (k, o) in options.iter().enumerate() {
+                let label = format!("{}  {o}", k + 1);
+                option(out, *cursor == k, chosen[k], true, label);
+            }
+        }
+        _ => {}
+    }
+    focus
+}
+
+/// A typed answer (a number with its range, or words with their length); the row where the
+/// next character goes.
+fn typed(out: &mut Vec<Row>, answer: &ItemKind, t: &str, width: usize, w: &Words) -> Option<usize> {
+    match answer {
+        ItemKind::Number { min, max, unit, .. } => {
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            let (min, max) = (format_value(*min), format_value(*max));
+            let focus = Some(out.len());
+            out.push(vec![Piece {
+                role: Role::You,
+                text: w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", &unit)]),
+            }]);
+            out.push(vec![Piece {
+                role: Role::Dim,
+                text: w.fill(Word::QuestionRange, &[("min", &min), ("max", &max)]),
+            }]);
+            focus
+        }
+        ItemKind::Text { max_chars } => {
+            let typed = w.fill(Word::QuestionAnswer, &[("typed", t), ("unit", "")]);
+            let wrapped = textwrap::wrap(&typed, width);
+            // The end of the typed words, where the next character goes.
+            let focus = Some(out.len() + wrapped.len() - 1);
+            for w in wrapped {
+                out.push(vec![Piece {
+                    role: Role::You,
+                    text: w.into_owned(),
+                }]);
+            }
+            let (count, max) = (t.chars().count().to_string(), max_chars.to_string());
+            out.push(vec![Piece {
+                role: Role::Dim,
+                text: w.fill(Word::QuestionLength, &[("count", &count), ("max", &max)]),
+            }]);
+            focus
+        }
+        _ => None,
+    }
 }
 
 /// What the screen says of a refused answer.

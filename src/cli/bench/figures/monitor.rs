@@ -82,23 +82,36 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
     std::fs::create_dir_all(&sessions).ok()?;
     super::analysis::write_records(&sessions, 1000, 5).ok()?;
     as_a_study_leaves_it(&sessions)?;
-    let mut figures = Vec::new();
     let watch: [&OsStr; 2] = ["monitor".as_ref(), sessions.as_os_str()];
+    let mut figures = vec![first_frame(&sessions, &watch)?];
+    let mut m = Screen::spawn(&watch)?;
+    m.wait_for(Duration::from_secs(30), |t| t.contains("1000 participants"))?;
+    figures.push(idle(&mut m)?);
+    figures.push(an_exclusion(&mut m, &sessions)?);
+    figures.extend(another_session(&mut m, dir, &sessions)?);
+    figures.extend(a_participant_answering(&mut m, &sessions)?);
+    drop(m);
+    figures.extend(oversize(dir));
+    Some(figures)
+}
+
+/// Started, every record read and checked, the rows on the screen.
+fn first_frame(sessions: &Path, watch: &[&OsStr]) -> Option<Figure> {
     // The floors: the process alone, and the records' bytes from the page cache.
     let start_alone = process_alone()?;
-    let bytes = read_all(&sessions)?;
+    let bytes = read_all(sessions)?;
     let read = median_of(5, || {
-        std::hint::black_box(read_all(&sessions));
+        std::hint::black_box(read_all(sessions));
     });
     // First frame: started, every record read and checked, the rows on the screen.
     let mut starts = Vec::new();
     for _ in 0..3 {
-        let mut m = Screen::spawn(&watch)?;
+        let mut m = Screen::spawn(watch)?;
         starts.push(m.wait_for(Duration::from_secs(30), |t| {
             t.contains("1000 participants") && t.contains("B0000")
         })?);
     }
-    figures.push(Figure {
+    Some(Figure {
         name: "`monitor` on a terminal over 1,000 records: start to the first frame",
         value: Measure::Time(median(starts)?),
         samples: 3,
@@ -110,21 +123,26 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
                 bytes as f64 / 1e6
             )),
         )),
-    });
-    let mut m = Screen::spawn(&watch)?;
-    m.wait_for(Duration::from_secs(30), |t| t.contains("1000 participants"))?;
+    })
+}
+
+/// A frame a second with nothing changing.
+fn idle(m: &mut Screen) -> Option<Figure> {
     m.watch_for(Duration::from_secs(2));
     let idle: Vec<f64> = (0..5)
         .filter_map(|_| m.core_share(Duration::from_secs(2)))
         .collect();
-    figures.push(Figure {
+    Some(Figure {
         name: "`monitor` idle over 1,000 records (a frame a second: the clock, the lock table)",
         value: share(median_f(idle)?),
         samples: 5,
         goal: share(0.002),
         floor: Some((share(0.0), "nothing changes")),
-    });
-    // An exclusion made by another process, to the screen showing it.
+    })
+}
+
+/// An exclusion made by another process, to the screen showing it.
+fn an_exclusion(m: &mut Screen, sessions: &Path) -> Option<Figure> {
     let mut shown = Vec::new();
     let mut alone = Vec::new();
     for k in 0..7 {
@@ -162,7 +180,7 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
         alone.push(run(&args)?);
         m.watch_for(Duration::from_millis(300));
     }
-    figures.push(Figure {
+    Some(Figure {
         name: "an `exclude` by another process until the monitor's screen shows it",
         value: Measure::Time(median(shown)?),
         samples: 7,
@@ -171,8 +189,12 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
             Measure::Time(median(alone)?),
             "the `exclude` command alone, start to exit",
         )),
-    });
-    // A whole headless session written into the folder by another process.
+    })
+}
+
+/// A whole headless session written into the folder by another process.
+fn another_session(m: &mut Screen, dir: &Path, sessions: &Path) -> Option<Vec<Figure>> {
+    let mut figures = Vec::new();
     let keys = dir.join("whole.keys");
     std::fs::write(&keys, session_keys()).ok()?;
     let session_args = |id: &str| -> Vec<std::ffi::OsString> {
@@ -182,7 +204,7 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
         a.extend(["--participant".into(), id.into(), "--keys".into()]);
         a.push(keys.clone().into());
         a.push("--sessions".into());
-        a.push(sessions.clone().into());
+        a.push(sessions.into());
         a
     };
     let alone_session = median(
@@ -228,7 +250,12 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
         goal: share(0.5),
         floor: Some((share(0.0), "the session's saves only need reading")),
     });
-    // A participant at a terminal of their own, answering twice a second.
+    Some(figures)
+}
+
+/// A participant at a terminal of their own, answering twice a second.
+fn a_participant_answering(m: &mut Screen, sessions: &Path) -> Option<Vec<Figure>> {
+    let mut figures = Vec::new();
     let mut answering = Vec::new();
     let mut after = Vec::new();
     for k in 0..3 {
@@ -279,8 +306,6 @@ fn measure(dir: &Path) -> Option<Vec<Figure>> {
         goal: share(0.002),
         floor: Some((share(0.0), "nothing changes")),
     });
-    drop(m);
-    figures.extend(oversize(dir));
     Some(figures)
 }
 
