@@ -254,28 +254,7 @@ impl Protocol {
                 .map_err(|e| bad(format!("skills.{name}"), e.to_string()))?;
             skills.insert(name.clone(), skill);
         }
-        check_slider(&file.slider)?;
-        if !(1..=MAX_STARTS).contains(&file.evaluation.starts) {
-            return Err(bad(
-                "evaluation.starts",
-                format!("must be 1 to {MAX_STARTS}"),
-            ));
-        }
-        if !(0.0..=MAX_RIDGE_LAMBDA).contains(&file.ridge_lambda) {
-            return Err(bad(
-                "ridge_lambda",
-                format!("must be a number from 0 to {MAX_RIDGE_LAMBDA}"),
-            ));
-        }
-        let a = file.assignment;
-        if !(1..=MAX_BLOCK).contains(&a.block_size)
-            || !a.block_size.is_multiple_of(Group::ALL.len())
-        {
-            return Err(bad(
-                "assignment.block_size",
-                format!("must be an even number from 2 to {MAX_BLOCK}"),
-            ));
-        }
+        check_settings(&file)?;
         if file.phases.is_empty() {
             return Err(bad("phases", "a protocol needs at least one phase"));
         }
@@ -284,52 +263,8 @@ impl Protocol {
         }
         let mut phases: Vec<Phase> = Vec::with_capacity(file.phases.len());
         for (i, spec) in file.phases.iter().enumerate() {
-            let at = |f: &str| format!("phases[{i}].{f}");
-            check_identifier(&at("id"), &spec.id)?;
-            if phases.iter().any(|p| p.spec.id == spec.id) {
-                return Err(bad(
-                    at("id"),
-                    format!("`{}` is used by an earlier phase", spec.id),
-                ));
-            }
-            let skill = *skills.get(&spec.skill).ok_or_else(|| {
-                let known: Vec<&str> = skills.keys().map(String::as_str).collect();
-                let msg = format!(
-                    "unknown skill `{}` (defined: {})",
-                    spec.skill,
-                    known.join(", ")
-                );
-                bad(at("skill"), msg)
-            })?;
-            let pairs = build_pairs(&spec.pairs, &skill, &phases)
-                .map_err(|e| bad(at("pairs"), e.to_string()))?;
-            for (n, (x, u)) in pairs.iter().enumerate() {
-                check_pair(*x, *u).map_err(|e| bad(at("pairs"), format!("pair {}: {e}", n + 1)))?;
-            }
-            let start = State::from(spec.robot_start);
-            if !crate::math::in_workspace(start) || spec.robot_start.iter().any(|v| !v.is_finite())
-            {
-                return Err(bad(
-                    at("robot_start"),
-                    "must lie inside the workspace (±70 mm)",
-                ));
-            }
-            let learn_from = spec.learn_from.unwrap_or(match spec.kind {
-                PhaseKind::Test => LearnFrom::Phase,
-                PhaseKind::Training => LearnFrom::Training,
-            });
-            if learn_from == LearnFrom::Training && spec.kind == PhaseKind::Test {
-                return Err(bad(
-                    at("learn_from"),
-                    "a test phase learns from its own pairs",
-                ));
-            }
-            phases.push(Phase {
-                spec: spec.clone(),
-                skill,
-                pairs,
-                learn_from,
-            });
+            let phase = build_phase(i, spec, &skills, &phases)?;
+            phases.push(phase);
         }
         let ids: Vec<super::PhaseId> = file.phases.iter().map(|p| p.id.clone()).collect();
         check_steps(&file.steps, &ids)?;
@@ -355,6 +290,86 @@ impl Protocol {
             starts,
         })
     }
+}
+
+/// The protocol's settings outside its phases and steps: the slider, the evaluation, the
+/// ridge's λ, the allocation's blocks.
+fn check_settings(file: &ProtocolFile) -> Result<(), ProtocolError> {
+    check_slider(&file.slider)?;
+    if !(1..=MAX_STARTS).contains(&file.evaluation.starts) {
+        return Err(bad(
+            "evaluation.starts",
+            format!("must be 1 to {MAX_STARTS}"),
+        ));
+    }
+    if !(0.0..=MAX_RIDGE_LAMBDA).contains(&file.ridge_lambda) {
+        return Err(bad(
+            "ridge_lambda",
+            format!("must be a number from 0 to {MAX_RIDGE_LAMBDA}"),
+        ));
+    }
+    let a = file.assignment;
+    if !(1..=MAX_BLOCK).contains(&a.block_size) || !a.block_size.is_multiple_of(Group::ALL.len()) {
+        return Err(bad(
+            "assignment.block_size",
+            format!("must be an even number from 2 to {MAX_BLOCK}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Phase `i`, checked against the skills and the phases before it, with its pairs built.
+fn build_phase(
+    i: usize,
+    spec: &PhaseSpec,
+    skills: &BTreeMap<String, Skill>,
+    phases: &[Phase],
+) -> Result<Phase, ProtocolError> {
+    let at = |f: &str| format!("phases[{i}].{f}");
+    check_identifier(&at("id"), &spec.id)?;
+    if phases.iter().any(|p| p.spec.id == spec.id) {
+        return Err(bad(
+            at("id"),
+            format!("`{}` is used by an earlier phase", spec.id),
+        ));
+    }
+    let skill = *skills.get(&spec.skill).ok_or_else(|| {
+        let known: Vec<&str> = skills.keys().map(String::as_str).collect();
+        let msg = format!(
+            "unknown skill `{}` (defined: {})",
+            spec.skill,
+            known.join(", ")
+        );
+        bad(at("skill"), msg)
+    })?;
+    let pairs =
+        build_pairs(&spec.pairs, &skill, phases).map_err(|e| bad(at("pairs"), e.to_string()))?;
+    for (n, (x, u)) in pairs.iter().enumerate() {
+        check_pair(*x, *u).map_err(|e| bad(at("pairs"), format!("pair {}: {e}", n + 1)))?;
+    }
+    let start = State::from(spec.robot_start);
+    if !crate::math::in_workspace(start) || spec.robot_start.iter().any(|v| !v.is_finite()) {
+        return Err(bad(
+            at("robot_start"),
+            "must lie inside the workspace (±70 mm)",
+        ));
+    }
+    let learn_from = spec.learn_from.unwrap_or(match spec.kind {
+        PhaseKind::Test => LearnFrom::Phase,
+        PhaseKind::Training => LearnFrom::Training,
+    });
+    if learn_from == LearnFrom::Training && spec.kind == PhaseKind::Test {
+        return Err(bad(
+            at("learn_from"),
+            "a test phase learns from its own pairs",
+        ));
+    }
+    Ok(Phase {
+        spec: spec.clone(),
+        skill,
+        pairs,
+        learn_from,
+    })
 }
 
 mod errors;

@@ -267,56 +267,89 @@ where
         } else {
             events.next(timeout)?
         };
-        let Some(first) = next else {
-            let command = if events.exhausted() && ctx.arm.busy() {
-                // A script that has ended still waits for the robot's run under way.
-                std::thread::sleep(Duration::from_millis(5));
-                None
-            } else if events.exhausted() {
-                return Ok(Exit::ScriptEnded);
-            } else if model.animating() {
-                Some(Command::Tick)
-            } else {
-                None
-            };
-            if let Some(command) = command {
-                dirty = true;
-                if apply(ctx, model, command.into()) {
-                    draw(terminal, model, ctx.theme)?;
-                    return Ok(left(model));
-                }
-            }
-            continue;
+        let exit = match next {
+            None => without_a_key(terminal, events, ctx, model, &mut dirty)?,
+            Some(first) => a_burst(terminal, events, ctx, model, first, &mut dirty)?,
         };
-        // Everything already typed is applied before the next frame (a burst of input is never
-        // left unread behind the screen), but a confirm is applied only once the screen shows
-        // what it confirms.
-        let burst = Instant::now();
-        let mut next = Some(first);
-        while let Some(event) = next {
-            ctx.live.last_key_ms = now_ms();
-            for command in input::commands(model, event) {
-                if command == Command::Confirm && dirty {
-                    dirty = false;
-                    if let Some(quit) = draw_and_follow(terminal, ctx, model, &mut dirty)? {
-                        return Ok(quit);
-                    }
-                }
-                dirty = true;
-                if apply(ctx, model, command.into()) {
-                    draw(terminal, model, ctx.theme)?;
-                    return Ok(left(model));
-                }
-            }
-            let done = model.session().is_some_and(|s| s.stage().ended());
-            let stopping = ctx.stop.load(Ordering::Relaxed) || model.save_failure().is_some();
-            let busy = events.paced() && (model.drawing_run() || ctx.arm.busy());
-            if stopping || busy || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
-                break;
-            }
-            next = events.next(Duration::from_millis(1))?;
+        if let Some(exit) = exit {
+            return Ok(exit);
         }
     }
+}
+
+/// No key came in the wait: a script's end (once the robot's run under way is over), or the
+/// clock's tick while the robot's run is drawn. `Some` when the loop ends.
+fn without_a_key<B: Backend>(
+    terminal: &mut Terminal<B>,
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+    dirty: &mut bool,
+) -> io::Result<Option<Exit>>
+where
+    B::Error: Send + Sync + 'static,
+{
+    let command = if events.exhausted() && ctx.arm.busy() {
+        // A script that has ended still waits for the robot's run under way.
+        std::thread::sleep(Duration::from_millis(5));
+        None
+    } else if events.exhausted() {
+        return Ok(Some(Exit::ScriptEnded));
+    } else if model.animating() {
+        Some(Command::Tick)
+    } else {
+        None
+    };
+    if let Some(command) = command {
+        *dirty = true;
+        if apply(ctx, model, command.into()) {
+            draw(terminal, model, ctx.theme)?;
+            return Ok(Some(left(model)));
+        }
+    }
+    Ok(None)
+}
+
+/// Everything already typed is applied before the next frame (a burst of input is never left
+/// unread behind the screen), but a confirm is applied only once the screen shows what it
+/// confirms. `Some` when the loop ends.
+fn a_burst<B: Backend>(
+    terminal: &mut Terminal<B>,
+    events: &mut dyn Events,
+    ctx: &mut Context,
+    model: &mut Model,
+    first: ratatui::crossterm::event::Event,
+    dirty: &mut bool,
+) -> io::Result<Option<Exit>>
+where
+    B::Error: Send + Sync + 'static,
+{
+    let burst = Instant::now();
+    let mut next = Some(first);
+    while let Some(event) = next {
+        ctx.live.last_key_ms = now_ms();
+        for command in input::commands(model, event) {
+            if command == Command::Confirm && *dirty {
+                *dirty = false;
+                if let Some(quit) = draw_and_follow(terminal, ctx, model, dirty)? {
+                    return Ok(Some(quit));
+                }
+            }
+            *dirty = true;
+            if apply(ctx, model, command.into()) {
+                draw(terminal, model, ctx.theme)?;
+                return Ok(Some(left(model)));
+            }
+        }
+        let done = model.session().is_some_and(|s| s.stage().ended());
+        let stopping = ctx.stop.load(Ordering::Relaxed) || model.save_failure().is_some();
+        let busy = events.paced() && (model.drawing_run() || ctx.arm.busy());
+        if stopping || busy || (done && ctx.exit_when_done) || burst.elapsed() >= BURST_BUDGET {
+            break;
+        }
+        next = events.next(Duration::from_millis(1))?;
+    }
+    Ok(None)
 }
 
 /// Draws a frame and tells `update` the size it found, if that changed (the too-small rule

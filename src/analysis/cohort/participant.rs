@@ -22,7 +22,42 @@ pub fn participant(
     comparisons: &[Comparison],
     options: LoadOptions,
 ) -> Result<Participant, Exclusion> {
-    let learner = options.learner;
+    counts(record, options)?;
+    same_protocol(record, protocol)?;
+    // The record runs this very protocol (checked above): only its start states are its own.
+    let mut own = protocol.clone();
+    own.starts = record
+        .evaluation_starts
+        .iter()
+        .map(|&s| State::from(s))
+        .collect();
+    let mut phases = BTreeMap::new();
+    for id in comparisons.iter().flat_map(|c| [&c.before, &c.after]) {
+        let i = own
+            .phases
+            .iter()
+            .position(|p| &p.spec.id == id)
+            .ok_or_else(|| Exclusion::Phase(format!("{id} is missing")))?;
+        if !record.phases[i].pairs.iter().all(|p| p.answered()) {
+            return Err(Exclusion::Phase(format!("{id} has unanswered pairs")));
+        }
+        phases.insert(id.clone(), Box::new(phase_data(record, &own, i, options)));
+    }
+    Ok(Participant {
+        id: record.participant.clone(),
+        site: String::new(),
+        group: record.group,
+        phases,
+        beliefs: if options.figures {
+            diagnosis::diagnose_with(record, &own)
+        } else {
+            Vec::new()
+        },
+    })
+}
+
+/// Whether the record counts at all: not declined, a pilot, withdrawn, excluded or unfinished.
+fn counts(record: &Record, options: LoadOptions) -> Result<(), Exclusion> {
     if record.status == Status::Declined {
         return Err(Exclusion::Declined);
     }
@@ -45,6 +80,11 @@ pub fn participant(
             pairs,
         });
     }
+    Ok(())
+}
+
+/// Whether the record ran this protocol.
+fn same_protocol(record: &Record, protocol: &Protocol) -> Result<(), Exclusion> {
     // The learner the robot ran is not what the participant was asked: the analysis recomputes
     // every phase with one learner, so records that ran either count together.
     let asked = ProtocolFile {
@@ -61,63 +101,37 @@ pub fn participant(
                 .flatten(),
         });
     }
-    // The record runs this very protocol (checked above): only its start states are its own.
-    let mut own = protocol.clone();
-    own.starts = record
-        .evaluation_starts
-        .iter()
-        .map(|&s| State::from(s))
-        .collect();
-    let mut phases = BTreeMap::new();
-    for id in comparisons.iter().flat_map(|c| [&c.before, &c.after]) {
-        let i = own
-            .phases
-            .iter()
-            .position(|p| &p.spec.id == id)
-            .ok_or_else(|| Exclusion::Phase(format!("{id} is missing")))?;
-        if !record.phases[i].pairs.iter().all(|p| p.answered()) {
-            return Err(Exclusion::Phase(format!("{id} has unanswered pairs")));
-        }
-        let (result, _) = outcome::learn_phase_with(&own, record, i, learner);
-        let (trajectory, ideal) = if options.figures {
-            outcome::trajectories(&own, i, &result)
-        } else {
-            (Vec::new(), Vec::new())
-        };
-        let policy = outcome::policy(&own, i, &result);
-        // The answers as shown are for the figures and `analyze --csv` only: an export writes
-        // them from the record itself, and keeps per participant only what its tests need.
-        let (pairs, demos) = if options.figures {
-            answers(&record.phases[i])
-        } else {
-            (Vec::new(), Vec::new())
-        };
-        phases.insert(
-            id.clone(),
-            Box::new(PhaseData {
-                skill: own.phases[i].spec.skill.clone(),
-                scores: result.scores,
-                converged: result.converged,
-                pairs,
-                errors: outcome::errors(record, i),
-                demos,
-                policy,
-                trajectory,
-                ideal,
-            }),
-        );
+    Ok(())
+}
+
+/// Phase `i` of the record recomputed with the analysis's learner: its scores, and for the
+/// figures its answers, path and beliefs.
+fn phase_data(record: &Record, own: &Protocol, i: usize, options: LoadOptions) -> PhaseData {
+    let (result, _) = outcome::learn_phase_with(own, record, i, options.learner);
+    let (trajectory, ideal) = if options.figures {
+        outcome::trajectories(own, i, &result)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let policy = outcome::policy(own, i, &result);
+    // The answers as shown are for the figures and `analyze --csv` only: an export writes
+    // them from the record itself, and keeps per participant only what its tests need.
+    let (pairs, demos) = if options.figures {
+        answers(&record.phases[i])
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    PhaseData {
+        skill: own.phases[i].spec.skill.clone(),
+        scores: result.scores,
+        converged: result.converged,
+        pairs,
+        errors: outcome::errors(record, i),
+        demos,
+        policy,
+        trajectory,
+        ideal,
     }
-    Ok(Participant {
-        id: record.participant.clone(),
-        site: String::new(),
-        group: record.group,
-        phases,
-        beliefs: if options.figures {
-            diagnosis::diagnose_with(record, &own)
-        } else {
-            Vec::new()
-        },
-    })
 }
 
 /// The participants of records made in this process (simulations, power analysis), taking the

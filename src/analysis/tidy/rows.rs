@@ -304,7 +304,7 @@ fn value(v: &AnswerValue) -> String {
     }
 }
 
-/// A pair's row, its answer events and its revisions.
+/// A pair's row, then its answer events and its revisions.
 fn rating_rows(
     t: &mut Tables,
     r: &Record,
@@ -314,14 +314,6 @@ fn rating_rows(
     site: &str,
 ) -> Result<(), WriteError> {
     let ph = &r.phases[phase];
-    let key = || {
-        vec![
-            r.participant.clone(),
-            site.to_string(),
-            ph.id.to_string(),
-            int(k + 1),
-        ]
-    };
     let teach = serde_json::to_value(ph.teach)
         .ok()
         .and_then(|v| v.as_str().map(String::from))
@@ -369,6 +361,19 @@ fn rating_rows(
         int(p.slider.len() as u64 + p.slider_dropped + p.arrow.len() as u64 + p.arrow_dropped),
     ]);
     t.row("ratings", row)?;
+    let key = [
+        r.participant.clone(),
+        site.to_string(),
+        ph.id.to_string(),
+        int(k + 1),
+    ];
+    event_rows(t, &key, p)
+}
+
+/// A pair's answer events (the slider's moves, then the arrow's) and its revisions, each row
+/// after the pair's `key` (participant, site, phase, pair).
+fn event_rows(t: &mut Tables, key: &[String; 4], p: &PairRecord) -> Result<(), WriteError> {
+    let key = || key.to_vec();
     let mut event = 0;
     for s in &p.slider {
         event += 1;

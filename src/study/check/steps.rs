@@ -3,8 +3,8 @@
 //! declined record holding nothing but that.
 
 use super::{RecordError, invalid};
-use crate::study::protocol::{ItemKind, ItemSpec, Protocol, StepKind};
-use crate::study::record::{AnswerValue, Record, Status, text_sha256};
+use crate::study::protocol::{ItemKind, ItemSpec, Protocol, StepKind, StepSpec};
+use crate::study::record::{AnswerValue, ItemAnswer, Record, Status, StepRecord, text_sha256};
 
 /// Checks the record's steps, its completion code and, declined, that it keeps nothing else.
 pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordError> {
@@ -40,74 +40,92 @@ pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordEr
         ));
     }
     for (j, (got, spec)) in record.steps.iter().zip(specs).enumerate() {
-        let at = format!("steps[{j}] ({})", spec.id);
-        if got.id != spec.id || got.kind != spec.kind || got.answers.len() != spec.items.len() {
-            return Err(invalid(
-                at,
-                "its id, kind or items differ from its protocol's",
-            ));
-        }
-        if got.done() && !got.begun() {
-            return Err(invalid(at, "done, but never shown"));
-        }
-        if spec.kind == StepKind::Consent {
-            match (&got.consent, got.done()) {
-                (Some(c), true) if c.text_sha256 == text_sha256(&spec.text) => {}
-                (Some(_), true) => {
-                    return Err(invalid(
-                        at,
-                        "its consent names other words than its protocol's",
-                    ));
-                }
-                (None, false) => {}
-                _ => {
-                    return Err(invalid(
-                        at,
-                        "its consent does not agree with its being done",
-                    ));
-                }
-            }
-        } else if got.consent.is_some() {
-            return Err(invalid(at, "a consent on a step that asks for none"));
-        }
-        for (k, (a, item)) in got.answers.iter().zip(&spec.items).enumerate() {
-            let at = format!("{at} item {} ({})", k + 1, item.id);
-            if a.item != item.id {
-                return Err(invalid(at, "another item's answer"));
-            }
-            if a.value.is_some() && !a.answered() {
-                return Err(invalid(at, "an answer that was never confirmed"));
-            }
-            if a.revisions.len() > crate::study::record::MAX_HISTORY {
-                return Err(invalid(at, "more earlier answers than a record keeps"));
-            }
-            if a.answered() && a.value.is_none() && item.required {
-                return Err(invalid(at, "a required question left unanswered"));
-            }
-            let values = a
-                .value
-                .iter()
-                .chain(a.revisions.iter().filter_map(|r| r.value.as_ref()));
-            for v in values {
-                if !takes(item, v) {
-                    return Err(invalid(
-                        at.clone(),
-                        format!("an answer a {} item does not take", item.answer.name()),
-                    ));
-                }
-            }
-        }
-        if got.done()
-            && spec.kind == StepKind::Questionnaire
-            && !got.answers.iter().all(|a| a.answered())
-        {
-            return Err(invalid(at, "done, but a question is unanswered"));
-        }
+        step(j, got, spec)?;
     }
     if record.status == Status::Complete && !record.steps.iter().all(|s| s.done()) {
         return Err(invalid("status", "complete, but a step is not done"));
     }
     code(record, protocol)
+}
+
+/// Step `j` of the record against its protocol's: its shape, its consent and its answers.
+fn step(j: usize, got: &StepRecord, spec: &StepSpec) -> Result<(), RecordError> {
+    let at = format!("steps[{j}] ({})", spec.id);
+    if got.id != spec.id || got.kind != spec.kind || got.answers.len() != spec.items.len() {
+        return Err(invalid(
+            at,
+            "its id, kind or items differ from its protocol's",
+        ));
+    }
+    if got.done() && !got.begun() {
+        return Err(invalid(at, "done, but never shown"));
+    }
+    consent(&at, got, spec)?;
+    for (k, (a, item)) in got.answers.iter().zip(&spec.items).enumerate() {
+        answer(&format!("{at} item {} ({})", k + 1, item.id), a, item)?;
+    }
+    if got.done()
+        && spec.kind == StepKind::Questionnaire
+        && !got.answers.iter().all(|a| a.answered())
+    {
+        return Err(invalid(at, "done, but a question is unanswered"));
+    }
+    Ok(())
+}
+
+/// A consent step's consent names its protocol's words when done; no other step has one.
+fn consent(at: &str, got: &StepRecord, spec: &StepSpec) -> Result<(), RecordError> {
+    if spec.kind == StepKind::Consent {
+        match (&got.consent, got.done()) {
+            (Some(c), true) if c.text_sha256 == text_sha256(&spec.text) => {}
+            (Some(_), true) => {
+                return Err(invalid(
+                    at,
+                    "its consent names other words than its protocol's",
+                ));
+            }
+            (None, false) => {}
+            _ => {
+                return Err(invalid(
+                    at,
+                    "its consent does not agree with its being done",
+                ));
+            }
+        }
+    } else if got.consent.is_some() {
+        return Err(invalid(at, "a consent on a step that asks for none"));
+    }
+    Ok(())
+}
+
+/// One answer of a questionnaire: its item's, confirmed, required ones given, every value one
+/// its item takes.
+fn answer(at: &str, a: &ItemAnswer, item: &ItemSpec) -> Result<(), RecordError> {
+    if a.item != item.id {
+        return Err(invalid(at, "another item's answer"));
+    }
+    if a.value.is_some() && !a.answered() {
+        return Err(invalid(at, "an answer that was never confirmed"));
+    }
+    if a.revisions.len() > crate::study::record::MAX_HISTORY {
+        return Err(invalid(at, "more earlier answers than a record keeps"));
+    }
+    if a.answered() && a.value.is_none() && item.required {
+        return Err(invalid(at, "a required question left unanswered"));
+    }
+    let values = a
+        .value
+        .iter()
+        .chain(a.revisions.iter().filter_map(|r| r.value.as_ref()));
+    for v in values {
+        if !takes(item, v) {
+            return Err(invalid(
+                at,
+                format!("an answer a {} item does not take", item.answer.name()),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The completion code is the protocol's, or one drawn as it says.

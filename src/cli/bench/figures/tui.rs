@@ -145,6 +145,16 @@ pub fn memory_figure() -> Option<Figure> {
 
 /// Redraw time and bytes sent for one slider step, the first frame, and an idle screen.
 pub fn tui_figures() -> Vec<Figure> {
+    let mut figures = slider_step();
+    figures.extend(other_themes());
+    figures.push(first_frame());
+    figures.extend(process_start());
+    figures.extend(idle());
+    figures
+}
+
+/// One slider step in colour: its redraw, beside ratatui's cheapest diff, and the bytes sent.
+fn slider_step() -> Vec<Figure> {
     let mut figures = Vec::new();
     let counter = Counting::default();
     let mut term = terminal(&counter);
@@ -196,8 +206,14 @@ pub fn tui_figures() -> Vec<Figure> {
         goal: Measure::Bytes(300),
         floor: None,
     });
-    // Without colour, and in ASCII, the workspace's layers are drawn again to find their cells
-    // (the grid dimmed, the marks bold; each kind of mark its own character).
+    figures
+}
+
+/// Without colour, and in ASCII, the workspace's layers are drawn again to find their cells
+/// (the grid dimmed, the marks bold; each kind of mark its own character).
+fn other_themes() -> Vec<Figure> {
+    let counter = Counting::default();
+    let mut figures = Vec::new();
     for (theme, name) in [
         (
             Theme {
@@ -232,6 +248,11 @@ pub fn tui_figures() -> Vec<Figure> {
             floor: None,
         });
     }
+    figures
+}
+
+/// The first frame, in process, beside a blank frame.
+fn first_frame() -> Figure {
     let first = median_of(51, || {
         let counter = Counting::default();
         let mut term = terminal(&counter);
@@ -243,18 +264,13 @@ pub fn tui_figures() -> Vec<Figure> {
         let mut term = terminal(&counter);
         term.draw(|_| {}).expect("draw");
     });
-    figures.push(Figure {
+    Figure {
         name: "first frame: protocol built, session made, full 80×24 frame drawn (in process)",
         value: Measure::Time(first),
         samples: 51,
         goal: Measure::Time(Duration::from_millis(50)),
         floor: Some((Measure::Time(blank), "a blank 80×24 frame drawn")),
-    });
-    if let Some(f) = process_start() {
-        figures.push(f);
     }
-    figures.extend(idle());
-    figures
 }
 
 /// The program started as a process: to its first frame and out again (headless, empty script).
