@@ -375,3 +375,49 @@ fn where_the_robots_run_is_has_one_home_in_the_engine() {
         }
     }
 }
+
+/// The files (outside tests) that name every variant of `enum_name` as `prefix::Variant`: those
+/// a new variant must touch, each matching them all.
+fn files_naming_every(enum_file: &str, enum_name: &str, prefix: &str) -> Vec<String> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let text = std::fs::read_to_string(src.join(enum_file)).unwrap();
+    let variants: Vec<String> = enum_variants(&text)
+        .into_iter()
+        .filter(|(e, _)| e == enum_name)
+        .map(|(_, v)| v)
+        .collect();
+    assert!(variants.len() > 3, "{enum_name} is not where it was");
+    let mut out: Vec<String> = sources(&src)
+        .into_iter()
+        .filter(|f| !module_path(&src, f).iter().any(|m| m == "tests"))
+        .filter(|f| {
+            let text = std::fs::read_to_string(f).unwrap();
+            variants
+                .iter()
+                .all(|v| text.contains(&format!("{prefix}::{v}")))
+        })
+        .map(|f| f.strip_prefix(&src).unwrap().display().to_string())
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn a_new_stage_touches_four_files_and_a_new_key_three() {
+    // docs/architecture.md, "What a change costs": a stage is matched whole where it is made
+    // (the engine, which also names its place for the monitor), where the keys learn what the
+    // participant does there (update/mode.rs) and where its words are laid out (view/panel.rs);
+    // its words are the fourth file. Every other reader takes what it needs by a catch-all.
+    assert_eq!(
+        files_naming_every("study/engine.rs", "Stage", "Stage"),
+        ["study/engine.rs", "tui/update/mode.rs", "tui/view/panel.rs"]
+    );
+    // A key's label is written from its binding and its English is beside it, so a key
+    // touches its command, the key list and its handler; the words table has none of it.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let words = std::fs::read_to_string(src.join("tui/words/english.rs")).unwrap();
+    assert!(
+        !words.contains("\"keys."),
+        "key words are back in the words table"
+    );
+}

@@ -2,7 +2,9 @@
 //! back, the end of a phase (the learner runs) and the robot's turn. It performs no I/O: each
 //! input returns the effects (save, run the robot) its caller must carry out.
 
-use super::protocol::{Place, TeachMode};
+use super::PhaseId;
+use super::live::Screen as LiveScreen;
+use super::protocol::{Place, StepKind, TeachMode};
 use super::protocol::{Protocol, SliderSpec};
 use super::record::ArrowMove;
 use super::record::{Record, Revision, SliderMove, push_bounded};
@@ -63,6 +65,64 @@ impl Stage {
     /// Whether the session is over: every part done, or consent declined.
     pub fn ended(self) -> bool {
         matches!(self, Stage::Done | Stage::Declined)
+    }
+
+    /// The phase it belongs to, if any.
+    pub fn phase(self) -> Option<usize> {
+        match self {
+            Stage::Instructions { phase }
+            | Stage::Rating { phase, .. }
+            | Stage::Feedback { phase, .. }
+            | Stage::Learnt { phase, .. }
+            | Stage::Advice { phase } => Some(phase),
+            Stage::Welcome | Stage::Done | Stage::Declined | Stage::Step { .. } => None,
+        }
+    }
+}
+
+/// Where the participant is, as the monitor's live report says it: the screen, the phase on
+/// it, the pair (from 1) or the questionnaire's item (from 1), and the step's id.
+pub type LivePlace = (LiveScreen, Option<PhaseId>, Option<usize>, Option<String>);
+
+impl Session {
+    /// Where the participant is, for the monitor (said here, beside the stages, so that a new
+    /// stage names its screen where it is made).
+    pub fn live_place(&self) -> LivePlace {
+        let phase_id = |i: usize| Some(self.record.phases[i].id.clone());
+        match self.stage {
+            Stage::Welcome => (LiveScreen::Welcome, None, None, None),
+            Stage::Instructions { phase } => {
+                (LiveScreen::Instructions, phase_id(phase), None, None)
+            }
+            Stage::Rating { phase, pair } => {
+                (LiveScreen::Answering, phase_id(phase), Some(pair + 1), None)
+            }
+            Stage::Feedback { phase, pair } => {
+                (LiveScreen::Feedback, phase_id(phase), Some(pair + 1), None)
+            }
+            Stage::Learnt { phase, turn } => {
+                let screen = match turn {
+                    Turn::Faulted => LiveScreen::Fault,
+                    turn if turn.under_way() => LiveScreen::RobotMoving,
+                    _ => LiveScreen::RobotDone,
+                };
+                (screen, phase_id(phase), None, None)
+            }
+            Stage::Advice { phase } => (LiveScreen::Advice, phase_id(phase), None, None),
+            Stage::Step { step, item } => {
+                let spec = &self.protocol.file.steps[step];
+                let screen = match spec.kind {
+                    StepKind::Consent => LiveScreen::Consent,
+                    StepKind::Questionnaire => LiveScreen::Questionnaire,
+                    StepKind::Message => LiveScreen::Message,
+                    StepKind::Debrief => LiveScreen::Debrief,
+                };
+                let item = (spec.kind == StepKind::Questionnaire).then_some(item + 1);
+                (screen, None, item, Some(spec.id.clone()))
+            }
+            Stage::Done => (LiveScreen::Finished, None, None, None),
+            Stage::Declined => (LiveScreen::Declined, None, None, None),
+        }
     }
 }
 

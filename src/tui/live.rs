@@ -2,7 +2,7 @@
 //! [`Live`] report, written beside the record whenever it changes (and the last key's time at
 //! most once a second), never into the record (`docs/monitor.md`).
 
-use crate::study::{Live, LiveScreen as Screen, PhaseId, Session, Stage, StepKind, Store, Turn};
+use crate::study::{Live, LivePlace, LiveScreen as Screen, Session, Store};
 use crate::tui::update::Model;
 
 /// The session's last report, and when the participant last pressed a key.
@@ -69,41 +69,10 @@ pub fn of(model: &Model, last_key_ms: u64) -> Option<Live> {
     })
 }
 
-type Place = (Screen, Option<PhaseId>, Option<usize>, Option<String>);
-
-fn place(model: &Model, s: &Session) -> Place {
-    let phase_id = |i: usize| Some(s.record().phases[i].id.clone());
+/// Where the participant is: the session's own place, unless a failed save covers it.
+fn place(model: &Model, s: &Session) -> LivePlace {
     if model.save_failure().is_some() {
         return (Screen::SaveFailed, None, None, None);
     }
-    match s.stage() {
-        Stage::Welcome => (Screen::Welcome, None, None, None),
-        Stage::Instructions { phase } => (Screen::Instructions, phase_id(phase), None, None),
-        Stage::Rating { phase, pair } => (Screen::Answering, phase_id(phase), Some(pair + 1), None),
-        Stage::Feedback { phase, pair } => {
-            (Screen::Feedback, phase_id(phase), Some(pair + 1), None)
-        }
-        Stage::Learnt { phase, turn } => {
-            let screen = match turn {
-                Turn::Faulted => Screen::Fault,
-                turn if turn.under_way() => Screen::RobotMoving,
-                _ => Screen::RobotDone,
-            };
-            (screen, phase_id(phase), None, None)
-        }
-        Stage::Advice { phase } => (Screen::Advice, phase_id(phase), None, None),
-        Stage::Step { step, item } => {
-            let spec = &s.protocol().file.steps[step];
-            let screen = match spec.kind {
-                StepKind::Consent => Screen::Consent,
-                StepKind::Questionnaire => Screen::Questionnaire,
-                StepKind::Message => Screen::Message,
-                StepKind::Debrief => Screen::Debrief,
-            };
-            let item = (spec.kind == StepKind::Questionnaire).then_some(item + 1);
-            (screen, None, item, Some(spec.id.clone()))
-        }
-        Stage::Done => (Screen::Finished, None, None, None),
-        Stage::Declined => (Screen::Declined, None, None, None),
-    }
+    s.live_place()
 }

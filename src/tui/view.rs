@@ -156,18 +156,6 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
     }
 }
 
-/// The phase a stage belongs to.
-fn phase_of(stage: Stage) -> Option<usize> {
-    match stage {
-        Stage::Instructions { phase }
-        | Stage::Rating { phase, .. }
-        | Stage::Feedback { phase, .. }
-        | Stage::Learnt { phase, .. }
-        | Stage::Advice { phase } => Some(phase),
-        Stage::Welcome | Stage::Done | Stage::Declined | Stage::Step { .. } => None,
-    }
-}
-
 fn phases_title(s: &Session, step: usize) -> String {
     s.protocol().file.steps[step].title.clone()
 }
@@ -175,11 +163,13 @@ fn phases_title(s: &Session, step: usize) -> String {
 fn header(s: &Session, w: &Words) -> String {
     let phases = &s.protocol().phases;
     let n = phases.len().to_string();
-    match s.stage() {
-        Stage::Welcome | Stage::Declined => w.get(Word::HeaderStart).to_string(),
-        Stage::Done => w.get(Word::HeaderFinished).to_string(),
-        Stage::Step { step, .. } => format!(" {}", phases_title(s, step)),
-        Stage::Instructions { phase } | Stage::Learnt { phase, .. } | Stage::Advice { phase } => {
+    let stage = s.stage();
+    match (stage, stage.phase()) {
+        (Stage::Step { step, .. }, _) => format!(" {}", phases_title(s, step)),
+        (Stage::Rating { phase, pair } | Stage::Feedback { phase, pair }, _) => {
+            move_header(s, phase, pair, w)
+        }
+        (_, Some(phase)) => {
             let spec = &phases[phase].spec;
             let part = (phase + 1).to_string();
             let values = [
@@ -190,36 +180,42 @@ fn header(s: &Session, w: &Words) -> String {
             ];
             w.fill(Word::HeaderPhase, &values)
         }
-        Stage::Rating { phase, pair } | Stage::Feedback { phase, pair } => {
-            let ph = &phases[phase];
-            let after = match phases.len() - phase - 1 {
-                0 => w.get(Word::HeaderLastPart).to_string(),
-                1 => w.get(Word::HeaderOnePartAfter).to_string(),
-                k => w.fill(Word::HeaderPartsAfter, &[("count", &k.to_string())]),
-            };
-            let (part, moved, moves) = (
-                (phase + 1).to_string(),
-                (pair + 1).to_string(),
-                ph.pairs.len().to_string(),
-            );
-            let values = [
-                ("id", ph.spec.id.as_str()),
-                ("part", &part),
-                ("parts", &n),
-                ("move", &moved),
-                ("moves", &moves),
-                ("after", &after),
-            ];
-            w.fill(Word::HeaderMove, &values)
-        }
+        (Stage::Done, None) => w.get(Word::HeaderFinished).to_string(),
+        (_, None) => w.get(Word::HeaderStart).to_string(),
     }
+}
+
+/// The header while a move is answered: where it is among the parts and the moves.
+fn move_header(s: &Session, phase: usize, pair: usize, w: &Words) -> String {
+    let phases = &s.protocol().phases;
+    let n = phases.len().to_string();
+    let ph = &phases[phase];
+    let after = match phases.len() - phase - 1 {
+        0 => w.get(Word::HeaderLastPart).to_string(),
+        1 => w.get(Word::HeaderOnePartAfter).to_string(),
+        k => w.fill(Word::HeaderPartsAfter, &[("count", &k.to_string())]),
+    };
+    let (part, moved, moves) = (
+        (phase + 1).to_string(),
+        (pair + 1).to_string(),
+        ph.pairs.len().to_string(),
+    );
+    let values = [
+        ("id", ph.spec.id.as_str()),
+        ("part", &part),
+        ("parts", &n),
+        ("move", &moved),
+        ("moves", &moves),
+        ("after", &after),
+    ];
+    w.fill(Word::HeaderMove, &values)
 }
 
 fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
     let stage = s.stage();
     let phases = &s.protocol().phases;
     let mut view = Workspace {
-        skill: phases[phase_of(stage).unwrap_or(0)].skill.params(),
+        skill: phases[stage.phase().unwrap_or(0)].skill.params(),
         polar: m.polar(),
         pair: None,
         ideal_arrow: None,
@@ -252,11 +248,8 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
             view.paths = robot_paths(m, s, phase);
             view.title = m.words().get(Word::WorkspaceRun).to_string();
         }
-        Stage::Welcome
-        | Stage::Instructions { .. }
-        | Stage::Done
-        | Stage::Declined
-        | Stage::Step { .. } => {}
+        // Elsewhere the workspace shows the phase's skill alone.
+        _ => {}
     }
     view.inset = inset(&view);
     view

@@ -135,7 +135,9 @@ fn a_worked_example_shows_the_ideal_while_answering_and_the_record_says_so() {
 /// (P3–P7 are, by the study's design).
 fn session_guided(stage: &Stage) -> bool {
     let p = Protocol::default_protocol();
-    phase_of(*stage).is_some_and(|i| p.phases[i].guided(Group::Target))
+    stage
+        .phase()
+        .is_some_and(|i| p.phases[i].guided(Group::Target))
 }
 
 #[test]
