@@ -424,6 +424,9 @@ fn the_steps_around_the_phases() {
     walk(&mut m, |s| s == Stage::Done);
     snap("step_done_with_code", &mut m);
     let mut declined = consented();
+    // `d` asks first: declining cannot be undone.
     update(&mut declined, Command::Decline, 1);
+    snap("step_decline_question", &mut declined);
+    update(&mut declined, Command::Yes, 1);
     snap("step_declined", &mut declined);
 }

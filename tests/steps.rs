@@ -173,10 +173,40 @@ fn consent_must_be_read_to_its_end_before_it_can_be_agreed_to() {
 }
 
 #[test]
+fn a_d_typed_on_the_consent_form_asks_before_it_declines() {
+    let dir = common::Temp::new();
+    // "done" typed (or pasted where the terminal has no bracketed paste): `d` opens the
+    // question, `n` answers it, and nothing is declined.
+    let run = play(&mut context(&dir), Some("D2"), "Down d o n e", (80, 24)).unwrap();
+    assert!(
+        !run.screen.contains("chose not to take part"),
+        "{}",
+        run.screen
+    );
+    assert!(run.screen.contains("I agree"), "{}", run.screen);
+    assert_ne!(run.record.as_ref().unwrap().status, Status::Declined);
+    // Esc answers it too; only `y` declines.
+    let run = play(&mut context(&dir), Some("D2"), "Down d", (80, 24)).unwrap();
+    assert!(
+        run.screen.contains("Decline to take part?"),
+        "{}",
+        run.screen
+    );
+    assert!(run.screen.contains("y = decline"), "{}", run.screen);
+    let run = play(&mut context(&dir), Some("D2"), "Down d Esc", (80, 24)).unwrap();
+    assert!(
+        !run.screen.contains("Decline to take part?"),
+        "{}",
+        run.screen
+    );
+    assert_ne!(run.record.unwrap().status, Status::Declined);
+}
+
+#[test]
 fn declining_ends_the_session_politely_and_keeps_nothing_but_that() {
     let dir = common::Temp::new();
     let mut ctx = context(&dir);
-    let run = play(&mut ctx, Some("D1"), "Down d", (80, 24)).unwrap();
+    let run = play(&mut ctx, Some("D1"), "Down d y", (80, 24)).unwrap();
     assert_eq!(run.exit, Exit::Finished);
     assert!(
         run.screen.contains("chose not to take part"),

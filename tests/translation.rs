@@ -233,6 +233,8 @@ fn no_english_word_remains_on_any_screen_of_a_translated_protocol() {
     check("a robot fault", &m, &mut left);
     let mut m = fresh();
     update(&mut m, Command::Decline, 1);
+    check("the decline question", &m, &mut left);
+    update(&mut m, Command::Yes, 1);
     check("declined", &m, &mut left);
     assert!(
         left.is_empty(),

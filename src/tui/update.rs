@@ -45,6 +45,8 @@ pub enum Overlay {
     Help,
     /// "Quit now?"
     QuitQuestion,
+    /// "Decline to take part?": declining cannot be undone, so it is asked first.
+    DeclineQuestion,
     /// Saving failed with this message: the session takes no more answers.
     SaveFailed(String),
     /// This participant's session is open elsewhere: take it over?
@@ -320,7 +322,7 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
     if command == Command::Tick {
         return m.tick(now_ms);
     }
-    if let Some(effects) = overlay_command(m, command) {
+    if let Some(effects) = overlay_command(m, command, now_ms) {
         return effects;
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
@@ -353,7 +355,7 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
 
 /// A command while an overlay (or the robot's fault) is open: its effects, or `None` when none
 /// is open.
-fn overlay_command(m: &mut Model, command: Command) -> Option<Vec<AppEffect>> {
+fn overlay_command(m: &mut Model, command: Command, now_ms: u64) -> Option<Vec<AppEffect>> {
     // Nothing is answered after a failed save: only ending the program works.
     if m.save_failure().is_some() {
         return Some(vec![]);
@@ -395,6 +397,17 @@ fn overlay_command(m: &mut Model, command: Command) -> Option<Vec<AppEffect>> {
                 _ => vec![],
             }
         }
+        Overlay::DeclineQuestion => match command {
+            Command::Yes => {
+                m.overlay = None;
+                m.input(Input::Decline, now_ms)
+            }
+            Command::No => {
+                m.overlay = None;
+                vec![]
+            }
+            _ => vec![],
+        },
         Overlay::QuitQuestion => match command {
             Command::Yes => vec![AppEffect::Quit],
             Command::No => {

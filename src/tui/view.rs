@@ -12,7 +12,7 @@ use crate::tui::words::Word;
 use inset::inset;
 
 use super::keys;
-use super::update::Model;
+use super::update::{Mode, Model};
 use super::words::Words;
 use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::SliderSpec;
@@ -149,10 +149,11 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
         workspace,
         answer: answer(s),
         notice: m.notice().map(str::to_string),
-        keys: m
-            .on_screen()
-            .map(|on| keys::footer(on, m.words()))
-            .unwrap_or_default(),
+        // Under a question or the help the footer is empty: the box names the keys that work.
+        keys: match m.mode() {
+            Mode::Session(on) => keys::footer(on, m.words()),
+            _ => String::new(),
+        },
     }
 }
 

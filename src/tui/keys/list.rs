@@ -133,7 +133,13 @@ const WITH_HELP_AND_QUIT: &[Mode] = &[
     CHOOSING,
     CHOOSING_SEVERAL,
 ];
-const QUESTIONS: &[Mode] = &[QuitQuestion, TakeOverQuestion, Help, RobotFault];
+const QUESTIONS: &[Mode] = &[
+    QuitQuestion,
+    DeclineQuestion,
+    TakeOverQuestion,
+    Help,
+    RobotFault,
+];
 
 /// Builds an entry (the list below reads as a table).
 const fn entry(
@@ -456,6 +462,20 @@ pub const ENTRIES: &[Entry] = &[
         "stay",
         Some((1, "= stay")),
         &[QuitQuestion],
+    ),
+    entry(
+        "decline_yes",
+        &[(char('y'), Command::Yes)],
+        "decline: the session ends and keeps nothing",
+        Some((1, "= decline")),
+        &[DeclineQuestion],
+    ),
+    entry(
+        "decline_no",
+        &[(char('n'), Command::No), (plain(KeyCode::Esc), Command::No)],
+        "back to the consent form",
+        Some((1, "= back to the form")),
+        &[DeclineQuestion],
     ),
     entry(
         "take_over_yes",

@@ -114,6 +114,13 @@ fn model_in(mode: Mode) -> Model {
         TYPING => with(at_step("demographics", 0), Command::Type('2').into()),
         Mode::IdEntry => id_screen(),
         Mode::QuitQuestion => with(rewarding(), Command::Quit.into()),
+        Mode::DeclineQuestion => with(
+            with(
+                session(consented(), Group::Target, true),
+                Command::Scroll(3).into(),
+            ),
+            Command::Decline.into(),
+        ),
         Mode::TakeOverQuestion => {
             let locked = OpenError::Store(StoreError::Locked("held".into()));
             let opened = Message::Opened {

@@ -69,6 +69,7 @@ pub fn render(m: &Model, theme: Theme, frame: &mut Frame) {
             }
         }
         Some(Mode::QuitQuestion) => quit_question(frame, theme, w),
+        Some(Mode::DeclineQuestion) => decline_question(frame, theme, w),
         Some(Mode::TakeOverQuestion) => {
             if let Some(Overlay::TakeOver(id)) = m.overlay() {
                 take_over_question(frame, theme, w, id);
@@ -236,6 +237,24 @@ fn quit_question(frame: &mut Frame, t: Theme, w: &Words) {
         Line::from(keys::shorts(Mode::QuitQuestion, GAP, w)),
     ];
     let area = centered(frame.area(), 50, 8);
+    frame.render_widget(Clear, area);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered()),
+        area,
+    );
+}
+
+fn decline_question(frame: &mut Frame, t: Theme, w: &Words) {
+    let lines = vec![
+        Line::styled(w.get(Word::DeclineTitle).to_string(), t.strong()),
+        Line::from(""),
+        Line::from(w.get(Word::DeclineWhat).to_string()),
+        Line::from(""),
+        Line::from(keys::shorts(Mode::DeclineQuestion, GAP, w)),
+    ];
+    let area = centered(frame.area(), 56, 9);
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)

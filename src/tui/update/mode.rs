@@ -16,6 +16,8 @@ pub enum Mode {
     Session(OnScreen),
     /// The quit question is open.
     QuitQuestion,
+    /// The question whether to decline for good is open.
+    DeclineQuestion,
     /// The question whether to take over a session open elsewhere.
     TakeOverQuestion,
     /// The help overlay is open.
@@ -77,7 +79,7 @@ impl OnScreen {
 
 impl Mode {
     /// Every mode.
-    pub const ALL: [Mode; 19] = [
+    pub const ALL: [Mode; 20] = [
         Mode::Session(OnScreen::Reading),
         Mode::Session(OnScreen::Rewarding),
         Mode::Session(OnScreen::Demonstrating),
@@ -92,6 +94,7 @@ impl Mode {
         Mode::Session(OnScreen::Typing),
         Mode::IdEntry,
         Mode::QuitQuestion,
+        Mode::DeclineQuestion,
         Mode::TakeOverQuestion,
         Mode::Help,
         Mode::RobotFault,
@@ -134,6 +137,7 @@ impl Model {
         let overlay = self.overlay.as_ref().map(|o| match o {
             Overlay::Help => (Layer::Question, Mode::Help),
             Overlay::QuitQuestion => (Layer::Question, Mode::QuitQuestion),
+            Overlay::DeclineQuestion => (Layer::Question, Mode::DeclineQuestion),
             Overlay::TakeOver(_) => (Layer::Question, Mode::TakeOverQuestion),
             Overlay::SaveFailed(_) => (Layer::SaveFailed, Mode::SaveFailed),
         });

@@ -23,7 +23,11 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
             vec![]
         }
         Command::Agree => m.input(Input::Agree, now_ms),
-        Command::Decline => m.input(Input::Decline, now_ms),
+        // Declining ends the session for good: it is asked first, as quitting is.
+        Command::Decline => {
+            m.overlay = Some(super::Overlay::DeclineQuestion);
+            vec![]
+        }
         Command::Confirm => m.input(Input::Confirm, now_ms),
         Command::Back if typing => edit(m, Edit::Erase),
         Command::Move(-1) if typing => back(m, now_ms),

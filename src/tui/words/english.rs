@@ -200,6 +200,8 @@ words! {
     HelpClickSlider "help.click_slider" => "A mouse click on the slider also sets it.",
     HelpClickWorkspace "help.click_workspace" => "A mouse click on the workspace sets the arrowhead.",
     QuitTitle "quit.title" => "Quit now?",
+    DeclineTitle "decline.title" => "Decline to take part?",
+    DeclineWhat "decline.what" => "If you decline, the session ends now and keeps nothing but that you declined. This ID cannot be used again.",
     QuitSaved "quit.saved" => "Every answer you confirmed is saved; you can go on later with the same ID.",
     TakeOverTitle "take_over.title" => "The session of {id} is open elsewhere",
     TakeOverWhy "take_over.why" => "Perhaps a connection that dropped, or another window.",
