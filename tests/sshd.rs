@@ -258,6 +258,7 @@ fn a_study_account_over_ssh_survives_a_silent_drop_and_a_kill() {
     wait_screen(&mut first, "Enter");
     send(&mut first, b"\r");
     wait_screen(&mut first, "good");
+    common::look_at_the_move();
     send(&mut first, b"\x1b[D\r");
     wait_for("the first answer on disk", || {
         record(&sessions, &id).is_some_and(|r| r.answers().0 == 1)

@@ -231,6 +231,7 @@ fn a_burst_of_keys_is_all_on_screen_before_the_answer_is_recorded() {
     pty.wait_screen("the slider at its start", |p| {
         reward_on_screen(p) == Some(-50)
     });
+    common::look_at_the_move();
     // 6,090 bytes at once (a drag replayed after a stall): 1,000 × (Left, Right), then 30 × Left,
     // then `?`, which opens the help only once every key before it has been read.
     let mut burst = b"\x1b[D\x1b[C".repeat(1000);
@@ -402,4 +403,69 @@ fn the_steps_around_the_phases_run_on_a_real_terminal() {
         r.steps[1].answers[0].value,
         Some(rewardlab::study::AnswerValue::Number(30.0))
     );
+}
+
+#[test]
+fn a_paste_without_markers_a_double_enter_and_ctrl_c_answer_nothing_and_end_nothing() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let args = "--participant U4 --group control";
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24));
+    pty.wait_text("Press Enter to begin.");
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_text("P1 · Test");
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_text("How good");
+    common::look_at_the_move();
+    let answers = |sessions: &std::path::Path| {
+        let record: rewardlab::study::Record =
+            serde_json::from_slice(&std::fs::read(sessions.join("U4.json")).unwrap()).unwrap();
+        record.answers().0
+    };
+    // Three lines pasted where the terminal does not mark pastes: in one read, each line's
+    // end an Enter right after letters that do nothing here.
+    pty.master.write_all(b"hello\rworld\rthird\r").unwrap();
+    pty.wait_text("Pasted text is ignored");
+    assert_eq!(answers(&sessions), 0, "a paste is no answer");
+    // Ctrl+C (a copy meant for the clipboard) asks, as q does; n stays.
+    pty.master.write_all(b"\x03").unwrap();
+    pty.wait_text("Quit now?");
+    pty.master.write_all(b"n").unwrap();
+    pty.wait_screen("the question closed", |p| {
+        !(0..24).any(|r| p.row(r).contains("Quit now?"))
+    });
+    assert!(!pty::sessions_running(&sessions.display().to_string()).is_empty());
+    // A double Enter: the first answers the move looked at, the second came as the next one
+    // appeared and is not taken.
+    common::look_at_the_move();
+    pty.master.write_all(b"\r\r").unwrap();
+    pty.wait_text("was not taken");
+    pty.wait_screen("the second move", |p| {
+        (0..24).any(|r| p.row(r).contains("move 2 of 8"))
+    });
+    assert_eq!(answers(&sessions), 1);
+    end(pty, &sessions);
+}
+
+#[test]
+fn sigquit_restores_the_terminal_as_the_other_signals_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    let args = "--participant U5 --group control";
+    let mut pty = run_on_pty(args, &sessions, "xterm-256color", (80, 24));
+    pty.wait_text("Press Enter to begin.");
+    assert!(pty.has(b"\x1b[?1049h"), "on the alternate screen");
+    for pid in pty::sessions_running(&sessions.display().to_string()) {
+        let _ = Command::new("kill")
+            .args(["-QUIT", &pid.to_string()])
+            .status();
+    }
+    pty.wait_exit("SIGQUIT");
+    assert!(
+        pty.has(b"\x1b[?1049l"),
+        "the alternate screen left: {:?}",
+        String::from_utf8_lossy(&pty.seen)
+    );
+    assert!(sessions.join("U5.json").exists(), "the record is kept");
 }

@@ -118,6 +118,9 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         args.headless,
     )
     .with_words(words);
+    if args.keys.is_none() {
+        model = model.guarding_keys();
+    }
     ctx.set_theme(theme(&args));
     let exit = if args.headless {
         if let Some(id) = &args.participant

@@ -246,6 +246,12 @@ impl Session {
     pub fn stage(&self) -> Stage {
         self.stage
     }
+    /// When the pair on screen was shown this time, ms (its answer's response time starts
+    /// here).
+    pub fn showing_since(&self) -> u64 {
+        self.showing_since
+    }
+
     /// The slider's value.
     pub fn slider(&self) -> f64 {
         self.slider

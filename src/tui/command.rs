@@ -45,6 +45,9 @@ pub enum Command {
     Redraw,
     /// Text was pasted (bracketed paste): it is never an answer.
     Pasted,
+    /// A printable key that means nothing where it was typed: nothing happens, but an Enter
+    /// right after it is taken for a paste the terminal did not mark (`update` says so).
+    Stray,
     /// Time passed: advance an animation.
     Tick,
     /// Scroll a document by lines (negative: up).

@@ -37,8 +37,8 @@ pub use terminal_caps::{ascii_only, colour, refusal};
 pub use ui::render;
 pub use ui::theme::Theme;
 pub use update::{
-    AppEffect, Message, Mode, Model, OnScreen, Opening, Overlay, Run, STEPS_PER_TICK, SaveFailure,
-    Screen, update,
+    AppEffect, Message, Mode, Model, OnScreen, Opening, Overlay, PASTE_GAP_MS, QUICKEST_ANSWER_MS,
+    Run, STEPS_PER_TICK, SaveFailure, Screen, update,
 };
 pub use view::Role;
 pub use words::{Word, Words, WordsError};

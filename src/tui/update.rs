@@ -17,6 +17,7 @@ use crate::study::{Effect, Input, Session, Stage};
 use crate::tui::words::Word;
 pub use message::{AppEffect, Message, Opening, SaveFailure};
 pub use mode::{Mode, OnScreen};
+pub use session_keys::{PASTE_GAP_MS, QUICKEST_ANSWER_MS};
 pub use turn::Run;
 
 /// States of a trajectory drawn per animation tick.
@@ -75,6 +76,11 @@ pub struct Model {
     /// The words the screen is written in: the session's protocol's, or before a session the
     /// run's.
     words: Words,
+    /// Whether the keys are a person's at a terminal (not a script's): an Enter that cannot be
+    /// deliberate then confirms nothing (`session_keys::deliberate`).
+    guarded: bool,
+    /// When a printable key that meant nothing was last typed (ms).
+    stray_ms: Option<u64>,
 }
 
 impl Model {
@@ -91,6 +97,8 @@ impl Model {
             scroll: 0,
             saved_ms: None,
             words: Words::english(),
+            guarded: false,
+            stray_ms: None,
         }
         .with_session_words()
     }
@@ -99,6 +107,14 @@ impl Model {
     pub fn with_words(mut self, words: Words) -> Model {
         self.words = words;
         self.with_session_words()
+    }
+
+    /// The model for keys typed by a person at a terminal: an Enter too soon after the move
+    /// appeared, or right after a key that did nothing (a paste the terminal did not mark),
+    /// confirms nothing and the screen says why. A key script's keys are all deliberate.
+    pub fn guarding_keys(mut self) -> Model {
+        self.guarded = true;
+        self
     }
 
     /// The words the screen is written in.
@@ -309,7 +325,20 @@ fn refusal_words(why: &OpenError, w: &Words) -> String {
 
 fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
     if command == Command::Interrupt {
-        return vec![AppEffect::Quit];
+        // On the session's own screen Ctrl+C asks, as `q` does (a copy meant for the clipboard
+        // does not end a session); on the ID screen, at the end, under a question, a failed
+        // save or a window too small it ends the program at once.
+        return match m.mode() {
+            Mode::Session(on) if on != OnScreen::Done => {
+                m.overlay = Some(Overlay::QuitQuestion);
+                vec![]
+            }
+            _ => vec![AppEffect::Quit],
+        };
+    }
+    if command == Command::Stray {
+        m.stray_ms = Some(now_ms);
+        return vec![];
     }
     if command == Command::Redraw {
         return vec![AppEffect::Repaint];

@@ -284,3 +284,13 @@ pub fn svg_texts(svg: &str) -> Vec<String> {
         })
         .collect()
 }
+
+/// What a person does before answering a move just shown: look at it. The program takes no
+/// Enter sooner than `QUICKEST_ANSWER_MS` after a move appears on a person's terminal, so a
+/// test typing as a person waits that long (a pace for the keys, not a wait before a check).
+#[allow(dead_code)]
+pub fn look_at_the_move() {
+    std::thread::sleep(std::time::Duration::from_millis(
+        rewardlab::tui::QUICKEST_ANSWER_MS + 50,
+    ));
+}

@@ -31,10 +31,19 @@ fn pasted_id(text: &str) -> impl Iterator<Item = char> + '_ {
         .take(2 * crate::study::store::MAX_ID_LEN)
 }
 
+/// A printable character bound to nothing where it was typed (where characters are typed they
+/// are bound to `Type`).
+fn stray(k: ratatui::crossterm::event::KeyEvent) -> Option<Command> {
+    use ratatui::crossterm::event::{KeyCode, KeyEventKind, KeyModifiers};
+    let plain = k.modifiers - KeyModifiers::SHIFT == KeyModifiers::NONE;
+    let printable = matches!(k.code, KeyCode::Char(c) if !c.is_control());
+    (plain && printable && k.kind != KeyEventKind::Release).then_some(Command::Stray)
+}
+
 /// The command of a terminal event in the model's current mode.
 fn translate(model: &Model, ev: Event) -> Option<Command> {
     match ev {
-        Event::Key(k) => keys::command_for(model, k),
+        Event::Key(k) => keys::command_for(model, k).or_else(|| stray(k)),
         Event::Mouse(m) => match m.kind {
             MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {
                 Some(Command::Pointer(m.column, m.row))

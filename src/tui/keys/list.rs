@@ -401,7 +401,7 @@ pub const ENTRIES: &[Entry] = &[
     entry(
         "interrupt",
         &[(ctrl('c'), Command::Interrupt)],
-        "quit at once (your answers are saved)",
+        "quit, asking first as q does (answers are saved)",
         None,
         &[
             READING,

@@ -42,6 +42,7 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
         // then goes to the engine); the next one goes on. The arm's run ends when the arm
         // does: the engine takes no Enter before its report.
         Command::Confirm if m.drawing() => m.finish_drawing(now_ms),
+        Command::Confirm if !deliberate(m, now_ms) => vec![],
         Command::Confirm => m.input(Input::Confirm, now_ms),
         Command::Back => {
             if matches!(stage, Stage::Rating { pair: 0, .. }) {
@@ -66,6 +67,42 @@ pub(super) fn session_command(m: &mut Model, command: Command, now_ms: u64) -> V
         }
         _ => vec![],
     }
+}
+
+/// An Enter this soon after a printable key that did nothing is taken for the end of a line of
+/// text pasted where the terminal does not mark pastes: a paste's characters arrive together
+/// (5 and 15 ms apart over SSH, as measured), and no one means an Enter this soon after a key
+/// that did nothing.
+pub const PASTE_GAP_MS: u64 = 100;
+
+/// The quickest answer taken: an Enter this soon after the move appeared confirms nothing. A
+/// simple reaction to a light takes about 200 ms; judging a move and setting the slider takes
+/// longer still, so an Enter sooner than this was pressed before the move was seen (a key held
+/// down, a double press, typed ahead).
+pub const QUICKEST_ANSWER_MS: u64 = 200;
+
+/// Whether an Enter on a rating can be meant, where the keys are a person's: else the screen
+/// says why it was not taken.
+fn deliberate(m: &mut Model, now_ms: u64) -> bool {
+    let Some(s) = m.session().filter(|_| m.guarded) else {
+        return true;
+    };
+    if !matches!(s.stage(), Stage::Rating { .. }) {
+        return true;
+    }
+    let shown_ms = s.showing_since();
+    let word = if m
+        .stray_ms
+        .is_some_and(|t| now_ms.saturating_sub(t) < PASTE_GAP_MS)
+    {
+        Word::NoticePasted
+    } else if now_ms.saturating_sub(shown_ms) < QUICKEST_ANSWER_MS {
+        Word::NoticeTooQuick
+    } else {
+        return true;
+    };
+    m.notice = Some(m.words.get(word).into());
+    false
 }
 
 /// Whether the pair on screen asks for a demonstrated command.

@@ -64,7 +64,19 @@ fn overlays_open_close_and_answer_as_their_tables_say() {
             failed.clone(),
             vec![AppEffect::Quit],
         ),
-        (None, Command::Interrupt, None, vec![AppEffect::Quit]),
+        // Ctrl+C asks as `q` does; asked, it quits.
+        (
+            None,
+            Command::Interrupt,
+            Some(Overlay::QuitQuestion),
+            vec![],
+        ),
+        (
+            Some(Overlay::QuitQuestion),
+            Command::Interrupt,
+            Some(Overlay::QuitQuestion),
+            vec![AppEffect::Quit],
+        ),
     ];
     for (n, (overlay, action, next, effects)) in rows.into_iter().enumerate() {
         let mut m = with(overlay);

@@ -187,6 +187,7 @@ words! {
     ProblemNotWhole "problem.not_whole" => "Please give a whole number.",
     // Notices.
     NoticePasted "notice.pasted" => "Pasted text is ignored: answer with the keys.",
+    NoticeTooQuick "notice.too_quick" => "Enter came as the move appeared and was not taken: look, then press Enter.",
     NoticeFirstMove "notice.first_move" => "This is the first move of this part; there is none before it.",
     NoticeFirstQuestion "notice.first_question" => "This is the first question; there is none before it.",
     NoticeReadToEnd "notice.read_to_end" => "Please read the form to its end first (Down or PageDown), then press a to agree.",
