@@ -222,7 +222,12 @@ fn guided_phases_show_the_ideal_bar_and_the_difference_once_the_reward_is_given(
     let keys = format!("{skip_tests} Enter");
     // While answering, the ideal is not in view (it could be copied); the screen says when it comes.
     let rating = play(&mut ctx, Some("G1"), &keys, (80, 24)).unwrap();
-    assert!(!rating.screen.contains("-31.2"), "{}", rating.screen);
+    let ideal_row = |screen: &str| {
+        screen
+            .lines()
+            .any(|l| l.starts_with("ideal") && l.trim_end().ends_with("-31"))
+    };
+    assert!(!ideal_row(&rating.screen), "{}", rating.screen);
     assert!(
         rating.screen.contains("After Enter you see the ideal"),
         "{}",
@@ -231,8 +236,9 @@ fn guided_phases_show_the_ideal_bar_and_the_difference_once_the_reward_is_given(
     // Resumed with nothing answered in P3, the session shows P3's instructions again first.
     let feedback = play(&mut ctx, Some("G1"), "Enter Enter", (80, 24)).unwrap();
     assert!(feedback.screen.contains("too low"), "{}", feedback.screen);
-    // P3's pairs all have the ideal reward −31.25 (radius 50, moves of 25): written −31.2.
-    assert!(feedback.screen.contains("-31.2"), "{}", feedback.screen);
+    // P3's pairs all have the ideal reward −31.25 (radius 50, moves of 25): on the slider's
+    // scale of 1, −31 (the nearest step, whatever the float noise).
+    assert!(ideal_row(&feedback.screen), "{}", feedback.screen);
     assert!(matches!(
         feedback.model.session().unwrap().stage(),
         Stage::Feedback { phase: 2, pair: 0 }

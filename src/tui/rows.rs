@@ -11,6 +11,17 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
+/// A value as the slider's scale shows it: the nearest of its steps of `step`, ties away from
+/// zero, after float noise is set aside (an ideal of −31.25 computed as −31.25 ± 4e−15 is
+/// −31.25 before it is rounded). One value is then always shown, and judged, the same.
+pub fn on_the_scale(v: f64, step: f64) -> f64 {
+    if step.is_nan() || step <= 0.0 || !v.is_finite() {
+        return v;
+    }
+    let steps = ((v / step) * 1e6).round() / 1e6;
+    steps.round() * step
+}
+
 /// What a piece of text is; the theme decides how that looks (colour only helps: every role
 /// also reads in monochrome).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,7 +6,7 @@ mod panel;
 mod robot_words;
 
 pub use super::document::{body_size, page as document_page};
-pub use super::rows::{Piece, Role, Row, format_value};
+pub use super::rows::{Piece, Role, Row, format_value, on_the_scale};
 
 use crate::tui::words::Word;
 use inset::inset;
@@ -339,7 +339,7 @@ fn answer(s: &Session) -> Answer {
         Answer::Slider {
             scale: s.scale(),
             value: s.slider(),
-            ideal: shown.then_some(rec.pairs[pair].ideal_reward),
+            ideal: shown.then_some(on_the_scale(rec.pairs[pair].ideal_reward, s.scale().fine)),
             active: matches!(stage, Stage::Rating { .. }),
         }
     }

@@ -1,7 +1,7 @@
 //! The words beside the workspace: what to do now, in plain language, one function per stage.
 
 use super::robot_words;
-use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value};
+use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value, on_the_scale};
 use crate::math::{SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage, Turn};
@@ -260,19 +260,15 @@ fn reward_feedback(p: &mut Rows, s: &Session, phase: usize, pair: usize) {
         w.fill(Word::FeedbackYouGave, &[("fill", YOU_FILL)]),
         format_value(given),
     );
+    let step = s.scale().fine;
     p.marked(
         Role::Ideal,
         w.fill(Word::FeedbackIdealReward, &[("fill", IDEAL_FILL)]),
-        ideal_shown(answer.ideal_reward),
+        format_value(on_the_scale(answer.ideal_reward, step)),
     );
     p.blank();
-    p.para(verdict(given, answer.ideal_reward, w));
+    p.para(verdict(given, answer.ideal_reward, step, w));
     p.para(w.get(Word::FeedbackRewardNext));
-}
-
-/// The ideal reward as the feedback writes it.
-fn ideal_shown(ideal: f64) -> String {
-    format!("{ideal:.1}")
 }
 
 fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
@@ -342,23 +338,22 @@ fn advice(p: &mut Rows, s: &Session, phase: usize) {
         p.para(w.fill(Word::AdviceReading, &[("reading", &reading)]));
         if let Some(answer) = rec.pairs.get(advice.example) {
             let given = answer.reward.map_or("—".into(), format_value);
-            let ideal = format!("{:.1}", answer.ideal_reward);
+            let ideal = format_value(on_the_scale(answer.ideal_reward, s.scale().fine));
             p.para(w.fill(Word::AdviceExample, &[("given", &given), ("ideal", &ideal)]));
         }
     }
     p.line(Role::Strong, w.get(Word::Continue));
 }
 
-/// The verdict on a reward, decided from the very numbers the screen shows (the same
-/// formatting, read back), so that the words and the numbers beside them always agree.
-pub(super) fn verdict(given: f64, ideal: f64, w: &Words) -> String {
-    let read = |shown: String| shown.parse::<f64>().unwrap_or(f64::NAN);
-    let (given, ideal) = (read(format_value(given)), read(ideal_shown(ideal)));
-    let tenths = ((given - ideal) * 10.0).round();
-    let amount = format!("{:.1}", tenths.abs() / 10.0);
-    if tenths == 0.0 {
+/// The verdict on a reward, decided from the very values the screen shows (each on the
+/// slider's scale of `step`, rounded once), so that the words and the numbers beside them
+/// always agree and equal ideals always read equal.
+pub(super) fn verdict(given: f64, ideal: f64, step: f64, w: &Words) -> String {
+    let off = on_the_scale(given, step) - on_the_scale(ideal, step);
+    let amount = format_value(on_the_scale(off.abs(), step));
+    if off.abs() < step / 2.0 {
         w.get(Word::VerdictSpotOn).to_string()
-    } else if tenths > 0.0 {
+    } else if off > 0.0 {
         w.fill(Word::VerdictHigh, &[("amount", &amount)])
     } else {
         w.fill(Word::VerdictLow, &[("amount", &amount)])

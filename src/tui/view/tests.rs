@@ -102,7 +102,8 @@ fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
     };
-    assert_eq!(ideal, Some(want), "the ideal bar as feedback");
+    // On the slider's scale of 1, as every number beside it is.
+    assert_eq!(ideal, Some(want.round()), "the ideal bar as feedback");
 }
 
 #[test]
@@ -120,7 +121,7 @@ fn a_worked_example_shows_the_ideal_while_answering_and_the_record_says_so() {
     };
     assert_eq!(
         ideal,
-        Some(s.record().phases[phase].pairs[pair].ideal_reward)
+        Some(s.record().phases[phase].pairs[pair].ideal_reward.round())
     );
     assert!(
         text(&v.panel)
@@ -158,9 +159,10 @@ fn feedback_says_how_far_and_which_way_the_reward_was_off() {
     assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
     let v = super::session(&m, session(&m), SCREEN);
     let words = text(&v.panel);
-    let off = given - ideal;
-    assert!(off > 0.5, "the test needs a reward above the ideal: {off}");
-    let want = format!("You were {off:.1} too high.");
+    // The ideal as the slider's scale of 1 shows it (no P3 ideal is a tie).
+    let off = given - ideal.round();
+    assert!(off >= 1.0, "the test needs a reward above the ideal: {off}");
+    let want = format!("You were {off} too high.");
     assert!(words.contains(&want), "{want:?} in {words:?}");
     let Answer::Slider { value, active, .. } = v.answer else {
         panic!("{:?}", v.answer)
@@ -235,32 +237,24 @@ fn the_values_are_written_short_and_exact() {
 }
 
 #[test]
-fn the_verdict_agrees_with_the_numbers_shown() {
+fn the_verdict_agrees_with_the_numbers_shown_and_equal_ideals_read_equal() {
+    use super::on_the_scale;
     use super::panel::verdict;
-    // As measured: −70 against a shown −69.5 said "Spot on", −63 against −62.5 "0.5 too low".
-    assert_eq!(format!("{:.1}", -69.54), "-69.5");
-    assert_eq!(
-        verdict(-70.0, -69.54, &crate::tui::words::Words::english()),
-        "You were 0.5 too low."
-    );
-    assert_eq!(
-        verdict(-63.0, -62.46, &crate::tui::words::Words::english()),
-        "You were 0.5 too low."
-    );
-    assert_eq!(
-        verdict(-62.0, -62.46, &crate::tui::words::Words::english()),
-        "You were 0.5 too high."
-    );
-    assert_eq!(
-        verdict(-62.5, -62.46, &crate::tui::words::Words::english()),
-        "Spot on."
-    );
-    // −31.25 is written −31.2 (a tie, rounded to even): the verdict goes by what is written.
-    assert_eq!(format!("{:.1}", -31.25), "-31.2");
-    assert_eq!(
-        verdict(-31.0, -31.25, &crate::tui::words::Words::english()),
-        "You were 0.2 too high."
-    );
+    let en = crate::tui::words::Words::english();
+    // The slider moves in steps of 1: the ideal is shown, and judged, on that scale.
+    assert_eq!(verdict(-70.0, -69.54, 1.0, &en), "Spot on.");
+    assert_eq!(verdict(-63.0, -62.46, 1.0, &en), "You were 1 too low.");
+    assert_eq!(verdict(-60.0, -62.46, 1.0, &en), "You were 2 too high.");
+    // As measured on P3: every ideal −31.25, give or take float noise of 4e−15, was shown as
+    // −31.2 on some pairs and −31.3 on others. Rounded once, ties away from zero, all read −31.
+    for ideal in [-31.25, -31.25 + 4e-15, -31.25 - 4e-15] {
+        assert_eq!(super::format_value(on_the_scale(ideal, 1.0)), "-31");
+        assert_eq!(verdict(-31.0, ideal, 1.0, &en), "Spot on.");
+        assert_eq!(verdict(-30.0, ideal, 1.0, &en), "You were 1 too high.");
+        // On a scale of half steps −31.25 is a tie, which goes away from zero: −31.5.
+        assert_eq!(on_the_scale(ideal, 0.5), -31.5);
+        assert_eq!(verdict(-31.0, ideal, 0.5, &en), "You were 0.5 too high.");
+    }
 }
 
 #[test]
