@@ -50,7 +50,15 @@ pub fn command_in(mode: Mode, key: KeyEvent) -> Option<Command> {
 
 /// The short forms of a mode, joined by `gap`: the footer, or a question's key line.
 pub fn shorts(mode: Mode, gap: &str, w: &Words) -> String {
-    let parts: Vec<String> = entries(mode).filter_map(|e| short(e, w)).collect();
+    shorts_where(mode, gap, w, |_| true)
+}
+
+/// The short forms of a mode naming only the keys whose command `works` where the participant
+/// is (a question's numbers beyond its options, reading keys on a text that fits, are left out).
+fn shorts_where(mode: Mode, gap: &str, w: &Words, works: impl Fn(Command) -> bool) -> String {
+    let parts: Vec<String> = entries(mode)
+        .filter_map(|e| short_where(e, w, &works))
+        .collect();
     parts.join(gap)
 }
 
@@ -67,9 +75,19 @@ pub fn label(e: &Entry, w: &Words) -> String {
 
 /// The short form of an entry, if it has one: the keys it names, written short (the arrows as
 /// glyphs side by side, a modifier they share written once), then its words.
+#[cfg(test)]
 pub fn short(e: &Entry, w: &Words) -> Option<String> {
+    short_where(e, w, &|_| true)
+}
+
+/// [`short`], naming only the keys whose command `works`; `None` when none does.
+fn short_where(e: &Entry, w: &Words, works: &dyn Fn(Command) -> bool) -> Option<String> {
     let (named, words) = e.short_words(w)?;
-    let keys = distinct(e.keys.iter().take(named).map(|&(k, _)| k));
+    let working = e.keys.iter().take(named).filter(|&&(_, c)| works(c));
+    let keys = distinct(working.map(|&(k, _)| k));
+    if keys.is_empty() {
+        return None;
+    }
     let keys = match digit_run(&keys) {
         Some((first, last)) => format!("{first}-{last}"),
         None => short_keys(&keys, w),
@@ -212,9 +230,21 @@ fn with_modifiers(modifiers: KeyModifiers, key: &str, w: &Words) -> String {
     out
 }
 
-/// The footer of the session's screen.
+/// The footer of the session's screen, for any screen in that situation (the tests' measure
+/// of the longest footer).
+#[cfg(test)]
 pub fn footer(on: OnScreen, w: &Words) -> String {
     format!(" {}", shorts(Mode::Session(on), "  ", w))
+}
+
+/// The footer of the model's screen as it is: only the keys that do something there
+/// ([`Model::does_something`]).
+pub fn footer_of(m: &Model, on: OnScreen) -> String {
+    let works = |c| m.does_something(c);
+    format!(
+        " {}",
+        shorts_where(Mode::Session(on), "  ", m.words(), works)
+    )
 }
 
 #[cfg(test)]

@@ -151,7 +151,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
         notice: m.notice().map(str::to_string),
         // Under a question or the help the footer is empty: the box names the keys that work.
         keys: match m.mode() {
-            Mode::Session(on) => keys::footer(on, m.words()),
+            Mode::Session(on) => keys::footer_of(m, on),
             _ => String::new(),
         },
     }

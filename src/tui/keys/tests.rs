@@ -349,3 +349,24 @@ fn the_labels_are_written_from_the_bindings() {
         "Umschalt+←→↑↓ ×10"
     );
 }
+
+#[test]
+fn the_footer_names_only_the_keys_that_do_something_on_the_screen_as_it_is() {
+    // Four options: 1-4, not 1-9 (issue 42: "1-9" was shown for 4, 5 or 7 options).
+    let m = model_in(CHOOSING);
+    let f = footer_of(&m, OnScreen::Choosing);
+    assert!(f.contains("1-4") && !f.contains("1-9"), "{f}");
+    // A Likert question of five points.
+    let mut m = at_step("demographics", 2);
+    update(&mut m, Command::Pick(0), 1);
+    let f = footer_of(&m, OnScreen::Choosing);
+    assert!(f.contains("1-5"), "{f}");
+    // A message that fits the window: nothing to read on through, so no reading keys.
+    let m = at_step("break", 0);
+    let f = footer_of(&m, OnScreen::Document);
+    assert!(!f.contains("read"), "{f}");
+    assert!(f.contains("Enter continue"), "{f}");
+    // A consent form longer than the window keeps them.
+    let m = model_in(CONSENTING);
+    assert!(footer_of(&m, OnScreen::Consenting).contains("↓↑ PgDn/PgUp read"));
+}

@@ -46,6 +46,18 @@ pub(super) fn step(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffec
     }
 }
 
+impl Model {
+    /// Whether a command does something on the screen as it is, for the footer to name it: a
+    /// number beyond the question's options, or reading on through a text that fits, does not.
+    pub fn does_something(&self, command: Command) -> bool {
+        match command {
+            Command::Pick(i) => i < options(self),
+            Command::Scroll(_) | Command::ScrollPage(_) => last_scroll(self) > 0,
+            _ => true,
+        }
+    }
+}
+
 /// To the question before, or a word that there is none.
 fn back(m: &mut Model, now_ms: u64) -> Vec<AppEffect> {
     if let Some(Stage::Step { item: 0, .. }) = m.session().map(|s| s.stage()) {
