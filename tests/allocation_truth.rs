@@ -34,6 +34,7 @@ fn try_start(dir: &Path, id: &str) -> Output {
         "--sessions",
         path(dir),
         "--headless",
+        "--allow-partial",
         "--keys",
         path(&keys),
     ]);
@@ -365,6 +366,7 @@ fn a_stored_result_edited_by_hand_is_refused_when_the_record_is_opened() {
             "--sessions",
             path(&dir),
             "--headless",
+            "--allow-partial",
             "--keys",
             path(&keys),
         ])

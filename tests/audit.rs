@@ -33,7 +33,14 @@ fn run(sessions: &std::path::Path, keys: &str, extra: &[&str]) -> std::process::
     let file = dir.join("keys.txt");
     std::fs::write(&file, keys).unwrap();
     Command::new(env!("CARGO_BIN_EXE_rewardlab"))
-        .args(["run", "--group", "control", "--headless", "--keys"])
+        .args([
+            "run",
+            "--group",
+            "control",
+            "--headless",
+            "--allow-partial",
+            "--keys",
+        ])
         .arg(&file)
         .arg("--sessions")
         .arg(sessions)

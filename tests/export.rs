@@ -88,6 +88,7 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
             "--sessions",
             path(&sessions),
             "--headless",
+            "--allow-partial",
             "--keys",
             path(&keys),
         ]);

@@ -66,6 +66,7 @@ fn run_on_board(
         "--keys",
         keys.to_str().unwrap(),
         "--headless",
+        "--allow-partial",
         "--participant",
         participant,
         "--sessions",

@@ -196,6 +196,7 @@ fn devices_fifos_and_links_are_refused_without_blocking() {
                 "--keys",
                 "/dev/zero",
                 "--headless",
+                "--allow-partial",
             ]
             .into_iter()
             .map(String::from)

@@ -60,6 +60,7 @@ fn a_hard_link_at_a_lock_name_is_refused_and_the_file_behind_it_is_untouched() {
             "--keys",
             s(&keys),
             "--headless",
+            "--allow-partial",
         ];
         let out = rewardlab(&args);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -154,6 +155,7 @@ fn take_over_asks_the_kernel_who_holds_the_lock_not_the_lock_files_text() {
         "--keys",
         s(&keys),
         "--headless",
+        "--allow-partial",
     ]);
     assert!(
         !sessions.join("A.json").exists(),

@@ -185,6 +185,7 @@ fn the_monitor_shows_what_other_processes_do_to_a_folder_without_an_allocation_l
             "--group",
             "control",
             "--headless",
+            "--allow-partial",
         ])
         .arg("--keys")
         .arg(&keys)
@@ -271,7 +272,7 @@ fn the_monitor_names_a_log_behind_the_records_in_its_header() {
     std::fs::write(&keys, "Enter\n").unwrap();
     for id in ["B1", "B2"] {
         let out = std::process::Command::new(program)
-            .args(["run", "--participant", id, "--headless"])
+            .args(["run", "--participant", id, "--headless", "--allow-partial"])
             .arg("--keys")
             .arg(&keys)
             .arg("--sessions")

@@ -154,6 +154,7 @@ fn strings_is_the_table_to_translate_and_check_names_what_is_left_in_english() {
         "--participant",
         "X1",
         "--headless",
+        "--allow-partial",
         "--keys",
         dir.path().join("keys.txt").to_str().unwrap(),
         "--sessions",

@@ -27,7 +27,8 @@ fn headless(sessions: &Path, id: &str, keys: &str, extra: &[&str]) -> Command {
     let file = sessions.with_extension(format!("{id}.keys"));
     std::fs::write(&file, keys).unwrap();
     let mut c = rewardlab(&["run", "--participant", id, "--sessions", s(sessions)]);
-    c.args(["--keys", s(&file), "--headless"]).args(extra);
+    c.args(["--keys", s(&file), "--headless", "--allow-partial"])
+        .args(extra);
     c
 }
 

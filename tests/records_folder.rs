@@ -49,7 +49,7 @@ fn a_folder_without_room_for_a_whole_record_is_found_before_the_session() {
     std::fs::write(&keys, "Enter Enter Left Enter").unwrap();
     // No file may grow past 64 blocks (32–64 KiB): a record fits, a complete one may not.
     let script = format!(
-        "trap '' XFSZ; ulimit -f 64; exec {} run --participant R1 --sessions {} --keys {} --headless",
+        "trap '' XFSZ; ulimit -f 64; exec {} run --participant R1 --sessions {} --keys {} --headless --allow-partial",
         env!("CARGO_BIN_EXE_rewardlab"),
         s(&sessions),
         s(&keys)
@@ -97,7 +97,7 @@ fn concurrent_starts_get_distinct_block_positions() {
         .map(|i| {
             let id = format!("C{i:02}");
             rewardlab(&["run", "--participant", &id, "--sessions", s(&sessions)])
-                .args(["--keys", s(&keys), "--headless"])
+                .args(["--keys", s(&keys), "--headless", "--allow-partial"])
                 .stdout(Stdio::null())
                 .stderr(Stdio::piped())
                 .spawn()
@@ -285,7 +285,7 @@ fn a_record_that_fails_its_check_is_named_and_never_rewritten() {
     let keys = dir.path().join("k");
     std::fs::write(&keys, "Enter Enter Left Enter").unwrap();
     let out = rewardlab(&["run", "--participant", "V1", "--sessions", s(&sessions)])
-        .args(["--keys", s(&keys), "--headless"])
+        .args(["--keys", s(&keys), "--headless", "--allow-partial"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));

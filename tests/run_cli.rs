@@ -39,6 +39,7 @@ fn run_headless(dir: &Path, id: &str, group: &str, keys: &str) -> Output {
         "--keys",
         keys.to_str().unwrap(),
         "--headless",
+        "--allow-partial",
     ])
     .output()
     .unwrap()
@@ -135,6 +136,7 @@ fn a_sessions_folder_that_cannot_be_written_is_found_before_starting() {
         "--keys",
         keys.to_str().unwrap(),
         "--headless",
+        "--allow-partial",
     ])
     .output()
     .unwrap();
@@ -231,6 +233,7 @@ fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
             "--keys",
             keys.to_str().unwrap(),
             "--headless",
+            "--allow-partial",
         ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -260,6 +263,7 @@ fn a_kill_at_any_instant_leaves_a_whole_record_that_resumes() {
         "--keys",
         keys2.to_str().unwrap(),
         "--headless",
+        "--allow-partial",
     ])
     .output()
     .unwrap();
@@ -295,6 +299,7 @@ fn sigterm_and_sighup_stop_cleanly_and_keep_the_answers() {
             "--keys",
             keys.to_str().unwrap(),
             "--headless",
+            "--allow-partial",
         ])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -362,6 +367,7 @@ fn enrolled_ids_are_the_only_ones_a_study_accepts() {
             "--keys",
             keys.to_str().unwrap(),
             "--headless",
+            "--allow-partial",
         ])
         .output()
         .unwrap()
@@ -384,5 +390,75 @@ fn enrolled_ids_are_the_only_ones_a_study_accepts() {
         ok.status.success(),
         "{}",
         String::from_utf8_lossy(&ok.stderr)
+    );
+}
+
+#[test]
+fn a_script_that_ends_before_the_session_is_an_error_naming_where_it_stood() {
+    let dir = temp("partial");
+    let sessions = dir.join("sessions");
+    let run = |id: &str, group: &str, keys: &str, extra: &[&str]| {
+        let file = keys_file(&dir, keys);
+        let mut args = vec![
+            "run",
+            "--participant",
+            id,
+            "--group",
+            group,
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--keys",
+            file.to_str().unwrap(),
+            "--headless",
+        ];
+        args.extend(extra);
+        rewardlab(&args).output().unwrap()
+    };
+    // A control group's whole script played on a target participant falls out of step on the
+    // first guided phase's feedback screens, and ends with the session part-way.
+    let out = run("Q1", "target", &full_keys(false), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("the key script ended before the session did: participant Q1 was at"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--allow-partial"), "{stderr}");
+    assert_ne!(record(&dir, "Q1")["status"], "complete");
+    // The same script for its own group is whole: exit 0 without the flag.
+    let whole = temp("whole");
+    let file = keys_file(&whole, &full_keys(false));
+    let ws = whole.join("sessions");
+    let out = rewardlab(&[
+        "run",
+        "--participant",
+        "Q2",
+        "--group",
+        "control",
+        "--sessions",
+        ws.to_str().unwrap(),
+        "--keys",
+        file.to_str().unwrap(),
+        "--headless",
+    ])
+    .output()
+    .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A part-way script on purpose: --allow-partial, exit 0, where it stood said all the same.
+    let out = run(
+        "Q3",
+        "control",
+        "Enter Enter Left Enter",
+        &["--allow-partial"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("0 of 9 parts done, 1 of 72 answers saved"),
+        "{stderr}"
     );
 }

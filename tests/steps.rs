@@ -41,6 +41,7 @@ fn run_example(
         "--sessions",
         sessions.to_str().unwrap(),
         "--headless",
+        "--allow-partial",
         "--keys",
     ])
     .arg(keys)

@@ -167,6 +167,7 @@ fn a_withdrawal_or_an_exclusion_marks_the_record_and_the_analysis_leaves_it_out(
         "--sessions",
         path(&dir),
         "--headless",
+        "--allow-partial",
         "--keys",
         path(&keys),
     ]);
@@ -185,6 +186,7 @@ fn start(dir: &Path, id: &str, extra: &[&str]) -> Record {
         "--sessions",
         path(dir),
         "--headless",
+        "--allow-partial",
         "--keys",
         path(&keys),
     ];

@@ -50,6 +50,7 @@ fn a_second_login_takes_over_a_stopped_session() {
         .args(["run", "--sessions", sessions.to_str().unwrap(), "--keys"])
         .arg(&keys)
         .arg("--headless")
+        .arg("--allow-partial")
         .output()
         .unwrap();
     assert!(
@@ -104,6 +105,7 @@ fn a_second_login_with_the_id_on_the_command_line_is_offered_the_take_over() {
             .arg("--keys")
             .arg(&keys)
             .arg("--headless")
+            .arg("--allow-partial")
             .output()
             .unwrap()
     };

@@ -330,6 +330,7 @@ fn a_headless_session_runs_on_the_arm_from_the_command_line() {
             "--group",
             "control",
             "--headless",
+            "--allow-partial",
             "--uarm-z",
             "120",
         ])

@@ -16,7 +16,7 @@ use rewardlab::tui::Theme;
 use rewardlab::tui::{
     self as app, Context, Events, Exit, RunOptions, ScriptEvents, TerminalEvents,
 };
-use rewardlab::tui::{Model, Screen};
+use rewardlab::tui::{Model, Screen, Word};
 
 use super::robot::CalibrationArgs;
 
@@ -45,6 +45,10 @@ pub(crate) struct RunArgs {
     /// Draw nothing: render into memory, finish animations at once, exit when the script ends.
     #[arg(long, requires = "keys")]
     pub(crate) headless: bool,
+    /// A key script may end before the session does (its answers so far are saved): exit 0.
+    /// Without it such a script is an error (exit 2) naming where the session stood.
+    #[arg(long, requires = "keys")]
+    pub(crate) allow_partial: bool,
     /// Draw the screen in ASCII only (no Braille, no box drawing); chosen by itself on a VT100
     /// or the Linux console (TERM=vt100, vt220, linux).
     #[arg(long, conflicts_with = "unicode")]
@@ -149,11 +153,39 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         );
     }
     report(&ctx, &model, &exit, !args.headless);
+    if let (Exit::ScriptEnded, false, Some(s)) = (&exit, args.allow_partial, model.session())
+        && !s.stage().ended()
+        && model.save_failure().is_none()
+    {
+        bail!(
+            "the key script ended before the session did: participant {} was at {}; what was answered is saved. Give the script the keys for the rest (a script for one group falls out of step on the other's screens: the target group's guided phases show feedback after each answer), or pass --allow-partial to end a session part-way on purpose",
+            s.record().participant,
+            where_it_stood(s)
+        );
+    }
     Ok(if model.save_failure().is_some() {
         Status::SaveFailed
     } else {
         Status::Done
     })
+}
+
+/// Where a session stands, for the experimenter: `answering P3 pair 4`, `questionnaire
+/// (demographics) item 2`.
+fn where_it_stood(s: &rewardlab::study::Session) -> String {
+    let (screen, phase, pair, step) = s.live_place();
+    let mut out = screen.name().to_string();
+    if let Some(phase) = phase {
+        out.push_str(&format!(" {phase}"));
+    }
+    let counted = if step.is_some() { "item" } else { "pair" };
+    if let Some(step) = step {
+        out.push_str(&format!(" ({})", printable(&step)));
+    }
+    if let Some(pair) = pair {
+        out.push_str(&format!(" {counted} {pair}"));
+    }
+    out
 }
 
 /// The list of enrolled IDs, if one is given.
@@ -267,18 +299,19 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
         .filter(|r| r.status == RecordStatus::Complete)
         .and_then(|r| r.completion_code.as_deref());
     if participant_facing {
+        // In the session's own words, as every screen before them was.
+        let w = model.words();
         let saved = model.save_failure().is_none() && on_disk.is_some();
         if declined {
-            note!(
-                "rewardlab: thank you; you chose not to take part, and nothing you answered was kept"
-            );
+            note!("rewardlab: {}", printable(w.get(Word::ExitDeclined)));
         } else if saved {
-            note!("rewardlab: thank you; your answers are saved");
+            note!("rewardlab: {}", printable(w.get(Word::ExitSaved)));
             if let Some(code) = code {
-                note!("rewardlab: your completion code is {}", printable(code));
+                let line = w.fill(Word::ExitCode, &[("code", &printable(code))]);
+                note!("rewardlab: {}", printable(&line));
             }
         } else {
-            note!("rewardlab: not every answer could be saved; please tell the experimenter");
+            note!("rewardlab: {}", printable(w.get(Word::ExitNotSaved)));
         }
         return;
     }

@@ -169,6 +169,11 @@ words! {
     RobotRight "robot.right" => "right",
     // The end.
     DoneThanks "done.thanks" => "Thank you!",
+    // The lines the terminal keeps after the program has left (after `rewardlab: `).
+    ExitSaved "exit.saved" => "thank you; your answers are saved",
+    ExitCode "exit.code" => "your completion code is {code}",
+    ExitDeclined "exit.declined" => "thank you; you chose not to take part, and nothing you answered was kept",
+    ExitNotSaved "exit.not_saved" => "not every answer could be saved; please tell the experimenter",
     DoneSaved "done.saved" => "You have finished every part. Your answers are saved.",
     DoneCode "done.code" => "Your completion code:",
     DoneLeave "done.leave" => "Press Enter or q to leave.",

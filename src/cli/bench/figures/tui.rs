@@ -284,7 +284,8 @@ fn process_start() -> Option<Figure> {
     let time = median_of(21, || {
         n += 1;
         let status = std::process::Command::new(&exe)
-            .args(["run", "--headless", "--group", "target", "--participant"])
+            .args(["run", "--headless", "--allow-partial", "--group", "target"])
+            .arg("--participant")
             .arg(format!("S{n}"))
             .arg("--keys")
             .arg(&keys)
