@@ -305,6 +305,45 @@ fn questions_refuse_what_they_do_not_take_in_the_screens_words() {
     let run = play(&mut context(&dir), Some("Q5"), &keys, (80, 24)).unwrap();
     let r = run.record.unwrap();
     assert_eq!(r.steps[1].answers[0].value, Some(AnswerValue::Number(40.0)));
+    // ...and a letter refused says why, at once, not only once Enter finds nothing typed.
+    let keys = format!("{AGREE}Enter 4 x");
+    let run = play(&mut context(&dir), Some("Q6"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("Only digits"), "{}", run.screen);
+    // The hint says "whole" before any refusal, where only whole numbers are taken.
+    let keys = format!("{AGREE}Enter");
+    let run = play(&mut context(&dir), Some("Q7"), &keys, (80, 24)).unwrap();
+    assert!(
+        run.screen.contains("a whole number from 18 to 120"),
+        "{}",
+        run.screen
+    );
+}
+
+#[test]
+fn a_text_answer_written_is_kept_across_going_back_and_coming_again() {
+    let dir = common::Temp::new();
+    // To the last question of the questionnaire after P9 (a text of at most 300 characters).
+    let mut keys = whole_session();
+    let end = keys.rfind("g u e s s").unwrap();
+    keys.truncate(end);
+    // 300 characters written, Up to the question before, Enter to come back.
+    let long = "w ".repeat(300);
+    keys += &format!("{long}Up Enter");
+    let run = play(&mut context(&dir), Some("T1"), &keys, (80, 24)).unwrap();
+    let Some(rewardlab::study::Stage::Step { item, .. }) = run.model.session().map(|s| s.stage())
+    else {
+        panic!("not at a step");
+    };
+    assert_eq!(item, 1, "back at the text question");
+    let typed = match run.model.session().unwrap().draft() {
+        rewardlab::study::Draft::Typed(t) => t.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        typed,
+        "w".repeat(300),
+        "every character written is still there"
+    );
 }
 
 #[test]

@@ -215,6 +215,8 @@ pub struct Session {
     draft: Draft,
     /// Why the last confirm of a question was refused.
     problem: Option<AnswerProblem>,
+    /// What was written on a question left unconfirmed, by step and item, for coming back.
+    unconfirmed: std::collections::BTreeMap<(usize, usize), Draft>,
 }
 
 /// Why a record cannot be resumed.

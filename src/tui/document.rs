@@ -60,10 +60,7 @@ pub fn page(s: &Session, width: u16, w: &Words) -> (Vec<Row>, Option<usize>) {
     if let Some(p) = s.problem() {
         out.push(Vec::new());
         focus = Some(out.len());
-        out.push(vec![Piece {
-            role: Role::You,
-            text: problem_words(p, w),
-        }]);
+        para(&mut out, Role::You, &problem_words(p, w), width);
     }
     (out, focus)
 }
@@ -141,13 +138,24 @@ fn options(out: &mut Vec<Row>, answer: &ItemKind, draft: &Draft, width: usize) -
 /// next character goes.
 fn typed(out: &mut Vec<Row>, answer: &ItemKind, t: &str, width: usize, w: &Words) -> Option<usize> {
     match answer {
-        ItemKind::Number { min, max, unit, .. } => {
+        ItemKind::Number {
+            min,
+            max,
+            unit,
+            integer,
+        } => {
             let unit = if unit.is_empty() {
                 String::new()
             } else {
                 format!(" {unit}")
             };
             let (min, max) = (format_value(*min), format_value(*max));
+            // The format is said before any refusal: a whole number where only one is taken.
+            let range = if *integer {
+                Word::QuestionRangeWhole
+            } else {
+                Word::QuestionRange
+            };
             let focus = Some(out.len());
             out.push(vec![Piece {
                 role: Role::You,
@@ -155,7 +163,7 @@ fn typed(out: &mut Vec<Row>, answer: &ItemKind, t: &str, width: usize, w: &Words
             }]);
             out.push(vec![Piece {
                 role: Role::Dim,
-                text: w.fill(Word::QuestionRange, &[("min", &min), ("max", &max)]),
+                text: w.fill(range, &[("min", &min), ("max", &max)]),
             }]);
             focus
         }
@@ -191,5 +199,9 @@ fn problem_words(p: AnswerProblem, w: &Words) -> String {
             w.fill(Word::ProblemOutOfRange, &[("min", &min), ("max", &max)])
         }
         AnswerProblem::NotWhole => w.get(Word::ProblemNotWhole).into(),
+        AnswerProblem::NotTypable => w.get(Word::ProblemNotTypable).into(),
+        AnswerProblem::TooLong { max } => {
+            w.fill(Word::ProblemTooLong, &[("max", &max.to_string())])
+        }
     }
 }

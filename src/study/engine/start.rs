@@ -28,6 +28,7 @@ impl Session {
             robot: robot.to_string(),
             draft: Draft::None,
             problem: None,
+            unconfirmed: Default::default(),
         };
         session.begin(now_ms);
         session
@@ -79,6 +80,7 @@ impl Session {
             robot: robot.to_string(),
             draft: Draft::None,
             problem: None,
+            unconfirmed: Default::default(),
         };
         let effects = session.resume_point(now_ms);
         Ok((session, effects))

@@ -59,6 +59,13 @@ pub enum AnswerProblem {
     },
     /// The item takes whole numbers only.
     NotWhole,
+    /// A key that cannot go into a number was typed (a letter): it was not taken.
+    NotTypable,
+    /// The text is as long as the item takes: the key was not taken.
+    TooLong {
+        /// The most characters the item takes.
+        max: usize,
+    },
 }
 
 /// Longest typed number, in characters.
@@ -119,6 +126,17 @@ impl Session {
     /// Shows item `item` of step `step` (item 0 for a step without items), its draft the
     /// confirmed answer if there is one.
     fn show_item(&mut self, step: usize, item: usize, now_ms: u64) {
+        // What was written on the question left and not confirmed is kept for coming back to
+        // it (a long text answer is never lost by going back to look at the question before).
+        if let Stage::Step {
+            step: was,
+            item: at,
+        } = self.stage
+            && self.draft != Draft::None
+        {
+            let draft = std::mem::replace(&mut self.draft, Draft::None);
+            self.unconfirmed.insert((was, at), draft);
+        }
         self.stage = Stage::Step { step, item };
         self.problem = None;
         self.draft = match self.protocol.file.steps[step].items.get(item) {
@@ -128,7 +146,8 @@ impl Session {
                     answer.shown_ms = Some(now_ms);
                 }
                 self.showing_since = now_ms;
-                draft_of(spec, answer.value.as_ref())
+                let kept = self.unconfirmed.remove(&(step, item));
+                kept.unwrap_or_else(|| draft_of(spec, answer.value.as_ref()))
             }
             None => Draft::None,
         };
@@ -168,8 +187,10 @@ impl Session {
             }
             (StepKind::Questionnaire, Input::Edit(e)) => {
                 let spec = &self.protocol.file.steps[step].items[item];
-                if edit(&mut self.draft, spec, e) {
-                    self.problem = None;
+                match edit(&mut self.draft, spec, e) {
+                    Edited::Changed => self.problem = None,
+                    Edited::Refused(why) => self.problem = Some(why),
+                    Edited::Unchanged => {}
                 }
                 vec![]
             }
@@ -198,6 +219,7 @@ impl Session {
                 return vec![];
             }
         };
+        self.unconfirmed.remove(&(step, item));
         let answer = &mut self.record.steps[step].answers[item];
         // An answer confirmed again unchanged stands as it was: no revision, the same times.
         if !answer.answered() || answer.value != value {
@@ -264,8 +286,18 @@ fn draft_of(spec: &ItemSpec, value: Option<&AnswerValue>) -> Draft {
     }
 }
 
-/// Applies an edit; whether the draft changed.
-fn edit(draft: &mut Draft, spec: &ItemSpec, e: Edit) -> bool {
+/// What an edit did.
+enum Edited {
+    /// The draft changed.
+    Changed,
+    /// Nothing to change (a move past an end of nothing, a deletion of nothing).
+    Unchanged,
+    /// A key the answer cannot take, and why: the screen says so.
+    Refused(AnswerProblem),
+}
+
+/// Applies an edit.
+fn edit(draft: &mut Draft, spec: &ItemSpec, e: Edit) -> Edited {
     let n = spec.answer.options();
     let before = draft.clone();
     match (&mut *draft, e) {
@@ -281,23 +313,36 @@ fn edit(draft: &mut Draft, spec: &ItemSpec, e: Edit) -> bool {
             chosen[i] = !chosen[i];
         }
         (Draft::Typed(t), Edit::Char(c)) => {
-            let fits = match &spec.answer {
-                ItemKind::Number { .. } => {
-                    (c.is_ascii_digit() || "-.,".contains(c)) && t.len() < MAX_NUMBER_CHARS
+            let refused = match &spec.answer {
+                ItemKind::Number { .. } if !(c.is_ascii_digit() || "-.,".contains(c)) => {
+                    Some(AnswerProblem::NotTypable)
                 }
-                ItemKind::Text { max_chars } => !c.is_control() && t.chars().count() < *max_chars,
-                _ => false,
+                ItemKind::Number { .. } if t.len() >= MAX_NUMBER_CHARS => {
+                    Some(AnswerProblem::TooLong {
+                        max: MAX_NUMBER_CHARS,
+                    })
+                }
+                ItemKind::Text { max_chars } if t.chars().count() >= *max_chars => {
+                    Some(AnswerProblem::TooLong { max: *max_chars })
+                }
+                ItemKind::Number { .. } | ItemKind::Text { .. } if !c.is_control() => None,
+                _ => return Edited::Unchanged,
             };
-            if fits {
-                t.push(c);
+            if let Some(why) = refused {
+                return Edited::Refused(why);
             }
+            t.push(c);
         }
         (Draft::Typed(t), Edit::Erase) => {
             t.pop();
         }
         _ => {}
     }
-    *draft != before
+    if *draft != before {
+        Edited::Changed
+    } else {
+        Edited::Unchanged
+    }
 }
 
 /// The answer a draft confirms, or why it cannot be confirmed.
