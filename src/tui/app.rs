@@ -325,9 +325,12 @@ where
     B::Error: Send + Sync + 'static,
 {
     let burst = Instant::now();
+    // Keys read together were typed together: they all happen when the burst began (a double
+    // Enter in one read is one instant, however long the first one's save and frame take).
+    let typed_ms = now_ms();
     let mut next = Some(first);
     while let Some(event) = next {
-        ctx.live.last_key_ms = now_ms();
+        ctx.live.last_key_ms = typed_ms;
         for command in input::commands(model, event) {
             if command == Command::Confirm && *dirty {
                 *dirty = false;
@@ -336,7 +339,7 @@ where
                 }
             }
             *dirty = true;
-            if apply(ctx, model, command.into()) {
+            if apply_at(ctx, model, command.into(), typed_ms) {
                 draw(terminal, model, ctx.theme)?;
                 return Ok(Some(left(model)));
             }
@@ -409,5 +412,5 @@ mod opening;
 
 pub use events::{Events, ScriptEvents, TerminalEvents};
 
-use effects::{apply, perform};
+use effects::{apply, apply_at, perform};
 pub use opening::{open, open_given};

@@ -9,7 +9,12 @@ use crate::tui::update::{AppEffect, Message, Model, SaveFailure, update};
 
 /// Applies a message and carries out its effects; returns whether to quit.
 pub(super) fn apply(ctx: &mut Context, model: &mut Model, message: Message) -> bool {
-    let effects = update(model, message, now_ms());
+    apply_at(ctx, model, message, now_ms())
+}
+
+/// [`apply`] at a given time: the time keys read together were typed.
+pub(super) fn apply_at(ctx: &mut Context, model: &mut Model, message: Message, at_ms: u64) -> bool {
+    let effects = update(model, message, at_ms);
     perform(ctx, model, effects)
 }
 

@@ -298,7 +298,14 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
         ));
     }
     if result.is_some_and(|r| r.determined && !r.converged) {
-        p.para(w.get(Word::LearntUnsettled));
+        // The rater is never blamed for the learner's limit: rewards this close to the ideal
+        // ones leave the learner, not the person, unsettled.
+        let off = mean_off(
+            rec.pairs
+                .iter()
+                .filter_map(|a| Some(a.reward? - a.ideal_reward)),
+        );
+        p.para(unsettled(off, s.scale().coarse, w));
     }
     if result.is_some_and(|r| !r.determined) {
         p.para(w.get(Word::LearntUndetermined));
@@ -311,6 +318,25 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
             _ => w.get(Word::Continue),
         },
     );
+}
+
+/// The mean distance of the rewards from the ideal ones, if any was given.
+fn mean_off(offs: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = offs.fold((0.0, 0usize), |(s, n), d| (s + d.abs(), n + 1));
+    (n > 0).then(|| sum / n as f64)
+}
+
+/// Why the robot's learning did not settle: for rewards within half a coarse step of the ideal
+/// ones on average, the learner's sensitivity to small differences (a careful rater's 8 rounded
+/// rewards can leave it so); else that rewards agreeing with each other help it settle.
+pub(super) fn unsettled(mean_off: Option<f64>, coarse: f64, w: &Words) -> String {
+    match mean_off {
+        Some(off) if off <= coarse / 2.0 => {
+            let off = format!("{off:.1}");
+            w.fill(Word::LearntUnsettledClose, &[("off", &off)])
+        }
+        _ => w.get(Word::LearntUnsettled).to_string(),
+    }
 }
 
 fn advice(p: &mut Rows, s: &Session, phase: usize) {

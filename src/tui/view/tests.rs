@@ -380,8 +380,36 @@ fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
         };
         update(&mut m, Message::RobotFinished(report), 9);
         let words = text(&super::session(&m, session(&m), SCREEN).panel).join(" ");
-        assert!(words.contains("did not settle"), "{words}");
+        // Within half a coarse step of the ideal on average, the learner is named, not the
+        // rater; further off, the hint that agreeing rewards help it settle.
+        let pairs = &session(&m).record().phases[0].pairs;
+        let off = pairs
+            .iter()
+            .map(|p| (p.reward.unwrap() - p.ideal_reward).abs())
+            .sum::<f64>()
+            / pairs.len() as f64;
+        let want = if off <= 5.0 {
+            "the learner's limit"
+        } else {
+            "did not settle"
+        };
+        assert!(words.contains(want), "mean off {off}: {words}");
         return;
     }
     panic!("no reward pattern left the learner unsettled");
+}
+
+#[test]
+fn an_unsettled_learner_is_not_put_on_a_rater_whose_rewards_were_close() {
+    use super::panel::unsettled;
+    let en = crate::tui::words::Words::english();
+    // As measured on P9: each of 8 rewards within 0.9 of the ideal.
+    let close = unsettled(Some(0.6), 10.0, &en);
+    assert!(close.contains("within 0.6 on average"), "{close}");
+    assert!(close.contains("not your mistake"), "{close}");
+    assert!(!close.contains("agree with each other"), "{close}");
+    // Far from the ideal on average (more than half a coarse step): the hint on agreeing.
+    let far = unsettled(Some(12.0), 10.0, &en);
+    assert!(far.contains("agree with each other"), "{far}");
+    assert!(unsettled(None, 10.0, &en).contains("agree with each other"));
 }

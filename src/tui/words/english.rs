@@ -119,6 +119,7 @@ words! {
     LearntHeading "learnt.heading" => "The robot learnt from your rewards",
     LearntPath "learnt.path" => "the robot's path (○ start, ● now)",
     LearntIdealPath "learnt.ideal_path" => "the ideal path (◆ its end)",
+    LearntUnsettledClose "learnt.unsettled_close" => "Your rewards were close to the ideal ones (within {off} on average): from a few rewards the robot's learning is sensitive to small differences, so its path is partly chance. That is the learner's limit, not your mistake.",
     LearntUnsettled "learnt.unsettled" => "The robot's learning did not settle on one answer from these rewards: it kept changing its mind, so the path it took is partly chance. Rewards that agree with each other help it settle.",
     LearntUndetermined "learnt.undetermined" => "The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.",
     LearntArmMoving "learnt.arm_moving" => "The robot arm is moving… (Space or Esc stops it)",
