@@ -229,70 +229,51 @@ fn help(frame: &mut Frame, t: Theme, w: &Words, on: OnScreen) {
 const GAP: &str = "    ";
 
 fn quit_question(frame: &mut Frame, t: Theme, w: &Words) {
-    let lines = vec![
-        Line::styled(w.get(Word::QuitTitle).to_string(), t.strong()),
-        Line::from(""),
-        Line::from(w.get(Word::QuitSaved).to_string()),
-        Line::from(""),
-        Line::from(keys::shorts(Mode::QuitQuestion, GAP, w)),
-    ];
-    let area = centered(frame.area(), 50, 8);
-    frame.render_widget(Clear, area);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        area,
-    );
+    let title = w.get(Word::QuitTitle).to_string();
+    let body = [w.get(Word::QuitSaved).to_string(), String::new()];
+    question(frame, t, w, (title, &body), Mode::QuitQuestion, (50, 8));
 }
 
 fn decline_question(frame: &mut Frame, t: Theme, w: &Words) {
-    let lines = vec![
-        Line::styled(w.get(Word::DeclineTitle).to_string(), t.strong()),
-        Line::from(""),
-        Line::from(w.get(Word::DeclineWhat).to_string()),
-        Line::from(""),
-        Line::from(keys::shorts(Mode::DeclineQuestion, GAP, w)),
-    ];
-    let area = centered(frame.area(), 56, 9);
-    frame.render_widget(Clear, area);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        area,
-    );
+    let title = w.get(Word::DeclineTitle).to_string();
+    let body = [w.get(Word::DeclineWhat).to_string(), String::new()];
+    question(frame, t, w, (title, &body), Mode::DeclineQuestion, (56, 9));
 }
 
 fn take_over_question(frame: &mut Frame, t: Theme, w: &Words, id: &str) {
-    let lines = vec![
-        Line::styled(w.fill(Word::TakeOverTitle, &[("id", id)]), t.strong()),
-        Line::from(""),
-        Line::from(w.get(Word::TakeOverWhy).to_string()),
-        Line::from(w.get(Word::TakeOverWhat).to_string()),
-        Line::from(""),
-        Line::from(keys::shorts(Mode::TakeOverQuestion, GAP, w)),
+    let title = w.fill(Word::TakeOverTitle, &[("id", id)]);
+    let body = [
+        w.get(Word::TakeOverWhy).to_string(),
+        w.get(Word::TakeOverWhat).to_string(),
+        String::new(),
     ];
-    let area = centered(frame.area(), 64, 9);
-    frame.render_widget(Clear, area);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        area,
-    );
+    question(frame, t, w, (title, &body), Mode::TakeOverQuestion, (64, 9));
 }
 
 fn robot_fault(frame: &mut Frame, t: Theme, w: &Words, why: &str) {
-    let lines = vec![
-        Line::styled(w.get(Word::FaultTitle).to_string(), t.strong()),
-        Line::from(""),
-        Line::from(why.to_string()),
-        Line::from(""),
-        Line::from(w.get(Word::FaultSaved).to_string()),
-        Line::from(keys::shorts(Mode::RobotFault, GAP, w)),
+    let title = w.get(Word::FaultTitle).to_string();
+    let body = [
+        why.to_string(),
+        String::new(),
+        w.get(Word::FaultSaved).to_string(),
     ];
-    let area = centered(frame.area(), 64, 12);
+    question(frame, t, w, (title, &body), Mode::RobotFault, (64, 12));
+}
+
+/// A question over the screen in a box of `size`: its title, a blank line, its body's lines,
+/// and the keys that answer it (from the key list, in `mode`).
+fn question(
+    frame: &mut Frame,
+    t: Theme,
+    w: &Words,
+    (title, body): (String, &[String]),
+    mode: Mode,
+    (width, height): (u16, u16),
+) {
+    let mut lines = vec![Line::styled(title, t.strong()), Line::from("")];
+    lines.extend(body.iter().map(|l| Line::from(l.clone())));
+    lines.push(Line::from(keys::shorts(mode, GAP, w)));
+    let area = centered(frame.area(), width, height);
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)
