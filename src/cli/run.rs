@@ -157,10 +157,12 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
         && !s.stage().ended()
         && model.save_failure().is_none()
     {
+        // Said as the monitor says where a session is.
+        let place = rewardlab::tui::live_of(&model, 0).map_or_else(String::new, |l| l.place());
         bail!(
             "the key script ended before the session did: participant {} was at {}; what was answered is saved. Give the script the keys for the rest (a script for one group falls out of step on the other's screens: the target group's guided phases show feedback after each answer), or pass --allow-partial to end a session part-way on purpose",
             s.record().participant,
-            where_it_stood(s)
+            place
         );
     }
     Ok(if model.save_failure().is_some() {
@@ -168,24 +170,6 @@ pub(crate) fn run(args: RunArgs) -> anyhow::Result<Status> {
     } else {
         Status::Done
     })
-}
-
-/// Where a session stands, for the experimenter: `answering P3 pair 4`, `questionnaire
-/// (demographics) item 2`.
-fn where_it_stood(s: &rewardlab::study::Session) -> String {
-    let (screen, phase, pair, step) = s.live_place();
-    let mut out = screen.name().to_string();
-    if let Some(phase) = phase {
-        out.push_str(&format!(" {phase}"));
-    }
-    let counted = if step.is_some() { "item" } else { "pair" };
-    if let Some(step) = step {
-        out.push_str(&format!(" ({})", printable(&step)));
-    }
-    if let Some(pair) = pair {
-        out.push_str(&format!(" {counted} {pair}"));
-    }
-    out
 }
 
 /// The list of enrolled IDs, if one is given.

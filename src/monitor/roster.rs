@@ -223,7 +223,7 @@ pub fn row(site: &str, seen: &Seen, now_ms: u64, idle_ms: u64) -> Row {
         site: site.to_string(),
         group: s.and_then(|s| s.group).or(seen.allocation.map(|a| a.group)),
         place: match live {
-            Some(l) => live_place(l),
+            Some(l) => l.place(),
             None => record_place(s, seen.live),
         },
         active: running,
@@ -254,26 +254,6 @@ fn marks(s: &Summary) -> Vec<Mark> {
     .collect()
 }
 
-/// Where a live session is: `P3 pair 4 answering`, `consent`, `about-you item 2`.
-fn live_place(l: &Live) -> String {
-    let mut words = Vec::new();
-    if let Some(p) = &l.phase {
-        words.push(p.to_string());
-    }
-    if let Some(s) = &l.step {
-        words.push(crate::text::printable(s).into_owned());
-    }
-    if let Some(k) = l.pair {
-        words.push(if l.step.is_some() {
-            format!("item {k}")
-        } else {
-            format!("pair {k}")
-        });
-    }
-    words.push(l.screen.name().to_string());
-    words.join(" ")
-}
-
 /// Where a participant not running now is, by their record (and the last screen they saw).
 fn record_place(s: Option<&Summary>, ended: Option<&Live>) -> String {
     let Some(s) = s else {
@@ -291,7 +271,7 @@ fn record_place(s: Option<&Summary>, ended: Option<&Live>) -> String {
         Status::Declined => "declined".into(),
         Status::InProgress if s.answers == 0 && ended.is_none() => "not started".into(),
         Status::InProgress => match ended {
-            Some(l) => format!("left: {}", live_place(l)),
+            Some(l) => format!("left: {}", l.place()),
             None => "left".into(),
         },
     }

@@ -143,6 +143,26 @@ impl Live {
         Ok(live)
     }
 
+    /// Where a live session is: `P3 pair 4 answering`, `consent`, `about-you item 2`.
+    pub fn place(&self) -> String {
+        let mut words = Vec::new();
+        if let Some(p) = &self.phase {
+            words.push(p.to_string());
+        }
+        if let Some(s) = &self.step {
+            words.push(crate::text::printable(s).into_owned());
+        }
+        if let Some(k) = self.pair {
+            words.push(if self.step.is_some() {
+                format!("item {k}")
+            } else {
+                format!("pair {k}")
+            });
+        }
+        words.push(self.screen.name().to_string());
+        words.join(" ")
+    }
+
     /// The file's text.
     pub fn text(&self) -> String {
         serde_json::to_string(self).expect("a live report serialises") + "\n"

@@ -248,9 +248,8 @@ where
         }
         if let Some(message) = ctx.arm.poll() {
             dirty = true;
-            if apply(ctx, model, message) {
-                draw(terminal, model, ctx.theme)?;
-                return Ok(left(model));
+            if let Some(exit) = apply_or_leave(terminal, ctx, model, message, now_ms())? {
+                return Ok(exit);
             }
         }
         // Idle: wake rarely (only to notice a signal) and draw nothing.
@@ -275,6 +274,25 @@ where
             return Ok(exit);
         }
     }
+}
+
+/// Applies a message at `at_ms`; when it ends the program, the last frame drawn and how it
+/// was left.
+fn apply_or_leave<B: Backend>(
+    terminal: &mut Terminal<B>,
+    ctx: &mut Context,
+    model: &mut Model,
+    message: Message,
+    at_ms: u64,
+) -> io::Result<Option<Exit>>
+where
+    B::Error: Send + Sync + 'static,
+{
+    if !apply_at(ctx, model, message, at_ms) {
+        return Ok(None);
+    }
+    draw(terminal, model, ctx.theme)?;
+    Ok(Some(left(model)))
 }
 
 /// No key came in the wait: a script's end (once the robot's run under way is over), or the
@@ -302,10 +320,7 @@ where
     };
     if let Some(command) = command {
         *dirty = true;
-        if apply(ctx, model, command.into()) {
-            draw(terminal, model, ctx.theme)?;
-            return Ok(Some(left(model)));
-        }
+        return apply_or_leave(terminal, ctx, model, command.into(), now_ms());
     }
     Ok(None)
 }
@@ -339,9 +354,8 @@ where
                 }
             }
             *dirty = true;
-            if apply_at(ctx, model, command.into(), typed_ms) {
-                draw(terminal, model, ctx.theme)?;
-                return Ok(Some(left(model)));
+            if let Some(exit) = apply_or_leave(terminal, ctx, model, command.into(), typed_ms)? {
+                return Ok(Some(exit));
             }
         }
         let done = model.session().is_some_and(|s| s.stage().ended());

@@ -5,6 +5,7 @@
 
 mod message;
 mod mode;
+mod overlay_keys;
 mod session_keys;
 mod step_keys;
 pub mod turn;
@@ -351,7 +352,7 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
     if command == Command::Tick {
         return m.tick(now_ms);
     }
-    if let Some(effects) = overlay_command(m, command, now_ms) {
+    if let Some(effects) = overlay_keys::overlay_command(m, command, now_ms) {
         return effects;
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
@@ -380,73 +381,6 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
         };
     }
     session_keys::session_command(m, command, now_ms)
-}
-
-/// A command while an overlay (or the robot's fault) is open: its effects, or `None` when none
-/// is open.
-fn overlay_command(m: &mut Model, command: Command, now_ms: u64) -> Option<Vec<AppEffect>> {
-    // Nothing is answered after a failed save: only ending the program works.
-    if m.save_failure().is_some() {
-        return Some(vec![]);
-    }
-    if let Some(why) = m.session().and_then(Session::fault) {
-        return Some(match command {
-            // The engine's fault stands until the switch it asks for is recorded.
-            Command::UseSimulation => vec![AppEffect::UseSimulation(why.to_string())],
-            Command::StopSession => vec![AppEffect::Quit],
-            _ => vec![],
-        });
-    }
-    let effects = match m.overlay.as_ref()? {
-        Overlay::SaveFailed(_) => vec![],
-        Overlay::Help => {
-            if matches!(command, Command::No | Command::Help) {
-                m.overlay = None;
-            }
-            vec![]
-        }
-        Overlay::TakeOver(id) => {
-            let id = id.clone();
-            match command {
-                Command::Yes => {
-                    m.overlay = None;
-                    vec![AppEffect::TakeOver(id)]
-                }
-                Command::No => {
-                    m.overlay = None;
-                    m.screen = Screen::IdEntry {
-                        text: String::new(),
-                        error: Some(m.words.fill(
-                            Word::RefusedTakeOverDeclined,
-                            &[("id", &crate::text::printable(&id))],
-                        )),
-                    };
-                    vec![]
-                }
-                _ => vec![],
-            }
-        }
-        Overlay::DeclineQuestion => match command {
-            Command::Yes => {
-                m.overlay = None;
-                m.input(Input::Decline, now_ms)
-            }
-            Command::No => {
-                m.overlay = None;
-                vec![]
-            }
-            _ => vec![],
-        },
-        Overlay::QuitQuestion => match command {
-            Command::Yes => vec![AppEffect::Quit],
-            Command::No => {
-                m.overlay = None;
-                vec![]
-            }
-            _ => vec![],
-        },
-    };
-    Some(effects)
 }
 
 #[cfg(test)]

@@ -47,9 +47,13 @@ impl Words {
     /// character is left out, and one whose `{marks}` are not its English's is not used, so the
     /// English shows there. `tui::catalogue::checked` refuses both, for a protocol about to run.
     pub fn lenient(table: &BTreeMap<String, String>) -> Words {
+        // The table's own words are checked here, once, not at every lookup; the key list's
+        // (whose English this module does not hold) are checked as they are looked up.
+        let keeps_marks =
+            |k: &str, v: &str| Word::named(k).is_none_or(|w| marks(v) == marks(w.english()));
         let good = table
             .iter()
-            .filter(|(_, v)| !v.chars().any(char::is_control))
+            .filter(|(k, v)| !v.chars().any(char::is_control) && keeps_marks(k, v))
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         Words {
@@ -59,7 +63,9 @@ impl Words {
 
     /// The words of `word`.
     pub fn get(&self, word: Word) -> &str {
-        self.named(word.name(), word.english())
+        self.own
+            .get(word.name())
+            .map_or(word.english(), String::as_str)
     }
 
     /// The words of `word` with each `{name}` replaced by its value.

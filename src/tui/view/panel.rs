@@ -300,11 +300,8 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
     if result.is_some_and(|r| r.determined && !r.converged) {
         // The rater is never blamed for the learner's limit: rewards this close to the ideal
         // ones leave the learner, not the person, unsettled.
-        let off = mean_off(
-            rec.pairs
-                .iter()
-                .filter_map(|a| Some(a.reward? - a.ideal_reward)),
-        );
+        let errors = crate::study::outcome::errors(s.record(), phase);
+        let off = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
         p.para(unsettled(off, s.scale().coarse, w));
     }
     if result.is_some_and(|r| !r.determined) {
@@ -318,12 +315,6 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
             _ => w.get(Word::Continue),
         },
     );
-}
-
-/// The mean distance of the rewards from the ideal ones, if any was given.
-fn mean_off(offs: impl Iterator<Item = f64>) -> Option<f64> {
-    let (sum, n) = offs.fold((0.0, 0usize), |(s, n), d| (s + d.abs(), n + 1));
-    (n > 0).then(|| sum / n as f64)
 }
 
 /// Why the robot's learning did not settle: for rewards within half a coarse step of the ideal
