@@ -244,7 +244,7 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
             .records()
             .into_iter()
             .map(|(_, r)| r.unwrap())
-            .filter(|r| r.group.name() == group)
+            .filter(|r| r.group.is_some_and(|g| g.name() == group))
             .filter(|r| !r.phases[phase].result.as_ref().unwrap().converged)
             .count()
     };

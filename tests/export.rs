@@ -170,7 +170,10 @@ fn an_export_validates_as_a_data_package_and_reads_back_as_the_records() {
             ("online", "allocated", "W2", "1", "false"),
         ]
     );
-    assert_eq!(allocations[0]["group"], w1.group.name());
+    assert_eq!(
+        allocations[0]["group"],
+        w1.group.expect("W1 is allocated").name()
+    );
     let seed = w1.protocol.assignment.seed.to_string();
     assert_eq!(allocations[0]["seed"], seed);
 

@@ -116,7 +116,7 @@ fn concurrent_starts_get_distinct_block_positions() {
             panic!("balanced")
         };
         positions.push(position);
-        targets += usize::from(r.group == Group::Target);
+        targets += usize::from(r.group == Some(Group::Target));
     }
     positions.sort_unstable();
     assert_eq!(positions, (0..20).collect::<Vec<_>>());

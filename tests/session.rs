@@ -50,7 +50,7 @@ fn a_full_run_for_each_group_records_every_pair_and_every_phase() {
         assert!(run.screen.contains("Thank you"), "{}", run.screen);
         let record = run.record.unwrap();
         assert_eq!(record.status, Status::Complete);
-        assert_eq!(record.group, group);
+        assert_eq!(record.group, Some(group));
         assert_eq!(record.phases.len(), 9);
         for (i, phase) in record.phases.iter().enumerate() {
             let training = (2..=6).contains(&i);
@@ -148,7 +148,7 @@ fn a_session_resumes_at_the_next_unanswered_pair() {
         &[Some(-51.0), Some(-51.0), Some(-51.0), None]
     );
     assert_eq!(record.sittings.len(), 2, "the resumption is recorded");
-    assert_eq!(record.group, Group::Control);
+    assert_eq!(record.group, Some(Group::Control));
 }
 
 #[test]
@@ -519,7 +519,7 @@ fn groups_are_balanced_in_blocks_when_not_given() {
         groups.push(run.record.unwrap().group);
     }
     for block in groups.chunks(4) {
-        let targets = block.iter().filter(|&&g| g == Group::Target).count();
+        let targets = block.iter().filter(|&&g| g == Some(Group::Target)).count();
         assert_eq!(targets, 2, "each block of 4 holds 2 and 2: {groups:?}");
     }
 }

@@ -219,6 +219,10 @@ fn declining_ends_the_session_politely_and_keeps_nothing_but_that() {
     assert_eq!(r.status, Status::Declined);
     assert!(r.declined_ms.is_some());
     assert!(r.phases.is_empty() && r.steps.is_empty() && r.completion_code.is_none());
+    // They never took part, so the file names no group, though this sitting was given one.
+    let text = std::fs::read_to_string(dir.join("D1.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json.get("group"), None, "{text}");
     // Never reopened; the analysis names it declined, not unfinished.
     let Err(again) = play(&mut context(&dir), Some("D1"), "", (80, 24)) else {
         panic!("a declined record was reopened");

@@ -258,7 +258,7 @@ fn a_pilot_takes_no_position_and_a_replacement_takes_the_dropouts() {
     assert_eq!(ids, ["B1", "B2", "B3", "R1", "B4", "B5"]);
     assert!(log.waiting_replacements().is_empty());
     // B3 stays allocated in the flow, named as having no record, in analyze and in status.
-    let b3_group = b3.group.name();
+    let b3_group = b3.group.expect("B3 is allocated").name();
     for command in ["analyze", "status"] {
         let out = rewardlab(&[command, path(&dir)]);
         let text = String::from_utf8_lossy(&out.stdout);

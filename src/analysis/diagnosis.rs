@@ -71,7 +71,7 @@ pub fn diagnose_with(record: &Record, protocol: &Protocol) -> Vec<Diagnosis> {
         let reading = diagnose::summary(&ph.skill, &pairs, &f);
         out.push(Diagnosis {
             participant: record.participant.clone(),
-            group: record.group.name().into(),
+            group: record.group.map(|g| g.name()).unwrap_or_default().into(),
             phase: rec.id.clone(),
             skill: rec.skill.clone(),
             w_s: f.weights[0],

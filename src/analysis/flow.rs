@@ -111,7 +111,7 @@ impl Summary {
             id: record.participant.clone(),
             site: site.to_string(),
             protocol: record.protocol.name.clone(),
-            group: allocated.then_some(record.group),
+            group: record.group.filter(|_| allocated),
             status: record.status,
             answers: record.answers().0 + items,
             pairs: record.answers(),

@@ -319,8 +319,11 @@ pub(crate) fn report(ctx: &Context, model: &Model, exit: &Exit, participant_faci
             let done = r.phases.iter().filter(|p| p.result.is_some()).count();
             let (answered, pairs) = r.answers();
             note!(
-                "rewardlab: participant {id} ({} group): {done} of {} parts done, {answered} of {pairs} answers saved in {}{why}",
-                r.group.name(),
+                "rewardlab: participant {id} ({}): {done} of {} parts done, {answered} of {pairs} answers saved in {}{why}",
+                r.group.map_or("not allocated yet".into(), |g| format!(
+                    "{} group",
+                    g.name()
+                )),
                 r.phases.len(),
                 path.display()
             );

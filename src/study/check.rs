@@ -5,7 +5,7 @@
 //! (`docs/records.md`).
 
 use super::id::is_id;
-use super::protocol::{Protocol, SliderSpec, TeachMode};
+use super::protocol::{Group, Protocol, SliderSpec, TeachMode};
 use super::record::{FORMAT, Learner, MAX_HISTORY, PairRecord, PhaseRecord, Record, Status};
 use crate::math::{ACTION_LIMIT, State, in_workspace};
 
@@ -88,7 +88,9 @@ pub fn check(record: &Record) -> Result<Protocol, RecordError> {
     let expected = &Record::fresh(
         &protocol,
         &record.participant,
-        record.group,
+        // A record without a group (pending, declined) has its guidance computed as the
+        // placeholder's; one that needs a group and lacks it is refused by the assignment check.
+        record.group.unwrap_or(Group::Control),
         record.assignment.clone(),
         "",
         0,

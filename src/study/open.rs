@@ -267,11 +267,13 @@ fn check_resumable(req: &OpenRequest, record: &Record) -> Result<(), OpenError> 
     if req.pilot && !record.pilot {
         return Err(OpenError::NotPilot(id));
     }
-    if let Some(g) = req.group.filter(|&g| g != record.group) {
+    if let (Some(asked), Some(was)) = (req.group, record.group)
+        && asked != was
+    {
         return Err(OpenError::OtherGroup {
             id,
-            was: record.group.name(),
-            asked: g.name(),
+            was: was.name(),
+            asked: asked.name(),
         });
     }
     Ok(())

@@ -317,8 +317,10 @@ pub struct Record {
     pub format: u32,
     /// The participant's ID.
     pub participant: String,
-    /// Their group.
-    pub group: Group,
+    /// Their group: none until it is allocated, and none once they declined consent, since a
+    /// protocol that allocates on consent never gave them one (`docs/records.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<Group>,
     /// How the group was chosen.
     pub assignment: Assignment,
     /// In progress or complete.

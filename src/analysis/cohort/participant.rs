@@ -43,10 +43,13 @@ pub fn participant(
         }
         phases.insert(id.clone(), Box::new(phase_data(record, &own, i, options)));
     }
+    let group = record.group.ok_or_else(|| {
+        Exclusion::Unreadable("it holds no group, though it is complete".to_string())
+    })?;
     Ok(Participant {
         id: record.participant.clone(),
         site: String::new(),
-        group: record.group,
+        group,
         phases,
         beliefs: if options.figures {
             diagnosis::diagnose_with(record, &own)
@@ -189,10 +192,12 @@ pub fn from_records<R: std::borrow::Borrow<Record>>(
                 }),
             );
         }
+        // A simulated teacher is always given its group.
+        let Some(group) = r.group else { continue };
         cohort.participants.push(Participant {
             id: r.participant.clone(),
             site: String::new(),
-            group: r.group,
+            group,
             phases,
             // The power analysis needs no beliefs; simulate and analyze recompute them.
             beliefs: Vec::new(),

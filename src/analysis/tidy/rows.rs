@@ -74,10 +74,9 @@ fn participant_row(
             id(),
             site(),
             text(&r.protocol.name),
-            if allocated {
-                text(r.group.name())
-            } else {
-                String::new()
+            match r.group.filter(|_| allocated) {
+                Some(g) => text(g.name()),
+                None => String::new(),
             },
             text(assignment),
             opt_int(position),

@@ -57,7 +57,10 @@ impl Claim {
             file: crate::study::id::record_name(&record.participant),
             participant: record.participant.clone(),
             protocol: record.protocol.name.clone(),
-            group: record.group,
+            // A declined record keeps its position but not its group: the position draws it.
+            group: record
+                .group
+                .unwrap_or_else(|| super::block_group(position, block_size, seed)),
             position,
             block_size,
             seed,

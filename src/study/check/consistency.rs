@@ -17,8 +17,18 @@ fn in_order(earlier: u64, later: u64) -> bool {
     later.saturating_add(CLOCK_STEP_MS) >= earlier
 }
 
-/// The group follows from a balanced allocation, which follows the protocol's own.
+/// The group follows from a balanced allocation, which follows the protocol's own; a record
+/// that was never allocated (pending) holds none.
 pub(super) fn assignment(record: &Record, protocol: &Protocol) -> Result<(), RecordError> {
+    if record.assignment == Assignment::Pending {
+        return pending(record);
+    }
+    let Some(group) = record.group else {
+        return Err(invalid(
+            "group",
+            "none, but the record was allocated (only a pending or declined record has no group)",
+        ));
+    };
     let (position, block_size, seed) = match &record.assignment {
         Assignment::Balanced {
             position,
@@ -52,12 +62,12 @@ pub(super) fn assignment(record: &Record, protocol: &Protocol) -> Result<(), Rec
         ));
     }
     let drawn = block_group(position, block_size, seed);
-    if drawn != record.group {
+    if drawn != group {
         return Err(invalid(
             "group",
             format!(
                 "{}, but allocation position {position} draws {}",
-                record.group.name(),
+                group.name(),
                 drawn.name()
             ),
         ));
@@ -101,6 +111,12 @@ fn pending(record: &Record) -> Result<(), RecordError> {
         return Err(invalid(
             "assignment",
             "not allocated yet, but consent was given or answers saved (allocation comes with consent)",
+        ));
+    }
+    if let Some(g) = record.group {
+        return Err(invalid(
+            "group",
+            format!("{}, but the record is not allocated yet", g.name()),
         ));
     }
     Ok(())

@@ -84,7 +84,7 @@ fn missing_phases_and_pairs_are_refused() {
 
 #[test]
 fn guidance_that_does_not_match_the_group_is_refused() {
-    refused(|r| r.group = Group::Control, "guidance differs");
+    refused(|r| r.group = Some(Group::Control), "guidance differs");
 }
 
 #[test]
@@ -178,14 +178,15 @@ fn a_group_or_allocation_edited_against_each_other_is_refused() {
         assert!(check(&r).is_ok(), "position {position}");
         // The other group at the same position (guidance edited to match, as an editor would).
         let mut other = r.clone();
-        other.group = match r.group {
-            Group::Target => Group::Control,
-            Group::Control => Group::Target,
+        let flipped = match r.group {
+            Some(Group::Target) => Group::Control,
+            _ => Group::Target,
         };
+        other.group = Some(flipped);
         let guided = Session::new(
             Protocol::default_protocol(),
             "B1",
-            other.group,
+            flipped,
             Assignment::Given,
             "",
             0,

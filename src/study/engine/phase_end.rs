@@ -30,7 +30,8 @@ impl Session {
     /// Whether this participant gets targeted feedback after the phase.
     pub(super) fn targeted(&self, phase: usize) -> bool {
         let spec = &self.protocol.phases[phase].spec;
-        spec.teach == TeachMode::Rewards && spec.targeted_feedback.contains(&self.record.group)
+        spec.teach == TeachMode::Rewards
+            && (self.record.group).is_some_and(|g| spec.targeted_feedback.contains(&g))
     }
 
     /// Diagnoses the phase's rewards and shows the reading that matters most.

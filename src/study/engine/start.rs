@@ -111,7 +111,7 @@ impl Session {
     /// Allocates a session whose protocol allocates on consent ([`Assignment::Pending`] until
     /// then): its group, and the guidance of its phases, which nobody has seen yet.
     pub fn allocate(&mut self, group: Group, assignment: Assignment) {
-        self.record.group = group;
+        self.record.group = Some(group);
         self.record.assignment = assignment;
         for (ph, rec) in self.protocol.phases.iter().zip(&mut self.record.phases) {
             rec.guided = ph.guided(group);

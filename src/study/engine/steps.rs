@@ -254,6 +254,9 @@ impl Session {
     fn decline(&mut self, now_ms: u64) -> Vec<Effect> {
         self.record.status = Status::Declined;
         self.record.declined_ms = Some(now_ms);
+        // They never took part, so they have no group (CONSORT counts them before allocation);
+        // a position drawn before consent stays in `assignment`, for the allocation's account.
+        self.record.group = None;
         self.record.phases.clear();
         self.record.steps.clear();
         self.record.completion_code = None;

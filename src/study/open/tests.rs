@@ -54,7 +54,7 @@ fn the_rules_decide_without_a_folder() {
     let Plan::Resume(s, _) = decide(&req, "R1", Some(r)).unwrap() else {
         panic!("an answered record resumes")
     };
-    assert_eq!(s.record().group, Group::Target);
+    assert_eq!(s.record().group, Some(Group::Target));
     assert_eq!(s.record().sittings.len(), 2, "a new sitting");
     // Unanswered with a given group: resumed (a drawn one too: the next test).
     let given = record(&p, Group::Control, Assignment::Given, false);
@@ -203,7 +203,7 @@ fn an_unstarted_record_keeps_its_group() {
     };
     assert_eq!(
         (s.record().group, &s.record().assignment),
-        (Group::Control, &drawn(&p))
+        (Some(Group::Control), &drawn(&p))
     );
 }
 

@@ -69,7 +69,9 @@ impl Record {
         Record {
             format: FORMAT,
             participant: participant.to_string(),
-            group,
+            // A protocol that allocates on consent has no group yet; `group` then only says
+            // what the guidance is computed for until it does (the engine's `allocate`).
+            group: (assignment != Assignment::Pending).then_some(group),
             assignment,
             status: Status::InProgress,
             created_ms: now_ms,

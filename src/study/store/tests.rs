@@ -178,7 +178,11 @@ fn a_folder_without_a_log_gets_one_built_once_from_its_records() {
         let mut r = answered_record(id);
         r.assignment = balanced(position);
         let spec = protocol.file.assignment;
-        r.group = crate::study::block_group(position, spec.block_size, spec.seed);
+        r.group = Some(crate::study::block_group(
+            position,
+            spec.block_size,
+            spec.seed,
+        ));
         let l = store.lock(id).unwrap();
         store.save(&l, &r).unwrap();
     }
