@@ -201,9 +201,15 @@ fn a_paste_confirms_nothing_and_says_so_and_an_id_can_be_pasted() {
         .write_all(b"\x1b[200~first\rsecond\rthird\r\x1b[201~")
         .unwrap();
     pty.wait_text("Pasted text is ignored");
+    // Marked pastes were asked for on the ID screen only: the terminal was told to stop
+    // before the first screen after it, so that a paste whose end marker is lost on the way
+    // (which would hold every later key: crossterm-rs/crossterm#1060) cannot begin once a
+    // record exists.
+    let (on, off) = (pty.find(b"\x1b[?2004h"), pty.find(b"\x1b[?2004l"));
+    let welcome = pty.find(b"Press Enter to begin.");
     assert!(
-        pty.has(b"\x1b[?2004h"),
-        "the terminal was asked for bracketed paste"
+        on.is_some() && on < off && off < welcome,
+        "bracketed paste on at {on:?}, off at {off:?}, the welcome at {welcome:?}"
     );
     let record: rewardlab::study::Record =
         serde_json::from_slice(&std::fs::read(sessions.join("P5.json")).unwrap()).unwrap();

@@ -33,13 +33,8 @@ pub(crate) fn interactive(
         return Err(e.into());
     }
     // Mouse reporting is optional: a terminal without it still works with the keys. Bracketed
-    // paste keeps a paste's lines from reaching the keys as Enters (a paste is never an answer);
-    // a terminal without it sends a paste as keys, as before.
-    let _ = execute!(
-        io::stdout(),
-        event::EnableMouseCapture,
-        event::EnableBracketedPaste
-    );
+    // paste is asked for on the ID screen only (`TerminalEvents::want_pastes` says why).
+    let _ = execute!(io::stdout(), event::EnableMouseCapture);
     let result = app::run(&mut terminal, events, ctx, model);
     let _ = execute!(
         io::stdout(),

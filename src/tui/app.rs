@@ -233,6 +233,7 @@ where
             dirty = true;
         }
         ctx.live.update(&ctx.store, model, now_ms(), false);
+        events.want_pastes(model.mode() == super::update::Mode::IdEntry);
         if dirty {
             dirty = false;
             if let Some(quit) = draw_and_follow(terminal, ctx, model, &mut dirty)? {

@@ -133,7 +133,12 @@ impl Pty {
 
     /// Whether the output holds `bytes`.
     pub fn has(&self, bytes: &[u8]) -> bool {
-        self.seen.windows(bytes.len()).any(|w| w == bytes)
+        self.find(bytes).is_some()
+    }
+
+    /// Where in the output `bytes` first is.
+    pub fn find(&self, bytes: &[u8]) -> Option<usize> {
+        self.seen.windows(bytes.len()).position(|w| w == bytes)
     }
 }
 

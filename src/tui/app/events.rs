@@ -21,6 +21,9 @@ pub trait Events {
     fn paced(&self) -> bool {
         false
     }
+    /// Whether a paste is wanted now (bracketed paste asked of the terminal): only where a
+    /// paste is something to take and nothing can be lost, the ID screen.
+    fn want_pastes(&mut self, _wanted: bool) {}
 }
 
 /// The keyboard and mouse of the real terminal.
@@ -39,6 +42,8 @@ pub struct TerminalEvents {
     /// crossterm may hold events parsed from one read (a burst of keys, a paste): after an
     /// event, it is asked again before the terminal is waited on.
     ahead: bool,
+    /// Whether the terminal was last asked to mark pastes.
+    pastes: bool,
 }
 
 /// The terminal crossterm reads (standard input when it is one, else `/dev/tty`), and a pipe
@@ -120,6 +125,22 @@ impl TerminalEvents {
 }
 
 impl Events for TerminalEvents {
+    /// A bracketed paste whose end marker never comes (bytes lost on the way) makes crossterm
+    /// hold every later key as part of it, and crossterm can neither time it out nor be told
+    /// to drop it (crossterm-rs/crossterm#1060). So pastes are marked only on the ID screen,
+    /// where nothing is lost if that happens; on every later screen a paste arrives as keys,
+    /// which the deliberate-key rule keeps from answering (`update/session_keys.rs`).
+    fn want_pastes(&mut self, wanted: bool) {
+        if wanted != self.pastes {
+            self.pastes = wanted;
+            let _ = if wanted {
+                ratatui::crossterm::execute!(io::stdout(), event::EnableBracketedPaste)
+            } else {
+                ratatui::crossterm::execute!(io::stdout(), event::DisableBracketedPaste)
+            };
+        }
+    }
+
     fn next(&mut self, timeout: Duration) -> io::Result<Option<Event>> {
         if std::mem::take(&mut self.ahead)
             && let Some(e) = self.read(ASK)?
