@@ -462,3 +462,66 @@ fn a_script_that_ends_before_the_session_is_an_error_naming_where_it_stood() {
         "{stderr}"
     );
 }
+
+#[test]
+fn one_script_with_next_plays_the_whole_study_for_either_group() {
+    // `Next` where a screen without a choice may come: a guided phase's feedback screen for
+    // the target group only, the robot's screens for both. An extra `Next` that reaches a
+    // rating does nothing, so the script stays in step whatever the group.
+    let mut keys = String::from("Next\n");
+    for _ in 0..9 {
+        keys += &format!("Next {} Next Next\n", "Left Enter Next ".repeat(8));
+    }
+    for (id, group) in [("N1", "target"), ("N2", "control")] {
+        let dir = temp(&format!("next-{group}"));
+        let file = keys_file(&dir, &keys);
+        let sessions = dir.join("sessions");
+        let out = rewardlab(&[
+            "run",
+            "--participant",
+            id,
+            "--group",
+            group,
+            "--sessions",
+            sessions.to_str().unwrap(),
+            "--keys",
+            file.to_str().unwrap(),
+            "--headless",
+        ])
+        .output()
+        .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{group}: {stderr}");
+        let r = record(&dir, id);
+        assert_eq!(r["status"], "complete", "{group}");
+        // Every pair got the one Left its script gave it: one step below where the slider
+        // starts (-50 on the default protocol's scale of 1).
+        let rewards: Vec<f64> = r["phases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|p| p["pairs"].as_array().unwrap())
+            .map(|p| p["reward"].as_f64().unwrap())
+            .collect();
+        assert_eq!(rewards, vec![-51.0; 72], "{group}");
+    }
+}
+
+#[test]
+fn next_on_a_rating_answers_nothing() {
+    let dir = temp("next-rating");
+    // Welcome, instructions, then Next on the first rating (refused), then Enter answers it.
+    let out = run_headless(&dir, "N3", "control", "Next Next Next Next Enter");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = record(&dir, "N3");
+    let pairs = r["phases"][0]["pairs"].as_array().unwrap();
+    let answered = pairs.iter().filter(|p| !p["reward"].is_null()).count();
+    assert_eq!(
+        answered, 1,
+        "two Nexts on the rating answered nothing, Enter one"
+    );
+}

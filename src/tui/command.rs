@@ -19,6 +19,9 @@ pub enum Command {
     Pointer(u16, u16),
     /// Enter: confirm, or go on.
     Confirm,
+    /// A script's `Next`: go on as Enter does where the screen asks for no choice; nothing
+    /// where it does (`tui::script`).
+    Next,
     /// Backspace: previous pair of the phase (or, typing an ID, delete a character).
     Back,
     /// Ask to quit.

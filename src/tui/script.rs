@@ -3,7 +3,10 @@
 //! Tokens are separated by white space; `#` starts a comment to the end of the line. A token is
 //! a printable character (`q`, `?`, `7`), or one of the named keys below, optionally prefixed by
 //! `S-` (Shift) and/or `C-` (Ctrl): `S-Left`, `C-c`. `Click@COL,ROW` is a mouse click at that
-//! terminal cell (0-based), for the slider.
+//! terminal cell (0-based), for the slider. `Next` goes on from a screen without a choice as
+//! Enter does, and does nothing on one that asks for a choice (a rating, a question): a script
+//! with a `Next` after each answer plays the same whether or not a feedback screen follows, so
+//! one script fits either group.
 
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
@@ -27,6 +30,10 @@ pub const NAMED: [(&str, KeyCode); 14] = [
     ("Delete", KeyCode::Delete),
 ];
 
+/// The key a script's `Next` is read as: one no terminal sends (crossterm reads function keys
+/// F1 to F35 only), so that a keyboard can never type it.
+pub const NEXT: KeyCode = KeyCode::F(64);
+
 /// Most keys a script may hold. A whole session of the default protocol takes a few thousand at
 /// most (72 pairs; forty slider keys on each would be 2,952); each key drawn costs about 150 µs,
 /// so this bound keeps any script to seconds.
@@ -36,7 +43,7 @@ pub const MAX_SCRIPT_KEYS: usize = 100_000;
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ScriptError {
     /// A token that is not a key.
-    #[error("line {line}: unknown key {} (use a printable character, Click@COL,ROW, or one of {}, with optional S- and C- prefixes)", crate::text::quoted(.token), NAMED.map(|(n, _)| n).join(" "))]
+    #[error("line {line}: unknown key {} (use a printable character, Click@COL,ROW, Next, or one of {}, with optional S- and C- prefixes)", crate::text::quoted(.token), NAMED.map(|(n, _)| n).join(" "))]
     UnknownKey {
         /// 1-based line.
         line: usize,
@@ -73,6 +80,9 @@ pub fn parse(text: &str) -> Result<Vec<Event>, ScriptError> {
 }
 
 fn event(token: &str) -> Option<Event> {
+    if token == "Next" {
+        return Some(Event::Key(KeyEvent::new(NEXT, KeyModifiers::NONE)));
+    }
     if let Some(at) = token.strip_prefix("Click@") {
         let (c, r) = at.split_once(',')?;
         return Some(Event::Mouse(MouseEvent {
@@ -114,7 +124,7 @@ mod tests {
 
     #[test]
     fn tokens_become_keys() {
-        let events = parse("Enter S-Left C-c q # a comment\n  PageDown Click@3,20 ?").unwrap();
+        let events = parse("Enter S-Left C-c q # a comment\n  PageDown Click@3,20 ? Next").unwrap();
         let key = |code, m| Event::Key(KeyEvent::new(code, m));
         assert_eq!(events[0], key(KeyCode::Enter, KeyModifiers::NONE));
         assert_eq!(events[1], key(KeyCode::Left, KeyModifiers::SHIFT));
@@ -129,7 +139,8 @@ mod tests {
                 ..
             })
         ));
-        assert_eq!(events.len(), 7);
+        assert_eq!(events[7], key(NEXT, KeyModifiers::NONE));
+        assert_eq!(events.len(), 8);
     }
 
     #[test]

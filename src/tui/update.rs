@@ -325,6 +325,14 @@ fn refusal_words(why: &OpenError, w: &Words) -> String {
 }
 
 fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect> {
+    let command = match command {
+        Command::Next if m.mode().goes_on_without_a_choice() => Command::Confirm,
+        Command::Next => {
+            m.notice = Some(m.words.get(Word::NoticeNextNeedsAChoice).into());
+            return vec![];
+        }
+        other => other,
+    };
     if command == Command::Interrupt {
         // On the session's own screen Ctrl+C asks, as `q` does (a copy meant for the clipboard
         // does not end a session); on the ID screen, at the end, under a question, a failed

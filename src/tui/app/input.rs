@@ -43,6 +43,7 @@ fn stray(k: ratatui::crossterm::event::KeyEvent) -> Option<Command> {
 /// The command of a terminal event in the model's current mode.
 fn translate(model: &Model, ev: Event) -> Option<Command> {
     match ev {
+        Event::Key(k) if k.code == crate::tui::script::NEXT => Some(Command::Next),
         Event::Key(k) => keys::command_for(model, k).or_else(|| stray(k)),
         Event::Mouse(m) => match m.kind {
             MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => {

@@ -101,6 +101,23 @@ impl Mode {
         Mode::SaveFailed,
         Mode::TooSmall,
     ];
+
+    /// Whether Enter here only goes on, choosing nothing: where a script's `Next` is Enter.
+    /// A rating, a demonstration, the consent form, a question, the ID and every question over
+    /// the screen ask for a choice, which `Next` never makes.
+    pub fn goes_on_without_a_choice(self) -> bool {
+        matches!(
+            self,
+            Mode::Session(
+                OnScreen::Reading
+                    | OnScreen::Feedback
+                    | OnScreen::RobotDrawn
+                    | OnScreen::ArmMoving
+                    | OnScreen::Done
+                    | OnScreen::Document
+            )
+        )
+    }
 }
 
 /// What can cover the session's screen, in the order one covers another: a failed save (which

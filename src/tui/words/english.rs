@@ -195,6 +195,7 @@ words! {
     ProblemNotTypable "problem.not_typable" => "Only digits, a minus sign and a decimal point go into a number: that key was not taken.",
     ProblemTooLong "problem.too_long" => "This answer takes at most {max} characters: that key was not taken.",
     // Notices.
+    NoticeNextNeedsAChoice "notice.next_needs_a_choice" => "This screen asks for a choice, which Next does not make: the key script must give it.",
     NoticePasted "notice.pasted" => "Pasted text is ignored: answer with the keys.",
     NoticeTooQuick "notice.too_quick" => "Enter came as the move appeared and was not taken: look, then press Enter.",
     NoticeFirstMove "notice.first_move" => "This is the first move of this part; there is none before it.",
