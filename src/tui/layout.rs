@@ -31,6 +31,24 @@ pub struct Areas {
     pub keys: Rect,
 }
 
+impl Areas {
+    /// The most the panel may take: down over the answer's rows where nothing is answered (the
+    /// robot's screen, instructions), so that its last line is never cut off at 80×24.
+    pub fn panel_room(&self, answering: bool) -> Rect {
+        if answering {
+            self.panel
+        } else {
+            let bottom = self.slider.y + self.slider.height;
+            Rect::new(
+                self.panel.x,
+                self.panel.y,
+                self.panel.width,
+                bottom - self.panel.y,
+            )
+        }
+    }
+}
+
 /// Whether the terminal is big enough.
 pub fn fits(area: Rect) -> bool {
     area.width >= MIN_WIDTH && area.height >= MIN_HEIGHT

@@ -134,7 +134,8 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
         let inner = Block::bordered().inner(a.canvas);
         inset::draw(frame.buffer_mut(), inner, &v.workspace, inset, t);
     }
-    panel::draw(frame, a.panel, &v.panel, t);
+    let room = a.panel_room(!matches!(v.answer, view::Answer::None));
+    panel::draw(frame, a.panel, room, &v.panel, t);
     answer(frame, a.slider, v.answer, t, m.words());
     if let Some(n) = v.notice {
         frame.render_widget(Line::styled(t.words(&n).into_owned(), t.you()), a.status);

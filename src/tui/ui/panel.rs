@@ -8,15 +8,31 @@ use ratatui::widgets::{Block, Paragraph, Wrap};
 use super::theme::Theme;
 use crate::tui::view::Row;
 
-/// Draws the rows in a bordered box.
-pub fn draw(frame: &mut Frame, area: Rect, rows: &[Row], t: Theme) {
-    let lines = styled(rows, t);
-    frame.render_widget(
-        Paragraph::new(Text::from(lines))
-            .wrap(Wrap { trim: true })
-            .block(Block::bordered()),
-        area,
-    );
+/// Draws the rows in a bordered box over `area`, taken down into `room` as far as the rows
+/// need when they are more than `area` holds.
+pub fn draw(frame: &mut Frame, area: Rect, room: Rect, rows: &[Row], t: Theme) {
+    let panel = paragraph(rows, t);
+    let height = needed(&panel, area.width).clamp(area.height, room.height.max(area.height));
+    frame.render_widget(panel, Rect { height, ..area });
+}
+
+/// The rows, wrapped, in their box.
+fn paragraph(rows: &[Row], t: Theme) -> Paragraph<'static> {
+    Paragraph::new(Text::from(styled(rows, t)))
+        .wrap(Wrap { trim: true })
+        .block(Block::bordered())
+}
+
+/// The rows the box needs at `width` (its border included), wrapped as it is drawn.
+fn needed(panel: &Paragraph, width: u16) -> u16 {
+    let lines = panel.line_count(width.saturating_sub(2));
+    u16::try_from(lines).unwrap_or(u16::MAX)
+}
+
+/// Whether `rows` fit whole in `room`, as [`draw`] wraps them.
+#[cfg(test)]
+pub(crate) fn fits(rows: &[Row], room: Rect, t: Theme) -> bool {
+    needed(&paragraph(rows, t), room.width) <= room.height
 }
 
 /// The rows as lines, each piece in its role's style.

@@ -58,6 +58,10 @@ pub(super) fn rows(s: &Session, shown: Shown, w: &Words) -> Vec<Row> {
         // A step is drawn across the whole window (view::document_rows), not in the panel.
         Stage::Step { .. } => {}
     }
+    // A paragraph's blank line after the last one would take a row the words may need.
+    while p.rows.last().is_some_and(Vec::is_empty) {
+        p.rows.pop();
+    }
     p.rows
 }
 
@@ -276,45 +280,69 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
     let rec = &s.record().phases[phase];
     let result = rec.result.as_ref();
     let w = p.w;
+    let described = result
+        .and_then(|r| r.robot.as_ref())
+        .filter(|_| !running)
+        .map(|run| {
+            let path: Vec<State> = run.planned[..run.reached.min(run.planned.len())]
+                .iter()
+                .map(|&x| State::from(x))
+                .collect();
+            let skill = &s.protocol().phases[phase].skill;
+            robot_words::describe(
+                skill,
+                &path,
+                run.planned.len(),
+                &run.outcome,
+                s.turn().and_then(Turn::halt),
+                w,
+            )
+        });
+    // The rater is never blamed for the learner's limit: rewards this close to the ideal ones
+    // leave the learner, not the person, unsettled.
+    let learner = match result {
+        Some(r) if !r.determined => Some(w.get(Word::LearntUndetermined).to_string()),
+        Some(r) if !r.converged => {
+            let errors = crate::study::outcome::errors(s.record(), phase);
+            let off =
+                (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
+            Some(unsettled(off, s.scale().coarse, w))
+        }
+        _ => None,
+    };
+    let last = match (running, live) {
+        (true, true) => Word::LearntArmMoving,
+        (true, false) => Word::LearntDrawing,
+        _ => Word::Continue,
+    };
+    p.rows
+        .extend(learnt_rows(w, rec.guided, described, learner, last));
+}
+
+/// The robot's screen from its words: what it did, what limited its learner, and the line
+/// that says what happens next.
+pub(super) fn learnt_rows(
+    w: &Words,
+    guided: bool,
+    described: Option<String>,
+    learner: Option<String>,
+    last: Word,
+) -> Vec<Row> {
+    let mut p = Rows {
+        rows: Vec::new(),
+        w,
+    };
     p.heading(w.get(Word::LearntHeading));
     p.marked(Role::You, "━━ ", w.get(Word::LearntPath));
-    if rec.guided {
+    if guided {
         p.marked(Role::Ideal, "╍╍ ", w.get(Word::LearntIdealPath));
     }
     p.blank();
-    if let Some(run) = result.and_then(|r| r.robot.as_ref()).filter(|_| !running) {
-        let path: Vec<State> = run.planned[..run.reached.min(run.planned.len())]
-            .iter()
-            .map(|&x| State::from(x))
-            .collect();
-        let skill = &s.protocol().phases[phase].skill;
-        p.para(robot_words::describe(
-            skill,
-            &path,
-            run.planned.len(),
-            &run.outcome,
-            s.turn().and_then(Turn::halt),
-            w,
-        ));
+    for words in described.into_iter().chain(learner) {
+        p.para(words);
     }
-    if result.is_some_and(|r| r.determined && !r.converged) {
-        // The rater is never blamed for the learner's limit: rewards this close to the ideal
-        // ones leave the learner, not the person, unsettled.
-        let errors = crate::study::outcome::errors(s.record(), phase);
-        let off = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
-        p.para(unsettled(off, s.scale().coarse, w));
-    }
-    if result.is_some_and(|r| !r.determined) {
-        p.para(w.get(Word::LearntUndetermined));
-    }
-    p.line(
-        Role::Strong,
-        match (running, live) {
-            (true, true) => w.get(Word::LearntArmMoving),
-            (true, false) => w.get(Word::LearntDrawing),
-            _ => w.get(Word::Continue),
-        },
-    );
+    p.line(Role::Strong, w.get(last));
+    p.rows
 }
 
 /// Why the robot's learning did not settle: for rewards within half a coarse step of the ideal

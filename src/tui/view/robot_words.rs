@@ -1,7 +1,7 @@
 //! What the robot did, in plain words, decided from its whole path: whether it reached the
-//! target, got closer but stopped short, moved away, kept swinging without settling, or was
-//! still moving when its steps ran out; whether it slid along the target line; and which wall
-//! it ran into.
+//! target, got closer but stopped short, moved away, kept swinging without settling, went round
+//! in circles, or was still moving when its steps ran out; whether it slid along the target
+//! line; and which walls it ran into.
 
 use crate::math::{Skill, SkillParams, State, WORKSPACE_HALF};
 use crate::robot::Outcome;
@@ -19,6 +19,9 @@ const SETTLED_MM: f64 = 1.0;
 const STEP_MM: f64 = 0.5;
 /// Turns back among the last steps that make a run a swing rather than a path.
 const SWING_TURNS: usize = 3;
+/// Points nearer than this (mm) to the centre of a circling are skipped when counting turns
+/// round it: their angle is noise.
+const CENTRE_MM: f64 = 1.0;
 
 /// The sentence for a run that went `path` (the waypoints the robot reached, in order, from
 /// where it started).
@@ -95,6 +98,29 @@ pub fn describe(
             w.get(Word::RobotSlid).to_string()
         }
         Outcome::Completed if to < REACHED_MM => w.fill(Word::RobotReached, &[("target", target)]),
+        Outcome::Completed if full_turns(skill, path) >= 1 => {
+            let far = path.iter().map(|&x| away(x)).fold(0.0_f64, f64::max);
+            let times = match full_turns(skill, path) {
+                1 => w.get(Word::RobotOnce).to_string(),
+                2 => w.get(Word::RobotTwice).to_string(),
+                n => w.fill(Word::RobotTimes, &[("n", &n.to_string())]),
+            };
+            let far_mm = mm(far);
+            let circled = [
+                ("times", times.as_str()),
+                ("near", closest_mm.as_str()),
+                ("far", far_mm.as_str()),
+                ("target", target),
+            ];
+            let word = if line {
+                Word::RobotCircledLine
+            } else if far - closest < 1.0 {
+                Word::RobotCircledAt
+            } else {
+                Word::RobotCircled
+            };
+            w.fill(word, &circled)
+        }
         Outcome::Completed if to > from + REACHED_MM => {
             let mut words = w.fill(Word::RobotAway, &moved);
             if closest < from - REACHED_MM {
@@ -130,6 +156,30 @@ fn turns(path: &[State]) -> usize {
     steps.windows(2).filter(|w| w[0].dot(&w[1]) < 0.0).count()
 }
 
+/// How many whole times the path went round the target (for a line, round the point of the
+/// line nearest the path's middle, crossing the line twice each time): the angle it swept,
+/// summed step by step, in whole turns.
+fn full_turns(skill: &Skill, path: &[State]) -> u32 {
+    let middle = path.iter().fold(State::zeros(), |sum, &x| sum + x) / path.len().max(1) as f64;
+    let centre = skill.nearest_target(middle);
+    let angles: Vec<f64> = path
+        .iter()
+        .map(|&x| x - centre)
+        .filter(|r| r.norm() >= CENTRE_MM)
+        .map(|r| r.y.atan2(r.x))
+        .collect();
+    let swept: f64 = angles
+        .windows(2)
+        .map(|a| {
+            let d = a[1] - a[0];
+            // The step's own angle, the short way round.
+            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        })
+        .sum();
+    // A turn that closes exactly counts whole, whatever the rounding of its steps' angles.
+    (swept.abs() / std::f64::consts::TAU + 1e-9).floor() as u32
+}
+
 /// Whether, once at the line, the robot went on along it (more than the reach tolerance).
 fn slid(skill: &Skill, path: &[State]) -> bool {
     let on_line = |x: &State| (x - skill.nearest_target(*x)).norm() < REACHED_MM;
@@ -141,28 +191,28 @@ fn slid(skill: &Skill, path: &[State]) -> bool {
         .any(|x| (x - path[first]).norm() > REACHED_MM)
 }
 
-/// The wall (or corner) the path touched, named as the participant sees the workspace.
+/// The walls the path touched, named as the participant sees the workspace.
 fn wall(path: &[State], w: &Words) -> Option<String> {
     let h = WORKSPACE_HALF - 1e-9;
     let touched = |f: &dyn Fn(&State) -> bool| path.iter().any(f);
-    let vertical = match (touched(&|x| x.y >= h), touched(&|x| x.y <= -h)) {
-        (true, false) => Some(w.get(Word::RobotTop)),
-        (false, true) => Some(w.get(Word::RobotBottom)),
-        _ => None,
-    };
-    let horizontal = match (touched(&|x| x.x >= h), touched(&|x| x.x <= -h)) {
-        (true, false) => Some(w.get(Word::RobotRight)),
-        (false, true) => Some(w.get(Word::RobotLeft)),
-        _ => None,
-    };
-    match (vertical, horizontal) {
-        (Some(v), Some(h)) => {
-            Some(w.fill(Word::RobotWallCorner, &[("vertical", v), ("horizontal", h)]))
-        }
-        (Some(side), None) | (None, Some(side)) => {
-            Some(w.fill(Word::RobotWallSide, &[("side", side)]))
-        }
-        (None, None) => None,
+    let (top, bottom) = (touched(&|x| x.y >= h), touched(&|x| x.y <= -h));
+    let (left, right) = (touched(&|x| x.x <= -h), touched(&|x| x.x >= h));
+    let sides: Vec<&str> = [
+        (top, Word::RobotTop),
+        (bottom, Word::RobotBottom),
+        (left, Word::RobotLeft),
+        (right, Word::RobotRight),
+    ]
+    .into_iter()
+    .filter(|&(hit, _)| hit)
+    .map(|(_, word)| w.get(word))
+    .collect();
+    match sides.as_slice() {
+        [] => None,
+        [side] => Some(w.fill(Word::RobotWallSide, &[("side", side)])),
+        [a, b] => Some(w.fill(Word::RobotWallsTwo, &[("a", a), ("b", b)])),
+        [a, b, c] => Some(w.fill(Word::RobotWallsThree, &[("a", a), ("b", b), ("c", c)])),
+        _ => Some(w.get(Word::RobotWallsAll).to_string()),
     }
 }
 
@@ -216,7 +266,7 @@ mod tests {
         let p = settled(&[[40.0, 30.0], [70.0, 60.0], [70.0, 70.0]]);
         assert_eq!(
             said(&s1(), &p, 13, &Outcome::Completed, false),
-            "The robot moved away from the target: it started 50 mm from it and ended 99 mm away. On the way it ran into the wall at the top right."
+            "The robot moved away from the target: it started 50 mm from it and ended 99 mm away. It hit the top and right walls."
         );
         // Closer first (to (3, 4), 5 mm away), then away to (60, 60): 60·√2 ≈ 84.9 mm.
         let p = settled(&[[30.0, 40.0], [3.0, 4.0], [60.0, 60.0]]);
@@ -253,6 +303,76 @@ mod tests {
         );
     }
 
+    /// `turns` times round `centre` at `radius` mm, 36 steps a turn, from angle 0.
+    fn circle(centre: [f64; 2], radius: f64, turns: f64) -> Vec<State> {
+        let steps = (36.0 * turns).round() as usize;
+        (0..=steps)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 36.0;
+                State::from([centre[0] + radius * a.cos(), centre[1] + radius * a.sin()])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_run_that_goes_round_in_circles_says_how_often_and_how_far() {
+        // 2.5 turns round S1's target at the centre, 30 mm out: two whole turns, and the path
+        // is never nearer or farther than 30 mm. (Ending where it is, still on its way.)
+        assert_eq!(
+            said(
+                &s1(),
+                &circle([0.0, 0.0], 30.0, 2.5),
+                91,
+                &Outcome::Completed,
+                false
+            ),
+            "The robot went round the target in circles, twice, about 30 mm from it. It was still moving at the end."
+        );
+        // Round a point 10 mm right of the target: between 10 and 30 mm from it, once.
+        assert_eq!(
+            said(
+                &s1(),
+                &circle([10.0, 0.0], 20.0, 1.2),
+                44,
+                &Outcome::Completed,
+                false
+            ),
+            "The robot went round the target in circles, once, between 10 and 30 mm from it. It was still moving at the end."
+        );
+        // As the run: round the whole workspace, crossing S2's line (r1 = 0) and
+        // touching all four walls: a circle of 80 mm clamped to the 70 mm walls, three turns.
+        let clamped: Vec<State> = circle([0.0, 0.0], 80.0, 3.0)
+            .into_iter()
+            .map(|x| State::from([x.x.clamp(-70.0, 70.0), x.y.clamp(-70.0, 70.0)]))
+            .collect();
+        assert_eq!(
+            said(&s2(), &clamped, 109, &Outcome::Completed, false),
+            "The robot went round in circles across the line, 3 times, going up to 70 mm from it. It was still moving at the end. It hit all four walls."
+        );
+    }
+
+    #[test]
+    fn every_wall_touched_is_named() {
+        // From S1's centre up to the top wall, across to the bottom one: two walls, not a
+        // corner; then to the left one as well: three.
+        let p = settled(&[[0.0, 0.0], [0.0, 70.0], [0.0, -70.0], [0.0, 0.0]]);
+        assert!(
+            said(&s1(), &p, 14, &Outcome::Completed, false)
+                .ends_with("It hit the top and bottom walls."),
+        );
+        let p = settled(&[
+            [0.0, 0.0],
+            [0.0, 70.0],
+            [0.0, -70.0],
+            [-70.0, 0.0],
+            [0.0, 0.0],
+        ]);
+        assert!(
+            said(&s1(), &p, 15, &Outcome::Completed, false)
+                .ends_with("It hit the top, bottom and left walls."),
+        );
+    }
+
     #[test]
     fn a_run_that_gets_closer_but_not_there_says_so() {
         // From (30, 40), 50 mm, settling at (12, 16), 20 mm.
@@ -270,7 +390,7 @@ mod tests {
         let points: Vec<[f64; 2]> = (0..11).map(|k| [60.0 - 2.0 * f64::from(k), 0.0]).collect();
         assert_eq!(
             said(&s1(), &path(&points), 11, &Outcome::Completed, false),
-            "The robot got closer to the target but stopped short: from 60 mm to 40 mm. It was still moving when its steps ran out."
+            "The robot got closer to the target but stopped short: from 60 mm to 40 mm. It was still moving at the end."
         );
         // Round the target at 30 mm (a quarter circle): neither closer nor farther.
         let points: Vec<[f64; 2]> = (0..11)
@@ -281,7 +401,7 @@ mod tests {
             .collect();
         assert_eq!(
             said(&s1(), &path(&points), 11, &Outcome::Completed, false),
-            "The robot ended about as far from the target as it started, 30 mm. It was still moving when its steps ran out."
+            "The robot ended about as far from the target as it started, 30 mm. It was still moving at the end."
         );
     }
 
@@ -328,7 +448,7 @@ mod tests {
         let across = settled(&[[50.0, 40.0], [-70.0, 40.0]]);
         assert_eq!(
             said(&s2(), &across, 12, &Outcome::Completed, false),
-            "The robot moved away from the line: it started 50 mm from it and ended 70 mm away. On the way it ran into the wall at the left."
+            "The robot moved away from the line: it started 50 mm from it and ended 70 mm away. It hit the left wall."
         );
     }
 }

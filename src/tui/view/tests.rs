@@ -413,3 +413,105 @@ fn an_unsettled_learner_is_not_put_on_a_rater_whose_rewards_were_close() {
     assert!(far.contains("agree with each other"), "{far}");
     assert!(unsettled(None, 10.0, &en).contains("agree with each other"));
 }
+
+#[test]
+fn every_robot_panel_fits_at_80x24_with_its_last_line() {
+    use crate::math::{SkillParams, State};
+    use crate::robot::Outcome;
+    use crate::study::Halt;
+    use crate::tui::ui::{panel as drawn, theme::Theme};
+    let w = crate::tui::words::Words::english();
+    let s1 = SkillParams::S1.validate().unwrap();
+    // The longest run there is to describe: from 50 mm out to 5 mm, then away past the top,
+    // bottom and left walls, still moving when its steps ran out.
+    let mut away: Vec<State> = [[30.0, 40.0], [3.0, 4.0], [0.0, 70.0], [0.0, -70.0]]
+        .map(State::from)
+        .to_vec();
+    away.extend((0..=15).map(|k| State::from([-70.0, 30.0 + 2.0 * f64::from(k)])));
+    let runs = [
+        (Outcome::Completed, None),
+        (Outcome::Stopped, Some(Halt::WindowTooSmall)),
+        (Outcome::Stopped, Some(Halt::Participant)),
+        (Outcome::Fault("the arm stopped answering".into()), None),
+    ];
+    let mut described: Vec<Option<String>> = runs
+        .iter()
+        .map(|(outcome, halt)| Some(robot_words::describe(&s1, &away, 100, outcome, *halt, &w)))
+        .collect();
+    described.push(None);
+    assert!(
+        described[0]
+            .as_ref()
+            .unwrap()
+            .contains("the top, bottom and left walls"),
+        "{described:?}"
+    );
+    let learners = [
+        None,
+        Some(panel::unsettled(Some(0.9), 10.0, &w)),
+        Some(panel::unsettled(Some(30.0), 10.0, &w)),
+        Some(w.get(Word::LearntUndetermined).to_string()),
+    ];
+    let room = crate::tui::layout::areas(SCREEN).panel_room(false);
+    let theme = Theme {
+        color: true,
+        ascii: false,
+    };
+    for d in &described {
+        for l in &learners {
+            for guided in [true, false] {
+                // The run is described once it is over; while it is drawn or the arm moves,
+                // the last line says so instead.
+                let lasts = match d {
+                    Some(_) => vec![Word::Continue],
+                    None => vec![Word::LearntDrawing, Word::LearntArmMoving],
+                };
+                for last in lasts {
+                    let rows = panel::learnt_rows(&w, guided, d.clone(), l.clone(), last);
+                    assert!(
+                        drawn::fits(&rows, room, theme),
+                        "does not fit in {room:?}: {:?}",
+                        text(&rows)
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn every_panel_of_a_whole_session_fits_at_80x24() {
+    use crate::tui::ui::{panel as drawn, theme::Theme};
+    let theme = Theme {
+        color: true,
+        ascii: false,
+    };
+    let example = Protocol::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    ))
+    .unwrap();
+    for protocol in [Protocol::default_protocol(), example] {
+        for group in [Group::Target, Group::Control] {
+            let mut m = model(protocol.clone(), group);
+            let mut seen = 0;
+            loop {
+                let stage = session(&m).stage();
+                let v = super::session(&m, session(&m), SCREEN);
+                let answering = !matches!(v.answer, Answer::None);
+                let room = crate::tui::layout::areas(SCREEN).panel_room(answering);
+                assert!(
+                    drawn::fits(&v.panel, room, theme),
+                    "{group:?} at {stage:?}: {:?}",
+                    text(&v.panel)
+                );
+                seen += 1;
+                if stage.ended() {
+                    break;
+                }
+                walk(&mut m, |s| s != stage);
+            }
+            assert!(seen > 72, "{seen} screens");
+        }
+    }
+}
