@@ -306,7 +306,12 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
             let errors = crate::study::outcome::errors(s.record(), phase);
             let off =
                 (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
-            Some(unsettled(off, s.scale().coarse, w))
+            // How far the rewards are from any one reward of the skill's form: the spread of
+            // their quadratic fit (what `diagnose` calls consistency).
+            let pairs = crate::study::outcome::rated_pairs(s.record(), phase);
+            let skill = &s.protocol().phases[phase].skill;
+            let spread = crate::math::diagnose::fit(skill, &pairs).residual_sd;
+            Some(unsettled(off, spread, s.scale().coarse, w))
         }
         _ => None,
     };
@@ -345,16 +350,25 @@ pub(super) fn learnt_rows(
     p.rows
 }
 
-/// Why the robot's learning did not settle: for rewards within half a coarse step of the ideal
-/// ones on average, the learner's sensitivity to small differences (a careful rater's 8 rounded
-/// rewards can leave it so); else that rewards agreeing with each other help it settle.
-pub(super) fn unsettled(mean_off: Option<f64>, coarse: f64, w: &Words) -> String {
-    match mean_off {
-        Some(off) if off <= coarse / 2.0 => {
+/// Why the robot's learning did not settle, blaming no one the record does not show at fault:
+/// for rewards within half a coarse step of the ideal ones on average, the learner's
+/// sensitivity to small differences (a careful rater's 8 rounded rewards can leave it so); for
+/// rewards that no one reward of the skill's form fits (their fit's residuals spread more than
+/// half a coarse step), that rewards agreeing with each other help it settle; else only that
+/// it did not settle.
+pub(super) fn unsettled(
+    mean_off: Option<f64>,
+    spread: Option<f64>,
+    coarse: f64,
+    w: &Words,
+) -> String {
+    match (mean_off, spread) {
+        (Some(off), _) if off <= coarse / 2.0 => {
             let off = format!("{off:.1}");
             w.fill(Word::LearntUnsettledClose, &[("off", &off)])
         }
-        _ => w.get(Word::LearntUnsettled).to_string(),
+        (_, Some(sd)) if sd > coarse / 2.0 => w.get(Word::LearntUnsettled).to_string(),
+        _ => w.get(Word::LearntUnsettledOnly).to_string(),
     }
 }
 

@@ -403,15 +403,22 @@ fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
 fn an_unsettled_learner_is_not_put_on_a_rater_whose_rewards_were_close() {
     use super::panel::unsettled;
     let en = crate::tui::words::Words::english();
-    // As measured on P9: each of 8 rewards within 0.9 of the ideal.
-    let close = unsettled(Some(0.6), 10.0, &en);
+    // As measured on P9: each of 8 rewards within 0.9 of the ideal, however they spread.
+    let close = unsettled(Some(0.6), Some(9.0), 10.0, &en);
     assert!(close.contains("within 0.6 on average"), "{close}");
     assert!(close.contains("not your mistake"), "{close}");
     assert!(!close.contains("agree with each other"), "{close}");
-    // Far from the ideal on average (more than half a coarse step): the hint on agreeing.
-    let far = unsettled(Some(12.0), 10.0, &en);
+    // Far from the ideal and from any one reward of the skill's form (residuals spread more
+    // than half a coarse step): the hint on agreeing.
+    let far = unsettled(Some(12.0), Some(6.0), 10.0, &en);
     assert!(far.contains("agree with each other"), "{far}");
-    assert!(unsettled(None, 10.0, &en).contains("agree with each other"));
+    // Far from the ideal but consistent (a reward of another form, fitted within 5): no hint,
+    // since nothing in the record says the rewards disagree.
+    for spread in [Some(4.0), None] {
+        let consistent = unsettled(Some(12.0), spread, 10.0, &en);
+        assert!(!consistent.contains("agree"), "{consistent}");
+        assert!(consistent.contains("did not settle"), "{consistent}");
+    }
 }
 
 #[test]
@@ -448,8 +455,8 @@ fn every_robot_panel_fits_at_80x24_with_its_last_line() {
     );
     let learners = [
         None,
-        Some(panel::unsettled(Some(0.9), 10.0, &w)),
-        Some(panel::unsettled(Some(30.0), 10.0, &w)),
+        Some(panel::unsettled(Some(0.9), None, 10.0, &w)),
+        Some(panel::unsettled(Some(30.0), Some(30.0), 10.0, &w)),
         Some(w.get(Word::LearntUndetermined).to_string()),
     ];
     let room = crate::tui::layout::areas(SCREEN).panel_room(false);

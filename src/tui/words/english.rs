@@ -121,6 +121,7 @@ words! {
     LearntIdealPath "learnt.ideal_path" => "the ideal path (◆ its end)",
     LearntUnsettledClose "learnt.unsettled_close" => "Your rewards were close to the ideal ones (within {off} on average). Learning from a few rewards is sensitive to small differences, so the robot's path is partly chance: the learner's limit, not your mistake.",
     LearntUnsettled "learnt.unsettled" => "The robot's learning did not settle on one answer from these rewards: it kept changing its mind, so the path it took is partly chance. Rewards that agree with each other help it settle.",
+    LearntUnsettledOnly "learnt.unsettled_only" => "The robot's learning did not settle on one answer from these rewards, so the path it took is partly chance.",
     LearntUndetermined "learnt.undetermined" => "The robot needs more varied examples before it can learn this well. That is not your doing: the next parts give it more.",
     LearntArmMoving "learnt.arm_moving" => "The robot arm is moving… (Space or Esc stops it)",
     LearntDrawing "learnt.drawing" => "The robot is moving… (Enter shows the whole path)",
