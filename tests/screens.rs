@@ -299,6 +299,18 @@ fn at_120_by_40_the_grid_is_drawn_as_lines_and_its_words_follow() {
     insta::assert_snapshot!("rating_p1_120x40_mono", screen);
 }
 
+/// The cells inside the workspace's frame of an 80×24 ASCII frame (rows 2 to 17, columns 1 to
+/// 36), row by row.
+fn workspace_inside(frame: &str) -> String {
+    frame
+        .lines()
+        .skip(2)
+        .take(16)
+        .map(|row| row.chars().skip(1).take(36).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// The frame of `m` at 80×24 in ASCII, after asserting that every cell is ASCII.
 fn ascii_frame(m: &mut Model) -> String {
     let ascii = Theme {
@@ -338,20 +350,34 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 0, .. }));
     let p1 = ascii_frame(&mut m);
     insta::assert_snapshot!("ascii_rating_p1", p1);
-    // The legend's glyphs are the marks' characters: the box `#`, the target `+`, the hand `@`.
+    // The legend's glyphs are the marks' characters: the box `#`, the target `+`, the hand `@`,
+    // the move `*` with its head where it points (P1's first move goes down: `v`).
     for legend in [
         "@ where the hand is",
-        "> the move it makes",
+        "*v the move it makes",
         "# the biggest moves allowed",
+        "+ the target point",
     ] {
         assert!(p1.contains(legend), "{legend}: {p1}");
+    }
+    // Each mark once where it is one of a kind: the hand, the target, the move's tip.
+    let inside = workspace_inside(&p1);
+    for mark in ['@', '+', 'v'] {
+        assert_eq!(inside.matches(mark).count(), 1, "{mark}: {inside}");
     }
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
     let p2 = ascii_frame(&mut m);
     assert!(p2.contains("| the target line"), "{p2}");
     insta::assert_snapshot!("ascii_rating_p2_line", p2);
     walk(&mut m, |s| matches!(s, Stage::Feedback { phase: 2, .. }));
-    insta::assert_snapshot!("ascii_feedback_guided", ascii_frame(&mut m));
+    let feedback = ascii_frame(&mut m);
+    // The reward bars (`%` yours, `=` the ideal) are no mark of the workspace's.
+    assert!(
+        feedback.contains("% you gave") && feedback.contains("= ideal"),
+        "{feedback}"
+    );
+    assert!(!workspace_inside(&feedback).contains('%'), "{feedback}");
+    insta::assert_snapshot!("ascii_feedback_guided", feedback);
     walk(&mut m, |s| matches!(s, Stage::Learnt { phase: 2, .. }));
     robot_done(&mut m, Outcome::Completed, 100);
     let run = ascii_frame(&mut m);
@@ -368,6 +394,16 @@ fn an_ascii_terminal_gets_every_screen_in_ascii_with_its_legend_matching_its_mar
         "{help}"
     );
     insta::assert_snapshot!("ascii_help", help);
+    update(&mut m, Command::Help, 1);
+    // A magnified move (P5's): its frame `[=]` is nothing the workspace's marks use, so the
+    // target's `+` is still the only one.
+    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 4, .. }));
+    let inset = ascii_frame(&mut m);
+    let inside = workspace_inside(&inset);
+    if inset.contains("times larger") {
+        assert!(inside.contains("[=") && inside.contains("=]"), "{inset}");
+    }
+    assert_eq!(inside.matches('+').count(), 1, "{inset}");
 }
 
 /// The example protocol with steps around the phases (docs/examples).

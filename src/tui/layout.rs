@@ -3,6 +3,8 @@
 
 use ratatui::layout::Rect;
 
+use crate::math::State;
+
 use crate::study::protocol::SliderSpec;
 
 /// The smallest terminal the session is drawn in.
@@ -142,6 +144,28 @@ pub fn canvas_point(area: Rect, col: u16, row: u16) -> Option<crate::math::State
     let fx = (f64::from(col - inner.x) + 0.5) / f64::from(inner.width);
     let fy = (f64::from(row - inner.y) + 0.5) / f64::from(inner.height);
     Some(crate::math::State::new(-h + 2.0 * h * fx, h - 2.0 * h * fy))
+}
+
+/// The part of the plane a canvas shows: its centre and half-extents, mm.
+pub struct Bounds {
+    /// Its centre, mm.
+    pub centre: State,
+    /// Half its width and height, mm.
+    pub half: State,
+}
+
+/// The cell holding the point, by the canvas's own mapping of points to Braille dots (rounded,
+/// two dots across and four down per cell), so that a glyph sits on its point's dots.
+/// `None` outside the bounds.
+pub fn plane_cell(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
+    let rel = p - b.centre;
+    if rel.x.abs() > b.half.x || rel.y.abs() > b.half.y || inner.width == 0 || inner.height == 0 {
+        return None;
+    }
+    let dots = |cells: u16, per: f64| f64::from(cells) * per - 1.0;
+    let dx = ((rel.x + b.half.x) * dots(inner.width, 2.0) / (2.0 * b.half.x)).round();
+    let dy = ((b.half.y - rel.y) * dots(inner.height, 4.0) / (2.0 * b.half.y)).round();
+    Some((inner.x + (dx as u16) / 2, inner.y + (dy as u16) / 4))
 }
 
 #[cfg(test)]

@@ -2,14 +2,15 @@
 //! code (`ui`) turns into cells and that tests read without a terminal.
 
 mod inset;
-mod panel;
-mod robot_words;
+pub(crate) mod panel;
+pub(crate) mod robot_words;
 
 pub use super::document::{body_size, page as document_page};
 pub use super::rows::{Piece, Role, Row, format_value, on_the_scale};
 
 use crate::tui::words::Word;
 use inset::inset;
+pub use inset::{INSET_SIZES, MIN_ZOOM, Wanted, zoom};
 
 use super::keys;
 use super::update::{Mode, Model};
@@ -57,41 +58,31 @@ pub struct Workspace {
     pub paths: Vec<Trace>,
     /// The frame's title.
     pub title: String,
-    /// A magnified view round the state, when the move is too short to read at full scale.
+    /// A magnified view round the state, when the move is too short to read at full scale and
+    /// there is a place for it that hides none of the marks.
     pub inset: Option<Inset>,
+    /// The move is too short to read at full scale, but no inset that still magnifies it
+    /// finds a place hiding none of the marks: there is none, and the panel says so.
+    pub no_room_to_magnify: bool,
     /// The spacing of the grid's dots, mm ([`layout::grid_dot_mm`]).
     pub grid_dot_mm: f64,
 }
 
-/// The inset's width over its height, in mm (16 cells across, 5 down).
-pub const INSET_ASPECT: f64 = 1.6;
-
 /// Moves shorter than this (mm) are a few Braille dots at full scale: they get an inset.
 pub const SHORT_MOVE_MM: f64 = 15.0;
 
-/// A magnified view of the state's neighbourhood, in a corner of the workspace that holds
-/// neither the state, the move's end nor the target.
+/// A magnified view of the state's neighbourhood, where on the workspace it hides none of the
+/// marks the legend promises (the box of biggest moves, the arrows, the target, the hand).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inset {
-    /// The point it is centred on (the state), mm.
+    /// The point it is centred on (between the state and the arrowheads), mm.
     pub centre: State,
     /// Half its height, mm (its width follows from its cells).
     pub half_height: f64,
-    /// Where it sits when no place hides none of the marks (the drawing looks for one first).
-    pub corner: Corner,
-}
-
-/// A corner of the workspace.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Corner {
-    /// Top left.
-    TopLeft,
-    /// Top right.
-    TopRight,
-    /// Bottom left.
-    BottomLeft,
-    /// Bottom right.
-    BottomRight,
+    /// The cells it takes, its frame included.
+    pub area: ratatui::layout::Rect,
+    /// How many times larger than the workspace it draws.
+    pub zoom: f64,
 }
 
 /// A trajectory.
@@ -130,10 +121,42 @@ pub enum Answer {
     },
 }
 
-/// The session screen for the model's current state, in a frame of `area`.
-pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionView {
-    let workspace = workspace(m, s, area);
-    let magnified = workspace.inset.is_some();
+/// Where the drawing can put an inset that hides none of the marks on a workspace whose inner
+/// area is the `Rect` (`ui::inset::placed`), if anywhere: which cells a mark takes is the
+/// drawing's to say.
+pub type Placer = dyn Fn(ratatui::layout::Rect, &Workspace, Wanted) -> Option<Inset>;
+
+/// The workspace's drawing area inside its frame, in a screen of `area`.
+fn canvas_inner(area: ratatui::layout::Rect) -> ratatui::layout::Rect {
+    ratatui::widgets::Block::bordered().inner(crate::tui::layout::areas(area).canvas)
+}
+
+/// Whether the ideal path's end falls on the cell of the robot's end in the workspace whose
+/// inner area is `inner`: the drawing then puts the ◆ beside the ●, and the legend says so.
+pub fn ends_meet(inner: ratatui::layout::Rect, v: &Workspace) -> bool {
+    let b = crate::tui::layout::Bounds {
+        centre: State::zeros(),
+        half: State::new(crate::math::WORKSPACE_HALF, crate::math::WORKSPACE_HALF),
+    };
+    let end = |ideal: bool| {
+        v.paths
+            .iter()
+            .find(|p| p.ideal == ideal)
+            .and_then(|p| p.points[..p.shown.min(p.points.len())].last())
+            .and_then(|&x| crate::tui::layout::plane_cell(inner, &b, x))
+    };
+    matches!((end(false), end(true)), (Some(a), Some(b)) if a == b)
+}
+
+/// The session screen for the model's current state, in a frame of `area`, an inset (if the
+/// move needs one) where `place` finds room for it.
+pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect, place: &Placer) -> SessionView {
+    let workspace = workspace(m, s, area, place);
+    let magnified = match (workspace.inset, workspace.no_room_to_magnify) {
+        (Some(inset), _) => panel::Magnified::By(inset.zoom),
+        (None, true) => panel::Magnified::NoRoom,
+        (None, false) => panel::Magnified::No,
+    };
     SessionView {
         header: header(s, m.words()),
         panel: panel::rows(
@@ -143,6 +166,7 @@ pub fn session(m: &Model, s: &Session, area: ratatui::layout::Rect) -> SessionVi
                 live: m.arm_moving(),
                 magnified,
                 grid_dot_mm: workspace.grid_dot_mm,
+                ends_meet: ends_meet(canvas_inner(area), &workspace),
             },
             m.words(),
         ),
@@ -212,7 +236,7 @@ fn move_header(s: &Session, phase: usize, pair: usize, w: &Words) -> String {
     w.fill(Word::HeaderMove, &values)
 }
 
-fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
+fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect, place: &Placer) -> Workspace {
     let stage = s.stage();
     let phases = &s.protocol().phases;
     let mut view = Workspace {
@@ -223,6 +247,7 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
         paths: Vec::new(),
         title: m.words().get(Word::WorkspaceTitle).to_string(),
         inset: None,
+        no_room_to_magnify: false,
         grid_dot_mm: crate::tui::layout::grid_dot_mm(area),
     };
     match stage {
@@ -252,12 +277,29 @@ fn workspace(m: &Model, s: &Session, area: ratatui::layout::Rect) -> Workspace {
         // Elsewhere the workspace shows the phase's skill alone.
         _ => {}
     }
-    view.inset = inset(&view);
+    if let Some(wanted) = inset(&view) {
+        let canvas = canvas_inner(area);
+        view.inset = place(canvas, &view, wanted);
+        view.no_room_to_magnify = view.inset.is_none() && inset::magnifies(canvas, wanted);
+    }
     view
 }
 
 /// The legend's mark for a target line whose normal points at `alpha` (radians): drawn as the
 /// line runs on the screen, up and down (│), across (──), or slanting (╱ ╲).
+/// The head of an arrow along `u`, pointing the way it mostly goes (`▶` for a move to the
+/// right, `▼` for one mostly down): the legend draws the move as it is drawn, and in ASCII the
+/// arrow's tip is this glyph (`>`, `v`).
+pub fn head_glyph(u: Action) -> &'static str {
+    if u.x.abs() >= u.y.abs() {
+        if u.x >= 0.0 { "▶" } else { "◀" }
+    } else if u.y > 0.0 {
+        "▲"
+    } else {
+        "▼"
+    }
+}
+
 pub fn line_glyph(alpha: f64) -> &'static str {
     // The line runs along (−sin α, cos α); the screen's y points up, as the workspace's.
     let (dx, dy) = (-alpha.sin(), alpha.cos());

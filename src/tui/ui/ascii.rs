@@ -39,22 +39,23 @@ pub fn words(s: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
-/// The keys' footer in ASCII, as short as the Unicode one so that it fits 80 columns:
-/// `←→ ±1` becomes `<- -> 1` (a step of 1 either way), `←→↑↓` `<->^v`.
+/// The keys' footer in ASCII, as short as the Unicode one so that it fits 80 columns, its
+/// signs kept: `←→ ±1` becomes `<> +-1`, `←→↑↓` `<>^v`.
 pub fn keys(s: &str) -> Cow<'_, str> {
     if s.is_ascii() {
         return Cow::Borrowed(s);
     }
     let short = s
-        .replace("←→↑↓", "<->^v")
-        .replace("←→", "<- ->")
-        .replace('±', "");
+        .replace("←→↑↓", "<>^v")
+        .replace("←→", "<>")
+        .replace('±', "+-");
     Cow::Owned(words(&short).into_owned())
 }
 
-/// One cell's symbol in ASCII. Each legend glyph maps to the character its mark is drawn with
-/// (`□` and the box both `#`, `━` and the robot's path both `*`, `╍` and the ideal path both
-/// `:`); Braille left over (the inset's drawing) is `*`; anything else unknown is `?`.
+/// One cell's symbol in ASCII. Each legend glyph maps to the character its mark is drawn with,
+/// and no two kinds of mark share one (`□` and the box both `#`, `━` and the robot's path or
+/// the move both `*`, `╍` and the ideal ones both `:`, an arrowhead `▶` and the move's tip both
+/// `>`, the reward bar `%`); Braille left over is `*`; anything else unknown is `?`.
 pub fn cell(symbol: &str) -> &'static str {
     let Some(c) = symbol.chars().next() else {
         return " ";
@@ -90,7 +91,9 @@ fn glyph(c: char) -> Option<&'static str> {
         '●' => "@",
         '○' => "o",
         '◆' => "X",
-        '□' | '█' => "#",
+        '□' => "#",
+        // The participant's reward bar: not the box's `#`, whatever screen shows both.
+        '█' => "%",
         '▒' => "=",
         '·' | '−' | '—' | '–' => "-",
         '…' => ".",
@@ -147,7 +150,7 @@ mod tests {
                 f.len()
             );
         }
-        assert_eq!(keys("←→ ±1  PgDn/PgUp ±10"), "<- -> 1  PgDn/PgUp 10");
+        assert_eq!(keys("←→ ±1  PgDn/PgUp ±10"), "<> +-1  PgDn/PgUp +-10");
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 pub mod ascii;
 mod document;
-mod inset;
+pub(crate) mod inset;
 pub mod panel;
 pub mod slider;
 pub mod theme;
@@ -107,7 +107,7 @@ fn id_entry(frame: &mut Frame, t: Theme, w: &Words, text: &str, error: Option<&s
 /// Draws the session screen, region by region, from what [`view::session`] decided.
 fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     let a = areas(frame.area());
-    let v = view::session(m, s, frame.area());
+    let v = view::session(m, s, frame.area(), &inset::placed);
     if matches!(s.stage(), crate::study::Stage::Step { .. }) {
         let keys = if t.ascii {
             ascii::keys(&v.keys)
@@ -131,8 +131,7 @@ fn session(frame: &mut Frame, m: &Model, t: Theme, s: &Session) {
     // The close-up over the canvas, inside its border (it draws on the workspace's cells, so the
     // workspace knows nothing of it).
     if let Some(inset) = &v.workspace.inset {
-        let inner = Block::bordered().inner(a.canvas);
-        inset::draw(frame.buffer_mut(), inner, &v.workspace, inset, t);
+        inset::draw(frame.buffer_mut(), &v.workspace, inset, t);
     }
     let room = a.panel_room(!matches!(v.answer, view::Answer::None));
     panel::draw(frame, a.panel, room, &v.panel, t);
@@ -315,3 +314,6 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
         h,
     )
 }
+
+#[cfg(test)]
+mod tests;

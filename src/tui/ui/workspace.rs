@@ -11,6 +11,7 @@ use ratatui::widgets::{Block, Widget};
 
 use super::theme::Theme;
 use crate::math::{ACTION_LIMIT, SkillParams, State, WORKSPACE_HALF};
+pub(crate) use crate::tui::layout::{Bounds, plane_cell as cell_of};
 use crate::tui::view::{Trace, Workspace};
 
 const H: f64 = WORKSPACE_HALF;
@@ -62,26 +63,6 @@ impl Widget for Drawn<'_> {
     }
 }
 
-/// The part of the plane a canvas shows: its centre and half-extents, mm.
-pub(super) struct Bounds {
-    pub(super) centre: State,
-    pub(super) half: State,
-}
-
-/// The cell holding the point, by the canvas's own mapping of points to Braille dots (rounded,
-/// two dots across and four down per cell), so that a glyph sits on its point's dots.
-/// `None` outside the bounds.
-pub(super) fn cell_of(inner: Rect, b: &Bounds, p: State) -> Option<(u16, u16)> {
-    let rel = p - b.centre;
-    if rel.x.abs() > b.half.x || rel.y.abs() > b.half.y || inner.width == 0 || inner.height == 0 {
-        return None;
-    }
-    let dots = |cells: u16, per: f64| f64::from(cells) * per - 1.0;
-    let dx = ((rel.x + b.half.x) * dots(inner.width, 2.0) / (2.0 * b.half.x)).round();
-    let dy = ((b.half.y - rel.y) * dots(inner.height, 4.0) / (2.0 * b.half.y)).round();
-    Some((inner.x + (dx as u16) / 2, inner.y + (dy as u16) / 4))
-}
-
 /// Without colour, intensity tells the drawing's parts apart: the grid's cells dim, the cells of
 /// the target line, the paths, the box and the arrows bold, so the move and the state stand out.
 fn emphasise(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
@@ -94,16 +75,29 @@ fn emphasise(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
     }
 }
 
-/// The cells of `inner` that `paint` draws on.
-pub(super) fn cells(
+/// The cells of `inner` that `paint` draws on, the whole workspace shown.
+pub(crate) fn cells(
     inner: Rect,
+    paint: &dyn Fn(&mut Context),
+) -> std::collections::HashSet<(u16, u16)> {
+    let whole = Bounds {
+        centre: State::zeros(),
+        half: State::new(H, H),
+    };
+    cells_within(inner, &whole, paint)
+}
+
+/// The cells of `inner` that `paint` draws on, showing the part of the plane `b`.
+pub(super) fn cells_within(
+    inner: Rect,
+    b: &Bounds,
     paint: &dyn Fn(&mut Context),
 ) -> std::collections::HashSet<(u16, u16)> {
     let mut scratch = Buffer::empty(inner);
     Canvas::default()
         .marker(Marker::Braille)
-        .x_bounds([-H, H])
-        .y_bounds([-H, H])
+        .x_bounds([b.centre.x - b.half.x, b.centre.x + b.half.x])
+        .y_bounds([b.centre.y - b.half.y, b.centre.y + b.half.y])
         .paint(|ctx| paint(ctx))
         .render(inner, &mut scratch);
     let mut filled = std::collections::HashSet::new();
@@ -119,12 +113,13 @@ pub(super) fn cells(
 }
 
 /// Something that paints on the workspace's canvas.
-type Painter<'a> = dyn Fn(&mut Context) + 'a;
+pub(super) type Painter<'a> = dyn Fn(&mut Context) + 'a;
 
 /// In ASCII, each kind of mark is drawn with the character its legend shows (through
 /// [`super::ascii::cell`]): the grid `.`, the box of biggest moves `#` (□), the paths and the
-/// move `*` (━) or, the ideal ones, `:` (╍), the target line as it runs (`|`, `-`, `/`, `\`).
-/// Later kinds win a shared cell.
+/// move `*` (━) or, the ideal ones, `:` (╍), the target line as it runs (`|`, `-`, `/`, `\`),
+/// and each arrow's tip its head (`>`, `<`, `^`, `v`, as the legend's `━▶`). Later kinds win a
+/// shared cell.
 fn ascii_marks(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
     let line = match v.skill {
         SkillParams::Line { alpha, .. } => crate::tui::view::line_glyph(alpha),
@@ -146,14 +141,32 @@ fn ascii_marks(buf: &mut Buffer, inner: Rect, v: &Workspace, t: Theme) {
             buf[c].set_symbol(glyph);
         }
     }
+    let bounds = Bounds {
+        centre: State::zeros(),
+        half: State::new(H, H),
+    };
+    ascii_heads(buf, inner, &bounds, v);
+}
+
+/// The tips of the arrows in ASCII: each its head glyph (the ideal one first, so that the
+/// participant's wins a shared cell).
+pub(super) fn ascii_heads(buf: &mut Buffer, inner: Rect, bounds: &Bounds, v: &Workspace) {
+    let Some((x, u)) = v.pair else { return };
+    for a in v.ideal_arrow.into_iter().chain([u]) {
+        let head = super::ascii::cell(crate::tui::view::head_glyph(a));
+        if let Some(c) = cell_of(inner, bounds, x + a) {
+            buf[c].set_symbol(head);
+        }
+    }
 }
 
 /// A glyph on its cell.
 type Placed = ((u16, u16), &'static str, Style);
 
 /// The legend promises both "● now" and "◆ its end": where the ideal path's end falls on the
-/// cell of a ● (the robot's end, the hand), the ◆ moves to the nearest free cell beside it
-/// rather than hide it or be hidden.
+/// cell of a ● (the robot's end, the hand), the ◆ moves beside it on the same row (right, else
+/// left; a free cell first), rather than hide it or be hidden, and the legend says so
+/// (`view::ends_meet`). Never to another row: a row is 9 mm of the workspace at 80×24, a column 4.
 fn make_room(placed: &mut [Placed], inner: Rect) {
     for i in 0..placed.len() {
         let (cell, glyph, _) = placed[i];
@@ -161,16 +174,18 @@ fn make_room(placed: &mut [Placed], inner: Rect) {
         if glyph != "◆" || !covered(placed, cell) {
             continue;
         }
-        let (x, y) = (i32::from(cell.0), i32::from(cell.1));
-        let free = [(x + 1, y), (x - 1, y), (x, y - 1), (x, y + 1)]
+        let y = cell.1;
+        let beside: Vec<(u16, u16)> = [cell.0.checked_add(1), cell.0.checked_sub(1)]
             .into_iter()
-            .filter_map(|(cx, cy)| Some((u16::try_from(cx).ok()?, u16::try_from(cy).ok()?)))
-            .filter(|&(cx, cy)| {
-                (inner.left()..inner.right()).contains(&cx)
-                    && (inner.top()..inner.bottom()).contains(&cy)
-            })
-            .find(|&c| !placed.iter().any(|q| q.0 == c));
-        if let Some(c) = free {
+            .flatten()
+            .filter(|cx| (inner.left()..inner.right()).contains(cx))
+            .map(|cx| (cx, y))
+            .collect();
+        let free = beside
+            .iter()
+            .find(|&&c| !placed.iter().any(|q| q.0 == c))
+            .or(beside.first());
+        if let Some(&c) = free {
             placed[i].0 = c;
         }
     }
@@ -265,7 +280,7 @@ fn paint_paths(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
 }
 
 /// The admissible actions: the square of side 2·50 around the state, cut at the walls.
-pub(super) fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
+pub(crate) fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
     if let Some((x, _)) = v.pair {
         let (lo, hi) = (x.add_scalar(-ACTION_LIMIT), x.add_scalar(ACTION_LIMIT));
         let (lo, hi) = (lo.map(|c| c.max(-H)), hi.map(|c| c.min(H)));
@@ -280,7 +295,7 @@ pub(super) fn paint_box(v: &Workspace, t: Theme, ctx: &mut Context) {
 }
 
 /// The move's arrow from the state (`ideal`: the ideal move's, dashed).
-pub(super) fn paint_arrow(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
+pub(crate) fn paint_arrow(v: &Workspace, t: Theme, ctx: &mut Context, ideal: bool) {
     let Some((x, u)) = v.pair else { return };
     match (ideal, v.ideal_arrow) {
         // Every other stretch only, so that the two arrows differ without colour too.

@@ -1,49 +1,29 @@
-//! Whether a short move gets a magnified inset, and in which corner: one that hides nothing
-//! the participant needs to see (the marks, the admissible box's edges, the target).
+//! Whether a short move wants a magnified inset, and what it shows: the state and every
+//! arrowhead drawn from it. Where it goes (a place that hides none of the marks) is the
+//! drawing's to find (`ui::inset::placed`), since it depends on the cells; how much each size
+//! magnifies is said here, where the panel's words about it are decided.
 
-use super::{Corner, INSET_ASPECT, Inset, SHORT_MOVE_MM, Workspace};
-use crate::math::{SkillParams, State};
+use super::{SHORT_MOVE_MM, Workspace};
+use crate::math::{State, WORKSPACE_HALF};
+use ratatui::layout::Rect;
 
-/// The inset a short move needs: centred on the state, tall enough for every arrow drawn from
-/// it, in the first corner (top left, top right, bottom left, bottom right) that covers none
-/// of the state, the arrowheads and the target.
-pub(super) fn inset(v: &Workspace) -> Option<Inset> {
+/// What an inset of a short move shows: the part of the plane round the state and its
+/// arrowheads, centred between them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wanted {
+    /// Its centre, mm.
+    pub centre: State,
+    /// Half its height, mm.
+    pub half_height: f64,
+}
+
+/// The inset a short move needs (none for a move long enough to read at full scale).
+pub(super) fn inset(v: &Workspace) -> Option<Wanted> {
     let (x, u) = v.pair?;
     let longest = u.norm().max(v.ideal_arrow.map_or(0.0, |a| a.norm()));
     if longest == 0.0 || longest >= SHORT_MOVE_MM {
         return None;
     }
-    let mut marks = vec![x, x + u];
-    marks.extend(v.ideal_arrow.map(|a| x + a));
-    if let SkillParams::Point { target, .. } = v.skill {
-        marks.push(State::from(target));
-    }
-    // A corner that hides none of the marks; of those, one that keeps a cell clear of them where
-    // one does (near the centre none can at 80×24), then the one that hides the least of the box
-    // of biggest moves (100 mm across, it reaches into every corner of the 140 mm workspace).
-    let box_edges = admissible_box_edges(x);
-    let near = |c: Corner| {
-        marks
-            .iter()
-            .filter(|p| inset_region(c, MARK_MARGIN).contains(p))
-            .count()
-    };
-    let corner = [
-        Corner::TopLeft,
-        Corner::TopRight,
-        Corner::BottomLeft,
-        Corner::BottomRight,
-    ]
-    .into_iter()
-    .filter(|&c| {
-        !marks
-            .iter()
-            .any(|p| inset_region(c, [0.0, 0.0]).contains(p))
-    })
-    .min_by(|&a, &b| {
-        let hidden = |c| inset_region(c, [0.0, 0.0]).length_within(&box_edges);
-        (near(a).cmp(&near(b))).then(hidden(a).total_cmp(&hidden(b)))
-    })?;
     // Centred on the box round the state and the arrowheads, which fills most of it (the
     // inset is 1.6 times as wide as tall).
     let mut ends = vec![x, x + u];
@@ -51,71 +31,31 @@ pub(super) fn inset(v: &Workspace) -> Option<Inset> {
     let lo = ends.iter().fold(x, |m, e| m.inf(e));
     let hi = ends.iter().fold(x, |m, e| m.sup(e));
     let half = (hi - lo) / 2.0;
-    Some(Inset {
+    Some(Wanted {
         centre: (lo + hi) / 2.0,
-        half_height: half.y.max(half.x / INSET_ASPECT) * 1.25 + 1.0,
-        corner,
+        half_height: half.y.max(half.x / WIDEST_ASPECT) * 1.25 + 1.0,
     })
 }
 
-/// How far a mark must be from an inset (mm, across and down): a cell of the smallest
-/// workspace (36 × 16 cells for 140 mm), so that the inset never sits right against it.
-const MARK_MARGIN: [f64; 2] = [140.0 / 36.0, 140.0 / 16.0];
+/// The widest inset's width over its height, in mm (16 cells across, 5 down: 32 × 20 dots).
+pub const WIDEST_ASPECT: f64 = 1.6;
 
-/// An axis-aligned region of the workspace, mm.
-#[derive(Debug, Clone, Copy)]
-struct Region {
-    lo: State,
-    hi: State,
+/// The inset's inner sizes tried, cells, largest first: Braille dots are about square, so
+/// 16 × 5 cells (32 × 20 dots) are 1.6 times as wide as tall. A smaller one is tried where the
+/// larger finds no place that hides none of the marks.
+pub const INSET_SIZES: [(u16, u16); 3] = [(16, 5), (13, 4), (10, 3)];
+
+/// An inset magnifying less than this is not worth the marks it covers (at 120×40 the
+/// workspace itself draws a 15 mm move large enough).
+pub const MIN_ZOOM: f64 = 2.0;
+
+/// How many times larger than the workspace (inner area `canvas`) an inset `rows` cells tall
+/// draws a part of the plane `half_height` mm high.
+pub fn zoom(canvas: Rect, rows: u16, half_height: f64) -> f64 {
+    (WORKSPACE_HALF / f64::from(canvas.height * 4)) / (half_height / f64::from(rows * 4))
 }
 
-impl Region {
-    fn contains(&self, p: &State) -> bool {
-        (self.lo.x..=self.hi.x).contains(&p.x) && (self.lo.y..=self.hi.y).contains(&p.y)
-    }
-
-    /// The length of the segments (each level or upright) that lies within the region.
-    fn length_within(&self, segments: &[(State, State)]) -> f64 {
-        segments
-            .iter()
-            .map(|(a, b)| {
-                let (lo, hi) = (a.inf(b).sup(&self.lo), a.sup(b).inf(&self.hi));
-                if lo.x > hi.x || lo.y > hi.y {
-                    0.0
-                } else {
-                    (hi - lo).norm()
-                }
-            })
-            .sum()
-    }
-}
-
-/// Where an inset in corner `c` lies at the smallest workspace (18 × 7 of 36 × 16 cells: half
-/// the width, 7/16 of the height), grown by `margin` (mm across and down).
-fn inset_region(c: Corner, margin: [f64; 2]) -> Region {
-    let h = crate::math::WORKSPACE_HALF;
-    let (w, t) = (
-        2.0 * h * 18.0 / 36.0 + margin[0],
-        2.0 * h * 7.0 / 16.0 + margin[1],
-    );
-    let right = matches!(c, Corner::TopRight | Corner::BottomRight);
-    let top = matches!(c, Corner::TopLeft | Corner::TopRight);
-    let (x0, x1) = if right { (h - w, h) } else { (-h, -h + w) };
-    let (y0, y1) = if top { (h - t, h) } else { (-h, -h + t) };
-    Region {
-        lo: State::new(x0, y0),
-        hi: State::new(x1, y1),
-    }
-}
-
-/// The four edges of the box of biggest moves round `x`, cut at the walls.
-fn admissible_box_edges(x: State) -> Vec<(State, State)> {
-    let h = crate::math::WORKSPACE_HALF;
-    let l = crate::math::ACTION_LIMIT;
-    let (lo, hi) = (
-        x.add_scalar(-l).map(|c| c.max(-h)),
-        x.add_scalar(l).map(|c| c.min(h)),
-    );
-    let corners = [lo, State::new(hi.x, lo.y), hi, State::new(lo.x, hi.y)];
-    (0..4).map(|k| (corners[k], corners[(k + 1) % 4])).collect()
+/// Whether the largest inset would magnify at least [`MIN_ZOOM`] times on this workspace.
+pub(super) fn magnifies(canvas: Rect, wanted: Wanted) -> bool {
+    zoom(canvas, INSET_SIZES[0].1, wanted.half_height) >= MIN_ZOOM
 }

@@ -1,8 +1,8 @@
 //! The words beside the workspace: what to do now, in plain language, one function per stage.
 
 use super::robot_words;
-use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value, on_the_scale};
-use crate::math::{SkillParams, State};
+use super::{IDEAL_FILL, Piece, Role, Row, YOU_FILL, format_value, head_glyph, on_the_scale};
+use crate::math::{Action, SkillParams, State};
 use crate::study::protocol::TeachMode;
 use crate::study::{Session, Stage, Turn};
 use crate::tui::words::Word;
@@ -15,10 +15,23 @@ pub(super) struct Shown {
     pub drawing: bool,
     /// A real arm is moving it.
     pub live: bool,
-    /// The move is magnified in an inset.
-    pub magnified: bool,
+    /// Whether the move is magnified in an inset.
+    pub magnified: Magnified,
     /// The spacing of the grid's dots, mm.
     pub grid_dot_mm: f64,
+    /// The ideal path's end falls on the robot's end's cell, so it is drawn beside it.
+    pub ends_meet: bool,
+}
+
+/// Whether the move is drawn larger beside the workspace's drawing of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Magnified {
+    /// Long enough to read as it is (or magnified too little to be worth it).
+    No,
+    /// In an inset this many times larger.
+    By(f64),
+    /// Too short to read, but no inset finds a place that hides none of the marks.
+    NoRoom,
 }
 
 /// The panel's rows for the session's current stage.
@@ -156,15 +169,20 @@ fn grid_words(dot_mm: f64, w: &Words) -> String {
     w.fill(Word::Grid, &[("dot", &dot_mm.to_string())])
 }
 
-/// The move's length in words; a short one is also shown magnified in a corner.
-fn move_length(u: crate::math::Action, magnified: bool, w: &Words) -> String {
+/// The move's length in words, and whether it is drawn larger too.
+fn move_length(u: crate::math::Action, magnified: Magnified, w: &Words) -> String {
     let length = format!("{:.1}", u.norm());
-    let key = if magnified {
-        Word::MoveLengthMagnified
-    } else {
-        Word::MoveLength
-    };
-    w.fill(key, &[("length", &length)])
+    match magnified {
+        Magnified::No => w.fill(Word::MoveLength, &[("length", &length)]),
+        Magnified::By(zoom) => {
+            let zoom = format!("{zoom:.0}");
+            w.fill(
+                Word::MoveLengthMagnified,
+                &[("length", &length), ("zoom", &zoom)],
+            )
+        }
+        Magnified::NoRoom => w.fill(Word::MoveLengthNoRoom, &[("length", &length)]),
+    }
 }
 
 /// What the workspace's marks mean; `arrow` and `move_words` name the action arrow.
@@ -187,7 +205,8 @@ fn legend(p: &mut Rows, s: &Session, phase: usize, arrow: &str, move_words: &str
 fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     let w = p.w;
     p.heading(w.get(Word::ShowHeading));
-    legend(p, s, phase, "━▶ ", w.get(Word::ShowArrow));
+    let arrow = format!("━{} ", head_glyph(s.arrow()));
+    legend(p, s, phase, &arrow, w.get(Word::ShowArrow));
     p.para(format!(
         "{} {}",
         move_length(s.arrow(), shown.magnified, w),
@@ -196,7 +215,12 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     p.para(w.get(Word::ShowWhat));
     let rec = &s.record().phases[phase];
     if rec.ideal_while_answering() {
-        p.marked(Role::Ideal, "╍▶ ", w.get(Word::ShowIdeal));
+        let ideal = match s.stage() {
+            Stage::Rating { pair, .. } => rec.pairs[pair].ideal_action.map(Action::from),
+            _ => None,
+        };
+        let head = ideal.map_or("▶", head_glyph);
+        p.marked(Role::Ideal, format!("╍{head} "), w.get(Word::ShowIdeal));
     } else if rec.guided {
         let (ideal, mark) = ideal_mark(TeachMode::Actions, w);
         p.para(w.fill(Word::AfterEnter, &[("ideal", ideal), ("mark", &mark)]));
@@ -206,9 +230,13 @@ fn show_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
 fn rate_move(p: &mut Rows, s: &Session, phase: usize, shown: Shown) {
     let w = p.w;
     p.heading(w.get(Word::RateHeading));
-    legend(p, s, phase, "→ ", w.get(Word::RateArrow));
-    if let Stage::Rating { pair, .. } = s.stage() {
-        let (_, u) = s.protocol().phases[phase].pairs[pair];
+    let moved = match s.stage() {
+        Stage::Rating { pair, .. } => Some(s.protocol().phases[phase].pairs[pair].1),
+        _ => None,
+    };
+    let arrow = format!("━{} ", moved.map_or("▶", head_glyph));
+    legend(p, s, phase, &arrow, w.get(Word::RateArrow));
+    if let Some(u) = moved {
         p.para(format!(
             "{} {}",
             move_length(u, shown.magnified, w),
@@ -320,15 +348,22 @@ fn learnt(p: &mut Rows, s: &Session, phase: usize, run_view: Shown) {
         (true, false) => Word::LearntDrawing,
         _ => Word::Continue,
     };
-    p.rows
-        .extend(learnt_rows(w, rec.guided, described, learner, last));
+    p.rows.extend(learnt_rows(
+        w,
+        rec.guided,
+        run_view.ends_meet,
+        described,
+        learner,
+        last,
+    ));
 }
 
 /// The robot's screen from its words: what it did, what limited its learner, and the line
 /// that says what happens next.
-pub(super) fn learnt_rows(
+pub(crate) fn learnt_rows(
     w: &Words,
     guided: bool,
+    ends_meet: bool,
     described: Option<String>,
     learner: Option<String>,
     last: Word,
@@ -340,7 +375,12 @@ pub(super) fn learnt_rows(
     p.heading(w.get(Word::LearntHeading));
     p.marked(Role::You, "━━ ", w.get(Word::LearntPath));
     if guided {
-        p.marked(Role::Ideal, "╍╍ ", w.get(Word::LearntIdealPath));
+        let ideal = if ends_meet {
+            Word::LearntIdealPathBeside
+        } else {
+            Word::LearntIdealPath
+        };
+        p.marked(Role::Ideal, "╍╍ ", w.get(ideal));
     }
     p.blank();
     for words in described.into_iter().chain(learner) {
@@ -356,7 +396,7 @@ pub(super) fn learnt_rows(
 /// rewards that no one reward of the skill's form fits (their fit's residuals spread more than
 /// half a coarse step), that rewards agreeing with each other help it settle; else only that
 /// it did not settle.
-pub(super) fn unsettled(
+pub(crate) fn unsettled(
     mean_off: Option<f64>,
     spread: Option<f64>,
     coarse: f64,

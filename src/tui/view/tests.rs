@@ -16,6 +16,11 @@ fn model(protocol: Protocol, group: Group) -> Model {
     Model::new(Screen::Session(Box::new(s)), false)
 }
 
+/// A drawing with no room for an inset anywhere (insets are `ui`'s tests').
+fn nowhere(_: ratatui::layout::Rect, _: &Workspace, _: Wanted) -> Option<Inset> {
+    None
+}
+
 fn session(m: &Model) -> &Session {
     m.session().expect("a session")
 }
@@ -36,7 +41,7 @@ fn the_first_pair_shows_the_protocols_pair_and_an_active_slider_without_the_idea
     let (n, first) = (p.phases.len(), p.phases[0].clone());
     let mut m = model(p, Group::Target);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     assert_eq!(
         v.header,
         format!(
@@ -82,7 +87,7 @@ fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
     assert_eq!(showing("after"), Protocol::default_protocol());
     let mut m = model(Protocol::default_protocol(), Group::Target);
     let (phase, pair) = first_guided_pair(&mut m);
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
     };
@@ -97,7 +102,7 @@ fn a_guided_pair_hides_the_ideal_until_the_answer_then_shows_it_as_feedback() {
     );
     m.input(Input::Confirm, 1);
     assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     let want = session(&m).record().phases[phase].pairs[pair].ideal_reward;
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
@@ -115,7 +120,7 @@ fn a_worked_example_shows_the_ideal_while_answering_and_the_record_says_so() {
         s.record().phases[phase].show_ideal,
         Some(crate::study::protocol::ShowIdeal::Before)
     );
-    let v = super::session(&m, s, SCREEN);
+    let v = super::session(&m, s, SCREEN, &nowhere);
     let Answer::Slider { ideal, .. } = v.answer else {
         panic!("{:?}", v.answer)
     };
@@ -157,7 +162,7 @@ fn feedback_says_how_far_and_which_way_the_reward_was_off() {
     m.input(Input::Slide(Slide::To(given)), 1);
     m.input(Input::Confirm, 2);
     assert_eq!(session(&m).stage(), Stage::Feedback { phase, pair });
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     let words = text(&v.panel);
     // The ideal as the slider's scale of 1 shows it (no P3 ideal is a tie).
     let off = given - ideal.round();
@@ -189,7 +194,7 @@ fn the_robots_run_is_drawn_as_far_as_the_animation_and_the_ideal_only_when_guide
         let a = m.run().expect("the run is on the screen");
         assert_eq!(a.shown, 1, "an animation starts at the first waypoint");
         let want = a.waypoints.clone();
-        let v = super::session(&m, session(&m), SCREEN);
+        let v = super::session(&m, session(&m), SCREEN, &nowhere);
         assert_eq!(v.workspace.title, " the robot's run ");
         assert_eq!(v.workspace.paths.len(), guided_paths, "{group:?}");
         assert_eq!(v.workspace.paths[0].points, want);
@@ -213,7 +218,7 @@ fn a_demonstration_writes_the_move_out_and_draws_the_arrow_where_it_is() {
     let mut m = model(p, Group::Target);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
     m.input(Input::Nudge(Action::new(3.0, -4.0)), 1);
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     assert_eq!(
         v.answer,
         Answer::Move {
@@ -261,7 +266,7 @@ fn the_verdict_agrees_with_the_numbers_shown_and_equal_ideals_read_equal() {
 fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     let mut m = model(Protocol::default_protocol(), Group::Control);
     walk(&mut m, |s| matches!(s, Stage::Rating { .. }));
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     assert!(v.keys.contains("←→ ±1"), "{}", v.keys);
     // P2's legend names its target as a line, P1's as a point.
     assert!(
@@ -270,7 +275,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         text(&v.panel)
     );
     walk(&mut m, |s| matches!(s, Stage::Rating { phase: 1, .. }));
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     assert!(
         text(&v.panel).iter().any(|l| l == "│ the target line"),
         "{:?}",
@@ -284,7 +289,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
     };
     update(&mut m, Message::RobotPlanned(report), 9);
     assert!(m.animating());
-    let v = super::session(&m, session(&m), SCREEN);
+    let v = super::session(&m, session(&m), SCREEN, &nowhere);
     assert!(v.keys.contains("Space/Esc stop the robot"), "{}", v.keys);
     assert!(v.keys.contains("Enter whole path"), "{}", v.keys);
     assert!(!v.keys.contains("±1"), "{}", v.keys);
@@ -295,7 +300,7 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 2),
     );
     assert!(
-        super::session(&m, session(&m), SCREEN)
+        super::session(&m, session(&m), SCREEN, &nowhere)
             .header
             .ends_with("· 1 part after this")
     );
@@ -304,52 +309,15 @@ fn the_footer_and_header_say_what_holds_where_the_participant_is() {
         |s| matches!(s, Stage::Rating { phase, .. } if phase == n - 1),
     );
     assert!(
-        super::session(&m, session(&m), SCREEN)
+        super::session(&m, session(&m), SCREEN, &nowhere)
             .header
             .ends_with("· the last part")
     );
     walk(&mut m, |s| s == Stage::Done);
     assert_eq!(
-        super::session(&m, session(&m), SCREEN).keys,
+        super::session(&m, session(&m), SCREEN, &nowhere).keys,
         " Enter/q leave"
     );
-}
-
-#[test]
-fn a_short_move_gets_an_inset_in_a_corner_clear_of_the_marks() {
-    let mut m = model(Protocol::default_protocol(), Group::Control);
-    // P5's moves cover an eighth of the way back from (50, 50): about 8.8 mm.
-    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 4, .. }));
-    let v = super::session(&m, session(&m), SCREEN);
-    let (x, u) = v.workspace.pair.unwrap();
-    assert!(u.norm() < SHORT_MOVE_MM, "{}", u.norm());
-    let inset = v.workspace.inset.expect("a short move is magnified");
-    // The state and the arrowhead both inside it.
-    for p in [x, x + u] {
-        let d = p - inset.centre;
-        assert!(d.y.abs() < inset.half_height, "{p:?} in {inset:?}");
-        assert!(
-            d.x.abs() < inset.half_height * INSET_ASPECT,
-            "{p:?} in {inset:?}"
-        );
-    }
-    // The hand at (6.25, 6.25), its move to the target at the centre. At 80×24 an inset fills
-    // x < 0 or x > 0 and |y| > 8.75 mm: none holds a mark, and the left ones keep a cell
-    // (3.9 mm across) from the hand. Of the box of biggest moves, [-43.75, 56.25]², the top left
-    // one would hide 47.5 + 43.75 = 91.25 mm of outline, the bottom left 35 + 43.75 = 78.75.
-    assert_eq!(x, State::new(6.25, 6.25));
-    assert_eq!(inset.corner, Corner::BottomLeft);
-    let words = text(&v.panel).join(" ");
-    assert!(
-        words.contains(&format!("This move is {:.1} mm long (magnified", u.norm())),
-        "{words}"
-    );
-    // A long move: no inset.
-    walk(&mut m, |s| matches!(s, Stage::Rating { phase: 8, .. }));
-    let v = super::session(&m, session(&m), SCREEN);
-    if v.workspace.pair.unwrap().1.norm() >= SHORT_MOVE_MM {
-        assert_eq!(v.workspace.inset, None);
-    }
 }
 
 #[test]
@@ -379,7 +347,7 @@ fn a_phase_whose_learning_did_not_settle_says_so_in_plain_words() {
             outcome: crate::robot::Outcome::Completed,
         };
         update(&mut m, Message::RobotFinished(report), 9);
-        let words = text(&super::session(&m, session(&m), SCREEN).panel).join(" ");
+        let words = text(&super::session(&m, session(&m), SCREEN, &nowhere).panel).join(" ");
         // Within half a coarse step of the ideal on average, the learner is named, not the
         // rater; further off, the hint that agreeing rewards help it settle.
         let pairs = &session(&m).record().phases[0].pairs;
@@ -418,107 +386,5 @@ fn an_unsettled_learner_is_not_put_on_a_rater_whose_rewards_were_close() {
         let consistent = unsettled(Some(12.0), spread, 10.0, &en);
         assert!(!consistent.contains("agree"), "{consistent}");
         assert!(consistent.contains("did not settle"), "{consistent}");
-    }
-}
-
-#[test]
-fn every_robot_panel_fits_at_80x24_with_its_last_line() {
-    use crate::math::{SkillParams, State};
-    use crate::robot::Outcome;
-    use crate::study::Halt;
-    use crate::tui::ui::{panel as drawn, theme::Theme};
-    let w = crate::tui::words::Words::english();
-    let s1 = SkillParams::S1.validate().unwrap();
-    // The longest run there is to describe: from 50 mm out to 5 mm, then away past the top,
-    // bottom and left walls, still moving when its steps ran out.
-    let mut away: Vec<State> = [[30.0, 40.0], [3.0, 4.0], [0.0, 70.0], [0.0, -70.0]]
-        .map(State::from)
-        .to_vec();
-    away.extend((0..=15).map(|k| State::from([-70.0, 30.0 + 2.0 * f64::from(k)])));
-    let runs = [
-        (Outcome::Completed, None),
-        (Outcome::Stopped, Some(Halt::WindowTooSmall)),
-        (Outcome::Stopped, Some(Halt::Participant)),
-        (Outcome::Fault("the arm stopped answering".into()), None),
-    ];
-    let mut described: Vec<Option<String>> = runs
-        .iter()
-        .map(|(outcome, halt)| Some(robot_words::describe(&s1, &away, 100, outcome, *halt, &w)))
-        .collect();
-    described.push(None);
-    assert!(
-        described[0]
-            .as_ref()
-            .unwrap()
-            .contains("the top, bottom and left walls"),
-        "{described:?}"
-    );
-    let learners = [
-        None,
-        Some(panel::unsettled(Some(0.9), None, 10.0, &w)),
-        Some(panel::unsettled(Some(30.0), Some(30.0), 10.0, &w)),
-        Some(w.get(Word::LearntUndetermined).to_string()),
-    ];
-    let room = crate::tui::layout::areas(SCREEN).panel_room(false);
-    let theme = Theme {
-        color: true,
-        ascii: false,
-    };
-    for d in &described {
-        for l in &learners {
-            for guided in [true, false] {
-                // The run is described once it is over; while it is drawn or the arm moves,
-                // the last line says so instead.
-                let lasts = match d {
-                    Some(_) => vec![Word::Continue],
-                    None => vec![Word::LearntDrawing, Word::LearntArmMoving],
-                };
-                for last in lasts {
-                    let rows = panel::learnt_rows(&w, guided, d.clone(), l.clone(), last);
-                    assert!(
-                        drawn::fits(&rows, room, theme),
-                        "does not fit in {room:?}: {:?}",
-                        text(&rows)
-                    );
-                }
-            }
-        }
-    }
-}
-
-#[test]
-fn every_panel_of_a_whole_session_fits_at_80x24() {
-    use crate::tui::ui::{panel as drawn, theme::Theme};
-    let theme = Theme {
-        color: true,
-        ascii: false,
-    };
-    let example = Protocol::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/examples/with-consent.json"
-    ))
-    .unwrap();
-    for protocol in [Protocol::default_protocol(), example] {
-        for group in [Group::Target, Group::Control] {
-            let mut m = model(protocol.clone(), group);
-            let mut seen = 0;
-            loop {
-                let stage = session(&m).stage();
-                let v = super::session(&m, session(&m), SCREEN);
-                let answering = !matches!(v.answer, Answer::None);
-                let room = crate::tui::layout::areas(SCREEN).panel_room(answering);
-                assert!(
-                    drawn::fits(&v.panel, room, theme),
-                    "{group:?} at {stage:?}: {:?}",
-                    text(&v.panel)
-                );
-                seen += 1;
-                if stage.ended() {
-                    break;
-                }
-                walk(&mut m, |s| s != stage);
-            }
-            assert!(seen > 72, "{seen} screens");
-        }
     }
 }

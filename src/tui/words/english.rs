@@ -80,7 +80,8 @@ words! {
     // Answering.
     Grid "grid" => "Grid lines are 35 mm apart, their dots {dot} mm.",
     MoveLength "move_length" => "This move is {length} mm long.",
-    MoveLengthMagnified "move_length.magnified" => "This move is {length} mm long (magnified in the corner).",
+    MoveLengthMagnified "move_length.magnified" => "This move is {length} mm long (drawn {zoom} times larger in the small frame).",
+    MoveLengthNoRoom "move_length.no_room" => "This move is {length} mm long (no room here to draw it larger).",
     LegendHand "legend.hand" => "where the hand is",
     LegendBox "legend.box" => "the biggest moves allowed",
     LegendPoint "legend.point" => "the target point",
@@ -119,6 +120,7 @@ words! {
     LearntHeading "learnt.heading" => "The robot learnt from your rewards",
     LearntPath "learnt.path" => "the robot's path (○ start, ● now)",
     LearntIdealPath "learnt.ideal_path" => "the ideal path (◆ its end)",
+    LearntIdealPathBeside "learnt.ideal_path_beside" => "the ideal path (◆ its end, next to ●)",
     LearntUnsettledClose "learnt.unsettled_close" => "Your rewards were close to the ideal ones (within {off} on average). Learning from a few rewards is sensitive to small differences, so the robot's path is partly chance: the learner's limit, not your mistake.",
     LearntUnsettled "learnt.unsettled" => "The robot's learning did not settle on one answer from these rewards: it kept changing its mind, so the path it took is partly chance. Rewards that agree with each other help it settle.",
     LearntUnsettledOnly "learnt.unsettled_only" => "The robot's learning did not settle on one answer from these rewards, so the path it took is partly chance.",

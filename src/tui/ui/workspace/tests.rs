@@ -79,6 +79,7 @@ fn the_ideal_end_never_hides_the_robots_end_nor_is_hidden_by_it() {
         paths: vec![path(false), path(true)],
         title: String::new(),
         inset: None,
+        no_room_to_magnify: false,
         grid_dot_mm: 7.0,
     };
     let area = Rect::new(0, 0, 38, 18);
@@ -94,10 +95,48 @@ fn the_ideal_end_never_hides_the_robots_end_nor_is_hidden_by_it() {
     assert_eq!(ideal.len(), 1, "the ideal end shows: {ideal:?}");
     let (r, i) = (robot[0], ideal[0]);
     assert_eq!(
-        (r.0.abs_diff(i.0) + r.1.abs_diff(i.1)),
-        1,
+        (r.1, r.0.abs_diff(i.0)),
+        (i.1, 1),
         "side by side: {r:?} {i:?}"
     );
+}
+
+#[test]
+fn the_ideal_end_moves_beside_the_robots_on_its_row_even_where_both_sides_hold_a_glyph() {
+    // Both paths end at S1's target, and each starts one cell beside it (○ left and right): the
+    // ◆ still goes beside the ●, on its row, never a row (9 mm) off.
+    let inner = Rect::new(1, 1, 36, 16);
+    let b = Bounds {
+        centre: State::zeros(),
+        half: State::new(H, H),
+    };
+    let centre = cell_of(inner, &b, State::zeros()).unwrap();
+    let (left, right) = (State::new(-2.0, 0.0), State::new(5.0, 0.0));
+    assert_eq!(cell_of(inner, &b, left), Some((centre.0 - 1, centre.1)));
+    assert_eq!(cell_of(inner, &b, right), Some((centre.0 + 1, centre.1)));
+    let path = |start, ideal| Trace {
+        points: vec![start, State::zeros()],
+        shown: 2,
+        ideal,
+    };
+    let view = Workspace {
+        skill: SkillParams::S1,
+        polar: false,
+        pair: None,
+        ideal_arrow: None,
+        paths: vec![path(right, false), path(left, true)],
+        title: String::new(),
+        inset: None,
+        no_room_to_magnify: false,
+        grid_dot_mm: 7.0,
+    };
+    let buf = drawn_mono(&view, Rect::new(0, 0, 38, 18));
+    assert_eq!(buf[centre].symbol(), "●");
+    let row: Vec<&str> = (centre.0 - 1..=centre.0 + 1)
+        .map(|x| buf[(x, centre.1)].symbol())
+        .collect();
+    assert!(row.contains(&"◆"), "the ◆ beside the ● on its row: {row:?}");
+    assert!(crate::tui::view::ends_meet(inner, &view));
 }
 
 #[test]
@@ -110,6 +149,7 @@ fn without_colour_the_grid_is_dim_and_the_move_and_the_hand_bold() {
         paths: Vec::new(),
         title: String::new(),
         inset: None,
+        no_room_to_magnify: false,
         grid_dot_mm: 7.0,
     };
     let area = Rect::new(0, 0, 38, 18);
@@ -143,6 +183,7 @@ fn the_line_target_is_drawn_without_a_jog() {
         paths: Vec::new(),
         title: String::new(),
         inset: None,
+        no_room_to_magnify: false,
         grid_dot_mm: 7.0,
     };
     let area = Rect::new(0, 0, 34, 16);
