@@ -475,3 +475,45 @@ fn sigquit_restores_the_terminal_as_the_other_signals_do() {
     );
     assert!(sessions.join("U5.json").exists(), "the record is kept");
 }
+
+#[test]
+fn the_lines_left_on_the_terminal_are_in_the_protocols_words() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("s");
+    // The example protocol (consent first), its table giving the line left after declining.
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let mut file: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
+    )
+    .unwrap();
+    let consent = std::fs::read_to_string(format!("{examples}/consent.txt")).unwrap();
+    file["steps"][0]["text"] = consent.into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    let left = "merci ; vous avez choisi de ne pas participer, rien n'a été gardé";
+    file["text"] = serde_json::json!({ "exit.declined": left });
+    let protocol = dir.path().join("fr.json");
+    std::fs::write(&protocol, file.to_string()).unwrap();
+    let args = format!(
+        "--participant F1 --group control --protocol {}",
+        protocol.display()
+    );
+    let mut pty = run_on_pty(&args, &sessions, "xterm-256color", (80, 24));
+    pty.wait_text("consent");
+    // Read to the end, decline, and say yes when asked; then leave.
+    pty.master.write_all(b"\x1b[F").unwrap();
+    pty.master.write_all(b"d").unwrap();
+    pty.wait_text("y = decline");
+    pty.master.write_all(b"y").unwrap();
+    pty.wait_text("Press Enter or q to leave.");
+    pty.master.write_all(b"\r").unwrap();
+    pty.wait_exit("Enter on the last screen");
+    pty.wait_text(left);
+    assert!(
+        !pty.has(b"you chose not to take part"),
+        "the English line is not left beside it"
+    );
+}
