@@ -3,6 +3,8 @@
 use rewardlab::analysis::{mann_whitney_u, wilcoxon};
 use serde_json::Value;
 
+/// Every case of `file`: the statistic, and p within 1e-12 of scipy's (relative), exactly 0
+/// where scipy's is.
 fn check(file: &str) {
     let data: Value = serde_json::from_str(file).unwrap();
     let mut n = 0;
@@ -24,8 +26,9 @@ fn check(file: &str) {
             None => assert!(got.statistic.is_nan(), "{note}"),
         }
         match case["p"].as_f64() {
+            Some(0.0) => assert_eq!(got.p, 0.0, "{note}: p {} where scipy's is 0", got.p),
             Some(p) => assert!(
-                (got.p - p).abs() <= 1e-9 * p.max(1e-300) + 1e-15,
+                (got.p - p).abs() <= 1e-12 * p,
                 "{note}: p {} vs {p} ({:?})",
                 got.p,
                 got.method
@@ -45,6 +48,13 @@ fn the_shared_cases_match_scipy() {
 #[test]
 fn edge_cases_match_scipy() {
     check(include_str!("data/rank_edge_cases.json"));
+}
+
+#[test]
+fn tail_p_values_keep_their_digits_down_to_1e_300() {
+    // As far in the tail as p goes (n = 160 pairs all one way: 5e-28; two samples wholly apart:
+    // down to 4e-230, and 0 where the true p is below the smallest double), to 1e-12 relative.
+    check(include_str!("data/rank_tails.json"));
 }
 
 #[test]

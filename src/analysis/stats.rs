@@ -10,8 +10,6 @@
 //! most 8 values and there are no ties; otherwise the normal approximation with the tie
 //! correction. The normal distribution function comes from statrs.
 
-use statrs::distribution::{ContinuousCDF, Normal};
-
 pub use crate::math::quantile::{median, quantile};
 
 /// How a p-value was computed, written `exact`, `permutation` or `normal`.
@@ -70,8 +68,11 @@ pub fn rank_average(v: &[f64]) -> (Vec<f64>, Vec<usize>) {
     (ranks, ties)
 }
 
-fn normal_cdf(z: f64) -> f64 {
-    Normal::standard().cdf(z)
+/// The standard normal's upper tail, P(Z > z) = erfc(z/√2)/2: never 1 − cdf, which loses every
+/// digit below 1e-16 (a p of 1e-26 would read 0). `erfc` is libm's (musl's, within an ulp or
+/// so down to its underflow near z = 38.5): statrs's erred by 1e-10 relative even at z = 1.
+fn normal_sf(z: f64) -> f64 {
+    0.5 * libm::erfc(z / std::f64::consts::SQRT_2)
 }
 
 fn tie_term(ties: &[usize]) -> f64 {
@@ -145,7 +146,7 @@ pub fn wilcoxon(x: &[f64], y: &[f64]) -> Option<TestResult> {
             let mean = c * (c + 1.0) / 4.0;
             let se = ((c * (c + 1.0) * (2.0 * c + 1.0) - tie_term(&ties) / 2.0) / 24.0).sqrt();
             let z = (r_plus - mean) / se;
-            (2.0 * normal_cdf(z).min(1.0 - normal_cdf(z))).min(1.0)
+            (2.0 * normal_sf(z.abs())).min(1.0)
         }
     };
     Some(TestResult {
@@ -197,7 +198,7 @@ pub fn mann_whitney_u(x: &[f64], y: &[f64]) -> Option<TestResult> {
             let (a, b, n) = (n1 as f64, n2 as f64, (n1 + n2) as f64);
             let s = (a * b / 12.0 * ((n + 1.0) - tie_term(&ties) / (n * (n - 1.0)))).sqrt();
             let z = (u - a * b / 2.0 - 0.5) / s;
-            (2.0 * (1.0 - normal_cdf(z))).min(1.0)
+            (2.0 * normal_sf(z)).min(1.0)
         }
     };
     Some(TestResult {
@@ -248,5 +249,23 @@ mod tests {
         assert_eq!(c.iter().sum::<i128>(), 35);
         assert_eq!(c, c.iter().rev().copied().collect::<Vec<_>>());
         assert_eq!(c[0], 1);
+    }
+}
+
+#[cfg(test)]
+mod tail_tests {
+    #[test]
+    fn the_normal_tail_matches_scipy_to_1e_12_down_to_1e_300() {
+        let data: serde_json::Value =
+            serde_json::from_str(include_str!("../../tests/data/rank_tails.json")).unwrap();
+        for case in data["normal_sf"].as_array().unwrap() {
+            let (z, want) = (case["z"].as_f64().unwrap(), case["sf"].as_f64().unwrap());
+            let got = super::normal_sf(z);
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "sf({z}) = {got:e}, scipy {want:e} ({:e} relative)",
+                (got - want).abs() / want
+            );
+        }
     }
 }
