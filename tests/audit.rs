@@ -234,3 +234,37 @@ fn an_entry_after_a_line_cut_short_begins_a_line_of_its_own_and_says_so() {
         (b2 + 2, AuditProblem::Chain(ChainError::Broken))
     );
 }
+
+#[test]
+fn without_user_set_the_account_is_the_user_ids_own_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let sessions = dir.path().join("sessions");
+    let file = dir.path().join("keys.txt");
+    std::fs::write(&file, "Enter").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(["run", "--participant", "U1", "--group", "control"])
+        .args(["--headless", "--allow-partial", "--keys"])
+        .arg(&file)
+        .arg("--sessions")
+        .arg(&sessions)
+        .env_remove("USER")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // What the system says this user ID is called, asked of `id` rather than of the program.
+    let id = Command::new("id").arg("-un").output().unwrap();
+    let name = String::from_utf8(id.stdout).unwrap().trim().to_string();
+    assert!(!name.is_empty());
+    let entries = log(&sessions);
+    assert!(!entries.is_empty());
+    for e in &entries {
+        assert_eq!(e.origin.account.as_deref(), Some(name.as_str()), "{e:?}");
+    }
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sessions.join("U1.json")).unwrap()).unwrap();
+    assert_eq!(record["sittings"][0]["account"], name.as_str());
+}

@@ -244,12 +244,18 @@ fn remove_if_empty(made: bool, folder: &std::path::Path) {
 
 /// Who runs this program, for the audit log: the account and remote address sshd set (sshd sets
 /// `SSH_CONNECTION` after any variable the client sent, and takes only those `AcceptEnv` names;
-/// the user ID comes from the kernel whatever `USER` says).
+/// the user ID comes from the kernel whatever `USER` says). Where `USER` is unset (cron, a
+/// service, `env -i`), the account is the user ID's own name in the system's user database.
 pub(crate) fn origin() -> rewardlab::study::Origin {
+    let uid = rustix::process::getuid().as_raw();
+    let account = std::env::var("USER")
+        .ok()
+        .filter(|u| !u.is_empty())
+        .or_else(|| uzers::get_user_by_uid(uid).map(|u| u.name().to_string_lossy().into_owned()));
     rewardlab::study::Origin::new(
-        std::env::var("USER").ok().as_deref(),
+        account.as_deref(),
         std::env::var("SSH_CONNECTION").ok().as_deref(),
-        rustix::process::getuid().as_raw(),
+        uid,
         std::process::id(),
     )
 }
