@@ -535,3 +535,66 @@ fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
     // Nobody's phases: no line about how many of them the learner did not settle on.
     assert!(!text.contains("did not settle on 0 of 0"), "{text}");
 }
+
+/// `rewardlab ARGS`, run to its end.
+fn rewardlab_out(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn two_sites_simulated_with_their_own_seeds_or_prefixes_analyse_together() {
+    let dir = temp("two-sim-sites");
+    let site = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (a, b, c) = (site("a"), site("b"), site("c"));
+    for (out, extra) in [
+        (&a, vec!["--seed", "1"]),
+        (&b, vec!["--seed", "2"]),
+        (&c, vec!["--prefix", "lyon"]),
+    ] {
+        let mut args = vec!["simulate", "--per-group", "2", "--out", out.as_str()];
+        args.extend(extra);
+        let made = rewardlab_out(&args);
+        assert!(
+            made.status.success(),
+            "{}",
+            String::from_utf8_lossy(&made.stderr)
+        );
+    }
+    // IDs say which simulation they came from.
+    assert!(Path::new(&a).join("sim-rewards-s1-t0001.json").exists());
+    assert!(Path::new(&b).join("sim-rewards-s2-c0002.json").exists());
+    assert!(Path::new(&c).join("lyon-t0002.json").exists());
+    let out = rewardlab_out(&["analyze", &a, &b, &c]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("12 participants (6 target, 6 control)"),
+        "{stdout}"
+    );
+    // The same seed at two sites draws the same teachers: the same IDs, refused as one
+    // participant in two sites.
+    let d = site("d");
+    let made = rewardlab_out(&["simulate", "--per-group", "2", "--seed", "1", "--out", &d]);
+    assert!(made.status.success());
+    let same = rewardlab_out(&["analyze", &a, &d]);
+    assert_eq!(same.status.code(), Some(2));
+    // A prefix no ID can begin with is refused, naming it.
+    let bad = rewardlab_out(&[
+        "simulate",
+        "--per-group",
+        "2",
+        "--prefix",
+        "no/slash",
+        "--out",
+        &site("e"),
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("\"no/slash\""));
+}

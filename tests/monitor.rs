@@ -124,7 +124,13 @@ fn simulated(per_group: u32, seed: u32) -> (common::Temp, std::path::PathBuf) {
     let sessions = dir.join("sessions");
     let made = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
         .args(["simulate", "--per-group", &per_group.to_string()])
-        .args(["--seed", &seed.to_string(), "--out"])
+        .args([
+            "--seed",
+            &seed.to_string(),
+            "--prefix",
+            "sim-rewards",
+            "--out",
+        ])
         .arg(&sessions)
         .output()
         .unwrap();

@@ -36,6 +36,11 @@ pub(crate) struct SimulateArgs {
     /// Where to write the records (refuses to overwrite existing records).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
+    /// The participant IDs' prefix: IDs are PREFIX-t0001, PREFIX-c0001, … (default
+    /// `sim-<protocol>`, with `-s<seed>` for a seed other than 0). Give each site's simulation
+    /// its own, or its own seed, to analyse them together.
+    #[arg(long, value_name = "PREFIX")]
+    pub(crate) prefix: Option<String>,
     /// Write into a folder that holds records not made by `simulate` (real participants' records
     /// would then share a cohort, and a balanced assignment's count, with simulated ones).
     #[arg(long)]
@@ -103,12 +108,20 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     use rewardlab::simulate::sim_id;
     use rewardlab::study::Group;
     let protocol = Protocol::load(&args.cohort.protocol)?;
-    let longest = sim_id(&protocol.file.name, Group::Control, args.per_group as usize);
+    let prefix = args.prefix.clone().unwrap_or_else(|| {
+        rewardlab::simulate::default_prefix(&protocol.file.name, args.cohort.seed)
+    });
+    let longest = sim_id(&prefix, Group::Control, args.per_group as usize);
     if validate_id(&longest).is_err() {
         bail!(
-            "the protocol's name {} cannot be part of a simulated participant ID (such as {}): rename the protocol with up to 20 letters, digits, '-' or '_'",
-            quoted(&protocol.file.name),
-            quoted(&longest)
+            "{} cannot begin a simulated participant ID (such as {}): {}",
+            quoted(&prefix),
+            quoted(&longest),
+            if args.prefix.is_some() {
+                "give --prefix with letters, digits, '-' or '_', short enough that the ID stays within 32 characters"
+            } else {
+                "rename the protocol with up to 20 letters, digits, '-' or '_', or give --prefix"
+            }
         );
     }
     let population = population(&args.cohort.teachers)?;
@@ -129,7 +142,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     }
     let per_group = args.per_group as usize;
     let taken = (1..=per_group)
-        .flat_map(|n| Group::ALL.map(|g| sim_id(&protocol.file.name, g, n)))
+        .flat_map(|n| Group::ALL.map(|g| sim_id(&prefix, g, n)))
         .find(|id| store.has_record(id));
     if let Some(id) = taken {
         bail!(
@@ -141,8 +154,8 @@ pub(crate) fn simulate(args: &SimulateArgs) -> anyhow::Result<Status> {
     let made = rewardlab::simulate::simulate_each(
         &protocol,
         population,
-        per_group,
-        args.cohort.seed,
+        (per_group, args.cohort.seed),
+        &prefix,
         &|_, record| {
             bar.inc(1);
             store.save(&lock, &record)

@@ -35,10 +35,20 @@ pub use teacher::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The ID of the `n`th simulated participant of a group: `sim-<protocol>-t0001`. The protocol is
-/// in the ID so that cohorts of both teaching modes share a folder.
-pub fn sim_id(protocol: &str, group: Group, n: usize) -> String {
-    format!("sim-{protocol}-{}{n:04}", &group.name()[..1])
+/// The ID of the `n`th simulated participant of a group: `<prefix>-t0001`.
+pub fn sim_id(prefix: &str, group: Group, n: usize) -> String {
+    format!("{prefix}-{}{n:04}", &group.name()[..1])
+}
+
+/// The IDs' prefix unless one is given: `sim-<protocol>` for seed 0, `sim-<protocol>-s<seed>`
+/// for any other. The protocol is in it so that cohorts of both teaching modes share a folder;
+/// the seed, so that two sites' simulations (drawn with their own seeds) analyse together,
+/// while the same seed, which draws the same teachers, gives the same IDs.
+pub fn default_prefix(protocol: &str, seed: u64) -> String {
+    match seed {
+        0 => format!("sim-{protocol}"),
+        s => format!("sim-{protocol}-s{s}"),
+    }
 }
 
 /// A simulated participant's seed, ID, group and teacher.
@@ -46,14 +56,14 @@ pub fn teachers(
     population: Population,
     per_group: usize,
     seed: u64,
-    protocol: &str,
+    prefix: &str,
 ) -> Vec<(String, Group, SimTeacher)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..per_group * 2)
         .map(|i| {
             let group = Group::ALL[i % 2];
             (
-                sim_id(protocol, group, i / 2 + 1),
+                sim_id(prefix, group, i / 2 + 1),
                 group,
                 SimTeacher::novice(population, rng.random()),
             )
@@ -70,7 +80,8 @@ pub fn simulate_cohort(
     seed: u64,
 ) -> Vec<Record> {
     let made = std::sync::Mutex::new(Vec::new());
-    let collected = simulate_each(protocol, population, per_group, seed, &|i, r| {
+    let prefix = default_prefix(&protocol.file.name, seed);
+    let collected = simulate_each(protocol, population, (per_group, seed), &prefix, &|i, r| {
         made.lock().expect("no thread panicked").push((i, r));
         Ok::<(), std::convert::Infallible>(())
     });
@@ -87,11 +98,11 @@ pub fn simulate_cohort(
 pub fn simulate_each<E: Send>(
     protocol: &Protocol,
     population: Population,
-    per_group: usize,
-    seed: u64,
+    (per_group, seed): (usize, u64),
+    prefix: &str,
     each: &(dyn Fn(usize, Record) -> Result<(), E> + Sync),
 ) -> Result<usize, E> {
-    let people = teachers(population, per_group, seed, &protocol.file.name);
+    let people = teachers(population, per_group, seed, prefix);
     crate::parallel::try_for_each(&people, |i, (id, group, teacher)| {
         let mut teacher = teacher.clone();
         // Simulated clocks: a fixed base, one hour per participant.
@@ -110,18 +121,23 @@ pub fn cohort_serially(
     per_group: usize,
     seed: u64,
 ) -> impl Iterator<Item = Record> + '_ {
-    teachers(population, per_group, seed, &protocol.file.name)
-        .into_iter()
-        .map(move |(id, group, mut t)| {
-            run_session(
-                protocol,
-                &id,
-                group,
-                Assignment::Given,
-                &mut t,
-                SIMULATED_EPOCH_MS,
-            )
-        })
+    teachers(
+        population,
+        per_group,
+        seed,
+        &default_prefix(&protocol.file.name, seed),
+    )
+    .into_iter()
+    .map(move |(id, group, mut t)| {
+        run_session(
+            protocol,
+            &id,
+            group,
+            Assignment::Given,
+            &mut t,
+            SIMULATED_EPOCH_MS,
+        )
+    })
 }
 
 /// The clock simulated sessions start from (2024-01-01T00:00:00Z), so that records are
