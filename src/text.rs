@@ -1,13 +1,26 @@
 //! Text from outside (records, protocols, input files, the serial port) made safe to print on a
 //! terminal: control characters, which could move the cursor, retitle the window or clear the
-//! screen, are written as visible escapes instead.
+//! screen, and the invisible formatting characters that reorder or hide text (bidirectional
+//! overrides, zero-width marks), are written as visible escapes instead.
 
 use std::borrow::Cow;
 
-/// `s` with every control character but newline and tab shown as an escape (`\u{1b}`), so that
-/// printing it can never drive the terminal.
+/// Whether `c` is an invisible formatting character that can make text read other than it is:
+/// the bidirectional embeddings, overrides, isolates and marks (U+202E turns `txt.exe` round),
+/// the zero-width ones, the word joiner and invisible operators, the byte-order mark, the
+/// soft hyphen and the interlinear annotation marks.
+pub fn is_invisible_format(c: char) -> bool {
+    matches!(c,
+        '\u{00AD}' | '\u{061C}' | '\u{180E}' | '\u{200B}'..='\u{200F}' | '\u{202A}'..='\u{202E}'
+        | '\u{2060}'..='\u{2064}' | '\u{2066}'..='\u{2069}' | '\u{FEFF}' | '\u{FFF9}'..='\u{FFFB}')
+}
+
+/// `s` with every control character but newline and tab, and every invisible formatting
+/// character ([`is_invisible_format`]), shown as an escape (`\u{1b}`, `\u{202e}`), so that
+/// printing it can never drive the terminal nor show other text than it holds.
 pub fn printable(s: &str) -> Cow<'_, str> {
-    let unsafe_char = |c: char| c.is_control() && c != '\n' && c != '\t';
+    let unsafe_char =
+        |c: char| (c.is_control() && c != '\n' && c != '\t') || is_invisible_format(c);
     if !s.chars().any(unsafe_char) {
         return Cow::Borrowed(s);
     }
@@ -60,6 +73,15 @@ pub fn minus_signs(text: &str, typographic: bool) -> String {
 #[cfg(test)]
 mod tests {
     use super::{QUOTE_CHARS, minus_signs, printable, quoted};
+
+    #[test]
+    fn text_that_would_read_otherwise_is_shown_escaped() {
+        // A right-to-left override turns "fine" + "exe.txt" round on a terminal; a zero-width
+        // space hides in an ID; both come out as escapes, and plain text in other scripts stays.
+        assert_eq!(printable("fine\u{202e}txt.exe"), "fine\\u{202e}txt.exe");
+        assert_eq!(printable("P\u{200b}1"), "P\\u{200b}1");
+        assert_eq!(printable("Größe 名前 \u{5d0}"), "Größe 名前 \u{5d0}");
+    }
 
     #[test]
     fn a_quoted_value_is_escaped_once_and_bounded() {

@@ -322,3 +322,99 @@ fn a_stored_result_edited_by_hand_is_refused_with_the_field_named() {
             .any(|row| row["participant"] == "sim-rewards-c0001")
     );
 }
+
+#[test]
+fn text_from_people_reaches_no_spreadsheet_as_a_formula() {
+    let (online, out) = (common::Temp::new(), common::Temp::new());
+    // The example protocol with a text question among the first ones.
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    );
+    let mut file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    let consent = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
+    file["steps"][0]["text"] = std::fs::read_to_string(consent).unwrap().into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    file["steps"][1]["items"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"id": "note", "type": "text", "text": "Anything to add?", "max_chars": 40}));
+    let protocol = online.join("p.json");
+    std::fs::write(&protocol, file.to_string()).unwrap();
+    let keys = online.join("keys.txt");
+    std::fs::write(
+        &keys,
+        "PageDown PageDown PageDown PageDown a\nEnter\n2 5 Enter 2 Enter Down Down Enter Enter\n= 1 + 2 Enter\n",
+    )
+    .unwrap();
+    let sessions = online.join("sessions");
+    let ran = rewardlab(&[
+        "run",
+        "--participant",
+        "X1",
+        "--group",
+        "control",
+        "--protocol",
+        path(&protocol),
+        "--sessions",
+        path(&sessions),
+        "--headless",
+        "--allow-partial",
+        "--keys",
+        path(&keys),
+    ]);
+    assert!(ran.status.success(), "{ran:?}");
+    // A reason that is a formula is taken (it is what was said) and exported defused; one with a
+    // right-to-left override is refused, saying why.
+    let formula = "=HYPERLINK(\"http://x\",\"y\")";
+    let withdrew = rewardlab(&[
+        "withdraw",
+        "X1",
+        "--reason",
+        formula,
+        "--sessions",
+        path(&sessions),
+    ]);
+    assert!(withdrew.status.success(), "{withdrew:?}");
+    let bidi = rewardlab(&[
+        "exclude",
+        "X1",
+        "--reason",
+        "fine\u{202e}txt.exe",
+        "--sessions",
+        path(&sessions),
+    ]);
+    assert_eq!(bidi.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&bidi.stderr);
+    assert!(said.contains("invisible formatting character"), "{said}");
+    assert!(
+        !said.contains('\u{202e}'),
+        "the override is never printed raw: {said}"
+    );
+    let exported = rewardlab(&["export", path(&sessions), "--out", path(&out)]);
+    assert!(exported.status.success(), "{exported:?}");
+    // The CSVs' text cells begin with ' where they would begin with a formula character...
+    let (_, answers) = table(&out, "answers");
+    let note = answers
+        .iter()
+        .find(|r| r["item"] == "note")
+        .expect("the note's row");
+    assert_eq!(note["value"], "'=1+2");
+    let (_, people) = table(&out, "participants");
+    assert_eq!(people[0]["withdrawn_reason"], format!("'{formula}"));
+    // ... and the record keeps what was typed.
+    let record = &records(&sessions)[0];
+    let typed = record.steps[1]
+        .answers
+        .iter()
+        .find(|a| a.item == "note")
+        .unwrap();
+    assert_eq!(
+        typed.value,
+        Some(rewardlab::study::AnswerValue::Text("=1+2".into()))
+    );
+}

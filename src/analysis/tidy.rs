@@ -22,6 +22,21 @@ use rows::{int, opt_num, record_rows, text};
 
 pub use schema::{Field, ForeignKey, Kind, TABLES, Table, datapackage};
 
+/// The characters that make a spreadsheet read a cell as a formula (OWASP's list: `=`, `+`,
+/// `-`, `@`, tab and carriage return), wherever the cell came from.
+const FORMULA_STARTS: [char; 6] = ['=', '+', '-', '@', '\t', '\r'];
+
+/// A text cell as a spreadsheet can open it without running it: one that begins with a formula
+/// character gets a leading `'`, as OWASP advises (Excel and LibreOffice evaluate a formula even
+/// in an RFC 4180 quoted cell). The records keep what was typed; the codebook says so.
+fn spreadsheet_safe(cell: String) -> String {
+    if cell.starts_with(FORMULA_STARTS) {
+        format!("'{cell}")
+    } else {
+        cell
+    }
+}
+
 /// One table being written.
 struct Writer {
     table: &'static Table,
@@ -78,8 +93,17 @@ impl Tables {
             .expect("a table of the export");
         assert_eq!(cells.len(), w.table.fields.len(), "a row of {name}");
         w.rows += 1;
+        let cells = w
+            .table
+            .fields
+            .iter()
+            .zip(cells)
+            .map(|(f, cell)| match f.kind {
+                schema::Kind::Text => spreadsheet_safe(cell),
+                _ => cell,
+            });
         w.csv
-            .write_record(&cells)
+            .write_record(cells)
             .map_err(WriteError::at::<csv::Error>(
                 &folder.join(&format!("{name}.csv")),
             ))

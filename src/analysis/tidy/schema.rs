@@ -140,7 +140,7 @@ pub fn datapackage(created: &str, sources: &[String], analysis: &str) -> Value {
         "name": "rewardlab-export",
         "title": "Training People to Reward Robots: session records, tidy",
         "description": format!(
-            "Exported by {} from {}. Each table is one observation per row; empty cells are missing values; times are ms since the Unix epoch (UTC). The tests table is the analysis of {analysis}.",
+            "Exported by {} from {}. Each table is one observation per row; empty cells are missing values; times are ms since the Unix epoch (UTC). A text cell that would begin with =, +, -, @, a tab or a carriage return begins with ' instead, so that no spreadsheet runs it as a formula (the records keep the text as typed). The tests table is the analysis of {analysis}.",
             crate::study::record::program(),
             sources.join(", ")
         ),

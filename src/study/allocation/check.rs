@@ -99,8 +99,10 @@ pub enum ReasonError {
     /// Too long to keep.
     #[error("the reason is longer than {MAX_REASON_CHARS} characters")]
     TooLong,
-    /// A newline, a tab, an escape.
-    #[error("the reason holds a control character (a newline, a tab): write it on one line")]
+    /// A newline, a tab, an escape, or an invisible formatting character.
+    #[error(
+        "the reason holds a control character (a newline, a tab) or an invisible formatting character (a right-to-left override, a zero-width space): write it on one line in plain text"
+    )]
     Control,
 }
 
@@ -216,7 +218,10 @@ pub fn check_reason(reason: &str) -> Result<(), ReasonError> {
     if reason.chars().count() > MAX_REASON_CHARS {
         return Err(ReasonError::TooLong);
     }
-    if reason.chars().any(char::is_control) {
+    if reason
+        .chars()
+        .any(|c| c.is_control() || crate::text::is_invisible_format(c))
+    {
         return Err(ReasonError::Control);
     }
     Ok(())
