@@ -515,25 +515,18 @@ fn both_learners_side_by_side_are_each_learners_own_table() {
 }
 
 #[test]
-fn with_no_finished_record_every_line_is_printed_once_and_says_why() {
+fn with_no_record_nothing_is_analysed_and_one_line_says_why() {
     let dir = temp("empty");
     std::fs::create_dir_all(&*dir).unwrap();
     let out = analyze(&dir, &[]);
-    assert_eq!(out.status.code(), Some(0));
-    let text = String::from_utf8_lossy(&out.stdout);
-    let untested: Vec<&str> = text.lines().filter(|l| l.contains("not tested")).collect();
-    assert!(untested.len() >= 28, "{text}");
-    let mut distinct = untested.clone();
-    distinct.sort();
-    distinct.dedup();
-    assert_eq!(distinct.len(), untested.len(), "{text}");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty(), "no table of nobody");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(said.trim_end().lines().count(), 1, "{said}");
     assert!(
-        untested
-            .iter()
-            .any(|l| l.contains("wilcoxon_pooled_demos: not tested"))
+        said.contains("holds no record: nothing to analyze"),
+        "{said}"
     );
-    // Nobody's phases: no line about how many of them the learner did not settle on.
-    assert!(!text.contains("did not settle on 0 of 0"), "{text}");
 }
 
 /// `rewardlab ARGS`, run to its end.
@@ -597,4 +590,92 @@ fn two_sites_simulated_with_their_own_seeds_or_prefixes_analyse_together() {
     ]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("\"no/slash\""));
+}
+
+#[test]
+fn the_protocol_analysed_is_the_records_own() {
+    let dir = temp("own-protocol");
+    let site = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    // A protocol of the lab's own: the example, renamed, with its consent text inline.
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let mut file: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
+    )
+    .unwrap();
+    file["name"] = "rtr-replication".into();
+    file["steps"][0]["text"] = std::fs::read_to_string(format!("{examples}/consent.txt"))
+        .unwrap()
+        .into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    let protocol = dir.join("rtr.json");
+    std::fs::write(&protocol, file.to_string()).unwrap();
+    let (own, mixed, empty) = (site("own"), site("mixed"), site("empty"));
+    let sim = |out: &str, protocol: &str, extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--per-group",
+            "3",
+            "--protocol",
+            protocol,
+            "--out",
+            out,
+        ];
+        args.extend(extra);
+        let made = rewardlab_out(&args);
+        assert!(
+            made.status.success(),
+            "{}",
+            String::from_utf8_lossy(&made.stderr)
+        );
+    };
+    sim(&own, protocol.to_str().unwrap(), &[]);
+    // Without --protocol the records' own copy is analysed: all six are participants.
+    let out = rewardlab_out(&["analyze", &own]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("6 participants (3 target, 3 control)"),
+        "{stdout}"
+    );
+    let exported = rewardlab_out(&["export", &own, "--out", &site("export")]);
+    assert!(
+        exported.status.success(),
+        "{}",
+        String::from_utf8_lossy(&exported.stderr)
+    );
+    // Two protocols in one folder: refused naming both, unless one is asked for by name.
+    sim(&mixed, protocol.to_str().unwrap(), &[]);
+    sim(&mixed, "rewards", &["--force"]);
+    let out = rewardlab_out(&["analyze", &mixed]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    assert!(
+        said.contains("2 protocols")
+            && said.contains("`rtr-replication` (6 records)")
+            && said.contains("`rewards` (6 records)"),
+        "{said}"
+    );
+    let one = rewardlab_out(&["analyze", &mixed, "--protocol", "rtr-replication"]);
+    assert!(
+        one.status.success(),
+        "{}",
+        String::from_utf8_lossy(&one.stderr)
+    );
+    assert!(String::from_utf8_lossy(&one.stdout).contains("6 participants"));
+    // Nothing to analyse: exit 2 with one line, and no figures written.
+    std::fs::create_dir_all(&empty).unwrap();
+    let figures = site("figures");
+    let out = rewardlab_out(&["analyze", &empty, "--svg", &figures]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    assert_eq!(said.trim().lines().count(), 1, "{said}");
+    assert!(said.contains("holds no record"), "{said}");
+    assert!(!Path::new(&figures).exists() || std::fs::read_dir(&figures).unwrap().next().is_none());
 }

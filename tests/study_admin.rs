@@ -259,27 +259,29 @@ fn a_pilot_takes_no_position_and_a_replacement_takes_the_dropouts() {
     assert!(log.waiting_replacements().is_empty());
     // B3 stays allocated in the flow, named as having no record, in analyze and in status.
     let b3_group = b3.group.expect("B3 is allocated").name();
-    for command in ["analyze", "status"] {
-        let out = rewardlab(&[command, path(&dir)]);
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert!(
-            text.contains(&format!("      B3 ({b3_group})\n")),
-            "{command}:\n{text}"
-        );
-        let row = text.lines().find(|l| l.starts_with("B3 ")).unwrap_or("");
-        assert_eq!(command == "status", row.contains("no-record"), "{text}");
-    }
-    // And in the flow scripts read: `analyze --json`'s first line, `status --json`.
+    let out = rewardlab(&["status", path(&dir)]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(&format!("      B3 ({b3_group})\n")),
+        "status:\n{text}"
+    );
+    let row = text.lines().find(|l| l.starts_with("B3 ")).unwrap_or("");
+    assert!(row.contains("no-record"), "{text}");
+    // No one has finished: analyze analyses nothing, says so in its last line, writes nothing.
     let json = dir.join("table.jsonl");
     let out = rewardlab(&["analyze", path(&dir), "--json", path(&json)]);
-    assert!(out.status.success(), "{out:?}");
-    let text = std::fs::read_to_string(&json).unwrap();
-    let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
-    assert_eq!(
-        first["flow"][b3_group]["unrecorded"],
-        serde_json::json!(["B3"])
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.trim_end()
+            .lines()
+            .last()
+            .unwrap()
+            .contains("nothing analysed"),
+        "{said}"
     );
-    std::fs::remove_file(&json).unwrap();
+    assert!(!json.exists());
+    // And in the flow scripts read: `status --json`.
     let out = rewardlab(&["status", path(&dir), "--json"]);
     let status: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(
@@ -439,9 +441,12 @@ fn a_broken_allocation_log_is_named_by_analyze_and_status_and_counts_as_no_recor
             && stderr.contains("the participant flow counts the records only"),
         "{stderr}"
     );
-    // One record left out (B1, unfinished): the log is a file, not a record.
-    assert!(stdout.contains("; 1 records left out"), "{stdout}");
-    assert!(stdout.contains("1 files unreadable or refused"), "{stdout}");
+    // One record left out (B1, unfinished): nothing analysed, said last.
+    assert_eq!(out.status.code(), Some(2), "{stdout}{stderr}");
+    assert!(
+        stderr.contains("left out") && stderr.contains("nothing analysed"),
+        "{stderr}"
+    );
     let out = rewardlab(&["status", path(&dir)]);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),

@@ -183,6 +183,35 @@ pub fn load(dir: &Path, protocol: &Protocol) -> Result<Cohort, LoadError> {
     Ok(load_all(&[Site::of_dir(dir)], &[protocol], options)?.remove(0))
 }
 
+/// The protocols the sites' records ran, each once, in the order first met, with how many
+/// records ran each: the records' own copies, the robot's learner set aside (the analysis
+/// recomputes every phase with one learner), and how many record files there are. Unreadable
+/// records are left for the analysis to name.
+pub fn record_protocols(sites: &[Site]) -> Result<(Vec<(ProtocolFile, usize)>, usize), LoadError> {
+    let mut files = Vec::new();
+    for site in sites {
+        let folder = crate::folder::Folder::open(&site.dir).map_err(|cause| NotAFolder {
+            path: site.dir.clone(),
+            cause,
+        })?;
+        files.extend(Store::from_folder(folder).record_files());
+    }
+    let read: Vec<Option<ProtocolFile>> = crate::parallel::map(&files, |_, file| {
+        file.read().ok().map(|r| ProtocolFile {
+            learner: Default::default(),
+            ..r.protocol
+        })
+    });
+    let mut seen: Vec<(ProtocolFile, usize)> = Vec::new();
+    for p in read.into_iter().flatten() {
+        match seen.iter_mut().find(|(q, _)| *q == p) {
+            Some((_, n)) => *n += 1,
+            None => seen.push((p, 1)),
+        }
+    }
+    Ok((seen, files.len()))
+}
+
 /// The cohorts of several protocols from one pass over the sites' folders, the reward phases
 /// learnt with the options' learner. Each record is read, checked and reduced to what the
 /// analysis needs by one of the processor's cores, then dropped, so memory grows with the

@@ -20,7 +20,7 @@ pub use beliefs::{between_groups, plain as beliefs_text, svg as beliefs_svg};
 pub use cohort::{
     AnsweredPair, Cohort, Comparison, Exclusion, LoadError, LoadOptions, NotAFolder, Participant,
     PhaseData, Site, first_difference, from_records as cohort_from_records, load as load_cohort,
-    load_all as load_cohorts,
+    load_all as load_cohorts, record_protocols,
 };
 pub use diagnosis::{Diagnosis, diagnose_record, plain as diagnosis_text};
 pub use export::{csv as write_csv, json_lines as write_json_lines};

@@ -3,6 +3,7 @@
 use super::Status;
 use std::path::PathBuf;
 
+use anyhow::{Context as _, bail};
 use clap::Args;
 use rewardlab::analysis::Site;
 use rewardlab::math::RewardLearner;
@@ -24,9 +25,10 @@ pub(crate) struct AnalyzeArgs {
     /// Count pilots' records (`run --pilot`) as participants.
     #[arg(long)]
     pub(crate) include_pilots: bool,
-    /// The protocol the records must have run (built-in name or file).
-    #[arg(long, default_value = "rewards")]
-    pub(crate) protocol: String,
+    /// The protocol analysed: by default the one the records ran (their own copy); where they
+    /// ran several, the name of one of them, or a built-in name or a protocol file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub(crate) protocol: Option<String>,
     /// Print the table as plain text only (for scripts).
     #[arg(long)]
     pub(crate) plain: bool,
@@ -142,8 +144,9 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         LoadOptions, between_groups, compare_horizons, horizon_curves, load_cohorts, table,
         write_csv,
     };
-    let protocol = Protocol::load(&args.protocol)?;
     let json_out = args.json.as_deref().map(OutputFile::create).transpose()?;
+    let sites = args.sites()?;
+    let protocol = analysed_protocol(args.protocol.as_deref(), &sites, "analyze", Several::Refuse)?;
     // The other built-in teaching mode in the same folder: the Fig. 7 comparison. The folder
     // is read once for both.
     let other = other_mode(&protocol.file.name)
@@ -158,7 +161,6 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             learner.name()
         );
     }
-    let sites = args.sites()?;
     let options = |learner| LoadOptions {
         learner,
         include_pilots: args.include_pilots,
@@ -179,6 +181,18 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
         _ => None,
     };
     say_left_out(&cohort, other.as_ref(), comparison.is_some());
+    if cohort.participants.is_empty() {
+        // Nothing analysed: no table, no figures, no files that look like results.
+        bail!(
+            "no complete records of protocol `{}` in {}: nothing analysed",
+            printable(&protocol.file.name),
+            sites
+                .iter()
+                .map(|s| s.dir.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let mut lines = table(&cohort);
     lines.extend(between_groups(&cohort));
     // The other learner's table, from the same folder read again (records are not kept).
@@ -220,17 +234,6 @@ pub(crate) fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Status> {
             &protocol,
             comparison.as_ref(),
         )?;
-    }
-    if cohort.participants.is_empty() {
-        note!(
-            "rewardlab analyze: no complete records of protocol `{}` in {}",
-            printable(&protocol.file.name),
-            sites
-                .iter()
-                .map(|s| s.dir.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
     }
     Ok(Status::Done)
 }
@@ -374,6 +377,101 @@ fn write_figures(
         dir.display()
     );
     Ok(())
+}
+
+/// What an analysis does with records of several protocols when none is asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Several {
+    /// Refuses, naming them (`analyze`: one table is of one protocol).
+    Refuse,
+    /// Takes the one most records ran, saying so (`export`, whose other tables hold every
+    /// record whatever its protocol).
+    Largest,
+}
+
+/// The protocol an analysis of `sites` is of. Asked for by name: the records' own copy of the
+/// protocol of that name they ran, else a built-in protocol or a protocol file. Not asked for:
+/// the one the records ran (the built-in `rewards` where they ran it and `actions`, the Fig. 7
+/// comparison). Of a name the records ran in several versions, the version most of them ran:
+/// the analysis then refuses the others, naming the field that differs. Records that cannot be
+/// read say no protocol: then the built-in `rewards`, so that the analysis names each of them.
+pub(crate) fn analysed_protocol(
+    asked: Option<&str>,
+    sites: &[Site],
+    command: &str,
+    several: Several,
+) -> anyhow::Result<Protocol> {
+    let (ran, files) = rewardlab::analysis::record_protocols(sites)?;
+    let folders = || {
+        sites
+            .iter()
+            .map(|s| s.dir.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // Per name: the version most records ran, and how many records ran any version.
+    let mut names: Vec<(&rewardlab::study::ProtocolFile, usize, usize)> = Vec::new();
+    for (file, n) in &ran {
+        match names.iter_mut().find(|(f, _, _)| f.name == file.name) {
+            Some(entry) => {
+                entry.2 += n;
+                if *n > entry.1 {
+                    (entry.0, entry.1) = (file, *n);
+                }
+            }
+            None => names.push((file, *n, *n)),
+        }
+    }
+    let build = |file: &rewardlab::study::ProtocolFile| {
+        Protocol::build(file.clone()).with_context(|| {
+            format!(
+                "the records' protocol `{}` does not build",
+                printable(&file.name)
+            )
+        })
+    };
+    let of_name = |name: &str| names.iter().find(|(f, _, _)| f.name == name);
+    if let Some(name) = asked {
+        return match of_name(name) {
+            Some((file, _, _)) => build(file),
+            None => Ok(Protocol::load(name)?),
+        };
+    }
+    if files == 0 {
+        bail!(
+            "{} holds no record: nothing to {command}; check the folders (or --sessions)",
+            folders()
+        );
+    }
+    match names.as_slice() {
+        [] => Ok(Protocol::load("rewards")?),
+        [(file, _, _)] => build(file),
+        _ if names.len() == 2 && of_name("rewards").is_some() && of_name("actions").is_some() => {
+            build(of_name("rewards").map(|(f, _, _)| *f).unwrap_or(names[0].0))
+        }
+        _ => {
+            let list: Vec<String> = names
+                .iter()
+                .map(|(f, _, n)| format!("`{}` ({n} records)", printable(&f.name)))
+                .collect();
+            if several == Several::Largest {
+                let (file, _, n) = names.iter().max_by_key(|(_, _, n)| *n).unwrap_or(&names[0]);
+                note!(
+                    "rewardlab {command}: the records ran {} protocols ({}); the tests table is of `{}` ({n} records): --protocol NAME for another",
+                    names.len(),
+                    list.join(", "),
+                    printable(&file.name)
+                );
+                return build(file);
+            }
+            bail!(
+                "the records in {} ran {} protocols: {}; {command} one at a time with --protocol NAME",
+                folders(),
+                names.len(),
+                list.join(", ")
+            )
+        }
+    }
 }
 
 /// The built-in protocol of the other teaching mode, for the rewards-vs-actions comparison.

@@ -8,7 +8,6 @@ use clap::Args;
 use rewardlab::analysis::{LoadOptions, Site, export as write_export, load_cohorts};
 use rewardlab::math::RewardLearner;
 use rewardlab::printable;
-use rewardlab::study::Protocol;
 
 #[derive(Debug, Args)]
 pub(crate) struct ExportArgs {
@@ -23,17 +22,23 @@ pub(crate) struct ExportArgs {
     /// The folder to write the tables and datapackage.json into (created if needed).
     #[arg(long, value_name = "FOLDER")]
     pub(crate) out: PathBuf,
-    /// The protocol whose analysis fills the tests table (built-in name or file).
-    #[arg(long, default_value = "rewards")]
-    pub(crate) protocol: String,
+    /// The protocol whose analysis fills the tests table: by default the one the records ran
+    /// (their own copy); where they ran several, the name of one, or a built-in name or a file.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub(crate) protocol: Option<String>,
     /// Count pilots' records in the tests table (every record is in the other tables, flagged).
     #[arg(long)]
     pub(crate) include_pilots: bool,
 }
 
 pub(crate) fn export(args: &ExportArgs) -> anyhow::Result<Status> {
-    let protocol = Protocol::load(&args.protocol)?;
     let sites = super::analyze::sites(&args.dirs, &args.sessions, &args.sites)?;
+    let protocol = super::analyze::analysed_protocol(
+        args.protocol.as_deref(),
+        &sites,
+        "export",
+        super::analyze::Several::Largest,
+    )?;
     let options = LoadOptions {
         learner: RewardLearner::Lspi,
         include_pilots: args.include_pilots,
