@@ -418,3 +418,37 @@ fn text_from_people_reaches_no_spreadsheet_as_a_formula() {
         Some(rewardlab::study::AnswerValue::Text("=1+2".into()))
     );
 }
+
+#[test]
+fn simulated_participants_leave_questions_unanswered_rather_than_make_answers_up() {
+    let (sim, out) = (common::Temp::new(), common::Temp::new());
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    );
+    let made = rewardlab(&[
+        "simulate",
+        "--per-group",
+        "2",
+        "--protocol",
+        example,
+        "--out",
+        path(&sim),
+    ]);
+    assert!(made.status.success(), "{made:?}");
+    let exported = rewardlab(&["export", path(&sim), "--out", path(&out)]);
+    assert!(exported.status.success(), "{exported:?}");
+    let (_, answers) = table(&out, "answers");
+    // Every question of both questionnaires was shown and passed, and none has an answer.
+    assert_eq!(answers.len(), 4 * 6, "{answers:?}");
+    assert!(
+        answers.iter().all(|row| row["value"].is_empty()),
+        "{answers:?}"
+    );
+    // The records are whole all the same: analysed, every phase done.
+    let (_, people) = table(&out, "participants");
+    assert!(
+        people.iter().all(|p| p["status"] == "complete"),
+        "{people:?}"
+    );
+}

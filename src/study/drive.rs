@@ -2,9 +2,9 @@
 //! (slider to a value, Enter), through the same engine, with the simulated robot. Simulated
 //! participants and the tests use it.
 
-use super::protocol::{ItemKind, StepKind};
+use super::protocol::StepKind;
 use super::record::Assignment;
-use super::{Edit, Effect, Group, Input, Protocol, Record, Session, Slide, Stage, Turn};
+use super::{Effect, Group, Input, Protocol, Record, Session, Slide, Stage, Turn};
 use crate::math::{Action, State};
 use crate::robot::{Robot, SimRobot};
 
@@ -86,23 +86,12 @@ pub fn run_session(
                 }
             }
             Stage::Done | Stage::Declined => return s.record().clone(),
-            // A simulated participant agrees, and answers every question with its first
-            // option, its lowest number or a word: the steps carry no figure of the study.
-            Stage::Step { step, item } => {
-                let spec = &s.protocol().file.steps[step];
-                let edits: Vec<Input> = match spec.items.get(item).map(|i| &i.answer) {
-                    _ if spec.kind == StepKind::Consent => vec![Input::Agree],
-                    Some(ItemKind::Number { min, .. }) => min
-                        .to_string()
-                        .chars()
-                        .map(|c| Input::Edit(Edit::Char(c)))
-                        .collect(),
-                    Some(ItemKind::Text { .. }) => vec![Input::Edit(Edit::Char('x'))],
-                    Some(_) => vec![Input::Edit(Edit::Pick(0))],
-                    None => vec![],
-                };
-                for input in edits {
-                    apply(&mut s, input, t, &mut asked);
+            // A simulated participant agrees, and leaves every question unanswered: nothing
+            // says how a simulated teacher would answer one, and a made-up answer would read
+            // as a person's in the export (the engine takes a simulated sitting's blanks).
+            Stage::Step { step, .. } => {
+                if s.protocol().file.steps[step].kind == StepKind::Consent {
+                    apply(&mut s, Input::Agree, t, &mut asked);
                 }
                 apply(&mut s, Input::Confirm, t + 5, &mut asked);
             }

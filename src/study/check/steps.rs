@@ -40,7 +40,7 @@ pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordEr
         ));
     }
     for (j, (got, spec)) in record.steps.iter().zip(specs).enumerate() {
-        step(j, got, spec)?;
+        step(j, got, spec, record.simulated())?;
     }
     if record.status == Status::Complete && !record.steps.iter().all(|s| s.done()) {
         return Err(invalid("status", "complete, but a step is not done"));
@@ -49,7 +49,7 @@ pub(super) fn steps(record: &Record, protocol: &Protocol) -> Result<(), RecordEr
 }
 
 /// Step `j` of the record against its protocol's: its shape, its consent and its answers.
-fn step(j: usize, got: &StepRecord, spec: &StepSpec) -> Result<(), RecordError> {
+fn step(j: usize, got: &StepRecord, spec: &StepSpec, simulated: bool) -> Result<(), RecordError> {
     let at = format!("steps[{j}] ({})", spec.id);
     if got.id != spec.id || got.kind != spec.kind || got.answers.len() != spec.items.len() {
         return Err(invalid(
@@ -62,7 +62,12 @@ fn step(j: usize, got: &StepRecord, spec: &StepSpec) -> Result<(), RecordError> 
     }
     consent(&at, got, spec)?;
     for (k, (a, item)) in got.answers.iter().zip(&spec.items).enumerate() {
-        answer(&format!("{at} item {} ({})", k + 1, item.id), a, item)?;
+        answer(
+            &format!("{at} item {} ({})", k + 1, item.id),
+            a,
+            item,
+            simulated,
+        )?;
     }
     if got.done()
         && spec.kind == StepKind::Questionnaire
@@ -100,7 +105,7 @@ fn consent(at: &str, got: &StepRecord, spec: &StepSpec) -> Result<(), RecordErro
 
 /// One answer of a questionnaire: its item's, confirmed, required ones given, every value one
 /// its item takes.
-fn answer(at: &str, a: &ItemAnswer, item: &ItemSpec) -> Result<(), RecordError> {
+fn answer(at: &str, a: &ItemAnswer, item: &ItemSpec, simulated: bool) -> Result<(), RecordError> {
     if a.item != item.id {
         return Err(invalid(at, "another item's answer"));
     }
@@ -110,7 +115,8 @@ fn answer(at: &str, a: &ItemAnswer, item: &ItemSpec) -> Result<(), RecordError> 
     if a.revisions.len() > crate::study::record::MAX_HISTORY {
         return Err(invalid(at, "more earlier answers than a record keeps"));
     }
-    if a.answered() && a.value.is_none() && item.required {
+    // A simulated teacher answers no question: its answers are missing (`study/drive.rs`).
+    if a.answered() && a.value.is_none() && item.required && !simulated {
         return Err(invalid(at, "a required question left unanswered"));
     }
     let values = a

@@ -213,6 +213,9 @@ impl Session {
     fn confirm_item(&mut self, step: usize, item: usize, now_ms: u64) -> Vec<Effect> {
         let spec = &self.protocol.file.steps[step].items[item];
         let value = match answer_of(spec, &self.draft) {
+            // A simulated teacher does not answer questions (nothing says how one would): its
+            // answers are missing, never a placeholder that reads as a person's.
+            Err(AnswerProblem::Unanswered) if self.record.simulated() => None,
             Ok(v) => v,
             Err(p) => {
                 self.problem = Some(p);
