@@ -313,6 +313,12 @@ fn questions_refuse_what_they_do_not_take_in_the_screens_words() {
     let keys = format!("{AGREE}Enter 4 x");
     let run = play(&mut context(&dir), Some("Q6"), &keys, (80, 24)).unwrap();
     assert!(run.screen.contains("Only digits"), "{}", run.screen);
+    // A number of 17 digits would be kept as another (99999999999999999 as 1e17): refused, and
+    // the screen says why; nothing is recorded.
+    let keys = format!("{AGREE}Enter {}Enter", "9 ".repeat(17));
+    let run = play(&mut context(&dir), Some("Q8"), &keys, (80, 24)).unwrap();
+    assert!(run.screen.contains("more than 15 digits"), "{}", run.screen);
+    assert_eq!(run.record.unwrap().steps[1].answers[0].value, None);
     // The hint says "whole" before any refusal, where only whole numbers are taken.
     let keys = format!("{AGREE}Enter");
     let run = play(&mut context(&dir), Some("Q7"), &keys, (80, 24)).unwrap();
@@ -592,4 +598,36 @@ fn a_session_stopped_at_a_message_or_the_debrief_resumes_there_with_every_answer
     // Its Enter finishes the session.
     let last = play(&mut context(&dir), Some("M2"), "Enter", (80, 24)).unwrap();
     assert_eq!(last.record.unwrap().status, Status::Complete);
+}
+
+#[test]
+fn protocol_check_refuses_integer_bounds_no_double_keeps_exactly() {
+    let dir = common::Temp::new();
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/examples/with-consent.json"
+    );
+    let mut file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    let consent = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
+    file["steps"][0]["text"] = std::fs::read_to_string(consent).unwrap().into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    for (max, ok) in [(9_007_199_254_740_992.0, true), (1e20, false)] {
+        file["steps"][1]["items"][0]["max"] = max.into();
+        let path = dir.join("p.json");
+        std::fs::write(&path, file.to_string()).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+            .args(["protocol", "check"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.success(), ok, "max {max}: {said}");
+        if !ok {
+            assert!(said.contains("2^53") && said.contains("max"), "{said}");
+        }
+    }
 }

@@ -438,7 +438,7 @@ pub use start::RunBy;
 mod steps;
 mod turn;
 
-pub use steps::{AnswerProblem, Draft, Edit};
+pub use steps::{AnswerProblem, Draft, Edit, MAX_DIGITS};
 pub use turn::{Halt, Turn};
 
 #[cfg(test)]

@@ -35,8 +35,8 @@ pub use chain::{ChainBegun, ChainError, LogError as LogLineError, sha256_hex};
 pub use check::{RecordError, check};
 pub use drive::{Teacher, run_session};
 pub use engine::{
-    AnswerProblem, Draft, Edit, Effect, Halt, Input, LivePlace, ResumeError, RunBy, Session, Slide,
-    Stage, Turn,
+    AnswerProblem, Draft, Edit, Effect, Halt, Input, LivePlace, MAX_DIGITS, ResumeError, RunBy,
+    Session, Slide, Stage, Turn,
 };
 pub use enrolment::{Enrolment, EnrolmentError, issue as issue_ids, list_text as enrolment_list};
 pub use live::{Live, LiveError, MAX_LIVE_BYTES, Screen as LiveScreen, live_id, live_name};

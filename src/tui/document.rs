@@ -199,6 +199,10 @@ fn problem_words(p: AnswerProblem, w: &Words) -> String {
             w.fill(Word::ProblemOutOfRange, &[("min", &min), ("max", &max)])
         }
         AnswerProblem::NotWhole => w.get(Word::ProblemNotWhole).into(),
+        AnswerProblem::TooManyDigits => w.fill(
+            Word::ProblemTooManyDigits,
+            &[("max", &crate::study::MAX_DIGITS.to_string())],
+        ),
         AnswerProblem::NotTypable => w.get(Word::ProblemNotTypable).into(),
         AnswerProblem::TooLong { max } => {
             w.fill(Word::ProblemTooLong, &[("max", &max.to_string())])

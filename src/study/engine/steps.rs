@@ -59,6 +59,8 @@ pub enum AnswerProblem {
     },
     /// The item takes whole numbers only.
     NotWhole,
+    /// More significant digits than a number is kept with exactly ([`MAX_DIGITS`]).
+    TooManyDigits,
     /// A key that cannot go into a number was typed (a letter): it was not taken.
     NotTypable,
     /// The text is as long as the item takes: the key was not taken.
@@ -351,6 +353,24 @@ fn edit(draft: &mut Draft, spec: &ItemSpec, e: Edit) -> Edited {
     }
 }
 
+/// The most significant digits a typed number may have: any decimal of 15 significant digits
+/// reads back from a double as it was typed; one of 17 (99999999999999999) would be kept as
+/// another number (1e17).
+pub const MAX_DIGITS: usize = 15;
+
+/// The significant digits of a typed number: its mantissa's digits from the first nonzero one,
+/// trailing zeros after a decimal point left out (`0.0500` has 1, `1200` has 4).
+fn significant_digits(typed: &str) -> usize {
+    let mantissa = typed.split(['e', 'E']).next().unwrap_or("");
+    let fraction_zeros = match mantissa.split_once(['.', ',']) {
+        Some((_, f)) => f.len() - f.trim_end_matches('0').len(),
+        None => 0,
+    };
+    let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    let significant = digits.trim_start_matches('0').len();
+    significant.saturating_sub(fraction_zeros)
+}
+
 /// The answer a draft confirms, or why it cannot be confirmed.
 fn answer_of(spec: &ItemSpec, draft: &Draft) -> Result<Option<AnswerValue>, AnswerProblem> {
     let value = match (&spec.answer, draft) {
@@ -374,6 +394,9 @@ fn answer_of(spec: &ItemSpec, draft: &Draft) -> Result<Option<AnswerValue>, Answ
             if !v.is_finite() {
                 return Err(AnswerProblem::NotANumber);
             }
+            if significant_digits(t.trim()) > MAX_DIGITS {
+                return Err(AnswerProblem::TooManyDigits);
+            }
             if *integer && v.fract() != 0.0 {
                 return Err(AnswerProblem::NotWhole);
             }
@@ -393,5 +416,21 @@ fn answer_of(spec: &ItemSpec, draft: &Draft) -> Result<Option<AnswerValue>, Answ
     match value {
         None if spec.required => Err(AnswerProblem::Unanswered),
         v => Ok(v),
+    }
+}
+
+#[cfg(test)]
+mod digits_tests {
+    use super::significant_digits;
+
+    #[test]
+    fn significant_digits_are_counted_from_the_first_nonzero_one() {
+        assert_eq!(significant_digits("99999999999999999"), 17);
+        assert_eq!(significant_digits("123456789012345"), 15);
+        assert_eq!(significant_digits("-0.0500"), 1);
+        assert_eq!(significant_digits("1200"), 4);
+        assert_eq!(significant_digits("1,25"), 3);
+        assert_eq!(significant_digits("1.5e300"), 2);
+        assert_eq!(significant_digits(&"9".repeat(400)), 400);
     }
 }

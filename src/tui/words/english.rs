@@ -203,6 +203,7 @@ words! {
     ProblemNotANumber "problem.not_a_number" => "Please type a number (digits, with . for a decimal).",
     ProblemOutOfRange "problem.out_of_range" => "Please give a number from {min} to {max}.",
     ProblemNotWhole "problem.not_whole" => "Please give a whole number.",
+    ProblemTooManyDigits "problem.too_many_digits" => "A number of more than {max} digits cannot be kept as typed: please give at most {max}.",
     ProblemNotTypable "problem.not_typable" => "Only digits, a minus sign and a decimal point go into a number: that key was not taken.",
     ProblemTooLong "problem.too_long" => "This answer takes at most {max} characters: that key was not taken.",
     // Notices.

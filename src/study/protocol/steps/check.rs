@@ -7,6 +7,9 @@ use super::{
 use crate::study::PhaseId;
 use crate::study::protocol::{ProtocolError, bad, check_identifier};
 
+/// The largest magnitude up to which every whole number is a double of its own: 2^53.
+const EXACT_INTEGERS: f64 = 9_007_199_254_740_992.0;
+
 /// Checks the steps against the phases they are placed by.
 pub fn check_steps(steps: &[StepSpec], phases: &[PhaseId]) -> Result<(), ProtocolError> {
     if steps.len() > MAX_STEPS {
@@ -136,6 +139,14 @@ fn check_items(field: &str, items: &[ItemSpec]) -> Result<(), ProtocolError> {
                     return Err(bad(
                         at("min"),
                         "`min` and `max` must be numbers with `min` below `max` (whole numbers for an integer item)",
+                    ));
+                }
+                // Beyond 2^53 not every whole number has a double of its own: 2^53 + 1 would be
+                // kept as 2^53, so an answer could be recorded as another.
+                if *integer && (min.abs() > EXACT_INTEGERS || max.abs() > EXACT_INTEGERS) {
+                    return Err(bad(
+                        at("max"),
+                        "an integer item's `min` and `max` must lie within ±9007199254740992 (2^53): beyond it whole numbers are not kept exactly",
                     ));
                 }
                 bounded_text(&at("unit"), unit, MAX_ITEM_TEXT, false)?;
