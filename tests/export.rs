@@ -452,3 +452,70 @@ fn simulated_participants_leave_questions_unanswered_rather_than_make_answers_up
         "{people:?}"
     );
 }
+
+#[test]
+fn the_results_table_is_recomputed_from_the_export_alone() {
+    // The replication: a lab's own protocol at two sites, filled with simulated participants.
+    let dir = common::Temp::new();
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let mut file: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
+    )
+    .unwrap();
+    file["name"] = "rtr-replication".into();
+    file["steps"][0]["text"] = std::fs::read_to_string(format!("{examples}/consent.txt"))
+        .unwrap()
+        .into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    let protocol = dir.join("rtr.json");
+    std::fs::write(&protocol, file.to_string()).unwrap();
+    let (a, b, out) = (dir.join("lyon"), dir.join("leeds"), dir.join("export"));
+    for (site, seed) in [(&a, "1"), (&b, "2")] {
+        let made = rewardlab(&[
+            "simulate",
+            "--per-group",
+            "6",
+            "--seed",
+            seed,
+            "--protocol",
+            path(&protocol),
+            "--out",
+            path(site),
+        ]);
+        assert!(made.status.success(), "{made:?}");
+    }
+    let exported = rewardlab(&["export", path(&a), path(&b), "--out", path(&out)]);
+    assert!(exported.status.success(), "{exported:?}");
+    let (_, measures) = table(&out, "measures");
+    // 24 participants, 4 compared phases, 4 metrics; the analysis's learner named.
+    assert_eq!(measures.len(), 24 * 4 * 4);
+    assert!(measures.iter().all(|m| m["learner"] == "lspi"));
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/recompute_table.py");
+    let scipy = Command::new("python3")
+        .args(["-c", "import scipy"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !scipy {
+        eprintln!("scipy is not installed: the table is not recomputed (CI installs it)");
+        return;
+    }
+    let checked = Command::new("python3")
+        .arg(script)
+        .arg(&out)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&checked.stdout);
+    assert!(
+        checked.status.success(),
+        "{said}{}",
+        String::from_utf8_lossy(&checked.stderr)
+    );
+    let (_, tests) = table(&out, "tests");
+    assert!(
+        said.contains(&format!("checked {} lines", tests.len())),
+        "{said}"
+    );
+}

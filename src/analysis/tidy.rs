@@ -194,6 +194,39 @@ pub fn export(
             )),
         }
     }
+    for p in &cohort.participants {
+        for (phase, data) in &p.phases {
+            let s = &data.scores;
+            let learner = if data.demos.is_empty() {
+                cohort.learner.name()
+            } else {
+                "ridge"
+            };
+            for (metric, value) in [
+                ("ade", s.ade),
+                ("armse", s.armse),
+                ("atr", s.atr),
+                ("regret", s.regret),
+            ] {
+                tables
+                    .row(
+                        "measures",
+                        vec![
+                            text(&p.id),
+                            text(&p.site),
+                            text(p.group.name()),
+                            phase.to_string(),
+                            text(&data.skill),
+                            text(metric),
+                            rows::num(value),
+                            text(learner),
+                            rows::boolean(data.converged),
+                        ],
+                    )
+                    .map_err(w)?;
+            }
+        }
+    }
     for (k, line) in super::table::table(cohort).iter().enumerate() {
         tables
             .row(

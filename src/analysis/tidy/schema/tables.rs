@@ -1,4 +1,4 @@
-//! The export's twelve tables, field by field: what each column holds, its type, unit and
+//! The export's thirteen tables, field by field: what each column holds, its type, unit and
 //! constraints, and the keys that join the tables. Read by the CSV writers for their headers
 //! and by `datapackage` for the codebook.
 
@@ -161,7 +161,7 @@ pub const TABLES: &[Table] = &[
     },
     Table {
         name: "phase_results",
-        description: "one row per phase the learner ran on, as the session computed it (analyze recomputes the test phases)",
+        description: "one row per phase the learner ran on, as the session computed it with the learner its robot ran and the participant saw (the tests table is of the measures table's values instead)",
         fields: &[
             PARTICIPANT,
             SITE,
@@ -286,6 +286,23 @@ pub const TABLES: &[Table] = &[
         ],
         primary_key: &["site", "line"],
         foreign_keys: &[],
+    },
+    Table {
+        name: "measures",
+        description: "one row per analysed participant, compared phase and metric: exactly the value the tests table tested, recomputed with the analysis's learner (not the session's: see phase_results)",
+        fields: &[
+            PARTICIPANT,
+            SITE,
+            f("group", Text, "the participant's group").required().values(GROUPS),
+            PHASE,
+            f("skill", Text, "the phase's skill").required(),
+            f("metric", Text, "the metric").required().values(&["ade", "armse", "atr", "regret"]),
+            f("value", Number, "its value (ADE in reward units, or mm for a demonstration; ARMSE mm; ATR and regret in reward)"),
+            f("learner", Text, "the reward learner that computed it").required().values(&["lspi", "lspi-early", "ridge"]),
+            f("converged", Boolean, "whether the learner settled; where it did not, ARMSE, ATR and regret describe wherever it stopped").required(),
+        ],
+        primary_key: &["participant", "phase", "metric"],
+        foreign_keys: &[TO_PARTICIPANT],
     },
     Table {
         name: "tests",
