@@ -67,7 +67,10 @@ impl Folder {
                         Ok(st) if FileType::from_raw_mode(st.st_mode) == FileType::Symlink => {
                             ReadError::Link
                         }
-                        _ => ReadError::NotRegular("not a folder"),
+                        Ok(st) => ReadError::NotAFolder(crate::safe_file::kind_name(
+                            FileType::from_raw_mode(st.st_mode),
+                        )),
+                        Err(e) => ReadError::from(e),
                     }
                 }
                 e => ReadError::from(e),

@@ -27,6 +27,9 @@ pub enum ReadError {
     /// Not a regular file.
     #[error("it is {0}, not a regular file")]
     NotRegular(&'static str),
+    /// Not a folder, where a folder is needed.
+    #[error("it is {0}, not a folder")]
+    NotAFolder(&'static str),
     /// A file with more than one name, where the program needs one that is only its own.
     #[error(
         "it has {0} names (hard links), so it is also another file; remove this name (no rewardlab makes such a file)"
@@ -50,6 +53,16 @@ pub enum ReadError {
 }
 
 impl ReadError {
+    /// What is wrong, without what to do about it: for a message about a name the program
+    /// makes itself (a lock file) or a folder, whose advice is not a file's.
+    pub fn fact(&self) -> String {
+        match self {
+            ReadError::Link => "it is a symbolic link, which rewardlab never follows".into(),
+            ReadError::HardLinked(n) => format!("it has {n} names (hard links)"),
+            other => other.to_string(),
+        }
+    }
+
     /// Whether the file does not exist.
     pub fn is_not_found(&self) -> bool {
         matches!(self, ReadError::Io(e) if e.kind() == io::ErrorKind::NotFound)
@@ -74,6 +87,7 @@ pub(crate) fn kind_name(t: FileType) -> &'static str {
         FileType::Socket => "a socket",
         FileType::Directory => "a folder",
         FileType::Symlink => "a symbolic link",
+        FileType::RegularFile => "a file",
         _ => "not a file",
     }
 }

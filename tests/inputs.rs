@@ -358,3 +358,63 @@ fn a_power_analysis_larger_than_a_lab_machine_holds_is_refused_before_it_starts(
     let help = rewardlab().args(["power", "--help"]).output().unwrap();
     assert!(text(&help.stdout).contains("126 MB at 10,000"));
 }
+
+#[test]
+fn messages_about_files_and_folders_say_what_is_true_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("plain");
+    std::fs::write(&file, "x").unwrap();
+    let sessions = dir.path().join("sessions");
+    let made = rewardlab()
+        .args(["simulate", "--per-group", "1", "--out"])
+        .arg(&sessions)
+        .output()
+        .unwrap();
+    assert!(made.status.success());
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&sessions, &link).unwrap();
+    // A symbolic link where a lock file goes: the program's own name, so no "give the file".
+    std::os::unix::fs::symlink(&file, sessions.join(".l1.lock")).unwrap();
+    let said = |args: &[&str]| {
+        let out = rewardlab()
+            .args(args)
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        text(&out.stderr)
+    };
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    for args in [
+        vec!["export".into(), s(&sessions), "--out".into(), s(&file)],
+        vec!["analyze".into(), "--sessions".into(), s(&file)],
+    ] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let err = said(&args);
+        assert!(err.contains("it is a file, not a folder"), "{err}");
+        assert!(!err.contains("not a regular file"), "{err}");
+    }
+    let err = said(&["analyze", &s(&link)]);
+    assert!(err.contains("it is a symbolic link"), "{err}");
+    assert!(!err.contains("give the file itself"), "{err}");
+    let keys = dir.path().join("keys.txt");
+    std::fs::write(&keys, "Enter").unwrap();
+    let err = said(&[
+        "run",
+        "--participant",
+        "L1",
+        "--group",
+        "control",
+        "--sessions",
+        &s(&sessions),
+        "--headless",
+        "--keys",
+        &s(&keys),
+    ]);
+    assert!(
+        err.contains("lock file") && err.contains("symbolic link"),
+        "{err}"
+    );
+    assert!(!err.contains("give the file itself"), "{err}");
+    assert_eq!(err.matches("remove").count(), 1, "{err}");
+}

@@ -46,7 +46,7 @@ pub struct LoadOptions {
 
 /// The folder given to read records from is not a folder (or is a link to one).
 #[derive(Debug, thiserror::Error)]
-#[error("{} cannot be read as a folder of session records: {}; give the sessions folder itself (by default ./sessions)", .path.display(), .cause)]
+#[error("{} cannot be read as a folder of session records: {}; give the sessions folder itself (by default ./sessions)", .path.display(), .cause.fact())]
 pub struct NotAFolder {
     /// The path given.
     pub path: PathBuf,

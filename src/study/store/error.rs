@@ -27,7 +27,8 @@ pub enum StoreError {
     },
     /// The sessions folder is a link, or not a folder.
     #[error(
-        "the sessions folder {path} cannot be used: {cause}; give the folder itself with --sessions"
+        "the sessions folder {path} cannot be used: {}; give the folder itself with --sessions",
+        .cause.fact()
     )]
     BadFolder {
         /// The folder.
@@ -50,7 +51,8 @@ pub enum StoreError {
     Locked(String),
     /// A lock file is a link (symbolic or hard), a folder, a FIFO or a device.
     #[error(
-        "the lock file {path} cannot be used: {cause}; remove it (no rewardlab makes such a file)"
+        "the lock file {path} cannot be used: {}; rewardlab makes its lock files as plain files of their own, so this one was made otherwise: remove it and run again",
+        .cause.fact()
     )]
     BadLockFile {
         /// The file.
