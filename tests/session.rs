@@ -379,18 +379,23 @@ fn the_id_screen_shows_every_message_whole_and_takes_no_more_than_32_characters(
         "{}",
         run.screen
     );
-    // 40 characters typed: the field keeps 32 and says why the rest was refused.
-    let keys = vec!["a"; 40].join(" ");
+    // 40 characters typed: the field keeps 33, one too many, and says so; Enter opens nothing
+    // (an ID cut to 32 would be another participant's), until the extra one is deleted.
+    let keys = format!("{} Enter", vec!["a"; 40].join(" "));
     let run = play(&mut ctx, None, &keys, (80, 24)).unwrap();
     let Some(field) = run.screen.lines().find(|l| l.contains("ID: ")) else {
         panic!("{}", run.screen)
     };
     assert!(
-        field.contains(&format!("ID: {}_", "a".repeat(32))),
+        field.contains(&format!("ID: {}_", "a".repeat(33))),
         "{field}"
     );
-    assert!(!field.contains(&"a".repeat(33)), "{field}");
+    assert!(!field.contains(&"a".repeat(34)), "{field}");
     assert!(run.screen.contains("at most 32"), "{}", run.screen);
+    assert!(run.record.is_none(), "nothing was opened");
+    let keys = format!("{} Backspace Enter", vec!["a"; 40].join(" "));
+    let run = play(&mut ctx, None, &keys, (80, 24)).unwrap();
+    assert_eq!(run.record.unwrap().participant, "a".repeat(32));
 }
 
 #[test]

@@ -364,11 +364,21 @@ fn command_update(m: &mut Model, command: Command, now_ms: u64) -> Vec<AppEffect
         return effects;
     }
     if let Screen::IdEntry { text, error } = &mut m.screen {
+        let too_long = || {
+            let max = MAX_ID_LEN.to_string();
+            Some(m.words.fill(Word::RefusedTooLong, &[("max", &max)]))
+        };
         return match command {
             // Refused as it is typed: an ID longer than the rule allows could never be opened.
-            Command::Type(_) if text.chars().count() >= MAX_ID_LEN => {
-                let max = MAX_ID_LEN.to_string();
-                *error = Some(m.words.fill(Word::RefusedTooLong, &[("max", &max)]));
+            // The first character too many is kept, so that Enter cannot open the ID cut short
+            // (the participant deletes it, and sees what they typed).
+            Command::Type(_) | Command::Confirm if text.chars().count() > MAX_ID_LEN => {
+                *error = too_long();
+                vec![]
+            }
+            Command::Type(c) if text.chars().count() == MAX_ID_LEN => {
+                text.push(c);
+                *error = too_long();
                 vec![]
             }
             Command::Type(c) => {

@@ -47,7 +47,7 @@ words! {
     RefusedDeclined "refused.declined" => "participant {id} declined to take part; that record keeps nothing else and is never reopened (a new sitting needs another ID)",
     RefusedInUse "refused.in_use" => "participant {id} is open in another rewardlab right now; close that one first (two at once would corrupt the record)",
     RefusedOther "refused.other" => "{cause}",
-    RefusedTooLong "refused.too_long" => "An ID has at most {max} characters; the rest was not taken.",
+    RefusedTooLong "refused.too_long" => "An ID has at most {max} characters: delete what is too many (Backspace), then press Enter.",
     RefusedTakeOverDeclined "refused.take_over_declined" => "The session of {id} stays where it is open. Type another ID, or ask the experimenter.",
     // A window too small.
     TooSmall "too_small" => "This window is too small ({width}×{height}). Please make it at least {min_width}×{min_height}: the session waits here as it was, and no key does anything until then (Ctrl+C quits at once; your answers are saved).",
