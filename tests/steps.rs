@@ -631,3 +631,41 @@ fn protocol_check_refuses_integer_bounds_no_double_keeps_exactly() {
         }
     }
 }
+
+#[test]
+fn a_steps_words_from_a_file_are_refused_when_empty_or_given_twice() {
+    let dir = common::Temp::new();
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let file: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
+    )
+    .unwrap();
+    let check = |file: &serde_json::Value, consent: &str| {
+        std::fs::write(dir.join("consent.txt"), consent).unwrap();
+        let path = dir.join("p.json");
+        std::fs::write(&path, file.to_string()).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rewardlab"))
+            .args(["protocol", "check"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, said) = check(&file, "   \n");
+    assert_eq!(code, Some(2), "{said}");
+    assert!(
+        said.contains("\"consent.txt\" is empty: write the step's words in it"),
+        "{said}"
+    );
+    assert!(!said.contains("was not read"), "{said}");
+    let mut both = file.clone();
+    both["steps"][0]["text"] = "The words here.".into();
+    let (code, said) = check(&both, "The words there.");
+    assert_eq!(code, Some(2), "{said}");
+    assert!(said.contains("not both"), "{said}");
+    let (code, said) = check(&file, "The words of the consent form.");
+    assert_eq!(code, Some(0), "{said}");
+}

@@ -117,11 +117,32 @@ impl Protocol {
         let mut file = super::parse_file(&text).map_err(invalid)?;
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
         for (j, step) in file.steps.iter_mut().enumerate() {
-            if let Some(name) = step.text_file.as_ref().filter(|_| step.text.is_empty()) {
-                step.text = read_beside(folder, name).map_err(|e| {
-                    invalid(super::bad(format!("steps[{j}].text_file"), e.to_string()))
-                })?;
+            let Some(name) = step.text_file.as_ref() else {
+                continue;
+            };
+            let at = format!("steps[{j}].text_file");
+            // A file as written gives a step's words one way: both would leave one unread.
+            if !step.text.is_empty() {
+                return Err(invalid(super::bad(
+                    at,
+                    format!(
+                        "given beside `text`: give the step's words in `text` or in the file {}, not both",
+                        crate::text::quoted(name)
+                    ),
+                )));
             }
+            let words =
+                read_beside(folder, name).map_err(|e| invalid(super::bad(&at, e.to_string())))?;
+            if words.trim().is_empty() {
+                return Err(invalid(super::bad(
+                    at,
+                    format!(
+                        "{} is empty: write the step's words in it",
+                        crate::text::quoted(name)
+                    ),
+                )));
+            }
+            step.text = words;
         }
         if let Some(name) = file.text_file.clone().filter(|_| file.text.is_empty()) {
             let words = read_beside(folder, &name)
