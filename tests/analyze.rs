@@ -270,11 +270,13 @@ fn the_command_prints_the_table_and_writes_json_csv_and_svg() {
     );
 
     let participants = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
-    assert!(participants.starts_with("participant,site,group,phase,skill,metric,value"));
+    assert!(
+        participants.starts_with("participant,site,group,phase,skill,metric,value,converged\n")
+    );
     assert_eq!(
         participants.lines().count(),
-        1 + 10 * 4 * (4 + 1),
-        "participants × phases × (metrics and whether the learner settled)"
+        1 + 10 * 4 * 4,
+        "participants × phases × metrics, each row saying whether the learner settled"
     );
     let demos = std::fs::read_to_string(csv.join("demos.csv")).unwrap();
     assert_eq!(demos.lines().count(), 1 + 10 * 4 * 8);

@@ -342,6 +342,14 @@ fn two_sites_give_the_table_of_one_folder_holding_both() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
     let rows = std::fs::read_to_string(csv.join("participants.csv")).unwrap();
+    // Whether the learner settled is a column of each metric's row, not a metric of its own.
+    let header = rows.lines().next().unwrap();
+    assert!(header.ends_with(",metric,value,converged"), "{header}");
+    assert!(
+        rows.lines()
+            .all(|l| l.split(',').nth(5) != Some("converged")),
+        "{rows}"
+    );
     let remote_name = remote.file_name().unwrap().to_str().unwrap();
     assert!(rows.lines().skip(1).all(|l| {
         l.split(',')

@@ -56,6 +56,7 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
         "skill",
         "metric",
         "value",
+        "converged",
     ])
     .map_err(&p_fail)?;
     let mut d = csv::Writer::from_writer(io::BufWriter::new(d_file.file()));
@@ -77,6 +78,9 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
     .map_err(&d_fail)?;
     for who in &cohort.participants {
         for (phase, data) in &who.phases {
+            // Whether the learner settled is a column, not a metric: false where ARMSE, ATR and
+            // regret are wherever LSPI stopped at its cap.
+            let converged = if data.converged { "true" } else { "false" };
             for m in Metric::ALL {
                 let v = m.of(data);
                 p.write_record([
@@ -87,21 +91,10 @@ pub fn csv(cohort: &Cohort, dir: &Path) -> Result<(), WriteError> {
                     &data.skill,
                     m.name(),
                     &v.to_string(),
+                    converged,
                 ])
                 .map_err(&p_fail)?;
             }
-            // Whether the learner settled: 1, or 0 where ARMSE, ATR and regret are wherever
-            // LSPI stopped at its cap.
-            p.write_record([
-                who.id.as_str(),
-                who.site.as_str(),
-                who.group.name(),
-                phase,
-                data.skill.as_str(),
-                "converged",
-                if data.converged { "1" } else { "0" },
-            ])
-            .map_err(&p_fail)?;
             for (k, pair) in data.pairs.iter().enumerate() {
                 let (x, u) = (pair.state, pair.action);
                 let (ideal, given) = (pair.ideal_reward, pair.reward);
