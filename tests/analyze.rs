@@ -599,19 +599,8 @@ fn the_protocol_analysed_is_the_records_own() {
     let dir = temp("own-protocol");
     let site = |name: &str| dir.join(name).to_str().unwrap().to_string();
     // A protocol of the lab's own: the example, renamed, with its consent text inline.
-    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
-    let mut file: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
-    )
-    .unwrap();
+    let mut file = common::example_protocol_inline();
     file["name"] = "rtr-replication".into();
-    file["steps"][0]["text"] = std::fs::read_to_string(format!("{examples}/consent.txt"))
-        .unwrap()
-        .into();
-    file["steps"][0]
-        .as_object_mut()
-        .unwrap()
-        .remove("text_file");
     let protocol = dir.join("rtr.json");
     std::fs::write(&protocol, file.to_string()).unwrap();
     let (own, mixed, empty) = (site("own"), site("mixed"), site("empty"));

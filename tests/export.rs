@@ -327,18 +327,7 @@ fn a_stored_result_edited_by_hand_is_refused_with_the_field_named() {
 fn text_from_people_reaches_no_spreadsheet_as_a_formula() {
     let (online, out) = (common::Temp::new(), common::Temp::new());
     // The example protocol with a text question among the first ones.
-    let example = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/examples/with-consent.json"
-    );
-    let mut file: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
-    let consent = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
-    file["steps"][0]["text"] = std::fs::read_to_string(consent).unwrap().into();
-    file["steps"][0]
-        .as_object_mut()
-        .unwrap()
-        .remove("text_file");
+    let mut file = common::example_protocol_inline();
     file["steps"][1]["items"]
         .as_array_mut()
         .unwrap()
@@ -457,19 +446,8 @@ fn simulated_participants_leave_questions_unanswered_rather_than_make_answers_up
 fn the_results_table_is_recomputed_from_the_export_alone() {
     // The replication: a lab's own protocol at two sites, filled with simulated participants.
     let dir = common::Temp::new();
-    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
-    let mut file: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
-    )
-    .unwrap();
+    let mut file = common::example_protocol_inline();
     file["name"] = "rtr-replication".into();
-    file["steps"][0]["text"] = std::fs::read_to_string(format!("{examples}/consent.txt"))
-        .unwrap()
-        .into();
-    file["steps"][0]
-        .as_object_mut()
-        .unwrap()
-        .remove("text_file");
     let protocol = dir.join("rtr.json");
     std::fs::write(&protocol, file.to_string()).unwrap();
     let (a, b, out) = (dir.join("lyon"), dir.join("leeds"), dir.join("export"));

@@ -603,18 +603,7 @@ fn a_session_stopped_at_a_message_or_the_debrief_resumes_there_with_every_answer
 #[test]
 fn protocol_check_refuses_integer_bounds_no_double_keeps_exactly() {
     let dir = common::Temp::new();
-    let example = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/examples/with-consent.json"
-    );
-    let mut file: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
-    let consent = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/consent.txt");
-    file["steps"][0]["text"] = std::fs::read_to_string(consent).unwrap().into();
-    file["steps"][0]
-        .as_object_mut()
-        .unwrap()
-        .remove("text_file");
+    let mut file = common::example_protocol_inline();
     for (max, ok) in [(9_007_199_254_740_992.0, true), (1e20, false)] {
         file["steps"][1]["items"][0]["max"] = max.into();
         let path = dir.join("p.json");

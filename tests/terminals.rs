@@ -482,17 +482,7 @@ fn the_lines_left_on_the_terminal_are_in_the_protocols_words() {
     let dir = tempfile::tempdir().unwrap();
     let sessions = dir.path().join("s");
     // The example protocol (consent first), its table giving the line left after declining.
-    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
-    let mut file: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(format!("{examples}/with-consent.json")).unwrap(),
-    )
-    .unwrap();
-    let consent = std::fs::read_to_string(format!("{examples}/consent.txt")).unwrap();
-    file["steps"][0]["text"] = consent.into();
-    file["steps"][0]
-        .as_object_mut()
-        .unwrap()
-        .remove("text_file");
+    let mut file = common::example_protocol_inline();
     let left = "merci ; vous avez choisi de ne pas participer, rien n'a été gardé";
     file["text"] = serde_json::json!({ "exit.declined": left });
     let protocol = dir.path().join("fr.json");

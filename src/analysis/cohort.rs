@@ -196,10 +196,11 @@ pub fn record_protocols(sites: &[Site]) -> Result<(Vec<(ProtocolFile, usize)>, u
         })?;
         files.extend(Store::from_folder(folder).record_files());
     }
+    // The protocols alone: each record is read, checked and learnt again by the analysis.
     let read: Vec<Option<ProtocolFile>> = crate::parallel::map(&files, |_, file| {
-        file.read().ok().map(|r| ProtocolFile {
+        file.protocol().map(|p| ProtocolFile {
             learner: Default::default(),
-            ..r.protocol
+            ..p
         })
     });
     let mut seen: Vec<(ProtocolFile, usize)> = Vec::new();

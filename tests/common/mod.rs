@@ -294,3 +294,18 @@ pub fn look_at_the_move() {
         rewardlab::tui::QUICKEST_ANSWER_MS + 50,
     ));
 }
+
+/// The example protocol (docs/examples/with-consent.json) as JSON with its consent form's words
+/// inline, so that a test may change it and write it anywhere.
+#[allow(dead_code)]
+pub fn example_protocol_inline() -> serde_json::Value {
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples");
+    let read = |name: &str| std::fs::read_to_string(format!("{examples}/{name}")).unwrap();
+    let mut file: serde_json::Value = serde_json::from_str(&read("with-consent.json")).unwrap();
+    file["steps"][0]["text"] = read("consent.txt").into();
+    file["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("text_file");
+    file
+}

@@ -93,6 +93,20 @@ pub struct RecordFile {
 }
 
 impl RecordFile {
+    /// The protocol the record ran, read alone: the rest of the record is neither kept nor
+    /// checked (choosing which protocol an analysis is of; [`RecordFile::read`] checks it all).
+    /// `None` where the file cannot be read or holds no protocol.
+    pub fn protocol(&self) -> Option<crate::study::protocol::ProtocolFile> {
+        #[derive(serde::Deserialize)]
+        struct ProtocolOnly {
+            protocol: crate::study::protocol::ProtocolFile,
+        }
+        let text = self.folder.read_text(&self.name, MAX_RECORD_BYTES).ok()?;
+        serde_json::from_str::<ProtocolOnly>(&text)
+            .ok()
+            .map(|r| r.protocol)
+    }
+
     /// Reads and checks the record.
     pub fn read(&self) -> Result<Record, StoreError> {
         if let Some(other) = &self.twin {
